@@ -1,0 +1,336 @@
+"""Numba kernels of the engine: cell lists, Verlet lists, forces, the MAT update.
+
+All arrays are plain and contiguous: positions ``X`` and displacements
+``S = X(n) − X(n−1)`` are ``(N, D)`` float64. Parallel loops run over the
+masses and *gather* into the mass they own (each pair is evaluated from both
+sides with exactly opposite results), so there are no races and the result is
+bit-identical for any number of threads.
+
+Kernels are specialised by :func:`engine_kernels` on the dimension and on the
+interaction kinds a scene uses, so that an unused kind costs nothing; numba
+caches each specialisation on disk.
+"""
+
+import functools
+import math
+
+import numba
+import numpy as np
+
+FREE, FIXED, DRIVEN = 0, 1, 2
+
+# Status codes of ``run_steps``.
+OK, LIST_STALE, BLOW_UP = 0, 1, 2
+
+
+@numba.njit(cache=True, inline="always")
+def minimum_image(d, wrap, inv_wrap):
+    """Nearest periodic image of a separation: d − L rint(d / L); identity where L = 0."""
+    return d - wrap * np.rint(d * inv_wrap)
+
+
+@numba.njit(cache=True)
+def cell_coordinate(x, lower, width, count, periodic):
+    """Cell index of a coordinate on one axis; wrapped if periodic, clamped if open."""
+    c = int(math.floor((x - lower) / width))
+    if periodic:
+        c %= count
+    elif c < 0:
+        c = 0
+    elif c >= count:
+        c = count - 1
+    return c
+
+
+@numba.njit(cache=True)
+def bin_into_cells(X, lower, width, counts, periodic):
+    """Counting sort of the masses into cells: (cell_of, cell_start, members).
+
+    ``members[cell_start[c]:cell_start[c + 1]]`` are the masses of cell ``c``
+    in increasing index order; cells are numbered ``(cz * ny + cy) * nx + cx``.
+    """
+    n, dim = X.shape
+    ncell = 1
+    for a in range(dim):
+        ncell *= counts[a]
+    cell_of = np.empty(n, np.int64)
+    cell_start = np.zeros(ncell + 1, np.int64)
+    for i in range(n):
+        c = 0
+        for a in range(dim - 1, -1, -1):
+            c = c * counts[a] + cell_coordinate(X[i, a], lower[a], width[a], counts[a], periodic[a])
+        cell_of[i] = c
+        cell_start[c + 1] += 1
+    for c in range(ncell):
+        cell_start[c + 1] += cell_start[c]
+    fill = cell_start[:-1].copy()
+    members = np.empty(n, np.int64)
+    for i in range(n):
+        members[fill[cell_of[i]]] = i
+        fill[cell_of[i]] += 1
+    return cell_of, cell_start, members
+
+
+@numba.njit(cache=True)
+def _offset_range(count, periodic):
+    """First and last neighbouring cell offset on one axis, never visiting a cell twice."""
+    if count >= 3 or not periodic:
+        return -1, 1
+    if count == 2:
+        return 0, 1
+    return 0, 0
+
+
+@numba.njit(cache=True, parallel=True)
+def build_neighbour_list(X, lower, width, counts, periodic, wrap, inv_wrap, radius, nbr, nnbr):
+    """Fill ``nbr[i, :nnbr[i]]`` with every j ≠ i closer than ``radius`` (cell lists).
+
+    Returns the largest count; rows longer than ``nbr.shape[1]`` are cut off,
+    which the caller must detect (count > capacity) and rebuild larger.
+    """
+    n, dim = X.shape
+    cell_of, cell_start, members = bin_into_cells(X, lower, width, counts, periodic)
+    capacity = nbr.shape[1]
+    r2max = radius * radius
+    x0, x1 = _offset_range(counts[0], periodic[0])
+    y0, y1 = _offset_range(counts[1], periodic[1]) if dim > 1 else (0, 0)
+    z0, z1 = _offset_range(counts[2], periodic[2]) if dim > 2 else (0, 0)
+    nx = counts[0]
+    ny = counts[1] if dim > 1 else 1
+    nz = counts[2] if dim > 2 else 1
+    for i in numba.prange(n):
+        c = cell_of[i]
+        cx, cy, cz = c % nx, (c // nx) % ny, c // (nx * ny)
+        found = 0
+        for dz in range(z0, z1 + 1):
+            z = cz + dz
+            if dim > 2 and not (0 <= z < nz):
+                if not periodic[2]:
+                    continue
+                z %= nz
+            for dy in range(y0, y1 + 1):
+                y = cy + dy
+                if dim > 1 and not (0 <= y < ny):
+                    if not periodic[1]:
+                        continue
+                    y %= ny
+                for dx in range(x0, x1 + 1):
+                    x = cx + dx
+                    if not (0 <= x < nx):
+                        if not periodic[0]:
+                            continue
+                        x %= nx
+                    cell = (z * ny + y) * nx + x
+                    for m in range(cell_start[cell], cell_start[cell + 1]):
+                        j = members[m]
+                        if j == i:
+                            continue
+                        r2 = 0.0
+                        for a in range(dim):
+                            d = minimum_image(X[i, a] - X[j, a], wrap[a], inv_wrap[a])
+                            r2 += d * d
+                        if r2 < r2max:
+                            if found < capacity:
+                                nbr[i, found] = j
+                            found += 1
+        nnbr[i] = found
+    return nnbr.max() if n > 0 else 0
+
+
+@numba.njit(cache=True)
+def all_pairs_within(X, wrap, inv_wrap, radius):
+    """Reference neighbour search: every pair i < j closer than ``radius`` (O(N²))."""
+    n, dim = X.shape
+    pairs = []
+    for i in range(n):
+        for j in range(i + 1, n):
+            r2 = 0.0
+            for a in range(dim):
+                d = minimum_image(X[i, a] - X[j, a], wrap[a], inv_wrap[a])
+                r2 += d * d
+            if r2 < radius * radius:
+                pairs.append((i, j))
+    return pairs
+
+
+@numba.njit(cache=True, parallel=True)
+def count_far_moved(X, X_built, wrap, inv_wrap, limit):
+    """Number of masses that moved more than ``limit`` since the list was built."""
+    n, dim = X.shape
+    far = 0
+    for i in numba.prange(n):
+        r2 = 0.0
+        for a in range(dim):
+            d = minimum_image(X[i, a] - X_built[i, a], wrap[a], inv_wrap[a])
+            r2 += d * d
+        if r2 > limit * limit:
+            far += 1
+    return far
+
+
+@functools.lru_cache(maxsize=None)
+def engine_kernels(dim, elastic, viscous, links):
+    """The step kernel for dimension ``dim`` and the interaction kinds in use.
+
+    ``elastic``/``viscous``: whether any proximity pair has that part;
+    ``links``: whether the scene has linear visco-elastic links.
+    """
+
+    @numba.njit(cache=True, parallel=True)
+    def step(X, S, Xn, Sn, F, motion, t2_over_m, group, ngroups, k_e, d_e, z_v, d_v, cut2,
+             wrap, inv_wrap, lower, upper, nbr, nnbr, link_start, link_other, link_k, link_z,
+             link_d0, inv_T, max_move):
+        """One CORDIS-ANIMA step: F(n) from (X, S), then S' = S + T² F / m, X' = X + S'.
+
+        Proximity pair (mass i, neighbour j), X12 = X_i − X_j, r = |X12|:
+            elastic  F += k (de0 − r) X12 / r                    if r < de0
+            viscous  F −= z (X12 · (S_i − S_j)) / (T r²) X12     if r < dv0
+        Link (i, j): F += (−k (r − d0) − z (X12 · (S_i − S_j)) / (T r)) X12 / r.
+        Fixed and driven masses keep X (driven ones are moved by the caller).
+        Returns the number of masses with a non-finite or too-large move.
+        """
+        n = X.shape[0]
+        bad = 0
+        for i in numba.prange(n):
+            xi = X[i, 0]
+            yi = X[i, 1] if dim > 1 else 0.0
+            zi = X[i, 2] if dim > 2 else 0.0
+            sx = S[i, 0]
+            sy = S[i, 1] if dim > 1 else 0.0
+            sz = S[i, 2] if dim > 2 else 0.0
+            fx = 0.0
+            fy = 0.0
+            fz = 0.0
+            row = group[i] * ngroups
+            for m in range(nnbr[i]):
+                j = nbr[i, m]
+                p = row + group[j]
+                dx = minimum_image(xi - X[j, 0], wrap[0], inv_wrap[0])
+                dy = minimum_image(yi - X[j, 1], wrap[1], inv_wrap[1]) if dim > 1 else 0.0
+                dz = minimum_image(zi - X[j, 2], wrap[2], inv_wrap[2]) if dim > 2 else 0.0
+                r2 = dx * dx + dy * dy + dz * dz
+                if r2 >= cut2[p] or r2 == 0.0:
+                    continue
+                inv_r = 1.0 / math.sqrt(r2)
+                scale = 0.0
+                if elastic and r2 < d_e[p] * d_e[p]:
+                    scale += k_e[p] * (d_e[p] * inv_r - 1.0)
+                if viscous and r2 < d_v[p] * d_v[p]:
+                    proj = dx * (sx - S[j, 0])
+                    if dim > 1:
+                        proj += dy * (sy - S[j, 1])
+                    if dim > 2:
+                        proj += dz * (sz - S[j, 2])
+                    scale -= z_v[p] * inv_T * proj * inv_r * inv_r
+                fx += scale * dx
+                fy += scale * dy
+                fz += scale * dz
+            if links:
+                for m in range(link_start[i], link_start[i + 1]):
+                    j = link_other[m]
+                    dx = minimum_image(xi - X[j, 0], wrap[0], inv_wrap[0])
+                    dy = minimum_image(yi - X[j, 1], wrap[1], inv_wrap[1]) if dim > 1 else 0.0
+                    dz = minimum_image(zi - X[j, 2], wrap[2], inv_wrap[2]) if dim > 2 else 0.0
+                    r2 = dx * dx + dy * dy + dz * dz
+                    if r2 == 0.0:
+                        continue
+                    r = math.sqrt(r2)
+                    proj = dx * (sx - S[j, 0])
+                    if dim > 1:
+                        proj += dy * (sy - S[j, 1])
+                    if dim > 2:
+                        proj += dz * (sz - S[j, 2])
+                    scale = (-link_k[m] * (r - link_d0[m]) - link_z[m] * inv_T * proj / r) / r
+                    fx += scale * dx
+                    fy += scale * dy
+                    fz += scale * dz
+            F[i, 0] = fx
+            if dim > 1:
+                F[i, 1] = fy
+            if dim > 2:
+                F[i, 2] = fz
+            move2 = 0.0
+            for a in range(dim):
+                if motion[i] == FREE:
+                    s = S[i, a] + t2_over_m[i] * F[i, a]
+                elif motion[i] == FIXED:
+                    s = 0.0
+                else:
+                    s = S[i, a]
+                x = X[i, a] + s
+                if wrap[a] != 0.0:
+                    if x < lower[a]:
+                        x += wrap[a]
+                    elif x >= upper[a]:
+                        x -= wrap[a]
+                Sn[i, a] = s
+                Xn[i, a] = x
+                move2 += s * s
+            if not move2 < max_move * max_move:
+                bad += 1
+        return bad
+
+    @numba.njit(cache=True)
+    def run_steps(nsteps, X, S, Xn, Sn, F, X_built, half_skin, driven, driven_path, motion,
+                  t2_over_m, group, ngroups, k_e, d_e, z_v, d_v, cut2, wrap, inv_wrap, lower, upper,
+                  nbr, nnbr, link_start, link_other, link_k, link_z, link_d0, inv_T, max_move):
+        """Up to ``nsteps`` steps; driven masses follow ``driven_path[s]`` (positions at n+1).
+
+        Stops early when a mass has moved more than ``half_skin`` since the
+        list was built (``LIST_STALE``; a negative ``half_skin`` never stops) or
+        on a blow-up. Returns (steps done, status, work done by the driven
+        masses on the rest in J). The state after an odd number of steps is
+        in ``Xn, Sn``.
+        """
+        work = 0.0
+        for s in range(nsteps):
+            if half_skin >= 0.0 and count_far_moved(X, X_built, wrap, inv_wrap, half_skin) > 0:
+                return s, LIST_STALE, work
+            bad = step(X, S, Xn, Sn, F, motion, t2_over_m, group, ngroups, k_e, d_e, z_v, d_v, cut2,
+                       wrap, inv_wrap, lower, upper, nbr, nnbr, link_start, link_other, link_k,
+                       link_z, link_d0, inv_T, max_move)
+            for q in range(driven.size):
+                i = driven[q]
+                for a in range(dim):
+                    x = driven_path[s, q, a]
+                    d = minimum_image(x - X[i, a], wrap[a], inv_wrap[a])
+                    Sn[i, a] = d
+                    Xn[i, a] = x
+                    work -= F[i, a] * d
+            if bad > 0:
+                return s, BLOW_UP, work
+            X, Xn = Xn, X
+            S, Sn = Sn, S
+        return nsteps, OK, work
+
+    return step, run_steps
+
+
+@numba.njit(cache=True, parallel=True)
+def potential_energy(X, group, ngroups, k_e, d_e, wrap, inv_wrap, nbr, nnbr, link_i, link_j,
+                     link_k, link_d0):
+    """Elastic energy (J): Σ_pairs ½ k (de0 − r)² for r < de0, plus Σ_links ½ k (r − d0)²."""
+    n, dim = X.shape
+    energy = 0.0
+    for i in numba.prange(n):
+        row = group[i] * ngroups
+        for m in range(nnbr[i]):
+            j = nbr[i, m]
+            p = row + group[j]
+            if k_e[p] == 0.0:
+                continue
+            r2 = 0.0
+            for a in range(dim):
+                d = minimum_image(X[i, a] - X[j, a], wrap[a], inv_wrap[a])
+                r2 += d * d
+            if r2 < d_e[p] * d_e[p]:
+                gap = d_e[p] - math.sqrt(r2)
+                energy += 0.25 * k_e[p] * gap * gap   # each pair is seen from both sides
+    for m in range(link_i.size):
+        r2 = 0.0
+        for a in range(dim):
+            d = minimum_image(X[link_i[m], a] - X[link_j[m], a], wrap[a], inv_wrap[a])
+            r2 += d * d
+        stretch = math.sqrt(r2) - link_d0[m]
+        energy += 0.5 * link_k[m] * stretch * stretch
+    return energy

@@ -1,0 +1,115 @@
+"""Results as xarray Datasets in the CF-1.11 trajectory layout, written atomically.
+
+Dimensions ``(trajectory, time)``: one trajectory per mass; positions ``x, y[, z]``
+(m) and backward-difference velocities ``vx, vy[, vz]`` (m/s); NaN where a mass
+does not exist. Time series of energies and momentum. The normalised scene
+(YAML, SI units) and the code version are attributes.
+"""
+
+import datetime
+import os
+import pathlib
+import subprocess
+
+import numpy as np
+import xarray as xr
+import yaml
+
+from . import __version__
+
+AXES = "xyz"
+
+
+def code_version():
+    """Package version, with the git commit when run from a checkout."""
+    try:
+        commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=True,
+                                text=True, cwd=pathlib.Path(__file__).parent, timeout=5)
+        if commit.returncode == 0:
+            return f"{__version__}+g{commit.stdout.strip()}"
+    except (OSError, subprocess.SubprocessError):
+        pass
+    return __version__
+
+
+def to_dataset(sim):
+    """The recorded frames of a :class:`~mifluid.simulation.Simulation` as a Dataset."""
+    frames = sim.frames
+    system = sim.system
+    dim = system.dimension
+    time = np.array([f["time"] for f in frames])
+    X = np.stack([f["positions"] for f in frames], axis=1)      # (trajectory, time, D)
+    V = np.stack([f["velocities"] for f in frames], axis=1)
+    names = system.group_names
+    data = {}
+    for a in range(dim):
+        data[AXES[a]] = (("trajectory", "time"), X[:, :, a], {
+            "units": "m", "long_name": f"{AXES[a]} position", "axis": AXES[a].upper(),
+            "standard_name": f"projection_{AXES[a]}_coordinate" if a < 2 else "height"})
+        data[f"v{AXES[a]}"] = (("trajectory", "time"), V[:, :, a], {
+            "units": "m s-1", "long_name": f"{AXES[a]} velocity (X(n) - X(n-1)) / T"})
+    data["group"] = (("trajectory",), system.group.astype(np.int32), {
+        "long_name": "group of the mass", "flag_values": np.arange(len(names), dtype=np.int32),
+        "flag_meanings": " ".join(names)})
+    data["mass"] = (("trajectory",), system.mass, {"units": "kg", "long_name": "mass"})
+    data["motion"] = (("trajectory",), system.motion.astype(np.int32), {
+        "long_name": "motion of the mass", "flag_values": np.arange(3, dtype=np.int32),
+        "flag_meanings": "free fixed driven"})
+    data["kinetic_energy"] = (("time",), [f["kinetic_energy"] for f in frames], {
+        "units": "J", "long_name": "kinetic energy, sum of m v^2 / 2"})
+    data["potential_energy"] = (("time",), [f["potential_energy"] for f in frames], {
+        "units": "J", "long_name": "elastic energy of buffers and links"})
+    data["work_in"] = (("time",), [f["work_in"] for f in frames], {
+        "units": "J", "long_name": "cumulative work done by driven masses on the rest"})
+    momentum = np.array([f["momentum"] for f in frames])
+    for a in range(dim):
+        data[f"momentum_{AXES[a]}"] = (("time",), momentum[:, a], {
+            "units": "kg m s-1", "long_name": f"total momentum, {AXES[a]} component"})
+    coords = {
+        "time": ("time", time, {"units": "s", "long_name": "simulated time", "axis": "T"}),
+        "trajectory": ("trajectory", np.arange(system.n, dtype=np.int32), {
+            "cf_role": "trajectory_id", "long_name": "mass index"}),
+    }
+    scene = dict(sim.scene)
+    attrs = {
+        "Conventions": "CF-1.11", "featureType": "trajectory",
+        "title": f"mifluid simulation of scene {scene['name']}",
+        "source": f"mifluid {code_version()} (CORDIS-ANIMA mass-interaction model)",
+        "history": f"{datetime.datetime.now(datetime.timezone.utc):%Y-%m-%dT%H:%M:%SZ} created",
+        "mifluid_version": code_version(), "scene": yaml.safe_dump(scene, sort_keys=False),
+        "scene_name": scene["name"], "dimension": dim, "time_step": sim.T,
+        "time_step_units": "s", "box_lower": system.box.lower, "box_upper": system.box.upper,
+        "box_periodic": system.box.periodic.astype(np.int8),
+        "steps": sim.step_index, "neighbour_list_rebuilds": sim.rebuilds,
+    }
+    return xr.Dataset(data, coords=coords, attrs=attrs)
+
+
+def write_netcdf(dataset, path):
+    """Write ``dataset`` to ``path`` atomically: a temporary file beside it, then a rename."""
+    path = pathlib.Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    temporary = path.with_name(f".{path.name}.tmp-{os.getpid()}")
+    try:
+        dataset.to_netcdf(temporary, engine="netcdf4")
+        os.replace(temporary, path)
+    finally:
+        temporary.unlink(missing_ok=True)
+    return path
+
+
+def describe(path):
+    """A short human summary of a result file."""
+    with xr.open_dataset(path) as ds:
+        lines = [f"{path}: {ds.attrs.get('title', '(no title)')}",
+                 f"  {ds.sizes.get('trajectory', 0)} masses, {ds.sizes.get('time', 0)} frames, "
+                 f"t = {float(ds.time[0]):.4g} .. {float(ds.time[-1]):.4g} s, "
+                 f"T = {ds.attrs.get('time_step', float('nan')):.6g} s, "
+                 f"dimension {ds.attrs.get('dimension')}",
+                 f"  groups: {ds['group'].attrs.get('flag_meanings', '?')}",
+                 f"  kinetic energy: {float(ds.kinetic_energy[0]):.4g} -> "
+                 f"{float(ds.kinetic_energy[-1]):.4g} J",
+                 f"  written by {ds.attrs.get('mifluid_version', '?')}; {ds.attrs.get('history', '')}"]
+        lines.append("  variables: " + ", ".join(f"{name} [{ds[name].attrs.get('units', '-')}]"
+                                                 for name in ds.data_vars))
+    return "\n".join(lines)

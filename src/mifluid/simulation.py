@@ -1,0 +1,296 @@
+"""The simulation: state, stepping, blow-up detection, recording (the Python API).
+
+State is the CORDIS-ANIMA pair (X(n), S(n) = X(n) − X(n−1)); the velocity is
+the backward difference v(n) = S(n) / T, the one the viscous terms use.
+
+>>> sim = Simulation.from_yaml("config/scenes/example.yaml")
+>>> sim.step(100); sim.positions, sim.velocities, sim.forces
+>>> ds = sim.run()          # the whole scene, recorded as an xarray Dataset
+"""
+
+import sys
+
+import numpy as np
+import numba
+from tqdm import tqdm
+
+from . import kernels
+from .kernels import BLOW_UP, FREE, LIST_STALE, engine_kernels
+from .model import CellGrid, build_system, pairs_within, path_displacement, wrap_positions
+from .scene import Scene, load_scene
+from .stability import analyse
+
+
+class UnstableScene(ValueError):
+    """The scene's time step cannot be stable; the message names the largest stable step."""
+
+
+class BlowUp(RuntimeError):
+    """The simulation became unstable: ``step``, ``time`` (s) and the ``masses`` involved."""
+
+    def __init__(self, step, time, masses, groups, reason):
+        self.step, self.time, self.masses = step, time, masses
+        shown = ", ".join(f"{m} ({g})" for m, g in zip(masses[:10], groups[:10]))
+        more = f" and {len(masses) - 10} more" if len(masses) > 10 else ""
+        super().__init__(f"blow-up at step {step} (t = {time:.6g} s): {reason}; "
+                         f"masses involved: {shown}{more}")
+
+
+class Simulation:
+    """A scene being simulated. Arrays in and out are ``(N, D)`` numpy arrays in SI units.
+
+    ``threads``: numba threads (default: all); ``skin``: Verlet-list skin in m
+    (default a quarter of the largest threshold); ``check_stability``: refuse
+    a scene whose time step cannot be stable (:class:`UnstableScene`).
+    """
+
+    def __init__(self, scene, threads=None, skin=None, check_stability=True):
+        self.scene = scene if isinstance(scene, Scene) else load_scene(scene)
+        self.system = system = build_system(self.scene)
+        if threads is not None:
+            numba.set_num_threads(threads)
+        self.T = system.time_step
+        self.dim = system.dimension
+        n = system.n
+        self._X = np.ascontiguousarray(system.positions, dtype=float)
+        self._S = np.ascontiguousarray(system.velocities * self.T)
+        self._Xn, self._Sn = np.empty_like(self._X), np.empty_like(self._S)
+        self._F = np.zeros_like(self._X)
+        self._forces_valid = False
+        pairs = system.pairs
+        self.cutoff = pairs.cutoff
+        self.skin = (0.25 * self.cutoff if skin is None else float(skin)) if self.cutoff > 0 else 0.0
+        self._step_kernel, self._run_kernel = engine_kernels(
+            self.dim, pairs.has_elastic, pairs.has_viscous, len(system.links.i) > 0)
+        link_csr = system.links.per_mass(n)
+        self._t2_over_m = self.T * self.T / system.mass
+        thresholds = [v for v in np.concatenate([pairs.de0, pairs.dv0]) if v > 0]
+        # a move of more than half the smallest threshold in one step cannot resolve a contact
+        self.max_move = 0.5 * min(thresholds) if thresholds else float(np.min(system.box.length))
+        self._model = (system.motion, self._t2_over_m, system.group, pairs.ngroups, pairs.k,
+                       pairs.de0, pairs.z, pairs.dv0, pairs.cut2, system.box.wrap,
+                       system.box.inv_wrap, system.box.lower, system.box.upper)
+        self._links = link_csr
+        self._driven = np.concatenate([idx for idx, _ in system.paths.values()] or
+                                      [np.zeros(0, np.int64)]).astype(np.int64)
+        self._driven_start = self._X[self._driven].copy()
+        self._nbr = np.zeros((n, 8), np.int64)
+        self._nnbr = np.zeros(n, np.int64)
+        self._X_built = np.empty_like(self._X)
+        self._list_valid = False
+        self.rebuilds = 0
+        self.step_index = 0
+        self.work_in = 0.0
+        self.frames = []
+        if check_stability:
+            report = self.stability()
+            if report.problems():
+                raise UnstableScene("; ".join(report.problems()))
+        self._energy_bound = None
+
+    # ---- construction -------------------------------------------------------------------
+    @classmethod
+    def from_yaml(cls, path, overrides=(), **options):
+        """A simulation of the scene file ``path``, with ``KEY=VALUE`` overrides."""
+        return cls(load_scene(path, overrides), **options)
+
+    @classmethod
+    def from_dict(cls, scene, overrides=(), **options):
+        """A simulation of a scene given as a (raw, unvalidated) dict."""
+        return cls(load_scene(scene, overrides), **options)
+
+    # ---- state --------------------------------------------------------------------------
+    @property
+    def n(self):
+        return self.system.n
+
+    @property
+    def time(self):
+        """Simulated time t = n T (s)."""
+        return self.step_index * self.T
+
+    @property
+    def positions(self):
+        """Positions X(n), (N, D) m (periodic axes wrapped into the box)."""
+        return self._X.copy()
+
+    @property
+    def velocities(self):
+        """Backward-difference velocities (X(n) − X(n−1)) / T, (N, D) m/s."""
+        return self._S / self.T
+
+    @property
+    def forces(self):
+        """Total interaction force on each mass at the current state, (N, D) N."""
+        if not self._forces_valid:
+            self._ensure_list()
+            self._step_kernel(self._X, self._S, self._Xn, self._Sn, self._F, *self._model,
+                              self._nbr, self._nnbr, *self._links, 1.0 / self.T, np.inf)
+            self._forces_valid = True
+        return self._F.copy()
+
+    def set_positions(self, positions):
+        """Move the masses to ``positions`` (N, D) m, keeping their velocities."""
+        self._X[:] = self._checked(positions, "positions")
+        self._X[:] = wrap_positions(self._X, self.system.box)
+        self._driven_start = self._X[self._driven] - self._path_offset(self.step_index)
+        self._list_valid = False
+        self._forces_valid = False
+
+    def set_velocities(self, velocities):
+        """Set the velocities (N, D) m/s of the free masses (others keep theirs)."""
+        v = self._checked(velocities, "velocities")
+        free = self.system.motion == FREE
+        self._S[free] = v[free] * self.T
+        self._forces_valid = False
+
+    def _checked(self, array, what):
+        array = np.asarray(array, dtype=float)
+        if array.shape != self._X.shape:
+            raise ValueError(f"{what} must have shape {self._X.shape}, got {array.shape}")
+        if not np.all(np.isfinite(array)):
+            raise ValueError(f"{what} must be finite")
+        return array
+
+    # ---- analysis -----------------------------------------------------------------------
+    def stability(self):
+        """The stability report (:class:`mifluid.stability.StabilityReport`) of the current state."""
+        self.system.positions = self._X.copy()
+        contacts = pairs_within(self.system, self.cutoff) if self.cutoff > 0 else (
+            np.zeros(0, int), np.zeros(0, int), np.zeros(0))
+        return analyse(self.system, contacts)
+
+    def kinetic_energy(self):
+        """Σ ½ m v² over all masses (J), v the backward-difference velocity."""
+        return float(0.5 * np.sum(self.system.mass[:, None] * self.velocities ** 2))
+
+    def potential_energy(self):
+        """Elastic energy of buffers and links (J)."""
+        self._ensure_list()
+        links = self.system.links
+        return float(kernels.potential_energy(
+            self._X, self.system.group, self.system.pairs.ngroups, self.system.pairs.k,
+            self.system.pairs.de0, self.system.box.wrap, self.system.box.inv_wrap, self._nbr,
+            self._nnbr, links.i, links.j, links.k, links.d0))
+
+    def momentum(self):
+        """Σ m v (kg·m/s), length D."""
+        return np.sum(self.system.mass[:, None] * self.velocities, axis=0)
+
+    # ---- stepping -----------------------------------------------------------------------
+    def _ensure_list(self):
+        if self._list_valid or self.cutoff == 0:
+            return
+        radius = self.cutoff + self.skin
+        grid = CellGrid(self.system.box, self._X, radius)
+        while True:
+            longest = grid.neighbours(self._X, radius, self._nbr, self._nnbr)
+            if longest <= self._nbr.shape[1]:
+                break
+            self._nbr = np.zeros((self.n, int(longest * 1.2) + 4), np.int64)
+        self._X_built[:] = self._X
+        self._list_valid = True
+        self.rebuilds += 1
+
+    def _path_offset(self, steps):
+        """Displacements (len(steps), n_driven, D) of the driven masses at the given steps."""
+        steps = np.atleast_1d(steps)
+        out = np.zeros((len(steps), len(self._driven), self.dim))
+        column = 0
+        for idx, path in self.system.paths.values():
+            out[:, column:column + len(idx)] = path_displacement(path, steps * self.T)[:, None, :self.dim]
+            column += len(idx)
+        return out
+
+    def step(self, nsteps=1):
+        """Advance ``nsteps`` time steps. Raises :class:`BlowUp` if the scheme blows up."""
+        remaining = int(nsteps)
+        while remaining > 0:
+            self._ensure_list()
+            path = _wrap_path(self._driven_start[None] + self._path_offset(
+                self.step_index + 1 + np.arange(remaining)), self.system.box)
+            half_skin = 0.5 * self.skin if self.cutoff > 0 else -1.0
+            done, status, work = self._run_kernel(
+                remaining, self._X, self._S, self._Xn, self._Sn, self._F, self._X_built, half_skin,
+                self._driven, path, *self._model, self._nbr, self._nnbr, *self._links,
+                1.0 / self.T, self.max_move)
+            if done % 2 == 1:
+                self._X, self._Xn = self._Xn, self._X
+                self._S, self._Sn = self._Sn, self._S
+            self.step_index += done
+            self.work_in += work
+            remaining -= done
+            self._forces_valid = False
+            if status == LIST_STALE:
+                self._list_valid = False
+            elif status == BLOW_UP:
+                self._raise_blow_up()
+
+    def _raise_blow_up(self):
+        self.forces  # recompute the failing step into the scratch buffers
+        moves = np.sqrt(np.sum(self._Sn ** 2, axis=1))
+        bad = np.flatnonzero(~(moves < self.max_move))
+        bad = bad[np.argsort(-np.nan_to_num(moves[bad], nan=np.inf))]
+        groups = [self.system.group_names[g] for g in self.system.group[bad]]
+        reason = (f"{len(bad)} mass(es) would move more than {self.max_move:.3g} m in one step "
+                  "(or to a non-finite position)")
+        raise BlowUp(self.step_index, self.time, bad.tolist(), groups, reason)
+
+    def _check_energy(self):
+        """Stop if energy grew beyond its initial value plus the work of driven masses."""
+        energy = self.kinetic_energy() + self.potential_energy()
+        if self._energy_bound is None:
+            self._energy_bound = energy
+        allowed = 2.0 * (self._energy_bound + max(self.work_in, 0.0)) + 1e-12
+        if not energy <= allowed:
+            speed = np.sqrt(np.sum(self.velocities ** 2, axis=1))
+            worst = np.argsort(-np.nan_to_num(speed, nan=np.inf))[:10]
+            raise BlowUp(self.step_index, self.time, worst.tolist(),
+                         [self.system.group_names[g] for g in self.system.group[worst]],
+                         f"energy {energy:.4g} J exceeds twice the initial energy plus the work "
+                         f"done by driven masses ({allowed:.4g} J); fastest masses")
+
+    # ---- recording ----------------------------------------------------------------------
+    def record(self):
+        """Store the current state as an output frame (positions, velocities, energies)."""
+        self._check_energy()
+        self.frames.append({
+            "time": self.time, "positions": self.positions, "velocities": self.velocities,
+            "kinetic_energy": self.kinetic_energy(), "potential_energy": self.potential_energy(),
+            "momentum": self.momentum(), "work_in": self.work_in})
+
+    def run(self, duration=None, output_interval=None, progress=None):
+        """Simulate ``duration`` s (default: the scene's), recording every ``output_interval``.
+
+        Returns the recorded frames as an xarray Dataset (:meth:`to_dataset`).
+        ``progress``: show a progress bar (default: when stderr is a terminal).
+        """
+        from .output import to_dataset
+        duration = self.scene["duration"] if duration is None else duration
+        interval = self.scene["output_interval"] if output_interval is None else output_interval
+        every = max(1, int(round(interval / self.T)))
+        total = int(round(duration / self.T))
+        if not self.frames or self.frames[-1]["time"] != self.time:
+            self.record()
+        show = sys.stderr.isatty() if progress is None else progress
+        with tqdm(total=total, disable=not show, unit="step", desc=self.scene["name"],
+                  file=sys.stderr) as bar:
+            done = 0
+            while done < total:
+                chunk = min(every, total - done)
+                self.step(chunk)
+                done += chunk
+                bar.update(chunk)
+                if done % every == 0 or done == total:
+                    self.record()
+        return to_dataset(self)
+
+    def to_dataset(self):
+        """The recorded frames as a CF trajectory Dataset."""
+        from .output import to_dataset
+        return to_dataset(self)
+
+
+def _wrap_path(path, box):
+    shape = path.shape
+    return np.ascontiguousarray(wrap_positions(path.reshape(-1, shape[-1]), box).reshape(shape))
