@@ -133,7 +133,7 @@ class Simulation:
         """Move the masses to ``positions`` (N, D) m, keeping their velocities."""
         self._X[:] = self._checked(positions, "positions")
         self._X[:] = wrap_positions(self._X, self.system.box)
-        self._driven_start = self._X[self._driven] - self._path_offset(self.step_index)
+        self._driven_start = self._X[self._driven] - self._path_offset(self.step_index)[0]
         self._list_valid = False
         self._forces_valid = False
 

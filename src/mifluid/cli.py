@@ -1,0 +1,163 @@
+"""The ``mifluid`` command line: run, check, info, bench.
+
+User mistakes (a bad scene, a missing file, an unstable time step) end with a
+one-paragraph message and exit status 2; a blow-up during a run with status 1.
+"""
+
+import argparse
+import pathlib
+import sys
+import time
+
+DESCRIPTION = """\
+mifluid simulates mass-interaction (CORDIS-ANIMA) particle fluids: masses in
+linear visco-elastic, thresholded elastic (buffer), thresholded viscous and
+visco-elastic buffer interactions, integrated with
+X(n+1) = 2 X(n) - X(n-1) + T^2 F(n) / m. Scenes are YAML files (see
+docs/scenes.md and config/scenes/); results are CF-1.11 NetCDF trajectories.
+"""
+
+EPILOG = """\
+examples:
+  mifluid check config/scenes/example.yaml
+  mifluid run config/scenes/example.yaml -o results/example.nc
+  mifluid run config/scenes/example.yaml -o out.nc --set interactions.viscous.z=2.5
+  mifluid info results/example.nc
+  mifluid bench --sizes 1000 5000
+"""
+
+
+def _parser():
+    parser = argparse.ArgumentParser(prog="mifluid", description=DESCRIPTION, epilog=EPILOG,
+                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
+
+    def scene_args(p):
+        p.add_argument("scene", type=pathlib.Path, help="scene file (YAML)")
+        p.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
+                       help="override a scene value before validation, e.g. "
+                            "interactions.viscous.z=2.5 or duration='3 s' (repeatable)")
+
+    run = sub.add_parser("run", help="simulate a scene and write its trajectories to NetCDF",
+                         description="Validate SCENE, check that its time step can be stable, "
+                         "simulate it and write every mass's trajectory to OUT (CF-1.11 "
+                         "trajectory NetCDF, written atomically: OUT appears only when complete). "
+                         "A blow-up stops the run with the step, the time and the masses involved; "
+                         "the frames before it go to OUT.failed.nc, marked as failed.")
+    scene_args(run)
+    run.add_argument("-o", "--output", type=pathlib.Path, required=True, metavar="OUT.nc",
+                     help="result file to write")
+    run.add_argument("--threads", type=int, default=None, help="numba threads (default: all cores)")
+    run.add_argument("--progress", action=argparse.BooleanOptionalAction, default=None,
+                     help="progress bar (default: only on a terminal)")
+
+    check = sub.add_parser("check", help="validate a scene and print its stability report",
+                           description="Validate SCENE (every mistake with its line) and print "
+                           "the masses, interactions and the explicit scheme's stability margins: "
+                           "K' = k T^2/m and Z' = z T/m per pair, the number of simultaneous "
+                           "contacts that can go unstable, and the largest stable time step of "
+                           "the initial configuration. Exit status 0 if it can run, 2 if not.")
+    scene_args(check)
+
+    info = sub.add_parser("info", help="summarise a result file",
+                          description="Print what a mifluid NetCDF result holds: masses, frames, "
+                          "times, groups, energies, variables with their units, the code version.")
+    info.add_argument("result", type=pathlib.Path, help="NetCDF file written by mifluid run")
+
+    bench = sub.add_parser("bench", help="measure steps/s against LAMMPS and numpy all-pairs",
+                           description="Benchmark 2D periodic systems at the paper's parameters "
+                           "(about 30 neighbours within de0) for 1 and 2 threads, beside LAMMPS "
+                           "(harmonic/cut + dpd/ext/tstat, 1 and 2 OpenMP threads) and a numpy "
+                           "all-pairs version (N <= 5000). Prints a table and writes CSV.")
+    bench.add_argument("--sizes", type=int, nargs="+", default=[1000, 5000, 20000, 100000],
+                       help="numbers of masses (default: 1000 5000 20000 100000)")
+    bench.add_argument("--threads", type=int, nargs="+", default=[1, 2], help="thread counts")
+    bench.add_argument("--seconds", type=float, default=2.0,
+                       help="approximate measuring time per code and size (default 2)")
+    bench.add_argument("--no-lammps", action="store_true", help="skip LAMMPS")
+    bench.add_argument("-o", "--output", type=pathlib.Path, default=pathlib.Path("results/benchmark.csv"),
+                       help="CSV file (default results/benchmark.csv)")
+    return parser
+
+
+def _run(args):
+    from .output import write_netcdf
+    from .simulation import BlowUp, Simulation
+    sim = Simulation.from_yaml(args.scene, args.overrides, threads=args.threads)
+    started = time.perf_counter()
+    try:
+        dataset = sim.run(progress=args.progress)
+    except BlowUp as error:
+        failed = args.output.with_suffix(".failed.nc")
+        if sim.frames:
+            partial = sim.to_dataset()
+            partial.attrs["run_status"] = f"FAILED: {error}"
+            write_netcdf(partial, failed)
+            print(f"error: {error}\n(frames before the blow-up: {failed})", file=sys.stderr)
+        else:
+            print(f"error: {error}", file=sys.stderr)
+        return 1
+    elapsed = time.perf_counter() - started
+    dataset.attrs["run_status"] = "complete"
+    write_netcdf(dataset, args.output)
+    print(f"{args.output}: {sim.n} masses, {sim.step_index} steps in {elapsed:.2f} s "
+          f"({sim.n * sim.step_index / elapsed:.3g} particle-steps/s), {len(sim.frames)} frames")
+    return 0
+
+
+def _check(args):
+    from .simulation import Simulation
+    sim = Simulation.from_yaml(args.scene, args.overrides, check_stability=False)
+    scene, system = sim.scene, sim.system
+    print(f"{args.scene}: scene {scene['name']!r} is valid ({scene['dimension']}D, "
+          f"T = {scene['time_step']:.6g} s, {round(scene['duration'] / scene['time_step'])} steps)")
+    for g, name in enumerate(system.group_names):
+        print(f"  group {name}: {int((system.group == g).sum())} masses, "
+              f"{scene['groups'][name]['motion']}")
+    for name, interaction in scene["interactions"].items():
+        print(f"  interaction {name}: {interaction['type']} between "
+              f"{', '.join('–'.join(p) for p in interaction['between'])}")
+    print(f"  {len(system.links.i)} linear links")
+    report = sim.stability()
+    print(report.text())
+    problems = report.problems()
+    for problem in problems:
+        print(f"error: {problem}", file=sys.stderr)
+    return 2 if problems else 0
+
+
+def _info(args):
+    from .output import describe
+    if not args.result.exists():
+        raise FileNotFoundError(f"no such file: {args.result}")
+    print(describe(args.result))
+    return 0
+
+
+def _bench(args):
+    from .bench import run_benchmark
+    run_benchmark(args.sizes, args.threads, args.seconds, not args.no_lammps, args.output)
+    return 0
+
+
+def main(argv=None):
+    from .scene import SceneError
+    from .simulation import UnstableScene
+    args = _parser().parse_args(argv)
+    command = {"run": _run, "check": _check, "info": _info, "bench": _bench}[args.command]
+    try:
+        return command(args)
+    except SceneError as error:
+        print(f"error: the scene has {len(error.problems)} problem(s):\n{error}", file=sys.stderr)
+    except UnstableScene as error:
+        print(f"error: {error}", file=sys.stderr)
+    except (FileNotFoundError, ValueError) as error:
+        print(f"error: {error}", file=sys.stderr)
+    except KeyboardInterrupt:
+        print("interrupted: nothing was written", file=sys.stderr)
+        return 130
+    return 2
+
+
+if __name__ == "__main__":
+    sys.exit(main())
