@@ -48,6 +48,9 @@ def _parser():
     run.add_argument("-o", "--output", type=pathlib.Path, required=True, metavar="OUT.nc",
                      help="result file to write")
     run.add_argument("--threads", type=int, default=None, help="numba threads (default: all cores)")
+    run.add_argument("--force", action="store_true",
+                     help="run even if the stability analysis predicts an unstable time step "
+                          "(for studying blow-ups; the run still stops at one)")
     run.add_argument("--progress", action=argparse.BooleanOptionalAction, default=None,
                      help="progress bar (default: only on a terminal)")
 
@@ -83,7 +86,8 @@ def _parser():
 def _run(args):
     from .output import write_netcdf
     from .simulation import BlowUp, Simulation
-    sim = Simulation.from_yaml(args.scene, args.overrides, threads=args.threads)
+    sim = Simulation.from_yaml(args.scene, args.overrides, threads=args.threads,
+                               check_stability=not args.force)
     started = time.perf_counter()
     try:
         dataset = sim.run(progress=args.progress)

@@ -121,7 +121,7 @@ SCENE = Record({
 def _marks(node, path="", marks=None):
     """Map each key path of a composed YAML node to its 1-based line number."""
     marks = {} if marks is None else marks
-    marks[path] = node.start_mark.line + 1
+    marks.setdefault(path, node.start_mark.line + 1)
     if isinstance(node, yaml.MappingNode):
         for key, value in node.value:
             child = f"{path}.{key.value}" if path else str(key.value)
@@ -292,3 +292,5 @@ def scene_reference():
              "(A.4, both), `linear` (A.1, explicit links made at t = 0 between masses closer than "
              "`within`). Forces on mass 1, with u12 = (X1 − X2)/r; mass 2 gets the opposite.")
     return reference_markdown(SCENE, "Scene file reference", intro)
+if __name__ == "__main__":
+    print(scene_reference(), end="")

@@ -158,7 +158,9 @@ class Record(Node):
                 ctx.problem(_join(path, key), f"unknown key {key!r}; expected one of {', '.join(self.fields)}")
         for key, node in self.fields.items():
             here = _join(path, key)
-            if key in value:
+            if key in value and value[key] is None and node.default is None:
+                result[key] = None          # an optional value left empty
+            elif key in value:
                 result[key] = node.validate(value[key], here, ctx)
             elif node.default is REQUIRED:
                 ctx.problem(here, f"missing (required: {node.type_text()})")

@@ -78,11 +78,18 @@ def largest_stable_step(k_per_mass, z_per_mass):
 
 
 def _largest_eigenvalue(matrix):
-    if matrix.shape[0] == 0 or matrix.nnz == 0:
+    """Largest eigenvalue of a symmetric sparse matrix (restricted to its non-empty rows)."""
+    matrix = matrix.tocsr()
+    matrix.eliminate_zeros()
+    used = np.flatnonzero(np.diff(matrix.indptr) > 0)
+    matrix = matrix[used][:, used]
+    if matrix.shape[0] == 0:
         return 0.0
-    if matrix.shape[0] < 200:
+    if matrix.shape[0] < 400:
         return float(np.linalg.eigvalsh(matrix.toarray())[-1])
-    return float(spla.eigsh(matrix, k=1, which="LA", return_eigenvectors=False, tol=1e-6)[0])
+    start = np.random.default_rng(0).random(matrix.shape[0])
+    return float(spla.eigsh(matrix, k=1, which="LA", v0=start, return_eigenvectors=False,
+                            tol=1e-6)[0])
 
 
 def contact_matrices(system, i, j, k, z):

@@ -1,0 +1,86 @@
+"""The command line: run, check, info, help; user errors without tracebacks."""
+
+import subprocess
+import sys
+
+import pytest
+import xarray as xr
+
+from mifluid.cli import main
+
+QUICK = ["--set", "duration=50/1050 s", "--set", "output_interval=10/1050 s"]
+EXAMPLE = "config/scenes/example.yaml"
+
+
+@pytest.fixture(autouse=True)
+def at_root(monkeypatch, request):
+    monkeypatch.chdir(request.config.rootpath)
+
+
+def test_run_writes_a_complete_result(tmp_path, capsys):
+    out = tmp_path / "r.nc"
+    assert main(["run", EXAMPLE, "-o", str(out), *QUICK]) == 0
+    with xr.open_dataset(out) as ds:
+        assert ds.attrs["run_status"] == "complete" and ds.sizes["time"] == 6
+    assert main(["info", str(out)]) == 0
+    assert "1600 masses, 6 frames" in capsys.readouterr().out
+
+
+def test_check_prints_the_stability_report(capsys):
+    assert main(["check", EXAMPLE]) == 0
+    text = capsys.readouterr().out
+    assert "Z' = 0.19" in text and "largest stable T" in text
+
+
+def test_unstable_scene_is_refused_before_running(tmp_path, capsys):
+    out = tmp_path / "r.nc"
+    assert main(["run", EXAMPLE, "-o", str(out), "--set", "interactions.viscous.z=80"]) == 2
+    assert "largest stable time step" in capsys.readouterr().err
+    assert not out.exists()
+
+
+def test_blow_up_writes_only_a_marked_partial_file(tmp_path, capsys):
+    # 40 masses within 1 cm: far more simultaneous viscous contacts than the scheme tolerates
+    scene = tmp_path / "cluster.yaml"
+    scene.write_text("""\
+dimension: 2
+time_step: 1/1050 s
+duration: 1 s
+output_interval: 10/1050 s
+box: {lower: [-1, -1], upper: [1, 1]}
+groups:
+  fluid:
+    mass: 0.05 kg
+    place: {type: random, lower: [0, 0], upper: [1 cm, 1 cm], count: 40}
+    velocity_noise: 0.1 m/s
+interactions:
+  viscous: {type: viscous, between: [[fluid, fluid]], z: 5 N*s/m, dv0: 3.5 cm}
+""")
+    out = tmp_path / "r.nc"
+    assert main(["run", str(scene), "-o", str(out)]) == 2          # refused up front
+    assert "largest stable time step" in capsys.readouterr().err
+    assert main(["run", str(scene), "-o", str(out), "--force"]) == 1
+    err = capsys.readouterr().err
+    assert "blow-up at step" in err and "masses involved" in err
+    assert not out.exists()
+    with xr.open_dataset(out.with_suffix(".failed.nc")) as ds:
+        assert ds.attrs["run_status"].startswith("FAILED")
+        assert bool(ds.x.notnull().all())
+
+
+def test_bad_scene_errors_have_no_traceback(tmp_path):
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("dimension: 2\ntime_step: 1 kg\n")
+    result = subprocess.run([sys.executable, "-m", "mifluid.cli", "check", str(bad)],
+                            capture_output=True, text=True)
+    assert result.returncode == 2
+    assert "bad.yaml:2: time_step: unit 'kg' is a mass" in result.stderr
+    assert "Traceback" not in result.stderr
+
+
+@pytest.mark.parametrize("command", ["run", "check", "info", "bench"])
+def test_every_command_explains_itself(command, capsys):
+    with pytest.raises(SystemExit) as caught:
+        main([command, "--help"])
+    assert caught.value.code == 0
+    assert len(capsys.readouterr().out) > 200

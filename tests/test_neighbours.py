@@ -1,0 +1,69 @@
+"""Cell lists against all pairs; thread-count independence; periodic wrapping."""
+
+import numba
+import numpy as np
+import pytest
+
+from mifluid import Simulation
+from mifluid.kernels import all_pairs_within
+from mifluid.model import Box, CellGrid
+from conftest import points_scene, proximity, random_fluid
+
+
+def cell_list_pairs(X, box, radius):
+    grid = CellGrid(box, X, radius)
+    nbr = np.zeros((len(X), len(X)), np.int64)
+    nnbr = np.zeros(len(X), np.int64)
+    grid.neighbours(X, radius, nbr, nnbr)
+    return {(i, int(j)) for i in range(len(X)) for j in nbr[i, :nnbr[i]] if i < j}
+
+
+@pytest.mark.parametrize("dim", [2, 3])
+@pytest.mark.parametrize("periodic", [(True, True, True), (False, False, False), (True, False, True)])
+@pytest.mark.parametrize("side", [0.25, 0.6, 1.3])       # 1 or 2 cells per axis, and many
+def test_cell_lists_equal_all_pairs(dim, periodic, side):
+    rng = np.random.default_rng(int(side * 10) + dim)
+    X = rng.random((500, dim)) * side
+    flags = np.array(periodic[:dim])
+    box = Box(np.zeros(dim), np.full(dim, side), flags)
+    if not flags.all():
+        X[:20] += rng.normal(0, 0.3, (20, dim)) * ~flags   # some masses outside open axes
+    radius = 0.12
+    reference = {tuple(p) for p in all_pairs_within(X, box.wrap, box.inv_wrap, radius)}
+    assert cell_list_pairs(X, box, radius) == reference
+
+
+@pytest.mark.parametrize("dim", [2, 3])
+def test_results_do_not_depend_on_the_thread_count(dim):
+    x, v, side = random_fluid(600, dim, seed=11, speed=0.3)
+    scene = points_scene(x, box=([0] * dim, [side] * dim), periodic=[True] * dim,
+                         interactions={"p": proximity()})
+    results = []
+    for threads in (1, 2):
+        sim = Simulation.from_dict(scene, threads=threads)
+        sim.set_velocities(v)
+        sim.step(300)
+        results.append(sim.positions)
+    numba.set_num_threads(numba.config.NUMBA_NUM_THREADS)
+    assert np.array_equal(results[0], results[1])
+
+
+def test_periodic_wrap_and_interaction_across_the_boundary():
+    sim = Simulation.from_dict(points_scene(
+        [[0.01, 0.5], [0.99, 0.5]], box=([0, 0], [1, 1]), periodic=[True, True],
+        interactions={"p": proximity("buffer")}))
+    # 2 cm apart through the boundary: they repel along x, away from the boundary
+    force = sim.forces
+    assert force[0, 0] > 0 and force[1, 0] < 0
+    assert force[0, 0] == pytest.approx(0.15 * (0.09 - 0.02), rel=1e-9)
+    sim.set_velocities([[-0.5, 0.0], [0.5, 0.0]])
+    sim.step(200)
+    x = sim.positions
+    assert np.all((x >= 0) & (x < 1))
+
+
+def test_masses_leave_through_open_boundaries():
+    sim = Simulation.from_dict(points_scene([[0.9, 0.5]], box=([0, 0], [1, 1])))
+    sim.set_velocities([[1.0, 0.0]])
+    sim.step(1050)
+    assert sim.positions[0, 0] == pytest.approx(1.9)

@@ -1,0 +1,59 @@
+"""NetCDF results: CF trajectory layout, units, round trip, atomic writing."""
+
+import numpy as np
+import pytest
+import xarray as xr
+import yaml
+
+from mifluid import Simulation, load_scene, write_netcdf
+from conftest import points_scene, proximity, random_fluid
+
+
+@pytest.fixture(scope="module")
+def result():
+    x, v, side = random_fluid(150, 2, seed=5)
+    scene = points_scene(x, box=([0, 0], [side, side]), periodic=[True, True], duration=0.2,
+                         interactions={"p": proximity()})
+    sim = Simulation.from_dict(scene)
+    sim.set_velocities(v)
+    return sim, sim.run(progress=False)
+
+
+def test_dataset_layout_and_units(result):
+    sim, ds = result
+    assert ds.attrs["Conventions"] == "CF-1.11" and ds.attrs["featureType"] == "trajectory"
+    assert ds.x.dims == ("trajectory", "time") and ds.sizes["time"] == 11
+    assert ds.trajectory.attrs["cf_role"] == "trajectory_id"
+    for name in list(ds.data_vars) + ["time"]:
+        if name not in ("group", "motion"):
+            assert "units" in ds[name].attrs, name
+    assert ds["group"].attrs["flag_meanings"] == "fluid"
+    assert np.allclose(ds.x.isel(time=-1), sim.positions[:, 0])
+    assert np.allclose(ds.vy.isel(time=-1), sim.velocities[:, 1])
+    assert ds.time.values[-1] == pytest.approx(0.2)
+    # the stored scene is the normalised one, and loads back to the same scene
+    assert load_scene(yaml.safe_load(ds.attrs["scene"])) == sim.scene
+    assert ds.attrs["mifluid_version"].startswith("0.")
+
+
+def test_netcdf_round_trip(result, tmp_path):
+    _, ds = result
+    path = write_netcdf(ds, tmp_path / "out.nc")
+    with xr.open_dataset(path) as back:
+        xr.testing.assert_equal(back.load(), ds)     # values, coordinates
+        assert back.attrs.keys() == ds.attrs.keys()
+        assert all(back[name].attrs.keys() == ds[name].attrs.keys() for name in ds.variables)
+    assert [p.name for p in tmp_path.iterdir()] == ["out.nc"]
+
+
+def test_interrupted_write_leaves_no_file(result, tmp_path, monkeypatch):
+    _, ds = result
+
+    def broken(self, path, **kwargs):
+        open(path, "wb").write(b"CDF half a file")
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(xr.Dataset, "to_netcdf", broken)
+    with pytest.raises(KeyboardInterrupt):
+        write_netcdf(ds, tmp_path / "out.nc")
+    assert list(tmp_path.iterdir()) == []

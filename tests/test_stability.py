@@ -1,0 +1,56 @@
+"""Refusing scenes that cannot be stable; stopping cleanly on a blow-up."""
+
+import numpy as np
+import pytest
+
+from mifluid import BlowUp, Simulation, UnstableScene
+from mifluid.stability import largest_stable_step, scheme_stable
+from conftest import points_scene, proximity
+
+
+def test_scheme_stability_region_matches_the_single_oscillator():
+    # the region is 0 < Z' < 2 and K' + 2Z' < 4: check it against the roots of the recurrence
+    rng = np.random.default_rng(0)
+    for K, Z in rng.uniform(0, 4.2, (2000, 2)):
+        roots = np.roots([1.0, -(2 - K - Z), 1 - Z])
+        assert scheme_stable(K, Z) == bool(np.all(np.abs(roots) < 1 - 1e-9)) or abs(
+            K + 2 * Z - 4) < 1e-6 or abs(Z - 2) < 1e-6
+
+
+def test_largest_stable_step_is_on_the_boundary():
+    k_m, z_m = 3000.0, 40.0
+    t = largest_stable_step(k_m, z_m)
+    assert scheme_stable(k_m * t * t, z_m * t)
+    assert not scheme_stable(k_m * (1.001 * t) ** 2, z_m * 1.001 * t)
+
+
+def test_a_single_contact_that_cannot_be_stable_is_refused_with_the_largest_step():
+    scene = points_scene([[0.0, 0.0], [0.5, 0.0]], interactions={"v": proximity("viscous", z=80.0)})
+    with pytest.raises(UnstableScene, match=r"largest stable time step 0\.000625"):
+        Simulation.from_dict(scene)          # Z' = 2 z T / m = 3.05 > 2; T_max = m / z
+
+
+def test_a_dense_initial_cluster_is_refused():
+    # 40 masses within 1 cm: ~40 simultaneous viscous contacts at Z' = 0.19 each
+    rng = np.random.default_rng(1)
+    scene = points_scene(rng.random((40, 2)) * 0.01, interactions={"v": proximity()})
+    with pytest.raises(UnstableScene, match="initial configuration is unstable"):
+        Simulation.from_dict(scene)
+    report = Simulation.from_dict(scene, check_stability=False).stability()
+    assert report.initial_contacts == 39
+    assert report.contacts_to_instability == pytest.approx(2 / (2 * 5.0 / 1050 / 0.05))
+
+
+def test_blow_up_stops_with_the_step_and_the_masses():
+    rng = np.random.default_rng(1)
+    x = rng.random((40, 2)) * 0.01
+    sim = Simulation.from_dict(points_scene(x, interactions={"v": proximity()}), check_stability=False)
+    sim.set_velocities(rng.normal(0, 0.1, (40, 2)))
+    with pytest.raises(BlowUp) as caught:
+        sim.step(2000)
+    error = caught.value
+    assert 0 < error.step < 2000 and error.time == pytest.approx(error.step / 1050)
+    assert error.masses and set(error.masses) <= set(range(40))
+    assert f"step {error.step}" in str(error) and "fluid" in str(error)
+    # the state kept is the last good one: finite
+    assert np.all(np.isfinite(sim.positions)) and sim.step_index == error.step
