@@ -55,10 +55,11 @@ def test_spring_network_energy_is_conserved_to_second_order():
 
 
 def test_buffer_gas_energy_is_conserved():
-    # the buffer force has a kink at de0, so the error is small but not a clean power of T
+    # the buffer force has a kink at de0, so the error is small but not a clean power of T:
+    # only a fourfold change of T is asked to show a clear fall
     buffers = {"b": proximity("buffer", k=5.0)}
-    coarse, fine = _energy_error(2e-3, buffers), _energy_error(1e-3, buffers)
-    assert fine < coarse < 1e-3
+    coarse, fine = _energy_error(1e-3, buffers), _energy_error(2.5e-4, buffers)
+    assert coarse < 1e-3 and fine < coarse / 4
 
 
 def test_viscous_systems_lose_energy():

@@ -12,7 +12,7 @@ from conftest import points_scene, proximity, random_fluid
 
 def cell_list_pairs(X, box, radius):
     grid = CellGrid(box, X, radius)
-    nbr = np.zeros((len(X), len(X)), np.int64)
+    nbr = np.zeros((len(X), len(X)), np.int32)
     nnbr = np.zeros(len(X), np.int64)
     grid.neighbours(X, radius, nbr, nnbr)
     return {(i, int(j)) for i in range(len(X)) for j in nbr[i, :nnbr[i]] if i < j}
@@ -67,3 +67,17 @@ def test_masses_leave_through_open_boundaries():
     sim.set_velocities([[1.0, 0.0]])
     sim.step(1050)
     assert sim.positions[0, 0] == pytest.approx(1.9)
+
+
+def test_stepping_one_at_a_time_equals_stepping_in_one_call():
+    # the neighbour list must be renewed at the same steps whatever the call pattern
+    x, v, side = random_fluid(300, 2, seed=3, speed=0.5)
+    scene = points_scene(x, box=([0, 0], [side, side]), periodic=[True, True],
+                         interactions={"p": proximity()})
+    one, many = Simulation.from_dict(scene), Simulation.from_dict(scene)
+    for sim in (one, many):
+        sim.set_velocities(v)
+    for _ in range(200):
+        one.step()
+    many.step(200)
+    assert one.rebuilds > 2 and np.array_equal(one.positions, many.positions)

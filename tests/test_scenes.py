@@ -132,4 +132,4 @@ def test_example_scenes_are_valid():
 
 def test_reference_page_is_up_to_date():
     page = (ROOT / "docs" / "scenes.md").read_text()
-    assert page == scene_reference(), "regenerate with: python -m mifluid.scene > docs/scenes.md"
+    assert page == scene_reference(), "regenerate with: make docs"

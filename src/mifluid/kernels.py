@@ -19,6 +19,11 @@ import numpy as np
 
 FREE, FIXED, DRIVEN = 0, 1, 2
 
+# Floating-point freedom for the force sums: reassociation (so reductions vectorise) and
+# fused multiply-adds, but NaN and infinity keep their meaning (blow-up detection needs them).
+# Each pair is still evaluated with the same instructions from both sides: F12 = −F21 exactly.
+REASSOCIATE = {"reassoc", "contract", "nsz", "arcp"}
+
 # Status codes of ``run_steps``.
 OK, LIST_STALE, BLOW_UP = 0, 1, 2
 
@@ -81,60 +86,84 @@ def _offset_range(count, periodic):
     return 0, 0
 
 
-@numba.njit(cache=True, parallel=True)
 def build_neighbour_list(X, lower, width, counts, periodic, wrap, inv_wrap, radius, nbr, nnbr):
     """Fill ``nbr[i, :nnbr[i]]`` with every j ≠ i closer than ``radius`` (cell lists).
 
-    Returns the largest count; rows longer than ``nbr.shape[1]`` are cut off,
-    which the caller must detect (count > capacity) and rebuild larger.
+    Cells are at least ``radius`` wide, so the candidates are the 3^D cells
+    around a mass's own. Returns the largest count. A row is complete only if
+    its count is below ``nbr.shape[1]`` (the last slot is scratch for the
+    branch-free append): the caller must rebuild with more capacity when the
+    largest count reaches it.
     """
-    n, dim = X.shape
-    cell_of, cell_start, members = bin_into_cells(X, lower, width, counts, periodic)
-    capacity = nbr.shape[1]
-    r2max = radius * radius
-    x0, x1 = _offset_range(counts[0], periodic[0])
-    y0, y1 = _offset_range(counts[1], periodic[1]) if dim > 1 else (0, 0)
-    z0, z1 = _offset_range(counts[2], periodic[2]) if dim > 2 else (0, 0)
-    nx = counts[0]
-    ny = counts[1] if dim > 1 else 1
-    nz = counts[2] if dim > 2 else 1
-    for i in numba.prange(n):
-        c = cell_of[i]
-        cx, cy, cz = c % nx, (c // nx) % ny, c // (nx * ny)
-        found = 0
-        for dz in range(z0, z1 + 1):
-            z = cz + dz
-            if dim > 2 and not (0 <= z < nz):
-                if not periodic[2]:
+    kernel = _neighbour_kernel(X.shape[1])
+    return kernel(X, lower, width, counts, periodic, wrap, inv_wrap, radius, nbr, nnbr)
+
+
+@functools.lru_cache(maxsize=None)
+def _neighbour_kernel(dim):
+    @numba.njit(cache=True, parallel=True)
+    def build(X, lower, width, counts, periodic, wrap, inv_wrap, radius, nbr, nnbr):
+        n = X.shape[0]
+        cell_of, cell_start, members = bin_into_cells(X, lower, width, counts, periodic)
+        sorted_X = np.empty((n, 3))          # positions in cell order: contiguous candidates
+        for m in range(n):
+            for a in range(dim):
+                sorted_X[m, a] = X[members[m], a]
+        capacity = nbr.shape[1]
+        r2max = radius * radius
+        x0, x1 = _offset_range(counts[0], periodic[0])
+        y0, y1 = _offset_range(counts[1], periodic[1]) if dim > 1 else (0, 0)
+        z0, z1 = _offset_range(counts[2], periodic[2]) if dim > 2 else (0, 0)
+        nx = counts[0]
+        ny = counts[1] if dim > 1 else 1
+        nz = counts[2] if dim > 2 else 1
+        for i in numba.prange(n):
+            c = cell_of[i]
+            cx, cy, cz = c % nx, (c // nx) % ny, c // (nx * ny)
+            xi = X[i, 0]
+            yi = X[i, 1] if dim > 1 else 0.0
+            zi = X[i, 2] if dim > 2 else 0.0
+            found = 0
+            for dz in range(z0, z1 + 1):
+                z = _neighbour_cell(cz + dz, nz, periodic[2] if dim > 2 else False)
+                if z < 0:
                     continue
-                z %= nz
-            for dy in range(y0, y1 + 1):
-                y = cy + dy
-                if dim > 1 and not (0 <= y < ny):
-                    if not periodic[1]:
+                for dy in range(y0, y1 + 1):
+                    y = _neighbour_cell(cy + dy, ny, periodic[1] if dim > 1 else False)
+                    if y < 0:
                         continue
-                    y %= ny
-                for dx in range(x0, x1 + 1):
-                    x = cx + dx
-                    if not (0 <= x < nx):
-                        if not periodic[0]:
+                    for dx in range(x0, x1 + 1):
+                        x = _neighbour_cell(cx + dx, nx, periodic[0])
+                        if x < 0:
                             continue
-                        x %= nx
-                    cell = (z * ny + y) * nx + x
-                    for m in range(cell_start[cell], cell_start[cell + 1]):
-                        j = members[m]
-                        if j == i:
-                            continue
-                        r2 = 0.0
-                        for a in range(dim):
-                            d = minimum_image(X[i, a] - X[j, a], wrap[a], inv_wrap[a])
-                            r2 += d * d
-                        if r2 < r2max:
-                            if found < capacity:
-                                nbr[i, found] = j
-                            found += 1
-        nnbr[i] = found
-    return nnbr.max() if n > 0 else 0
+                        cell = (z * ny + y) * nx + x
+                        for m in range(cell_start[cell], cell_start[cell + 1]):
+                            d = minimum_image(xi - sorted_X[m, 0], wrap[0], inv_wrap[0])
+                            r2 = d * d
+                            if dim > 1:
+                                d = minimum_image(yi - sorted_X[m, 1], wrap[1], inv_wrap[1])
+                                r2 += d * d
+                            if dim > 2:
+                                d = minimum_image(zi - sorted_X[m, 2], wrap[2], inv_wrap[2])
+                                r2 += d * d
+                            j = members[m]
+                            # branch-free append: the slot is overwritten unless the pair is kept
+                            nbr[i, min(found, capacity - 1)] = j
+                            found += (r2 < r2max) & (j != i)
+            nnbr[i] = found
+        return nnbr.max() if n > 0 else 0
+
+    return build
+
+
+@numba.njit(cache=True, inline="always")
+def _neighbour_cell(c, count, periodic):
+    """Cell index c on an axis of ``count`` cells: wrapped if periodic, −1 if outside."""
+    if c < 0:
+        return c + count if periodic else -1
+    if c >= count:
+        return c - count if periodic else -1
+    return c
 
 
 @numba.njit(cache=True)
@@ -153,33 +182,20 @@ def all_pairs_within(X, wrap, inv_wrap, radius):
     return pairs
 
 
-@numba.njit(cache=True, parallel=True)
-def count_far_moved(X, X_built, wrap, inv_wrap, limit):
-    """Number of masses that moved more than ``limit`` since the list was built."""
-    n, dim = X.shape
-    far = 0
-    for i in numba.prange(n):
-        r2 = 0.0
-        for a in range(dim):
-            d = minimum_image(X[i, a] - X_built[i, a], wrap[a], inv_wrap[a])
-            r2 += d * d
-        if r2 > limit * limit:
-            far += 1
-    return far
-
-
 @functools.lru_cache(maxsize=None)
-def engine_kernels(dim, elastic, viscous, links):
+def engine_kernels(dim, elastic, viscous, links, uniform):
     """The step kernel for dimension ``dim`` and the interaction kinds in use.
 
     ``elastic``/``viscous``: whether any proximity pair has that part;
-    ``links``: whether the scene has linear visco-elastic links.
+    ``links``: whether the scene has linear visco-elastic links;
+    ``uniform``: every pair of masses has the same proximity parameters (entry 0
+    of the tables), so the kernel reads no groups.
     """
 
-    @numba.njit(cache=True, parallel=True)
+    @numba.njit(cache=True, parallel=True, fastmath=REASSOCIATE)
     def step(X, S, Xn, Sn, F, motion, t2_over_m, group, ngroups, k_e, d_e, z_v, d_v, cut2,
              wrap, inv_wrap, lower, upper, nbr, nnbr, link_start, link_other, link_k, link_z,
-             link_d0, inv_T, max_move):
+             link_d0, inv_T, max_move, X_built, half_skin):
         """One CORDIS-ANIMA step: F(n) from (X, S), then S' = S + T² F / m, X' = X + S'.
 
         Proximity pair (mass i, neighbour j), X12 = X_i − X_j, r = |X12|:
@@ -187,10 +203,13 @@ def engine_kernels(dim, elastic, viscous, links):
             viscous  F −= z (X12 · (S_i − S_j)) / (T r²) X12     if r < dv0
         Link (i, j): F += (−k (r − d0) − z (X12 · (S_i − S_j)) / (T r)) X12 / r.
         Fixed and driven masses keep X (driven ones are moved by the caller).
-        Returns the number of masses with a non-finite or too-large move.
+        Returns the number of masses with a non-finite or too-large move, and
+        the number whose new position is more than ``half_skin`` from
+        ``X_built`` (the neighbour list must then be rebuilt).
         """
         n = X.shape[0]
         bad = 0
+        far = 0
         for i in numba.prange(n):
             xi = X[i, 0]
             yi = X[i, 1] if dim > 1 else 0.0
@@ -201,27 +220,28 @@ def engine_kernels(dim, elastic, viscous, links):
             fx = 0.0
             fy = 0.0
             fz = 0.0
-            row = group[i] * ngroups
+            row = 0 if uniform else group[i] * ngroups
+            # branch-free so that the loop vectorises: out-of-range pairs get a zero factor
             for m in range(nnbr[i]):
                 j = nbr[i, m]
-                p = row + group[j]
+                p = 0 if uniform else row + group[j]
                 dx = minimum_image(xi - X[j, 0], wrap[0], inv_wrap[0])
                 dy = minimum_image(yi - X[j, 1], wrap[1], inv_wrap[1]) if dim > 1 else 0.0
                 dz = minimum_image(zi - X[j, 2], wrap[2], inv_wrap[2]) if dim > 2 else 0.0
                 r2 = dx * dx + dy * dy + dz * dz
-                if r2 >= cut2[p] or r2 == 0.0:
-                    continue
-                inv_r = 1.0 / math.sqrt(r2)
+                inv_r = 1.0 / math.sqrt(r2) if r2 > 0.0 else 0.0
                 scale = 0.0
-                if elastic and r2 < d_e[p] * d_e[p]:
-                    scale += k_e[p] * (d_e[p] * inv_r - 1.0)
-                if viscous and r2 < d_v[p] * d_v[p]:
+                if elastic:
+                    de = d_e[p]
+                    scale += k_e[p] * (de * inv_r - 1.0) if r2 < de * de else 0.0
+                if viscous:
+                    dv = d_v[p]
                     proj = dx * (sx - S[j, 0])
                     if dim > 1:
                         proj += dy * (sy - S[j, 1])
                     if dim > 2:
                         proj += dz * (sz - S[j, 2])
-                    scale -= z_v[p] * inv_T * proj * inv_r * inv_r
+                    scale -= z_v[p] * inv_T * proj * inv_r * inv_r if r2 < dv * dv else 0.0
                 fx += scale * dx
                 fy += scale * dy
                 fz += scale * dz
@@ -250,6 +270,7 @@ def engine_kernels(dim, elastic, viscous, links):
             if dim > 2:
                 F[i, 2] = fz
             move2 = 0.0
+            drift2 = 0.0
             for a in range(dim):
                 if motion[i] == FREE:
                     s = S[i, a] + t2_over_m[i] * F[i, a]
@@ -266,9 +287,13 @@ def engine_kernels(dim, elastic, viscous, links):
                 Sn[i, a] = s
                 Xn[i, a] = x
                 move2 += s * s
+                drift = minimum_image(x - X_built[i, a], wrap[a], inv_wrap[a])
+                drift2 += drift * drift
             if not move2 < max_move * max_move:
                 bad += 1
-        return bad
+            if drift2 > half_skin * half_skin:
+                far += 1
+        return bad, far
 
     @numba.njit(cache=True)
     def run_steps(nsteps, X, S, Xn, Sn, F, X_built, half_skin, driven, driven_path, motion,
@@ -277,31 +302,37 @@ def engine_kernels(dim, elastic, viscous, links):
         """Up to ``nsteps`` steps; driven masses follow ``driven_path[s]`` (positions at n+1).
 
         Stops early when a mass has moved more than ``half_skin`` since the
-        list was built (``LIST_STALE``; a negative ``half_skin`` never stops) or
-        on a blow-up. Returns (steps done, status, work done by the driven
+        list was built (``LIST_STALE``; ``half_skin = inf`` never stops) or on
+        a blow-up. Returns (steps done, status, work done by the driven
         masses on the rest in J). The state after an odd number of steps is
         in ``Xn, Sn``.
         """
         work = 0.0
+        far = 0
         for s in range(nsteps):
-            if half_skin >= 0.0 and count_far_moved(X, X_built, wrap, inv_wrap, half_skin) > 0:
+            if far > 0:
                 return s, LIST_STALE, work
-            bad = step(X, S, Xn, Sn, F, motion, t2_over_m, group, ngroups, k_e, d_e, z_v, d_v, cut2,
-                       wrap, inv_wrap, lower, upper, nbr, nnbr, link_start, link_other, link_k,
-                       link_z, link_d0, inv_T, max_move)
+            bad, far = step(X, S, Xn, Sn, F, motion, t2_over_m, group, ngroups, k_e, d_e, z_v, d_v,
+                            cut2, wrap, inv_wrap, lower, upper, nbr, nnbr, link_start, link_other,
+                            link_k, link_z, link_d0, inv_T, max_move, X_built, half_skin)
             for q in range(driven.size):
                 i = driven[q]
+                drift2 = 0.0
                 for a in range(dim):
                     x = driven_path[s, q, a]
                     d = minimum_image(x - X[i, a], wrap[a], inv_wrap[a])
                     Sn[i, a] = d
                     Xn[i, a] = x
                     work -= F[i, a] * d
+                    drift = minimum_image(x - X_built[i, a], wrap[a], inv_wrap[a])
+                    drift2 += drift * drift
+                if drift2 > half_skin * half_skin:
+                    far += 1
             if bad > 0:
                 return s, BLOW_UP, work
             X, Xn = Xn, X
             S, Sn = Sn, S
-        return nsteps, OK, work
+        return nsteps, LIST_STALE if far > 0 else OK, work
 
     return step, run_steps
 

@@ -53,8 +53,8 @@ class LammpsDPD:
         self.n, self.dim = n, dim
         cutoff = max(de0, dv0)
         skin = 0.25 * cutoff if skin is None else skin
-        lo = list(lower) + [-0.5] * (3 - dim)
-        hi = list(upper) + [0.5] * (3 - dim)
+        lo = [float(v) for v in lower] + [-0.5] * (3 - dim)
+        hi = [float(v) for v in upper] + [0.5] * (3 - dim)
         commands = [
             "units si", f"dimension {dim}", "atom_style atomic", "atom_modify map array sort 0 0.0",
             "boundary p p p", "comm_modify vel yes", "newton on",

@@ -64,6 +64,11 @@ class PairTable:
     def has_viscous(self):
         return bool(np.any(self.dv0 > 0))
 
+    @property
+    def uniform(self):
+        """Every pair of groups has the same parameters (a kernel then needs no groups)."""
+        return all(np.all(a == a[0]) for a in (self.k, self.de0, self.z, self.dv0))
+
 
 @dataclass
 class Links:
@@ -248,12 +253,12 @@ def pairs_within(system, radius):
     grid = CellGrid(system.box, X, radius)
     capacity = 16
     while True:
-        nbr = np.empty((len(X), capacity), np.int64)
+        nbr = np.empty((len(X), capacity), np.int32)
         nnbr = np.empty(len(X), np.int64)
         longest = grid.neighbours(X, radius, nbr, nnbr)
-        if longest <= capacity:
+        if longest < capacity:                 # one spare slot (see build_neighbour_list)
             break
-        capacity = longest
+        capacity = longest + 1
     rows = np.repeat(np.arange(len(X)), nnbr)
     cols = nbr[np.arange(capacity)[None, :] < nnbr[:, None]]
     upper = rows < cols

@@ -292,5 +292,3 @@ def scene_reference():
              "(A.4, both), `linear` (A.1, explicit links made at t = 0 between masses closer than "
              "`within`). Forces on mass 1, with u12 = (X1 − X2)/r; mass 2 gets the opposite.")
     return reference_markdown(SCENE, "Scene file reference", intro)
-if __name__ == "__main__":
-    print(scene_reference(), end="")

@@ -21,6 +21,11 @@ from .scene import Scene, load_scene
 from .stability import analyse
 
 
+# Verlet-list skin as a fraction of the largest threshold: measured best at the paper's
+# parameters by `mifluid bench` (a thinner skin means more rebuilds, a thicker one longer lists).
+SKIN_FRACTION = 0.15
+
+
 class UnstableScene(ValueError):
     """The scene's time step cannot be stable; the message names the largest stable step."""
 
@@ -40,7 +45,7 @@ class Simulation:
     """A scene being simulated. Arrays in and out are ``(N, D)`` numpy arrays in SI units.
 
     ``threads``: numba threads (default: all); ``skin``: Verlet-list skin in m
-    (default a quarter of the largest threshold); ``check_stability``: refuse
+    (default 0.15 of the largest threshold); ``check_stability``: refuse
     a scene whose time step cannot be stable (:class:`UnstableScene`).
     """
 
@@ -59,9 +64,9 @@ class Simulation:
         self._forces_valid = False
         pairs = system.pairs
         self.cutoff = pairs.cutoff
-        self.skin = (0.25 * self.cutoff if skin is None else float(skin)) if self.cutoff > 0 else 0.0
+        self.skin = (SKIN_FRACTION * self.cutoff if skin is None else float(skin)) if self.cutoff > 0 else 0.0
         self._step_kernel, self._run_kernel = engine_kernels(
-            self.dim, pairs.has_elastic, pairs.has_viscous, len(system.links.i) > 0)
+            self.dim, pairs.has_elastic, pairs.has_viscous, len(system.links.i) > 0, pairs.uniform)
         link_csr = system.links.per_mass(n)
         self._t2_over_m = self.T * self.T / system.mass
         thresholds = [v for v in np.concatenate([pairs.de0, pairs.dv0]) if v > 0]
@@ -74,7 +79,7 @@ class Simulation:
         self._driven = np.concatenate([idx for idx, _ in system.paths.values()] or
                                       [np.zeros(0, np.int64)]).astype(np.int64)
         self._driven_start = self._X[self._driven].copy()
-        self._nbr = np.zeros((n, 8), np.int64)
+        self._nbr = np.zeros((n, 8), np.int32)
         self._nnbr = np.zeros(n, np.int64)
         self._X_built = np.empty_like(self._X)
         self._list_valid = False
@@ -125,7 +130,8 @@ class Simulation:
         if not self._forces_valid:
             self._ensure_list()
             self._step_kernel(self._X, self._S, self._Xn, self._Sn, self._F, *self._model,
-                              self._nbr, self._nnbr, *self._links, 1.0 / self.T, np.inf)
+                              self._nbr, self._nnbr, *self._links, 1.0 / self.T, np.inf,
+                              self._X_built, np.inf)
             self._forces_valid = True
         return self._F.copy()
 
@@ -185,9 +191,9 @@ class Simulation:
         grid = CellGrid(self.system.box, self._X, radius)
         while True:
             longest = grid.neighbours(self._X, radius, self._nbr, self._nnbr)
-            if longest <= self._nbr.shape[1]:
+            if longest < self._nbr.shape[1]:      # one spare slot (see build_neighbour_list)
                 break
-            self._nbr = np.zeros((self.n, int(longest * 1.2) + 4), np.int64)
+            self._nbr = np.zeros((self.n, int(longest * 1.2) + 4), np.int32)
         self._X_built[:] = self._X
         self._list_valid = True
         self.rebuilds += 1
@@ -209,7 +215,7 @@ class Simulation:
             self._ensure_list()
             path = _wrap_path(self._driven_start[None] + self._path_offset(
                 self.step_index + 1 + np.arange(remaining)), self.system.box)
-            half_skin = 0.5 * self.skin if self.cutoff > 0 else -1.0
+            half_skin = 0.5 * self.skin if self.cutoff > 0 else np.inf
             done, status, work = self._run_kernel(
                 remaining, self._X, self._S, self._Xn, self._Sn, self._F, self._X_built, half_skin,
                 self._driven, path, *self._model, self._nbr, self._nnbr, *self._links,

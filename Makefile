@@ -1,0 +1,34 @@
+# Two commands on a fresh machine:  `make run`  and  `make test`.
+# Both create the virtual environment .venv with the pinned dependencies first.
+
+PYTHON ?= python3
+VENV := .venv
+BIN := $(VENV)/bin
+
+.PHONY: run test bench docs clean
+
+$(VENV)/.installed: pyproject.toml
+	$(PYTHON) -m venv $(VENV)
+	$(BIN)/python -m pip install --quiet pip==26.3
+	$(BIN)/python -m pip install --quiet -e '.[test]'
+	touch $@
+
+## run: the main job: simulate the example scene to results/example.nc
+run: $(VENV)/.installed
+	$(BIN)/mifluid run config/scenes/example.yaml -o results/example.nc
+	$(BIN)/mifluid info results/example.nc
+
+## test: the default test suite (long physics runs are marked slow and excluded)
+test: $(VENV)/.installed
+	MIFLUID_REQUIRE_LAMMPS=1 $(BIN)/python -m pytest
+
+## bench: speed against LAMMPS and numpy, written to results/benchmark.csv
+bench: $(VENV)/.installed
+	$(BIN)/mifluid bench
+
+## docs: regenerate the scene reference page from the schema
+docs: $(VENV)/.installed
+	$(BIN)/python -c "from mifluid.scene import scene_reference; print(scene_reference(), end='')" > docs/scenes.md
+
+clean:
+	rm -rf $(VENV) results .pytest_cache
