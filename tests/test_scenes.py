@@ -123,11 +123,14 @@ def test_units(text, dimension, expected):
     assert parse_quantity(text, dimension) == pytest.approx(expected)
 
 
-def test_example_scenes_are_valid():
-    scenes = sorted((ROOT / "config" / "scenes").glob("*.yaml"))
-    assert scenes
-    for path in scenes:
-        load_scene(path)
+EXAMPLES = sorted((ROOT / "config" / "scenes").glob("*.yaml"))
+
+
+@pytest.mark.parametrize("path", EXAMPLES, ids=[p.stem for p in EXAMPLES])
+def test_example_scenes_run(path):
+    sim = Simulation.from_yaml(path, ["duration=40/1050 s", "output_interval=20/1050 s"])
+    dataset = sim.run(progress=False)
+    assert dataset.sizes["time"] == 3 and bool(dataset.x.notnull().all())
 
 
 def test_reference_page_is_up_to_date():

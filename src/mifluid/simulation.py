@@ -166,9 +166,12 @@ class Simulation:
             np.zeros(0, int), np.zeros(0, int), np.zeros(0))
         return analyse(self.system, contacts)
 
-    def kinetic_energy(self):
-        """Σ ½ m v² over all masses (J), v the backward-difference velocity."""
-        return float(0.5 * np.sum(self.system.mass[:, None] * self.velocities ** 2))
+    def kinetic_energy(self, free_only=False):
+        """Σ ½ m v² over all masses, or the free ones only (J); v the backward difference."""
+        energy = 0.5 * self.system.mass[:, None] * self.velocities ** 2
+        if free_only:
+            energy = energy[self.system.motion == FREE]
+        return float(np.sum(energy))
 
     def potential_energy(self):
         """Elastic energy of buffers and links (J)."""
@@ -243,8 +246,9 @@ class Simulation:
         raise BlowUp(self.step_index, self.time, bad.tolist(), groups, reason)
 
     def _check_energy(self):
-        """Stop if energy grew beyond its initial value plus the work of driven masses."""
-        energy = self.kinetic_energy() + self.potential_energy()
+        """Stop if the energy of the free masses and the interactions grew beyond twice its
+        initial value plus the work done on them by driven masses."""
+        energy = self.kinetic_energy(free_only=True) + self.potential_energy()
         if self._energy_bound is None:
             self._energy_bound = energy
         allowed = 2.0 * (self._energy_bound + max(self.work_in, 0.0)) + 1e-12

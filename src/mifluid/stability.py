@@ -54,7 +54,8 @@ class StabilityReport:
                          f" (largest stable T {t_max:.6g} s)")
         lines.append(f"  a mass with more than {self.contacts_to_instability:.3g} simultaneous viscous "
                      "contacts can go unstable (dense clusters, shocks, fast collisions)")
-        lines.append(f"  initial configuration: up to {self.initial_contacts} contacts per mass, "
+        lines.append(f"  initial configuration: up to {self.initial_contacts} active interactions "
+                     "per mass, "
                      f"largest K' = {self.initial_K:.3g}, Z' = {self.initial_Z:.3g} -> "
                      f"{'stable' if scheme_stable(self.initial_K, self.initial_Z) else 'UNSTABLE'}"
                      f" (largest stable T {self.largest_stable_step:.6g} s)")
