@@ -102,8 +102,9 @@ def time_lammps(n, threads, seconds):
     from .simulation import SKIN_FRACTION
     X, V, side = benchmark_system(n)
     p = PAPER
-    lmp = LammpsDPD(X, V, [0.0, 0.0], side, p["m"], p["k"], p["de0"], p["z"], p["dv0"], p["T"],
-                    threads=threads, exact_fast=True, skin=SKIN_FRACTION * p["de0"])
+    pairs = {(1, 1): {key: p[key] for key in ("k", "de0", "z", "dv0")}}
+    lmp = LammpsDPD(X, V, [0.0, 0.0], side, {1: p["m"]}, pairs, p["T"], threads=threads,
+                    exact_fast=True, skin=SKIN_FRACTION * p["de0"])
     try:
         return _timed(lmp.run, seconds, max(1, 200_000 // n))
     finally:

@@ -36,22 +36,27 @@ def available():
 
 
 class LammpsDPD:
-    """One group of N equal masses m (kg) in a periodic 2D or 3D box, in LAMMPS (SI units).
+    """N masses in a periodic 2D or 3D box, in LAMMPS (SI units).
 
-    Parameters as in the scene: k (N/m), de0 (m), z (N·s/m), dv0 (m), T (s).
+    ``types`` (N,) numbers the masses' groups from 1 (default: all 1);
+    ``masses`` maps a type to its mass (kg); ``pairs`` maps a pair of types
+    ``(a, b)`` with a ≤ b to its parameters as in the scene: ``k`` (N/m),
+    ``de0`` (m), ``z`` (N·s/m), ``dv0`` (m), a missing part being 0.
     """
 
-    def __init__(self, positions, velocities, lower, upper, mass, k, de0, z, dv0, time_step,
+    def __init__(self, positions, velocities, lower, upper, masses, pairs, time_step, types=None,
                  threads=1, exact_fast=False, skin=None):
         lammps = _load_lammps()
         positions = np.asarray(positions, float)
         n, dim = positions.shape
+        types = np.ones(n, int) if types is None else np.asarray(types, int)
+        ntypes = int(types.max())
         args = ["-log", "none", "-screen", "none", "-nocite"]
         if threads > 1:
             args += ["-sf", "omp", "-pk", "omp", str(threads)]
         self.lmp = lmp = lammps.lammps(cmdargs=args)
         self.n, self.dim = n, dim
-        cutoff = max(de0, dv0)
+        cutoff = max(max(q.get("de0", 0.0), q.get("dv0", 0.0)) for q in pairs.values())
         skin = 0.25 * cutoff if skin is None else skin
         lo = [float(v) for v in lower] + [-0.5] * (3 - dim)
         hi = [float(v) for v in upper] + [0.5] * (3 - dim)
@@ -59,17 +64,20 @@ class LammpsDPD:
             "units si", f"dimension {dim}", "atom_style atomic", "atom_modify map array sort 0 0.0",
             "boundary p p p", "comm_modify vel yes", "newton on",
             f"region box block {lo[0]!r} {hi[0]!r} {lo[1]!r} {hi[1]!r} {lo[2]!r} {hi[2]!r}",
-            "create_box 1 box", f"mass 1 {mass!r}",
+            f"create_box {ntypes} box",
         ]
-        if exact_fast:
-            commands += [f"pair_style hybrid/overlay harmonic/cut dpd/ext/tstat 0.0 0.0 {dv0!r} 12345",
-                         f"pair_coeff * * harmonic/cut {0.5 * k!r} {de0!r}"]
-        else:
-            commands += [f"pair_style hybrid/overlay dpd 0.0 {de0!r} 12345 "
-                         f"dpd/ext/tstat 0.0 0.0 {dv0!r} 12345",
-                         f"pair_coeff * * dpd {k * de0!r} 0.0 {de0!r}"]
-        commands += [f"pair_coeff * * dpd/ext/tstat {z!r} 0.0 0.0 0.0 {dv0!r}",
-                     f"neighbor {skin!r} bin", "neigh_modify every 1 delay 0 check yes",
+        commands += [f"mass {t} {float(m)!r}" for t, m in masses.items()]
+        elastic = "harmonic/cut" if exact_fast else f"dpd 0.0 {cutoff!r} 12345"
+        commands.append(f"pair_style hybrid/overlay {elastic} dpd/ext/tstat 0.0 0.0 {cutoff!r} 12345")
+        for (a, b), q in sorted(pairs.items()):
+            k, de0 = q.get("k", 0.0), q.get("de0", 0.0) or cutoff   # absent part: zero force
+            z, dv0 = q.get("z", 0.0), q.get("dv0", 0.0) or cutoff
+            if exact_fast:
+                commands.append(f"pair_coeff {a} {b} harmonic/cut {0.5 * k!r} {de0!r}")
+            else:
+                commands.append(f"pair_coeff {a} {b} dpd {k * de0!r} 0.0 {de0!r}")
+            commands.append(f"pair_coeff {a} {b} dpd/ext/tstat {z!r} 0.0 0.0 0.0 {dv0!r}")
+        commands += [f"neighbor {skin!r} bin", "neigh_modify every 1 delay 0 check yes",
                      f"timestep {time_step!r}", "fix integrate all nve"]
         if dim == 2:
             commands.append("fix flat all enforce2d")
@@ -78,7 +86,8 @@ class LammpsDPD:
         x3[:, :dim] = positions
         v3 = np.zeros((n, 3))
         v3[:, :dim] = velocities
-        lmp.create_atoms(n, list(range(1, n + 1)), [1] * n, x3.ravel().tolist(), v3.ravel().tolist())
+        lmp.create_atoms(n, list(range(1, n + 1)), types.tolist(), x3.ravel().tolist(),
+                         v3.ravel().tolist())
         lmp.command("run 0 post no")
 
     def _gather(self, name):
