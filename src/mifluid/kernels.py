@@ -193,8 +193,8 @@ def engine_kernels(dim, elastic, viscous, links, uniform):
     """
 
     @numba.njit(cache=True, parallel=True, fastmath=REASSOCIATE)
-    def step(X, S, Xn, Sn, F, motion, t2_over_m, group, ngroups, k_e, d_e, z_v, d_v, cut2,
-             wrap, inv_wrap, lower, upper, nbr, nnbr, link_start, link_other, link_k, link_z,
+    def step(X, S, Xn, Sn, F, motion, t2_over_m, group, ngroups, k_e, d_e, z_v, d_v, wrap,
+             inv_wrap, lower, upper, nbr, nnbr, link_start, link_other, link_k, link_z,
              link_d0, inv_T, max_move, X_built, half_skin):
         """One CORDIS-ANIMA step: F(n) from (X, S), then S' = S + T² F / m, X' = X + S'.
 
@@ -297,7 +297,7 @@ def engine_kernels(dim, elastic, viscous, links, uniform):
 
     @numba.njit(cache=True)
     def run_steps(nsteps, X, S, Xn, Sn, F, X_built, half_skin, driven, driven_path, motion,
-                  t2_over_m, group, ngroups, k_e, d_e, z_v, d_v, cut2, wrap, inv_wrap, lower, upper,
+                  t2_over_m, group, ngroups, k_e, d_e, z_v, d_v, wrap, inv_wrap, lower, upper,
                   nbr, nnbr, link_start, link_other, link_k, link_z, link_d0, inv_T, max_move):
         """Up to ``nsteps`` steps; driven masses follow ``driven_path[s]`` (positions at n+1).
 
@@ -313,7 +313,7 @@ def engine_kernels(dim, elastic, viscous, links, uniform):
             if far > 0:
                 return s, LIST_STALE, work
             bad, far = step(X, S, Xn, Sn, F, motion, t2_over_m, group, ngroups, k_e, d_e, z_v, d_v,
-                            cut2, wrap, inv_wrap, lower, upper, nbr, nnbr, link_start, link_other,
+                            wrap, inv_wrap, lower, upper, nbr, nnbr, link_start, link_other,
                             link_k, link_z, link_d0, inv_T, max_move, X_built, half_skin)
             for q in range(driven.size):
                 i = driven[q]

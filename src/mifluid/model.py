@@ -39,18 +39,13 @@ class Box:
 class PairTable:
     """Proximity parameters per ordered pair of groups, flattened as ``g1 * G + g2``.
 
-    0 where a part is absent: k (N/m), de0 (m), z (N·s/m), dv0 (m), and the
-    squared cutoff max(de0, dv0)² (m²) used to skip pairs.
+    0 where a part is absent: k (N/m), de0 (m), z (N·s/m), dv0 (m).
     """
     ngroups: int
     k: np.ndarray
     de0: np.ndarray
     z: np.ndarray
     dv0: np.ndarray
-
-    @property
-    def cut2(self):
-        return np.maximum(self.de0, self.dv0) ** 2
 
     @property
     def cutoff(self):
@@ -229,7 +224,7 @@ def make_links(scene, system):
     for interaction in scene["interactions"].values():
         if interaction["type"] != "linear":
             continue
-        i, j, r = pairs_within(system, interaction["within"])
+        i, j, r = pairs_within(system.positions, system.box, interaction["within"])
         names = system.group_names
         wanted = {(names.index(a), names.index(b)) for a, b in interaction["between"]}
         wanted |= {(b, a) for a, b in wanted}
@@ -247,10 +242,9 @@ def make_links(scene, system):
                  joined["z"], joined["d0"])
 
 
-def pairs_within(system, radius):
-    """All pairs i < j of masses closer than ``radius`` (cell lists); returns i, j, r."""
-    X = system.positions
-    grid = CellGrid(system.box, X, radius)
+def pairs_within(X, box, radius):
+    """All pairs i < j of the masses at ``X`` closer than ``radius`` (cell lists); returns i, j, r."""
+    grid = CellGrid(box, X, radius)
     capacity = 16
     while True:
         nbr = np.empty((len(X), capacity), np.int32)
@@ -264,8 +258,7 @@ def pairs_within(system, radius):
     upper = rows < cols
     i, j = rows[upper], cols[upper]
     d = X[i] - X[j]
-    wrap = system.box.wrap
-    d -= wrap * np.rint(d * system.box.inv_wrap)
+    d -= box.wrap * np.rint(d * box.inv_wrap)
     return i, j, np.sqrt(np.sum(d * d, axis=1))
 
 

@@ -44,8 +44,7 @@ def to_dataset(sim):
     data = {}
     for a in range(dim):
         data[AXES[a]] = (("trajectory", "time"), X[:, :, a], {
-            "units": "m", "long_name": f"{AXES[a]} position", "axis": AXES[a].upper(),
-            "standard_name": f"projection_{AXES[a]}_coordinate" if a < 2 else "height"})
+            "units": "m", "long_name": f"{AXES[a]} position", "axis": AXES[a].upper()})
         data[f"v{AXES[a]}"] = (("trajectory", "time"), V[:, :, a], {
             "units": "m s-1", "long_name": f"{AXES[a]} velocity (X(n) - X(n-1)) / T"})
     data["group"] = (("trajectory",), system.group.astype(np.int32), {

@@ -73,7 +73,7 @@ class Simulation:
         # a move of more than half the smallest threshold in one step cannot resolve a contact
         self.max_move = 0.5 * min(thresholds) if thresholds else float(np.min(system.box.length))
         self._model = (system.motion, self._t2_over_m, system.group, pairs.ngroups, pairs.k,
-                       pairs.de0, pairs.z, pairs.dv0, pairs.cut2, system.box.wrap,
+                       pairs.de0, pairs.z, pairs.dv0, system.box.wrap,
                        system.box.inv_wrap, system.box.lower, system.box.upper)
         self._links = link_csr
         self._driven = np.concatenate([idx for idx, _ in system.paths.values()] or
@@ -161,10 +161,9 @@ class Simulation:
     # ---- analysis -----------------------------------------------------------------------
     def stability(self):
         """The stability report (:class:`mifluid.stability.StabilityReport`) of the current state."""
-        self.system.positions = self._X.copy()
-        contacts = pairs_within(self.system, self.cutoff) if self.cutoff > 0 else (
+        contacts = pairs_within(self._X, self.system.box, self.cutoff) if self.cutoff > 0 else (
             np.zeros(0, int), np.zeros(0, int), np.zeros(0))
-        return analyse(self.system, contacts)
+        return analyse(self.system, self._X, contacts)
 
     def kinetic_energy(self, free_only=False):
         """Σ ½ m v² over all masses, or the free ones only (J); v the backward difference."""

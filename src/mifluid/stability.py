@@ -93,13 +93,13 @@ def _largest_eigenvalue(matrix):
                             tol=1e-6)[0])
 
 
-def contact_matrices(system, i, j, k, z):
+def contact_matrices(system, positions, i, j, k, z):
     """M^(−1/2) K M^(−1/2) and M^(−1/2) Z M^(−1/2) over free masses for contacts (i, j).
 
     Units: 1/s² and 1/s. Non-free masses act as infinitely heavy walls.
     """
     n, dim = system.n, system.dimension
-    d = system.positions[i] - system.positions[j]
+    d = positions[i] - positions[j]
     d -= system.box.wrap * np.rint(d * system.box.inv_wrap)
     r = np.linalg.norm(d, axis=1)
     u = np.divide(d, r[:, None], out=np.zeros_like(d), where=r[:, None] > 0)
@@ -121,8 +121,8 @@ def contact_matrices(system, i, j, k, z):
     return build(blocks_k), build(blocks_z)
 
 
-def analyse(system, contacts):
-    """Stability report of ``system`` whose current proximity pairs are ``contacts``.
+def analyse(system, positions, contacts):
+    """Stability report of ``system`` at ``positions`` whose proximity pairs are ``contacts``.
 
     ``contacts`` is ``(i, j, r)`` of all pairs closer than the largest
     threshold (see ``model.pairs_within``).
@@ -155,7 +155,8 @@ def analyse(system, contacts):
     active = (k > 0) | (z > 0)
     degree = np.bincount(np.concatenate([i[active], j[active]]), minlength=system.n)
     degree = degree[system.motion == FREE]
-    K_matrix, Z_matrix = contact_matrices(system, i[active], j[active], k[active], z[active])
+    K_matrix, Z_matrix = contact_matrices(system, positions, i[active], j[active], k[active],
+                                          z[active])
     lam_k, lam_z = _largest_eigenvalue(K_matrix), _largest_eigenvalue(Z_matrix)
     return StabilityReport(T, rows, crowd, lam_k * T * T, lam_z * T,
                            int(degree.max(initial=0)), largest_stable_step(lam_k, lam_z))
