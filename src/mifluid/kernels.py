@@ -21,7 +21,8 @@ FREE, FIXED, DRIVEN = 0, 1, 2
 
 # Floating-point freedom for the force sums: reassociation (so reductions vectorise) and
 # fused multiply-adds, but NaN and infinity keep their meaning (blow-up detection needs them).
-# Each pair is still evaluated with the same instructions from both sides: F12 = −F21 exactly.
+# A pair seen from its two sides gives opposite forces to round-off (the vector body and the
+# scalar remainder of a loop may contract differently), and the same bits for any thread count.
 REASSOCIATE = {"reassoc", "contract", "nsz", "arcp"}
 
 # Status codes of ``run_steps``.
@@ -192,6 +193,24 @@ def engine_kernels(dim, elastic, viscous, links, uniform):
     of the tables), so the kernel reads no groups.
     """
 
+    @numba.njit(cache=True, inline="always")
+    def separation(xi, yi, zi, X, j, wrap, inv_wrap):
+        """X_i − X_j (nearest image), as three components (0 beyond ``dim``)."""
+        dx = minimum_image(xi - X[j, 0], wrap[0], inv_wrap[0])
+        dy = minimum_image(yi - X[j, 1], wrap[1], inv_wrap[1]) if dim > 1 else 0.0
+        dz = minimum_image(zi - X[j, 2], wrap[2], inv_wrap[2]) if dim > 2 else 0.0
+        return dx, dy, dz
+
+    @numba.njit(cache=True, inline="always")
+    def approach(dx, dy, dz, sx, sy, sz, S, j):
+        """X12 · (S_i − S_j): T r dr/dt in the projected backward difference (m²)."""
+        proj = dx * (sx - S[j, 0])
+        if dim > 1:
+            proj += dy * (sy - S[j, 1])
+        if dim > 2:
+            proj += dz * (sz - S[j, 2])
+        return proj
+
     @numba.njit(cache=True, parallel=True, fastmath=REASSOCIATE)
     def step(X, S, Xn, Sn, F, motion, t2_over_m, group, ngroups, k_e, d_e, z_v, d_v, wrap,
              inv_wrap, lower, upper, nbr, nnbr, link_start, link_other, link_k, link_z,
@@ -225,9 +244,7 @@ def engine_kernels(dim, elastic, viscous, links, uniform):
             for m in range(nnbr[i]):
                 j = nbr[i, m]
                 p = 0 if uniform else row + group[j]
-                dx = minimum_image(xi - X[j, 0], wrap[0], inv_wrap[0])
-                dy = minimum_image(yi - X[j, 1], wrap[1], inv_wrap[1]) if dim > 1 else 0.0
-                dz = minimum_image(zi - X[j, 2], wrap[2], inv_wrap[2]) if dim > 2 else 0.0
+                dx, dy, dz = separation(xi, yi, zi, X, j, wrap, inv_wrap)
                 r2 = dx * dx + dy * dy + dz * dz
                 inv_r = 1.0 / math.sqrt(r2) if r2 > 0.0 else 0.0
                 scale = 0.0
@@ -236,11 +253,7 @@ def engine_kernels(dim, elastic, viscous, links, uniform):
                     scale += k_e[p] * (de * inv_r - 1.0) if r2 < de * de else 0.0
                 if viscous:
                     dv = d_v[p]
-                    proj = dx * (sx - S[j, 0])
-                    if dim > 1:
-                        proj += dy * (sy - S[j, 1])
-                    if dim > 2:
-                        proj += dz * (sz - S[j, 2])
+                    proj = approach(dx, dy, dz, sx, sy, sz, S, j)
                     scale -= z_v[p] * inv_T * proj * inv_r * inv_r if r2 < dv * dv else 0.0
                 fx += scale * dx
                 fy += scale * dy
@@ -248,18 +261,12 @@ def engine_kernels(dim, elastic, viscous, links, uniform):
             if links:
                 for m in range(link_start[i], link_start[i + 1]):
                     j = link_other[m]
-                    dx = minimum_image(xi - X[j, 0], wrap[0], inv_wrap[0])
-                    dy = minimum_image(yi - X[j, 1], wrap[1], inv_wrap[1]) if dim > 1 else 0.0
-                    dz = minimum_image(zi - X[j, 2], wrap[2], inv_wrap[2]) if dim > 2 else 0.0
+                    dx, dy, dz = separation(xi, yi, zi, X, j, wrap, inv_wrap)
                     r2 = dx * dx + dy * dy + dz * dz
                     if r2 == 0.0:
                         continue
                     r = math.sqrt(r2)
-                    proj = dx * (sx - S[j, 0])
-                    if dim > 1:
-                        proj += dy * (sy - S[j, 1])
-                    if dim > 2:
-                        proj += dz * (sz - S[j, 2])
+                    proj = approach(dx, dy, dz, sx, sy, sz, S, j)
                     scale = (-link_k[m] * (r - link_d0[m]) - link_z[m] * inv_T * proj / r) / r
                     fx += scale * dx
                     fy += scale * dy
