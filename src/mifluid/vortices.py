@@ -1,0 +1,123 @@
+"""Vortex cores on gridded velocity: Γ1, Γ2 (Graftieaux et al. 2001) and the Q-criterion.
+
+For a node P and the nodes M of a square window around it (not P itself):
+
+    Γ1(P) = mean_M  (PM × U_M) · ẑ / (|PM| |U_M|)
+    Γ2(P) = mean_M  (PM × (U_M − Ũ_P)) · ẑ / (|PM| |U_M − Ũ_P|),  Ũ_P the window mean.
+
+|Γ1| peaks (≈ 0.9–1) at a vortex centre; |Γ2| > 2/π marks the core, where the
+flow is dominated by rotation, and is Galilean invariant. A core is a
+connected region of |Γ2| > 2/π of one sign whose equivalent radius is at least
+``min_radius``.
+
+Thresholds, stated once:
+- ``CORE_THRESHOLD = 2/π``: Graftieaux's bound between rotation- and
+  strain-dominated flow (their section 3), not a tuned value.
+- ``min_radius``: a core must be at least as wide as the kernel support 2h of
+  the particle interpolation (``SUPPORTS_PER_CORE`` × 2h): smaller rotating
+  patches are what smoothing makes of particle noise. On a plain grid the
+  default is ``MIN_RADIUS_NODES`` = 3 grid spacings.
+- ``WINDOW = 2``: half-width in nodes of the Γ window (5 × 5 nodes), the
+  smallest that gives Γ2 its averaging without merging neighbouring cores.
+"""
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy import ndimage
+
+CORE_THRESHOLD = 2.0 / np.pi
+SUPPORTS_PER_CORE = 1.0
+MIN_RADIUS_NODES = 3
+WINDOW = 2
+
+
+def gamma_functions(u, v, dx, dy, window=WINDOW):
+    """Γ1 and Γ2 on a (y, x) grid; NaN where the window leaves the grid or data is missing."""
+    ny, nx = u.shape
+    pad = lambda a: np.pad(a, window, constant_values=np.nan)
+    up, vp = pad(u), pad(v)
+    offsets = [(a, b) for a in range(-window, window + 1) for b in range(-window, window + 1)
+               if (a, b) != (0, 0)]
+    shifted = [(a, b, up[window + b:window + b + ny, window + a:window + a + nx],
+                vp[window + b:window + b + ny, window + a:window + a + nx]) for a, b in offsets]
+    mean_u = np.mean([s[2] for s in shifted] + [u], axis=0)
+    mean_v = np.mean([s[3] for s in shifted] + [v], axis=0)
+    g1 = np.zeros_like(u)
+    g2 = np.zeros_like(u)
+    for a, b, us, vs in shifted:
+        px, py = a * dx, b * dy
+        distance = np.hypot(px, py)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            g1 += (px * vs - py * us) / (distance * np.hypot(us, vs))
+            ru, rv = us - mean_u, vs - mean_v
+            g2 += (px * rv - py * ru) / (distance * np.hypot(ru, rv))
+    return g1 / len(offsets), g2 / len(offsets)
+
+
+def q_criterion(u, v, dx, dy):
+    """Q = ½ (|Ω|² − |S|²) on a (y, x) grid (s⁻²); Q > 0 where rotation dominates strain."""
+    ux, uy = np.gradient(u, dx, axis=-1), np.gradient(u, dy, axis=-2)
+    vx, vy = np.gradient(v, dx, axis=-1), np.gradient(v, dy, axis=-2)
+    return -0.5 * (ux * ux + vy * vy) - uy * vx
+
+
+@dataclass
+class Core:
+    """One vortex core: centre (m), sign (+1 counter-clockwise), radius (m), circulation (m²/s)."""
+    x: float
+    y: float
+    sign: int
+    radius: float
+    circulation: float
+    peak_gamma1: float
+
+
+def find_cores(u, v, x, y, min_radius=None, window=WINDOW):
+    """Vortex cores of one velocity frame on the grid ``x`` (nx,), ``y`` (ny,).
+
+    Centre: |Γ2|-weighted centroid of the core region; radius: that of the disc
+    of the region's area (for a Lamb-Oseen vortex, the radius of maximum
+    tangential velocity, 1.12 r_c); circulation: line integral of the
+    velocity around a circle of twice that radius (bilinear interpolation).
+    """
+    dx, dy = x[1] - x[0], y[1] - y[0]
+    min_radius = MIN_RADIUS_NODES * max(dx, dy) if min_radius is None else min_radius
+    g1, g2 = gamma_functions(u, v, dx, dy, window)
+    cores = []
+    for sign in (1, -1):
+        mask = np.nan_to_num(sign * g2) > CORE_THRESHOLD
+        labels, count = ndimage.label(mask)
+        for label in range(1, count + 1):
+            region = labels == label
+            radius = float(np.sqrt(region.sum() * dx * dy / np.pi))
+            if radius < min_radius:
+                continue
+            weight = np.where(region, np.abs(g2), 0.0)
+            iy, ix = np.indices(u.shape)
+            cx = x[0] + dx * float((weight * ix).sum() / weight.sum())
+            cy = y[0] + dy * float((weight * iy).sum() / weight.sum())
+            cores.append(Core(cx, cy, sign, radius, circulation(u, v, x, y, cx, cy, 2 * radius),
+                              float(np.nanmax(np.abs(g1[region])))))
+    return cores
+
+
+def field_cores(field, time_index):
+    """Cores of one frame of a :func:`mifluid.fields.velocity_field` Dataset (min radius 2h)."""
+    frame = field.isel(time=time_index)
+    support = 2.0 * field.attrs["smoothing_length"]
+    return find_cores(frame.u.values, frame.v.values, field.x.values, field.y.values,
+                      min_radius=SUPPORTS_PER_CORE * support)
+
+
+def circulation(u, v, x, y, cx, cy, radius, samples=256):
+    """∮ u · dl counter-clockwise around a circle (m²/s); NaN if it leaves the grid."""
+    angle = 2 * np.pi * np.arange(samples) / samples
+    px, py = cx + radius * np.cos(angle), cy + radius * np.sin(angle)
+    fx = (px - x[0]) / (x[1] - x[0])
+    fy = (py - y[0]) / (y[1] - y[0])
+    coords = np.array([fy, fx])
+    uu = ndimage.map_coordinates(u, coords, order=1, mode="constant", cval=np.nan)
+    vv = ndimage.map_coordinates(v, coords, order=1, mode="constant", cval=np.nan)
+    tangent_x, tangent_y = -np.sin(angle), np.cos(angle)
+    return float(np.sum(uu * tangent_x + vv * tangent_y) * 2 * np.pi * radius / samples)

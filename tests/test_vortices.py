@@ -1,0 +1,102 @@
+"""Vortex detection validated on synthetic flows with a known answer, before any simulation.
+
+A Lamb-Oseen vortex u_θ = Γ/(2πr) (1 − exp(−r²/r_c²)) in a uniform stream, sampled
+on a grid and as scattered particles, must give its centre, radius and
+circulation; flows without a vortex must give none.
+"""
+
+import numpy as np
+import pytest
+import xarray as xr
+
+from mifluid.fields import velocity_field
+from mifluid.vortices import field_cores, find_cores, q_criterion
+
+GAMMA, RC, CENTRE, STREAM = 0.5, 0.08, (0.43, 0.56), (0.1, -0.05)
+R_MAX = 1.1209 * RC          # radius of maximum tangential velocity of a Lamb-Oseen vortex
+
+
+def lamb_oseen(x, y):
+    dx, dy = x - CENTRE[0], y - CENTRE[1]
+    r2 = dx * dx + dy * dy
+    with np.errstate(invalid="ignore", divide="ignore"):
+        factor = np.where(r2 > 0, GAMMA / (2 * np.pi * r2) * (1 - np.exp(-r2 / RC ** 2)), 0.0)
+    return STREAM[0] - factor * dy, STREAM[1] + factor * dx
+
+
+def particles_dataset(n, velocity, seed=0, frames=1):
+    """A trajectory Dataset like the engine's, of n scattered particles in the unit box."""
+    rng = np.random.default_rng(seed)
+    x = rng.random((n, frames))
+    y = rng.random((n, frames))
+    u, v = velocity(x, y)
+    dims = ("trajectory", "time")
+    return xr.Dataset({"x": (dims, x), "y": (dims, y), "vx": (dims, u), "vy": (dims, v),
+                       "group": (("trajectory",), np.zeros(n, np.int32), {"flag_meanings": "fluid"})},
+                      coords={"time": ("time", np.arange(frames) * 0.1, {"units": "s"})},
+                      attrs={"box_lower": [0.0, 0.0], "box_upper": [1.0, 1.0],
+                             "box_periodic": [0, 0]})
+
+
+def grid(n=100):
+    x = (np.arange(n) + 0.5) / n
+    return x, x.copy()
+
+
+def check_lamb_oseen(cores, tolerance):
+    assert len(cores) == 1
+    core = cores[0]
+    assert core.sign == 1 and core.peak_gamma1 > 0.9
+    assert np.hypot(core.x - CENTRE[0], core.y - CENTRE[1]) < tolerance * RC
+    assert core.radius == pytest.approx(R_MAX, rel=tolerance)
+    # circle of 2 R_MAX holds 1 − exp(−(2 · 1.1209)²) = 99.3 % of the circulation
+    assert core.circulation == pytest.approx(GAMMA * (1 - np.exp(-(2 * R_MAX / RC) ** 2)),
+                                             rel=tolerance)
+
+
+def test_lamb_oseen_on_a_grid():
+    x, y = grid()
+    u, v = lamb_oseen(*np.meshgrid(x, y))
+    check_lamb_oseen(find_cores(u, v, x, y), tolerance=0.05)
+
+
+def test_lamb_oseen_from_scattered_particles():
+    ds = particles_dataset(4000, lamb_oseen, seed=3)
+    field = velocity_field(ds)
+    frame = field.isel(time=0)
+    check_lamb_oseen(field_cores(field, 0), tolerance=0.05)
+    X, Y = np.meshgrid(field.x.values, field.y.values)
+    r = np.hypot(X - CENTRE[0], Y - CENTRE[1])
+    omega = frame.vorticity.values
+    # mean vorticity within r_c/2: Γ/(π r_c²) (1 − e^(−1/4)) / (1/4), lowered a little by smoothing
+    expected = GAMMA / (np.pi * RC ** 2) * (1 - np.exp(-0.25)) / 0.25
+    assert omega[r < RC / 2].mean() == pytest.approx(expected, rel=0.1)
+    # Stokes: the area integral of ω equals the circulation around the same disc
+    cell = float(field.x[1] - field.x[0]) * float(field.y[1] - field.y[0])
+    assert np.nansum(omega[r < 2 * R_MAX]) * cell == pytest.approx(
+        GAMMA * (1 - np.exp(-(2 * R_MAX / RC) ** 2)), rel=0.02)
+
+
+def test_q_criterion_is_positive_in_the_core_only():
+    x, y = grid()
+    X, Y = np.meshgrid(x, y)
+    q = q_criterion(*lamb_oseen(X, Y), x[1] - x[0], y[1] - y[0])
+    r = np.hypot(X - CENTRE[0], Y - CENTRE[1])
+    assert np.all(q[r < 0.5 * RC] > 0) and np.all(q[(r > 2 * RC) & (r < 0.3)] < 0)
+
+
+CONTROLS = {
+    "uniform flow": lambda x, y: (np.full_like(x, 0.3), np.full_like(x, -0.1)),
+    "solid-body translation": lambda x, y: (np.full_like(x, -0.2), np.full_like(x, 0.2)),
+    "uniform flow with noise": lambda x, y: (
+        0.3 + np.random.default_rng(5).normal(0, 0.05, x.shape),
+        np.random.default_rng(6).normal(0, 0.05, x.shape)),
+}
+
+
+@pytest.mark.parametrize("name", CONTROLS)
+def test_controls_give_no_core(name):
+    ds = particles_dataset(4000, CONTROLS[name], seed=1, frames=5)
+    field = velocity_field(ds)
+    found = [field_cores(field, t) for t in range(field.sizes["time"])]
+    assert sum(len(c) for c in found) == 0
