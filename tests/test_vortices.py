@@ -5,6 +5,8 @@ on a grid and as scattered particles, must give its centre, radius and
 circulation; flows without a vortex must give none.
 """
 
+import pathlib
+
 import numpy as np
 import pytest
 import xarray as xr
@@ -100,3 +102,19 @@ def test_controls_give_no_core(name):
     field = velocity_field(ds)
     found = [field_cores(field, t) for t in range(field.sizes["time"])]
     assert sum(len(c) for c in found) == 0
+
+
+def test_fields_of_an_engine_result_in_a_periodic_box():
+    from mifluid import Simulation
+    example = pathlib.Path(__file__).resolve().parents[1] / "config" / "scenes" / "example.yaml"
+    sim = Simulation.from_yaml(example,
+                               ["duration=20/1050 s", "output_interval=10/1050 s"])
+    field = velocity_field(sim.run(progress=False))
+    assert field.u.dims == ("time", "y", "x") and field.vorticity.attrs["units"] == "s-1"
+    assert bool(field.u.notnull().all())           # periodic: no empty nodes at the edges
+    first = field.isel(time=0)
+    # upper half moves at +0.2 m/s, lower at −0.2 m/s: ω = −du/dy < 0 at y = 0.5 and > 0 at y = 0
+    middle = first.vorticity.sel(y=0.5, method="nearest").mean()
+    edge = first.vorticity.isel(y=0).mean()
+    assert middle < -1.0 and edge > 1.0
+    assert float(first.u.sel(y=0.75, method="nearest").mean()) == pytest.approx(0.2, rel=0.05)

@@ -31,28 +31,28 @@ def default_smoothing(positions, lower, upper):
     return SMOOTHING_PER_SPACING * np.sqrt(area / max(count, 1))
 
 
-def interpolate(positions, values, nodes, h, periodic_box=None):
-    """Kernel average of ``values`` (N, C) at ``nodes`` (M, 2); NaN where no particle is near.
+def interpolate(positions, values, node_tree, h, periodic_box=None):
+    """Kernel average of ``values`` (N, C) at the nodes (a ``cKDTree``); NaN where none is near.
 
     ``periodic_box``: box lengths (2,) when both axes are periodic and the
-    coordinates start at 0.
+    coordinates start at 0 (the node tree must then be built with that boxsize).
     """
     valid = np.all(np.isfinite(positions), axis=1) & np.all(np.isfinite(values), axis=1)
     points, values = positions[valid], values[valid]
-    out = np.full((len(nodes), values.shape[1]), np.nan)
+    out = np.full((node_tree.n, values.shape[1]), np.nan)
     if len(points) == 0:
         return out
     boxsize = None if periodic_box is None else np.asarray(periodic_box, float)
     if boxsize is not None:
-        points, nodes = np.mod(points, boxsize), np.mod(nodes, boxsize)
+        points = np.mod(points, boxsize)
     particle_tree = cKDTree(points, boxsize=boxsize)
-    node_tree = cKDTree(nodes, boxsize=boxsize)
+    count = node_tree.n
     distances = node_tree.sparse_distance_matrix(particle_tree, 2.0 * h, output_type="coo_matrix")
     weights = wendland(distances.data / h)
-    total = np.bincount(distances.row, weights, minlength=len(nodes))
+    total = np.bincount(distances.row, weights, minlength=count)
     near = total > 0
     for c in range(values.shape[1]):
-        summed = np.bincount(distances.row, weights * values[distances.col, c], minlength=len(nodes))
+        summed = np.bincount(distances.row, weights * values[distances.col, c], minlength=count)
         out[near, c] = summed[near] / total[near]
     return out
 
@@ -90,11 +90,12 @@ def velocity_field(dataset, spacing=None, smoothing=None, groups=None):
     nodes = np.stack(np.meshgrid(gx, gy, indexing="xy"), axis=-1).reshape(-1, 2)
     box = (upper - lower) if periodic.all() else None
     shift = lower if box is not None else 0.0
+    node_tree = cKDTree(np.mod(nodes - shift, box) if box is not None else nodes, boxsize=box)
     frames = []
     for t in range(dataset.sizes["time"]):
         positions = np.stack([x[:, t], y[:, t]], axis=1) - shift
         frames.append(interpolate(positions, np.stack([vx[:, t], vy[:, t]], axis=1),
-                                  nodes - shift, smoothing, box).reshape(len(gy), len(gx), 2))
+                                  node_tree, smoothing, box).reshape(len(gy), len(gx), 2))
     grid = np.array(frames)
     u, v = grid[..., 0], grid[..., 1]
     omega = vorticity(u, v, gx[1] - gx[0], gy[1] - gy[0])

@@ -24,6 +24,8 @@ from .stability import analyse
 # Verlet-list skin as a fraction of the largest threshold: measured best at the paper's
 # parameters by `mifluid bench` (a thinner skin means more rebuilds, a thicker one longer lists).
 SKIN_FRACTION = 0.15
+# Steps handed to the compiled loop at once (bounds the driven-path buffer).
+MAX_CHUNK = 4096
 
 
 class UnstableScene(ValueError):
@@ -215,11 +217,12 @@ class Simulation:
         remaining = int(nsteps)
         while remaining > 0:
             self._ensure_list()
+            chunk = min(remaining, MAX_CHUNK)
             path = _wrap_path(self._driven_start[None] + self._path_offset(
-                self.step_index + 1 + np.arange(remaining)), self.system.box)
+                self.step_index + 1 + np.arange(chunk)), self.system.box)
             half_skin = 0.5 * self.skin if self.cutoff > 0 else np.inf
             done, status, work = self._run_kernel(
-                remaining, self._X, self._S, self._Xn, self._Sn, self._F, self._X_built, half_skin,
+                chunk, self._X, self._S, self._Xn, self._Sn, self._F, self._X_built, half_skin,
                 self._driven, path, *self._model, self._nbr, self._nnbr, *self._links,
                 1.0 / self.T, self.max_move)
             if done % 2 == 1:
@@ -244,10 +247,10 @@ class Simulation:
                   "(or to a non-finite position)")
         raise BlowUp(self.step_index, self.time, bad.tolist(), groups, reason)
 
-    def _check_energy(self):
+    def _check_energy(self, potential):
         """Stop if the energy of the free masses and the interactions grew beyond twice its
-        initial value plus the work done on them by driven masses."""
-        energy = self.kinetic_energy(free_only=True) + self.potential_energy()
+        initial value plus the work done on them by driven masses (``potential`` in J)."""
+        energy = self.kinetic_energy(free_only=True) + potential
         if self._energy_bound is None:
             self._energy_bound = energy
         allowed = 2.0 * (self._energy_bound + max(self.work_in, 0.0)) + 1e-12
@@ -262,10 +265,11 @@ class Simulation:
     # ---- recording ----------------------------------------------------------------------
     def record(self):
         """Store the current state as an output frame (positions, velocities, energies)."""
-        self._check_energy()
+        potential = self.potential_energy()
+        self._check_energy(potential)
         self.frames.append({
             "time": self.time, "positions": self.positions, "velocities": self.velocities,
-            "kinetic_energy": self.kinetic_energy(), "potential_energy": self.potential_energy(),
+            "kinetic_energy": self.kinetic_energy(), "potential_energy": potential,
             "momentum": self.momentum(), "work_in": self.work_in})
 
     def run(self, duration=None, output_interval=None, progress=None):
@@ -274,7 +278,6 @@ class Simulation:
         Returns the recorded frames as an xarray Dataset (:meth:`to_dataset`).
         ``progress``: show a progress bar (default: when stderr is a terminal).
         """
-        from .output import to_dataset
         duration = self.scene["duration"] if duration is None else duration
         interval = self.scene["output_interval"] if output_interval is None else output_interval
         every = max(1, int(round(interval / self.T)))
@@ -292,7 +295,7 @@ class Simulation:
                 bar.update(chunk)
                 if done % every == 0 or done == total:
                     self.record()
-        return to_dataset(self)
+        return self.to_dataset()
 
     def to_dataset(self):
         """The recorded frames as a CF trajectory Dataset."""
