@@ -118,3 +118,31 @@ def test_fields_of_an_engine_result_in_a_periodic_box():
     edge = first.vorticity.isel(y=0).mean()
     assert middle < -1.0 and edge > 1.0
     assert float(first.u.sel(y=0.75, method="nearest").mean()) == pytest.approx(0.2, rel=0.05)
+
+
+def test_tracking_and_winding_of_particles_around_an_advected_vortex():
+    from mifluid.vortices import track_cores, winding_turns
+    # particles turning around a centre that drifts at STREAM; solid-body core, ω = 4π rad/s
+    frames, dt, omega = 30, 0.025, 4 * np.pi
+    t = np.arange(frames) * dt
+    cx, cy = CENTRE[0] + STREAM[0] * t, CENTRE[1] + STREAM[1] * t
+    rng = np.random.default_rng(2)
+    r, phase = rng.uniform(0.005, 0.05, 200), rng.uniform(0, 2 * np.pi, 200)
+    x = cx + r[:, None] * np.cos(phase[:, None] + omega * t)
+    y = cy + r[:, None] * np.sin(phase[:, None] + omega * t)
+    turns = winding_turns(x, y, cx, cy)
+    assert turns == pytest.approx(np.full(200, omega * t[-1] / (2 * np.pi)), rel=1e-9)
+    # a uniform translation past the same centre does not turn
+    assert np.abs(winding_turns(x[:, :1] + STREAM[0] * 3 * t, y[:, :1] + 0 * t, cx, cy)).max() < 0.5
+
+    # cores detected frame by frame on the advected Lamb-Oseen field form one track
+    xg, yg = grid()
+    X, Y = np.meshgrid(xg, yg)
+    per_frame = []
+    for k in range(5):
+        shift = np.array(STREAM) * k * 0.2
+        u, v = lamb_oseen(X - shift[0], Y - shift[1])
+        per_frame.append(find_cores(u, v, xg, yg))
+    tracks = track_cores(per_frame)
+    assert len(tracks) == 1 and len(tracks[0]) == 5
+    assert tracks[0][-1][1].x - tracks[0][0][1].x == pytest.approx(STREAM[0] * 0.8, abs=0.01)

@@ -121,3 +121,50 @@ def circulation(u, v, x, y, cx, cy, radius, samples=256):
     vv = ndimage.map_coordinates(v, coords, order=1, mode="constant", cval=np.nan)
     tangent_x, tangent_y = -np.sin(angle), np.cos(angle)
     return float(np.sum(uu * tangent_x + vv * tangent_y) * 2 * np.pi * radius / samples)
+
+
+def track_cores(cores_per_frame, max_jump=None):
+    """Link cores of consecutive frames into tracks (greedy nearest neighbour, same sign).
+
+    A core continues a track if it lies within ``max_jump`` (m; default the
+    track's last core radius) of the track's last centre. Returns a list of
+    tracks, each a list of ``(frame, Core)``.
+    """
+    tracks, open_tracks = [], []
+    for frame, cores in enumerate(cores_per_frame):
+        unused = list(cores)
+        continued = []
+        for track in open_tracks:
+            last = track[-1][1]
+            limit = last.radius if max_jump is None else max_jump
+            candidates = [c for c in unused if c.sign == last.sign
+                          and np.hypot(c.x - last.x, c.y - last.y) <= limit]
+            if candidates:
+                best = min(candidates, key=lambda c: np.hypot(c.x - last.x, c.y - last.y))
+                unused.remove(best)
+                track.append((frame, best))
+                continued.append(track)
+        for core in unused:
+            track = [(frame, core)]
+            tracks.append(track)
+            continued.append(track)
+        open_tracks = continued
+    return tracks
+
+
+def winding_turns(x, y, cx, cy, box=None):
+    """Turns of particles around a moving centre: Σ Δθ / 2π over the frames.
+
+    ``x, y`` (particles, frames) in m, ``cx, cy`` (frames,) the centre; ``box``
+    (Lx, Ly) to take separations as nearest periodic images. Angles between
+    frames are taken in (−π, π], so a particle must turn less than half a turn
+    between two frames. NaN positions contribute nothing.
+    """
+    dx = x - np.asarray(cx)[None, :]
+    dy = y - np.asarray(cy)[None, :]
+    if box is not None:
+        dx -= box[0] * np.rint(dx / box[0])
+        dy -= box[1] * np.rint(dy / box[1])
+    cross = dx[:, :-1] * dy[:, 1:] - dy[:, :-1] * dx[:, 1:]
+    dot = dx[:, :-1] * dx[:, 1:] + dy[:, :-1] * dy[:, 1:]
+    return np.nansum(np.arctan2(cross, dot), axis=1) / (2 * np.pi)
