@@ -136,3 +136,20 @@ def test_example_scenes_run(path):
 def test_reference_page_is_up_to_date():
     page = (ROOT / "docs" / "scenes.md").read_text()
     assert page == scene_reference(), "regenerate with: make docs"
+
+
+@pytest.mark.parametrize("dimension", [2, 3])
+@pytest.mark.parametrize("arrangement", ["square", "hex"])
+def test_lattices_have_the_asked_nearest_neighbour_spacing(dimension, arrangement):
+    from scipy.spatial import cKDTree
+    from mifluid.model import place_masses
+    place = {"type": "lattice", "lower": [0.0] * dimension, "upper": [0.3] * dimension,
+             "spacing": 0.03, "arrangement": arrangement, "jitter": 0.0}
+    X = place_masses(place, dimension, np.random.default_rng(0))
+    distance, _ = cKDTree(X).query(X, k=2)
+    assert distance[:, 1] == pytest.approx(0.03, rel=1e-9)
+    assert np.all((X >= -1e-12) & (X <= 0.3 + 1e-12))
+    # hexagonal packing is denser than square: more masses in the same region
+    if arrangement == "hex":
+        square = place_masses({**place, "arrangement": "square"}, dimension, np.random.default_rng(0))
+        assert len(X) > len(square)

@@ -125,11 +125,11 @@ def place_masses(place, dimension, rng):
         ring[:, 0], ring[:, 1] = np.cos(angle), np.sin(angle)
         return np.asarray(place["center"]) + place["radius"] * ring
     lower, upper, spacing = np.asarray(place["lower"]), np.asarray(place["upper"]), place["spacing"]
-    if place["arrangement"] == "hex":
-        step = spacing * np.ones(dimension)
-        step[1:] *= np.sqrt(3) / 2 if dimension == 2 else np.sqrt(2 / 3)
-    else:
-        step = spacing * np.ones(dimension)
+    step = spacing * np.ones(dimension)
+    if place["arrangement"] == "hex":          # triangular rows; in 3D hcp (ABAB) layers
+        step[1] *= np.sqrt(3) / 2
+        if dimension == 3:
+            step[2] *= np.sqrt(2 / 3)
     counts = np.floor((upper - lower) / step + 1e-9).astype(int) + 1
     axes = [lower[a] + step[a] * np.arange(counts[a]) for a in range(dimension)]
     grid = np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(-1, dimension)
