@@ -69,7 +69,6 @@ class Simulation:
         self.skin = (SKIN_FRACTION * self.cutoff if skin is None else float(skin)) if self.cutoff > 0 else 0.0
         self._step_kernel, self._run_kernel = engine_kernels(
             self.dim, pairs.has_elastic, pairs.has_viscous, len(system.links.i) > 0, pairs.uniform)
-        link_csr = system.links.per_mass(n)
         self._t2_over_m = self.T * self.T / system.mass
         thresholds = [v for v in np.concatenate([pairs.de0, pairs.dv0]) if v > 0]
         # a move of more than half the smallest threshold in one step cannot resolve a contact
@@ -77,7 +76,7 @@ class Simulation:
         self._model = (system.motion, self._t2_over_m, system.group, pairs.ngroups, pairs.k,
                        pairs.de0, pairs.z, pairs.dv0, system.box.wrap,
                        system.box.inv_wrap, system.box.lower, system.box.upper)
-        self._links = link_csr
+        self._links = system.links.per_mass(n)
         self._driven = np.concatenate([idx for idx, _ in system.paths.values()] or
                                       [np.zeros(0, np.int64)]).astype(np.int64)
         self._driven_start = self._X[self._driven].copy()

@@ -28,10 +28,6 @@ class StabilityReport:
     initial_contacts: int    # most contacts of one free mass at t = 0
     largest_stable_step: float   # for the initial configuration (s)
 
-    @property
-    def stable(self):
-        return all(row[4] for row in self.pair_rows) and scheme_stable(self.initial_K, self.initial_Z)
-
     def problems(self):
         """Reasons to refuse the scene, in words (empty if it can run)."""
         out = []
