@@ -1,8 +1,11 @@
 """Shared helpers: small scenes built as dicts, with the paper's parameters by default."""
 
+import pathlib
+
 import numpy as np
 import pytest
 
+SCENES = pathlib.Path(__file__).resolve().parents[1] / "config" / "scenes"
 PAPER = dict(m=0.05, k=0.15, de0=0.09, z=5.0, dv0=0.035, T=1 / 1050)
 
 
@@ -45,3 +48,14 @@ def random_fluid(n, dim, neighbours=20.0, seed=0, speed=0.1):
 @pytest.fixture
 def paper():
     return dict(PAPER)
+
+
+@pytest.fixture
+def scenes():
+    """The folder of the shipped scenes."""
+    return SCENES
+
+
+@pytest.fixture
+def example_scene(scenes):
+    return scenes / "example.yaml"

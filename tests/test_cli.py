@@ -1,5 +1,7 @@
 """The command line: run, check, info, help; user errors without tracebacks."""
 
+import csv
+import json
 import subprocess
 import sys
 
@@ -84,3 +86,37 @@ def test_every_command_explains_itself(command, capsys):
         main([command, "--help"])
     assert caught.value.code == 0
     assert len(capsys.readouterr().out) > 200
+
+
+def test_analyze_writes_one_row_per_criterion(tmp_path, capsys):
+    out = tmp_path / "r.nc"
+    assert main(["run", EXAMPLE, "-o", str(out), *QUICK]) == 0
+    assert main(["analyze", str(out), "--until", "20 ms"]) == 0
+    text = capsys.readouterr().out
+    assert "kelvin_helmholtz" in text and "written:" in text
+    rows = list(csv.DictReader((tmp_path / "r.criteria.csv").open()))
+    phenomena = [row["phenomenon"] for row in rows]
+    assert phenomena == ["dissipation", "curls", "laminar", "shock", "kelvin_helmholtz"]
+    assert {row["passed"] for row in rows} <= {"True", "False"}
+    verdicts = json.loads((tmp_path / "r.criteria.json").read_text())
+    assert verdicts[2]["details"]["until_s"] == pytest.approx(0.02)
+
+
+def test_analyze_names_an_unknown_group_and_unit(tmp_path, capsys):
+    out = tmp_path / "r.nc"
+    assert main(["run", EXAMPLE, "-o", str(out), *QUICK]) == 0
+    assert main(["analyze", str(out), "--obstacle", "rock"]) == 2
+    assert "unknown group(s) rock; the result has upper, lower" in capsys.readouterr().err
+    with pytest.raises(SystemExit):
+        main(["analyze", str(out), "--until", "3 parsecs"])
+    assert "unknown unit" in capsys.readouterr().err
+    assert not (tmp_path / "r.criteria.csv").exists()
+
+
+def test_viscosity_command(tmp_path, capsys):
+    prefix = tmp_path / "nu"
+    assert main(["viscosity", EXAMPLE, "--group", "upper", "--particles", "600",
+                 "-o", str(prefix)]) == 0
+    assert "viscosity" in capsys.readouterr().out
+    assert json.loads((tmp_path / "nu.json").read_text())[0]["unit"] == "m2 s-1"
+    assert main(["viscosity", EXAMPLE, "--group", "nothing"]) == 2

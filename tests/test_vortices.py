@@ -9,8 +9,8 @@ import pathlib
 
 import numpy as np
 import pytest
-import xarray as xr
 
+import synthetic
 from mifluid.fields import velocity_field
 from mifluid.vortices import field_cores, find_cores, q_criterion
 
@@ -19,25 +19,14 @@ R_MAX = 1.1209 * RC          # radius of maximum tangential velocity of a Lamb-O
 
 
 def lamb_oseen(x, y):
-    dx, dy = x - CENTRE[0], y - CENTRE[1]
-    r2 = dx * dx + dy * dy
-    with np.errstate(invalid="ignore", divide="ignore"):
-        factor = np.where(r2 > 0, GAMMA / (2 * np.pi * r2) * (1 - np.exp(-r2 / RC ** 2)), 0.0)
-    return STREAM[0] - factor * dy, STREAM[1] + factor * dx
+    u, v = synthetic.lamb_oseen(x, y, CENTRE[0], CENTRE[1], GAMMA, RC)
+    return STREAM[0] + u, STREAM[1] + v
 
 
 def particles_dataset(n, velocity, seed=0, frames=1):
-    """A trajectory Dataset like the engine's, of n scattered particles in the unit box."""
-    rng = np.random.default_rng(seed)
-    x = rng.random((n, frames))
-    y = rng.random((n, frames))
-    u, v = velocity(x, y)
-    dims = ("trajectory", "time")
-    return xr.Dataset({"x": (dims, x), "y": (dims, y), "vx": (dims, u), "vy": (dims, v),
-                       "group": (("trajectory",), np.zeros(n, np.int32), {"flag_meanings": "fluid"})},
-                      coords={"time": ("time", np.arange(frames) * 0.1, {"units": "s"})},
-                      attrs={"box_lower": [0.0, 0.0], "box_upper": [1.0, 1.0],
-                             "box_periodic": [0, 0]})
+    """n particles scattered anew in each frame of the unit box."""
+    return synthetic.scattered(lambda x, y, t: velocity(x, y), n, frames,
+                               np.arange(frames) * 0.1, seed=seed)
 
 
 def grid(n=100):
@@ -146,3 +135,24 @@ def test_tracking_and_winding_of_particles_around_an_advected_vortex():
     tracks = track_cores(per_frame)
     assert len(tracks) == 1 and len(tracks[0]) == 5
     assert tracks[0][-1][1].x - tracks[0][0][1].x == pytest.approx(STREAM[0] * 0.8, abs=0.01)
+
+
+def test_a_core_across_a_periodic_edge_is_one_core():
+    """A vortex centred 2 cm from the edge of a box periodic in x: one core, centre wrapped."""
+    centre = (0.02, 0.5)
+
+    def wrapped(x, y, t=None):
+        dx = x - centre[0] - np.rint(x - centre[0])     # nearest image in the unit period
+        return synthetic.lamb_oseen(dx, y, 0.0, centre[1], GAMMA, RC)
+
+    x, y = grid()
+    u, v = wrapped(*np.meshgrid(x, y))
+    for periodic, expected in (((True, False), 1), ((False, False), 2)):
+        cores = find_cores(u, v, x, y, periodic=periodic)
+        assert len(cores) == expected              # cut in two halves when the edge is open
+    (core,) = find_cores(u, v, x, y, periodic=(True, False))
+    assert abs(core.x - centre[0] - np.rint(core.x - centre[0])) < 0.05 * RC
+    assert core.circulation == pytest.approx(GAMMA * (1 - np.exp(-(2 * R_MAX / RC) ** 2)), rel=0.05)
+    ds = synthetic.scattered(wrapped, 4000, 1, [0.0], periodic=(True, False))
+    (core,) = field_cores(velocity_field(ds), 0)
+    assert abs(core.x - centre[0] - np.rint(core.x - centre[0])) < 0.05 * RC

@@ -1,4 +1,4 @@
-"""The ``mifluid`` command line: run, check, info, bench.
+"""The ``mifluid`` command line: run, check, info, analyze, viscosity, bench.
 
 User mistakes (a bad scene, a missing file, an unstable time step) end with a
 one-paragraph message and exit status 2; a blow-up during a run with status 1.
@@ -23,6 +23,9 @@ examples:
   mifluid run config/scenes/example.yaml -o results/example.nc
   mifluid run config/scenes/example.yaml -o out.nc --set interactions.viscous.z=2.5
   mifluid info results/example.nc
+  mifluid analyze results/example.nc
+  mifluid analyze results/jets.nc --layers upper lower --until '1 s'
+  mifluid viscosity config/scenes/example.yaml --group upper
   mifluid bench --sizes 1000 5000
 """
 
@@ -66,6 +69,41 @@ def _parser():
                           description="Print what a mifluid NetCDF result holds: masses, frames, "
                           "times, groups, energies, variables with their units, the code version.")
     info.add_argument("result", type=pathlib.Path, help="NetCDF file written by mifluid run")
+
+    analyze = sub.add_parser(
+        "analyze", help="judge a result: curls, laminar, shock, dissipation, K-H, Von Karman",
+        description="Apply the phenomenon criteria (mifluid.phenomena) to RESULT and write "
+        "one row per criterion (phenomenon, passed, value, unit, reason, details) to "
+        "PREFIX.csv and PREFIX.json. Always: dissipation; in 2D also curls, laminar and "
+        "shock; Kelvin-Helmholtz when --layers are named or the result has exactly two free "
+        "groups; Von Karman with --obstacle. Quantities take units, e.g. --until '0.5 s'.")
+    analyze.add_argument("result", type=pathlib.Path, help="NetCDF file written by mifluid run")
+    analyze.add_argument("-o", "--output", type=pathlib.Path, default=None, metavar="PREFIX",
+                         help="output prefix (default: RESULT without .nc, plus .criteria)")
+    analyze.add_argument("--layers", nargs=2, metavar=("A", "B"),
+                         help="the two groups of a shear layer (stacked in y, flowing along x)")
+    analyze.add_argument("--obstacle", metavar="GROUP", help="the obstacle's group (Von Karman)")
+    analyze.add_argument("--diameter", type=_quantity("length"), default=None,
+                         help="obstacle diameter D (default: its extent plus the contact band)")
+    analyze.add_argument("--until", type=_quantity("time"), default=None,
+                         help="time of the perturbation: laminar means no vortex before it")
+    analyze.add_argument("--direction", type=float, nargs=2, default=(1.0, 0.0),
+                         metavar=("DX", "DY"), help="direction a shock travels (default 1 0)")
+
+    viscosity = sub.add_parser(
+        "viscosity", help="measure the effective viscosity of a scene's fluid",
+        description="Fill a periodic box with the fluid of GROUP of SCENE (same mass, density, "
+        "placement and interactions), impose vx = A sin(2 pi y / L) and fit its decay "
+        "exp(-nu k^2 t), or a damped shear oscillation if the fluid is elastic. Prints nu "
+        "beside the estimate z rho pi dv0^4 / (32 m) and writes the verdict as JSON.")
+    scene_args(viscosity)
+    viscosity.add_argument("--group", required=True, help="the fluid's group")
+    viscosity.add_argument("--particles", type=int, default=1500,
+                           help="about this many masses in the box (default 1500)")
+    viscosity.add_argument("--amplitude", type=_quantity("velocity"), default=0.05,
+                           help="wave amplitude A (default 0.05 m/s)")
+    viscosity.add_argument("-o", "--output", type=pathlib.Path, default=None, metavar="PREFIX",
+                           help="write PREFIX.csv, PREFIX.json and the run as PREFIX.nc")
 
     bench = sub.add_parser("bench", help="measure steps/s against LAMMPS and numpy all-pairs",
                            description="Benchmark 2D periodic systems at the paper's parameters "
@@ -138,6 +176,60 @@ def _info(args):
     return 0
 
 
+def _quantity(dimension):
+    """argparse type: a number in SI units or a string with a unit."""
+    from .units import UnitError, parse_quantity
+
+    def parse(text):
+        try:
+            return parse_quantity(text, dimension)
+        except UnitError as error:
+            raise argparse.ArgumentTypeError(str(error)) from None
+    parse.__name__ = dimension
+    return parse
+
+
+def _print_verdicts(verdicts):
+    for v in verdicts:
+        value = "-" if v.value is None or v.value != v.value else f"{v.value:.4g} {v.unit}"
+        print(f"  {v.phenomenon:<17} {'PASS' if v.passed else 'fail':<5} {value:<16} {v.reason}")
+
+
+def _analyze(args):
+    import xarray as xr
+    from .phenomena import analyze, write_verdicts
+    if not args.result.exists():
+        raise FileNotFoundError(f"no such file: {args.result}")
+    with xr.open_dataset(args.result) as ds:
+        verdicts = analyze(ds.load(), layers=args.layers, obstacle=args.obstacle,
+                           until=args.until, direction=args.direction, diameter=args.diameter)
+    prefix = args.output or args.result.with_suffix("").with_name(args.result.stem + ".criteria")
+    csv_path, json_path = write_verdicts(verdicts, prefix)
+    print(f"{args.result}:")
+    _print_verdicts(verdicts)
+    print(f"written: {csv_path}, {json_path}")
+    return 0
+
+
+def _viscosity(args):
+    from .output import write_netcdf
+    from .phenomena import write_verdicts
+    from .scene import load_scene
+    from .viscosity import measure_viscosity
+    scene = load_scene(args.scene, args.overrides)
+    if args.group not in scene["groups"]:
+        raise ValueError(f"{args.scene}: no group {args.group!r}; the scene has "
+                         f"{', '.join(scene['groups'])}")
+    verdict, run = measure_viscosity(scene, args.group, args.particles, args.amplitude,
+                                     progress=None)
+    _print_verdicts([verdict])
+    if args.output is not None:
+        write_netcdf(run, f"{args.output}.nc")
+        print("written: " + ", ".join(str(p) for p in write_verdicts([verdict], args.output))
+              + f", {args.output}.nc")
+    return 0
+
+
 def _bench(args):
     from .bench import run_benchmark
     run_benchmark(args.sizes, args.threads, args.seconds, not args.no_lammps, args.output)
@@ -148,7 +240,8 @@ def main(argv=None):
     from .scene import SceneError
     from .simulation import UnstableScene
     args = _parser().parse_args(argv)
-    command = {"run": _run, "check": _check, "info": _info, "bench": _bench}[args.command]
+    command = {"run": _run, "check": _check, "info": _info, "analyze": _analyze,
+               "viscosity": _viscosity, "bench": _bench}[args.command]
     try:
         return command(args)
     except SceneError as error:

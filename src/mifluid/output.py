@@ -2,7 +2,8 @@
 
 Dimensions ``(trajectory, time)``: one trajectory per mass; positions ``x, y[, z]``
 (m) and backward-difference velocities ``vx, vy[, vz]`` (m/s); NaN where a mass
-does not exist. Time series of energies and momentum. The normalised scene
+does not exist. Time series of energies, momentum and the total interaction
+force on each group ``group_force_x, …`` over ``(time, groups)`` (N). The normalised scene
 (YAML, SI units) and the code version are attributes.
 """
 
@@ -64,7 +65,14 @@ def to_dataset(sim):
     for a in range(dim):
         data[f"momentum_{AXES[a]}"] = (("time",), momentum[:, a], {
             "units": "kg m s-1", "long_name": f"total momentum, {AXES[a]} component"})
+    group_force = np.array([f["group_force"] for f in frames])     # (time, groups, D)
+    for a in range(dim):
+        data[f"group_force_{AXES[a]}"] = (("time", "groups"), group_force[:, :, a], {
+            "units": "N", "long_name": f"total interaction force on the group's masses, "
+                                       f"{AXES[a]} component (internal forces cancel: the force "
+                                       "of the other groups)"})
     coords = {
+        "groups": ("groups", np.array(names, dtype=object), {"long_name": "group name"}),
         "time": ("time", time, {"units": "s", "long_name": "simulated time", "axis": "T"}),
         "trajectory": ("trajectory", np.arange(system.n, dtype=np.int32), {
             "cf_role": "trajectory_id", "long_name": "mass index"}),
@@ -84,17 +92,27 @@ def to_dataset(sim):
     return xr.Dataset(data, coords=coords, attrs=attrs)
 
 
-def write_netcdf(dataset, path):
-    """Write ``dataset`` to ``path`` atomically: a temporary file beside it, then a rename."""
+def write_atomically(path, write):
+    """Call ``write(temporary_path)``, then rename the file to ``path``: never a half file."""
     path = pathlib.Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     temporary = path.with_name(f".{path.name}.tmp-{os.getpid()}")
     try:
-        dataset.to_netcdf(temporary, engine="netcdf4")
+        write(temporary)
         os.replace(temporary, path)
     finally:
         temporary.unlink(missing_ok=True)
     return path
+
+
+def write_netcdf(dataset, path):
+    """Write ``dataset`` to ``path`` atomically (NetCDF4)."""
+    return write_atomically(path, lambda temporary: dataset.to_netcdf(temporary, engine="netcdf4"))
+
+
+def write_text(text, path):
+    """Write ``text`` to ``path`` atomically (UTF-8)."""
+    return write_atomically(path, lambda temporary: temporary.write_text(text, encoding="utf-8"))
 
 
 def describe(path):

@@ -263,13 +263,16 @@ class Simulation:
 
     # ---- recording ----------------------------------------------------------------------
     def record(self):
-        """Store the current state as an output frame (positions, velocities, energies)."""
+        """Store the current state as an output frame (positions, velocities, energies, and
+        the total interaction force on each group)."""
         potential = self.potential_energy()
         self._check_energy(potential)
+        group_force = np.zeros((len(self.system.group_names), self.dim))
+        np.add.at(group_force, self.system.group, self.forces)
         self.frames.append({
             "time": self.time, "positions": self.positions, "velocities": self.velocities,
             "kinetic_energy": self.kinetic_energy(), "potential_energy": potential,
-            "momentum": self.momentum(), "work_in": self.work_in})
+            "momentum": self.momentum(), "work_in": self.work_in, "group_force": group_force})
 
     def run(self, duration=None, output_interval=None, progress=None):
         """Simulate ``duration`` s (default: the scene's), recording every ``output_interval``.

@@ -26,16 +26,24 @@ from dataclasses import dataclass
 import numpy as np
 from scipy import ndimage
 
+from .fields import sample
+
 CORE_THRESHOLD = 2.0 / np.pi
 SUPPORTS_PER_CORE = 1.0
 MIN_RADIUS_NODES = 3
 WINDOW = 2
 
 
-def gamma_functions(u, v, dx, dy, window=WINDOW):
-    """Γ1 and Γ2 on a (y, x) grid; NaN where the window leaves the grid or data is missing."""
+def gamma_functions(u, v, dx, dy, window=WINDOW, periodic=(False, False)):
+    """Γ1 and Γ2 on a (y, x) grid; NaN where the window leaves an open axis or data is missing."""
     ny, nx = u.shape
-    pad = lambda a: np.pad(a, window, constant_values=np.nan)
+
+    def pad(a):
+        a = np.pad(a, ((0, 0), (window, window)), mode="wrap") if periodic[0] else \
+            np.pad(a, ((0, 0), (window, window)), constant_values=np.nan)
+        return np.pad(a, ((window, window), (0, 0)), mode="wrap") if periodic[1] else \
+            np.pad(a, ((window, window), (0, 0)), constant_values=np.nan)
+
     up, vp = pad(u), pad(v)
     offsets = [(a, b) for a in range(-window, window + 1) for b in range(-window, window + 1)
                if (a, b) != (0, 0)]
@@ -53,6 +61,46 @@ def gamma_functions(u, v, dx, dy, window=WINDOW):
             ru, rv = us - mean_u, vs - mean_v
             g2 += (px * rv - py * ru) / (distance * np.hypot(ru, rv))
     return g1 / len(offsets), g2 / len(offsets)
+
+
+def periodic_labels(mask, periodic):
+    """Connected regions of ``mask`` (ndimage.label), joined across periodic edges."""
+    labels, count = ndimage.label(mask)
+    parent = np.arange(count + 1)
+
+    def root(a):
+        while parent[a] != a:
+            a = parent[a]
+        return a
+
+    edges = []
+    if periodic[0]:
+        edges.append((labels[:, 0], labels[:, -1]))
+    if periodic[1]:
+        edges.append((labels[0, :], labels[-1, :]))
+    for first, last in edges:
+        for a, b in zip(first, last):
+            if a and b:
+                parent[max(root(a), root(b))] = min(root(a), root(b))
+    roots = np.array([root(a) for a in range(count + 1)])
+    unique = np.unique(roots[1:])
+    relabel = np.zeros(count + 1, int)
+    relabel[unique] = np.arange(1, len(unique) + 1)
+    return relabel[roots][labels], len(unique)
+
+
+def _centroid(weight, axis, coordinate, periodic):
+    """Weighted mean position along ``axis`` of a (y, x) weight grid (circular if periodic)."""
+    index = np.arange(weight.shape[axis])
+    shape = [1, 1]
+    shape[axis] = -1
+    index = index.reshape(shape)
+    spacing = coordinate[1] - coordinate[0]
+    if not periodic:
+        return coordinate[0] + spacing * float((weight * index).sum() / weight.sum())
+    angle = 2 * np.pi * index / weight.shape[axis]
+    mean = np.arctan2((weight * np.sin(angle)).sum(), (weight * np.cos(angle)).sum())
+    return coordinate[0] + spacing * float(np.mod(mean, 2 * np.pi) * weight.shape[axis] / (2 * np.pi))
 
 
 def q_criterion(u, v, dx, dy):
@@ -73,31 +121,31 @@ class Core:
     peak_gamma1: float
 
 
-def find_cores(u, v, x, y, min_radius=None, window=WINDOW):
+def find_cores(u, v, x, y, min_radius=None, window=WINDOW, periodic=(False, False)):
     """Vortex cores of one velocity frame on the grid ``x`` (nx,), ``y`` (ny,).
 
     Centre: |Γ2|-weighted centroid of the core region; radius: that of the disc
     of the region's area (for a Lamb-Oseen vortex, the radius of maximum
     tangential velocity, 1.12 r_c); circulation: line integral of the
     velocity around a circle of twice that radius (bilinear interpolation).
+    ``periodic`` (x, y): axes on which the grid wraps (a core may straddle the edge).
     """
     dx, dy = x[1] - x[0], y[1] - y[0]
     min_radius = MIN_RADIUS_NODES * max(dx, dy) if min_radius is None else min_radius
-    g1, g2 = gamma_functions(u, v, dx, dy, window)
+    g1, g2 = gamma_functions(u, v, dx, dy, window, periodic)
     cores = []
     for sign in (1, -1):
-        mask = np.nan_to_num(sign * g2) > CORE_THRESHOLD
-        labels, count = ndimage.label(mask)
+        labels, count = periodic_labels(np.nan_to_num(sign * g2) > CORE_THRESHOLD, periodic)
         for label in range(1, count + 1):
             region = labels == label
             radius = float(np.sqrt(region.sum() * dx * dy / np.pi))
             if radius < min_radius:
                 continue
             weight = np.where(region, np.abs(g2), 0.0)
-            iy, ix = np.indices(u.shape)
-            cx = x[0] + dx * float((weight * ix).sum() / weight.sum())
-            cy = y[0] + dy * float((weight * iy).sum() / weight.sum())
-            cores.append(Core(cx, cy, sign, radius, circulation(u, v, x, y, cx, cy, 2 * radius),
+            cx = _centroid(weight, 1, x, periodic[0])
+            cy = _centroid(weight, 0, y, periodic[1])
+            cores.append(Core(cx, cy, sign, radius,
+                              circulation(u, v, x, y, cx, cy, 2 * radius, periodic=periodic),
                               float(np.nanmax(np.abs(g1[region])))))
     return cores
 
@@ -106,28 +154,27 @@ def field_cores(field, time_index):
     """Cores of one frame of a :func:`mifluid.fields.velocity_field` Dataset (min radius 2h)."""
     frame = field.isel(time=time_index)
     support = 2.0 * field.attrs["smoothing_length"]
+    periodic = tuple(bool(p) for p in field.attrs.get("periodic", (0, 0)))
     return find_cores(frame.u.values, frame.v.values, field.x.values, field.y.values,
-                      min_radius=SUPPORTS_PER_CORE * support)
+                      min_radius=SUPPORTS_PER_CORE * support, periodic=periodic)
 
 
-def circulation(u, v, x, y, cx, cy, radius, samples=256):
-    """∮ u · dl counter-clockwise around a circle (m²/s); NaN if it leaves the grid."""
+def circulation(u, v, x, y, cx, cy, radius, samples=256, periodic=(False, False)):
+    """∮ u · dl counter-clockwise around a circle (m²/s); NaN if it leaves an open axis."""
     angle = 2 * np.pi * np.arange(samples) / samples
     px, py = cx + radius * np.cos(angle), cy + radius * np.sin(angle)
-    fx = (px - x[0]) / (x[1] - x[0])
-    fy = (py - y[0]) / (y[1] - y[0])
-    coords = np.array([fy, fx])
-    uu = ndimage.map_coordinates(u, coords, order=1, mode="constant", cval=np.nan)
-    vv = ndimage.map_coordinates(v, coords, order=1, mode="constant", cval=np.nan)
+    uu = sample(u, x, y, px, py, periodic)
+    vv = sample(v, x, y, px, py, periodic)
     tangent_x, tangent_y = -np.sin(angle), np.cos(angle)
     return float(np.sum(uu * tangent_x + vv * tangent_y) * 2 * np.pi * radius / samples)
 
 
-def track_cores(cores_per_frame, max_jump=None):
+def track_cores(cores_per_frame, max_jump=None, periods=(0.0, 0.0)):
     """Link cores of consecutive frames into tracks (greedy nearest neighbour, same sign).
 
     A core continues a track if it lies within ``max_jump`` (m; default the
-    track's last core radius) of the track's last centre. Returns a list of
+    track's last core radius) of the track's last centre, nearest periodic
+    image for an axis of period ``periods`` (m, 0 if open). Returns a list of
     tracks, each a list of ``(frame, Core)``.
     """
     tracks, open_tracks = [], []
@@ -137,10 +184,11 @@ def track_cores(cores_per_frame, max_jump=None):
         for track in open_tracks:
             last = track[-1][1]
             limit = last.radius if max_jump is None else max_jump
-            candidates = [c for c in unused if c.sign == last.sign
-                          and np.hypot(c.x - last.x, c.y - last.y) <= limit]
+            jump = lambda c: np.hypot(nearest_image(c.x - last.x, periods[0]),
+                                      nearest_image(c.y - last.y, periods[1]))
+            candidates = [c for c in unused if c.sign == last.sign and jump(c) <= limit]
             if candidates:
-                best = min(candidates, key=lambda c: np.hypot(c.x - last.x, c.y - last.y))
+                best = min(candidates, key=jump)
                 unused.remove(best)
                 track.append((frame, best))
                 continued.append(track)
@@ -152,19 +200,24 @@ def track_cores(cores_per_frame, max_jump=None):
     return tracks
 
 
-def winding_turns(x, y, cx, cy, box=None):
+def winding_turns(x, y, cx, cy, periods=(0.0, 0.0)):
     """Turns of particles around a moving centre: Σ Δθ / 2π over the frames.
 
-    ``x, y`` (particles, frames) in m, ``cx, cy`` (frames,) the centre; ``box``
-    (Lx, Ly) to take separations as nearest periodic images. Angles between
-    frames are taken in (−π, π], so a particle must turn less than half a turn
-    between two frames. NaN positions contribute nothing.
+    ``x, y`` (particles, frames) in m, ``cx, cy`` (frames,) the centre;
+    ``periods`` (Lx, Ly) of periodic axes (0 for an open axis) to take
+    separations as nearest images. Angles between frames are taken in (−π, π],
+    so a particle must turn less than half a turn between two frames. NaN
+    positions contribute nothing.
     """
     dx = x - np.asarray(cx)[None, :]
     dy = y - np.asarray(cy)[None, :]
-    if box is not None:
-        dx -= box[0] * np.rint(dx / box[0])
-        dy -= box[1] * np.rint(dy / box[1])
+    dx = nearest_image(dx, periods[0])
+    dy = nearest_image(dy, periods[1])
     cross = dx[:, :-1] * dy[:, 1:] - dy[:, :-1] * dx[:, 1:]
     dot = dx[:, :-1] * dx[:, 1:] + dy[:, :-1] * dy[:, 1:]
     return np.nansum(np.arctan2(cross, dot), axis=1) / (2 * np.pi)
+
+
+def nearest_image(d, period):
+    """Separation ``d`` (m) wrapped into [−period/2, period/2] (unchanged if period is 0)."""
+    return d - period * np.rint(d / period) if period > 0 else d

@@ -1,0 +1,309 @@
+"""Phenomenon criteria validated on synthetic results with a known answer.
+
+Every flow is sampled as scattered particles (a few thousand per frame) in the
+engine's trajectory layout; controls without the phenomenon must fail.
+"""
+
+import numpy as np
+import pytest
+from matplotlib.path import Path
+
+from mifluid import phenomena
+from synthetic import lamb_oseen, trajectory_dataset
+
+# ---- curls and laminar: a Lamb-Oseen vortex whose particles turn with the flow ------------
+GAMMA, RC, STREAM = 0.5, 0.08, (0.1, -0.05)
+
+
+def turning_vortex(frames, dt=0.02, n=4000, seed=0):
+    """Particles on circles around a drifting Lamb-Oseen centre, at angular speed u_θ(r)/r."""
+    rng = np.random.default_rng(seed)
+    t = np.arange(frames) * dt
+    cx, cy = 0.4 + STREAM[0] * t, 0.5 + STREAM[1] * t
+    r = 0.45 * np.sqrt(rng.random(n))
+    angular = GAMMA / (2 * np.pi * r ** 2) * (1 - np.exp(-r ** 2 / RC ** 2))
+    angle = rng.uniform(0, 2 * np.pi, n)[:, None] + angular[:, None] * t
+    x, y = cx + r[:, None] * np.cos(angle), cy + r[:, None] * np.sin(angle)
+    u, v = lamb_oseen(x, y, cx, cy, GAMMA, RC)
+    return trajectory_dataset(x, y, u + STREAM[0], v + STREAM[1], t), r, angular
+
+
+def uniform_flow(frames, noise=0.0, n=4000, seed=0):
+    rng = np.random.default_rng(seed)
+    t = np.arange(frames) * 0.02
+    x = np.mod(rng.random((n, 1)) + STREAM[0] * t, 1.0)
+    y = np.mod(rng.random((n, 1)) + STREAM[1] * t, 1.0)
+    return trajectory_dataset(x, y, STREAM[0] + rng.normal(0, noise, x.shape),
+                              STREAM[1] + rng.normal(0, noise, x.shape), t)
+
+
+def test_curls_turn_as_many_times_as_the_particles_of_the_vortex():
+    ds, r, angular = turning_vortex(frames=51)
+    verdict = phenomena.curls(ds)
+    assert verdict.passed and verdict.details["track_duration_s"] == pytest.approx(1.0)
+    inside = r < verdict.details["track_radius_m"]
+    expected = np.median(angular[inside]) * 1.0 / (2 * np.pi)      # about 1.5 turns
+    assert verdict.value == pytest.approx(expected, rel=0.03)
+    assert not phenomena.laminar(ds).passed
+
+
+def test_a_vortex_that_turns_less_than_once_is_not_a_curl():
+    ds, _, _ = turning_vortex(frames=16)          # 0.3 s: about 0.45 turns
+    verdict = phenomena.curls(ds)
+    assert not verdict.passed and 0.3 < verdict.value < 0.6
+    assert "no core's particles turn" in verdict.reason
+
+
+@pytest.mark.parametrize("noise", [0.0, 0.05])
+def test_uniform_flow_has_no_curl_and_is_laminar(noise):
+    ds = uniform_flow(frames=10, noise=noise)
+    assert not phenomena.curls(ds).passed
+    laminar = phenomena.laminar(ds)
+    assert laminar.passed and laminar.value == 0
+
+
+def test_laminar_looks_only_before_the_perturbation():
+    ds, _, _ = turning_vortex(frames=11)
+    assert phenomena.laminar(ds, until=0.0).details["frames"] == 0
+    assert not phenomena.laminar(ds, until=0.1).passed
+
+
+# ---- Kelvin-Helmholtz: tanh layer, growing mode, Stuart vortices -------------------------
+DU, DW, Y0 = 1.0, 0.1, 0.5
+K = 0.889 / DW                  # the most unstable wavenumber of the tanh layer
+WAVELENGTH = 2 * np.pi / K
+LX = 2 * WAVELENGTH
+SIGMA = 0.190 * DU / DW         # its growth rate
+
+
+def layer_dataset(velocity, labels, frames, dt=0.1, n=4000, seed=0, noise=0.0):
+    """Particles at fixed scattered positions in a box periodic in x, labelled lower/upper."""
+    rng = np.random.default_rng(seed)
+    x = np.repeat(rng.random((n, 1)) * LX, frames, axis=1)
+    y = np.repeat(rng.random((n, 1)), frames, axis=1)
+    times = np.arange(frames) * dt
+    u, v = velocity(x, y, times[None, :])
+    u = u + rng.normal(0, noise, u.shape)
+    v = v + rng.normal(0, noise, v.shape)
+    return trajectory_dataset(x, y, u, v, times, upper=(LX, 1.0), periodic=(True, False),
+                              group=labels(x[:, 0], y[:, 0]), names=("lower", "upper"))
+
+
+def flat_interface(x, y):
+    return (y > Y0).astype(int)
+
+
+def folded_interface(x, y, fold=2.0, amplitude=0.1):
+    """Upper = above the curve (s + (fold/K) sin Ks, Y0 + a sin Ks): multi-valued when fold > 1."""
+    s = np.linspace(0, LX, 2001)
+    curve = np.stack([s + fold / K * np.sin(K * s), Y0 + amplitude * np.sin(K * s)], axis=1)
+    polygon = np.concatenate([curve, [[LX, 2.0], [0.0, 2.0]]])
+    return Path(polygon).contains_points(np.stack([x, y], axis=1)).astype(int)
+
+
+def stuart(rho):
+    """Stuart's cat's-eye vortices (rho = 0: the tanh layer), cores at x = 0, λ, ... on y = Y0."""
+    def velocity(x, y, t):
+        X, Y = K * x, K * (y - Y0)
+        d = np.cosh(Y) - rho * np.cos(X)
+        return 0.5 * DU * np.sinh(Y) / d, -0.5 * DU * rho * np.sin(X) / d
+    return velocity
+
+
+def growing_mode(a0=1e-3, saturation=0.2):
+    """tanh layer plus the mode ψ = (a/K) cos Kx e^(−K|y−Y0|) of logistic amplitude a(t)."""
+    def velocity(x, y, t):
+        a = saturation / (1 + (saturation / a0 - 1) * np.exp(-SIGMA * t))
+        decay = np.exp(-K * np.abs(y - Y0))
+        u = 0.5 * DU * np.tanh(2 * (y - Y0) / DW) - a * np.cos(K * x) * np.sign(y - Y0) * decay
+        return u, a * np.sin(K * x) * decay
+    return velocity
+
+
+@pytest.mark.parametrize("seed", [0, 1])
+def test_growth_rate_and_wavelength_of_a_growing_mode(seed):
+    ds = layer_dataset(growing_mode(), flat_interface, frames=41, seed=seed, noise=0.002)
+    verdict = phenomena.kelvin_helmholtz(ds)
+    details = verdict.details
+    assert details["growth_rate_s-1"] == pytest.approx(SIGMA, rel=0.10)
+    assert details["wavelength_m"] == pytest.approx(WAVELENGTH, rel=1e-6)
+    assert details["delta_u_m_s"] == pytest.approx(DU, rel=0.02)
+    # kernel smoothing widens the layer a little: δω measured within 20 %
+    assert details["vorticity_thickness_m"] == pytest.approx(DW, rel=0.2)
+    assert not verdict.passed            # a flat interface does not overturn
+
+
+def test_roll_up_needs_both_an_overturned_interface_and_a_row_of_cores():
+    rolled = phenomena.kelvin_helmholtz(layer_dataset(stuart(0.5), folded_interface, frames=3))
+    assert rolled.passed and rolled.details["interface_cores_max"] == 2
+    flat = phenomena.kelvin_helmholtz(layer_dataset(stuart(0.5), flat_interface, frames=3))
+    assert not flat.passed and "never overturns" in flat.reason
+    assert flat.details["interface_cores_max"] == 2
+    shear = phenomena.kelvin_helmholtz(layer_dataset(stuart(0.0), flat_interface, frames=3))
+    assert not shear.passed and shear.details["interface_cores_max"] == 0
+
+
+def test_interface_crossings_ignore_mixing_noise():
+    column = np.array([0.0, 0.1, 0.4, 0.6, 0.4, 0.6, 0.9, 1.0, 0.3, 0.2, 0.8])[:, None]
+    assert phenomena.interface_crossings(column)[0] == 3       # 0→1, 1→0, 0→1
+    assert phenomena.longest_run(np.array([1, 0, 0, 1, 1], bool), periodic=True) == 3
+    assert phenomena.longest_run(np.array([1, 0, 0, 1, 1], bool), periodic=False) == 2
+
+
+# ---- Von Kármán street: point vortices advected at a known speed -------------------------
+U, D = 1.0, 0.2
+SPACING = 4.3 * D                # vortex spacing a along a row
+ROW_GAP = 0.281 * SPACING        # von Kármán's stable ratio h/a
+CONVECTION = 0.85 * U
+CYLINDER = (0.5, 0.75)
+BOX = (3.0, 1.5)
+SHEDDING = CONVECTION / SPACING  # frequency at a fixed probe
+
+
+def street_velocity(x, y, t):
+    u, v = np.full(np.broadcast(x, t).shape, U), np.zeros(np.broadcast(x, t).shape)
+    for side, sign, shift in ((1, -1, 0.0), (-1, 1, 0.5)):
+        for n in range(-1, int(BOX[0] / SPACING) + 3):
+            xv = CYLINDER[0] + D + np.mod(CONVECTION * t + shift * SPACING, SPACING) + (n - 1) * SPACING
+            present = (xv > CYLINDER[0] + D) & (xv < BOX[0] + SPACING)
+            du, dv = lamb_oseen(x, y, xv, CYLINDER[1] + side * ROW_GAP / 2, sign * 0.9, 0.07)
+            u, v = u + np.where(present, du, 0.0), v + np.where(present, dv, 0.0)
+    return u, v
+
+
+def wake_dataset(velocity, lift_amplitude, frames=101, dt=0.1, n=5000, seed=0):
+    rng = np.random.default_rng(seed)
+    times = np.arange(frames) * dt
+    x, y = rng.random((n, frames)) * BOX[0], rng.random((n, frames)) * BOX[1]
+    solid = np.hypot(x - CYLINDER[0], y - CYLINDER[1]) < D / 2
+    x[solid], y[solid] = np.nan, np.nan            # particles that do not exist in this frame
+    u, v = velocity(x, y, times[None, :])
+    angle = np.linspace(0, 2 * np.pi, 12, endpoint=False)
+    ox = np.repeat((CYLINDER[0] + D / 2 * np.cos(angle))[:, None], frames, axis=1)
+    oy = np.repeat((CYLINDER[1] + D / 2 * np.sin(angle))[:, None], frames, axis=1)
+    force = np.zeros((frames, 2, 2))
+    force[:, 1, 1] = lift_amplitude * np.sin(2 * np.pi * SHEDDING * times)
+    group = np.r_[np.zeros(n), np.ones(12)]
+    return trajectory_dataset(np.r_[x, ox], np.r_[y, oy], np.r_[u, 0 * ox], np.r_[v, 0 * oy],
+                              times, upper=BOX, group=group, motion=group,
+                              names=("fluid", "cylinder"), group_force=force)
+
+
+def test_strouhal_number_of_a_karman_street():
+    verdict = phenomena.von_karman(wake_dataset(street_velocity, 0.3), "cylinder",
+                                   diameter=D, flow_speed=U)
+    expected = SHEDDING * D / U
+    assert verdict.passed and verdict.value == pytest.approx(expected, rel=0.02)
+    details = verdict.details
+    assert details["arrangement"].startswith("classical")
+    assert details["probe_strouhal_stderr"] < 0.02 * expected
+    assert abs(details["probe_frequency_hz"] - SHEDDING) < 3 * details["probe_frequency_stderr_hz"]
+    assert details["lift_strouhal"] == pytest.approx(expected, rel=0.02)
+
+
+def test_uniform_flow_past_an_obstacle_has_no_street():
+    uniform = lambda x, y, t: (np.full(np.broadcast(x, t).shape, U), np.zeros(np.broadcast(x, t).shape))
+    verdict = phenomena.von_karman(wake_dataset(uniform, 0.0, frames=41), "cylinder")
+    assert not verdict.passed and np.isnan(verdict.value)
+    assert verdict.details["street_frames"] == 0
+    assert verdict.details["flow_speed_m_s"] == pytest.approx(U)
+    assert verdict.details["diameter_m"] == pytest.approx(D)   # no scene: no contact band
+
+
+def test_dominant_frequency_of_noise_is_not_significant():
+    rng = np.random.default_rng(4)
+    times = np.arange(200) * 0.05
+    for seed in range(20):
+        noise = np.random.default_rng(seed).normal(size=200)
+        found = phenomena.dominant_frequency(times, noise)
+        assert not found.valid
+    tone = phenomena.dominant_frequency(times, np.sin(2 * np.pi * 1.37 * times) + rng.normal(0, 0.3, 200))
+    assert tone.valid and tone.frequency == pytest.approx(1.37, abs=3 * tone.stderr)
+
+
+# ---- shock: a density front of known speed -----------------------------------------------
+def front_dataset(speed, x0=0.3, n=3000, frames=21, dt=0.1, length=2.0, height=0.5, seed=0):
+    """A gas twice as dense behind a front at x0 + speed t: particles appear as it advances."""
+    rng = np.random.default_rng(seed)
+    times = np.arange(frames) * dt
+    extra = int(1.2 * n * (x0 + speed * times[-1]) / length) + 50
+    x = np.full((n + extra, frames), np.nan)
+    y = x.copy()
+    for t, time in enumerate(times):
+        front = x0 + speed * time
+        behind = rng.poisson(n * front / length)
+        x[:n, t], y[:n, t] = rng.random(n) * length, rng.random(n) * height
+        x[n:n + behind, t], y[n:n + behind, t] = rng.random(behind) * front, rng.random(behind) * height
+    still = np.where(np.isfinite(x), 0.0, np.nan)
+    return trajectory_dataset(x, y, still, still, times, upper=(length, height))
+
+
+def test_shock_front_speed():
+    verdict = phenomena.shock(front_dataset(0.5))
+    assert verdict.passed and verdict.value == pytest.approx(0.5, rel=0.05)
+    assert abs(verdict.value - 0.5) < 3 * verdict.details["speed_stderr_m_s"]
+
+
+def test_a_standing_density_step_or_a_uniform_gas_is_no_shock():
+    standing = phenomena.shock(front_dataset(0.0))
+    assert not standing.passed and "does not travel" in standing.reason
+    uniform = phenomena.shock(front_dataset(0.0, x0=0.0))
+    assert not uniform.passed and uniform.details["frames_with_front"] == 0
+
+
+# ---- dissipation -------------------------------------------------------------------------
+def energy_dataset(kinetic, potential, work, mass=0.05):
+    """One free mass with the given kinetic energy, plus elastic energy and work series."""
+    frames = len(kinetic)
+    x = np.zeros((1, frames))
+    speed = np.sqrt(2 * np.asarray(kinetic)[None, :] / mass)
+    return trajectory_dataset(x, x, speed, x, np.arange(frames) * 0.1, mass=mass, energies={
+        "kinetic_energy": kinetic, "potential_energy": potential, "work_in": work})
+
+
+def test_dissipation_counts_the_work_of_driven_masses():
+    t = np.arange(11) * 0.1
+    decaying = phenomena.dissipation(energy_dataset(np.exp(-2 * t), 0 * t, 0 * t))
+    assert decaying.passed and decaying.value == pytest.approx(1 - np.exp(-2.0))
+    assert decaying.details["kinetic_decay_rate_s-1"] == pytest.approx(2.0)
+    # energy constant while a driven mass does 1 J of work: all of it dissipated
+    driven = phenomena.dissipation(energy_dataset(np.ones(11), np.zeros(11), t))
+    assert driven.passed and driven.value == pytest.approx(0.5)
+    # energy exchanged between kinetic and elastic, nothing lost
+    kept = phenomena.dissipation(energy_dataset(np.cos(t) ** 2, np.sin(t) ** 2, 0 * t))
+    assert not kept.passed and kept.value == pytest.approx(0.0, abs=1e-12)
+
+
+def test_a_run_without_viscosity_loses_less_than_one_percent(example_scene):
+    """The measured basis of DISSIPATION_FRACTION: the buffer gas of the example scene alone."""
+    import yaml
+    from mifluid import Simulation
+    scene = yaml.safe_load(example_scene.read_text())
+    del scene["interactions"]["viscous"]
+    sim = Simulation.from_dict(scene, ["duration=0.5 s"])
+    verdict = phenomena.dissipation(sim.run(progress=False))
+    assert abs(verdict.value) < 0.01 and not verdict.passed
+
+
+def test_a_run_with_viscosity_dissipates(example_scene):
+    from mifluid import Simulation
+    sim = Simulation.from_yaml(example_scene, ["duration=0.5 s"])
+    assert phenomena.dissipation(sim.run(progress=False)).passed
+
+
+def test_the_kinetic_energy_of_driven_masses_is_not_counted(scenes):
+    """A paddle swinging through the fluid: its own kinetic energy is not energy put in."""
+    from mifluid import Simulation
+    ds = Simulation.from_yaml(scenes / "grid_and_paddle.yaml").run(progress=False)
+    verdict = phenomena.dissipation(ds)
+    assert 0.0 <= verdict.value <= 1.0
+    assert verdict.details["energy_supplied_J"] > ds["potential_energy"].values[0]
+
+
+# ---- rows --------------------------------------------------------------------------------
+def test_verdict_rows_are_plain_json():
+    verdict = phenomena.Verdict("x", True, np.float64(np.nan), "m", "why", {"a": np.arange(2),
+                                                                          "b": np.float32(1.5)})
+    row = verdict.row()
+    assert row["value"] is None and row["details"] == '{"a": [0, 1], "b": 1.5}'
+    assert verdict.to_json()["details"] == {"a": [0, 1], "b": 1.5}
