@@ -91,6 +91,10 @@ def test_every_command_explains_itself(command, capsys):
 def test_analyze_writes_one_row_per_criterion(tmp_path, capsys):
     out = tmp_path / "r.nc"
     assert main(["run", EXAMPLE, "-o", str(out), *QUICK]) == 0
+    assert main(["fields", str(out), "-o", str(tmp_path / "f.nc"), "--smoothing", "4 cm"]) == 0
+    with xr.open_dataset(tmp_path / "f.nc") as field:
+        assert field.vorticity.dims == ("time", "y", "x") and field.attrs["Conventions"] == "CF-1.11"
+        assert field.attrs["smoothing_length"] == pytest.approx(0.04)
     assert main(["analyze", str(out), "--until", "20 ms"]) == 0
     text = capsys.readouterr().out
     assert "kelvin_helmholtz" in text and "written:" in text

@@ -1,4 +1,4 @@
-"""The ``mifluid`` command line: run, check, info, analyze, viscosity, bench.
+"""The ``mifluid`` command line: run, check, info, fields, analyze, viscosity, bench.
 
 User mistakes (a bad scene, a missing file, an unstable time step) end with a
 one-paragraph message and exit status 2; a blow-up during a run with status 1.
@@ -23,6 +23,7 @@ examples:
   mifluid run config/scenes/example.yaml -o results/example.nc
   mifluid run config/scenes/example.yaml -o out.nc --set interactions.viscous.z=2.5
   mifluid info results/example.nc
+  mifluid fields results/example.nc -o results/example.fields.nc
   mifluid analyze results/example.nc
   mifluid analyze results/jets.nc --layers upper lower --until '1 s'
   mifluid viscosity config/scenes/example.yaml --group upper
@@ -69,6 +70,19 @@ def _parser():
                           description="Print what a mifluid NetCDF result holds: masses, frames, "
                           "times, groups, energies, variables with their units, the code version.")
     info.add_argument("result", type=pathlib.Path, help="NetCDF file written by mifluid run")
+
+    fields = sub.add_parser(
+        "fields", help="grid a 2D result's velocity and vorticity to NetCDF",
+        description="Interpolate the free masses' velocities of RESULT to a regular grid "
+        "(Wendland C2 kernel, Shepard-normalised, smoothing length h = 1.3 x the mean particle "
+        "spacing unless given, grid spacing h/2) and write u, v and the vorticity as CF "
+        "(time, y, x) NetCDF, atomically.")
+    fields.add_argument("result", type=pathlib.Path, help="NetCDF file written by mifluid run")
+    fields.add_argument("-o", "--output", type=pathlib.Path, required=True, metavar="OUT.nc")
+    fields.add_argument("--smoothing", type=_quantity("length"), default=None,
+                        help="smoothing length h (default 1.3 x the mean particle spacing)")
+    fields.add_argument("--spacing", type=_quantity("length"), default=None,
+                        help="grid spacing (default h/2)")
 
     analyze = sub.add_parser(
         "analyze", help="judge a result: curls, laminar, shock, dissipation, K-H, Von Karman",
@@ -195,14 +209,33 @@ def _print_verdicts(verdicts):
         print(f"  {v.phenomenon:<17} {'PASS' if v.passed else 'fail':<5} {value:<16} {v.reason}")
 
 
-def _analyze(args):
+def _open_result(path):
     import xarray as xr
+    if not path.exists():
+        raise FileNotFoundError(f"no such file: {path}")
+    with xr.open_dataset(path) as ds:
+        return ds.load()
+
+
+def _fields(args):
+    from .fields import velocity_field
+    from .output import write_netcdf
+    from .phenomena import fluid_groups
+    ds = _open_result(args.result)
+    if int(ds.attrs.get("dimension", 2)) != 2:
+        raise ValueError(f"{args.result}: fields are gridded for 2D results only")
+    field = velocity_field(ds, spacing=args.spacing, smoothing=args.smoothing,
+                           groups=fluid_groups(ds))
+    write_netcdf(field, args.output)
+    print(f"{args.output}: {field.sizes['time']} frames of {field.sizes['y']} x "
+          f"{field.sizes['x']} nodes, h = {field.attrs['smoothing_length']:.4g} m")
+    return 0
+
+
+def _analyze(args):
     from .phenomena import analyze, write_verdicts
-    if not args.result.exists():
-        raise FileNotFoundError(f"no such file: {args.result}")
-    with xr.open_dataset(args.result) as ds:
-        verdicts = analyze(ds.load(), layers=args.layers, obstacle=args.obstacle,
-                           until=args.until, direction=args.direction, diameter=args.diameter)
+    verdicts = analyze(_open_result(args.result), layers=args.layers, obstacle=args.obstacle,
+                       until=args.until, direction=args.direction, diameter=args.diameter)
     prefix = args.output or args.result.with_suffix("").with_name(args.result.stem + ".criteria")
     csv_path, json_path = write_verdicts(verdicts, prefix)
     print(f"{args.result}:")
@@ -240,7 +273,7 @@ def main(argv=None):
     from .scene import SceneError
     from .simulation import UnstableScene
     args = _parser().parse_args(argv)
-    command = {"run": _run, "check": _check, "info": _info, "analyze": _analyze,
+    command = {"run": _run, "check": _check, "info": _info, "fields": _fields, "analyze": _analyze,
                "viscosity": _viscosity, "bench": _bench}[args.command]
     try:
         return command(args)
