@@ -7,10 +7,11 @@ BIN := $(VENV)/bin
 
 .PHONY: run test bench docs clean
 
-$(VENV)/.installed: pyproject.toml
+# constraints.txt pins every package installed, the dependencies' dependencies too
+$(VENV)/.installed: pyproject.toml constraints.txt
 	$(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet pip==26.3
-	$(BIN)/python -m pip install --quiet -e '.[test]'
+	$(BIN)/python -m pip install --quiet -c constraints.txt -e '.[test]'
 	touch $@
 
 ## run: the main job: simulate the example scene to results/example.nc

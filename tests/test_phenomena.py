@@ -143,6 +143,13 @@ def test_roll_up_needs_both_an_overturned_interface_and_a_row_of_cores():
     assert not shear.passed and shear.details["interface_cores_max"] == 0
 
 
+def test_a_straight_slug_of_jet_does_not_overturn():
+    """Columns through a finite jet cross its two edges; those beside it none: not an overturn."""
+    slug = lambda x, y: ((x < LX / 2) & (np.abs(y - Y0) < 0.1)).astype(int)
+    verdict = phenomena.kelvin_helmholtz(layer_dataset(stuart(0.0), slug, frames=3))
+    assert verdict.details["overturn_width_m"] == 0.0 and not verdict.passed
+
+
 def test_interface_crossings_ignore_mixing_noise():
     column = np.array([0.0, 0.1, 0.4, 0.6, 0.4, 0.6, 0.9, 1.0, 0.3, 0.2, 0.8])[:, None]
     assert phenomena.interface_crossings(column)[0] == 3       # 0→1, 1→0, 0→1

@@ -153,3 +153,23 @@ def test_lattices_have_the_asked_nearest_neighbour_spacing(dimension, arrangemen
     if arrangement == "hex":
         square = place_masses({**place, "arrangement": "square"}, dimension, np.random.default_rng(0))
         assert len(X) > len(square)
+
+
+def test_holes_leave_their_regions_empty():
+    scene = points_scene([[0.0, 0.0]])
+    scene["groups"]["fluid"]["place"] = {
+        "type": "lattice", "lower": [0, 0], "upper": [1, 1], "spacing": 0.05,
+        "holes": [{"type": "disc", "center": [0.3, 0.3], "radius": 0.1},
+                  {"type": "box", "lower": [0.6, 0.0], "upper": [1.0, 0.5]}]}
+    x = Simulation.from_dict(scene).positions
+    assert np.all(np.hypot(x[:, 0] - 0.3, x[:, 1] - 0.3) >= 0.1)
+    assert not np.any((x[:, 0] >= 0.6) & (x[:, 1] <= 0.5))
+    full = 21 * 21
+    assert full - len(x) == pytest.approx(np.pi * 0.1 ** 2 / 0.05 ** 2 + 9 * 11, abs=6)
+
+
+def test_null_override_removes_an_entry():
+    scene = points_scene([[0.0, 0.0], [0.05, 0.0]], interactions={"push": proximity("buffer")})
+    assert load_scene(scene, ["interactions.push=null"])["interactions"] == {}
+    with pytest.raises(SceneError, match="nothing to remove"):
+        load_scene(scene, ["interactions.pull=null"])

@@ -112,7 +112,19 @@ class System:
 
 
 def place_masses(place, dimension, rng):
-    """Initial positions (M, D) of one group's masses from its ``place`` entry."""
+    """Initial positions (M, D) of one group's masses from its ``place`` entry, without the
+    masses that fall in its ``holes``."""
+    positions = _place_all(place, dimension, rng)
+    for hole in place.get("holes", []):
+        if hole["type"] == "disc":
+            inside = np.sum((positions - np.asarray(hole["center"])) ** 2, axis=1) < hole["radius"] ** 2
+        else:
+            inside = np.all((positions >= hole["lower"]) & (positions <= hole["upper"]), axis=1)
+        positions = positions[~inside]
+    return positions
+
+
+def _place_all(place, dimension, rng):
     kind = place["type"]
     if kind == "points":
         return np.asarray(place["positions"], float).reshape(-1, dimension)

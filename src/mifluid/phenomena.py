@@ -13,9 +13,11 @@ Thresholds, stated once with their reasons (none is tuned per case):
   counts as one layer below 1/4 and as the other above 3/4; a crossing of the
   interface goes from one to the other, so mixing noise around 1/2 is not a
   crossing.
-- An interface *overturns* where a column crosses it more often than at the
-  first frame, over a width of at least the kernel support 2h (the same
-  resolution limit as a vortex core, :mod:`mifluid.vortices`).
+- An interface *overturns* where a column crosses it more often than a
+  column typically did at the first frame (the median over the columns that
+  crossed it at all: 1 for two layers, 2 for a jet), over a width of at least
+  the kernel support 2h (the same resolution limit as a vortex core,
+  :mod:`mifluid.vortices`).
 - ``ROW_CORES = 2``: a *row* has at least two cores.
 - ``GROWTH_WINDOW = 5``: a mode's growth rate is the log-linear slope over
   the longest stretch of at least five consecutive frames before its peak
@@ -254,7 +256,8 @@ def kelvin_helmholtz(ds, layers=None, field=None):
     """Kelvin-Helmholtz roll-up between two layers stacked in y, flowing along x.
 
     Passes when the interface overturns (a column crosses it more often than
-    at the first frame, over at least the kernel support) and a row of at
+    the columns typically did at the first frame, over at least the kernel
+    support) and a row of at
     least two cores lies on the interface (mean colour over the core within
     1/4..3/4) with the
     sense of rotation of the initial shear at their height. Measured beside
@@ -276,7 +279,8 @@ def kelvin_helmholtz(ds, layers=None, field=None):
     periodic_x = periods[0] > 0
 
     crossings = np.array([interface_crossings(c) for c in colour])        # (time, x)
-    baseline = np.median(crossings[0])
+    crossed = crossings[0][crossings[0] > 0]
+    baseline = np.median(crossed) if len(crossed) else 0.0
     widths = np.array([longest_run(row > baseline, periodic_x) for row in crossings]) * dx
     overturned = widths >= support
 

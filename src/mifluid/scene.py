@@ -36,8 +36,15 @@ def _length(doc, default=None, positive=True):
     return Quantity("length", doc, default=default, minimum=0.0, exclusive=positive)
 
 
+_HOLES = Sequence(Tagged({
+    "disc": Record({"center": Vector("length", "centre of the hole"),
+                    "radius": _length("radius of the hole")}, "a disc (2D) or ball (3D)"),
+    "box": Record({"lower": Vector("length", "lower corner of the hole"),
+                   "upper": Vector("length", "upper corner of the hole")}, "a box")},
+    "a region left empty"), "regions left empty, e.g. where an obstacle stands", default=[])
 _REGION = {"lower": Vector("length", "lower corner of the region"),
-           "upper": Vector("length", "upper corner of the region")}
+           "upper": Vector("length", "upper corner of the region"),
+           "holes": _HOLES}
 
 PLACEMENT = Tagged({
     "lattice": Record({**_REGION,
@@ -144,7 +151,9 @@ def _place(path, marks, source):
 
 
 def apply_override(raw, assignment):
-    """Apply ``a.b.c=VALUE`` (VALUE read as YAML) to the raw scene dict, in place."""
+    """Apply ``a.b.c=VALUE`` (VALUE read as YAML) to the raw scene dict, in place.
+
+    ``a.b.c=null`` removes the entry (an interaction, an optional key)."""
     if "=" not in assignment:
         raise SceneError([("--set", f"{assignment!r} is not KEY=VALUE")])
     key, text = assignment.split("=", 1)
@@ -157,7 +166,13 @@ def apply_override(raw, assignment):
         target = target[part]
     if not isinstance(target, dict):
         raise SceneError([(f"--set {key}", f"{'.'.join(parts[:-1])!r} is not a mapping")])
-    target[parts[-1]] = yaml.safe_load(text)
+    value = yaml.safe_load(text)
+    if value is None:
+        if parts[-1] not in target:
+            raise SceneError([(f"--set {key}", f"{key!r} is not in the scene: nothing to remove")])
+        del target[parts[-1]]
+    else:
+        target[parts[-1]] = value
 
 
 def load_scene(source, overrides=()):
@@ -286,7 +301,8 @@ def scene_reference():
              "(`\"9 cm\"`, `\"1/1050 s\"`, `\"5 N*s/m\"`). Every key is checked before a run: an "
              "unknown key, a missing value, a wrong unit or an impossible value is reported with "
              "its line. Any value can be overridden from the command line with "
-             "`--set key.path=VALUE`. Commented examples: `config/scenes/`.\n\n"
+             "`--set key.path=VALUE`, and removed with `--set key.path=null`. Commented examples: "
+             "`config/scenes/`.\n\n"
              "Interaction types: `buffer` (A.2, thresholded elastic), `viscous` (A.3, thresholded "
              "viscous, `dr/dt` projected: u12 · (X12(n) − X12(n−1)) / T), `visco_elastic_buffer` "
              "(A.4, both), `linear` (A.1, explicit links made at t = 0 between masses closer than "
