@@ -14,10 +14,11 @@ $(VENV)/.installed: pyproject.toml constraints.txt
 	$(BIN)/python -m pip install --quiet -c constraints.txt -e '.[test]'
 	touch $@
 
-## run: the main job: simulate the example scene to results/example.nc
+## run: the main job: the minimal-model workflow on the quick profile (tables, figures, report)
 run: $(VENV)/.installed
-	$(BIN)/mifluid run config/scenes/example.yaml -o results/example.nc
-	$(BIN)/mifluid info results/example.nc
+	$(BIN)/snakemake --cores 2
+	$(BIN)/snakemake --cores 2 --report results/report.html
+	@cat results/minimal_models.md
 
 ## test: the default test suite (long physics runs are marked slow and excluded)
 test: $(VENV)/.installed
@@ -32,4 +33,4 @@ docs: $(VENV)/.installed
 	$(BIN)/python -c "from mifluid.scene import scene_reference; print(scene_reference(), end='')" > docs/scenes.md
 
 clean:
-	rm -rf $(VENV) results .pytest_cache
+	rm -rf $(VENV) results .pytest_cache .snakemake

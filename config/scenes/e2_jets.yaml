@@ -11,9 +11,9 @@
 #   contact, as in a continuous fluid;
 # - jets at +0.2 m/s and -0.2 m/s (Delta U = 0.4 m/s, the speed scale of the
 #   paper's figures), 2 mm jitter so that the lattice is not perfectly regular;
-# - the shock: one 0.5 kg mass (a tenth of a jet row) 0.35 m below the lower
-#   jet, rising at 0.5 m/s, so it hits at t = 0.7 s, when the jets have settled;
-#   it pushes through a visco-elastic buffer (de0 = 6 cm) stiff enough to move
+# - the shock: one 0.5 kg mass (a tenth of a jet row) 0.3 m below the lower
+#   jet, rising at 0.5 m/s, so that its buffer (de0 = 6 cm) touches the jet at
+#   t = 0.5 s, after the jets have settled; the buffer is stiff enough to move
 #   the jet, not to pierce it.
 name: e2_jets
 description: two jets in thresholded viscous interaction, perturbed by a colliding mass

@@ -150,6 +150,11 @@ def _fluid_field(ds, field):
     return velocity_field(ds, groups=fluid_groups(ds)) if field is None else field
 
 
+def _cores(field, cores):
+    """The field's vortex cores per frame (computed unless given)."""
+    return [field_cores(field, t) for t in range(field.sizes["time"])] if cores is None else cores
+
+
 def _support(field):
     return 2.0 * field.attrs["smoothing_length"]
 
@@ -159,7 +164,7 @@ def _periodic(field):
 
 
 # ---- curls -------------------------------------------------------------------------------
-def curls(ds, field=None):
+def curls(ds, field=None, cores=None):
     """Curls: a vortex core that persists while the particles inside it turn at least once.
 
     Cores are tracked through the frames (:func:`mifluid.vortices.track_cores`);
@@ -170,7 +175,7 @@ def curls(ds, field=None):
     less than half a turn between two of them.
     """
     field = _fluid_field(ds, field)
-    cores = [field_cores(field, t) for t in range(field.sizes["time"])]
+    cores = _cores(field, cores)
     fluid = group_mask(ds, fluid_groups(ds))
     x, y = ds["x"].values[fluid], ds["y"].values[fluid]
     periods = box_periods(ds)
@@ -210,12 +215,13 @@ def curls(ds, field=None):
     return Verdict("curls", passed, best_turns, "turns", reason, details)
 
 
-def laminar(ds, until=None, field=None):
+def laminar(ds, until=None, field=None, cores=None):
     """Laminar: no vortex core in the frames before ``until`` (s; default: all frames)."""
     field = _fluid_field(ds, field)
     times = field["time"].values
     frames = np.flatnonzero(times < until) if until is not None else np.arange(len(times))
-    counts = [len(field_cores(field, t)) for t in frames]
+    cores = _cores(field, cores)
+    counts = [len(cores[t]) for t in frames]
     total = int(sum(counts))
     span = f"before t = {until:g} s" if until is not None else "in the whole run"
     reason = (f"no vortex core {span} ({len(frames)} frames)" if total == 0 else
@@ -252,7 +258,7 @@ def longest_run(mask, periodic):
     return min(best, len(mask))
 
 
-def kelvin_helmholtz(ds, layers=None, field=None):
+def kelvin_helmholtz(ds, layers=None, field=None, cores=None):
     """Kelvin-Helmholtz roll-up between two layers stacked in y, flowing along x.
 
     Passes when the interface overturns (a column crosses it more often than
@@ -269,7 +275,8 @@ def kelvin_helmholtz(ds, layers=None, field=None):
     """
     layers = _two_layers(ds, layers)
     if field is None or "colour" not in field:
-        field = velocity_field(ds, groups=list(layers), colour=layers[0])
+        field, cores = velocity_field(ds, groups=list(layers), colour=layers[0]), None
+    cores = _cores(field, cores)
     x, y = field["x"].values, field["y"].values
     dx, dy = x[1] - x[0], y[1] - y[0]
     times = field["time"].values
@@ -287,7 +294,7 @@ def kelvin_helmholtz(ds, layers=None, field=None):
     initial_shear = nanmean(omega[0], axis=1)                          # (y,)
     row_counts = np.zeros(len(times), int)
     for t in range(len(times)):
-        for core in field_cores(field, t):
+        for core in cores[t]:
             local = _disc_mean(colour[t], x, y, core, periods)
             near = np.abs(nearest_image(y - core.y, periods[1])) <= core.radius
             expected = np.sign(nanmean(initial_shear[near])) if near.any() else 0
@@ -481,26 +488,23 @@ def dominant_frequency(times, values):
                      float(frequency * (times[-1] - times[0])))
 
 
-def von_karman(ds, obstacle, diameter=None, flow_speed=None, probe_distance=2.0, field=None):
-    """Von Kármán street behind the group ``obstacle``, and its Strouhal number.
+@dataclass
+class Wake:
+    """Where an obstacle's wake is: centre (time, 2) m, flow direction ``along`` and its
+    normal ``across`` (unit vectors), free-stream speed U (m/s), diameter D (m)."""
+    centre: np.ndarray
+    along: np.ndarray
+    across: np.ndarray
+    speed: float
+    diameter: float
+    fluid: list
 
-    Flow direction e: the mean fluid velocity relative to the obstacle over
-    the run; speed U: the mean relative speed along e of the fluid more than D
-    ahead of the obstacle (``flow_speed`` overrides it). D (``diameter``, m):
-    by default the obstacle's extent across the flow plus twice the largest
-    threshold between it and the fluid (the band fluid particles are kept
-    out of). Passes when some frame has at least two cores on each side of
-    the wake centreline (behind the obstacle, within two diameters of the
-    line), one sign per side and opposite signs, and a transverse-velocity
-    probe ``probe_distance`` D behind the obstacle on the centreline has a
-    dominant frequency f. St = f D / U with the standard error of f; the
-    lift (the obstacle's total force across the flow, ``group_force_*``)
-    gives a second frequency.
-    """
+
+def wake(ds, obstacle, diameter=None, flow_speed=None):
+    """The :class:`Wake` of group ``obstacle`` (see :func:`von_karman` for the definitions)."""
     fluid = [g for g in fluid_groups(ds) if g != obstacle]
     body = group_mask(ds, [obstacle])
     liquid = group_mask(ds, fluid)
-    times = ds["time"].values
     bx, by = ds["x"].values[body], ds["y"].values[body]
     centre = np.stack([nanmean(bx, axis=0), nanmean(by, axis=0)], axis=1)   # (time, 2)
     body_velocity = np.stack([nanmean(ds["vx"].values[body], axis=0),
@@ -522,15 +526,49 @@ def von_karman(ds, obstacle, diameter=None, flow_speed=None, probe_distance=2.0,
             else float(np.hypot(*relative))
     else:
         speed = float(flow_speed)
-    field = velocity_field(ds, groups=fluid) if field is None else field
+    return Wake(centre, along, across, speed, float(diameter), fluid)
+
+
+def probe_signal(field, geometry, distance=2.0):
+    """Transverse velocity (m/s) per frame at ``distance`` D behind the obstacle, on its centreline."""
     x, y = field["x"].values, field["y"].values
+    probe = geometry.centre + distance * geometry.diameter * geometry.along
+    periodic = _periodic(field)
+    return np.array([sample(field.u.values[t], x, y, *probe[t], periodic)[0] * geometry.across[0] +
+                     sample(field.v.values[t], x, y, *probe[t], periodic)[0] * geometry.across[1]
+                     for t in range(field.sizes["time"])])
+
+
+def von_karman(ds, obstacle, diameter=None, flow_speed=None, probe_distance=2.0, field=None,
+               cores=None):
+    """Von Kármán street behind the group ``obstacle``, and its Strouhal number.
+
+    Flow direction e: the mean fluid velocity relative to the obstacle over
+    the run; speed U: the mean relative speed along e of the fluid more than D
+    ahead of the obstacle (``flow_speed`` overrides it). D (``diameter``, m):
+    by default the obstacle's extent across the flow plus twice the largest
+    threshold between it and the fluid (the band fluid particles are kept
+    out of). Passes when some frame has at least two cores on each side of
+    the wake centreline (behind the obstacle, within two diameters of the
+    line), one sign per side and opposite signs, and a transverse-velocity
+    probe ``probe_distance`` D behind the obstacle on the centreline has a
+    dominant frequency f. St = f D / U with the standard error of f; the
+    lift (the obstacle's total force across the flow, ``group_force_*``)
+    gives a second frequency. ``cores``: the field's cores per frame, if known.
+    """
+    geometry = wake(ds, obstacle, diameter, flow_speed)
+    diameter, speed = geometry.diameter, geometry.speed
+    along, across = geometry.along, geometry.across
+    field = velocity_field(ds, groups=geometry.fluid) if field is None else field
+    cores = _cores(field, cores)
+    times = ds["time"].values
 
     street_frames = []
     arrangement = None
     for t in range(len(times)):
         upper, lower = [], []
-        for core in field_cores(field, t):
-            offset = np.array([core.x, core.y]) - centre[t]
+        for core in cores[t]:
+            offset = np.array([core.x, core.y]) - geometry.centre[t]
             s, q = offset @ along, offset @ across
             if s > 0.5 * diameter and abs(q) < WAKE_HALF_WIDTH * diameter:
                 (upper if q > 0 else lower).append(core.sign)
@@ -539,12 +577,7 @@ def von_karman(ds, obstacle, diameter=None, flow_speed=None, probe_distance=2.0,
             street_frames.append(t)
             arrangement = "classical (clockwise row on the left of the flow)" if upper[0] < 0 \
                 else "reversed (counter-clockwise row on the left of the flow)"
-    probe = centre + probe_distance * diameter * along
-    periodic = _periodic(field)
-    transverse = np.array([sample(field.u.values[t], x, y, *probe[t], periodic)[0] * across[0] +
-                           sample(field.v.values[t], x, y, *probe[t], periodic)[0] * across[1]
-                           for t in range(len(times))])
-    shedding = dominant_frequency(times, transverse)
+    shedding = dominant_frequency(times, probe_signal(field, geometry, probe_distance))
     details = {"diameter_m": diameter, "flow_speed_m_s": speed, "flow_direction": along,
                "street_frames": len(street_frames), "arrangement": arrangement,
                "probe_distance_D": probe_distance}
@@ -702,12 +735,16 @@ def analyze(ds, layers=None, obstacle=None, until=None, direction=(1.0, 0.0), di
     if obstacle is not None:
         group_mask(ds, [obstacle])
     field = velocity_field(ds, groups=free, colour=layers[0] if layers else None)
-    verdicts += [curls(ds, field), laminar(ds, until, field), shock(ds, direction)]
+    cores = _cores(field, None)
+    verdicts += [curls(ds, field, cores), laminar(ds, until, field, cores), shock(ds, direction)]
     if layers is not None:
-        verdicts.append(kelvin_helmholtz(ds, layers, field if set(layers) == set(free) else None))
+        same = set(layers) == set(free)
+        verdicts.append(kelvin_helmholtz(ds, layers, field if same else None,
+                                         cores if same else None))
     if obstacle is not None:
-        verdicts.append(von_karman(ds, obstacle, diameter=diameter,
-                                   field=None if obstacle in free else field))
+        same = obstacle not in free
+        verdicts.append(von_karman(ds, obstacle, diameter=diameter, field=field if same else None,
+                                   cores=cores if same else None))
     return verdicts
 
 

@@ -1,0 +1,153 @@
+"""Figures of an experiment, one row per variant (the first seed of each).
+
+  chronogram OUT RUN...   particles coloured by group at six regular times (as the paper's fig. 2)
+  vorticity OUT RUN...    vorticity at three times with the detected cores (red: counter-clockwise)
+                          and the fixed or driven masses (grey)
+  spectra OUT RUN... --obstacle G   spectrum of the wake probe and of the lift, shedding frequency
+"""
+
+import argparse
+import pathlib
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt               # noqa: E402
+import numpy as np                             # noqa: E402
+import xarray as xr                            # noqa: E402
+from matplotlib.patches import Circle          # noqa: E402
+
+from mifluid import phenomena                  # noqa: E402
+from mifluid.fields import velocity_field      # noqa: E402
+from mifluid.output import write_atomically    # noqa: E402
+from mifluid.vortices import field_cores       # noqa: E402
+
+
+def open_runs(paths):
+    """(variant name, Dataset or None if the run did not complete) per path."""
+    runs = []
+    for path in paths:
+        with xr.open_dataset(path) as ds:
+            ds = ds.load()
+        name = pathlib.Path(path).parent.name
+        runs.append((name, ds if ds.attrs.get("run_status") == "complete" else None,
+                     ds.attrs.get("run_status", "")))
+    return runs
+
+
+def failed(ax, status):
+    ax.text(0.5, 0.5, "run did not complete:\n" + status[:80], ha="center", va="center",
+            transform=ax.transAxes, fontsize=7, wrap=True)
+    ax.set_axis_off()
+
+
+def frames(ds, count):
+    return np.linspace(0, ds.sizes["time"] - 1, count).round().astype(int)
+
+
+def extent(ds):
+    lower, upper = ds.attrs["box_lower"], ds.attrs["box_upper"]
+    return lower[0], upper[0], lower[1], upper[1]
+
+
+def chronogram(runs, columns=6):
+    fig, axes = plt.subplots(len(runs), columns, figsize=(2.6 * columns, 1.7 * len(runs) + 0.4),
+                             squeeze=False, constrained_layout=True)
+    for row, (name, ds, status) in zip(axes, runs):
+        if ds is None:
+            for ax in row:
+                failed(ax, status)
+            continue
+        names = ds["group"].attrs["flag_meanings"].split()
+        x0, x1, y0, y1 = extent(ds)
+        for ax, t in zip(row, frames(ds, columns)):
+            for g, group in enumerate(names):
+                chosen = ds["group"].values == g
+                ax.scatter(ds.x.values[chosen, t], ds.y.values[chosen, t], s=0.4, color=f"C{g}",
+                           label=group, rasterized=True)
+            ax.set(xlim=(x0, x1), ylim=(y0, y1), aspect="equal", xticks=[], yticks=[],
+                   title=f"{name}  t = {float(ds.time[t]):.2f} s")
+            ax.title.set_fontsize(7)
+        row[0].legend(loc="upper left", fontsize=5, markerscale=8, frameon=False)
+    return fig
+
+
+def vorticity(runs, columns=3):
+    fig, axes = plt.subplots(len(runs), columns, figsize=(3.4 * columns, 1.9 * len(runs) + 0.4),
+                             squeeze=False, constrained_layout=True)
+    for row, (name, ds, status) in zip(axes, runs):
+        if ds is None:
+            for ax in row:
+                failed(ax, status)
+            continue
+        field = velocity_field(ds, groups=phenomena.fluid_groups(ds))
+        omega = field.vorticity.values
+        limit = np.nanpercentile(np.abs(omega), 99) or 1.0
+        for ax, t in zip(row, frames(ds, columns + 1)[1:]):
+            image = ax.imshow(omega[t], origin="lower", cmap="RdBu_r", vmin=-limit, vmax=limit,
+                              extent=extent(ds), interpolation="nearest")
+            solid = ds["motion"].values != 0                 # fixed and driven masses: objects
+            ax.scatter(ds.x.values[solid, t], ds.y.values[solid, t], s=0.5, color="0.3")
+            for core in field_cores(field, t):
+                ax.add_patch(Circle((core.x, core.y), core.radius, fill=False, lw=0.8,
+                                    color="darkred" if core.sign > 0 else "navy"))
+            ax.set(xticks=[], yticks=[], title=f"{name}  t = {float(ds.time[t]):.2f} s, "
+                   f"{len(field_cores(field, t))} cores")
+            ax.title.set_fontsize(7)
+        fig.colorbar(image, ax=row[-1], label="vorticity (1/s)", shrink=0.8)
+    return fig
+
+
+def spectra(runs, obstacle):
+    fig, axes = plt.subplots(len(runs), 1, figsize=(6, 1.8 * len(runs) + 0.4), squeeze=False,
+                             constrained_layout=True)
+    for (ax,), (name, ds, status) in zip(axes, runs):
+        if ds is None:
+            failed(ax, status)
+            continue
+        geometry = phenomena.wake(ds, obstacle)
+        field = velocity_field(ds, groups=geometry.fluid)
+        times = ds.time.values
+        signals = {"probe v (2 D behind)": phenomena.probe_signal(field, geometry)}
+        if "group_force_x" in ds:
+            index = [str(g) for g in ds["groups"].values].index(obstacle)
+            signals["lift"] = (ds.group_force_x.values[:, index] * geometry.across[0] +
+                               ds.group_force_y.values[:, index] * geometry.across[1])
+        for k, (label, values) in enumerate(signals.items()):
+            values = np.nan_to_num(values - np.nanmean(values))
+            power = np.abs(np.fft.rfft(values * np.hanning(len(values)))) ** 2
+            freqs = np.fft.rfftfreq(len(values), float(np.median(np.diff(times))))
+            ax.semilogy(freqs[1:], power[1:] / power[1:].max(), color=f"C{k}", label=label)
+            found = phenomena.dominant_frequency(times, values)
+            if found is not None and found.valid:
+                st = found.frequency * geometry.diameter / geometry.speed
+                ax.axvline(found.frequency, color=f"C{k}", ls="--", lw=0.8,
+                           label=f"{label}: f = {found.frequency:.3g} Hz, St = {st:.3g}")
+        ax.set(xlabel="frequency (Hz)", ylabel="power (normalised)",
+               title=f"{name}: D = {geometry.diameter:.3g} m, U = {geometry.speed:.3g} m/s")
+        ax.title.set_fontsize(8)
+        ax.legend(fontsize=6)
+    return fig
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__,
+                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("kind", choices=["chronogram", "vorticity", "spectra"])
+    parser.add_argument("output", type=pathlib.Path)
+    parser.add_argument("runs", nargs="+", type=pathlib.Path)
+    parser.add_argument("--obstacle", help="obstacle group (spectra)")
+    args = parser.parse_args(argv)
+    runs = open_runs(args.runs)
+    if args.kind == "spectra":
+        fig = spectra(runs, args.obstacle)
+    else:
+        fig = {"chronogram": chronogram, "vorticity": vorticity}[args.kind](runs)
+    write_atomically(args.output, lambda temporary: fig.savefig(temporary, dpi=150, format="png"))
+    print(f"{args.output}: {len(runs)} runs")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,158 @@
+"""The workflow's tables, from the criteria of every run.
+
+results/minimal_models.{csv,md,nc}: one row per experiment, variant and
+claimed phenomenon: what was measured (per seed), whether the phenomenon was
+found (in a majority of seeds), what the paper claims, and whether the two
+agree. A run that failed (refused, blown up, not analysable) is a row with
+``passed`` false, ``agrees`` empty and the failure in ``measured``.
+
+results/minimal_search.{csv,md}: for each variant marked ``search`` and each
+phenomenon it shows, every single simplification and whether it loses the
+phenomenon; the model is minimal for that phenomenon when all of them do.
+"""
+
+import argparse
+import json
+import pathlib
+import sys
+
+import pandas as pd
+import xarray as xr
+import yaml
+
+from mifluid.output import write_netcdf, write_text
+from mifluid.search import plan
+
+
+def load(results, experiment, case, seeds):
+    """The criteria records of one case, one per seed."""
+    return [json.loads((results / "criteria" / experiment / case / f"seed{s}.json").read_text())
+            for s in seeds]
+
+
+def verdict(record, phenomenon):
+    return next((v for v in record["verdicts"] if v["phenomenon"] == phenomenon), None)
+
+
+def outcome(records, phenomenon):
+    """(measured text, passed in a majority of seeds or None if every run failed, k/n text)."""
+    texts, passes = [], []
+    for record in records:
+        found = verdict(record, phenomenon)
+        if record["status"] != "complete":
+            texts.append(f"run {record['status'].split(':')[0].lower()}: "
+                         f"{record['status'].split(':', 1)[-1].strip()[:120]}")
+        elif found is None:
+            texts.append("not analysed")
+        else:
+            value = "-" if found["value"] is None else f"{found['value']:.3g} {found['unit']}"
+            texts.append(f"{value} ({found['reason']})")
+            passes.append(found["passed"])
+    passed = sum(passes) > len(records) / 2 if passes else None
+    return "; ".join(texts), passed, f"{sum(passes)}/{len(records)}"
+
+
+def markdown(frame):
+    """A DataFrame as a GitHub Markdown table."""
+    cells = frame.astype(object).where(frame.notna(), "").astype(str)
+    lines = ["| " + " | ".join(frame.columns) + " |", "|" + "---|" * len(frame.columns)]
+    lines += ["| " + " | ".join(v.replace("|", "/") for v in row) + " |" for row in cells.values]
+    return "\n".join(lines) + "\n"
+
+
+def models_table(config, runs, results):
+    rows = []
+    for (experiment, case), run in runs.items():
+        if run["simplification"] is not None:
+            continue
+        records = load(results, experiment, case, run["seeds"])
+        claims = config["experiments"][experiment]["variants"][case].get("claims", {})
+        for phenomenon, claim in claims.items():
+            measured, passed, count = outcome(records, phenomenon)
+            rows.append({"experiment": experiment, "variant": case, "phenomenon": phenomenon,
+                         "measured": measured, "passed": bool(passed), "seeds_passed": count,
+                         "paper_claim": claim,
+                         "agrees": None if passed is None else passed == claim})
+    return pd.DataFrame(rows, columns=["experiment", "variant", "phenomenon", "measured", "passed",
+                                       "seeds_passed", "paper_claim", "agrees"])
+
+
+def search_table(runs, results):
+    rows = []
+    for (experiment, case), run in runs.items():
+        if run["simplification"] is not None or not any(
+                r["simplification"] and r["variant"] == case and e == experiment
+                for (e, _), r in runs.items()):
+            continue
+        base = load(results, experiment, case, run["seeds"])
+        shown = sorted({v["phenomenon"] for record in base for v in record["verdicts"]
+                        if outcome(base, v["phenomenon"])[1]})
+        simplified = [(c, r) for (e, c), r in runs.items()
+                      if e == experiment and r["variant"] == case and r["simplification"]]
+        for phenomenon in shown:
+            group = []
+            for simple_case, simple in simplified:
+                measured, passed, count = outcome(load(results, experiment, simple_case,
+                                                       simple["seeds"]), phenomenon)
+                group.append({"experiment": experiment, "variant": case, "phenomenon": phenomenon,
+                              "simplification": simple["simplification"],
+                              "overrides": " ".join(simple["overrides"][len(run["overrides"]):]),
+                              "measured": measured, "seeds_passed": count,
+                              "lost": None if passed is None else not passed})
+            minimal = all(row["lost"] is True for row in group)
+            for row in group:
+                row["minimal"] = minimal
+            rows += group
+    return pd.DataFrame(rows, columns=["experiment", "variant", "phenomenon", "simplification",
+                                       "overrides", "measured", "seeds_passed", "lost", "minimal"])
+
+
+def search_summary(search):
+    lines = []
+    for (experiment, variant, phenomenon), group in search.groupby(
+            ["experiment", "variant", "phenomenon"], sort=False):
+        needed = group.simplification[group.lost == True].tolist()         # noqa: E712
+        kept = group.simplification[group.lost == False].tolist()          # noqa: E712
+        failed = group.simplification[group.lost.isna()].tolist()
+        verdict = "minimal" if group.minimal.iloc[0] else "not minimal"
+        lines.append(f"- **{experiment} {variant}, {phenomenon}: {verdict}.** Lost by: "
+                     f"{', '.join(needed) or 'none'}; kept by: {', '.join(kept) or 'none'}"
+                     + (f"; runs failed: {', '.join(failed)}" if failed else "") + ".")
+    return "\n".join(lines) + "\n"
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__,
+                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--config", type=pathlib.Path, default=pathlib.Path("config/config.yaml"))
+    parser.add_argument("--config-profile", default=None, help="profile (default: the config's)")
+    parser.add_argument("--results", type=pathlib.Path, default=pathlib.Path("results"))
+    args = parser.parse_args(argv)
+    config = yaml.safe_load(args.config.read_text())
+    if args.config_profile:
+        config["profile"] = args.config_profile
+    runs = plan(config)
+    models = models_table(config, runs, args.results)
+    search = search_table(runs, args.results)
+    out = args.results
+    write_text(models.to_csv(index=False), out / "minimal_models.csv")
+    disagree = models[models.agrees == False]                                  # noqa: E712
+    write_text(f"# Minimal models: measured against the paper's claims ({config['profile']} "
+               f"profile)\n\n{markdown(models)}\n{len(disagree)} of {len(models)} rows disagree "
+               f"with the paper; {int(models.agrees.isna().sum())} could not be judged.\n",
+               out / "minimal_models.md")
+    table = xr.Dataset.from_dataframe(models.astype({"agrees": "float"}).rename_axis("row"))
+    table.attrs.update(Conventions="CF-1.11", title="minimal-model table: measured phenomena "
+                       "against the claims of Habibi, Luciani & Vapillon (1996)",
+                       profile=config["profile"], agrees_meaning="1 agrees, 0 disagrees, NaN not judged")
+    write_netcdf(table, out / "minimal_models.nc")
+    write_text(search.to_csv(index=False), out / "minimal_search.csv")
+    write_text(f"# Minimal-model search ({config['profile']} profile)\n\n"
+               f"{search_summary(search) if len(search) else 'No variant shows a phenomenon.'}\n"
+               f"{markdown(search.drop(columns=['measured']))}", out / "minimal_search.md")
+    print(models.to_string())
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,74 @@
+# JSON schema of config/config.yaml (checked by the Snakefile with snakemake's validate()).
+$schema: "https://json-schema.org/draft/2020-12/schema"
+description: the experiments of the minimal-model search and the profiles they run under
+type: object
+required: [profile, profiles, experiments]
+additionalProperties: false
+properties:
+  profile:
+    description: the profile to run (quick by default, full for paper-scale runs)
+    type: string
+  profiles:
+    type: object
+    minProperties: 1
+    additionalProperties:
+      type: object
+      required: [seeds, threads]
+      additionalProperties: false
+      properties:
+        seeds:
+          description: scene seeds; every case runs once per seed
+          type: array
+          minItems: 1
+          items: {type: integer, minimum: 0}
+        threads:
+          description: numba threads per simulation job
+          type: integer
+          minimum: 1
+  experiments:
+    type: object
+    minProperties: 1
+    additionalProperties:
+      type: object
+      required: [title, scene, variants]
+      additionalProperties: false
+      properties:
+        title: {type: string}
+        scene:
+          description: base scene, relative to the repository root
+          type: string
+        analysis:
+          description: options of mifluid.phenomena.analyze
+          type: object
+          additionalProperties: false
+          properties:
+            layers: {type: array, items: {type: string}, minItems: 2, maxItems: 2}
+            obstacle: {type: string}
+            until: {type: number, description: "time of the perturbation (s)"}
+            direction: {type: array, items: {type: number}, minItems: 2, maxItems: 2}
+            diameter: {type: number, description: "obstacle diameter (m)"}
+        perturbation:
+          description: overrides that remove the experiment's perturbation
+          type: array
+          items: {type: string}
+        profiles:
+          description: overrides per profile name
+          type: object
+          additionalProperties: {type: array, items: {type: string}}
+        variants:
+          type: object
+          minProperties: 1
+          additionalProperties:
+            type: object
+            additionalProperties: false
+            properties:
+              overrides: {type: array, items: {type: string}}
+              claims:
+                description: what the paper says the variant shows (true) or does not (false)
+                type: object
+                additionalProperties: {type: boolean}
+                propertyNames:
+                  enum: [curls, laminar, kelvin_helmholtz, von_karman, shock, dissipation]
+              search:
+                description: run every single simplification of this variant
+                type: boolean

@@ -1,0 +1,109 @@
+# The minimal-model search of Habibi, Luciani & Vapillon (1996), sections 2-3,
+# as experiments E1-E4 (../shared/DESIGN.md section 2). Validated against
+# config/config.schema.yaml before anything runs.
+#
+#   snakemake --cores 2                         # the quick profile (default)
+#   snakemake --cores 2 --config profile=full   # paper-scale durations, 3 seeds
+#
+# An experiment is a base scene, per-profile overrides, and variants (more
+# overrides); `claims` are what the paper says each variant shows (true) or
+# does not show (false); `search: true` runs every single simplification of
+# that variant (mifluid.search) for the minimal-model table. Overrides use
+# the `--set` syntax of `mifluid run`; KEY=null removes an entry.
+
+profile: quick
+
+profiles:
+  quick:                   # every case once, short runs: the whole workflow in minutes
+    seeds: [1]
+    threads: 1             # numba threads per simulation (jobs run side by side)
+  full:                    # the paper's durations (fig. 2 spans 30 s), three seeds
+    seeds: [1, 2, 3]
+    threads: 2
+
+experiments:
+  E1:
+    title: "mixing layer with a constrained fluid (paper 2.1.3)"
+    scene: config/scenes/e1_mixing_layer.yaml
+    analysis: {layers: [flow, grid]}
+    profiles:
+      quick: ["duration=4 s"]
+      full: ["duration=30 s"]
+    variants:
+      thresholded:
+        claims: {curls: true, dissipation: true}
+        search: true
+      linear:              # the fluids coupled by dampers made at t = 0 (A.1 with k = 0)
+        overrides: ["interactions.mixing.type=linear", "interactions.mixing.within=3.5 cm",
+                    "interactions.mixing.k=0", "interactions.mixing.dv0=null"]
+        claims: {curls: false}
+
+  E2:
+    title: "two free jets in thresholded viscous interaction, then a shock (paper 2.1.4, fig. 2)"
+    scene: config/scenes/e2_jets.yaml
+    analysis: {layers: [upper, lower], until: 0.5}     # the colliding mass touches at 0.5 s
+    perturbation: ["groups.shock.velocity=[0, 0]"]    # the mass stays 0.3 m below the jets
+    profiles:
+      quick: ["duration=5 s"]
+      full: ["duration=30 s"]
+    variants:
+      shock:
+        claims: {kelvin_helmholtz: true, laminar: true}
+        search: true
+      no_shock:
+        overrides: ["groups.shock.velocity=[0, 0]"]
+        claims: {kelvin_helmholtz: false, laminar: true}
+      linear:              # all viscous pairs replaced by dampers made at t = 0
+        overrides: ["interactions.viscous.type=linear", "interactions.viscous.within=3.5 cm",
+                    "interactions.viscous.k=0", "interactions.viscous.dv0=null"]
+        claims: {kelvin_helmholtz: false}
+
+  E3:
+    title: "added pressure: buffers between all particles, loose walls, an obstacle (paper 2.2.2)"
+    scene: config/scenes/e3_pressure.yaml
+    analysis: {obstacle: obstacle, direction: [-1, 0]}   # a compression travels upstream
+    profiles:
+      quick: ["duration=8 s"]
+      full: ["duration=30 s"]
+    variants:
+      pressure_and_viscosity:
+        claims: {von_karman: true, dissipation: true, shock: true}
+        search: true
+      viscous_only:
+        overrides: ["interactions.pressure=null"]
+        claims: {von_karman: false}
+      pressure_only:
+        overrides: ["interactions.viscous=null"]
+        claims: {}
+
+  E4:
+    title: "an obstacle in a uniform flow (E3's model), sizes and speeds (paper 3, fig. 8)"
+    scene: config/scenes/e3_pressure.yaml
+    analysis: {obstacle: obstacle}
+    profiles:
+      quick: ["duration=8 s"]
+      full: ["duration=30 s"]
+    variants:
+      small_slow:
+        overrides: ["groups.fluid.velocity=[0.4, 0]"]
+        claims: {von_karman: true}
+      small_fast:
+        overrides: ["groups.fluid.velocity=[1.0, 0]"]
+        claims: {von_karman: true}
+      large_slow:
+        overrides: ["groups.obstacle.place.radius=0.2", "groups.obstacle.place.count=32",
+                    "groups.fluid.place.holes=[{type: disc, center: [0.6, 0.6], radius: 0.26}]",
+                    "groups.fluid.velocity=[0.4, 0]"]
+        claims: {von_karman: true}
+
+  E4_jet:
+    title: "a jet shot into a medium of scattered particles (paper 3, fig. 8)"
+    scene: config/scenes/e4_jet.yaml
+    analysis: {layers: [jet, medium]}
+    profiles:
+      quick: ["duration=5 s"]
+      full: ["duration=30 s"]
+    variants:
+      jet:
+        claims: {kelvin_helmholtz: true, curls: true}
+        search: true

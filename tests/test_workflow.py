@@ -1,0 +1,107 @@
+"""The Snakemake workflow: configuration, the plan of runs, the DAG, the tables, one case end to end."""
+
+import json
+import pathlib
+import shutil
+import subprocess
+import sys
+
+import jsonschema
+import pandas as pd
+import pytest
+import yaml
+
+from mifluid.scene import load_scene
+from mifluid.search import linearised, plan, simplifications
+
+ROOT = pathlib.Path(__file__).resolve().parents[1]
+CONFIG = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
+SCHEMA = yaml.safe_load((ROOT / "config" / "config.schema.yaml").read_text())
+SNAKEMAKE = [sys.executable, "-m", "snakemake"]
+
+
+def test_config_follows_its_schema_and_mistakes_are_caught():
+    jsonschema.validate(CONFIG, SCHEMA)
+    wrong = json.loads(json.dumps(CONFIG))
+    wrong["experiments"]["E1"]["variants"]["linear"]["claims"]["curl"] = False
+    with pytest.raises(jsonschema.ValidationError, match="curl"):
+        jsonschema.validate(wrong, SCHEMA)
+
+
+@pytest.mark.parametrize("profile", ["quick", "full"])
+def test_every_planned_run_is_a_valid_scene(profile):
+    runs = plan({**CONFIG, "profile": profile}, root=ROOT)
+    assert {e for e, _ in runs} == set(CONFIG["experiments"])
+    for (experiment, case), run in runs.items():
+        load_scene(ROOT / run["scene"], run["overrides"])     # raises on a bad override
+    assert all(len(run["seeds"]) == len(CONFIG["profiles"][profile]["seeds"]) for run in runs.values())
+
+
+def test_simplifications_of_a_scene():
+    scene = load_scene(ROOT / "config" / "scenes" / "e2_jets.yaml")
+    found = simplifications(scene, ["groups.shock.velocity=[0, 0]"])
+    assert set(found) == {"no_viscous", "linear_viscous", "no_impact", "linear_impact",
+                          "half_particles", "no_perturbation"}
+    # the jets' lattices get sqrt(2) x the spacing; the colliding mass (points) is kept
+    halved = load_scene(ROOT / "config" / "scenes" / "e2_jets.yaml", found["half_particles"])
+    assert halved["groups"]["upper"]["place"]["spacing"] == pytest.approx(0.03 * 2 ** 0.5)
+    linear = load_scene(ROOT / "config" / "scenes" / "e2_jets.yaml", found["linear_impact"])
+    impact = linear["interactions"]["impact"]
+    assert impact["type"] == "linear" and impact["within"] == pytest.approx(0.06)
+    assert impact["d0"] == pytest.approx(0.06) and impact["k"] == 5.0 and impact["z"] == 1.0
+    assert linearised("v", {"type": "viscous", "z": 5.0, "dv0": 0.035})[-2] == "interactions.v.d0=auto"
+
+
+@pytest.mark.parametrize("profile", ["quick", "full"])
+def test_the_dag_builds(profile):
+    done = subprocess.run(SNAKEMAKE + ["-n", "--cores", "2", "--config", f"profile={profile}"],
+                          cwd=ROOT, capture_output=True, text=True, timeout=300)
+    assert done.returncode == 0, done.stderr[-2000:]
+    assert "simulate" in done.stdout and "tables" in done.stdout
+
+
+def test_a_config_mistake_stops_the_workflow_before_anything_runs():
+    done = subprocess.run(SNAKEMAKE + ["-n", "--cores", "1", "--config", "profile=fast"],
+                          cwd=ROOT, capture_output=True, text=True, timeout=300)
+    assert done.returncode != 0 and "profile 'fast' is not one of quick, full" in done.stderr
+
+
+SMALL = {
+    "profile": "quick",
+    "profiles": {"quick": {"seeds": [1], "threads": 1}},
+    "experiments": {"X": {
+        "title": "the example scene, briefly",
+        "scene": "config/scenes/example.yaml",
+        "profiles": {"quick": ["duration=0.1 s", "output_interval=0.02 s"]},
+        "variants": {
+            "both": {"claims": {"dissipation": True, "curls": True}, "search": True},
+            "unstable": {"overrides": ["interactions.viscous.z=80"], "claims": {"dissipation": True}},
+        }}},
+}
+
+
+def test_one_small_case_end_to_end(tmp_path):
+    """Simulate, judge, tabulate and draw a two-variant experiment with its search; a refused
+    scene becomes a failed row instead of stopping the workflow."""
+    for part in ("Snakefile", "workflow", "analysis", "config"):
+        source = ROOT / part
+        (shutil.copytree if source.is_dir() else shutil.copy)(source, tmp_path / part)
+    (tmp_path / "config" / "config.yaml").write_text(yaml.safe_dump(SMALL))
+    done = subprocess.run(SNAKEMAKE + ["--cores", "2"], cwd=tmp_path, capture_output=True,
+                          text=True, timeout=900)
+    assert done.returncode == 0, done.stderr[-3000:]
+    models = pd.read_csv(tmp_path / "results" / "minimal_models.csv")
+    assert list(models.columns) == ["experiment", "variant", "phenomenon", "measured", "passed",
+                                    "seeds_passed", "paper_claim", "agrees"]
+    assert len(models) == 3
+    refused = models[models.variant == "unstable"].iloc[0]
+    assert not refused.passed and pd.isna(refused.agrees) and "refused" in refused.measured
+    both = models[(models.variant == "both") & (models.phenomenon == "dissipation")].iloc[0]
+    assert both.passed and both.agrees
+    search = pd.read_csv(tmp_path / "results" / "minimal_search.csv")
+    assert set(search.simplification) == {"no_pressure", "linear_pressure", "no_viscous",
+                                          "linear_viscous", "half_particles"}
+    assert (tmp_path / "results" / "minimal_models.md").read_text().startswith("# Minimal models")
+    for figure in ("chronogram", "vorticity"):
+        assert (tmp_path / "results" / "figures" / "X" / f"{figure}.png").stat().st_size > 10_000
+    assert (tmp_path / "results" / "benchmarks" / "X" / "both" / "seed1.tsv").exists()

@@ -1,0 +1,21 @@
+# Run the workflow on a SLURM cluster (snakemake-executor-plugin-slurm, pinned in
+# pyproject.toml), e.g. the paper-scale profile:
+#
+#   snakemake --workflow-profile workflow/profiles/slurm --config profile=full
+#
+# Every simulation, judgement and figure becomes one SLURM job; the repository
+# (with its .venv, made by `make`) must be on a file system the nodes share.
+# Set your account and partition here or on the command line:
+#   --default-resources slurm_account=ACCOUNT slurm_partition=PARTITION
+executor: slurm
+jobs: 100                    # jobs queued at once
+latency-wait: 60             # shared file systems show outputs late
+retries: 1
+default-resources:
+  runtime: 60                # minutes
+  mem_mb: 4000
+  cpus_per_task: 1
+set-resources:
+  simulate:
+    runtime: 120
+    cpus_per_task: 2         # matches the full profile's `threads`

@@ -1,0 +1,45 @@
+# Figures per experiment: chronograms, vorticity with the detected cores, Strouhal spectra.
+
+
+def experiment_runs(wildcards):
+    return [f"results/runs/{wildcards.experiment}/{case}/seed{RUNS[e, case]['seeds'][0]}.nc"
+            for (e, case), run in RUNS.items()
+            if e == wildcards.experiment and run["simplification"] is None]
+
+
+rule chronogram:
+    input:
+        experiment_runs,
+    output:
+        report("results/figures/{experiment}/chronogram.png", caption="../report/chronogram.rst",
+               category="Figures", subcategory="{experiment}"),
+    log:
+        "results/logs/figures/{experiment}_chronogram.log",
+    shell:
+        "{PY} analysis/figures.py chronogram {output} {input} > {log} 2>&1"
+
+
+rule vorticity:
+    input:
+        experiment_runs,
+    output:
+        report("results/figures/{experiment}/vorticity.png", caption="../report/vorticity.rst",
+               category="Figures", subcategory="{experiment}"),
+    log:
+        "results/logs/figures/{experiment}_vorticity.log",
+    shell:
+        "{PY} analysis/figures.py vorticity {output} {input} > {log} 2>&1"
+
+
+rule spectra:
+    input:
+        experiment_runs,
+    output:
+        report("results/figures/{experiment}/spectra.png", caption="../report/spectra.rst",
+               category="Figures", subcategory="{experiment}"),
+    params:
+        obstacle=lambda w: config["experiments"][w.experiment]["analysis"]["obstacle"],
+    log:
+        "results/logs/figures/{experiment}_spectra.log",
+    shell:
+        "{PY} analysis/figures.py spectra {output} {input} --obstacle {params.obstacle} > {log} 2>&1"

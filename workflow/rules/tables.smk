@@ -1,0 +1,19 @@
+# The pass/fail table against the paper's claims, and the minimal-model search table.
+
+
+rule tables:
+    input:
+        variants=run_files("results/criteria/{experiment}/{case}/seed{seed}.json", search=False),
+        search=run_files("results/criteria/{experiment}/{case}/seed{seed}.json", search=True),
+    output:
+        report("results/minimal_models.csv", caption="../report/minimal_models.rst",
+               category="Tables"),
+        "results/minimal_models.md",
+        "results/minimal_models.nc",
+        report("results/minimal_search.csv", caption="../report/minimal_search.rst",
+               category="Tables"),
+        "results/minimal_search.md",
+    log:
+        "results/logs/tables.log",
+    shell:
+        "{PY} analysis/tables.py --config-profile {config[profile]} --results results > {log} 2>&1"
