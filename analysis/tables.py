@@ -2,9 +2,10 @@
 
 results/minimal_models.{csv,md,nc}: one row per experiment, variant and
 claimed phenomenon: what was measured (per seed), whether the phenomenon was
-found (in a majority of seeds), what the paper claims, and whether the two
-agree. A run that failed (refused, blown up, not analysable) is a row with
-``passed`` false, ``agrees`` empty and the failure in ``measured``.
+found (in a majority of seeds), what the paper claims (empty where it says
+nothing), and whether the two agree. A run that failed (refused, blown up,
+not analysable) is a row with ``passed`` false, ``agrees`` empty and the
+failure in ``measured``.
 
 results/minimal_search.{csv,md}: for each variant marked ``search`` and each
 phenomenon it shows, every single simplification and whether it loses the
@@ -72,7 +73,7 @@ def models_table(config, runs, results):
             rows.append({"experiment": experiment, "variant": case, "phenomenon": phenomenon,
                          "measured": measured, "passed": bool(passed), "seeds_passed": count,
                          "paper_claim": claim,
-                         "agrees": None if passed is None else passed == claim})
+                         "agrees": None if passed is None or claim is None else passed == claim})
     return pd.DataFrame(rows, columns=["experiment", "variant", "phenomenon", "measured", "passed",
                                        "seeds_passed", "paper_claim", "agrees"])
 
@@ -139,7 +140,8 @@ def main(argv=None):
     disagree = models[models.agrees == False]                                  # noqa: E712
     write_text(f"# Minimal models: measured against the paper's claims ({config['profile']} "
                f"profile)\n\n{markdown(models)}\n{len(disagree)} of {len(models)} rows disagree "
-               f"with the paper; {int(models.agrees.isna().sum())} could not be judged.\n",
+               f"with the paper; {int(models.agrees.isna().sum())} are not judged (no claim, or "
+               f"the run failed).\n",
                out / "minimal_models.md")
     table = xr.Dataset.from_dataframe(models.astype({"agrees": "float"}).rename_axis("row"))
     table.attrs.update(Conventions="CF-1.11", title="minimal-model table: measured phenomena "

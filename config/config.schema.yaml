@@ -64,9 +64,10 @@ properties:
             properties:
               overrides: {type: array, items: {type: string}}
               claims:
-                description: what the paper says the variant shows (true) or does not (false)
+                description: what the paper says the variant shows (true) or does not (false);
+                  null to measure a phenomenon the paper says nothing of
                 type: object
-                additionalProperties: {type: boolean}
+                additionalProperties: {type: [boolean, "null"]}
                 propertyNames:
                   enum: [curls, laminar, kelvin_helmholtz, von_karman, shock, dissipation]
               search:

@@ -7,7 +7,8 @@
 #
 # An experiment is a base scene, per-profile overrides, and variants (more
 # overrides); `claims` are what the paper says each variant shows (true) or
-# does not show (false); `search: true` runs every single simplification of
+# does not show (false), null for a phenomenon measured where the paper says
+# nothing; `search: true` runs every single simplification of
 # that variant (mifluid.search) for the minimal-model table. Overrides use
 # the `--set` syntax of `mifluid run`; KEY=null removes an entry.
 
@@ -42,7 +43,7 @@ experiments:
     title: "two free jets in thresholded viscous interaction, then a shock (paper 2.1.4, fig. 2)"
     scene: config/scenes/e2_jets.yaml
     analysis: {layers: [upper, lower], until: 0.5}     # the colliding mass touches at 0.5 s
-    perturbation: ["groups.shock.velocity=[0, 0]"]    # the mass stays 0.3 m below the jets
+    perturbation: ["groups.shock.velocity=[0, 0]"]    # the mass stays 0.56 m below the jets
     profiles:
       quick: ["duration=5 s"]
       full: ["duration=30 s"]
@@ -67,14 +68,31 @@ experiments:
       full: ["duration=30 s"]
     variants:
       pressure_and_viscosity:
-        claims: {von_karman: true, dissipation: true, shock: true}
+        claims: {von_karman: true, dissipation: true}
         search: true
       viscous_only:
         overrides: ["interactions.pressure=null"]
         claims: {von_karman: false}
       pressure_only:
         overrides: ["interactions.viscous=null"]
-        claims: {}
+        claims: {von_karman: null, dissipation: null}
+
+  E3_shock:
+    title: "shock propagation in E3's fluid: a piston driven into it (paper 2.2.2)"
+    scene: config/scenes/e3_shock.yaml
+    analysis: {direction: [1, 0]}
+    profiles:
+      quick: ["duration=4 s"]
+      full: ["duration=8 s"]
+    variants:
+      pressure_and_viscosity:
+        claims: {shock: true, dissipation: true}
+      viscous_only:
+        overrides: ["interactions.pressure=null"]
+        claims: {shock: null}
+      pressure_only:
+        overrides: ["interactions.viscous=null"]
+        claims: {shock: null}
 
   E4:
     title: "an obstacle in a uniform flow (E3's model), sizes and speeds (paper 3, fig. 8)"

@@ -54,7 +54,7 @@ def test_simplifications_of_a_scene():
 
 @pytest.mark.parametrize("profile", ["quick", "full"])
 def test_the_dag_builds(profile):
-    done = subprocess.run(SNAKEMAKE + ["-n", "--cores", "2", "--config", f"profile={profile}"],
+    done = subprocess.run(SNAKEMAKE + ["-n", "--forceall", "--cores", "2", "--config", f"profile={profile}"],
                           cwd=ROOT, capture_output=True, text=True, timeout=300)
     assert done.returncode == 0, done.stderr[-2000:]
     assert "simulate" in done.stdout and "tables" in done.stdout
@@ -63,7 +63,8 @@ def test_the_dag_builds(profile):
 def test_a_config_mistake_stops_the_workflow_before_anything_runs():
     done = subprocess.run(SNAKEMAKE + ["-n", "--cores", "1", "--config", "profile=fast"],
                           cwd=ROOT, capture_output=True, text=True, timeout=300)
-    assert done.returncode != 0 and "profile 'fast' is not one of quick, full" in done.stderr
+    assert done.returncode != 0
+    assert "profile 'fast' is not one of quick, full" in done.stdout + done.stderr
 
 
 SMALL = {
