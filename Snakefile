@@ -49,6 +49,7 @@ rule all:
     input:
         "results/minimal_models.csv",
         "results/minimal_search.csv",
+        run_files("results/fields/{experiment}/{case}/seed{seed}.nc", search=False),
         expand("results/figures/{experiment}/chronogram.png", experiment=EXPERIMENTS),
         expand("results/figures/{experiment}/vorticity.png", experiment=EXPERIMENTS),
         expand("results/figures/{experiment}/spectra.png",

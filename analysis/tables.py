@@ -25,6 +25,10 @@ from mifluid.output import write_netcdf, write_text
 from mifluid.search import plan
 
 
+# laminar is the absence of vortices (a control before a perturbation), not a phenomenon to keep
+NOT_SEARCHED = ("laminar",)
+
+
 def load(results, experiment, case, seeds):
     """The criteria records of one case, one per seed."""
     return [json.loads((results / "criteria" / experiment / case / f"seed{s}.json").read_text())
@@ -87,7 +91,7 @@ def search_table(runs, results):
             continue
         base = load(results, experiment, case, run["seeds"])
         shown = sorted({v["phenomenon"] for record in base for v in record["verdicts"]
-                        if outcome(base, v["phenomenon"])[1]})
+                        if v["phenomenon"] not in NOT_SEARCHED and outcome(base, v["phenomenon"])[1]})
         simplified = [(c, r) for (e, c), r in runs.items()
                       if e == experiment and r["variant"] == case and r["simplification"]]
         for phenomenon in shown:

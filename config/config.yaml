@@ -64,7 +64,7 @@ experiments:
     scene: config/scenes/e3_pressure.yaml
     analysis: {obstacle: obstacle, direction: [-1, 0]}   # a compression travels upstream
     profiles:
-      quick: ["duration=8 s"]
+      quick: ["duration=12 s"]       # 3 shedding periods (St ~ 0.3) after the start
       full: ["duration=30 s"]
     variants:
       pressure_and_viscosity:
@@ -99,7 +99,7 @@ experiments:
     scene: config/scenes/e3_pressure.yaml
     analysis: {obstacle: obstacle}
     profiles:
-      quick: ["duration=8 s"]
+      quick: ["duration=12 s"]       # 3 shedding periods (St ~ 0.3) after the start
       full: ["duration=30 s"]
     variants:
       small_slow:

@@ -32,3 +32,14 @@ rule judge:
             config["experiments"][w.experiment].get("analysis", {}))),
     shell:
         "{PY} analysis/judge.py {input} {output} --analysis {params.analysis} > {log} 2>&1"
+
+
+rule fields:
+    input:
+        "results/runs/{experiment}/{case}/seed{seed}.nc",
+    output:
+        "results/fields/{experiment}/{case}/seed{seed}.nc",
+    log:
+        "results/logs/fields/{experiment}/{case}/seed{seed}.log",
+    shell:
+        "{PY} analysis/fields.py {input} {output} > {log} 2>&1"
