@@ -82,12 +82,11 @@ def models_table(config, runs, results):
                                        "seeds_passed", "paper_claim", "agrees"])
 
 
-def search_table(runs, results):
+def search_table(config, runs, results):
     rows = []
     for (experiment, case), run in runs.items():
-        if run["simplification"] is not None or not any(
-                r["simplification"] and r["variant"] == case and e == experiment
-                for (e, _), r in runs.items()):
+        variant = config["experiments"][experiment]["variants"].get(case, {})
+        if run["simplification"] is not None or not variant.get("search", False):
             continue
         base = load(results, experiment, case, run["seeds"])
         shown = sorted({v["phenomenon"] for record in base for v in record["verdicts"]
@@ -138,7 +137,7 @@ def main(argv=None):
         config["profile"] = args.config_profile
     runs = plan(config)
     models = models_table(config, runs, args.results)
-    search = search_table(runs, args.results)
+    search = search_table(config, runs, args.results)
     out = args.results
     write_text(models.to_csv(index=False), out / "minimal_models.csv")
     disagree = models[models.agrees == False]                                  # noqa: E712

@@ -520,12 +520,15 @@ def wake(ds, obstacle, diameter=None, flow_speed=None):
     if diameter is None:
         span = (bx[:, 0] - centre[0, 0]) * across[0] + (by[:, 0] - centre[0, 1]) * across[1]
         diameter = float(np.ptp(span) + 2 * _contact_distance(_scene(ds), obstacle, fluid))
-    if flow_speed is None:       # mean relative speed of the fluid more than D ahead of the obstacle
+    if flow_speed is not None:
+        speed = float(flow_speed)
+    elif box_periods(ds)[int(np.argmax(np.abs(along)))] > 0:
+        # periodic along the flow: what lies ahead is the wake of the last pass; the bulk speed
+        speed = float(np.hypot(*relative))
+    else:                        # mean relative speed of the fluid more than D ahead
         ahead = ((fx - centre[:, 0]) * along[0] + (fy - centre[:, 1]) * along[1]) < -diameter
         speed = float(nanmean((rx * along[0] + ry * along[1])[ahead])) if ahead.any() \
             else float(np.hypot(*relative))
-    else:
-        speed = float(flow_speed)
     return Wake(centre, along, across, speed, float(diameter), fluid)
 
 
@@ -545,7 +548,9 @@ def von_karman(ds, obstacle, diameter=None, flow_speed=None, probe_distance=2.0,
 
     Flow direction e: the mean fluid velocity relative to the obstacle over
     the run; speed U: the mean relative speed along e of the fluid more than D
-    ahead of the obstacle (``flow_speed`` overrides it). D (``diameter``, m):
+    ahead of the obstacle, or of all the fluid if the box is periodic along
+    the flow (ahead is then the wake of the previous pass); ``flow_speed``
+    overrides it. D (``diameter``, m):
     by default the obstacle's extent across the flow plus twice the largest
     threshold between it and the fluid (the band fluid particles are kept
     out of). Passes when some frame has at least two cores on each side of

@@ -19,6 +19,10 @@ simplification loses it. :func:`plan` turns the workflow configuration
 into the list of runs (experiment, case, seed, overrides).
 """
 
+import pathlib
+
+from .scene import load_scene
+
 THRESHOLDED = ("buffer", "viscous", "visco_elastic_buffer")
 SEPARATOR = "~"          # case name of a simplification: VARIANT~SIMPLIFICATION
 
@@ -72,8 +76,6 @@ def plan(config, root="."):
     simplification) and ``seeds``. Simplifications are enumerated for the
     variants marked ``search: true``.
     """
-    import pathlib
-    from .scene import load_scene
     profile = config["profiles"][config["profile"]]
     runs = {}
     for experiment, spec in config["experiments"].items():
