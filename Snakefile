@@ -7,6 +7,7 @@
 #   snakemake --cores 2 --config profile=full    # paper-scale
 #   snakemake --report results/report.html       # tables and figures in one page
 #   snakemake --workflow-profile workflow/profiles/slurm --config profile=full   # a cluster
+import pathlib
 import sys
 
 from snakemake.utils import validate
@@ -20,6 +21,21 @@ if config["profile"] not in config["profiles"]:
                      f"{', '.join(config['profiles'])}")
 
 PY = sys.executable          # the environment snakemake runs in (the project's .venv)
+
+
+def source_hash(*names):
+    """Hash of mifluid modules: a rule with it in its params reruns when that code changes."""
+    import hashlib
+    import mifluid
+    package = pathlib.Path(mifluid.__file__).parent
+    digest = hashlib.sha256()
+    for name in names:
+        digest.update((package / f"{name}.py").read_bytes())
+    return digest.hexdigest()[:16]
+
+
+ENGINE_CODE = source_hash("kernels", "model", "scene", "schema", "simulation", "output")
+ANALYSIS_CODE = source_hash("fields", "vortices", "phenomena")
 PROFILE = config["profiles"][config["profile"]]
 RUNS = plan(config)
 EXPERIMENTS = list(config["experiments"])

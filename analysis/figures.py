@@ -3,7 +3,8 @@
   chronogram OUT RUN...   particles coloured by group at six regular times (as the paper's fig. 2)
   vorticity OUT RUN...    vorticity at three times with the detected cores (red: counter-clockwise)
                           and the fixed or driven masses (grey)
-  spectra OUT RUN... --obstacle G   spectrum of the wake probe and of the lift, shedding frequency
+  spectra OUT RUN... --obstacle G   spectrum of the wake probe and of the lift once the wake has
+                                    formed (t >= 5 D / U), shedding frequency
 """
 
 import argparse
@@ -109,11 +110,13 @@ def spectra(runs, obstacle):
         geometry = phenomena.wake(ds, obstacle)
         field = velocity_field(ds, groups=geometry.fluid)
         times = ds.time.values
-        signals = {"probe v (2 D behind)": phenomena.probe_signal(field, geometry)}
+        formed = times >= times[0] + phenomena.WAKE_FORMATION * geometry.diameter / geometry.speed
+        times = times[formed]
+        signals = {"probe v (2 D behind)": phenomena.probe_signal(field, geometry)[formed]}
         if "group_force_x" in ds:
             index = [str(g) for g in ds["groups"].values].index(obstacle)
-            signals["lift"] = (ds.group_force_x.values[:, index] * geometry.across[0] +
-                               ds.group_force_y.values[:, index] * geometry.across[1])
+            signals["lift"] = (ds.group_force_x.values[formed, index] * geometry.across[0] +
+                               ds.group_force_y.values[formed, index] * geometry.across[1])
         for k, (label, values) in enumerate(signals.items()):
             values = np.nan_to_num(values - np.nanmean(values))
             power = np.abs(np.fft.rfft(values * np.hanning(len(values)))) ** 2

@@ -64,7 +64,7 @@ experiments:
     scene: config/scenes/e3_pressure.yaml
     analysis: {obstacle: obstacle, direction: [-1, 0]}   # a compression travels upstream
     profiles:
-      quick: ["duration=12 s"]       # 3 shedding periods (St ~ 0.3) after the start
+      quick: ["duration=20 s"]   # wake formed by 5 D/U (~3 s), then 3 periods at St ~ 0.2 (~15 D/U)
       full: ["duration=30 s"]
     variants:
       pressure_and_viscosity:
@@ -99,7 +99,7 @@ experiments:
     scene: config/scenes/e3_pressure.yaml
     analysis: {obstacle: obstacle}
     profiles:
-      quick: ["duration=12 s"]       # 3 shedding periods (St ~ 0.3) after the start
+      quick: ["duration=20 s"]   # wake formed by 5 D/U (~3 s), then 3 periods at St ~ 0.2 (~15 D/U)
       full: ["duration=30 s"]
     variants:
       small_slow:

@@ -33,6 +33,9 @@ Thresholds, stated once with their reasons (none is tuned per case):
 - ``WAKE_HALF_WIDTH = 2``: the wake is the region behind the obstacle within
   two diameters of its centreline (a Kármán street's rows lie near ±0.3 of
   the vortex spacing, about ±0.6 D).
+- ``WAKE_FORMATION = 5``: shedding frequencies are measured once the fluid
+  has travelled five diameters past the obstacle (t ≥ 5 D / U): before, the
+  wake is still forming and its start-up transient dominates the spectrum.
 - ``FRONT_SIGMAS = 5``: a density front is a slab 5 standard deviations
   (Poisson or measured, whichever is larger) above the initial median.
 - ``DISSIPATION_FRACTION = 0.05``: dissipation is present when at least 5 %
@@ -61,6 +64,7 @@ GROWTH_WINDOW = 5
 PEAK_SIGNIFICANCE = 10.0
 MIN_CYCLES = 3
 WAKE_HALF_WIDTH = 2.0
+WAKE_FORMATION = 5.0
 FRONT_SIGMAS = 5.0
 DISSIPATION_FRACTION = 0.05
 # Michalke (1964), tanh layer: most unstable k δω and its temporal growth rate ω_i δω / ΔU
@@ -557,7 +561,8 @@ def von_karman(ds, obstacle, diameter=None, flow_speed=None, probe_distance=2.0,
     the wake centreline (behind the obstacle, within two diameters of the
     line), one sign per side and opposite signs, and a transverse-velocity
     probe ``probe_distance`` D behind the obstacle on the centreline has a
-    dominant frequency f. St = f D / U with the standard error of f; the
+    dominant frequency f (measured after t = 5 D / U, once the wake has
+    formed). St = f D / U with the standard error of f; the
     lift (the obstacle's total force across the flow, ``group_force_*``)
     gives a second frequency. ``cores``: the field's cores per frame, if known.
     """
@@ -582,16 +587,20 @@ def von_karman(ds, obstacle, diameter=None, flow_speed=None, probe_distance=2.0,
             street_frames.append(t)
             arrangement = "classical (clockwise row on the left of the flow)" if upper[0] < 0 \
                 else "reversed (counter-clockwise row on the left of the flow)"
-    shedding = dominant_frequency(times, probe_signal(field, geometry, probe_distance))
+    formed = times >= times[0] + WAKE_FORMATION * diameter / speed
+    shedding = dominant_frequency(times[formed],
+                                  probe_signal(field, geometry, probe_distance)[formed])
     details = {"diameter_m": diameter, "flow_speed_m_s": speed, "flow_direction": along,
                "street_frames": len(street_frames), "arrangement": arrangement,
-               "probe_distance_D": probe_distance}
+               "probe_distance_D": probe_distance,
+               "spectrum_from_s": float(times[formed][0]) if formed.any() else None}
     _frequency_details(details, "probe", shedding, diameter, speed)
     if "group_force_x" in ds:
         names = [str(g) for g in ds["groups"].values]
         lift = (ds["group_force_x"].values[:, names.index(obstacle)] * across[0] +
                 ds["group_force_y"].values[:, names.index(obstacle)] * across[1])
-        _frequency_details(details, "lift", dominant_frequency(times, lift), diameter, speed)
+        _frequency_details(details, "lift", dominant_frequency(times[formed], lift[formed]),
+                           diameter, speed)
     found = shedding is not None and shedding.valid
     passed = bool(street_frames) and found
     parts = [f"two rows of opposite-sign cores in {len(street_frames)} frames, {arrangement}"
@@ -599,7 +608,9 @@ def von_karman(ds, obstacle, diameter=None, flow_speed=None, probe_distance=2.0,
     if found:
         parts.append(f"shedding at {shedding.frequency:.3g} ± {shedding.stderr:.2g} Hz, "
                      f"St = {details['probe_strouhal']:.3g} ± {details['probe_strouhal_stderr']:.2g}")
-    elif shedding is None or shedding.significance == 0:
+    elif shedding is None:
+        parts.append("too few probe samples after the wake formed (t >= 5 D/U): no frequency")
+    elif shedding.significance == 0:
         parts.append("the probe's transverse velocity does not vary: no shedding")
     else:
         parts.append(f"no shedding frequency at the probe (peak {shedding.significance:.1f}× the "

@@ -39,6 +39,7 @@ rule spectra:
                category="Figures", subcategory="{experiment}"),
     params:
         obstacle=lambda w: config["experiments"][w.experiment]["analysis"]["obstacle"],
+        code=ANALYSIS_CODE,
     log:
         "results/logs/figures/{experiment}_spectra.log",
     shell:

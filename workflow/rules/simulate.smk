@@ -14,6 +14,7 @@ rule simulate:
         scene=lambda w: RUNS[w.experiment, w.case]["scene"],
         overrides=lambda w: " ".join(f"--set {shlex.quote(o)}"
                                      for o in RUNS[w.experiment, w.case]["overrides"]),
+        code=ENGINE_CODE,
     threads: PROFILE["threads"]
     shell:
         "{PY} analysis/simulate.py {params.scene} {output} --seed {wildcards.seed} "
@@ -30,6 +31,7 @@ rule judge:
     params:
         analysis=lambda w: shlex.quote(json.dumps(
             config["experiments"][w.experiment].get("analysis", {}))),
+        code=ANALYSIS_CODE,
     shell:
         "{PY} analysis/judge.py {input} {output} --analysis {params.analysis} > {log} 2>&1"
 
