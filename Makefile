@@ -16,7 +16,7 @@ $(VENV)/.installed: pyproject.toml constraints.txt
 
 ## run: the main job: the minimal-model workflow on the quick profile (tables, figures, report)
 run: $(VENV)/.installed
-	$(BIN)/snakemake --cores 2
+	$(BIN)/snakemake --cores 2 --keep-going
 	$(BIN)/snakemake --cores 2 --report results/report.html
 	@cat results/minimal_models.md
 

@@ -38,8 +38,9 @@ def open_runs(paths):
 
 
 def failed(ax, status):
-    ax.text(0.5, 0.5, "run did not complete:\n" + status[:80], ha="center", va="center",
-            transform=ax.transAxes, fontsize=7, wrap=True)
+    """An empty panel that says why."""
+    ax.text(0.5, 0.5, status[:100], ha="center", va="center", transform=ax.transAxes,
+            fontsize=7, wrap=True)
     ax.set_axis_off()
 
 
@@ -58,7 +59,7 @@ def chronogram(runs, columns=6):
     for row, (name, ds, status) in zip(axes, runs):
         if ds is None:
             for ax in row:
-                failed(ax, status)
+                failed(ax, f"run did not complete: {status}")
             continue
         names = ds["group"].attrs["flag_meanings"].split()
         x0, x1, y0, y1 = extent(ds)
@@ -80,7 +81,7 @@ def vorticity(runs, columns=3):
     for row, (name, ds, status) in zip(axes, runs):
         if ds is None:
             for ax in row:
-                failed(ax, status)
+                failed(ax, f"run did not complete: {status}")
             continue
         field = velocity_field(ds, groups=phenomena.fluid_groups(ds))
         omega = field.vorticity.values
@@ -105,12 +106,16 @@ def spectra(runs, obstacle):
                              constrained_layout=True)
     for (ax,), (name, ds, status) in zip(axes, runs):
         if ds is None:
-            failed(ax, status)
+            failed(ax, f"run did not complete: {status}")
             continue
         geometry = phenomena.wake(ds, obstacle)
         field = velocity_field(ds, groups=geometry.fluid)
         times = ds.time.values
-        formed = times >= times[0] + phenomena.WAKE_FORMATION * geometry.diameter / geometry.speed
+        start = times[0] + phenomena.WAKE_FORMATION * geometry.diameter / geometry.speed
+        formed = times >= start
+        if formed.sum() < 8:
+            failed(ax, f"{name}: the wake forms at t = {start:.3g} s (5 D/U), after the run")
+            continue
         times = times[formed]
         signals = {"probe v (2 D behind)": phenomena.probe_signal(field, geometry)[formed]}
         if "group_force_x" in ds:

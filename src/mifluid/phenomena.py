@@ -51,7 +51,7 @@ from dataclasses import dataclass, field as dataclass_field
 
 import numpy as np
 import yaml
-from scipy import ndimage, optimize, signal, stats
+from scipy import optimize, signal, stats
 
 from .fields import default_smoothing, sample, velocity_field
 from .kernels import FREE

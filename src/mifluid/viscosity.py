@@ -46,15 +46,16 @@ def group_density(scene, group):
     return count / float(np.prod(system.box.length))
 
 
-def shear_wave_scene(scene, group, particles=1500, amplitude=0.05, max_duration=10.0):
-    """A periodic-box scene of ``group``'s fluid for the shear-wave measurement.
+def shear_wave_scene(scene, group, particles=1500, max_duration=10.0):
+    """A periodic-box scene of ``group``'s fluid (``scene``: a path, dict or Scene) for the
+    shear-wave measurement.
 
     Box side L so that about ``particles`` masses fill it (at least twice the
     largest threshold); duration two e-foldings of the estimated viscosity
-    (at most ``max_duration`` s); ``amplitude`` (m/s) is applied afterwards
-    by :func:`measure_viscosity`.
+    (at most ``max_duration`` s). The wave itself is imposed by
+    :func:`measure_viscosity`.
     """
-    scene = load_scene(dict(scene)) if not hasattr(scene, "source") else scene
+    scene = load_scene(scene)
     if scene["dimension"] != 2:
         raise ValueError("the shear-wave measurement is 2D")
     source = scene["groups"][group]
@@ -81,7 +82,7 @@ def shear_wave_scene(scene, group, particles=1500, amplitude=0.05, max_duration=
             "output_interval": duration / 100, "seed": scene["seed"],
             "box": {"lower": [0.0, 0.0], "upper": [side, side], "periodic": [True, True]},
             "groups": {"fluid": {"mass": source["mass"], "place": place}},
-            "interactions": interactions}, amplitude
+            "interactions": interactions}
 
 
 def measure_viscosity(scene, group, particles=1500, amplitude=0.05, max_duration=10.0,
@@ -90,8 +91,7 @@ def measure_viscosity(scene, group, particles=1500, amplitude=0.05, max_duration
 
     Returns ``(verdict, dataset)``: the :func:`shear_wave_viscosity` verdict and the run.
     """
-    scene = load_scene(scene)
-    wave, amplitude = shear_wave_scene(scene, group, particles, amplitude, max_duration)
+    wave = shear_wave_scene(scene, group, particles, max_duration)
     sim = Simulation.from_dict(wave, threads=threads)
     k = 2 * np.pi / wave["box"]["upper"][1]
     velocities = np.zeros((sim.n, 2))
