@@ -57,3 +57,21 @@ def test_interrupted_write_leaves_no_file(result, tmp_path, monkeypatch):
     with pytest.raises(KeyboardInterrupt):
         write_netcdf(ds, tmp_path / "out.nc")
     assert list(tmp_path.iterdir()) == []
+
+
+def test_group_force_and_torque_about_the_centre_of_mass():
+    """A buffer pushes one end of a fixed two-mass rod: force −y, torque −0.1 m × force."""
+    scene = points_scene([[0.1, 0.05]], interactions={
+        "push": proximity("buffer", ("fluid", "rod"), k=2.0, de0=0.09)},
+        extra_groups={"rod": {"mass": 1.0, "motion": "fixed",
+                              "place": {"type": "points", "positions": [[-0.1, 0.0], [0.1, 0.0]]}}},
+        duration=1 / 1050)
+    scene["output_interval"] = 1 / 1050
+    ds = Simulation.from_dict(scene).run(progress=False)
+    push = 2.0 * (0.09 - 0.05)
+    rod = list(ds.groups.values).index("rod")
+    assert ds.group_force_y.values[0, rod] == pytest.approx(-push)
+    assert ds.group_force_y.values[0, 1 - rod] == pytest.approx(push)
+    assert ds.group_torque.values[0, rod] == pytest.approx(-0.1 * push)
+    assert ds.group_torque.values[0, 1 - rod] == pytest.approx(0.0, abs=1e-15)
+    assert ds.group_torque.attrs["units"] == "N m"

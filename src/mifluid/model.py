@@ -157,21 +157,6 @@ def _place_all(place, dimension, rng):
     return grid
 
 
-def path_displacement(path, t):
-    """Displacement p(t) − p(0) (len(t), D) of a driven group along its path (m)."""
-    t = np.asarray(t, float)[:, None]
-    if path["type"] == "line":
-        return np.asarray(path["velocity"]) * t
-    if path["type"] == "oscillation":
-        return np.asarray(path["amplitude"]) * np.sin(2 * np.pi * path["frequency"] * t)
-    angle = 2 * np.pi * path["frequency"] * t[:, 0] + path["phase"]
-    radius, phase = path["radius"], path["phase"]
-    out = np.zeros((len(t), 3))
-    out[:, 0] = radius * (np.cos(angle) - np.cos(phase))
-    out[:, 1] = radius * (np.sin(angle) - np.sin(phase))
-    return out
-
-
 def build_system(scene):
     """Arrays of masses and interactions for a validated scene."""
     dim = scene["dimension"]
@@ -213,6 +198,33 @@ def wrap_positions(positions, box):
     for a in np.flatnonzero(box.periodic):
         wrapped[:, a] = box.lower[a] + np.mod(wrapped[:, a] - box.lower[a], box.length[a])
     return wrapped
+
+
+def group_loads(positions, forces, masses, group, ngroups, box):
+    """Total force (G, D) N and torque (G, 3) N·m about the centre of mass of each group.
+
+    τ = Σ (x_i − c) × F_i over the group's masses; separations from the
+    group's first mass are nearest periodic images, so a group may straddle
+    a periodic edge (it must be shorter than half the period).
+    """
+    dim = positions.shape[1]
+    force = np.zeros((ngroups, dim))
+    np.add.at(force, group, forces)
+    torque = np.zeros((ngroups, 3))
+    for g in range(ngroups):
+        members = np.flatnonzero(group == g)
+        if len(members) == 0:
+            continue
+        relative = positions[members] - positions[members[0]]
+        wrap = box.wrap
+        relative -= np.where(wrap > 0, wrap * np.rint(relative / np.where(wrap > 0, wrap, 1.0)), 0.0)
+        weights = masses[members] / masses[members].sum()
+        arm = relative - weights @ relative
+        arm3 = np.zeros((len(members), 3))
+        f3 = np.zeros((len(members), 3))
+        arm3[:, :dim], f3[:, :dim] = arm, forces[members]
+        torque[g] = np.cross(arm3, f3).sum(axis=0)
+    return force, torque
 
 
 def pair_table(scene, names):

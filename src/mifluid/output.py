@@ -3,7 +3,8 @@
 Dimensions ``(trajectory, time)``: one trajectory per mass; positions ``x, y[, z]``
 (m) and backward-difference velocities ``vx, vy[, vz]`` (m/s); NaN where a mass
 does not exist. Time series of energies, momentum and the total interaction
-force on each group ``group_force_x, …`` over ``(time, groups)`` (N). The normalised scene
+force on each group ``group_force_x, …`` over ``(time, groups)`` (N) and the torque about
+its centre of mass ``group_torque`` (2D, N m; ``group_torque_x, …`` in 3D). The normalised scene
 (YAML, SI units) and the code version are attributes.
 """
 
@@ -71,6 +72,13 @@ def to_dataset(sim):
             "units": "N", "long_name": f"total interaction force on the group's masses, "
                                        f"{AXES[a]} component (internal forces cancel: the force "
                                        "of the other groups)"})
+    group_torque = np.array([f["group_torque"] for f in frames])   # (time, groups, 3)
+    for a in (range(3) if dim == 3 else [2]):
+        name = f"group_torque_{AXES[a]}" if dim == 3 else "group_torque"
+        component = f", {AXES[a]} component" if dim == 3 else " (z, counter-clockwise positive)"
+        data[name] = (("time", "groups"), group_torque[:, :, a], {
+            "units": "N m", "long_name": "total interaction torque on the group's masses about "
+                                        "its centre of mass" + component})
     coords = {
         "groups": ("groups", np.array(names, dtype=object), {"long_name": "group name"}),
         "time": ("time", time, {"units": "s", "long_name": "simulated time", "axis": "T"}),

@@ -71,6 +71,14 @@ PATH = Tagged({
     "oscillation": Record({"amplitude": Vector("length", "amplitude vector A"),
                            "frequency": Quantity("frequency", "f", minimum=0.0, exclusive=True)},
                           "X(t) = X(0) + A sin(2πft)"),
+    "swing": Record({"pivot": Vector("length", "the fixed point c it turns about"),
+                     "amplitude": Quantity("angle", "largest angle A"),
+                     "frequency": Quantity("frequency", "f", minimum=0.0, exclusive=True)},
+                    "rotation by θ(t) = A sin(2πft) about the pivot, in the x-y plane"),
+    "gesture": Record({"file": Scalar(str, "CSV with the header t,x,y[,angle] or NetCDF with "
+                                           "those variables (s, m, m, rad), relative to the scene")},
+                      "a recorded motion, joined by a cubic spline: the group moves by "
+                      "p(t) − p(0) and turns by angle(t) − angle(0) about its centroid"),
 }, "prescribed motion of a driven group (every mass of it moves rigidly)")
 
 GROUP = Record({
@@ -200,16 +208,21 @@ def load_scene(source, overrides=()):
     for assignment in overrides:
         apply_override(raw, assignment)
         marks.pop(assignment.split("=", 1)[0].strip(), None)
-    scene = validate_scene(raw, label, marks)
+    base = pathlib.Path(source).parent if not isinstance(source, dict) else pathlib.Path.cwd()
+    scene = validate_scene(raw, label, marks, base)
     if scene["name"] is None:
         scene["name"] = name
     return scene
 
 
-def validate_scene(raw, label="scene", marks=None):
-    """Check a raw scene dict; return it normalised or raise :class:`SceneError`."""
+def validate_scene(raw, label="scene", marks=None, base=None):
+    """Check a raw scene dict; return it normalised or raise :class:`SceneError`.
+
+    ``base``: the folder that relative file names (gestures) start from
+    (default: the working directory)."""
     marks = marks or {}
     ctx = Context()
+    ctx.base = pathlib.Path.cwd() if base is None else pathlib.Path(base)
     if raw.get("dimension") in (2, 3):
         ctx.dimension = raw["dimension"]
     scene = SCENE.validate(raw, "", ctx)
@@ -237,6 +250,8 @@ def _check_meaning(scene, ctx):
             ctx.problem(f"{here}.path", "a driven group needs a path")
         if group["motion"] != "driven" and group["path"] is not None:
             ctx.problem(f"{here}.path", f"only a driven group has a path (motion is {group['motion']})")
+        if group["path"] is not None and group["path"]["type"] == "gesture":
+            _check_gesture(group["path"], f"{here}.path.file", ctx)
         if group["velocity"] is None:
             group["velocity"] = [0.0] * scene["dimension"]
         place = group["place"]
@@ -271,6 +286,21 @@ def _check_overlaps(scene, ctx):
                                 f"groups {pair[0]}–{pair[1]} already have a {part} part "
                                 f"from interactions.{seen[key]}")
                 seen[key] = name
+
+
+def _check_gesture(path, where, ctx):
+    """Resolve a gesture file against the scene's folder and read it once (the problems named)."""
+    from .paths import read_gesture
+    file = ctx.base / path["file"]
+    if not file.is_file():
+        ctx.problem(where, f"no such gesture file: {file}")
+        return
+    try:
+        read_gesture(file)
+    except ValueError as error:
+        ctx.problem(where, str(error))
+        return
+    path["file"] = str(file.resolve())
 
 
 def proximity_cutoff(scene):

@@ -16,7 +16,8 @@ from tqdm import tqdm
 
 from . import kernels
 from .kernels import BLOW_UP, FREE, LIST_STALE, engine_kernels
-from .model import CellGrid, build_system, pairs_within, path_displacement, wrap_positions
+from .model import CellGrid, build_system, group_loads, pairs_within, wrap_positions
+from .paths import centre_of_rotation, motion, rigid, unmoved
 from .scene import Scene, load_scene
 from .stability import analyse
 
@@ -80,6 +81,7 @@ class Simulation:
         self._driven = np.concatenate([idx for idx, _ in system.paths.values()] or
                                       [np.zeros(0, np.int64)]).astype(np.int64)
         self._driven_start = self._X[self._driven].copy()
+        self._centres = [centre_of_rotation(path, self._X[idx]) for idx, path in system.paths.values()]
         self._nbr = np.zeros((n, 8), np.int32)
         self._nnbr = np.zeros(n, np.int64)
         self._X_built = np.empty_like(self._X)
@@ -140,7 +142,7 @@ class Simulation:
         """Move the masses to ``positions`` (N, D) m, keeping their velocities."""
         self._X[:] = self._checked(positions, "positions")
         self._X[:] = wrap_positions(self._X, self.system.box)
-        self._driven_start = self._X[self._driven] - self._path_offset(self.step_index)[0]
+        self._restart_paths()
         self._list_valid = False
         self._forces_valid = False
 
@@ -201,15 +203,31 @@ class Simulation:
         self._list_valid = True
         self.rebuilds += 1
 
-    def _path_offset(self, steps):
-        """Displacements (len(steps), n_driven, D) of the driven masses at the given steps."""
+    def _path_positions(self, steps):
+        """Positions (len(steps), n_driven, D) of the driven masses at the given steps."""
         steps = np.atleast_1d(steps)
         out = np.zeros((len(steps), len(self._driven), self.dim))
         column = 0
-        for idx, path in self.system.paths.values():
-            out[:, column:column + len(idx)] = path_displacement(path, steps * self.T)[:, None, :self.dim]
+        for (idx, path), centre in zip(self.system.paths.values(), self._centres):
+            d, angle = motion(path, steps * self.T)
+            columns = slice(column, column + len(idx))
+            out[:, columns] = rigid(self._driven_start[columns], centre, d, angle)
             column += len(idx)
         return out
+
+    def _restart_paths(self):
+        """After the driven masses were moved by hand: the start positions (and centres) that put
+        them where they are now at the current step."""
+        column = 0
+        for number, (idx, path) in enumerate(self.system.paths.values()):
+            d, angle = motion(path, [self.step_index * self.T])
+            here = self._X[idx]
+            centre = centre_of_rotation(path, here)
+            if path["type"] != "swing":
+                centre[:self.dim] -= d[0, :self.dim]       # the centroid where the path started
+            self._centres[number] = centre
+            self._driven_start[column:column + len(idx)] = unmoved(here, centre, d[0], angle[0])
+            column += len(idx)
 
     def step(self, nsteps=1):
         """Advance ``nsteps`` time steps. Raises :class:`BlowUp` if the scheme blows up."""
@@ -217,8 +235,8 @@ class Simulation:
         while remaining > 0:
             self._ensure_list()
             chunk = min(remaining, MAX_CHUNK)
-            path = _wrap_path(self._driven_start[None] + self._path_offset(
-                self.step_index + 1 + np.arange(chunk)), self.system.box)
+            path = _wrap_path(self._path_positions(self.step_index + 1 + np.arange(chunk)),
+                              self.system.box)
             half_skin = 0.5 * self.skin if self.cutoff > 0 else np.inf
             done, status, work = self._run_kernel(
                 chunk, self._X, self._S, self._Xn, self._Sn, self._F, self._X_built, half_skin,
@@ -264,15 +282,16 @@ class Simulation:
     # ---- recording ----------------------------------------------------------------------
     def record(self):
         """Store the current state as an output frame (positions, velocities, energies, and
-        the total interaction force on each group)."""
+        the total interaction force and torque on each group)."""
         potential = self.potential_energy()
         self._check_energy(potential)
-        group_force = np.zeros((len(self.system.group_names), self.dim))
-        np.add.at(group_force, self.system.group, self.forces)
+        force, torque = group_loads(self._X, self.forces, self.system.mass, self.system.group,
+                                    len(self.system.group_names), self.system.box)
         self.frames.append({
             "time": self.time, "positions": self.positions, "velocities": self.velocities,
             "kinetic_energy": self.kinetic_energy(), "potential_energy": potential,
-            "momentum": self.momentum(), "work_in": self.work_in, "group_force": group_force})
+            "momentum": self.momentum(), "work_in": self.work_in, "group_force": force,
+            "group_torque": torque})
 
     def run(self, duration=None, output_interval=None, progress=None):
         """Simulate ``duration`` s (default: the scene's), recording every ``output_interval``.

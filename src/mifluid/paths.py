@@ -1,0 +1,132 @@
+"""Prescribed motions of driven groups: rigid translation plus rotation in the x-y plane.
+
+A driven group moves rigidly: its masses, at X0 when the path starts, are at
+
+    X(t) = c + R(θ(t)) (X0 − c) + d(t)
+
+with d the translation (m), θ the rotation angle (rad, counter-clockwise,
+about the z axis) and c the centre of rotation: a ``swing``'s pivot, or the
+group's initial centroid. Paths:
+
+- ``line``: d = v t; ``circle``: d = R (cos(2πft+φ) − cos φ, sin(2πft+φ) − sin φ);
+  ``oscillation``: d = A sin(2πft) (no rotation);
+- ``swing``: θ = A sin(2πft) about ``pivot`` (no translation);
+- ``gesture``: a recorded motion, a CSV file with the header ``t,x,y`` or
+  ``t,x,y,angle`` (s, m, m, rad) or a NetCDF file with those variables; the
+  samples are joined by a natural cubic spline (held at the end values
+  outside the record) and the group follows d = p(t) − p(0), θ = a(t) − a(0)
+  about its centroid. The same file gives the same motion bit for bit.
+"""
+
+import functools
+import pathlib
+
+import numpy as np
+from scipy.interpolate import CubicSpline
+
+GESTURE_COLUMNS = ("t", "x", "y", "angle")
+
+
+def read_gesture(path):
+    """The samples of a gesture file: dict of 1D arrays t, x, y, angle (angle 0 if absent).
+
+    Raises ValueError naming what is wrong (missing column, too few samples,
+    times not increasing, non-finite values).
+    """
+    path = pathlib.Path(path)
+    if path.suffix == ".nc":
+        import xarray as xr
+        with xr.open_dataset(path) as ds:
+            columns = {name: np.asarray(ds[name].values, float).ravel()
+                       for name in GESTURE_COLUMNS if name in ds}
+    else:
+        table = np.genfromtxt(path, delimiter=",", names=True, dtype=float, encoding="utf-8")
+        names = table.dtype.names or ()
+        columns = {name: np.atleast_1d(table[name]).astype(float)
+                   for name in GESTURE_COLUMNS if name in names}
+    missing = [name for name in ("t", "x", "y") if name not in columns]
+    if missing:
+        raise ValueError(f"{path}: no column {', '.join(missing)} (needs t, x, y and optionally angle)")
+    columns.setdefault("angle", np.zeros_like(columns["t"]))
+    t = columns["t"]
+    if len(t) < 2:
+        raise ValueError(f"{path}: a gesture needs at least 2 samples, got {len(t)}")
+    if not all(np.all(np.isfinite(v)) for v in columns.values()):
+        raise ValueError(f"{path}: non-finite values")
+    if not np.all(np.diff(t) > 0):
+        raise ValueError(f"{path}: times must increase strictly")
+    return columns
+
+
+def write_gesture(path, t, x, y, angle=None):
+    """Write a gesture CSV (t, x, y[, angle] in s, m, m, rad) that ``read_gesture`` reads back."""
+    columns = [t, x, y] + ([angle] if angle is not None else [])
+    header = "t,x,y" + (",angle" if angle is not None else "")
+    np.savetxt(path, np.column_stack(columns), delimiter=",", header=header, comments="",
+               fmt="%.17g")
+
+
+@functools.lru_cache(maxsize=32)
+def _splines(path):
+    samples = read_gesture(path)
+    t = samples["t"]
+    return t[0], t[-1], {name: CubicSpline(t, samples[name], bc_type="natural")
+                         for name in ("x", "y", "angle")}
+
+
+def motion(path, t):
+    """Translation d (len(t), 3) m and angle θ (len(t),) rad of a path at times ``t`` (s)."""
+    t = np.asarray(t, float)
+    d = np.zeros((len(t), 3))
+    angle = np.zeros(len(t))
+    kind = path["type"]
+    if kind == "line":
+        d[:, :len(path["velocity"])] = np.asarray(path["velocity"]) * t[:, None]
+    elif kind == "oscillation":
+        amplitude = np.asarray(path["amplitude"])
+        d[:, :len(amplitude)] = amplitude * np.sin(2 * np.pi * path["frequency"] * t)[:, None]
+    elif kind == "circle":
+        phase = 2 * np.pi * path["frequency"] * t + path["phase"]
+        d[:, 0] = path["radius"] * (np.cos(phase) - np.cos(path["phase"]))
+        d[:, 1] = path["radius"] * (np.sin(phase) - np.sin(path["phase"]))
+    elif kind == "swing":
+        angle = path["amplitude"] * np.sin(2 * np.pi * path["frequency"] * t)
+    else:                                   # gesture
+        start, end, splines = _splines(path["file"])
+        held = np.clip(t, start, end)
+        d[:, 0] = splines["x"](held) - splines["x"](start)
+        d[:, 1] = splines["y"](held) - splines["y"](start)
+        angle = splines["angle"](held) - splines["angle"](start)
+    return d, angle
+
+
+def centre_of_rotation(path, start):
+    """c of the module docstring (3,): the swing's pivot, else the centroid of ``start`` (n, D)."""
+    centre = np.zeros(3)
+    if path["type"] == "swing":
+        centre[:len(path["pivot"])] = path["pivot"]
+    else:
+        centre[:start.shape[1]] = start.mean(axis=0)
+    return centre
+
+
+def rigid(start, centre, d, angle):
+    """Positions (len(d), n, D) of masses at ``start`` (n, D) moved by (d, θ) about ``centre``."""
+    dim = start.shape[1]
+    arm = start[None, :, :] - centre[None, None, :dim]
+    cos, sin = np.cos(angle)[:, None], np.sin(angle)[:, None]
+    out = arm + centre[:dim] + d[:, None, :dim]
+    out[:, :, 0] = centre[0] + cos * arm[:, :, 0] - sin * arm[:, :, 1] + d[:, None, 0]
+    out[:, :, 1] = centre[1] + sin * arm[:, :, 0] + cos * arm[:, :, 1] + d[:, None, 1]
+    return out
+
+
+def unmoved(positions, centre, d, angle):
+    """The inverse of :func:`rigid` at one time: start positions (n, D) from ``positions``."""
+    dim = positions.shape[1]
+    shifted = positions - centre[:dim] - d[:dim]
+    start = shifted + centre[:dim]
+    cos, sin = np.cos(angle), np.sin(angle)
+    start[:, 0] = centre[0] + cos * shifted[:, 0] + sin * shifted[:, 1]
+    start[:, 1] = centre[1] - sin * shifted[:, 0] + cos * shifted[:, 1]
+    return start
