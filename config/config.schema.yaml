@@ -69,7 +69,8 @@ properties:
                 type: object
                 additionalProperties: {type: [boolean, "null"]}
                 propertyNames:
-                  enum: [curls, laminar, kelvin_helmholtz, von_karman, shock, dissipation]
+                  enum: [curls, laminar, kelvin_helmholtz, von_karman, shock, dissipation,
+                         two_way_force]
               search:
                 description: run every single simplification of this variant
                 type: boolean

@@ -125,3 +125,20 @@ experiments:
       jet:
         claims: {kelvin_helmholtz: true, curls: true}
         search: true
+
+  E5_obstacle:
+    title: "reactivity: an obstacle moved through the fluid, drag against speed (paper 3.1, fig. 3)"
+    scene: config/scenes/e5_moved_obstacle.yaml
+    analysis: {obstacle: obstacle}
+    profiles:
+      quick: ["duration=4 s"]
+      full: ["duration=4 s"]       # the obstacle must not meet its own wake in the channel
+    variants:
+      slow:
+        overrides: ["groups.obstacle.path.velocity=[0.2, 0]"]
+        claims: {two_way_force: true}
+      medium:
+        claims: {two_way_force: true}
+      fast:
+        overrides: ["groups.obstacle.path.velocity=[0.8, 0]"]
+        claims: {two_way_force: true}

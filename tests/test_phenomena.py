@@ -314,3 +314,29 @@ def test_verdict_rows_are_plain_json():
     row = verdict.row()
     assert row["value"] is None and row["details"] == '{"a": [0, 1], "b": 1.5}'
     assert verdict.to_json()["details"] == {"a": [0, 1], "b": 1.5}
+
+
+# ---- two-way forces ----------------------------------------------------------------------
+def test_two_way_force_is_the_mean_drag_with_its_block_error():
+    rng = np.random.default_rng(3)
+    for mean_drag, expected in ((0.5, True), (0.0, False)):
+        ds = wake_dataset(lambda x, y, t: (np.full(np.broadcast(x, t).shape, U),
+                                           np.zeros(np.broadcast(x, t).shape)), 0.0, frames=41)
+        force = ds["group_force_x"].values.copy()
+        force[:, 1] = mean_drag + rng.normal(0, 0.1, len(force))      # along the flow, +x
+        ds["group_force_x"] = (("time", "groups"), force)
+        verdict = phenomena.two_way_force(ds, "cylinder")
+        assert verdict.passed == expected
+        assert verdict.value == pytest.approx(mean_drag, abs=4 * verdict.details["drag_stderr_N"])
+
+
+def test_the_fluid_pushes_back_harder_on_a_faster_obstacle(scenes):
+    from mifluid import Simulation
+    drags = []
+    for speed in (0.2, 0.4):
+        sim = Simulation.from_yaml(scenes / "e5_moved_obstacle.yaml",
+                                   [f"groups.obstacle.path.velocity=[{speed}, 0]", "duration=1.5 s"])
+        verdict = phenomena.two_way_force(sim.run(progress=False), "obstacle")
+        assert verdict.passed
+        drags.append(verdict.value)
+    assert drags[1] > 2 * drags[0]          # faster than linear in the speed

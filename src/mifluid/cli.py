@@ -85,12 +85,13 @@ def _parser():
                         help="grid spacing (default h/2)")
 
     analyze = sub.add_parser(
-        "analyze", help="judge a result: curls, laminar, shock, dissipation, K-H, Von Karman",
+        "analyze", help="judge a result: curls, laminar, shock, dissipation, K-H, Von Karman, drag",
         description="Apply the phenomenon criteria (mifluid.phenomena) to RESULT and write "
         "one row per criterion (phenomenon, passed, value, unit, reason, details) to "
         "PREFIX.csv and PREFIX.json. Always: dissipation; in 2D also curls, laminar and "
         "shock; Kelvin-Helmholtz when --layers are named or the result has exactly two free "
-        "groups; Von Karman with --obstacle. Quantities take units, e.g. --until '0.5 s'.")
+        "groups; Von Karman and the two-way force (drag) with --obstacle. Quantities take units, "
+        "e.g. --until '0.5 s'.")
     analyze.add_argument("result", type=pathlib.Path, help="NetCDF file written by mifluid run")
     analyze.add_argument("-o", "--output", type=pathlib.Path, default=None, metavar="PREFIX",
                          help="output prefix (default: RESULT without .nc, plus .criteria)")

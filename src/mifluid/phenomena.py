@@ -620,6 +620,43 @@ def von_karman(ds, obstacle, diameter=None, flow_speed=None, probe_distance=2.0,
     return Verdict("von_karman", passed, strouhal, "1", "; ".join(parts), details)
 
 
+def two_way_force(ds, obstacle, diameter=None, blocks=5):
+    """Two-way forces: the fluid pushes back on ``obstacle`` (the paper's feedback, §3.1).
+
+    Drag: the mean of the obstacle's total force (``group_force_*``) along
+    the relative flow of :func:`wake`, over the second half of the run, with
+    its standard error from ``blocks`` block means (the force is correlated
+    in time); passes when the drag is at least 3 standard errors above zero.
+    Also the lift (mean and rms across the flow), the mean torque and the
+    drag coefficient C_d = F / (½ ρ U² D), ρ the fluid's mass per area.
+    """
+    if "group_force_x" not in ds:
+        raise ValueError("the result has no group forces (written by mifluid < 0.1 runs)")
+    geometry = wake(ds, obstacle, diameter)
+    index = [str(g) for g in ds["groups"].values].index(obstacle)
+    force = np.stack([ds["group_force_x"].values[:, index], ds["group_force_y"].values[:, index]], 1)
+    half = slice(len(force) // 2, None)
+    drag_series = force[half] @ geometry.along
+    lift_series = force[half] @ geometry.across
+    means = [chunk.mean() for chunk in np.array_split(drag_series, blocks) if len(chunk)]
+    drag = float(drag_series.mean())
+    stderr = float(np.std(means, ddof=1) / np.sqrt(len(means))) if len(means) > 1 else np.inf
+    liquid = group_mask(ds, geometry.fluid)
+    area = float(np.prod(np.subtract(ds.attrs["box_upper"], ds.attrs["box_lower"])[:2]))
+    density = float(ds["mass"].values[liquid].sum()) / area
+    coefficient = drag / (0.5 * density * geometry.speed ** 2 * geometry.diameter)
+    details = {"drag_N": drag, "drag_stderr_N": stderr, "lift_mean_N": float(lift_series.mean()),
+               "lift_rms_N": float(lift_series.std()), "flow_speed_m_s": geometry.speed,
+               "diameter_m": geometry.diameter, "drag_coefficient": coefficient}
+    if "group_torque" in ds:
+        details["torque_mean_N_m"] = float(ds["group_torque"].values[half, index].mean())
+    passed = bool(drag >= 3 * stderr)
+    reason = (f"the fluid pushes back on {obstacle}: drag {drag:.3g} ± {stderr:.2g} N at "
+              f"{geometry.speed:.3g} m/s (C_d = {coefficient:.3g})" if passed else
+              f"no significant drag on {obstacle}: {drag:.3g} ± {stderr:.2g} N")
+    return Verdict("two_way_force", passed, drag, "N", reason, details)
+
+
 def _frequency_details(details, name, frequency, diameter, speed):
     if frequency is None:
         return
@@ -737,8 +774,8 @@ def analyze(ds, layers=None, obstacle=None, until=None, direction=(1.0, 0.0), di
 
     Always dissipation; in 2D also curls, laminar (before ``until``) and shock
     (along ``direction``); Kelvin-Helmholtz when ``layers`` are named or the
-    result has exactly two free groups; Von Kármán when an ``obstacle``
-    group is named.
+    result has exactly two free groups; Von Kármán and the two-way force
+    when an ``obstacle`` group is named.
     """
     verdicts = [dissipation(ds)]
     if int(ds.attrs.get("dimension", 2)) != 2:
@@ -761,6 +798,7 @@ def analyze(ds, layers=None, obstacle=None, until=None, direction=(1.0, 0.0), di
         same = obstacle not in free
         verdicts.append(von_karman(ds, obstacle, diameter=diameter, field=field if same else None,
                                    cores=cores if same else None))
+        verdicts.append(two_way_force(ds, obstacle, diameter))
     return verdicts
 
 
