@@ -328,6 +328,8 @@ def test_two_way_force_is_the_mean_drag_with_its_block_error():
         verdict = phenomena.two_way_force(ds, "cylinder")
         assert verdict.passed == expected
         assert verdict.value == pytest.approx(mean_drag, abs=4 * verdict.details["drag_stderr_N"])
+    ds["group_force_x"] = 0 * ds["group_force_x"]            # an obstacle the fluid passes through
+    assert not phenomena.two_way_force(ds, "cylinder").passed
 
 
 def test_the_fluid_pushes_back_harder_on_a_faster_obstacle(scenes):

@@ -626,7 +626,7 @@ def two_way_force(ds, obstacle, diameter=None, blocks=5):
     Drag: the mean of the obstacle's total force (``group_force_*``) along
     the relative flow of :func:`wake`, over the second half of the run, with
     its standard error from ``blocks`` block means (the force is correlated
-    in time); passes when the drag is at least 3 standard errors above zero.
+    in time); passes when the drag is positive and at least 3 standard errors.
     Also the lift (mean and rms across the flow), the mean torque and the
     drag coefficient C_d = F / (½ ρ U² D), ρ the fluid's mass per area.
     """
@@ -650,7 +650,7 @@ def two_way_force(ds, obstacle, diameter=None, blocks=5):
                "diameter_m": geometry.diameter, "drag_coefficient": coefficient}
     if "group_torque" in ds:
         details["torque_mean_N_m"] = float(ds["group_torque"].values[half, index].mean())
-    passed = bool(drag >= 3 * stderr)
+    passed = bool(drag > 0 and drag >= 3 * stderr)
     reason = (f"the fluid pushes back on {obstacle}: drag {drag:.3g} ± {stderr:.2g} N at "
               f"{geometry.speed:.3g} m/s (C_d = {coefficient:.3g})" if passed else
               f"no significant drag on {obstacle}: {drag:.3g} ± {stderr:.2g} N")
