@@ -53,14 +53,24 @@ def extent(ds):
     return lower[0], upper[0], lower[1], upper[1]
 
 
-def chronogram(runs, columns=6):
-    fig, axes = plt.subplots(len(runs), columns, figsize=(2.6 * columns, 1.7 * len(runs) + 0.4),
+def panels(runs, columns, width, height):
+    """A figure with a row of ``columns`` panels per run, and (row, name, Dataset) for the runs
+    that completed; the rows of the others say why they are empty."""
+    fig, axes = plt.subplots(len(runs), columns, figsize=(width * columns, height * len(runs) + 0.4),
                              squeeze=False, constrained_layout=True)
+    completed = []
     for row, (name, ds, status) in zip(axes, runs):
         if ds is None:
             for ax in row:
                 failed(ax, f"run did not complete: {status}")
-            continue
+        else:
+            completed.append((row, name, ds))
+    return fig, completed
+
+
+def chronogram(runs, columns=6):
+    fig, completed = panels(runs, columns, 2.6, 1.7)
+    for row, name, ds in completed:
         names = ds["group"].attrs["flag_meanings"].split()
         x0, x1, y0, y1 = extent(ds)
         for ax, t in zip(row, frames(ds, columns)):
@@ -76,13 +86,8 @@ def chronogram(runs, columns=6):
 
 
 def vorticity(runs, columns=3):
-    fig, axes = plt.subplots(len(runs), columns, figsize=(3.4 * columns, 1.9 * len(runs) + 0.4),
-                             squeeze=False, constrained_layout=True)
-    for row, (name, ds, status) in zip(axes, runs):
-        if ds is None:
-            for ax in row:
-                failed(ax, f"run did not complete: {status}")
-            continue
+    fig, completed = panels(runs, columns, 3.4, 1.9)
+    for row, name, ds in completed:
         field = velocity_field(ds, groups=phenomena.fluid_groups(ds))
         omega = field.vorticity.values
         limit = np.nanpercentile(np.abs(omega), 99) or 1.0
@@ -91,11 +96,12 @@ def vorticity(runs, columns=3):
                               extent=extent(ds), interpolation="nearest")
             solid = ds["motion"].values != 0                 # fixed and driven masses: objects
             ax.scatter(ds.x.values[solid, t], ds.y.values[solid, t], s=0.5, color="0.3")
-            for core in field_cores(field, t):
+            cores = field_cores(field, t)
+            for core in cores:
                 ax.add_patch(Circle((core.x, core.y), core.radius, fill=False, lw=0.8,
                                     color="darkred" if core.sign > 0 else "navy"))
             ax.set(xticks=[], yticks=[], title=f"{name}  t = {float(ds.time[t]):.2f} s, "
-                   f"{len(field_cores(field, t))} cores")
+                   f"{len(cores)} cores")
             ax.title.set_fontsize(7)
         fig.colorbar(image, ax=row[-1], label="vorticity (1/s)", shrink=0.8)
     return fig
