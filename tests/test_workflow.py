@@ -106,3 +106,17 @@ def test_one_small_case_end_to_end(tmp_path):
     for figure in ("chronogram", "vorticity"):
         assert (tmp_path / "results" / "figures" / "X" / f"{figure}.png").stat().st_size > 10_000
     assert (tmp_path / "results" / "benchmarks" / "X" / "both" / "seed1.tsv").exists()
+
+
+def test_a_phenomenon_passes_in_a_majority_of_seeds():
+    import importlib.util
+    spec = importlib.util.spec_from_file_location("tables", ROOT / "analysis" / "tables.py")
+    tables = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(tables)
+    found = lambda passed: {"status": "complete", "verdicts": [
+        {"phenomenon": "curls", "passed": passed, "value": 1.2, "unit": "turns", "reason": "r"}]}
+    refused = {"status": "REFUSED: unstable", "verdicts": []}
+    assert tables.outcome([found(True), found(True), found(False)], "curls")[1:] == (True, "2/3")
+    assert tables.outcome([found(True), found(False), refused], "curls")[1:] == (False, "1/3")
+    text, passed, count = tables.outcome([refused], "curls")
+    assert passed is None and count == "0/1" and text.startswith("run refused")

@@ -631,7 +631,8 @@ def two_way_force(ds, obstacle, diameter=None, blocks=5):
     drag coefficient C_d = F / (½ ρ U² D), ρ the fluid's mass per area.
     """
     if "group_force_x" not in ds:
-        raise ValueError("the result has no group forces (written by mifluid < 0.1 runs)")
+        raise ValueError("the result has no group forces (it was written before mifluid stored "
+                         "them): run the scene again")
     geometry = wake(ds, obstacle, diameter)
     index = [str(g) for g in ds["groups"].values].index(obstacle)
     force = np.stack([ds["group_force_x"].values[:, index], ds["group_force_y"].values[:, index]], 1)
