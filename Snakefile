@@ -34,7 +34,7 @@ def source_hash(*names):
     return digest.hexdigest()[:16]
 
 
-ENGINE_CODE = source_hash("kernels", "model", "scene", "schema", "simulation", "output")
+ENGINE_CODE = source_hash("kernels", "model", "paths", "scene", "schema", "simulation", "output")
 ANALYSIS_CODE = source_hash("fields", "vortices", "phenomena")
 PROFILE = config["profiles"][config["profile"]]
 RUNS = plan(config)
