@@ -303,10 +303,12 @@ def engine_kernels(dim, elastic, viscous, links, uniform):
         return bad, far
 
     @numba.njit(cache=True)
-    def run_steps(nsteps, X, S, Xn, Sn, F, X_built, half_skin, driven, driven_path, motion,
-                  t2_over_m, group, ngroups, k_e, d_e, z_v, d_v, wrap, inv_wrap, lower, upper,
-                  nbr, nnbr, link_start, link_other, link_k, link_z, link_d0, inv_T, max_move):
-        """Up to ``nsteps`` steps; driven masses follow ``driven_path[s]`` (positions at n+1).
+    def run_steps(nsteps, X, S, Xn, Sn, F, X_built, half_skin, driven, driven_path, falling,
+                  fall, motion, t2_over_m, group, ngroups, k_e, d_e, z_v, d_v, wrap, inv_wrap,
+                  lower, upper, nbr, nnbr, link_start, link_other, link_k, link_z, link_d0, inv_T,
+                  max_move):
+        """Up to ``nsteps`` steps; driven masses follow ``driven_path[s]`` (positions at n+1);
+        the masses ``falling`` get the body force m g as S += T² g (``fall[q]`` = T² g, m).
 
         Stops early when a mass has moved more than ``half_skin`` since the
         list was built (``LIST_STALE``; ``half_skin = inf`` never stops) or on
@@ -322,6 +324,22 @@ def engine_kernels(dim, elastic, viscous, links, uniform):
             bad, far = step(X, S, Xn, Sn, F, motion, t2_over_m, group, ngroups, k_e, d_e, z_v, d_v,
                             wrap, inv_wrap, lower, upper, nbr, nnbr, link_start, link_other,
                             link_k, link_z, link_d0, inv_T, max_move, X_built, half_skin)
+            for q in range(falling.size):
+                i = falling[q]
+                drift2 = 0.0
+                for a in range(dim):
+                    Sn[i, a] += fall[q, a]
+                    x = Xn[i, a] + fall[q, a]
+                    if wrap[a] != 0.0:
+                        if x < lower[a]:
+                            x += wrap[a]
+                        elif x >= upper[a]:
+                            x -= wrap[a]
+                    Xn[i, a] = x
+                    drift = minimum_image(x - X_built[i, a], wrap[a], inv_wrap[a])
+                    drift2 += drift * drift
+                if drift2 > half_skin * half_skin:
+                    far += 1
             for q in range(driven.size):
                 i = driven[q]
                 drift2 = 0.0

@@ -105,6 +105,7 @@ class System:
     pairs: PairTable
     links: Links
     paths: dict = field(default_factory=dict)   # group index -> (mass indices, path dict)
+    gravity: np.ndarray = None                  # (N, D) m/s², body-force acceleration per mass
 
     @property
     def n(self):
@@ -187,7 +188,9 @@ def build_system(scene):
         mass=np.repeat([p[3]["mass"] for p in parts], sizes).astype(float),
         motion=np.repeat([MOTION_CODES[p[3]["motion"]] for p in parts], sizes).astype(np.int8),
         positions=positions, velocities=np.concatenate([p[1] for p in parts]),
-        pairs=pair_table(scene, names), links=None, paths=paths)
+        pairs=pair_table(scene, names), links=None, paths=paths,
+        gravity=np.repeat([np.asarray(p[3]["gravity"] or [0.0] * dim, float) for p in parts],
+                          sizes, axis=0).reshape(-1, dim))
     system.links = make_links(scene, system)
     return system
 

@@ -59,7 +59,8 @@ def to_dataset(sim):
     data["kinetic_energy"] = (("time",), [f["kinetic_energy"] for f in frames], {
         "units": "J", "long_name": "kinetic energy, sum of m v^2 / 2"})
     data["potential_energy"] = (("time",), [f["potential_energy"] for f in frames], {
-        "units": "J", "long_name": "elastic energy of buffers and links"})
+        "units": "J", "long_name": "elastic energy of buffers and links plus the "
+                                   "gravitational energy (0 at the start)"})
     data["work_in"] = (("time",), [f["work_in"] for f in frames], {
         "units": "J", "long_name": "cumulative work done by driven masses on the rest"})
     momentum = np.array([f["momentum"] for f in frames])

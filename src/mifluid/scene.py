@@ -90,6 +90,8 @@ GROUP = Record({
     "velocity_noise": Quantity("velocity", "standard deviation of a Gaussian velocity added per "
                                "mass and axis", default=0.0, minimum=0.0),
     "path": Tagged(PATH.variants, PATH.doc, default=None),
+    "gravity": Vector("acceleration", "uniform acceleration g of a free group's masses (a body "
+                      "force m g, e.g. [0, -9.81 m/s^2]); not along a periodic axis", default=None),
 })
 
 _BETWEEN = Sequence(Sequence(Scalar(str), min_items=2), "pairs of group names `[a, b]` the "
@@ -254,6 +256,13 @@ def _check_meaning(scene, ctx):
             _check_gesture(group["path"], f"{here}.path.file", ctx)
         if group["velocity"] is None:
             group["velocity"] = [0.0] * scene["dimension"]
+        if group["gravity"] is not None:
+            if group["motion"] != "free":
+                ctx.problem(f"{here}.gravity", f"only a free group falls (motion is {group['motion']})")
+            for axis, (g, periodic) in enumerate(zip(group["gravity"], box["periodic"])):
+                if g != 0 and periodic:
+                    ctx.problem(f"{here}.gravity[{axis}]", "gravity along a periodic axis has no "
+                                "potential energy; make the axis open")
         place = group["place"]
         if place["type"] in ("lattice", "random"):
             for axis, (lo, hi) in enumerate(zip(place["lower"], place["upper"])):

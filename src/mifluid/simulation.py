@@ -82,6 +82,9 @@ class Simulation:
                                       [np.zeros(0, np.int64)]).astype(np.int64)
         self._driven_start = self._X[self._driven].copy()
         self._centres = [centre_of_rotation(path, self._X[idx]) for idx, path in system.paths.values()]
+        self._falling = np.flatnonzero(np.any(system.gravity != 0, axis=1)).astype(np.int64)
+        self._fall = np.ascontiguousarray(system.gravity[self._falling] * self.T * self.T)
+        self._fall_start = self._X[self._falling].copy()
         self._nbr = np.zeros((n, 8), np.int32)
         self._nnbr = np.zeros(n, np.int64)
         self._X_built = np.empty_like(self._X)
@@ -95,6 +98,7 @@ class Simulation:
             if report.problems():
                 raise UnstableScene("; ".join(report.problems()))
         self._energy_bound = None
+        self._most_supplied = 0.0
 
     # ---- construction -------------------------------------------------------------------
     @classmethod
@@ -176,7 +180,16 @@ class Simulation:
         return float(np.sum(energy))
 
     def potential_energy(self):
-        """Elastic energy of buffers and links (J)."""
+        """Elastic energy of buffers and links plus the gravitational energy (J)."""
+        return self._elastic_energy() + self._gravitational_energy()
+
+    def _gravitational_energy(self):
+        """−Σ m g · (x − x(0)) over the masses with gravity (J; 0 at the start)."""
+        falling = self._falling
+        return -float(np.sum(self.system.mass[falling, None] * self.system.gravity[falling]
+                             * (self._X[falling] - self._fall_start)))
+
+    def _elastic_energy(self):
         self._ensure_list()
         links = self.system.links
         return float(kernels.potential_energy(
@@ -240,7 +253,7 @@ class Simulation:
             half_skin = 0.5 * self.skin if self.cutoff > 0 else np.inf
             done, status, work = self._run_kernel(
                 chunk, self._X, self._S, self._Xn, self._Sn, self._F, self._X_built, half_skin,
-                self._driven, path, *self._model, self._nbr, self._nnbr, *self._links,
+                self._driven, path, self._falling, self._fall, *self._model, self._nbr, self._nnbr, *self._links,
                 1.0 / self.T, self.max_move)
             if done % 2 == 1:
                 self._X, self._Xn = self._Xn, self._X
@@ -264,27 +277,31 @@ class Simulation:
                   "(or to a non-finite position)")
         raise BlowUp(self.step_index, self.time, bad.tolist(), groups, reason)
 
-    def _check_energy(self, potential):
-        """Stop if the energy of the free masses and the interactions grew beyond twice its
-        initial value plus the work done on them by driven masses (``potential`` in J)."""
-        energy = self.kinetic_energy(free_only=True) + potential
+    def _check_energy(self, elastic, gravitational):
+        """Stop if the kinetic energy of the free masses plus the elastic energy grew beyond
+        twice its initial value plus the most energy supplied so far by driven masses and
+        gravity (J): a dissipative system never holds more."""
+        energy = self.kinetic_energy(free_only=True) + elastic
         if self._energy_bound is None:
             self._energy_bound = energy
-        allowed = 2.0 * (self._energy_bound + max(self.work_in, 0.0)) + 1e-12
+        supplied = max(self.work_in, 0.0) + max(-gravitational, 0.0)
+        self._most_supplied = max(self._most_supplied, supplied)
+        allowed = 2.0 * (self._energy_bound + self._most_supplied) + 1e-12
         if not energy <= allowed:
             speed = np.sqrt(np.sum(self.velocities ** 2, axis=1))
             worst = np.argsort(-np.nan_to_num(speed, nan=np.inf))[:10]
             raise BlowUp(self.step_index, self.time, worst.tolist(),
                          [self.system.group_names[g] for g in self.system.group[worst]],
                          f"energy {energy:.4g} J exceeds twice the initial energy plus the work "
-                         f"done by driven masses ({allowed:.4g} J); fastest masses")
+                         f"done by driven masses and gravity ({allowed:.4g} J); fastest masses")
 
     # ---- recording ----------------------------------------------------------------------
     def record(self):
         """Store the current state as an output frame (positions, velocities, energies, and
         the total interaction force and torque on each group)."""
-        potential = self.potential_energy()
-        self._check_energy(potential)
+        elastic, gravitational = self._elastic_energy(), self._gravitational_energy()
+        self._check_energy(elastic, gravitational)
+        potential = elastic + gravitational
         force, torque = group_loads(self._X, self.forces, self.system.mass, self.system.group,
                                     len(self.system.group_names), self.system.box)
         self.frames.append({
