@@ -67,7 +67,8 @@ def write_gesture(path, t, x, y, angle=None):
 
 
 @functools.lru_cache(maxsize=32)
-def _splines(path):
+def _splines(path, modified):
+    """The gesture's splines, cached per file and modification time (``modified``, ns)."""
     samples = read_gesture(path)
     t = samples["t"]
     return t[0], t[-1], {name: CubicSpline(t, samples[name], bc_type="natural")
@@ -92,7 +93,7 @@ def motion(path, t):
     elif kind == "swing":
         angle = path["amplitude"] * np.sin(2 * np.pi * path["frequency"] * t)
     else:                                   # gesture
-        start, end, splines = _splines(path["file"])
+        start, end, splines = _splines(path["file"], pathlib.Path(path["file"]).stat().st_mtime_ns)
         held = np.clip(t, start, end)
         d[:, 0] = splines["x"](held) - splines["x"](start)
         d[:, 1] = splines["y"](held) - splines["y"](start)
