@@ -158,6 +158,18 @@ def _neighbour_kernel(dim):
 
 
 @numba.njit(cache=True, inline="always")
+def into_box(x, wrap, lower, upper):
+    """Coordinate x wrapped back into [lower, upper) on a periodic axis (wrap > 0); a mass moves
+    less than one period per step, so one shift is enough."""
+    if wrap != 0.0:
+        if x < lower:
+            return x + wrap
+        if x >= upper:
+            return x - wrap
+    return x
+
+
+@numba.njit(cache=True, inline="always")
 def _neighbour_cell(c, count, periodic):
     """Cell index c on an axis of ``count`` cells: wrapped if periodic, −1 if outside."""
     if c < 0:
@@ -285,12 +297,7 @@ def engine_kernels(dim, elastic, viscous, links, uniform):
                     s = 0.0
                 else:
                     s = S[i, a]
-                x = X[i, a] + s
-                if wrap[a] != 0.0:
-                    if x < lower[a]:
-                        x += wrap[a]
-                    elif x >= upper[a]:
-                        x -= wrap[a]
+                x = into_box(X[i, a] + s, wrap[a], lower[a], upper[a])
                 Sn[i, a] = s
                 Xn[i, a] = x
                 move2 += s * s
@@ -329,12 +336,7 @@ def engine_kernels(dim, elastic, viscous, links, uniform):
                 drift2 = 0.0
                 for a in range(dim):
                     Sn[i, a] += fall[q, a]
-                    x = Xn[i, a] + fall[q, a]
-                    if wrap[a] != 0.0:
-                        if x < lower[a]:
-                            x += wrap[a]
-                        elif x >= upper[a]:
-                            x -= wrap[a]
+                    x = into_box(Xn[i, a] + fall[q, a], wrap[a], lower[a], upper[a])
                     Xn[i, a] = x
                     drift = minimum_image(x - X_built[i, a], wrap[a], inv_wrap[a])
                     drift2 += drift * drift
