@@ -14,7 +14,7 @@ def cell_list_pairs(X, box, radius):
     grid = CellGrid(box, X, radius)
     nbr = np.zeros((len(X), len(X)), np.int32)
     nnbr = np.zeros(len(X), np.int64)
-    grid.neighbours(X, radius, nbr, nnbr)
+    grid.neighbours(X, np.ones(len(X), bool), radius, nbr, nnbr)
     return {(i, int(j)) for i in range(len(X)) for j in nbr[i, :nnbr[i]] if i < j}
 
 

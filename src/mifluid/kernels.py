@@ -17,7 +17,8 @@ import math
 import numba
 import numpy as np
 
-FREE, FIXED, DRIVEN = 0, 1, 2
+# Motion codes; a DORMANT mass (a source's reserve not yet emitted, or removed) takes no part.
+FREE, FIXED, DRIVEN, DORMANT = 0, 1, 2, 3
 
 # Floating-point freedom for the force sums: reassociation (so reductions vectorise) and
 # fused multiply-adds, but NaN and infinity keep their meaning (blow-up detection needs them).
@@ -49,19 +50,22 @@ def cell_coordinate(x, lower, width, count, periodic):
 
 
 @numba.njit(cache=True)
-def bin_into_cells(X, lower, width, counts, periodic):
-    """Counting sort of the masses into cells: (cell_of, cell_start, members).
+def bin_into_cells(X, active, lower, width, counts, periodic):
+    """Counting sort of the active masses into cells: (cell_of, cell_start, members).
 
     ``members[cell_start[c]:cell_start[c + 1]]`` are the masses of cell ``c``
-    in increasing index order; cells are numbered ``(cz * ny + cy) * nx + cx``.
+    in increasing index order; cells are numbered ``(cz * ny + cy) * nx + cx``;
+    inactive masses are in no cell (``cell_of`` −1).
     """
     n, dim = X.shape
     ncell = 1
     for a in range(dim):
         ncell *= counts[a]
-    cell_of = np.empty(n, np.int64)
+    cell_of = np.full(n, -1, np.int64)
     cell_start = np.zeros(ncell + 1, np.int64)
     for i in range(n):
+        if not active[i]:
+            continue
         c = 0
         for a in range(dim - 1, -1, -1):
             c = c * counts[a] + cell_coordinate(X[i, a], lower[a], width[a], counts[a], periodic[a])
@@ -70,8 +74,10 @@ def bin_into_cells(X, lower, width, counts, periodic):
     for c in range(ncell):
         cell_start[c + 1] += cell_start[c]
     fill = cell_start[:-1].copy()
-    members = np.empty(n, np.int64)
+    members = np.empty(cell_start[ncell], np.int64)
     for i in range(n):
+        if cell_of[i] < 0:
+            continue
         members[fill[cell_of[i]]] = i
         fill[cell_of[i]] += 1
     return cell_of, cell_start, members
@@ -87,8 +93,10 @@ def _offset_range(count, periodic):
     return 0, 0
 
 
-def build_neighbour_list(X, lower, width, counts, periodic, wrap, inv_wrap, radius, nbr, nnbr):
-    """Fill ``nbr[i, :nnbr[i]]`` with every j ≠ i closer than ``radius`` (cell lists).
+def build_neighbour_list(X, active, lower, width, counts, periodic, wrap, inv_wrap, radius, nbr,
+                         nnbr):
+    """Fill ``nbr[i, :nnbr[i]]`` with every active j ≠ i closer than ``radius`` (cell lists);
+    an inactive mass has no neighbours and is nobody's.
 
     Cells are at least ``radius`` wide, so the candidates are the 3^D cells
     around a mass's own. Returns the largest count. A row is complete only if
@@ -97,17 +105,17 @@ def build_neighbour_list(X, lower, width, counts, periodic, wrap, inv_wrap, radi
     largest count reaches it.
     """
     kernel = _neighbour_kernel(X.shape[1])
-    return kernel(X, lower, width, counts, periodic, wrap, inv_wrap, radius, nbr, nnbr)
+    return kernel(X, active, lower, width, counts, periodic, wrap, inv_wrap, radius, nbr, nnbr)
 
 
 @functools.lru_cache(maxsize=None)
 def _neighbour_kernel(dim):
     @numba.njit(cache=True, parallel=True)
-    def build(X, lower, width, counts, periodic, wrap, inv_wrap, radius, nbr, nnbr):
+    def build(X, active, lower, width, counts, periodic, wrap, inv_wrap, radius, nbr, nnbr):
         n = X.shape[0]
-        cell_of, cell_start, members = bin_into_cells(X, lower, width, counts, periodic)
-        sorted_X = np.empty((n, 3))          # positions in cell order: contiguous candidates
-        for m in range(n):
+        cell_of, cell_start, members = bin_into_cells(X, active, lower, width, counts, periodic)
+        sorted_X = np.empty((members.size, 3))   # positions in cell order: contiguous candidates
+        for m in range(members.size):
             for a in range(dim):
                 sorted_X[m, a] = X[members[m], a]
         capacity = nbr.shape[1]
@@ -120,6 +128,9 @@ def _neighbour_kernel(dim):
         nz = counts[2] if dim > 2 else 1
         for i in numba.prange(n):
             c = cell_of[i]
+            if c < 0:
+                nnbr[i] = 0
+                continue
             cx, cy, cz = c % nx, (c // nx) % ny, c // (nx * ny)
             xi = X[i, 0]
             yi = X[i, 1] if dim > 1 else 0.0
@@ -233,7 +244,7 @@ def engine_kernels(dim, elastic, viscous, links, uniform):
             elastic  F += k (de0 − r) X12 / r                    if r < de0
             viscous  F −= z (X12 · (S_i − S_j)) / (T r²) X12     if r < dv0
         Link (i, j): F += (−k (r − d0) − z (X12 · (S_i − S_j)) / (T r)) X12 / r.
-        Fixed and driven masses keep X (driven ones are moved by the caller).
+        Fixed and dormant masses keep X, driven ones are moved by the caller.
         Returns the number of masses with a non-finite or too-large move, and
         the number whose new position is more than ``half_skin`` from
         ``X_built`` (the neighbour list must then be rebuilt).
@@ -293,10 +304,10 @@ def engine_kernels(dim, elastic, viscous, links, uniform):
             for a in range(dim):
                 if motion[i] == FREE:
                     s = S[i, a] + t2_over_m[i] * F[i, a]
-                elif motion[i] == FIXED:
-                    s = 0.0
-                else:
+                elif motion[i] == DRIVEN:
                     s = S[i, a]
+                else:
+                    s = 0.0
                 x = into_box(X[i, a] + s, wrap[a], lower[a], upper[a])
                 Sn[i, a] = s
                 Xn[i, a] = x
@@ -315,7 +326,7 @@ def engine_kernels(dim, elastic, viscous, links, uniform):
                   lower, upper, nbr, nnbr, link_start, link_other, link_k, link_z, link_d0, inv_T,
                   max_move):
         """Up to ``nsteps`` steps; driven masses follow ``driven_path[s]`` (positions at n+1);
-        the masses ``falling`` get the body force m g as S += T² g (``fall[q]`` = T² g, m).
+        the free masses among ``falling`` get the body force m g as S += T² g (``fall[q]`` = T² g, m).
 
         Stops early when a mass has moved more than ``half_skin`` since the
         list was built (``LIST_STALE``; ``half_skin = inf`` never stops) or on
@@ -333,6 +344,8 @@ def engine_kernels(dim, elastic, viscous, links, uniform):
                             link_k, link_z, link_d0, inv_T, max_move, X_built, half_skin)
             for q in range(falling.size):
                 i = falling[q]
+                if motion[i] != FREE:
+                    continue
                 drift2 = 0.0
                 for a in range(dim):
                     Sn[i, a] += fall[q, a]

@@ -106,6 +106,7 @@ class System:
     links: Links
     paths: dict = field(default_factory=dict)   # group index -> (mass indices, path dict)
     gravity: np.ndarray = None                  # (N, D) m/s², body-force acceleration per mass
+    active: np.ndarray = None                   # (N,) bool: False for a source's reserve
 
     @property
     def n(self):
@@ -167,7 +168,11 @@ def build_system(scene):
     offset = 0
     for g, name in enumerate(names):
         spec = scene["groups"][name]
-        pos = place_masses(spec["place"], dim, rng)
+        if spec["place"]["type"] == "reserve":     # parked where its first source emits
+            park = next(s["position"] for s in scene["sources"].values() if s["group"] == name)
+            pos = np.tile(np.asarray(park, float), (spec["place"]["count"], 1))
+        else:
+            pos = place_masses(spec["place"], dim, rng)
         vel = np.broadcast_to(np.asarray(spec["velocity"], float), pos.shape).copy()
         if spec["velocity_noise"] > 0:
             vel += rng.normal(0.0, spec["velocity_noise"], vel.shape)
@@ -190,7 +195,8 @@ def build_system(scene):
         positions=positions, velocities=np.concatenate([p[1] for p in parts]),
         pairs=pair_table(scene, names), links=None, paths=paths,
         gravity=np.repeat([np.asarray(p[3]["gravity"] or [0.0] * dim, float) for p in parts],
-                          sizes, axis=0).reshape(-1, dim))
+                          sizes, axis=0).reshape(-1, dim),
+        active=np.repeat([p[3]["place"]["type"] != "reserve" for p in parts], sizes))
     system.links = make_links(scene, system)
     return system
 
@@ -203,10 +209,10 @@ def wrap_positions(positions, box):
     return wrapped
 
 
-def group_loads(positions, forces, masses, group, ngroups, box):
+def group_loads(positions, forces, masses, group, ngroups, box, active):
     """Total force (G, D) N and torque (G, 3) N·m about the centre of mass of each group.
 
-    τ = Σ (x_i − c) × F_i over the group's masses; separations from the
+    τ = Σ (x_i − c) × F_i over the group's active masses; separations from the
     group's first mass are nearest periodic images, so a group may straddle
     a periodic edge (it must be shorter than half the period).
     """
@@ -215,7 +221,7 @@ def group_loads(positions, forces, masses, group, ngroups, box):
     np.add.at(force, group, forces)
     torque = np.zeros((ngroups, 3))
     for g in range(ngroups):
-        members = np.flatnonzero(group == g)
+        members = np.flatnonzero((group == g) & active)
         if len(members) == 0:
             continue
         relative = positions[members] - positions[members[0]]
@@ -251,7 +257,7 @@ def make_links(scene, system):
     for interaction in scene["interactions"].values():
         if interaction["type"] != "linear":
             continue
-        i, j, r = pairs_within(system.positions, system.box, interaction["within"])
+        i, j, r = pairs_within(system.positions, system.box, interaction["within"], system.active)
         names = system.group_names
         wanted = {(names.index(a), names.index(b)) for a, b in interaction["between"]}
         wanted |= {(b, a) for a, b in wanted}
@@ -269,14 +275,16 @@ def make_links(scene, system):
                  joined["z"], joined["d0"])
 
 
-def pairs_within(X, box, radius):
-    """All pairs i < j of the masses at ``X`` closer than ``radius`` (cell lists); returns i, j, r."""
-    grid = CellGrid(box, X, radius)
+def pairs_within(X, box, radius, active=None):
+    """All pairs i < j of the (active) masses at ``X`` closer than ``radius`` (cell lists);
+    returns i, j, r."""
+    active = np.ones(len(X), bool) if active is None else active
+    grid = CellGrid(box, X[active], radius)
     capacity = 16
     while True:
         nbr = np.empty((len(X), capacity), np.int32)
         nnbr = np.empty(len(X), np.int64)
-        longest = grid.neighbours(X, radius, nbr, nnbr)
+        longest = grid.neighbours(X, active, radius, nbr, nnbr)
         if longest < capacity:                 # one spare slot (see build_neighbour_list)
             break
         capacity = longest + 1
@@ -290,7 +298,8 @@ def pairs_within(X, box, radius):
 
 
 class CellGrid:
-    """Cells of at least ``radius`` per side over the box (open axes: extended to the masses)."""
+    """Cells of at least ``radius`` per side over the box (open axes: extended to the masses
+    ``X``, the active ones)."""
 
     def __init__(self, box, X, radius):
         self.box = box
@@ -305,7 +314,8 @@ class CellGrid:
         self.width = length / self.counts
         self.wrap, self.inv_wrap = box.wrap, box.inv_wrap
 
-    def neighbours(self, X, radius, nbr, nnbr):
-        """Verlet list of every mass within ``radius``; returns the longest row."""
-        return build_neighbour_list(X, self.lower, self.width, self.counts, self.box.periodic,
-                                    self.wrap, self.inv_wrap, radius, nbr, nnbr)
+    def neighbours(self, X, active, radius, nbr, nnbr):
+        """Verlet list of every active mass within ``radius`` (``active``: (N,) bool); returns
+        the longest row."""
+        return build_neighbour_list(X, active, self.lower, self.width, self.counts,
+                                    self.box.periodic, self.wrap, self.inv_wrap, radius, nbr, nnbr)

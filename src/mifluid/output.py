@@ -2,9 +2,12 @@
 
 Dimensions ``(trajectory, time)``: one trajectory per mass; positions ``x, y[, z]``
 (m) and backward-difference velocities ``vx, vy[, vz]`` (m/s); NaN where a mass
-does not exist. Time series of energies, momentum and the total interaction
+does not exist (a source's mass before it is emitted, or after it left the box),
+with ``time_created`` and ``time_removed`` per mass. Time series of energies, momentum and the total interaction
 force on each group ``group_force_x, …`` over ``(time, groups)`` (N) and the torque about
-its centre of mass ``group_torque`` (2D, N m; ``group_torque_x, …`` in 3D). The normalised scene
+its centre of mass ``group_torque`` (2D, N m; ``group_torque_x, …`` in 3D); with sources,
+the masses each has emitted ``source_emitted`` and its cumulative recoil impulse
+``source_impulse_x, …`` over ``(time, sources)`` (N s). The normalised scene
 (YAML, SI units) and the code version are attributes.
 """
 
@@ -62,7 +65,16 @@ def to_dataset(sim):
         "units": "J", "long_name": "elastic energy of buffers and links plus the "
                                    "gravitational energy (0 at the start)"})
     data["work_in"] = (("time",), [f["work_in"] for f in frames], {
-        "units": "J", "long_name": "cumulative work done by driven masses on the rest"})
+        "units": "J", "long_name": "cumulative energy put in: work done by driven masses on the "
+                                   "rest, and the kinetic energy sources bring"})
+    data["energy_out"] = (("time",), [f["energy_out"] for f in frames], {
+        "units": "J", "long_name": "cumulative kinetic energy of the masses removed at the box's "
+                                   "open sides"})
+    data["time_created"] = (("trajectory",), sim.time_created, {
+        "units": "s", "long_name": "time the mass appeared (0: from the start; NaN: never "
+                                   "emitted)"})
+    data["time_removed"] = (("trajectory",), sim.time_removed, {
+        "units": "s", "long_name": "time the mass was removed at an open side (NaN: never)"})
     momentum = np.array([f["momentum"] for f in frames])
     for a in range(dim):
         data[f"momentum_{AXES[a]}"] = (("time",), momentum[:, a], {
@@ -80,12 +92,23 @@ def to_dataset(sim):
         data[name] = (("time", "groups"), group_torque[:, :, a], {
             "units": "N m", "long_name": "total interaction torque on the group's masses about "
                                         "its centre of mass" + component})
+    if sim.sources:
+        data["source_emitted"] = (("time", "sources"), [f["source_emitted"] for f in frames], {
+            "long_name": "masses the source has emitted", "units": "1"})
+        impulse = np.array([f["source_impulse"] for f in frames])    # (time, sources, D)
+        for a in range(dim):
+            data[f"source_impulse_{AXES[a]}"] = (("time", "sources"), impulse[:, :, a], {
+                "units": "N s", "long_name": f"cumulative recoil impulse on the object the source "
+                                             f"is mounted on, {AXES[a]} component"})
     coords = {
         "groups": ("groups", np.array(names, dtype=object), {"long_name": "group name"}),
         "time": ("time", time, {"units": "s", "long_name": "simulated time", "axis": "T"}),
         "trajectory": ("trajectory", np.arange(system.n, dtype=np.int32), {
             "cf_role": "trajectory_id", "long_name": "mass index"}),
     }
+    if sim.sources:
+        coords["sources"] = ("sources", np.array([s.name for s in sim.sources], dtype=object),
+                             {"long_name": "source name"})
     scene = dict(sim.scene)
     attrs = {
         "Conventions": "CF-1.11", "featureType": "trajectory",

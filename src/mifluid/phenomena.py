@@ -690,16 +690,19 @@ def free_kinetic_energy(ds):
 def dissipation(ds):
     """Dissipation: the share of the energy put in that the run lost.
 
-    Lost energy E(0) + W(t) − E(t), E the kinetic energy of the free masses
-    plus the elastic energy, W the work of driven masses on the rest. Value:
-    lost / (E(0) + max W). Also the mean dissipated power (W) and the
-    e-folding rate of the free kinetic energy (1/s, a log-linear fit).
+    Lost energy E(0) + W(t) − E(t) − E_out(t), E the kinetic energy of the
+    free masses plus the elastic energy, W the energy put in (work of driven
+    masses on the rest, energy brought by sources), E_out the kinetic energy
+    carried out of the box by removed masses. Value: lost / (E(0) + max W).
+    Also the mean dissipated power (W) and the e-folding rate of the free
+    kinetic energy (1/s, a log-linear fit).
     """
     times = ds["time"].values
     kinetic = free_kinetic_energy(ds)
     energy = kinetic + ds["potential_energy"].values
     work = ds["work_in"].values
-    lost = energy[0] + work - energy
+    carried_out = ds["energy_out"].values if "energy_out" in ds else 0.0
+    lost = energy[0] + work - energy - carried_out
     supplied = energy[0] + max(float(work.max()), 0.0)
     fraction = float(lost[-1] / supplied) if supplied > 0 else np.nan
     positive = kinetic > 0

@@ -6,6 +6,7 @@ overrides such as ``interactions.viscous.z=2.5`` to the raw YAML first.
 """
 
 import copy
+import math
 import pathlib
 
 import yaml
@@ -56,6 +57,9 @@ PLACEMENT = Tagged({
     "random": Record({**_REGION, "count": Scalar(int, "number of masses, uniform in the region",
                                                  minimum=1)}),
     "points": Record({"positions": Sequence(Vector("length"), "one position per mass", min_items=1)}),
+    "reserve": Record({"count": Scalar(int, "number of masses that sources may emit", minimum=1)},
+                      "dormant masses that take no part until a source emits them (each at "
+                      "most once: the count must cover the whole run)"),
     "ring": Record({"center": Vector("length", "centre of the ring"),
                     "radius": _length("radius of the ring"),
                     "count": Scalar(int, "number of masses, evenly spaced (2D: a circle; "
@@ -116,6 +120,29 @@ INTERACTION = Tagged({
     }, "linear visco-elastic links (A.1), F = (−k (r − d0) − z dr/dt) u12"),
 }, "an interaction between groups")
 
+SOURCE = Record({
+    "group": Scalar(str, "the reserve group (place type reserve) whose masses it emits"),
+    "on": Scalar(str, "the group it is mounted on: it moves and, in 2D, turns with that group "
+                 "(its mass nearest to `position` and, for the turn, the one farthest from it); "
+                 "a free group receives the recoil −m v_jet per emitted mass; none: fixed in space",
+                 default=None),
+    "position": Vector("length", "where it emits at t = 0"),
+    "direction": Vector("number", "direction of the jet at t = 0 (normalised)"),
+    "speed": Quantity("velocity", "speed of the emitted masses relative to the source",
+                      minimum=0.0, exclusive=True),
+    "rate": Quantity("frequency", "masses emitted per second (mass q at start + q / rate, "
+                     "rounded up to a whole step)", minimum=0.0, exclusive=True),
+    "spread": Quantity("angle", "full opening angle of the jet: each mass's direction is "
+                       "turned by a uniform random angle within ± spread / 2 (3D: a cone)",
+                       default=0.0, minimum=0.0),
+    "width": Quantity("length", "width of the nozzle: each mass starts at a uniform random "
+                      "point of a segment (3D: a disc) of this width across the jet",
+                      default=0.0, minimum=0.0),
+    "start": Quantity("time", "first emission", default=0.0, minimum=0.0),
+    "stop": Quantity("time", "no emission after this time (default: the end of the run)",
+                     default=None, minimum=0.0),
+}, "emits masses of a reserve group as a jet")
+
 SCENE = Record({
     "name": Scalar(str, "short name (default: the file name)", default=None),
     "description": Scalar(str, "what the scene shows", default=""),
@@ -129,9 +156,13 @@ SCENE = Record({
         "lower": Vector("length", "lower corner"),
         "upper": Vector("length", "upper corner"),
         "periodic": Flags("per axis: periodic (wraps) or open (masses may leave)", default=None),
+        "outflow": Scalar(str, "a free mass that leaves the box across an open side is kept, "
+                          "or removed (its values are missing from then on)", default="keep",
+                          choices=["keep", "remove"]),
     }, "the simulation domain"),
     "groups": Named(GROUP, "the kinds of masses", min_items=1),
     "interactions": Named(INTERACTION, "the interactions (LIA)", default={}),
+    "sources": Named(SOURCE, "particle sources", default={}),
 })
 
 
@@ -281,6 +312,7 @@ def _check_meaning(scene, ctx):
     if not ctx.problems:
         _check_overlaps(scene, ctx)
         _check_periodic_box(scene, ctx)
+        _check_sources(scene, ctx)
 
 
 def _check_overlaps(scene, ctx):
@@ -295,6 +327,44 @@ def _check_overlaps(scene, ctx):
                                 f"groups {pair[0]}–{pair[1]} already have a {part} part "
                                 f"from interactions.{seen[key]}")
                 seen[key] = name
+
+
+def _check_sources(scene, ctx):
+    """Sources emit reserve groups of free masses, from existing groups, within the reserve."""
+    groups = scene["groups"]
+    reserves = {name for name, group in groups.items() if group["place"]["type"] == "reserve"}
+    emitted = dict.fromkeys(reserves, 0)
+    for name, source in scene["sources"].items():
+        here = f"sources.{name}"
+        if source["group"] not in reserves:
+            ctx.problem(f"{here}.group", f"must name a reserve group (place type reserve); "
+                        f"reserve groups: {', '.join(sorted(reserves)) or 'none'}")
+        else:
+            stop = scene["duration"] if source["stop"] is None else min(source["stop"],
+                                                                        scene["duration"])
+            if stop >= source["start"]:
+                emitted[source["group"]] += int(math.floor((stop - source["start"]) * source["rate"]
+                                                           + 1e-9)) + 1
+        if source["on"] is not None and (source["on"] not in groups or source["on"] in reserves):
+            ctx.problem(f"{here}.on", f"must name a group that is not a reserve; groups: "
+                        f"{', '.join(sorted(set(groups) - reserves))}")
+        if not any(source["direction"]):
+            ctx.problem(f"{here}.direction", "must not be the zero vector")
+    for name in sorted(reserves):
+        if groups[name]["motion"] != "free":
+            ctx.problem(f"groups.{name}.motion", "a reserve group's masses are free once emitted")
+        count = groups[name]["place"]["count"]
+        if emitted[name] == 0:
+            ctx.problem(f"groups.{name}.place", "no source emits this reserve group")
+        elif emitted[name] > count:
+            ctx.problem(f"groups.{name}.place.count", f"the sources emit {emitted[name]} masses "
+                        f"of this group during the run, the reserve holds {count}")
+    for name, interaction in scene["interactions"].items():
+        if interaction["type"] == "linear":
+            for index, pair in enumerate(interaction["between"]):
+                if set(pair) & reserves:
+                    ctx.problem(f"interactions.{name}.between[{index}]", "linear links are made "
+                                "at t = 0 and cannot join a reserve group's masses")
 
 
 def _check_gesture(path, where, ctx):

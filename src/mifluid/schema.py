@@ -246,7 +246,8 @@ def reference_markdown(node, title, intro):
         nested = []
         for key, child in record.fields.items():
             default = "required" if child.default is REQUIRED else f"`{child.default!r}`"
-            lines.append(f"| `{key}` | {child.type_text()} | {default} | {child.doc} |")
+            cells = (f"`{key}`", child.type_text(), default, child.doc)
+            lines.append("| " + " | ".join(cell.replace("|", "\\|") for cell in cells) + " |")
             nested.append((key, child))
         lines.append("")
         for key, child in nested:

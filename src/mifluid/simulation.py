@@ -15,10 +15,11 @@ import numba
 from tqdm import tqdm
 
 from . import kernels
-from .kernels import BLOW_UP, FREE, LIST_STALE, engine_kernels
+from .kernels import BLOW_UP, DORMANT, FREE, LIST_STALE, engine_kernels
 from .model import CellGrid, build_system, group_loads, pairs_within, wrap_positions
 from .paths import centre_of_rotation, motion, rigid, unmoved
 from .scene import Scene, load_scene
+from .sources import REMOVAL_EVERY, emit_due, make_sources, remove_leaving, steps_to_next_emission
 from .stability import analyse
 
 
@@ -60,8 +61,16 @@ class Simulation:
         self.T = system.time_step
         self.dim = system.dimension
         n = system.n
-        self._X = np.ascontiguousarray(system.positions, dtype=float)
+        self._X = np.array(system.positions, dtype=float, order="C")   # system keeps t = 0
         self._S = np.ascontiguousarray(system.velocities * self.T)
+        self._active = system.active.copy()
+        self._motion = np.where(self._active, system.motion, DORMANT).astype(np.int8)
+        self._S[~self._active] = 0.0
+        self.time_created = np.where(self._active, 0.0, np.nan)     # s; NaN: not (yet) emitted
+        self.time_removed = np.full(n, np.nan)                       # s; NaN: not removed
+        self.sources = make_sources(self.scene, system)
+        self._outflow = self.scene["box"]["outflow"] == "remove"
+        self.energy_out = 0.0
         self._Xn, self._Sn = np.empty_like(self._X), np.empty_like(self._S)
         self._F = np.zeros_like(self._X)
         self._forces_valid = False
@@ -74,7 +83,7 @@ class Simulation:
         thresholds = [v for v in np.concatenate([pairs.de0, pairs.dv0]) if v > 0]
         # a move of more than half the smallest threshold in one step cannot resolve a contact
         self.max_move = 0.5 * min(thresholds) if thresholds else float(np.min(system.box.length))
-        self._model = (system.motion, self._t2_over_m, system.group, pairs.ngroups, pairs.k,
+        self._model = (self._motion, self._t2_over_m, system.group, pairs.ngroups, pairs.k,
                        pairs.de0, pairs.z, pairs.dv0, system.box.wrap,
                        system.box.inv_wrap, system.box.lower, system.box.upper)
         self._links = system.links.per_mass(n)
@@ -99,6 +108,7 @@ class Simulation:
                 raise UnstableScene("; ".join(report.problems()))
         self._energy_bound = None
         self._most_supplied = 0.0
+        self._emit()        # the masses due at t = 0 are part of the initial state
 
     # ---- construction -------------------------------------------------------------------
     @classmethod
@@ -122,14 +132,21 @@ class Simulation:
         return self.step_index * self.T
 
     @property
+    def active(self):
+        """Which masses exist now, (N,) bool (False: a source's mass not yet emitted, or removed)."""
+        return self._active.copy()
+
+    @property
     def positions(self):
-        """Positions X(n), (N, D) m (periodic axes wrapped into the box)."""
-        return self._X.copy()
+        """Positions X(n), (N, D) m (periodic axes wrapped into the box; NaN where a mass does
+        not exist)."""
+        return np.where(self._active[:, None], self._X, np.nan)
 
     @property
     def velocities(self):
-        """Backward-difference velocities (X(n) − X(n−1)) / T, (N, D) m/s."""
-        return self._S / self.T
+        """Backward-difference velocities (X(n) − X(n−1)) / T, (N, D) m/s (NaN where a mass
+        does not exist)."""
+        return np.where(self._active[:, None], self._S / self.T, np.nan)
 
     @property
     def forces(self):
@@ -143,8 +160,8 @@ class Simulation:
         return self._F.copy()
 
     def set_positions(self, positions):
-        """Move the masses to ``positions`` (N, D) m, keeping their velocities."""
-        self._X[:] = self._checked(positions, "positions")
+        """Move the existing masses to ``positions`` (N, D) m, keeping their velocities."""
+        self._X[self._active] = self._checked(positions, "positions")[self._active]
         self._X[:] = wrap_positions(self._X, self.system.box)
         self._restart_paths()
         self._list_valid = False
@@ -153,7 +170,7 @@ class Simulation:
     def set_velocities(self, velocities):
         """Set the velocities (N, D) m/s of the free masses (others keep theirs)."""
         v = self._checked(velocities, "velocities")
-        free = self.system.motion == FREE
+        free = self._motion == FREE
         self._S[free] = v[free] * self.T
         self._forces_valid = False
 
@@ -161,22 +178,22 @@ class Simulation:
         array = np.asarray(array, dtype=float)
         if array.shape != self._X.shape:
             raise ValueError(f"{what} must have shape {self._X.shape}, got {array.shape}")
-        if not np.all(np.isfinite(array)):
-            raise ValueError(f"{what} must be finite")
+        if not np.all(np.isfinite(array[self._active])):
+            raise ValueError(f"{what} must be finite for every existing mass")
         return array
 
     # ---- analysis -----------------------------------------------------------------------
     def stability(self):
         """The stability report (:class:`mifluid.stability.StabilityReport`) of the current state."""
-        contacts = pairs_within(self._X, self.system.box, self.cutoff) if self.cutoff > 0 else (
+        contacts = pairs_within(self._X, self.system.box, self.cutoff, self._active) if self.cutoff > 0 else (
             np.zeros(0, int), np.zeros(0, int), np.zeros(0))
         return analyse(self.system, self._X, contacts)
 
     def kinetic_energy(self, free_only=False):
         """Σ ½ m v² over all masses, or the free ones only (J); v the backward difference."""
-        energy = 0.5 * self.system.mass[:, None] * self.velocities ** 2
+        energy = 0.5 * self.system.mass[:, None] * (self._S / self.T) ** 2
         if free_only:
-            energy = energy[self.system.motion == FREE]
+            energy = energy[self._motion == FREE]
         return float(np.sum(energy))
 
     def potential_energy(self):
@@ -198,17 +215,17 @@ class Simulation:
             self._nnbr, links.i, links.j, links.k, links.d0))
 
     def momentum(self):
-        """Σ m v (kg·m/s), length D."""
-        return np.sum(self.system.mass[:, None] * self.velocities, axis=0)
+        """Σ m v (kg·m/s) over the existing masses, length D."""
+        return np.sum(self.system.mass[:, None] * self._S, axis=0) / self.T
 
     # ---- stepping -----------------------------------------------------------------------
     def _ensure_list(self):
         if self._list_valid or self.cutoff == 0:
             return
         radius = self.cutoff + self.skin
-        grid = CellGrid(self.system.box, self._X, radius)
+        grid = CellGrid(self.system.box, self._X[self._active], radius)
         while True:
-            longest = grid.neighbours(self._X, radius, self._nbr, self._nnbr)
+            longest = grid.neighbours(self._X, self._active, radius, self._nbr, self._nnbr)
             if longest < self._nbr.shape[1]:      # one spare slot (see build_neighbour_list)
                 break
             self._nbr = np.zeros((self.n, int(longest * 1.2) + 4), np.int32)
@@ -246,8 +263,13 @@ class Simulation:
         """Advance ``nsteps`` time steps. Raises :class:`BlowUp` if the scheme blows up."""
         remaining = int(nsteps)
         while remaining > 0:
-            self._ensure_list()
             chunk = min(remaining, MAX_CHUNK)
+            if self.sources:
+                to_next = steps_to_next_emission(self.sources, self.step_index, self.T)
+                chunk = min(chunk, to_next or chunk)
+            if self._outflow:
+                chunk = min(chunk, REMOVAL_EVERY - self.step_index % REMOVAL_EVERY)
+            self._ensure_list()
             path = _wrap_path(self._path_positions(self.step_index + 1 + np.arange(chunk)),
                               self.system.box)
             half_skin = 0.5 * self.skin if self.cutoff > 0 else np.inf
@@ -266,11 +288,36 @@ class Simulation:
                 self._list_valid = False
             elif status == BLOW_UP:
                 self._raise_blow_up()
+            if self.sources:
+                self.work_in += self._emit()
+            if self._outflow and self.step_index % REMOVAL_EVERY == 0:
+                self._remove_leaving()
+
+    def _emit(self):
+        """Emit the sources' masses due now; returns the energy they bring (J)."""
+        before = sum(source.emitted for source in self.sources)
+        energy = emit_due(self.sources, self.step_index, self._X, self._S, self._motion,
+                          self._active, self.system.mass, self.system.box, self.T,
+                          self.time_created)
+        if sum(source.emitted for source in self.sources) > before:
+            self._list_valid = False
+            self._forces_valid = False
+        return energy
+
+    def _remove_leaving(self):
+        """Remove the free masses that left the box across an open side."""
+        leaving, energy = remove_leaving(self._X, self._S, self._motion, self._active,
+                                         self.system.mass, self.system.box, self.T)
+        if len(leaving):
+            self.time_removed[leaving] = self.time
+            self.energy_out += energy
+            self._list_valid = False
+            self._forces_valid = False
 
     def _raise_blow_up(self):
         self.forces  # recompute the failing step into the scratch buffers
         moves = np.sqrt(np.sum(self._Sn ** 2, axis=1))
-        bad = np.flatnonzero(~(moves < self.max_move))
+        bad = np.flatnonzero(~(moves < self.max_move) & self._active)
         bad = bad[np.argsort(-np.nan_to_num(moves[bad], nan=np.inf))]
         groups = [self.system.group_names[g] for g in self.system.group[bad]]
         reason = (f"{len(bad)} mass(es) would move more than {self.max_move:.3g} m in one step "
@@ -279,8 +326,8 @@ class Simulation:
 
     def _check_energy(self, elastic, gravitational):
         """Stop if the kinetic energy of the free masses plus the elastic energy grew beyond
-        twice its initial value plus the most energy supplied so far by driven masses and
-        gravity (J): a dissipative system never holds more."""
+        twice its initial value plus the most energy supplied so far by driven masses, sources
+        and gravity (J): a dissipative system never holds more."""
         energy = self.kinetic_energy(free_only=True) + elastic
         if self._energy_bound is None:
             self._energy_bound = energy
@@ -288,7 +335,7 @@ class Simulation:
         self._most_supplied = max(self._most_supplied, supplied)
         allowed = 2.0 * (self._energy_bound + self._most_supplied) + 1e-12
         if not energy <= allowed:
-            speed = np.sqrt(np.sum(self.velocities ** 2, axis=1))
+            speed = np.sqrt(np.sum(self._S ** 2, axis=1)) / self.T
             worst = np.argsort(-np.nan_to_num(speed, nan=np.inf))[:10]
             raise BlowUp(self.step_index, self.time, worst.tolist(),
                          [self.system.group_names[g] for g in self.system.group[worst]],
@@ -303,12 +350,14 @@ class Simulation:
         self._check_energy(elastic, gravitational)
         potential = elastic + gravitational
         force, torque = group_loads(self._X, self.forces, self.system.mass, self.system.group,
-                                    len(self.system.group_names), self.system.box)
+                                    len(self.system.group_names), self.system.box, self._active)
         self.frames.append({
             "time": self.time, "positions": self.positions, "velocities": self.velocities,
             "kinetic_energy": self.kinetic_energy(), "potential_energy": potential,
-            "momentum": self.momentum(), "work_in": self.work_in, "group_force": force,
-            "group_torque": torque})
+            "momentum": self.momentum(), "work_in": self.work_in, "energy_out": self.energy_out,
+            "group_force": force, "group_torque": torque,
+            "source_emitted": [source.emitted for source in self.sources],
+            "source_impulse": [source.impulse.copy() for source in self.sources]})
 
     def run(self, duration=None, output_interval=None, progress=None):
         """Simulate ``duration`` s (default: the scene's), recording every ``output_interval``.

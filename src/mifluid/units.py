@@ -18,6 +18,7 @@ UNITS = {
     "damping": {"N*s/m": 1.0, "N.s/m": 1.0, "N s/m": 1.0, "Ns/m": 1.0, "kg/s": 1.0},
     "frequency": {"Hz": 1.0, "1/s": 1.0},
     "angle": {"rad": 1.0, "deg": 3.141592653589793 / 180.0},
+    "number": {"1": 1.0},
 }
 
 SI_UNIT = {dim: next(iter(units)) for dim, units in UNITS.items()}
