@@ -5,7 +5,7 @@ import copy
 import numpy as np
 import pytest
 
-from mifluid.phenomena import dissipation
+from mifluid.phenomena import dissipation, feedback, momentum_balance
 from mifluid.scene import SceneError, load_scene
 from mifluid.simulation import Simulation
 
@@ -166,3 +166,46 @@ def test_reserve_without_source_is_refused():
     base["groups"]["spare"] = {"mass": 0.01, "place": {"type": "reserve", "count": 3}}
     with pytest.raises(SceneError, match="no source emits this reserve group"):
         load_scene(base)
+
+
+def test_momentum_balance_with_fluid_walls_gravity_and_outflow():
+    """Every way momentum reaches the free masses is booked: the residual is round-off."""
+    base = copy.deepcopy(ROCKET)
+    base["box"].update(lower=[-0.6, -0.6], upper=[0.6, 0.6], outflow="remove")
+    base["groups"]["medium"] = {"mass": 0.02, "velocity_noise": 0.05, "place": {
+        "type": "random", "lower": [-0.5, -0.5], "upper": [0.5, 0.5], "count": 150}}
+    base["groups"]["wall"] = {"mass": 1.0, "motion": "fixed", "place": {
+        "type": "lattice", "lower": [-0.6, -0.6], "upper": [0.6, -0.6], "spacing": 0.03}}
+    base["groups"]["rocket"]["gravity"] = [0.0, -1.0]
+    base["interactions"]["contact"] = {
+        "type": "visco_elastic_buffer", "k": 2.0, "de0": 0.06, "z": 0.1, "dv0": 0.06,
+        "between": [["medium", "medium"], ["medium", "exhaust"], ["medium", "rocket"],
+                    ["exhaust", "rocket"], ["medium", "wall"], ["exhaust", "wall"],
+                    ["rocket", "wall"]]}
+    ds = Simulation(scene(["duration=0.55"], base)).run()
+    verdict = momentum_balance(ds)
+    assert verdict.passed and verdict.value < 1e-9
+    exchanged = {name: verdict.details[f"exchange_{name}_N_s"]
+                 for name in ("held", "gravity", "sources", "outflow")}
+    assert all(value > 0 for value in exchanged.values()), exchanged
+    # the check can fail: without the recoil the jet's momentum is unaccounted for
+    broken = ds.copy(deep=True)
+    broken["momentum_exchange_x"].values[:, 2] += ds.source_impulse_x.values[:, 0]
+    assert not momentum_balance(broken).passed
+
+
+def test_feedback_of_a_free_object():
+    """A free rocket pushed by its exhaust through a medium departs from its path in vacuum;
+    the same run against itself shows no feedback."""
+    base = copy.deepcopy(ROCKET)
+    base["groups"]["medium"] = {"mass": 0.05, "place": {
+        "type": "lattice", "lower": [0.1, -0.3], "upper": [0.7, 0.3], "spacing": 0.04}}
+    base["interactions"]["contact"] = {"type": "visco_elastic_buffer", "k": 2.0, "de0": 0.06,
+                                       "z": 0.5, "dv0": 0.06, "between": [["medium", "rocket"]]}
+    longer = ["duration=1.0", "groups.exhaust.place.count=101"]
+    coupled = Simulation(scene(longer, base)).run()
+    vacuum = Simulation(scene(longer + ["interactions.contact=null"], base)).run()
+    verdict = feedback(coupled, vacuum, "rocket")
+    assert verdict.passed and verdict.details["centre_final_m"][0] < \
+        verdict.details["reference_centre_final_m"][0]
+    assert not feedback(coupled, coupled, "rocket").passed

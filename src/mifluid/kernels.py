@@ -322,11 +322,15 @@ def engine_kernels(dim, elastic, viscous, links, uniform):
 
     @numba.njit(cache=True)
     def run_steps(nsteps, X, S, Xn, Sn, F, X_built, half_skin, driven, driven_path, falling,
-                  fall, motion, t2_over_m, group, ngroups, k_e, d_e, z_v, d_v, wrap, inv_wrap,
-                  lower, upper, nbr, nnbr, link_start, link_other, link_k, link_z, link_d0, inv_T,
-                  max_move):
+                  fall, held, exchange, motion, t2_over_m, group, ngroups, k_e, d_e, z_v, d_v,
+                  wrap, inv_wrap, lower, upper, nbr, nnbr, link_start, link_other, link_k, link_z,
+                  link_d0, inv_T, max_move):
         """Up to ``nsteps`` steps; driven masses follow ``driven_path[s]`` (positions at n+1);
         the free masses among ``falling`` get the body force m g as S += T² g (``fall[q]`` = T² g, m).
+
+        Momentum given to the free masses is added to ``exchange`` (N s): row 0
+        by the ``held`` (fixed and driven) masses, −T Σ F_held (pair forces are
+        opposite), row 1 by gravity, T m g.
 
         Stops early when a mass has moved more than ``half_skin`` since the
         list was built (``LIST_STALE``; ``half_skin = inf`` never stops) or on
@@ -342,12 +346,16 @@ def engine_kernels(dim, elastic, viscous, links, uniform):
             bad, far = step(X, S, Xn, Sn, F, motion, t2_over_m, group, ngroups, k_e, d_e, z_v, d_v,
                             wrap, inv_wrap, lower, upper, nbr, nnbr, link_start, link_other,
                             link_k, link_z, link_d0, inv_T, max_move, X_built, half_skin)
+            for q in held:
+                for a in range(dim):
+                    exchange[0, a] -= F[q, a] / inv_T
             for q in range(falling.size):
                 i = falling[q]
                 if motion[i] != FREE:
                     continue
                 drift2 = 0.0
                 for a in range(dim):
+                    exchange[1, a] += fall[q, a] / (inv_T * t2_over_m[i])   # m g T
                     Sn[i, a] += fall[q, a]
                     x = into_box(Xn[i, a] + fall[q, a], wrap[a], lower[a], upper[a])
                     Xn[i, a] = x

@@ -21,6 +21,7 @@ import xarray as xr
 import yaml
 
 from . import __version__
+from .simulation import EXCHANGES
 
 AXES = "xyz"
 
@@ -79,6 +80,14 @@ def to_dataset(sim):
     for a in range(dim):
         data[f"momentum_{AXES[a]}"] = (("time",), momentum[:, a], {
             "units": "kg m s-1", "long_name": f"total momentum, {AXES[a]} component"})
+    free_momentum = np.array([f["free_momentum"] for f in frames])
+    exchange = np.array([f["exchange"] for f in frames])             # (time, exchanges, D)
+    for a in range(dim):
+        data[f"free_momentum_{AXES[a]}"] = (("time",), free_momentum[:, a], {
+            "units": "kg m s-1", "long_name": f"momentum of the free masses, {AXES[a]} component"})
+        data[f"momentum_exchange_{AXES[a]}"] = (("time", "exchange"), exchange[:, :, a], {
+            "units": "N s", "long_name": f"cumulative momentum given to the free masses, "
+                                        f"{AXES[a]} component"})
     group_force = np.array([f["group_force"] for f in frames])     # (time, groups, D)
     for a in range(dim):
         data[f"group_force_{AXES[a]}"] = (("time", "groups"), group_force[:, :, a], {
@@ -102,6 +111,10 @@ def to_dataset(sim):
                                              f"is mounted on, {AXES[a]} component"})
     coords = {
         "groups": ("groups", np.array(names, dtype=object), {"long_name": "group name"}),
+        "exchange": ("exchange", np.array(EXCHANGES, dtype=object), {
+            "long_name": "where momentum comes from: held (fixed and driven) masses, gravity, "
+                         "sources (emitted masses less the recoil on free objects), outflow "
+                         "(masses removed)"}),
         "time": ("time", time, {"units": "s", "long_name": "simulated time", "axis": "T"}),
         "trajectory": ("trajectory", np.arange(system.n, dtype=np.int32), {
             "cf_role": "trajectory_id", "long_name": "mass index"}),

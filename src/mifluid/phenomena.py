@@ -38,6 +38,12 @@ Thresholds, stated once with their reasons (none is tuned per case):
   wake is still forming and its start-up transient dominates the spectrum.
 - ``FRONT_SIGMAS = 5``: a density front is a slab 5 standard deviations
   (Poisson or measured, whichever is larger) above the initial median.
+- ``MOMENTUM_TOLERANCE = 1e-6``: the free masses' momentum balances what was
+  given to them when the residual is below a millionth of the momentum
+  exchanged (round-off over 10^5 steps is about 10^−10 of it).
+- ``FEEDBACK_SHARE = 0.1``: an object's motion changed with the fluid when
+  its centre moved at least a tenth of its own size away from where it went
+  in the reference fluid (a change a figure shows).
 - ``DISSIPATION_FRACTION = 0.05``: dissipation is present when at least 5 %
   of the energy put in (initial plus work of driven masses) is lost. A run
   without viscosity loses less than 1 % (measured in tests/test_phenomena.py).
@@ -67,6 +73,8 @@ WAKE_HALF_WIDTH = 2.0
 WAKE_FORMATION = 5.0
 FRONT_SIGMAS = 5.0
 DISSIPATION_FRACTION = 0.05
+MOMENTUM_TOLERANCE = 1e-6
+FEEDBACK_SHARE = 0.1
 # Michalke (1964), tanh layer: most unstable k δω and its temporal growth rate ω_i δω / ΔU
 KH_WAVENUMBER, KH_GROWTH = 0.889, 0.190
 
@@ -719,6 +727,74 @@ def dissipation(ds):
     return Verdict("dissipation", passed, fraction, "1", reason, details)
 
 
+def momentum_balance(ds):
+    """Momentum balance of the free masses: P(t) − P(0) = Σ_e J_e(t).
+
+    J_e the cumulative momentum each exchange gave them (the held masses'
+    forces, gravity, the sources' emitted masses less their recoil on free
+    objects, the masses removed at open sides). Value: the largest residual
+    over the run relative to the largest momentum exchanged (|ΔP| + Σ |J_e|);
+    details give each source's recoil impulse and the jet's momentum.
+    """
+    axes = [a for a in "xyz" if f"free_momentum_{a}" in ds]
+    P = np.stack([ds[f"free_momentum_{a}"].values for a in axes], axis=-1)
+    J = np.stack([ds[f"momentum_exchange_{a}"].values for a in axes], axis=-1)  # (t, e, D)
+    residual = np.linalg.norm(P - P[0] - J.sum(axis=1), axis=-1)
+    scale = np.linalg.norm(P - P[0], axis=-1) + np.linalg.norm(J, axis=-1).sum(axis=-1)
+    value = float(residual.max() / scale.max()) if scale.max() > 0 else 0.0
+    details = {f"exchange_{name}_N_s": np.linalg.norm(J[-1, e]).item()
+               for e, name in enumerate(ds["exchange"].values)}
+    if "sources" in ds.coords:
+        for k, name in enumerate(ds["sources"].values):
+            details[f"recoil_{name}_N_s"] = [float(ds[f"source_impulse_{a}"][-1, k]) for a in axes]
+            details[f"emitted_{name}"] = int(ds["source_emitted"][-1, k])
+    passed = bool(value <= MOMENTUM_TOLERANCE)
+    reason = (f"momentum of the free masses {'balances' if passed else 'does not balance'} what "
+              f"was given to them: residual {value:.2g} of the {scale.max():.3g} N s exchanged")
+    return Verdict("momentum_balance", passed, value, "1", reason, details)
+
+
+def feedback(ds, reference, group):
+    """Feedback: the object ``group`` moves differently in this fluid than in ``reference``
+    (the same scene in another fluid, e.g. without the object-fluid contact).
+
+    Value: the largest distance between the group's centre of mass in the two
+    runs (m), at the common output times; passes when it reaches
+    ``FEEDBACK_SHARE`` of the object's size (its largest extent at t = 0, or
+    the distance it travels in the reference if it is a single mass).
+    """
+    here, there = _centre_track(ds, group), _centre_track(reference, group)
+    times = np.intersect1d(np.round(ds["time"].values, 9), np.round(reference["time"].values, 9))
+    if len(times) < 2:
+        raise ValueError("the run and its reference share fewer than two output times")
+    pick = lambda d, track: track[np.searchsorted(np.round(d["time"].values, 9), times)]
+    a, b = pick(ds, here), pick(reference, there)
+    gap = np.linalg.norm(a - b, axis=1)
+    chosen = group_mask(ds, [group])
+    start = np.stack([ds[axis].values[chosen, 0] for axis in "xy"], axis=1)
+    size = float(np.max(np.ptp(start, axis=0)))
+    if size == 0:
+        size = float(np.max(np.linalg.norm(b - b[0], axis=1)))
+    worst = int(np.argmax(gap))
+    passed = bool(gap[worst] >= FEEDBACK_SHARE * size)
+    reason = (f"{group}'s path {'departs' if passed else 'stays within'} {gap[worst]:.3g} m "
+              f"(at t = {times[worst]:.3g} s) from its path in the reference fluid "
+              f"({'at least' if passed else 'less than'} {FEEDBACK_SHARE:g} × its size {size:.3g} m)")
+    details = {"size_m": size, "time_of_largest_gap_s": float(times[worst]),
+               "final_gap_m": float(gap[-1]),
+               "centre_final_m": a[-1].tolist(), "reference_centre_final_m": b[-1].tolist()}
+    return Verdict("feedback", passed, float(gap[worst]), "m", reason, details)
+
+
+def _centre_track(ds, group):
+    """Centre of mass (time, 2) of a group's existing masses (m)."""
+    chosen = group_mask(ds, [group])
+    mass = ds["mass"].values[chosen, None]
+    xy = np.stack([ds[axis].values[chosen] for axis in "xy"], axis=-1)     # (n, t, 2)
+    weight = np.where(np.isfinite(xy[..., 0]), mass, 0.0)
+    return np.nansum(xy * weight[..., None], axis=0) / weight.sum(axis=0)[:, None]
+
+
 def shock(ds, direction=(1.0, 0.0), groups=None, smoothing=None):
     """Shock: a density front that travels along ``direction``, and its speed.
 
@@ -776,12 +852,14 @@ def shock(ds, direction=(1.0, 0.0), groups=None, smoothing=None):
 def analyze(ds, layers=None, obstacle=None, until=None, direction=(1.0, 0.0), diameter=None):
     """Every criterion that applies to a result: a list of :class:`Verdict`.
 
-    Always dissipation; in 2D also curls, laminar (before ``until``) and shock
+    Always dissipation, and the momentum balance when the scene has sources; in 2D also curls, laminar (before ``until``) and shock
     (along ``direction``); Kelvin-Helmholtz when ``layers`` are named or the
     result has exactly two free groups; Von Kármán and the two-way force
     when an ``obstacle`` group is named.
     """
     verdicts = [dissipation(ds)]
+    if "sources" in ds.coords:
+        verdicts.append(momentum_balance(ds))
     if int(ds.attrs.get("dimension", 2)) != 2:
         return verdicts
     free = fluid_groups(ds)

@@ -28,6 +28,8 @@ from .stability import analyse
 SKIN_FRACTION = 0.15
 # Steps handed to the compiled loop at once (bounds the driven-path buffer).
 MAX_CHUNK = 4096
+# Where the free masses' momentum comes from (Simulation.exchange rows, in this order).
+EXCHANGES = ("held", "gravity", "sources", "outflow")
 
 
 class UnstableScene(ValueError):
@@ -94,6 +96,9 @@ class Simulation:
         self._falling = np.flatnonzero(np.any(system.gravity != 0, axis=1)).astype(np.int64)
         self._fall = np.ascontiguousarray(system.gravity[self._falling] * self.T * self.T)
         self._fall_start = self._X[self._falling].copy()
+        self._held = np.flatnonzero(system.motion != FREE).astype(np.int64)
+        # momentum (N s) given to the free masses by: held masses, gravity, sources, outflow
+        self.exchange = np.zeros((len(EXCHANGES), self.dim))
         self._nbr = np.zeros((n, 8), np.int32)
         self._nnbr = np.zeros(n, np.int64)
         self._X_built = np.empty_like(self._X)
@@ -214,9 +219,10 @@ class Simulation:
             self.system.pairs.de0, self.system.box.wrap, self.system.box.inv_wrap, self._nbr,
             self._nnbr, links.i, links.j, links.k, links.d0))
 
-    def momentum(self):
-        """Σ m v (kg·m/s) over the existing masses, length D."""
-        return np.sum(self.system.mass[:, None] * self._S, axis=0) / self.T
+    def momentum(self, free_only=False):
+        """Σ m v (kg·m/s) over the existing masses, or the free ones only, length D."""
+        chosen = self._motion == FREE if free_only else slice(None)
+        return np.sum(self.system.mass[chosen, None] * self._S[chosen], axis=0) / self.T
 
     # ---- stepping -----------------------------------------------------------------------
     def _ensure_list(self):
@@ -275,7 +281,8 @@ class Simulation:
             half_skin = 0.5 * self.skin if self.cutoff > 0 else np.inf
             done, status, work = self._run_kernel(
                 chunk, self._X, self._S, self._Xn, self._Sn, self._F, self._X_built, half_skin,
-                self._driven, path, self._falling, self._fall, *self._model, self._nbr, self._nnbr, *self._links,
+                self._driven, path, self._falling, self._fall, self._held, self.exchange,
+                *self._model, self._nbr, self._nnbr, *self._links,
                 1.0 / self.T, self.max_move)
             if done % 2 == 1:
                 self._X, self._Xn = self._Xn, self._X
@@ -298,7 +305,7 @@ class Simulation:
         before = sum(source.emitted for source in self.sources)
         energy = emit_due(self.sources, self.step_index, self._X, self._S, self._motion,
                           self._active, self.system.mass, self.system.box, self.T,
-                          self.time_created)
+                          self.time_created, self.exchange[2])
         if sum(source.emitted for source in self.sources) > before:
             self._list_valid = False
             self._forces_valid = False
@@ -307,7 +314,8 @@ class Simulation:
     def _remove_leaving(self):
         """Remove the free masses that left the box across an open side."""
         leaving, energy = remove_leaving(self._X, self._S, self._motion, self._active,
-                                         self.system.mass, self.system.box, self.T)
+                                         self.system.mass, self.system.box, self.T,
+                                         self.exchange[3])
         if len(leaving):
             self.time_removed[leaving] = self.time
             self.energy_out += energy
@@ -354,7 +362,8 @@ class Simulation:
         self.frames.append({
             "time": self.time, "positions": self.positions, "velocities": self.velocities,
             "kinetic_energy": self.kinetic_energy(), "potential_energy": potential,
-            "momentum": self.momentum(), "work_in": self.work_in, "energy_out": self.energy_out,
+            "momentum": self.momentum(), "free_momentum": self.momentum(free_only=True),
+            "exchange": self.exchange.copy(), "work_in": self.work_in, "energy_out": self.energy_out,
             "group_force": force, "group_torque": torque,
             "source_emitted": [source.emitted for source in self.sources],
             "source_impulse": [source.impulse.copy() for source in self.sources]})

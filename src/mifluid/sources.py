@@ -101,9 +101,10 @@ def steps_to_next_emission(sources, step, T):
     return max(min(due) - step, 1) if due else None
 
 
-def emit_due(sources, step, X, S, motion, active, mass, box, T, created):
+def emit_due(sources, step, X, S, motion, active, mass, box, T, created, momentum):
     """Emit every mass due at or before ``step`` (state arrays and ``created``, the time each
-    mass appeared, changed in place).
+    mass appeared, changed in place). ``momentum`` (D,) gains the momentum the free masses
+    gain: m (v_a + v_jet), less the recoil −m v_jet where the object is free.
 
     Returns the energy put in (J): the emitted masses' kinetic energy plus the
     change of the objects' kinetic energy by the recoil.
@@ -111,13 +112,13 @@ def emit_due(sources, step, X, S, motion, active, mass, box, T, created):
     energy = 0.0
     for source in sources:
         while (due := source.due_step(T)) is not None and due <= step:
-            i, put_in = _emit_one(source, X, S, motion, active, mass, box, T)
+            i, put_in = _emit_one(source, X, S, motion, active, mass, box, T, momentum)
             created[i] = step * T
             energy += put_in
     return energy
 
 
-def _emit_one(source, X, S, motion, active, mass, box, T):
+def _emit_one(source, X, S, motion, active, mass, box, T, momentum):
     """Emit the next mass of the pool; returns its index and the energy put in (J)."""
     dim = X.shape[1]
     i = source.pool.pop(0)
@@ -132,8 +133,10 @@ def _emit_one(source, X, S, motion, active, mass, box, T):
     motion[i], active[i] = FREE, True
     energy = 0.5 * mass[i] * float(np.sum((carried + jet) ** 2))
     source.impulse -= mass[i] * jet
+    momentum += mass[i] * (carried + jet)
     members = source.recoil_members
     if len(members):
+        momentum -= mass[i] * jet
         kick = -mass[i] * jet / mass[members].sum()
         before = 0.5 * np.sum(mass[members, None] * (S[members] / T) ** 2)
         S[members] += kick * T
@@ -142,13 +145,14 @@ def _emit_one(source, X, S, motion, active, mass, box, T):
     return i, float(energy)
 
 
-def remove_leaving(X, S, motion, active, mass, box, T):
+def remove_leaving(X, S, motion, active, mass, box, T, momentum):
     """Make the free masses beyond an open side of the box dormant; returns their indices and
-    kinetic energy (J)."""
+    kinetic energy (J), and takes their momentum off ``momentum`` (D,)."""
     open_axes = ~box.periodic
     outside = np.any(((X < box.lower) | (X > box.upper))[:, open_axes], axis=1)
     leaving = np.flatnonzero(outside & active & (motion == FREE))
     energy = 0.5 * float(np.sum(mass[leaving, None] * (S[leaving] / T) ** 2))
+    momentum -= np.sum(mass[leaving, None] * S[leaving], axis=0) / T
     motion[leaving], active[leaving] = DORMANT, False
     S[leaving] = 0.0
     return leaving, energy
