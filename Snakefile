@@ -34,7 +34,8 @@ def source_hash(*names):
     return digest.hexdigest()[:16]
 
 
-ENGINE_CODE = source_hash("kernels", "model", "paths", "scene", "schema", "simulation", "output")
+ENGINE_CODE = source_hash("kernels", "model", "paths", "scene", "schema", "simulation", "sources",
+                          "output", "units")
 ANALYSIS_CODE = source_hash("fields", "vortices", "phenomena")
 PROFILE = config["profiles"][config["profile"]]
 RUNS = plan(config)
@@ -71,3 +72,10 @@ rule all:
         expand("results/figures/{experiment}/spectra.png",
                experiment=[e for e, spec in config["experiments"].items()
                            if "obstacle" in spec.get("analysis", {})]),
+        expand("results/figures/{experiment}/animation.gif",
+               experiment=[e for e, spec in config["experiments"].items() if spec.get("animation")]),
+        expand("results/figures/{experiment}/objects.png",
+               experiment=[e for e, spec in config["experiments"].items() if "object" in spec]),
+        expand("results/figures/{experiment}/drag.png",
+               experiment=[e for e, spec in config["experiments"].items()
+                           if "object" in spec and "obstacle" in spec.get("analysis", {})]),

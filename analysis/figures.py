@@ -5,9 +5,15 @@
                           and the fixed or driven masses (grey)
   spectra OUT RUN... --obstacle G   spectrum of the wake probe and of the lift once the wake has
                                     formed (t >= 5 D / U), shedding frequency
+  animation OUT.gif RUN...          the particles of every variant side by side, one frame per
+                                    output time (at most 150, evenly spaced), 15 frames per second
+  objects OUT RUN... --object G     the object's path (centre of mass) and the force of the rest on
+                                    it against time; with sources, their recoil impulse
+  drag OUT CRITERIA...              drag and lift on the obstacle against its speed (E5)
 """
 
 import argparse
+import json
 import pathlib
 import sys
 
@@ -17,6 +23,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt               # noqa: E402
 import numpy as np                             # noqa: E402
 import xarray as xr                            # noqa: E402
+from matplotlib.animation import FuncAnimation, PillowWriter   # noqa: E402
 from matplotlib.patches import Circle          # noqa: E402
 
 from mifluid import phenomena                  # noqa: E402
@@ -68,20 +75,111 @@ def panels(runs, columns, width, height):
     return fig, completed
 
 
+def particles(ax, ds, t, name):
+    """The particles of frame ``t`` coloured by group; returns the scatter artists."""
+    names = ds["group"].attrs["flag_meanings"].split()
+    x0, x1, y0, y1 = extent(ds)
+    artists = []
+    for g, group in enumerate(names):
+        chosen = ds["group"].values == g
+        artists.append(ax.scatter(ds.x.values[chosen, t], ds.y.values[chosen, t], s=0.4,
+                                  color=f"C{g}", label=group, rasterized=True))
+    ax.set(xlim=(x0, x1), ylim=(y0, y1), aspect="equal", xticks=[], yticks=[],
+           title=f"{name}  t = {float(ds.time[t]):.2f} s")
+    ax.title.set_fontsize(7)
+    return artists
+
+
 def chronogram(runs, columns=6):
     fig, completed = panels(runs, columns, 2.6, 1.7)
     for row, name, ds in completed:
-        names = ds["group"].attrs["flag_meanings"].split()
-        x0, x1, y0, y1 = extent(ds)
         for ax, t in zip(row, frames(ds, columns)):
-            for g, group in enumerate(names):
-                chosen = ds["group"].values == g
-                ax.scatter(ds.x.values[chosen, t], ds.y.values[chosen, t], s=0.4, color=f"C{g}",
-                           label=group, rasterized=True)
-            ax.set(xlim=(x0, x1), ylim=(y0, y1), aspect="equal", xticks=[], yticks=[],
-                   title=f"{name}  t = {float(ds.time[t]):.2f} s")
-            ax.title.set_fontsize(7)
+            particles(ax, ds, t, name)
         row[0].legend(loc="upper left", fontsize=5, markerscale=8, frameon=False)
+    return fig
+
+
+def animation(runs, output, most=150, fps=15):
+    """A GIF of every completed variant side by side (written atomically to ``output``)."""
+    completed = [(name, ds) for name, ds, _ in runs if ds is not None]
+    if not completed:
+        raise SystemExit("no run completed: nothing to animate")
+    fig, axes = plt.subplots(1, len(completed), figsize=(3.2 * len(completed), 2.6),
+                             squeeze=False, constrained_layout=True)
+    count = min(most, min(ds.sizes["time"] for _, ds in completed))
+    shown = [frames(ds, count) for _, ds in completed]
+    scatters = [particles(ax, ds, 0, name) for ax, (name, ds) in zip(axes[0], completed)]
+    axes[0, 0].legend(loc="upper left", fontsize=5, markerscale=8, frameon=False)
+
+    def draw(k):
+        for ax, (name, ds), artists, picks in zip(axes[0], completed, scatters, shown):
+            t = picks[k]
+            for g, artist in enumerate(artists):
+                chosen = ds["group"].values == g
+                artist.set_offsets(np.column_stack([ds.x.values[chosen, t], ds.y.values[chosen, t]]))
+            ax.set_title(f"{name}  t = {float(ds.time[t]):.2f} s", fontsize=7)
+        return [a for artists in scatters for a in artists]
+
+    movie = FuncAnimation(fig, draw, frames=count, blit=False)
+    write_atomically(output, lambda temporary: movie.save(temporary, writer=PillowWriter(fps=fps),
+                                                          dpi=80))
+    plt.close(fig)
+
+
+def objects(runs, group):
+    """Path of ``group``'s centre of mass per variant, the force on it, and sources' recoil."""
+    with_sources = any(ds is not None and "sources" in ds.coords for _, ds, _ in runs)
+    fig, axes = plt.subplots(1, 3 if with_sources else 2, figsize=(11 if with_sources else 8, 3.4),
+                             constrained_layout=True)
+    path_ax, force_ax = axes[0], axes[1]
+    for k, (name, ds, status) in enumerate(runs):
+        if ds is None:
+            path_ax.plot([], [], color=f"C{k}", label=f"{name}: {status[:40]}")
+            continue
+        chosen = phenomena.group_mask(ds, [group])
+        mass = ds["mass"].values[chosen, None]
+        centre = [np.nansum(ds[a].values[chosen] * mass, axis=0) / mass.sum() for a in "xy"]
+        path_ax.plot(*centre, color=f"C{k}", label=name)
+        path_ax.plot(centre[0][0], centre[1][0], "o", color=f"C{k}", ms=3)
+        index = [str(g) for g in ds["groups"].values].index(group)
+        force = np.hypot(ds.group_force_x.values[:, index], ds.group_force_y.values[:, index])
+        force_ax.plot(ds.time.values, force, color=f"C{k}", lw=0.8, label=name)
+        if with_sources and "sources" in ds.coords:
+            for j, source in enumerate(ds["sources"].values):
+                impulse = np.hypot(ds.source_impulse_x.values[:, j], ds.source_impulse_y.values[:, j])
+                axes[2].plot(ds.time.values, impulse, color=f"C{k}", label=f"{name}: {source}")
+    path_ax.set(xlabel="x (m)", ylabel="y (m)", aspect="equal", title=f"centre of {group}")
+    force_ax.set(xlabel="time (s)", ylabel="|force| (N)",
+                 title=f"force of the other groups on {group}")
+    path_ax.legend(fontsize=6)
+    force_ax.legend(fontsize=6)
+    if with_sources:
+        axes[2].set(xlabel="time (s)", ylabel="|impulse| (N s)", title="recoil impulse of the sources")
+        axes[2].legend(fontsize=6)
+    return fig
+
+
+def drag(records):
+    """Drag (± standard error) and rms lift on the obstacle against its speed."""
+    fig, ax = plt.subplots(figsize=(4.5, 3.2), constrained_layout=True)
+    points = []
+    for record in records:
+        found = next((v for v in record["verdicts"] if v["phenomenon"] == "two_way_force"), None)
+        if found is not None:
+            d = found["details"]
+            points.append((d["flow_speed_m_s"], d["drag_N"], d["drag_stderr_N"], d["lift_rms_N"],
+                           d["drag_coefficient"]))
+    if not points:
+        failed(ax, "no run measured the drag")
+        return fig
+    speed, force, error, lift, coefficient = np.array(sorted(points)).T
+    ax.errorbar(speed, force, yerr=error, fmt="o-", capsize=3, label="drag")
+    ax.plot(speed, lift, "s--", label="lift (rms)")
+    for u, f, c in zip(speed, force, coefficient):
+        ax.annotate(f"C_d = {c:.2f}", (u, f), textcoords="offset points", xytext=(4, -10), fontsize=6)
+    ax.set(xlabel="obstacle speed relative to the fluid (m/s)", ylabel="force (N)",
+           title="the fluid pushes back on the moved obstacle")
+    ax.legend(fontsize=7)
     return fig
 
 
@@ -148,15 +246,27 @@ def spectra(runs, obstacle):
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__,
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("kind", choices=["chronogram", "vorticity", "spectra"])
+    parser.add_argument("kind", choices=["chronogram", "vorticity", "spectra", "animation",
+                                         "objects", "drag"])
     parser.add_argument("output", type=pathlib.Path)
-    parser.add_argument("runs", nargs="+", type=pathlib.Path)
+    parser.add_argument("runs", nargs="+", type=pathlib.Path,
+                        help="result files (drag: criteria JSON files)")
     parser.add_argument("--obstacle", help="obstacle group (spectra)")
+    parser.add_argument("--object", help="the object's group (objects)")
     args = parser.parse_args(argv)
-    runs = open_runs(args.runs)
+    if args.kind == "drag":
+        fig = drag([json.loads(path.read_text()) for path in args.runs])
+    else:
+        runs = open_runs(args.runs)
+    if args.kind == "animation":
+        animation(runs, args.output)
+        print(f"{args.output}: {len(runs)} runs")
+        return 0
     if args.kind == "spectra":
         fig = spectra(runs, args.obstacle)
-    else:
+    elif args.kind == "objects":
+        fig = objects(runs, args.object)
+    elif args.kind != "drag":
         fig = {"chronogram": chronogram, "vorticity": vorticity}[args.kind](runs)
     write_atomically(args.output, lambda temporary: fig.savefig(temporary, dpi=150, format="png"))
     print(f"{args.output}: {len(runs)} runs")

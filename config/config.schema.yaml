@@ -47,6 +47,13 @@ properties:
             until: {type: number, description: "time of the perturbation (s)"}
             direction: {type: array, items: {type: number}, minItems: 2, maxItems: 2}
             diameter: {type: number, description: "obstacle diameter (m)"}
+        object:
+          description: the object (group) whose path and load the objects figure shows (with an
+            obstacle in analysis, also the drag against speed)
+          type: string
+        animation:
+          description: make an animated GIF of the variants side by side
+          type: boolean
         perturbation:
           description: overrides that remove the experiment's perturbation
           type: array
@@ -70,7 +77,16 @@ properties:
                 additionalProperties: {type: [boolean, "null"]}
                 propertyNames:
                   enum: [curls, laminar, kelvin_helmholtz, von_karman, shock, dissipation,
-                         two_way_force]
+                         two_way_force, momentum_balance, feedback]
+              feedback:
+                description: compare the motion of a free object with its motion in the run of
+                  another variant (the reference fluid); gives the feedback criterion
+                type: object
+                required: [object, reference]
+                additionalProperties: false
+                properties:
+                  object: {type: string, description: "the object's group"}
+                  reference: {type: string, description: "the variant run in the reference fluid"}
               search:
                 description: run every single simplification of this variant
                 type: boolean

@@ -129,6 +129,8 @@ experiments:
   E5_obstacle:
     title: "reactivity: an obstacle moved through the fluid, drag against speed (paper 3.1, fig. 3)"
     scene: config/scenes/e5_moved_obstacle.yaml
+    object: obstacle
+    animation: true
     analysis: {obstacle: obstacle}
     profiles:
       quick: ["duration=4 s"]
@@ -142,3 +144,67 @@ experiments:
       fast:
         overrides: ["groups.obstacle.path.velocity=[0.8, 0]"]
         claims: {two_way_force: true}
+
+  E5_source:
+    title: "reactivity: a source on a moved, fixed or free object; its recoil (paper 3.1, fig. 4)"
+    scene: config/scenes/e5_source.yaml
+    object: nozzle
+    animation: true
+    profiles:
+      quick: ["duration=4 s"]
+      full: ["duration=6 s"]
+    variants:
+      moved:
+        claims: {momentum_balance: true}
+      fixed:
+        overrides: ["groups.nozzle.motion=fixed", "groups.nozzle.path=null"]
+        claims: {momentum_balance: true}
+      free:                # a heavy free nozzle high in the box, pushed down by its own jet
+        overrides: ["groups.nozzle.motion=free", "groups.nozzle.path=null",
+                    "groups.nozzle.mass=3 kg", "groups.nozzle.place.center=[1.2, 1.5]",
+                    "groups.air.place.holes=[{type: disc, center: [1.2, 1.5], radius: 0.08}]",
+                    "sources.blower.position=[1.2, 1.54]"]
+        claims: {momentum_balance: true, feedback: true}
+        feedback: {object: nozzle, reference: free_in_vacuum}
+      free_in_vacuum:      # the reference: the same nozzle where the air does not touch it
+        overrides: ["groups.nozzle.motion=free", "groups.nozzle.path=null",
+                    "groups.nozzle.mass=3 kg", "groups.nozzle.place.center=[1.2, 1.5]",
+                    "groups.air.place.holes=[{type: disc, center: [1.2, 1.5], radius: 0.08}]",
+                    "sources.blower.position=[1.2, 1.54]", "interactions.contact=null"]
+        claims: {momentum_balance: true}
+
+  E5_thurible:
+    title: "reactivity: the thurible, a censer swung on a chain with a smoke source (paper 3.1, fig. 5)"
+    scene: config/scenes/e5_thurible.yaml
+    object: censer
+    animation: true
+    profiles:
+      quick: ["duration=4 s"]
+      full: ["duration=6 s"]
+    variants:
+      in_medium:
+        claims: {momentum_balance: true, feedback: true}
+        feedback: {object: censer, reference: no_contact}
+      no_contact:          # the reference: the medium does not touch the censer and chain
+        overrides: ["interactions.contact=null"]
+        claims: {momentum_balance: true}
+
+  E5_leaf:
+    title: "reactivity: a light free object in a rising current (paper 3.1)"
+    scene: config/scenes/e5_leaf.yaml
+    object: leaf
+    animation: true
+    profiles:
+      quick: ["duration=6 s"]
+      full: ["duration=8 s"]
+    variants:
+      rising_current:
+        claims: {feedback: true, dissipation: true}
+        feedback: {object: leaf, reference: no_contact}
+      still_air:           # the same leaf falling through air at rest
+        overrides: ["groups.current.velocity=[0, 0]"]
+        claims: {feedback: true}
+        feedback: {object: leaf, reference: no_contact}
+      no_contact:          # the reference: the leaf falls as in a vacuum
+        overrides: ["interactions.contact=null"]
+        claims: {dissipation: null}

@@ -29,7 +29,7 @@ ROCKET = {
                              "k": 0.5, "de0": 0.02, "z": 0.05, "dv0": 0.02},
     },
     "sources": {
-        "nozzle": {"group": "exhaust", "on": "rocket", "position": [-0.06, 0],
+        "nozzle": {"group": "exhaust", "object": "rocket", "position": [-0.06, 0],
                    "direction": [-1, 0], "speed": U, "rate": RATE},
     },
 }
@@ -150,7 +150,7 @@ def test_results_do_not_depend_on_recording_with_sources_and_outflow():
 @pytest.mark.parametrize("change, where, message", [
     ("groups.exhaust.place.count=10", "groups.exhaust.place.count", "emit 51 masses"),
     ("sources.nozzle.group=rocket", "sources.nozzle.group", "must name a reserve group"),
-    ("sources.nozzle.on=exhaust", "sources.nozzle.on", "not a reserve"),
+    ("sources.nozzle.object=exhaust", "sources.nozzle.object", "not a reserve"),
     ("sources.nozzle.direction=[0, 0]", "sources.nozzle.direction", "zero vector"),
     ("interactions.frame.between=[[rocket, exhaust]]", "interactions.frame.between[0]",
      "cannot join a reserve"),
@@ -168,15 +168,19 @@ def test_reserve_without_source_is_refused():
         load_scene(base)
 
 
-def test_momentum_balance_with_fluid_walls_gravity_and_outflow():
-    """Every way momentum reaches the free masses is booked: the residual is round-off."""
+@pytest.mark.parametrize("motion", ["free", "fixed"])
+def test_momentum_balance_with_fluid_walls_gravity_and_outflow(motion):
+    """Every way momentum reaches the free masses is booked: the residual is round-off, for a
+    source on a free object (recoil) and on a fixed one (the mass emitted at t = 0 is part
+    of the initial momentum)."""
     base = copy.deepcopy(ROCKET)
+    base["groups"]["rocket"]["motion"] = motion
     base["box"].update(lower=[-0.6, -0.6], upper=[0.6, 0.6], outflow="remove")
     base["groups"]["medium"] = {"mass": 0.02, "velocity_noise": 0.05, "place": {
         "type": "random", "lower": [-0.5, -0.5], "upper": [0.5, 0.5], "count": 150}}
     base["groups"]["wall"] = {"mass": 1.0, "motion": "fixed", "place": {
         "type": "lattice", "lower": [-0.6, -0.6], "upper": [0.6, -0.6], "spacing": 0.03}}
-    base["groups"]["rocket"]["gravity"] = [0.0, -1.0]
+    base["groups"]["rocket"]["gravity"] = [0.0, -1.0] if motion == "free" else None
     base["interactions"]["contact"] = {
         "type": "visco_elastic_buffer", "k": 2.0, "de0": 0.06, "z": 0.1, "dv0": 0.06,
         "between": [["medium", "medium"], ["medium", "exhaust"], ["medium", "rocket"],
@@ -187,7 +191,8 @@ def test_momentum_balance_with_fluid_walls_gravity_and_outflow():
     assert verdict.passed and verdict.value < 1e-9
     exchanged = {name: verdict.details[f"exchange_{name}_N_s"]
                  for name in ("held", "gravity", "sources", "outflow")}
-    assert all(value > 0 for value in exchanged.values()), exchanged
+    assert all(value > 0 for name, value in exchanged.items()
+               if name != "gravity" or motion == "free"), exchanged
     # the check can fail: without the recoil the jet's momentum is unaccounted for
     broken = ds.copy(deep=True)
     broken["momentum_exchange_x"].values[:, 2] += ds.source_impulse_x.values[:, 0]

@@ -24,6 +24,8 @@ box:
   lower: [0 m, -1 m]
   upper: [1.6 m, 5 m]
   periodic: [true, false]
+  outflow: remove          # what falls out of the box is gone (a leaf in free fall
+                           # would soon move more than a contact per step)
 groups:
   air:
     mass: 0.05 kg

@@ -1,4 +1,4 @@
-"""The ``mifluid`` command line: run, check, info, fields, analyze, viscosity, bench.
+"""The ``mifluid`` command line: run, check, info, fields, analyze, viscosity, bench, play.
 
 User mistakes (a bad scene, a missing file, an unstable time step) end with a
 one-paragraph message and exit status 2; a blow-up during a run with status 1.
@@ -28,6 +28,8 @@ examples:
   mifluid analyze results/jets.nc --layers upper lower --until '1 s'
   mifluid viscosity config/scenes/example.yaml --group upper
   mifluid bench --sizes 1000 5000
+  mifluid play config/scenes/e5_moved_obstacle.yaml --record results/my_gesture.csv
+  mifluid run results/my_gesture.yaml -o results/replay.nc
 """
 
 
@@ -133,7 +135,47 @@ def _parser():
     bench.add_argument("--no-lammps", action="store_true", help="skip LAMMPS")
     bench.add_argument("-o", "--output", type=pathlib.Path, default=pathlib.Path("results/benchmark.csv"),
                        help="CSV file (default results/benchmark.csv)")
+    play = sub.add_parser(
+        "play", help="move an object with the mouse while the scene runs, and record it",
+        description="Open a window showing SCENE's masses while it is simulated in real time "
+        "(each frame advances 1/FPS s). Hold the left mouse button to drag GROUP (a driven "
+        "group: an obstacle, the thurible's pivot): its centre follows the pointer, at most "
+        "--max-speed fast. Close the window or press Escape to stop. The motion is written to "
+        "the gesture CSV RECORD (t, x, y; straight lines between frames) and a replay scene "
+        "(RECORD with .yaml) that `mifluid run` reproduces bit for bit. Without a screen, set "
+        "SDL_VIDEODRIVER=dummy.")
+    scene_args(play)
+    play.add_argument("--group", default=None,
+                      help="the driven group the mouse moves (default: the first driven group)")
+    play.add_argument("--record", type=pathlib.Path, required=True, metavar="GESTURE.csv",
+                      help="gesture file to write (and GESTURE.yaml, the replay scene)")
+    play.add_argument("-o", "--output", type=pathlib.Path, default=None, metavar="OUT.nc",
+                      help="also write the session's frames as a result file")
+    play.add_argument("--duration", type=_quantity("time"), default=None,
+                      help="stop after this simulated time (default: when the window closes)")
+    play.add_argument("--fps", type=float, default=25.0, help="frames per second (default 25)")
+    play.add_argument("--max-speed", type=_quantity("velocity"), default=1.0,
+                      help="fastest the object follows the pointer (default 1 m/s)")
+    play.add_argument("--size", type=int, default=800, help="window's longest side in pixels")
+    play.add_argument("--threads", type=int, default=None, help="numba threads (default: all)")
     return parser
+
+
+def _play(args):
+    from .play import Player
+    from .scene import load_scene
+    player = Player(load_scene(args.scene, args.overrides), group=args.group, fps=args.fps,
+                    size=args.size, max_speed=args.max_speed, threads=args.threads)
+    try:
+        player.play(duration=args.duration)
+    finally:
+        player.close()
+    replay = player.save(args.record, result=args.output)
+    print(f"{player.frames} frames, t = {player.sim.time:.3g} s, {player.sim.n} masses; the "
+          f"machine managed {player.rate():.1f} frames/s ({player.rate() / args.fps:.2g} x real "
+          f"time at {args.fps:g} frames/s)")
+    print(f"written: {args.record}, {replay}" + (f", {args.output}" if args.output else ""))
+    return 0
 
 
 def _run(args):
@@ -275,7 +317,7 @@ def main(argv=None):
     from .simulation import UnstableScene
     args = _parser().parse_args(argv)
     command = {"run": _run, "check": _check, "info": _info, "fields": _fields, "analyze": _analyze,
-               "viscosity": _viscosity, "bench": _bench}[args.command]
+               "viscosity": _viscosity, "bench": _bench, "play": _play}[args.command]
     try:
         return command(args)
     except SceneError as error:

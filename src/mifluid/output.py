@@ -141,7 +141,7 @@ def write_atomically(path, write):
     """Call ``write(temporary_path)``, then rename the file to ``path``: never a half file."""
     path = pathlib.Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    temporary = path.with_name(f".{path.name}.tmp-{os.getpid()}")
+    temporary = path.with_name(f".{path.stem}.tmp-{os.getpid()}{path.suffix}")   # keeps the type
     try:
         write(temporary)
         os.replace(temporary, path)

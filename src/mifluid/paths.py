@@ -13,9 +13,13 @@ group's initial centroid. Paths:
 - ``swing``: θ = A sin(2πft) about ``pivot`` (no translation);
 - ``gesture``: a recorded motion, a CSV file with the header ``t,x,y`` or
   ``t,x,y,angle`` (s, m, m, rad) or a NetCDF file with those variables; the
-  samples are joined by a natural cubic spline (held at the end values
-  outside the record) and the group follows d = p(t) − p(0), θ = a(t) − a(0)
-  about its centroid. The same file gives the same motion bit for bit.
+  samples are joined by a natural cubic spline, or straight lines
+  (``interpolation: linear``, what ``mifluid play`` records), held at the end
+  values outside the record, and the group follows d = p(t) − p(0),
+  θ = a(t) − a(0) about its centroid. The same file gives the same motion bit
+  for bit. A live gesture (``mifluid play``) keeps its samples in the path
+  (``samples``: dict of arrays t, x, y, angle) and grows them as it goes;
+  linear interpolation gives the same bits as the file written from them.
 """
 
 import functools
@@ -67,9 +71,15 @@ def write_gesture(path, t, x, y, angle=None):
 
 
 @functools.lru_cache(maxsize=32)
+def _samples(path, modified):
+    """The gesture's samples, cached per file and modification time (``modified``, ns)."""
+    return read_gesture(path)
+
+
+@functools.lru_cache(maxsize=32)
 def _splines(path, modified):
     """The gesture's splines, cached per file and modification time (``modified``, ns)."""
-    samples = read_gesture(path)
+    samples = _samples(path, modified)
     t = samples["t"]
     return t[0], t[-1], {name: CubicSpline(t, samples[name], bc_type="natural")
                          for name in ("x", "y", "angle")}
@@ -92,13 +102,23 @@ def motion(path, t):
         d[:, 1] = path["radius"] * (np.sin(phase) - np.sin(path["phase"]))
     elif kind == "swing":
         angle = path["amplitude"] * np.sin(2 * np.pi * path["frequency"] * t)
-    else:                                   # gesture
-        start, end, splines = _splines(path["file"], pathlib.Path(path["file"]).stat().st_mtime_ns)
+    elif path.get("interpolation", "cubic") == "linear":
+        samples = path.get("samples") or _samples(path["file"], _modified(path["file"]))
+        times = samples["t"]
+        for axis, name in enumerate("xy"):
+            d[:, axis] = np.interp(t, times, samples[name]) - samples[name][0]
+        angle = np.interp(t, times, samples["angle"]) - samples["angle"][0]
+    else:                                   # gesture, cubic
+        start, end, splines = _splines(path["file"], _modified(path["file"]))
         held = np.clip(t, start, end)
         d[:, 0] = splines["x"](held) - splines["x"](start)
         d[:, 1] = splines["y"](held) - splines["y"](start)
         angle = splines["angle"](held) - splines["angle"](start)
     return d, angle
+
+
+def _modified(file):
+    return pathlib.Path(file).stat().st_mtime_ns
 
 
 def centre_of_rotation(path, start):

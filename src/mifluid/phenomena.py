@@ -759,7 +759,7 @@ def feedback(ds, reference, group):
     (the same scene in another fluid, e.g. without the object-fluid contact).
 
     Value: the largest distance between the group's centre of mass in the two
-    runs (m), at the common output times; passes when it reaches
+    runs (m), at the output times where it exists in both; passes when it reaches
     ``FEEDBACK_SHARE`` of the object's size (its largest extent at t = 0, or
     the distance it travels in the reference if it is a single mass).
     """
@@ -769,6 +769,10 @@ def feedback(ds, reference, group):
         raise ValueError("the run and its reference share fewer than two output times")
     pick = lambda d, track: track[np.searchsorted(np.round(d["time"].values, 9), times)]
     a, b = pick(ds, here), pick(reference, there)
+    both = np.all(np.isfinite(a) & np.isfinite(b), axis=1)      # the object exists in both runs
+    if both.sum() < 2:
+        raise ValueError(f"{group} exists in both runs at fewer than two output times")
+    times, a, b = times[both], a[both], b[both]
     gap = np.linalg.norm(a - b, axis=1)
     chosen = group_mask(ds, [group])
     start = np.stack([ds[axis].values[chosen, 0] for axis in "xy"], axis=1)
@@ -787,12 +791,14 @@ def feedback(ds, reference, group):
 
 
 def _centre_track(ds, group):
-    """Centre of mass (time, 2) of a group's existing masses (m)."""
+    """Centre of mass (time, 2) of a group's existing masses (m; NaN when none exists)."""
     chosen = group_mask(ds, [group])
     mass = ds["mass"].values[chosen, None]
     xy = np.stack([ds[axis].values[chosen] for axis in "xy"], axis=-1)     # (n, t, 2)
     weight = np.where(np.isfinite(xy[..., 0]), mass, 0.0)
-    return np.nansum(xy * weight[..., None], axis=0) / weight.sum(axis=0)[:, None]
+    total = weight.sum(axis=0)[:, None]
+    with np.errstate(invalid="ignore", divide="ignore"):
+        return np.where(total > 0, np.nansum(xy * weight[..., None], axis=0) / total, np.nan)
 
 
 def shock(ds, direction=(1.0, 0.0), groups=None, smoothing=None):

@@ -80,9 +80,12 @@ PATH = Tagged({
                      "frequency": Quantity("frequency", "f", minimum=0.0, exclusive=True)},
                     "rotation by θ(t) = A sin(2πft) about the pivot, in the x-y plane"),
     "gesture": Record({"file": Scalar(str, "CSV with the header t,x,y[,angle] or NetCDF with "
-                                           "those variables (s, m, m, rad), relative to the scene")},
-                      "a recorded motion, joined by a cubic spline: the group moves by "
-                      "p(t) − p(0) and turns by angle(t) − angle(0) about its centroid"),
+                                           "those variables (s, m, m, rad), relative to the scene"),
+                       "interpolation": Scalar(str, "samples joined by a natural cubic spline, or "
+                                               "by straight lines (as mifluid play records)",
+                                               default="cubic", choices=["cubic", "linear"])},
+                      "a recorded motion: the group moves by p(t) − p(0) and turns by "
+                      "angle(t) − angle(0) about its centroid"),
 }, "prescribed motion of a driven group (every mass of it moves rigidly)")
 
 GROUP = Record({
@@ -122,7 +125,7 @@ INTERACTION = Tagged({
 
 SOURCE = Record({
     "group": Scalar(str, "the reserve group (place type reserve) whose masses it emits"),
-    "on": Scalar(str, "the group it is mounted on: it moves and, in 2D, turns with that group "
+    "object": Scalar(str, "the group it is mounted on: it moves and, in 2D, turns with that group "
                  "(its mass nearest to `position` and, for the turn, the one farthest from it); "
                  "a free group receives the recoil −m v_jet per emitted mass; none: fixed in space",
                  default=None),
@@ -345,8 +348,9 @@ def _check_sources(scene, ctx):
             if stop >= source["start"]:
                 emitted[source["group"]] += int(math.floor((stop - source["start"]) * source["rate"]
                                                            + 1e-9)) + 1
-        if source["on"] is not None and (source["on"] not in groups or source["on"] in reserves):
-            ctx.problem(f"{here}.on", f"must name a group that is not a reserve; groups: "
+        if source["object"] is not None and (source["object"] not in groups
+                                             or source["object"] in reserves):
+            ctx.problem(f"{here}.object", f"must name a group that is not a reserve; groups: "
                         f"{', '.join(sorted(set(groups) - reserves))}")
         if not any(source["direction"]):
             ctx.problem(f"{here}.direction", "must not be the zero vector")

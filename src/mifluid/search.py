@@ -81,6 +81,10 @@ def plan(config, root="."):
     for experiment, spec in config["experiments"].items():
         base = list(spec.get("profiles", {}).get(config["profile"], []))
         for variant, entry in spec["variants"].items():
+            reference = entry.get("feedback", {}).get("reference")
+            if reference is not None and reference not in spec["variants"]:
+                raise ValueError(f"config: experiments.{experiment}.variants.{variant}.feedback."
+                                 f"reference: {reference!r} is not a variant of {experiment}")
             overrides = base + list(entry.get("overrides", []))
             common = {"experiment": experiment, "scene": spec["scene"], "variant": variant,
                       "seeds": profile["seeds"]}

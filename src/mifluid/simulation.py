@@ -113,7 +113,8 @@ class Simulation:
                 raise UnstableScene("; ".join(report.problems()))
         self._energy_bound = None
         self._most_supplied = 0.0
-        self._emit()        # the masses due at t = 0 are part of the initial state
+        self._emit()        # the masses due at t = 0 are part of the initial state:
+        self.exchange[:] = 0.0      # their momentum is initial momentum, not momentum given
 
     # ---- construction -------------------------------------------------------------------
     @classmethod
@@ -178,6 +179,19 @@ class Simulation:
         free = self._motion == FREE
         self._S[free] = v[free] * self.T
         self._forces_valid = False
+
+    def set_path(self, group, path):
+        """Drive ``group`` (a driven group's name) along ``path`` (a path dict of
+        :mod:`mifluid.paths`) instead of its scene path; only before the first step."""
+        if self.step_index != 0:
+            raise ValueError("a path can only be replaced before the first step")
+        index = self.system.group_names.index(group)
+        if index not in self.system.paths:
+            raise ValueError(f"group {group!r} is not driven: only a driven group follows a path")
+        members, _ = self.system.paths[index]
+        self.system.paths[index] = (members, path)
+        number = list(self.system.paths).index(index)
+        self._centres[number] = centre_of_rotation(path, self._X[members])
 
     def _checked(self, array, what):
         array = np.asarray(array, dtype=float)
@@ -348,7 +362,7 @@ class Simulation:
             raise BlowUp(self.step_index, self.time, worst.tolist(),
                          [self.system.group_names[g] for g in self.system.group[worst]],
                          f"energy {energy:.4g} J exceeds twice the initial energy plus the work "
-                         f"done by driven masses and gravity ({allowed:.4g} J); fastest masses")
+                         f"put in by driven masses, sources and gravity ({allowed:.4g} J); fastest masses")
 
     # ---- recording ----------------------------------------------------------------------
     def record(self):

@@ -13,7 +13,8 @@ uniform random angle within ± spread / 2 (3D: a uniform cone), u uniform
 across the nozzle of width w (3D: a disc). The object carries the fuel: its
 free masses all get Δv = −m v_jet / M (v_jet = v − v_a, M the object's free
 mass), so the emission creates no momentum relative to the object; the recoil
-impulse −m v_jet is recorded whatever the object's motion.
+impulse −m v_jet is recorded whatever the object's motion. A source stops
+when its object is removed.
 
 With ``box.outflow: remove`` a free mass beyond an open side of the box is
 removed (dormant from then on) at the first multiple of ``REMOVAL_EVERY``
@@ -73,8 +74,8 @@ def make_sources(scene, system):
         anchor = turner = -1
         bearing = 0.0
         members = np.zeros(0, np.int64)
-        if spec["on"] is not None:
-            on = np.flatnonzero(system.group == names.index(spec["on"]))
+        if spec["object"] is not None:
+            on = np.flatnonzero(system.group == names.index(spec["object"]))
             distance = np.linalg.norm(_separation(X[on], position, system.box), axis=1)
             anchor = int(on[np.argmin(distance)])
             position = _separation(position[None], X[anchor], system.box)[0]
@@ -111,6 +112,8 @@ def emit_due(sources, step, X, S, motion, active, mass, box, T, created, momentu
     """
     energy = 0.0
     for source in sources:
+        if source.anchor >= 0 and not active[source.anchor]:
+            source.stop = min(source.stop, step * T)       # its object left the box
         while (due := source.due_step(T)) is not None and due <= step:
             i, put_in = _emit_one(source, X, S, motion, active, mass, box, T, momentum)
             created[i] = step * T

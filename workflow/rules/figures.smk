@@ -1,4 +1,5 @@
-# Figures per experiment: chronograms, vorticity with the detected cores, Strouhal spectra.
+# Figures per experiment: chronograms, vorticity with the detected cores, Strouhal spectra;
+# for the reactive scenes (E5) animations, the object's path and load, drag against speed.
 
 
 def experiment_runs(wildcards):
@@ -44,3 +45,42 @@ rule spectra:
         "results/logs/figures/{experiment}_spectra.log",
     shell:
         "{PY} analysis/figures.py spectra {output} {input} --obstacle {params.obstacle} > {log} 2>&1"
+
+
+rule animation:
+    input:
+        experiment_runs,
+    output:
+        report("results/figures/{experiment}/animation.gif", caption="../report/animation.rst",
+               category="Figures", subcategory="{experiment}"),
+    log:
+        "results/logs/figures/{experiment}_animation.log",
+    shell:
+        "{PY} analysis/figures.py animation {output} {input} > {log} 2>&1"
+
+
+rule objects:
+    input:
+        experiment_runs,
+    output:
+        report("results/figures/{experiment}/objects.png", caption="../report/objects.rst",
+               category="Figures", subcategory="{experiment}"),
+    params:
+        group=lambda w: config["experiments"][w.experiment]["object"],
+    log:
+        "results/logs/figures/{experiment}_objects.log",
+    shell:
+        "{PY} analysis/figures.py objects {output} {input} --object {params.group} > {log} 2>&1"
+
+
+rule drag:
+    input:
+        lambda w: [path.replace("/runs/", "/criteria/").replace(".nc", ".json")
+                   for path in experiment_runs(w)],
+    output:
+        report("results/figures/{experiment}/drag.png", caption="../report/drag.rst",
+               category="Figures", subcategory="{experiment}"),
+    log:
+        "results/logs/figures/{experiment}_drag.log",
+    shell:
+        "{PY} analysis/figures.py drag {output} {input} > {log} 2>&1"

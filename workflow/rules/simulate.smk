@@ -21,9 +21,23 @@ rule simulate:
         "--threads {threads} {params.overrides} > {log} 2>&1"
 
 
+def feedback_spec(w):
+    """The case's feedback entry (object, reference variant), or {}."""
+    variant = RUNS[w.experiment, w.case]["variant"]
+    return config["experiments"][w.experiment]["variants"][variant].get("feedback", {})
+
+
+def judge_inputs(w):
+    inputs = {"result": f"results/runs/{w.experiment}/{w.case}/seed{w.seed}.nc"}
+    if feedback_spec(w):
+        inputs["reference"] = (f"results/runs/{w.experiment}/{feedback_spec(w)['reference']}/"
+                               f"seed{w.seed}.nc")
+    return inputs
+
+
 rule judge:
     input:
-        "results/runs/{experiment}/{case}/seed{seed}.nc",
+        unpack(judge_inputs),
     output:
         "results/criteria/{experiment}/{case}/seed{seed}.json",
     log:
@@ -31,9 +45,13 @@ rule judge:
     params:
         analysis=lambda w: shlex.quote(json.dumps(
             config["experiments"][w.experiment].get("analysis", {}))),
+        feedback=lambda w, input: (f"--reference {input.reference} --object "
+                                   f"{shlex.quote(feedback_spec(w)['object'])}"
+                                   if feedback_spec(w) else ""),
         code=ANALYSIS_CODE,
     shell:
-        "{PY} analysis/judge.py {input} {output} --analysis {params.analysis} > {log} 2>&1"
+        "{PY} analysis/judge.py {input.result} {output} --analysis {params.analysis} "
+        "{params.feedback} > {log} 2>&1"
 
 
 rule fields:
