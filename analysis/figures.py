@@ -269,7 +269,7 @@ def main(argv=None):
     elif args.kind != "drag":
         fig = {"chronogram": chronogram, "vorticity": vorticity}[args.kind](runs)
     write_atomically(args.output, lambda temporary: fig.savefig(temporary, dpi=150, format="png"))
-    print(f"{args.output}: {len(runs)} runs")
+    print(f"{args.output}: {len(args.runs)} inputs")
     return 0
 
 

@@ -188,6 +188,14 @@ experiments:
       no_contact:          # the reference: the medium does not touch the censer and chain
         overrides: ["interactions.contact=null"]
         claims: {momentum_balance: true}
+      hand_gesture:        # the pivot follows a recorded hand: a swing that grows, holds, calms
+        overrides: ["groups.pivot.path={type: gesture, file: gestures/thurible_hand.csv}"]
+        claims: {momentum_balance: true, feedback: true}
+        feedback: {object: censer, reference: hand_gesture_no_contact}
+      hand_gesture_no_contact:
+        overrides: ["groups.pivot.path={type: gesture, file: gestures/thurible_hand.csv}",
+                    "interactions.contact=null"]
+        claims: {momentum_balance: true}
 
   E5_leaf:
     title: "reactivity: a light free object in a rising current (paper 3.1)"

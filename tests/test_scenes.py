@@ -130,7 +130,12 @@ EXAMPLES = sorted((ROOT / "config" / "scenes").glob("*.yaml"))
 def test_example_scenes_run(path):
     sim = Simulation.from_yaml(path, ["duration=40/1050 s", "output_interval=20/1050 s"])
     dataset = sim.run(progress=False)
-    assert dataset.sizes["time"] == 3 and bool(dataset.x.notnull().all())
+    exists = np.isfinite(dataset.time_created.values[:, None]) & \
+        (dataset.time_created.values[:, None] <= dataset.time.values[None, :] + 1e-12)
+    exists &= ~(dataset.time_removed.values[:, None] <= dataset.time.values[None, :])
+    # values exactly where a mass exists (sources' reserves are missing until emitted)
+    assert dataset.sizes["time"] == 3
+    assert np.array_equal(dataset.x.notnull().values, exists)
 
 
 def test_reference_page_is_up_to_date():
