@@ -36,7 +36,7 @@ def source_hash(*names):
 
 ENGINE_CODE = source_hash("kernels", "model", "paths", "scene", "schema", "simulation", "sources",
                           "output", "units")
-ANALYSIS_CODE = source_hash("fields", "vortices", "phenomena")
+ANALYSIS_CODE = source_hash("fields", "vortices", "phenomena", "phyxels", "render")
 PROFILE = config["profiles"][config["profile"]]
 RUNS = plan(config)
 EXPERIMENTS = list(config["experiments"])
@@ -66,6 +66,7 @@ rule all:
     input:
         "results/minimal_models.csv",
         "results/minimal_search.csv",
+        "results/phyxels/zone.png",
         run_files("results/fields/{experiment}/{case}/seed{seed}.nc", search=False),
         expand("results/figures/{experiment}/chronogram.png", experiment=EXPERIMENTS),
         expand("results/figures/{experiment}/vorticity.png", experiment=EXPERIMENTS),
@@ -76,6 +77,9 @@ rule all:
                experiment=[e for e, spec in config["experiments"].items() if spec.get("animation")]),
         expand("results/figures/{experiment}/objects.png",
                experiment=[e for e, spec in config["experiments"].items() if "object" in spec]),
+        [f"results/figures/{e}/refined_{preset}.{suffix}"
+         for e, spec in config["experiments"].items() if "refine" in spec
+         for preset in spec["refine"]["presets"] for suffix in ("png", "gif")],
         expand("results/figures/{experiment}/drag.png",
                experiment=[e for e, spec in config["experiments"].items()
                            if "object" in spec and "obstacle" in spec.get("analysis", {})]),

@@ -10,6 +10,7 @@
   objects OUT RUN... --object G     the object's path (centre of mass) and the force of the rest on
                                     it against time; with sources, their recoil impulse
   drag OUT CRITERIA...              drag and lift on the obstacle against its speed (E5)
+  refined OUT PRESENCE              the phyxel presence field at four times (paper figs. 6-8)
 """
 
 import argparse
@@ -159,6 +160,25 @@ def objects(runs, group):
     return fig
 
 
+def refined(path, columns=4):
+    """The presence field at ``columns`` regular times, light proportional to deformation."""
+    from mifluid.render import image, record_scale
+    with xr.open_dataset(path) as field:
+        field = field.load()
+    frames = field["presence"].values
+    scale = record_scale(frames)
+    ny, nx = frames.shape[1:]
+    fig, axes = plt.subplots(1, columns, figsize=(2.8 * columns, 2.8 * ny / nx + 0.5),
+                             squeeze=False, constrained_layout=True)
+    x0, x1 = float(field.x[0]), float(field.x[-1])
+    y0, y1 = float(field.y[0]), float(field.y[-1])
+    for ax, t in zip(axes[0], np.linspace(0, len(frames) - 1, columns + 1).round().astype(int)[1:]):
+        ax.imshow(image(frames[t], scale, oversample=2), extent=(x0, x1, y0, y1))
+        ax.set(xticks=[], yticks=[], title=f"{field.attrs['preset']}  t = {float(field.time[t]):.2f} s")
+        ax.title.set_fontsize(7)
+    return fig
+
+
 def drag(records):
     """Drag (± standard error) and rms lift on the obstacle against its speed."""
     fig, ax = plt.subplots(figsize=(4.5, 3.2), constrained_layout=True)
@@ -247,7 +267,7 @@ def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__,
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("kind", choices=["chronogram", "vorticity", "spectra", "animation",
-                                         "objects", "drag"])
+                                         "objects", "drag", "refined"])
     parser.add_argument("output", type=pathlib.Path)
     parser.add_argument("runs", nargs="+", type=pathlib.Path,
                         help="result files (drag: criteria JSON files)")
@@ -256,6 +276,8 @@ def main(argv=None):
     args = parser.parse_args(argv)
     if args.kind == "drag":
         fig = drag([json.loads(path.read_text()) for path in args.runs])
+    elif args.kind == "refined":
+        fig = refined(args.runs[0])
     else:
         runs = open_runs(args.runs)
     if args.kind == "animation":
@@ -266,7 +288,7 @@ def main(argv=None):
         fig = spectra(runs, args.obstacle)
     elif args.kind == "objects":
         fig = objects(runs, args.object)
-    elif args.kind != "drag":
+    elif args.kind not in ("drag", "refined"):
         fig = {"chronogram": chronogram, "vorticity": vorticity}[args.kind](runs)
     write_atomically(args.output, lambda temporary: fig.savefig(temporary, dpi=150, format="png"))
     print(f"{args.output}: {len(args.runs)} inputs")

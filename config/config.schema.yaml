@@ -54,6 +54,18 @@ properties:
         animation:
           description: make an animated GIF of the variants side by side
           type: boolean
+        refine:
+          description: the phyxel refinement (paper section 4) of one variant's run, per preset
+          type: object
+          required: [variant, presets]
+          additionalProperties: false
+          properties:
+            variant: {type: string}
+            groups: {type: array, items: {type: string}, minItems: 1,
+                     description: "groups that press the surface (default: the free ones)"}
+            presets: {type: array, minItems: 1,
+                      items: {enum: [smoke, sand, rain, liquid]}}
+            resolution: {type: integer, minimum: 2, description: "phyxels along the longer side"}
         perturbation:
           description: overrides that remove the experiment's perturbation
           type: array

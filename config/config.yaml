@@ -62,6 +62,7 @@ experiments:
   E3:
     title: "added pressure: buffers between all particles, loose walls, an obstacle (paper 2.2.2)"
     scene: config/scenes/e3_pressure.yaml
+    refine: {variant: pressure_and_viscosity, presets: [smoke, rain]}   # fig. 7
     analysis: {obstacle: obstacle, direction: [-1, 0]}   # a compression travels upstream
     profiles:
       quick: ["duration=20 s"]   # wake formed by 5 D/U (~3 s), then 3 periods at St ~ 0.2 (~15 D/U)
@@ -117,6 +118,7 @@ experiments:
   E4_jet:
     title: "a jet shot into a medium of scattered particles (paper 3, fig. 8)"
     scene: config/scenes/e4_jet.yaml
+    refine: {variant: jet, groups: [jet], presets: [smoke, rain]}       # fig. 8
     analysis: {layers: [jet, medium]}
     profiles:
       quick: ["duration=5 s"]
@@ -148,6 +150,7 @@ experiments:
   E5_source:
     title: "reactivity: a source on a moved, fixed or free object; its recoil (paper 3.1, fig. 4)"
     scene: config/scenes/e5_source.yaml
+    refine: {variant: moved, groups: [smoke], presets: [smoke, rain]}
     object: nozzle
     animation: true
     profiles:
@@ -176,6 +179,7 @@ experiments:
   E5_thurible:
     title: "reactivity: the thurible, a censer swung on a chain with a smoke source (paper 3.1, fig. 5)"
     scene: config/scenes/e5_thurible.yaml
+    refine: {variant: in_medium, groups: [incense], presets: [smoke, rain]}   # fig. 6
     object: censer
     animation: true
     profiles:

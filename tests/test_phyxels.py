@@ -7,49 +7,18 @@ import numba
 import numpy as np
 import pytest
 
-from mifluid.phyxels import (PRESETS, mode_shape, modes, refine, surface_for, tail_length,
-                             zone_of_influence)
+from mifluid.phyxels import (PRESETS, comet_tail, impulse_modes, modes, refine, resting_zone,
+                             surface_for)
 from mifluid.render import image, record_scale
 from mifluid.simulation import Simulation
 
-MODES = [(0, 0), (1, 0), (3, 2), (7, 5)]
-
-
-def impulse_response(preset, nx=8, ny=6, steps=200):
-    """Kick one phyxel (u(0) = 1 mm, at rest) of a free surface; the record (steps, ny, nx)."""
-    surface = surface_for([0, 0], [nx * 0.01, ny * 0.01], resolution=max(nx, ny), preset=preset)
-    assert surface.shape == (ny, nx)
-    surface.u[2, 3] = surface.s[2, 3] = 1e-3          # moved in the last step: an impulse
-    record = [surface.u.copy()]
-    empty = np.zeros((0, 2))
-    for _ in range(steps):
-        surface.advance(empty)
-        record.append(surface.u.copy())
-    return surface, np.array(record)
-
-
-def fitted_root(series):
-    """The root μ of the two-term recurrence a(n+1) = c1 a(n) + c2 a(n−1) fitted to a series."""
-    design = np.c_[series[1:-1], series[:-2]]
-    (c1, c2), *_ = np.linalg.lstsq(design, series[2:], rcond=None)
-    roots = np.roots([1.0, -c1, -c2])
-    root = roots[np.argmax(np.abs(roots))]
-    return root if root.imag >= 0 else np.conj(root)
-
-
 @pytest.mark.parametrize("preset", ["rain", "smoke"])
 def test_the_impulse_response_has_the_computed_modes(preset):
-    surface, record = impulse_response(preset)
-    ny, nx = surface.shape
-    computed = modes(surface.parameters, nx, ny)
-    T = surface.parameters.step
-    for p, q in MODES:
-        shape = mode_shape(nx, ny, p, q)
-        amplitude = np.tensordot(record, shape, axes=([1, 2], [0, 1])) / np.sum(shape ** 2)
-        root = fitted_root(amplitude[:60])
-        assert np.angle(root) / T == pytest.approx(computed["frequency"][q, p], rel=1e-6, abs=1e-6)
-        assert -np.log(abs(root)) / T == pytest.approx(computed["decay"][q, p], rel=1e-6)
-    zeta = computed["zeta"]
+    for row in impulse_modes(preset):
+        assert row["frequency_measured"] == pytest.approx(row["frequency_computed"], rel=1e-6,
+                                                          abs=1e-6)
+        assert row["decay_measured"] == pytest.approx(row["decay_computed"], rel=1e-6)
+    zeta = modes(PRESETS[preset], 240, 240)["zeta"]
     assert np.all(zeta < 1) if preset == "rain" else np.all(zeta >= 1)
 
 
@@ -76,25 +45,10 @@ def test_every_preset_is_stable_and_a_stiff_surface_is_refused():
 def test_a_resting_particle_makes_a_growing_disc_and_a_moving_one_a_tail():
     """The zone of influence (paper §4.3) of a particle at rest expands to a steady disc; a
     moving particle drags a comet's tail that is longer the faster it goes."""
-    surface = surface_for([0, 0], [1, 1], resolution=100, preset="smoke")
-    epsilon = 0.02 * surface.parameters.d_b
-    areas, peaks = [], []
-    for _ in range(200):
-        surface.advance(np.array([[0.5, 0.5]]))
-        area, peak = zone_of_influence(surface.u, surface.spacing, epsilon)
-        areas.append(area)
-        peaks.append(peak)
+    (times, areas, peaks), surface = resting_zone("smoke")
     assert areas[5] < areas[20] < areas[-1] and areas[-1] == pytest.approx(areas[-20], rel=0.02)
-    footprint_area = np.pi * surface.parameters.footprint ** 2
-    assert areas[-1] > 1.5 * footprint_area                    # spread beyond the footprint
-    lengths = []
-    for speed in (0.2, 0.5, 1.0):
-        surface = surface_for([0, 0], [2, 1], resolution=200, preset="smoke")
-        position = np.array([0.2, 0.5])
-        for _ in range(120):
-            position = position + [speed * surface.parameters.step, 0]
-            surface.advance(position[None])
-        lengths.append(tail_length(surface.u, surface, position, [1, 0], epsilon))
+    assert areas[-1] > 1.5 * np.pi * surface.parameters.footprint ** 2   # beyond the footprint
+    lengths = [comet_tail("smoke", speed) for speed in (0.2, 0.5, 1.0)]
     assert lengths[0] < lengths[1] < lengths[2]
 
 
@@ -148,3 +102,48 @@ def test_particles_are_interpolated_the_short_way_across_a_periodic_edge():
     xy = np.array([[[0.95, 0.5], [0.05, 0.5]]])            # one mass, two frames, crossing x = 1
     here = interpolated(xy, np.array([0.0, 1.0]), 0.5, np.array([1.0, 0.0]), np.array([0.0, 0.0]))
     assert here[0] == pytest.approx([0.0, 0.5]) or here[0] == pytest.approx([1.0, 0.5])
+
+
+def test_the_numpy_baseline_of_the_benchmark_computes_the_same_surface():
+    from mifluid.bench import numpy_surface_step
+    a = surface_for([0, 0], [1, 1], resolution=40, preset="rain")
+    b = surface_for([0, 0], [1, 1], resolution=40, preset="rain")
+    points = np.random.default_rng(1).random((30, 2))
+    for _ in range(25):
+        a.advance(points)
+        numpy_surface_step(b, points)
+    assert np.allclose(a.u, b.u, rtol=1e-9, atol=1e-15) and np.abs(a.u).max() > 1e-5
+
+
+def test_refining_alongside_the_simulation_equals_refining_its_stored_steps():
+    """Alongside: particles interpolated between the simulation's own steps; stored: between
+    output frames. With a frame every step the two are the same surface."""
+    from mifluid.phyxels import refine_alongside
+    scene = dict(BLOB, duration=0.1, output_interval=1 / 1050)
+    stored = refine(Simulation.from_dict(scene).run(progress=False), preset="rain",
+                    resolution=40, output_interval=0.01)
+    surface = surface_for([0, 0], [1, 1], resolution=40, preset="rain")
+    times, frames = refine_alongside(Simulation.from_dict(scene), surface, 0.1)
+    assert np.allclose(times, stored.time.values)
+    assert np.allclose(frames, stored.presence.values, rtol=1e-5, atol=1e-9)
+    assert frames[-1].max() > 1e-5
+
+
+def test_refine_and_render_commands(tmp_path, capsys):
+    from mifluid import cli, write_netcdf
+    result = tmp_path / "blob.nc"
+    dataset = Simulation.from_dict(dict(BLOB, duration=0.2)).run(progress=False)
+    dataset.attrs["run_status"] = "complete"
+    write_netcdf(dataset, result)
+    presence = tmp_path / "blob.presence.nc"
+    assert cli.main(["refine", str(result), "-o", str(presence), "--preset", "smoke",
+                     "--resolution", "50"]) == 0
+    for name in ("frame.png", "movie.gif"):
+        assert cli.main(["render", str(presence), "-o", str(tmp_path / name)]) == 0
+        assert (tmp_path / name).stat().st_size > 1000
+    capsys.readouterr()
+    assert cli.main(["render", str(presence), "-o", str(tmp_path / "frame.jpg")]) == 2
+    assert cli.main(["refine", str(result), "-o", str(tmp_path / "x.nc"), "--preset", "fog"]) == 2
+    errors = capsys.readouterr().err
+    assert "write .png" in errors and "unknown surface preset 'fog'" in errors
+    assert "Traceback" not in errors and not (tmp_path / "x.nc").exists()

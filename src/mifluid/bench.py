@@ -146,3 +146,70 @@ def run_benchmark(sizes, thread_counts, seconds, with_lammps, output):
     temporary.replace(output)
     print(f"written {output}")
     return rows
+
+
+# The paper (§5): 400 smoke particles, 57,600 phyxels at 100 Hz, 7.06 s per frame (one surface
+# step per frame) on a Silicon Graphics Indigo 2 Extreme.
+PAPER_PHYXEL_SECONDS_PER_STEP = 7.06
+
+
+def numpy_surface_step(surface, particles):
+    """The same surface step with numpy array operations (the baseline of the benchmark)."""
+    from .phyxels import press
+    p = surface.parameters
+    u, s = surface.u, surface.s
+    force = np.zeros_like(u)
+    press(particles, u, s, force, surface.lower, surface.spacing, p.footprint, p.k_b, p.d_b,
+          p.z_b / p.step)
+    force -= p.k_s * u + p.z_s * s / p.step
+    for axis in (0, 1):
+        for shift in (1, -1):
+            du = u - np.roll(u, shift, axis)
+            ds = s - np.roll(s, shift, axis)
+            edge = [slice(None)] * 2
+            edge[axis] = 0 if shift == 1 else -1            # free edges: no neighbour there
+            du[tuple(edge)] = ds[tuple(edge)] = 0.0
+            force -= p.k_n * du + p.z_n * ds / p.step
+    surface.s = s + p.step ** 2 / p.mass * force
+    surface.u = u + surface.s
+
+
+def run_phyxel_benchmark(grids, particles=400, threads=(1, 2), seconds=2.0, output=None):
+    """Surface steps per second at the paper's scale (400 particles) for square grids of the
+    given sides, numba (per thread count) beside numpy; prints a table, writes CSV."""
+    from .phyxels import surface_for
+    rng = np.random.default_rng(0)
+    rows = []
+    for side in grids:
+        points = rng.random((particles, 2))
+        codes = [(f"numba", t) for t in threads] + [("numpy", 1)]
+        for code, count in codes:
+            numba.set_num_threads(count)
+            surface = surface_for([0, 0], [1, 1], resolution=side, preset="smoke")
+            advance = surface.advance if code == "numba" else (
+                lambda pts, s=surface: numpy_surface_step(s, pts))
+            rate = _timed(lambda batch: [advance(points) for _ in range(batch)],
+                          seconds if side <= 500 or code == "numba" else 0.5 * seconds,
+                          max(1, 20000 // side))
+            rows.append({"code": code, "threads": count, "phyxels": side * side,
+                         "particles": particles, "steps_per_s": rate,
+                         "phyxel_steps_per_s": rate * side * side,
+                         "vs_paper": rate * PAPER_PHYXEL_SECONDS_PER_STEP})
+    numba.set_num_threads(numba.config.NUMBA_NUM_THREADS)
+    print(f"{'code':<8}{'threads':>8}{'phyxels':>10}{'steps/s':>12}{'phyxel-steps/s':>17}"
+          f"{'x paper':>11}")
+    print("-" * 66)
+    for row in rows:
+        print(f"{row['code']:<8}{row['threads']:>8}{row['phyxels']:>10}{row['steps_per_s']:>12.1f}"
+              f"{row['phyxel_steps_per_s']:>17.3e}{row['vs_paper']:>11.3g}")
+    print(f"(paper: {PAPER_PHYXEL_SECONDS_PER_STEP} s per step at 57600 phyxels, 400 particles, "
+          "on an SGI Indigo 2 Extreme)")
+    if output is not None:
+        output = pathlib.Path(output)
+        output.parent.mkdir(parents=True, exist_ok=True)
+        with open(output, "w", newline="") as handle:
+            writer = csv.DictWriter(handle, fieldnames=list(rows[0]))
+            writer.writeheader()
+            writer.writerows(rows)
+        print(f"written {output}")
+    return rows

@@ -1,4 +1,5 @@
-"""The ``mifluid`` command line: run, check, info, fields, analyze, viscosity, bench, play.
+"""The ``mifluid`` command line: run, check, info, fields, analyze, viscosity, bench, play,
+refine, render.
 
 User mistakes (a bad scene, a missing file, an unstable time step) end with a
 one-paragraph message and exit status 2; a blow-up during a run with status 1.
@@ -8,6 +9,10 @@ import argparse
 import pathlib
 import sys
 import time
+
+import numpy as np
+
+BENCH_CSV = pathlib.Path("results/benchmark.csv")
 
 DESCRIPTION = """\
 mifluid simulates mass-interaction (CORDIS-ANIMA) particle fluids: masses in
@@ -30,6 +35,8 @@ examples:
   mifluid bench --sizes 1000 5000
   mifluid play config/scenes/e5_moved_obstacle.yaml --record results/my_gesture.csv
   mifluid run results/my_gesture.yaml -o results/replay.nc
+  mifluid refine results/example.nc -o results/example.presence.nc --preset rain
+  mifluid render results/example.presence.nc -o results/example.gif
 """
 
 
@@ -133,8 +140,13 @@ def _parser():
     bench.add_argument("--seconds", type=float, default=2.0,
                        help="approximate measuring time per code and size (default 2)")
     bench.add_argument("--no-lammps", action="store_true", help="skip LAMMPS")
-    bench.add_argument("-o", "--output", type=pathlib.Path, default=pathlib.Path("results/benchmark.csv"),
-                       help="CSV file (default results/benchmark.csv)")
+    bench.add_argument("--phyxels", type=int, nargs="*", default=None, metavar="SIDE",
+                       help="benchmark the phyxel surface instead: square grids of these sides "
+                            "(default 240 500 1000) under 400 particles, numba beside numpy, "
+                            "beside the paper's 7.06 s per step")
+    bench.add_argument("-o", "--output", type=pathlib.Path, default=BENCH_CSV,
+                       help="CSV file (default results/benchmark.csv; with --phyxels "
+                            "results/phyxels.csv)")
     play = sub.add_parser(
         "play", help="move an object with the mouse while the scene runs, and record it",
         description="Open a window showing SCENE's masses while it is simulated in real time "
@@ -158,7 +170,73 @@ def _parser():
                       help="fastest the object follows the pointer (default 1 m/s)")
     play.add_argument("--size", type=int, default=800, help="window's longest side in pixels")
     play.add_argument("--threads", type=int, default=None, help="numba threads (default: all)")
+    refine = sub.add_parser(
+        "refine", help="run the phyxel surface under a 2D result's particles (presence field)",
+        description="The phyxel refinement (paper section 4): a grid of 1D masses covering the "
+        "box, each linked to a rigid substratum and to its four neighbours by linear "
+        "visco-elastic links and pressed by every particle within its footprint through a "
+        "visco-elastic buffer, stepped at RATE with the particles interpolated between the "
+        "result's frames. Writes the deformation (the presence field) as CF (time, y, x) "
+        "NetCDF, atomically. Presets: smoke and sand (damped modes), rain and liquid "
+        "(oscillating modes).")
+    refine.add_argument("result", type=pathlib.Path, help="NetCDF file written by mifluid run")
+    refine.add_argument("-o", "--output", type=pathlib.Path, required=True, metavar="OUT.nc")
+    refine.add_argument("--preset", default="smoke", help="surface parameters (default smoke)")
+    refine.add_argument("--resolution", type=int, default=240,
+                        help="phyxels along the box's longer side (default 240)")
+    refine.add_argument("--rate", type=_quantity("frequency"), default=100.0,
+                        help="surface steps per second (default 100 Hz)")
+    refine.add_argument("--interval", type=_quantity("time"), default=None,
+                        help="time between stored frames (default: the result's)")
+    refine.add_argument("--groups", nargs="+", default=None,
+                        help="groups that press the surface (default: the free ones)")
+
+    render = sub.add_parser(
+        "render", help="images of a presence field: PNG of one frame or an animated GIF",
+        description="Light proportional to the deformation (black where there is none), "
+        "oversampled by cubic interpolation, scaled so that the 99.5th percentile of the "
+        "record is full light. OUT.png: the frame nearest --time (default the last); OUT.gif: "
+        "every frame.")
+    render.add_argument("presence", type=pathlib.Path, help="NetCDF file written by refine")
+    render.add_argument("-o", "--output", type=pathlib.Path, required=True,
+                        metavar="OUT.png|OUT.gif")
+    render.add_argument("--time", type=_quantity("time"), default=None,
+                        help="frame time for a PNG (default: the last frame)")
+    render.add_argument("--colormap", default="gray", help="matplotlib colormap (default gray)")
+    render.add_argument("--oversample", type=int, default=3, help="pixels per phyxel (default 3)")
     return parser
+
+
+def _refine(args):
+    from .output import write_netcdf
+    from .phyxels import refine
+    started = time.perf_counter()
+    presence = refine(_open_result(args.result), preset=args.preset, resolution=args.resolution,
+                      rate=args.rate, output_interval=args.interval, groups=args.groups,
+                      progress=sys.stderr.isatty())
+    write_netcdf(presence, args.output, compress=True)
+    ny, nx = presence.presence.shape[1:]
+    print(f"{args.output}: {ny} x {nx} phyxels, {presence.sizes['time']} frames in "
+          f"{time.perf_counter() - started:.2f} s")
+    return 0
+
+
+def _render(args):
+    from .render import record_scale, write_animation, write_image
+    field = _open_result(args.presence)
+    if "presence" not in field:
+        raise ValueError(f"{args.presence}: no presence field (write one with mifluid refine)")
+    frames = field["presence"].values
+    scale = record_scale(frames)
+    if args.output.suffix == ".gif":
+        write_animation(frames, args.output, scale, args.oversample, args.colormap)
+    elif args.output.suffix == ".png":
+        index = -1 if args.time is None else int(np.argmin(np.abs(field.time.values - args.time)))
+        write_image(frames[index], args.output, scale, args.oversample, args.colormap)
+    else:
+        raise ValueError(f"{args.output}: write .png (one frame) or .gif (all frames)")
+    print(f"written: {args.output}")
+    return 0
 
 
 def _play(args):
@@ -307,7 +385,12 @@ def _viscosity(args):
 
 
 def _bench(args):
-    from .bench import run_benchmark
+    from .bench import run_benchmark, run_phyxel_benchmark
+    if args.phyxels is not None:
+        output = args.output if args.output != BENCH_CSV else BENCH_CSV.with_name("phyxels.csv")
+        run_phyxel_benchmark(args.phyxels or [240, 500, 1000], threads=args.threads,
+                             seconds=args.seconds, output=output)
+        return 0
     run_benchmark(args.sizes, args.threads, args.seconds, not args.no_lammps, args.output)
     return 0
 
@@ -317,7 +400,8 @@ def main(argv=None):
     from .simulation import UnstableScene
     args = _parser().parse_args(argv)
     command = {"run": _run, "check": _check, "info": _info, "fields": _fields, "analyze": _analyze,
-               "viscosity": _viscosity, "bench": _bench, "play": _play}[args.command]
+               "viscosity": _viscosity, "bench": _bench, "play": _play, "refine": _refine,
+               "render": _render}[args.command]
     try:
         return command(args)
     except SceneError as error:

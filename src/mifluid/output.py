@@ -150,9 +150,11 @@ def write_atomically(path, write):
     return path
 
 
-def write_netcdf(dataset, path):
-    """Write ``dataset`` to ``path`` atomically (NetCDF4)."""
-    return write_atomically(path, lambda temporary: dataset.to_netcdf(temporary, engine="netcdf4"))
+def write_netcdf(dataset, path, compress=False):
+    """Write ``dataset`` to ``path`` atomically (NetCDF4; ``compress``: zlib on every variable)."""
+    encoding = {name: {"zlib": True, "complevel": 4} for name in dataset.data_vars} if compress else None
+    return write_atomically(path, lambda temporary: dataset.to_netcdf(
+        temporary, engine="netcdf4", encoding=encoding))
 
 
 def write_text(text, path):

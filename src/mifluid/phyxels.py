@@ -23,6 +23,10 @@ mode is the root μ of μ² − (2 − K' − Z') μ + (1 − Z') = 0 (K' = K T�
 Z' = Z T/m): frequency arg μ / T, decay rate −ln |μ| / T. Stable iff Z' < 2
 and K' + 2 Z' < 4 for every mode (with the buffers of the particles that may
 press one phyxel at once).
+
+The surface runs on stored results (:func:`refine`, particles interpolated
+linearly between output frames) or alongside a simulation
+(:func:`refine_alongside`, interpolated between its steps).
 """
 
 import math
@@ -268,6 +272,37 @@ def refine(ds, preset="smoke", resolution=240, rate=100.0, output_interval=None,
     return presence_dataset(surface, np.array(stamps), np.stack(frames), preset, ds)
 
 
+def refine_alongside(sim, surface, duration, groups=None, every=1):
+    """Advance a :class:`~mifluid.simulation.Simulation` and a surface together for
+    ``duration`` s: at each surface step the particles of ``groups`` (default: the free
+    groups) are interpolated between the simulation's own steps around it. Returns the
+    times (s) and deformation frames (every ``every`` surface steps), starting with the
+    current ones."""
+    names = sim.system.group_names
+    chosen = (sim.system.motion == 0) if groups is None else np.isin(
+        sim.system.group, [names.index(g) for g in groups])
+    box = sim.system.box
+    period, lower = np.where(box.periodic, box.length, 0.0)[:2], box.lower[:2]
+    T, Ts = sim.T, surface.parameters.step
+    start = sim.time
+    times, frames = [surface.time], [surface.u.copy()]
+    before, t_before = sim.positions[chosen, :2], sim.time
+    for n in range(1, int(np.floor(duration / Ts + 1e-9)) + 1):
+        t = start + (n - 1) * Ts                     # the particles the step n − 1 → n sees
+        while sim.time < t - 1e-12:
+            before, t_before = sim.positions[chosen, :2], sim.time
+            sim.step(max(1, int(np.floor((t - sim.time) / T + 1e-9))))
+        after = sim.positions[chosen, :2]
+        track = np.stack([before, after], axis=1)
+        here = after if sim.time == t_before else interpolated(
+            track, np.array([t_before, sim.time]), t, period, lower)
+        surface.advance(here)
+        if n % every == 0:
+            times.append(surface.time)
+            frames.append(surface.u.copy())
+    return np.array(times), np.array(frames)
+
+
 def presence_dataset(surface, times, frames, preset, source=None):
     """The deformation frames (time, y, x) as a CF Dataset with the surface's parameters."""
     import xarray as xr
@@ -333,3 +368,64 @@ def tail_length(u, surface, position, direction, epsilon):
         return 0.0
     gaps = np.flatnonzero(~above)
     return float(distances[gaps[0] - 1] if len(gaps) else distances[-1])
+
+
+# ---- measurements (paper §4.3; tests and analysis/phyxel_study.py) ---------------------------
+def impulse_modes(preset, nx=8, ny=6, steps=60, chosen=((0, 0), (1, 0), (3, 2), (7, 5))):
+    """Kick one phyxel of a free ny × nx surface and measure the frequency (rad/s) and decay
+    rate (1/s) of the chosen modes (p, q) from its response, beside the computed ones.
+
+    Each mode's amplitude (the response projected on its shape) is fitted by the
+    two-term recurrence a(n+1) = c1 a(n) + c2 a(n−1); its root is the mode.
+    """
+    surface = surface_for([0, 0], [nx * 0.01, ny * 0.01], resolution=max(nx, ny), preset=preset)
+    surface.u[ny // 3, nx // 3] = surface.s[ny // 3, nx // 3] = 1e-3      # an impulse
+    record = [surface.u.copy()]
+    for _ in range(steps):
+        surface.advance(np.zeros((0, 2)))
+        record.append(surface.u.copy())
+    record = np.array(record)
+    computed = modes(surface.parameters, nx, ny)
+    T = surface.parameters.step
+    rows = []
+    for p, q in chosen:
+        shape = mode_shape(nx, ny, p, q)
+        amplitude = np.tensordot(record, shape, axes=([1, 2], [0, 1])) / np.sum(shape ** 2)
+        design = np.c_[amplitude[1:-1], amplitude[:-2]]
+        (c1, c2), *_ = np.linalg.lstsq(design, amplitude[2:], rcond=None)
+        roots = np.roots([1.0, -c1, -c2])
+        root = roots[np.argmax(np.abs(roots))]
+        root = np.conj(root) if root.imag < 0 else root
+        rows.append({"preset": preset, "p": p, "q": q,
+                     "frequency_measured": float(np.angle(root) / T),
+                     "frequency_computed": float(computed["frequency"][q, p]),
+                     "decay_measured": float(-np.log(abs(root)) / T),
+                     "decay_computed": float(computed["decay"][q, p]),
+                     "omega0": float(computed["omega0"][q, p]),
+                     "zeta": float(computed["zeta"][q, p])})
+    return rows
+
+
+def resting_zone(preset, steps=200, resolution=100, epsilon_share=0.02, stay=None):
+    """A particle at rest at the centre of a 1 m surface (for the first ``stay`` steps, default
+    all): times (s), ZI area (m²) and peak deformation (m) each step; ε = ``epsilon_share`` d_b."""
+    surface = surface_for([0, 0], [1, 1], resolution=resolution, preset=preset)
+    epsilon = epsilon_share * surface.parameters.d_b
+    rows = []
+    for n in range(steps):
+        here = stay is None or n < stay
+        surface.advance(np.array([[0.5, 0.5]]) if here else np.zeros((0, 2)))
+        area, peak = zone_of_influence(surface.u, surface.spacing, epsilon)
+        rows.append((surface.time, area, peak))
+    return np.array(rows).T, surface
+
+
+def comet_tail(preset, speed, steps=120, epsilon_share=0.02):
+    """Length (m) of the zone of influence behind a particle that has moved at ``speed`` (m/s)
+    along x for ``steps`` steps, on a 2 m × 1 m surface of 1 cm phyxels."""
+    surface = surface_for([0, 0], [2, 1], resolution=200, preset=preset)
+    position = np.array([0.2, 0.5])
+    for _ in range(steps):
+        position = position + [speed * surface.parameters.step, 0]
+        surface.advance(position[None])
+    return tail_length(surface.u, surface, position, [1, 0], epsilon_share * surface.parameters.d_b)

@@ -84,3 +84,57 @@ rule drag:
         "results/logs/figures/{experiment}_drag.log",
     shell:
         "{PY} analysis/figures.py drag {output} {input} > {log} 2>&1"
+
+
+def refinement(w):
+    return config["experiments"][w.experiment]["refine"]
+
+
+rule refine:
+    input:
+        lambda w: f"results/runs/{w.experiment}/{refinement(w)['variant']}/"
+                  f"seed{PROFILE['seeds'][0]}.nc",
+    output:
+        "results/refined/{experiment}/{preset}.nc",
+    params:
+        groups=lambda w: (" ".join(["--groups"] + refinement(w)["groups"])
+                          if "groups" in refinement(w) else ""),
+        resolution=lambda w: refinement(w).get("resolution", 240),
+        code=ANALYSIS_CODE,
+    log:
+        "results/logs/refine/{experiment}_{preset}.log",
+    shell:
+        "{PY} -m mifluid.cli refine {input} -o {output} --preset {wildcards.preset} "
+        "--resolution {params.resolution} {params.groups} > {log} 2>&1"
+
+
+rule refined_figure:
+    input:
+        "results/refined/{experiment}/{preset}.nc",
+    output:
+        strip=report("results/figures/{experiment}/refined_{preset}.png",
+                     caption="../report/refined.rst", category="Figures",
+                     subcategory="{experiment}"),
+        movie=report("results/figures/{experiment}/refined_{preset}.gif",
+                     caption="../report/refined.rst", category="Figures",
+                     subcategory="{experiment}"),
+    log:
+        "results/logs/figures/{experiment}_refined_{preset}.log",
+    shell:
+        "({PY} analysis/figures.py refined {output.strip} {input} && "
+        "{PY} -m mifluid.cli render {input} -o {output.movie} --oversample 2) > {log} 2>&1"
+
+
+rule phyxel_study:
+    output:
+        "results/phyxels/modes.csv",
+        "results/phyxels/zone.csv",
+        "results/phyxels/tail.csv",
+        report("results/phyxels/zone.png", caption="../report/phyxel_study.rst",
+               category="Figures", subcategory="phyxels"),
+    params:
+        code=ANALYSIS_CODE,
+    log:
+        "results/logs/phyxel_study.log",
+    shell:
+        "{PY} analysis/phyxel_study.py results/phyxels > {log} 2>&1"
