@@ -66,6 +66,7 @@ properties:
             presets: {type: array, minItems: 1,
                       items: {enum: [smoke, sand, rain, liquid]}}
             resolution: {type: integer, minimum: 2, description: "phyxels along the longer side"}
+            rate: {type: number, exclusiveMinimum: 0, description: "surface steps per second (Hz)"}
         perturbation:
           description: overrides that remove the experiment's perturbation
           type: array

@@ -179,7 +179,8 @@ experiments:
   E5_thurible:
     title: "reactivity: the thurible, a censer swung on a chain with a smoke source (paper 3.1, fig. 5)"
     scene: config/scenes/e5_thurible.yaml
-    refine: {variant: in_medium, groups: [incense], presets: [smoke, rain]}   # fig. 6
+    refine: {variant: in_medium, groups: [incense], presets: [smoke, rain], rate: 200}   # fig. 6
+    # (200 Hz: up to 13 incense particles crowd one phyxel's footprint, too stiff at 100 Hz)
     object: censer
     animation: true
     profiles:

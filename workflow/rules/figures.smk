@@ -100,12 +100,13 @@ rule refine:
         groups=lambda w: (" ".join(["--groups"] + refinement(w)["groups"])
                           if "groups" in refinement(w) else ""),
         resolution=lambda w: refinement(w).get("resolution", 240),
+        rate=lambda w: refinement(w).get("rate", 100),
         code=ANALYSIS_CODE,
     log:
         "results/logs/refine/{experiment}_{preset}.log",
     shell:
         "{PY} -m mifluid.cli refine {input} -o {output} --preset {wildcards.preset} "
-        "--resolution {params.resolution} {params.groups} > {log} 2>&1"
+        "--resolution {params.resolution} --rate {params.rate} {params.groups} > {log} 2>&1"
 
 
 rule refined_figure:
