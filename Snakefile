@@ -67,6 +67,7 @@ rule all:
         "results/minimal_models.csv",
         "results/minimal_search.csv",
         "results/phyxels/zone.png",
+        "results/speed_error/summary.md",
         run_files("results/fields/{experiment}/{case}/seed{seed}.nc", search=False),
         expand("results/figures/{experiment}/chronogram.png", experiment=EXPERIMENTS),
         expand("results/figures/{experiment}/vorticity.png", experiment=EXPERIMENTS),

@@ -81,3 +81,12 @@ def test_stepping_one_at_a_time_equals_stepping_in_one_call():
         one.step()
     many.step(200)
     assert one.rebuilds > 2 and np.array_equal(one.positions, many.positions)
+
+
+@pytest.mark.parametrize("radius", [1e-9, 1e-300])
+def test_a_tiny_radius_finds_nothing_without_overflowing_the_cell_grid(radius):
+    from mifluid.model import pairs_within
+    box = Box(np.zeros(2), np.full(2, 10.0), np.array([False, False]))
+    X = np.random.default_rng(0).random((50, 2)) * 10
+    i, j, r = pairs_within(X, box, radius)
+    assert len(i) == 0

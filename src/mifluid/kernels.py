@@ -206,15 +206,34 @@ def all_pairs_within(X, wrap, inv_wrap, radius):
     return pairs
 
 
+# Integration schemes (see engine_kernels).
+SCHEMES = ("cordis", "verlet", "implicit_viscous")
+
+
 @functools.lru_cache(maxsize=None)
-def engine_kernels(dim, elastic, viscous, links, uniform):
-    """The step kernel for dimension ``dim`` and the interaction kinds in use.
+def engine_kernels(dim, elastic, viscous, links, uniform, scheme="cordis"):
+    """The force and stepping kernels for dimension ``dim``, the interaction kinds in use
+    and the integration ``scheme``.
 
     ``elastic``/``viscous``: whether any proximity pair has that part;
     ``links``: whether the scene has linear visco-elastic links;
     ``uniform``: every pair of masses has the same proximity parameters (entry 0
     of the tables), so the kernel reads no groups.
+
+    Schemes, with S = T v and A = T² F / m:
+
+    - ``cordis`` (the paper's): S(n+1) = S(n) + A(n), X(n+1) = X(n) + S(n+1),
+      F(n) at (X(n), S(n)): v is the backward difference.
+    - ``implicit_viscous``: the same with the damping of each mass taken
+      implicitly on its own, (m + T D) (v(n+1) − v(n)) = T F(n), D the sum of
+      the z of its viscous contacts and links: no viscous step limit, but pair
+      forces no longer change momentum by exactly opposite amounts.
+    - ``verlet`` (velocity Verlet with a predicted velocity, DPD-VV λ = ½):
+      X(n+1) = X(n) + S(n) + ½ A(n), F(n+1) at (X(n+1), S(n) + ½ A(n)),
+      S(n+1) = S(n) + ½ (A(n) + A(n+1)).
     """
+    implicit = scheme == "implicit_viscous"
+    verlet = scheme == "verlet"
 
     @numba.njit(cache=True, inline="always")
     def separation(xi, yi, zi, X, j, wrap, inv_wrap):
@@ -234,17 +253,89 @@ def engine_kernels(dim, elastic, viscous, links, uniform):
             proj += dz * (sz - S[j, 2])
         return proj
 
-    @numba.njit(cache=True, parallel=True, fastmath=REASSOCIATE)
-    def step(X, S, Xn, Sn, F, motion, t2_over_m, group, ngroups, k_e, d_e, z_v, d_v, wrap,
-             inv_wrap, lower, upper, nbr, nnbr, link_start, link_other, link_k, link_z,
-             link_d0, inv_T, max_move, X_built, half_skin):
-        """One CORDIS-ANIMA step: F(n) from (X, S), then S' = S + T² F / m, X' = X + S'.
+    @numba.njit(cache=True, inline="always")
+    def gather(i, X, S, group, ngroups, k_e, d_e, z_v, d_v, wrap, inv_wrap, nbr, nnbr,
+               link_start, link_other, link_k, link_z, link_d0, inv_T):
+        """Force on mass i (three components) and its damping D (N s/m, implicit scheme only).
 
         Proximity pair (mass i, neighbour j), X12 = X_i − X_j, r = |X12|:
             elastic  F += k (de0 − r) X12 / r                    if r < de0
             viscous  F −= z (X12 · (S_i − S_j)) / (T r²) X12     if r < dv0
         Link (i, j): F += (−k (r − d0) − z (X12 · (S_i − S_j)) / (T r)) X12 / r.
-        Fixed and dormant masses keep X, driven ones are moved by the caller.
+        """
+        xi = X[i, 0]
+        yi = X[i, 1] if dim > 1 else 0.0
+        zi = X[i, 2] if dim > 2 else 0.0
+        sx = S[i, 0]
+        sy = S[i, 1] if dim > 1 else 0.0
+        sz = S[i, 2] if dim > 2 else 0.0
+        fx = 0.0
+        fy = 0.0
+        fz = 0.0
+        damping = 0.0
+        row = 0 if uniform else group[i] * ngroups
+        # branch-free so that the loop vectorises: out-of-range pairs get a zero factor
+        for m in range(nnbr[i]):
+            j = nbr[i, m]
+            p = 0 if uniform else row + group[j]
+            dx, dy, dz = separation(xi, yi, zi, X, j, wrap, inv_wrap)
+            r2 = dx * dx + dy * dy + dz * dz
+            inv_r = 1.0 / math.sqrt(r2) if r2 > 0.0 else 0.0
+            scale = 0.0
+            if elastic:
+                de = d_e[p]
+                scale += k_e[p] * (de * inv_r - 1.0) if r2 < de * de else 0.0
+            if viscous:
+                dv = d_v[p]
+                proj = approach(dx, dy, dz, sx, sy, sz, S, j)
+                scale -= z_v[p] * inv_T * proj * inv_r * inv_r if r2 < dv * dv else 0.0
+                if implicit:
+                    damping += z_v[p] if r2 < dv * dv else 0.0
+            fx += scale * dx
+            fy += scale * dy
+            fz += scale * dz
+        if links:
+            for m in range(link_start[i], link_start[i + 1]):
+                j = link_other[m]
+                dx, dy, dz = separation(xi, yi, zi, X, j, wrap, inv_wrap)
+                r2 = dx * dx + dy * dy + dz * dz
+                if r2 == 0.0:
+                    continue
+                r = math.sqrt(r2)
+                proj = approach(dx, dy, dz, sx, sy, sz, S, j)
+                scale = (-link_k[m] * (r - link_d0[m]) - link_z[m] * inv_T * proj / r) / r
+                fx += scale * dx
+                fy += scale * dy
+                fz += scale * dz
+                if implicit:
+                    damping += link_z[m]
+        return fx, fy, fz, damping
+
+    @numba.njit(cache=True, parallel=True, fastmath=REASSOCIATE)
+    def forces(X, S, F, group, ngroups, k_e, d_e, z_v, d_v, wrap, inv_wrap, nbr, nnbr,
+               link_start, link_other, link_k, link_z, link_d0, inv_T):
+        """F (N, D) of every mass at the state (X, S), N."""
+        for i in numba.prange(X.shape[0]):
+            fx, fy, fz, _ = gather(i, X, S, group, ngroups, k_e, d_e, z_v, d_v, wrap, inv_wrap,
+                                   nbr, nnbr, link_start, link_other, link_k, link_z, link_d0,
+                                   inv_T)
+            F[i, 0] = fx
+            if dim > 1:
+                F[i, 1] = fy
+            if dim > 2:
+                F[i, 2] = fz
+
+    @numba.njit(cache=True, parallel=True, fastmath=REASSOCIATE)
+    def step(X, S, Xn, Sn, F, A, motion, t2_over_m, group, ngroups, k_e, d_e, z_v, d_v, wrap,
+             inv_wrap, lower, upper, nbr, nnbr, link_start, link_other, link_k, link_z,
+             link_d0, inv_T, max_move, X_built, half_skin):
+        """One step of the scheme; F receives the forces it used (at (X, S)).
+
+        cordis, implicit_viscous: from (X(n), S(n)) into (Xn, Sn). verlet: (X, S)
+        are the predicted X(n+1) and T ṽ(n+1) (:func:`predict`), (Xn, Sn) hold
+        X(n) and S(n) and receive X(n+1) and S(n) + ½ (A(n) + A(n+1)), and ``A``
+        (T² a(n)) receives A(n+1); driven masses are at their n+1 positions in X.
+        Fixed and dormant masses keep X; cordis moves driven ones in the caller.
         Returns the number of masses with a non-finite or too-large move, and
         the number whose new position is more than ``half_skin`` from
         ``X_built`` (the neighbour list must then be rebuilt).
@@ -253,64 +344,64 @@ def engine_kernels(dim, elastic, viscous, links, uniform):
         bad = 0
         far = 0
         for i in numba.prange(n):
-            xi = X[i, 0]
-            yi = X[i, 1] if dim > 1 else 0.0
-            zi = X[i, 2] if dim > 2 else 0.0
-            sx = S[i, 0]
-            sy = S[i, 1] if dim > 1 else 0.0
-            sz = S[i, 2] if dim > 2 else 0.0
-            fx = 0.0
-            fy = 0.0
-            fz = 0.0
-            row = 0 if uniform else group[i] * ngroups
-            # branch-free so that the loop vectorises: out-of-range pairs get a zero factor
-            for m in range(nnbr[i]):
-                j = nbr[i, m]
-                p = 0 if uniform else row + group[j]
-                dx, dy, dz = separation(xi, yi, zi, X, j, wrap, inv_wrap)
-                r2 = dx * dx + dy * dy + dz * dz
-                inv_r = 1.0 / math.sqrt(r2) if r2 > 0.0 else 0.0
-                scale = 0.0
-                if elastic:
-                    de = d_e[p]
-                    scale += k_e[p] * (de * inv_r - 1.0) if r2 < de * de else 0.0
-                if viscous:
-                    dv = d_v[p]
-                    proj = approach(dx, dy, dz, sx, sy, sz, S, j)
-                    scale -= z_v[p] * inv_T * proj * inv_r * inv_r if r2 < dv * dv else 0.0
-                fx += scale * dx
-                fy += scale * dy
-                fz += scale * dz
-            if links:
-                for m in range(link_start[i], link_start[i + 1]):
-                    j = link_other[m]
-                    dx, dy, dz = separation(xi, yi, zi, X, j, wrap, inv_wrap)
-                    r2 = dx * dx + dy * dy + dz * dz
-                    if r2 == 0.0:
-                        continue
-                    r = math.sqrt(r2)
-                    proj = approach(dx, dy, dz, sx, sy, sz, S, j)
-                    scale = (-link_k[m] * (r - link_d0[m]) - link_z[m] * inv_T * proj / r) / r
-                    fx += scale * dx
-                    fy += scale * dy
-                    fz += scale * dz
+            fx, fy, fz, damping = gather(i, X, S, group, ngroups, k_e, d_e, z_v, d_v, wrap,
+                                         inv_wrap, nbr, nnbr, link_start, link_other, link_k,
+                                         link_z, link_d0, inv_T)
             F[i, 0] = fx
             if dim > 1:
                 F[i, 1] = fy
             if dim > 2:
                 F[i, 2] = fz
+            gain = t2_over_m[i] / (1.0 + t2_over_m[i] * damping * inv_T) if implicit else \
+                t2_over_m[i]
             move2 = 0.0
             drift2 = 0.0
             for a in range(dim):
-                if motion[i] == FREE:
-                    s = S[i, a] + t2_over_m[i] * F[i, a]
-                elif motion[i] == DRIVEN:
-                    s = S[i, a]
+                if verlet:
+                    x = X[i, a]
+                    s = minimum_image(x - Xn[i, a], wrap[a], inv_wrap[a])   # X(n) → X(n+1)
+                    accel = gain * F[i, a]
+                    if motion[i] == FREE:
+                        Sn[i, a] = Sn[i, a] + 0.5 * (A[i, a] + accel)
+                    else:
+                        Sn[i, a] = s if motion[i] == DRIVEN else 0.0
+                    A[i, a] = accel
+                    Xn[i, a] = x
                 else:
-                    s = 0.0
+                    if motion[i] == FREE:
+                        s = S[i, a] + gain * F[i, a]
+                    elif motion[i] == DRIVEN:
+                        s = S[i, a]
+                    else:
+                        s = 0.0
+                    x = into_box(X[i, a] + s, wrap[a], lower[a], upper[a])
+                    Sn[i, a] = s
+                    Xn[i, a] = x
+                move2 += s * s
+                drift = minimum_image(x - X_built[i, a], wrap[a], inv_wrap[a])
+                drift2 += drift * drift
+            if not move2 < max_move * max_move:
+                bad += 1
+            if drift2 > half_skin * half_skin:
+                far += 1
+        return bad, far
+
+    @numba.njit(cache=True, parallel=True)
+    def predict(X, S, A, Xp, Sp, motion, wrap, lower, upper, X_built, half_skin, inv_wrap,
+                max_move):
+        """Velocity Verlet's first half: Xp = X + S + ½ A, Sp = S + ½ A for free masses (held
+        ones stay, with Sp = 0). Returns how many would move a non-finite amount or more than
+        ``max_move``, and how many land more than ``half_skin`` from the list's positions."""
+        bad = 0
+        far = 0
+        for i in numba.prange(X.shape[0]):
+            move2 = 0.0
+            drift2 = 0.0
+            for a in range(dim):
+                s = S[i, a] + 0.5 * A[i, a] if motion[i] == FREE else 0.0
                 x = into_box(X[i, a] + s, wrap[a], lower[a], upper[a])
-                Sn[i, a] = s
-                Xn[i, a] = x
+                Xp[i, a] = x
+                Sp[i, a] = s
                 move2 += s * s
                 drift = minimum_image(x - X_built[i, a], wrap[a], inv_wrap[a])
                 drift2 += drift * drift
@@ -321,31 +412,67 @@ def engine_kernels(dim, elastic, viscous, links, uniform):
         return bad, far
 
     @numba.njit(cache=True)
-    def run_steps(nsteps, X, S, Xn, Sn, F, X_built, half_skin, driven, driven_path, falling,
+    def run_steps(nsteps, X, S, Xn, Sn, F, A, X_built, half_skin, driven, driven_path, falling,
                   fall, held, exchange, motion, t2_over_m, group, ngroups, k_e, d_e, z_v, d_v,
                   wrap, inv_wrap, lower, upper, nbr, nnbr, link_start, link_other, link_k, link_z,
                   link_d0, inv_T, max_move):
         """Up to ``nsteps`` steps; driven masses follow ``driven_path[s]`` (positions at n+1);
-        the free masses among ``falling`` get the body force m g as S += T² g (``fall[q]`` = T² g, m).
+        the free masses among ``falling`` get the body force m g as S += T² g (``fall[q]`` = T² g, m;
+        cordis and implicit_viscous only).
 
         Momentum given to the free masses is added to ``exchange`` (N s): row 0
         by the ``held`` (fixed and driven) masses, −T Σ F_held (pair forces are
-        opposite), row 1 by gravity, T m g.
+        opposite; verlet: the mean of F(n) and F(n+1)), row 1 by gravity, T m g.
 
         Stops early when a mass has moved more than ``half_skin`` since the
-        list was built (``LIST_STALE``; ``half_skin = inf`` never stops) or on
-        a blow-up. Returns (steps done, status, work done by the driven
+        list was built (``LIST_STALE``; ``half_skin = inf`` never stops; verlet:
+        its predicted position, where the list must be built) or on a blow-up. Returns (steps done, status, work done by the driven
         masses on the rest in J). The state after an odd number of steps is
-        in ``Xn, Sn``.
+        in ``Xn, Sn`` (verlet: always in ``X, S``).
         """
         work = 0.0
         far = 0
         for s in range(nsteps):
             if far > 0:
                 return s, LIST_STALE, work
-            bad, far = step(X, S, Xn, Sn, F, motion, t2_over_m, group, ngroups, k_e, d_e, z_v, d_v,
-                            wrap, inv_wrap, lower, upper, nbr, nnbr, link_start, link_other,
-                            link_k, link_z, link_d0, inv_T, max_move, X_built, half_skin)
+            if verlet:
+                # predicted X(n+1), T ṽ(n+1) into (Xn, Sn); the driven masses at their n+1 place
+                bad, far = predict(X, S, A, Xn, Sn, motion, wrap, lower, upper, X_built,
+                                   half_skin, inv_wrap, max_move)
+                for q in range(driven.size):
+                    i = driven[q]
+                    for a in range(dim):
+                        Xn[i, a] = driven_path[s, q, a]
+                        Sn[i, a] = minimum_image(driven_path[s, q, a] - X[i, a], wrap[a],
+                                                 inv_wrap[a])
+                        drift = minimum_image(Xn[i, a] - X_built[i, a], wrap[a], inv_wrap[a])
+                        far += drift * drift > half_skin * half_skin
+                if bad > 0:                  # the predicted moves are in Sn
+                    return s, BLOW_UP, work
+                if far > 0:                  # rebuild the list at the predicted positions first
+                    return s, LIST_STALE, work   # (the state is untouched)
+                for q in held:               # the first half of the held masses' impulse
+                    for a in range(dim):
+                        f = A[q, a] / t2_over_m[q]
+                        exchange[0, a] -= 0.5 * f / inv_T
+                        if motion[q] == DRIVEN:
+                            work -= 0.5 * f * Sn[q, a]
+                bad, far = step(Xn, Sn, X, S, F, A, motion, t2_over_m, group, ngroups, k_e, d_e,
+                                z_v, d_v, wrap, inv_wrap, lower, upper, nbr, nnbr, link_start,
+                                link_other, link_k, link_z, link_d0, inv_T, max_move, X_built,
+                                half_skin)
+                for q in held:               # and the second, with F(n+1)
+                    for a in range(dim):
+                        exchange[0, a] -= 0.5 * F[q, a] / inv_T
+                        if motion[q] == DRIVEN:
+                            work -= 0.5 * F[q, a] * S[q, a]
+                if bad > 0:
+                    return s, BLOW_UP, work
+                continue                     # the new state is in (X, S): no swap
+            bad, far = step(X, S, Xn, Sn, F, A, motion, t2_over_m, group, ngroups, k_e, d_e,
+                            z_v, d_v, wrap, inv_wrap, lower, upper, nbr, nnbr, link_start,
+                            link_other, link_k, link_z, link_d0, inv_T, max_move, X_built,
+                            half_skin)
             for q in held:
                 for a in range(dim):
                     exchange[0, a] -= F[q, a] / inv_T
@@ -382,7 +509,7 @@ def engine_kernels(dim, elastic, viscous, links, uniform):
             S, Sn = Sn, S
         return nsteps, LIST_STALE if far > 0 else OK, work
 
-    return step, run_steps
+    return forces, run_steps
 
 
 @numba.njit(cache=True, parallel=True)

@@ -307,9 +307,9 @@ class CellGrid:
         upper = np.where(box.periodic, box.upper, np.maximum(box.upper, X.max(axis=0, initial=0)))
         length = upper - lower
         self.lower = lower
-        self.counts = np.maximum(1, np.floor(length / max(radius, 1e-300))).astype(np.int64)
+        self.counts = np.clip(np.floor(length / max(radius, 1e-300)), 1, 2 ** 40).astype(np.int64)
         # cap the number of cells so that very small radii stay affordable
-        while np.prod(self.counts) > 8 * max(len(X), 1) and np.any(self.counts > 1):
+        while np.prod(self.counts.astype(float)) > 8 * max(len(X), 1) and np.any(self.counts > 1):
             self.counts = np.maximum(1, self.counts // 2)
         self.width = length / self.counts
         self.wrap, self.inv_wrap = box.wrap, box.inv_wrap

@@ -52,7 +52,9 @@ class Simulation:
 
     ``threads``: numba threads (default: all); ``skin``: Verlet-list skin in m
     (default 0.15 of the largest threshold); ``check_stability``: refuse
-    a scene whose time step cannot be stable (:class:`UnstableScene`).
+    a scene whose time step cannot be stable (:class:`UnstableScene`; the
+    theory is the CORDIS scheme's, other integrators are only watched for
+    blow-ups).
     """
 
     def __init__(self, scene, threads=None, skin=None, check_stability=True):
@@ -79,15 +81,20 @@ class Simulation:
         pairs = system.pairs
         self.cutoff = pairs.cutoff
         self.skin = (SKIN_FRACTION * self.cutoff if skin is None else float(skin)) if self.cutoff > 0 else 0.0
-        self._step_kernel, self._run_kernel = engine_kernels(
-            self.dim, pairs.has_elastic, pairs.has_viscous, len(system.links.i) > 0, pairs.uniform)
+        self.scheme = self.scene["integrator"]
+        self._forces_kernel, self._run_kernel = engine_kernels(
+            self.dim, pairs.has_elastic, pairs.has_viscous, len(system.links.i) > 0, pairs.uniform,
+            self.scheme)
+        self._A = np.zeros_like(self._X)          # T² F / m of the last step (verlet)
+        self._accelerations_valid = self.scheme != "verlet"
         self._t2_over_m = self.T * self.T / system.mass
         thresholds = [v for v in np.concatenate([pairs.de0, pairs.dv0]) if v > 0]
         # a move of more than half the smallest threshold in one step cannot resolve a contact
         self.max_move = 0.5 * min(thresholds) if thresholds else float(np.min(system.box.length))
-        self._model = (self._motion, self._t2_over_m, system.group, pairs.ngroups, pairs.k,
-                       pairs.de0, pairs.z, pairs.dv0, system.box.wrap,
-                       system.box.inv_wrap, system.box.lower, system.box.upper)
+        self._pairs = (system.group, pairs.ngroups, pairs.k, pairs.de0, pairs.z, pairs.dv0,
+                       system.box.wrap, system.box.inv_wrap)
+        self._model = (self._motion, self._t2_over_m, *self._pairs, system.box.lower,
+                       system.box.upper)
         self._links = system.links.per_mass(n)
         self._driven = np.concatenate([idx for idx, _ in system.paths.values()] or
                                       [np.zeros(0, np.int64)]).astype(np.int64)
@@ -107,7 +114,7 @@ class Simulation:
         self.step_index = 0
         self.work_in = 0.0
         self.frames = []
-        if check_stability:
+        if check_stability and self.scheme == "cordis":     # the theory is the CORDIS scheme's
             report = self.stability()
             if report.problems():
                 raise UnstableScene("; ".join(report.problems()))
@@ -158,10 +165,7 @@ class Simulation:
     def forces(self):
         """Total interaction force on each mass at the current state, (N, D) N."""
         if not self._forces_valid:
-            self._ensure_list()
-            self._step_kernel(self._X, self._S, self._Xn, self._Sn, self._F, *self._model,
-                              self._nbr, self._nnbr, *self._links, 1.0 / self.T, np.inf,
-                              self._X_built, np.inf)
+            self._forces_at_state()
             self._forces_valid = True
         return self._F.copy()
 
@@ -172,6 +176,7 @@ class Simulation:
         self._restart_paths()
         self._list_valid = False
         self._forces_valid = False
+        self._accelerations_valid = self.scheme != "verlet"
 
     def set_velocities(self, velocities):
         """Set the velocities (N, D) m/s of the free masses (others keep theirs)."""
@@ -179,6 +184,7 @@ class Simulation:
         free = self._motion == FREE
         self._S[free] = v[free] * self.T
         self._forces_valid = False
+        self._accelerations_valid = self.scheme != "verlet"
 
     def set_path(self, group, path):
         """Drive ``group`` (a driven group's name) along ``path`` (a path dict of
@@ -240,18 +246,46 @@ class Simulation:
 
     # ---- stepping -----------------------------------------------------------------------
     def _ensure_list(self):
-        if self._list_valid or self.cutoff == 0:
-            return
+        """A neighbour list valid for the next step's forces: at X (verlet: at the predicted
+        positions, where it evaluates them)."""
+        if not self._list_valid and self.cutoff > 0:
+            self._build_list(self._X if self.scheme != "verlet" else self._predicted())
+
+    def _build_list(self, at):
         radius = self.cutoff + self.skin
-        grid = CellGrid(self.system.box, self._X[self._active], radius)
+        grid = CellGrid(self.system.box, at[self._active], radius)
         while True:
-            longest = grid.neighbours(self._X, self._active, radius, self._nbr, self._nnbr)
+            longest = grid.neighbours(at, self._active, radius, self._nbr, self._nnbr)
             if longest < self._nbr.shape[1]:      # one spare slot (see build_neighbour_list)
                 break
             self._nbr = np.zeros((self.n, int(longest * 1.2) + 4), np.int32)
-        self._X_built[:] = self._X
+        self._X_built[:] = at
         self._list_valid = True
         self.rebuilds += 1
+
+    def _forces_at_state(self):
+        """F at the current (X, S) into ``_F`` (verlet: with a list built at X for the purpose,
+        then left to be rebuilt at the predicted positions)."""
+        if self.scheme == "verlet":
+            if self.cutoff > 0:
+                self._build_list(self._X)
+            self._list_valid = False
+        else:
+            self._ensure_list()
+        self._forces_kernel(self._X, self._S, self._F, *self._pairs, self._nbr, self._nnbr,
+                            *self._links, 1.0 / self.T)
+
+    def _predicted(self):
+        """Where velocity Verlet evaluates the next forces: X + S + ½ A for the free masses, the
+        next path position for driven ones."""
+        if not self._accelerations_valid:            # it starts from A(0) = T² F(0) / m
+            self._forces_at_state()
+            self._A[:] = self._t2_over_m[:, None] * self._F
+            self._accelerations_valid = True
+        at = self._X + np.where((self._motion == FREE)[:, None], self._S + 0.5 * self._A, 0.0)
+        if len(self._driven):
+            at[self._driven] = self._path_positions(self.step_index + 1)[0]
+        return wrap_positions(at, self.system.box)
 
     def _path_positions(self, steps):
         """Positions (len(steps), n_driven, D) of the driven masses at the given steps."""
@@ -294,17 +328,18 @@ class Simulation:
                               self.system.box)
             half_skin = 0.5 * self.skin if self.cutoff > 0 else np.inf
             done, status, work = self._run_kernel(
-                chunk, self._X, self._S, self._Xn, self._Sn, self._F, self._X_built, half_skin,
-                self._driven, path, self._falling, self._fall, self._held, self.exchange,
-                *self._model, self._nbr, self._nnbr, *self._links,
+                chunk, self._X, self._S, self._Xn, self._Sn, self._F, self._A, self._X_built,
+                half_skin, self._driven, path, self._falling, self._fall, self._held,
+                self.exchange, *self._model, self._nbr, self._nnbr, *self._links,
                 1.0 / self.T, self.max_move)
-            if done % 2 == 1:
+            if done % 2 == 1 and self.scheme != "verlet":
                 self._X, self._Xn = self._Xn, self._X
                 self._S, self._Sn = self._Sn, self._S
             self.step_index += done
             self.work_in += work
             remaining -= done
-            self._forces_valid = False
+            # verlet's last forces are those at the state reached: F(X(n), ṽ(n))
+            self._forces_valid = self.scheme == "verlet" and done > 0 and status != BLOW_UP
             if status == LIST_STALE:
                 self._list_valid = False
             elif status == BLOW_UP:
@@ -337,8 +372,7 @@ class Simulation:
             self._forces_valid = False
 
     def _raise_blow_up(self):
-        self.forces  # recompute the failing step into the scratch buffers
-        moves = np.sqrt(np.sum(self._Sn ** 2, axis=1))
+        moves = np.sqrt(np.sum(self._Sn ** 2, axis=1))     # the failed step's, in the scratch
         bad = np.flatnonzero(~(moves < self.max_move) & self._active)
         bad = bad[np.argsort(-np.nan_to_num(moves[bad], nan=np.inf))]
         groups = [self.system.group_names[g] for g in self.system.group[bad]]

@@ -86,13 +86,13 @@ def shear_wave_scene(scene, group, particles=1500, max_duration=10.0):
 
 
 def measure_viscosity(scene, group, particles=1500, amplitude=0.05, max_duration=10.0,
-                      threads=None, progress=False):
+                      threads=None, progress=False, check_stability=True):
     """Run the shear-wave measurement of ``group`` of ``scene`` (a path, dict or Scene).
 
     Returns ``(verdict, dataset)``: the :func:`shear_wave_viscosity` verdict and the run.
     """
     wave = shear_wave_scene(scene, group, particles, max_duration)
-    sim = Simulation.from_dict(wave, threads=threads)
+    sim = Simulation.from_dict(wave, threads=threads, check_stability=check_stability)
     k = 2 * np.pi / wave["box"]["upper"][1]
     velocities = np.zeros((sim.n, 2))
     velocities[:, 0] = amplitude * np.sin(k * sim.positions[:, 1])

@@ -139,3 +139,24 @@ rule phyxel_study:
         "results/logs/phyxel_study.log",
     shell:
         "{PY} analysis/phyxel_study.py results/phyxels > {log} 2>&1"
+
+
+rule speed_error:
+    output:
+        report("results/speed_error/summary.md", caption="../report/speed_error.rst",
+               category="Speed and accuracy"),
+        report("results/speed_error/error_cost.png", caption="../report/speed_error.rst",
+               category="Speed and accuracy"),
+        report("results/speed_error/stability.png", caption="../report/speed_error.rst",
+               category="Speed and accuracy"),
+        report("results/speed_error/scaling.png", caption="../report/speed_error.rst",
+               category="Speed and accuracy"),
+        expand("results/speed_error/{table}.csv",
+               table=["collision", "shear", "stability", "crowd", "hard", "scaling", "needs"]),
+    params:
+        code=ENGINE_CODE,
+    threads: workflow.cores
+    log:
+        "results/logs/speed_error.log",
+    shell:
+        "{PY} analysis/speed_error.py results/speed_error --profile {config[profile]} > {log} 2>&1"

@@ -1,0 +1,318 @@
+"""Speed against error, stability on hard cases, cost against size: results/speed_error/.
+
+  collision.csv  restitution of a two-body collision against the analytic value, per scheme and T
+  shear.csv      the paper fluid's shear-wave viscosity against a converged reference
+  stability.csv  one oscillator's stability over (K', Z') per scheme, beside the theory
+  crowd.csv      the largest stable viscous Z' per contact among n neighbours, beside 4 / n
+  hard.csv       the hard cases: ran stably, refused, or stopped with the engine's message;
+                 whether a stored frame holds a non-finite value where a mass exists
+  scaling.csv    time per step and bytes per mass against N, 2D and 3D, beside n(n-1)/2 pairs
+  needs.csv      what an unused interaction kind or a denser output costs
+  summary.md     the Pareto fronts and the conclusions; figures error_cost.png, stability.png,
+                 scaling.png
+
+Cost of a choice (scheme, T): seconds of wall time per simulated second for the paper fluid at
+N = 20,000 on this machine, (time per step of the scheme, measured here) / T.
+"""
+
+import argparse
+import pathlib
+import sys
+import time
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt               # noqa: E402
+import numpy as np                             # noqa: E402
+import pandas as pd                            # noqa: E402
+
+from mifluid import accuracy                   # noqa: E402
+from mifluid.bench import benchmark_scene      # noqa: E402
+from mifluid.kernels import SCHEMES            # noqa: E402
+from mifluid.output import write_atomically, write_text   # noqa: E402
+from mifluid.scene import load_scene           # noqa: E402
+from mifluid.simulation import BlowUp, Simulation         # noqa: E402
+
+T_PAPER = 1 / 1050
+PROFILES = {
+    "quick": {"collision_steps": [1e-4, 3e-4, 1e-3, 3e-3, 1e-2, 2e-2, 4e-2, 6e-2],
+              "shear_factors": [0.25, 0.5, 1, 2, 4], "grid": 12, "crowds": [3, 4, 6, 8, 12],
+              "sizes_2d": [100, 1000, 10_000, 100_000, 1_000_000],
+              "sizes_3d": [100, 1000, 10_000, 100_000], "seconds": 0.5},
+    "full": {"collision_steps": list(np.geomspace(5e-5, 6.5e-2, 16)),
+             "shear_factors": [0.125, 0.25, 0.5, 1, 2, 4, 8], "grid": 24,
+             "crowds": [3, 4, 5, 6, 8, 10, 12, 16], "sizes_2d": [100, 1000, 10_000, 100_000,
+                                                                 1_000_000],
+             "sizes_3d": [100, 1000, 10_000, 100_000, 1_000_000], "seconds": 2.0},
+}
+
+
+def step_seconds(scheme, n=20_000, seconds=0.5):
+    """Wall time (s) per step of ``scheme`` for the paper fluid at N masses."""
+    scene, velocities = benchmark_scene(n)
+    scene["integrator"] = scheme
+    sim = Simulation.from_dict(scene, check_stability=False)
+    sim.set_velocities(velocities)
+    sim.step(5)
+    done, start = 0, time.perf_counter()
+    while time.perf_counter() - start < seconds:
+        sim.step(10)
+        done += 10
+    return (time.perf_counter() - start) / done
+
+
+def pareto(frame, cost="cost", error="error"):
+    """Mark the rows no other row beats on both cost and error (finite errors only)."""
+    front = np.zeros(len(frame), bool)
+    finite = frame[np.isfinite(frame[error])]
+    for index, row in finite.iterrows():
+        beaten = ((finite[cost] <= row[cost]) & (finite[error] <= row[error]) &
+                  ((finite[cost] < row[cost]) | (finite[error] < row[error]))).any()
+        front[frame.index.get_loc(index)] = not beaten
+    return front
+
+
+def collisions(steps, per_step):
+    exact = accuracy.restitution()
+    rows = []
+    for scheme in SCHEMES:
+        for T in steps:
+            try:
+                e = accuracy.collision(scheme, T)
+            except BlowUp:
+                e = np.nan
+            rows.append({"scheme": scheme, "time_step": T, "restitution": e, "exact": exact,
+                         "error": abs(e - exact) / exact if np.isfinite(e) else np.inf,
+                         "cost": per_step[scheme] / T})
+    frame = pd.DataFrame(rows)
+    frame["pareto"] = pareto(frame)
+    return frame
+
+
+def shears(factors, per_step):
+    rows = []
+    for scheme in SCHEMES:
+        for factor in factors:
+            T = factor * T_PAPER
+            try:
+                nu = accuracy.shear_viscosity("config/scenes/example.yaml", "upper", scheme, T)
+            except BlowUp:
+                nu = np.nan
+            rows.append({"scheme": scheme, "time_step": T, "viscosity": nu,
+                         "cost": per_step[scheme] / T})
+    frame = pd.DataFrame(rows)
+    reference = frame[(frame.scheme == "cordis")].sort_values("time_step").viscosity.iloc[0]
+    frame["reference"] = reference
+    frame["error"] = np.where(np.isfinite(frame.viscosity),
+                              np.abs(frame.viscosity - reference) / reference, np.inf)
+    frame["pareto"] = pareto(frame)
+    return frame
+
+
+def stability_map(grid):
+    rows = []
+    for scheme in SCHEMES:
+        for k_prime in np.linspace(0.0, 4.4, grid):
+            for z_prime in np.linspace(0.0, 2.4, grid):
+                rows.append({"scheme": scheme, "K_prime": k_prime, "Z_prime": z_prime,
+                             "stable": accuracy.oscillator_stable(scheme, k_prime, z_prime),
+                             "theory_cordis": bool(z_prime < 2 and k_prime + 2 * z_prime < 4)})
+    return pd.DataFrame(rows)
+
+
+def crowds(counts):
+    return pd.DataFrame([{"scheme": scheme, "contacts": n,
+                          "largest_stable_Z_prime": accuracy.crowd_limit(scheme, n),
+                          "theory_cordis": 4.0 / n}
+                         for scheme in SCHEMES for n in counts])
+
+
+def hard():
+    rows = []
+    for name, scene, overrides in accuracy.hard_cases():
+        for scheme in SCHEMES:
+            if scheme == "verlet" and "sources" in scene:
+                continue
+            status, message, ds = accuracy.run_case({**scene, "integrator": scheme}, overrides)
+            garbage = False
+            if ds is not None:
+                exists = np.isfinite(ds.time_created.values)[:, None] & (
+                    ds.time_created.values[:, None] <= ds.time.values[None, :] + 1e-12) & ~(
+                    ds.time_removed.values[:, None] <= ds.time.values[None, :])
+                garbage = bool(np.any(~np.isfinite(ds.x.values[exists])))
+            rows.append({"case": name, "scheme": scheme, "outcome": status,
+                         "message": message[:200], "non_finite_stored": garbage})
+    return pd.DataFrame(rows)
+
+
+def needs(seconds):
+    """Steps/s of the paper fluid (N = 20,000) with both interaction kinds, with the elastic
+    part only, and with an empty links interaction added; and the cost of output frames."""
+    rows = []
+    variants = {"elastic + viscous": lambda s: s,
+                "elastic only": lambda s: {**s, "interactions": {"fluid": {
+                    **{k: v for k, v in s["interactions"]["fluid"].items() if k not in ("z", "dv0")},
+                    "type": "buffer"}}},
+                "elastic + viscous + an empty links interaction": lambda s: {
+                    **s, "interactions": {**s["interactions"], "none": {
+                        "type": "linear", "between": [["fluid", "fluid"]], "within": 1e-9,
+                        "k": 1.0, "z": 0.0}}}}
+    for name, change in variants.items():
+        scene, velocities = benchmark_scene(20_000)
+        sim = Simulation.from_dict(change(scene), check_stability=False)
+        sim.set_velocities(velocities)
+        sim.step(5)
+        done, start = 0, time.perf_counter()
+        while time.perf_counter() - start < seconds:
+            sim.step(10)
+            done += 10
+        rows.append({"case": name, "links": len(sim.system.links.i),
+                     "steps_per_s": done / (time.perf_counter() - start), "frames": None})
+    for interval in (1, 21, 210):               # every step, 50 Hz, 5 Hz
+        scene, velocities = benchmark_scene(5000)
+        scene.update(duration=210 * T_PAPER, output_interval=interval * T_PAPER)
+        sim = Simulation.from_dict(scene, check_stability=False)
+        start = time.perf_counter()
+        ds = sim.run(progress=False)
+        rows.append({"case": f"N = 5,000, 210 steps, a frame every {interval} steps",
+                     "links": 0, "steps_per_s": 210 / (time.perf_counter() - start),
+                     "frames": ds.sizes["time"]})
+    return pd.DataFrame(rows)
+
+
+def figures(out, collision, shear, stability, crowd, scaling):
+    fig, axes = plt.subplots(1, 2, figsize=(10, 3.8), constrained_layout=True)
+    for ax, frame, title in ((axes[0], collision, "two-body collision (restitution)"),
+                             (axes[1], shear, "paper fluid: shear-wave viscosity")):
+        for k, scheme in enumerate(SCHEMES):
+            rows = frame[(frame.scheme == scheme) & np.isfinite(frame.error)]
+            ax.loglog(rows.cost, np.maximum(rows.error, 1e-16), "o-", color=f"C{k}", label=scheme)
+            blown = frame[(frame.scheme == scheme) & ~np.isfinite(frame.error)]
+            ax.plot(blown.cost, np.full(len(blown), ax.get_ylim()[1] if len(rows) else 1.0),
+                    "x", color=f"C{k}")
+        front = frame[frame.pareto].sort_values("cost")
+        ax.plot(front.cost, np.maximum(front.error, 1e-16), "k--", lw=0.8, label="Pareto front")
+        ax.set(xlabel="wall s per simulated s (paper fluid, N = 20,000)", ylabel="relative error",
+               title=title)
+        ax.legend(fontsize=7)
+    write_atomically(out / "error_cost.png", lambda t: fig.savefig(t, dpi=150, format="png"))
+    fig, axes = plt.subplots(1, len(SCHEMES) + 1, figsize=(4 * (len(SCHEMES) + 1), 3.4),
+                             constrained_layout=True)
+    k_line = np.linspace(0, 4.4, 50)
+    for ax, scheme in zip(axes, SCHEMES):
+        rows = stability[stability.scheme == scheme]
+        ax.scatter(rows.K_prime, rows.Z_prime, c=np.where(rows.stable, "tab:green", "tab:red"),
+                   s=12)
+        ax.plot(k_line, np.minimum((4 - k_line) / 2, 2), "k-", lw=1, label="theory (cordis)")
+        ax.set(xlabel="K' = k T² / m", ylabel="Z' = z T / m", title=f"{scheme}: green stable",
+               xlim=(0, 4.4), ylim=(0, 2.4))
+        ax.legend(fontsize=7)
+    ax = axes[-1]
+    for k, scheme in enumerate(SCHEMES):
+        rows = crowd[crowd.scheme == scheme]
+        ax.plot(rows.contacts, rows.largest_stable_Z_prime, "o-", color=f"C{k}", label=scheme)
+    rows = crowd[crowd.scheme == "cordis"]
+    ax.plot(rows.contacts, rows.theory_cordis, "k--", label="4 / n (theory)")
+    ax.set(xlabel="viscous contacts n", ylabel="largest stable Z' per contact", yscale="log",
+           title="a mass among n neighbours")
+    ax.legend(fontsize=7)
+    write_atomically(out / "stability.png", lambda t: fig.savefig(t, dpi=150, format="png"))
+    fig, axes = plt.subplots(1, 2, figsize=(10, 3.6), constrained_layout=True)
+    for k, dim in enumerate((2, 3)):
+        rows = scaling[scaling.dimension == dim]
+        axes[0].loglog(rows.masses, 1 / rows.steps_per_s, "o-", color=f"C{k}",
+                       label=f"mifluid {dim}D (cell lists)")
+        axes[0].loglog(rows.masses, rows.all_pairs / rows.pairs_examined / rows.steps_per_s, ":",
+                       color=f"C{k}", label=f"{dim}D scaled to n(n−1)/2 pairs (the paper)")
+        axes[1].semilogx(rows.masses, rows.bytes_per_mass, "o-", color=f"C{k}", label=f"{dim}D")
+    axes[0].set(xlabel="masses N", ylabel="s per step", title="cost against size")
+    axes[1].set(xlabel="masses N", ylabel="bytes per mass", title="memory per mass")
+    for ax in axes:
+        ax.legend(fontsize=7)
+    write_atomically(out / "scaling.png", lambda t: fig.savefig(t, dpi=150, format="png"))
+
+
+def largest_step(frame, tolerance):
+    """Per scheme, the largest T whose error is at most ``tolerance`` (NaN if none)."""
+    good = frame[frame.error <= tolerance]
+    return {scheme: (float(good[good.scheme == scheme].time_step.max())
+                     if (good.scheme == scheme).any() else np.nan) for scheme in SCHEMES}
+
+
+def summary(collision, shear, stability, crowd, hard, scaling, needs, per_step):
+    lines = ["# Speed against error", "",
+             "Cost: wall seconds per simulated second for the paper fluid at N = 20,000 on this "
+             "machine (time per step measured here: " + ", ".join(
+                 f"{s} {1e3 * t:.2f} ms" for s, t in per_step.items()) + ").", ""]
+    for name, frame in (("Two-body collision (restitution, analytic)", collision),
+                        ("Paper fluid, shear-wave viscosity (reference: cordis at the "
+                         "smallest step)", shear)):
+        lines += [f"## {name}", "", "Pareto front (scheme, T, relative error, cost):", ""]
+        for _, row in frame[frame.pareto].sort_values("cost").iterrows():
+            lines.append(f"- {row.scheme}, T = {row.time_step:.3g} s: error {row.error:.2g}, "
+                         f"cost {row.cost:.3g}")
+        for tolerance in (0.01, 0.05):
+            steps = largest_step(frame, tolerance)
+            lines.append(f"- largest T with error ≤ {tolerance:g}: " + ", ".join(
+                f"{s} {t:.3g} s" for s, t in steps.items()))
+        lines.append("")
+    agree = stability[stability.scheme == "cordis"]
+    lines += ["## Stability", "",
+              f"- one oscillator, cordis: the measured region agrees with K' + 2 Z' < 4, Z' < 2 "
+              f"at {100 * np.mean(agree.stable == agree.theory_cordis):.0f} % of "
+              f"{len(agree)} grid points"]
+    for scheme in SCHEMES:
+        rows = stability[stability.scheme == scheme]
+        lines.append(f"- {scheme}: stable at {100 * rows.stable.mean():.0f} % of the grid")
+    for scheme in SCHEMES:
+        rows = crowd[crowd.scheme == scheme]
+        lines.append(f"- a mass among n viscous contacts, {scheme}: largest stable Z' " + ", ".join(
+            f"n = {r.contacts}: {r.largest_stable_Z_prime:.3g}" for r in rows.itertuples()) +
+            " (theory for cordis: 4/n)")
+    lines += ["", "## Hard cases", "", "| case | scheme | outcome | non-finite stored |",
+              "|---|---|---|---|"]
+    lines += [f"| {r.case} | {r.scheme} | {r.outcome}{': ' + r.message[:90] if r.message else ''} "
+              f"| {r.non_finite_stored} |" for r in hard.itertuples()]
+    lines += ["", "## Cost against size", "", "| D | N | steps/s | ns per particle-step | "
+              "bytes per mass | pairs examined | n(n-1)/2 |", "|---|---|---|---|---|---|---|"]
+    lines += [f"| {r.dimension} | {r.masses} | {r.steps_per_s:.3g} | "
+              f"{1e9 * r.s_per_particle_step:.3g} | {r.bytes_per_mass:.0f} | {r.pairs_examined} | "
+              f"{r.all_pairs:.3g} |" for r in scaling.itertuples()]
+    lines += ["", "## Only what a scene needs", "", "| case | links | steps/s | frames |",
+              "|---|---|---|---|"]
+    lines += [f"| {r.case} | {r.links} | {r.steps_per_s:.3g} | "
+              f"{'' if r.frames is None or r.frames != r.frames else int(r.frames)} |"
+              for r in needs.itertuples()]
+    return "\n".join(lines) + "\n"
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__,
+                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("output", type=pathlib.Path, help="folder (results/speed_error)")
+    parser.add_argument("--profile", choices=list(PROFILES), default="quick")
+    args = parser.parse_args(argv)
+    settings = PROFILES[args.profile]
+    per_step = {scheme: step_seconds(scheme, seconds=settings["seconds"]) for scheme in SCHEMES}
+    collision = collisions(settings["collision_steps"], per_step)
+    shear = shears(settings["shear_factors"], per_step)
+    stability = stability_map(settings["grid"])
+    crowd = crowds(settings["crowds"])
+    hard_frame = hard()
+    scaling = pd.DataFrame(accuracy.scaling(settings["sizes_2d"], 2, settings["seconds"]) +
+                           accuracy.scaling(settings["sizes_3d"], 3, settings["seconds"]))
+    needs_frame = needs(settings["seconds"])
+    for name, frame in (("collision", collision), ("shear", shear), ("stability", stability),
+                        ("crowd", crowd), ("hard", hard_frame), ("scaling", scaling),
+                        ("needs", needs_frame)):
+        write_text(frame.to_csv(index=False), args.output / f"{name}.csv")
+    figures(args.output, collision, shear, stability, crowd, scaling)
+    text = summary(collision, shear, stability, crowd, hard_frame, scaling, needs_frame, per_step)
+    write_text(text, args.output / "summary.md")
+    print(text)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

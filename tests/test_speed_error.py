@@ -1,0 +1,64 @@
+"""The speed-and-accuracy study's measurements: stability against the theory, hard cases end
+cleanly, and what a scene does not use costs nothing."""
+
+import numpy as np
+import pytest
+
+from mifluid import accuracy
+from mifluid.bench import benchmark_scene
+from mifluid.kernels import engine_kernels
+from mifluid.simulation import Simulation
+
+
+def test_the_measured_oscillator_stability_matches_the_theory_away_from_its_boundary():
+    checked = 0
+    for k_prime in np.linspace(0.2, 4.2, 6):
+        for z_prime in np.linspace(0.1, 2.3, 6):
+            margin = min(abs(4 - k_prime - 2 * z_prime), abs(2 - z_prime))
+            if margin < 0.15:
+                continue
+            theory = z_prime < 2 and k_prime + 2 * z_prime < 4
+            assert accuracy.oscillator_stable("cordis", k_prime, z_prime) == theory, \
+                (k_prime, z_prime)
+            checked += 1
+    assert checked > 20
+
+
+@pytest.mark.parametrize("contacts", [4, 8])
+def test_a_crowded_mass_goes_unstable_where_the_theory_says(contacts):
+    assert accuracy.crowd_limit("cordis", contacts) == pytest.approx(4 / contacts, rel=0.05)
+
+
+def test_hard_cases_run_stably_or_stop_cleanly_never_storing_garbage():
+    for name, scene, overrides in accuracy.hard_cases():
+        status, message, ds = accuracy.run_case(scene, overrides)
+        assert status in ("stable", "refused", "stopped"), name
+        if status != "stable":
+            assert message and ("step" in message or "stable" in message), (name, message)
+        if ds is not None:
+            exists = np.isfinite(ds.x.values) | ~(ds.time_created.values[:, None] <=
+                                                  ds.time.values[None, :] + 1e-12)
+            exists |= ds.time_removed.values[:, None] <= ds.time.values[None, :]
+            assert exists.all(), name                 # finite wherever a mass exists
+
+
+def test_an_interaction_kind_a_scene_does_not_use_is_not_compiled_in():
+    scene, _ = benchmark_scene(500)
+    full = Simulation.from_dict(scene, check_stability=False)
+    assert full._forces_kernel is engine_kernels(2, True, True, False, True, "cordis")[0]
+    fluid = scene["interactions"]["fluid"]
+    scene["interactions"] = {"fluid": {"type": "buffer", "between": fluid["between"],
+                                       "k": fluid["k"], "de0": fluid["de0"]},
+                             "unused": {"type": "linear", "between": fluid["between"],
+                                        "within": 1e-9, "k": 1.0, "z": 0.0}}
+    elastic = Simulation.from_dict(scene, check_stability=False)
+    assert len(elastic.system.links.i) == 0
+    assert elastic._forces_kernel is engine_kernels(2, True, False, False, True, "cordis")[0]
+
+
+def test_outputs_are_decimated_as_the_scene_asks():
+    scene, _ = benchmark_scene(200)
+    scene.update(duration=0.2, output_interval=0.02)
+    ds = Simulation.from_dict(scene, check_stability=False).run(progress=False)
+    assert ds.sizes["time"] == 11
+    assert np.allclose(np.diff(ds.time.values), 21 / 1050)   # 0.02 s rounded to whole steps
