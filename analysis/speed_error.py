@@ -7,7 +7,7 @@
   hard.csv       the hard cases: ran stably, refused, or stopped with the engine's message;
                  whether a stored frame holds a non-finite value where a mass exists
   scaling.csv    time per step and bytes per mass against N, 2D and 3D, beside n(n-1)/2 pairs
-  needs.csv      what an unused interaction kind or a denser output costs
+  needs.csv      what an unused interaction kind (compiled out) or a denser output costs
   summary.md     the Pareto fronts and the conclusions; figures error_cost.png, stability.png,
                  scaling.png
 
@@ -28,8 +28,8 @@ import numpy as np                             # noqa: E402
 import pandas as pd                            # noqa: E402
 
 from mifluid import accuracy                   # noqa: E402
-from mifluid.bench import benchmark_scene      # noqa: E402
-from mifluid.kernels import SCHEMES            # noqa: E402
+from mifluid.bench import benchmark_scene, timed   # noqa: E402
+from mifluid.kernels import SCHEMES, engine_kernels   # noqa: E402
 from mifluid.output import write_atomically, write_text   # noqa: E402
 from mifluid.scene import load_scene           # noqa: E402
 from mifluid.simulation import BlowUp, Simulation         # noqa: E402
@@ -48,18 +48,19 @@ PROFILES = {
 }
 
 
-def step_seconds(scheme, n=20_000, seconds=0.5):
-    """Wall time (s) per step of ``scheme`` for the paper fluid at N masses."""
+def paper_fluid_rate(change=lambda scene: scene, n=20_000, seconds=0.5):
+    """Steps per second of the benchmark's paper fluid at N masses (``change``: a function
+    of its scene dict), and the Simulation."""
     scene, velocities = benchmark_scene(n)
-    scene["integrator"] = scheme
-    sim = Simulation.from_dict(scene, check_stability=False)
+    sim = Simulation.from_dict(change(scene), check_stability=False)
     sim.set_velocities(velocities)
-    sim.step(5)
-    done, start = 0, time.perf_counter()
-    while time.perf_counter() - start < seconds:
-        sim.step(10)
-        done += 10
-    return (time.perf_counter() - start) / done
+    return timed(sim.step, seconds, 10), sim
+
+
+def step_seconds(scheme, seconds=0.5):
+    """Wall time (s) per step of ``scheme`` for the paper fluid at N = 20,000."""
+    return 1.0 / paper_fluid_rate(lambda scene: {**scene, "integrator": scheme},
+                                  seconds=seconds)[0]
 
 
 def pareto(frame, cost="cost", error="error"):
@@ -147,36 +148,34 @@ def hard():
 
 
 def needs(seconds):
-    """Steps/s of the paper fluid (N = 20,000) with both interaction kinds, with the elastic
-    part only, and with an empty links interaction added; and the cost of output frames."""
+    """What an unused interaction kind costs: force evaluations per second on one state of the
+    paper fluid (N = 20,000) by the kernel specialised for it, beside kernels that also carry a
+    viscous part with z = 0 or an (empty) links part; and what denser output frames cost."""
+    _, sim = paper_fluid_rate(seconds=0.1)
+    sim._forces_at_state()
+    pairs = sim.system.pairs
+    arguments = lambda z: (sim._X, sim._S, sim._F, sim.system.group, pairs.ngroups, pairs.k,
+                           pairs.de0, z, pairs.dv0, sim.system.box.wrap, sim.system.box.inv_wrap,
+                           sim._nbr, sim._nnbr, *sim._links, 1.0 / sim.T)
+    kernels = {"the scene's kernel (elastic and viscous parts)": ((True, True, False), pairs.z),
+               "elastic part only (a scene without viscosity)": ((True, False, False), pairs.z),
+               "elastic part, and a viscous part with z = 0 compiled in": ((True, True, False),
+                                                                            0.0 * pairs.z),
+               "the scene's kernel, and an empty links part compiled in": ((True, True, True),
+                                                                            pairs.z)}
     rows = []
-    variants = {"elastic + viscous": lambda s: s,
-                "elastic only": lambda s: {**s, "interactions": {"fluid": {
-                    **{k: v for k, v in s["interactions"]["fluid"].items() if k not in ("z", "dv0")},
-                    "type": "buffer"}}},
-                "elastic + viscous + an empty links interaction": lambda s: {
-                    **s, "interactions": {**s["interactions"], "none": {
-                        "type": "linear", "between": [["fluid", "fluid"]], "within": 1e-9,
-                        "k": 1.0, "z": 0.0}}}}
-    for name, change in variants.items():
-        scene, velocities = benchmark_scene(20_000)
-        sim = Simulation.from_dict(change(scene), check_stability=False)
-        sim.set_velocities(velocities)
-        sim.step(5)
-        done, start = 0, time.perf_counter()
-        while time.perf_counter() - start < seconds:
-            sim.step(10)
-            done += 10
-        rows.append({"case": name, "links": len(sim.system.links.i),
-                     "steps_per_s": done / (time.perf_counter() - start), "frames": None})
+    for name, (flags, z) in kernels.items():
+        kernel = engine_kernels(2, *flags, True, "cordis")[0]
+        rate = timed(lambda batch: [kernel(*arguments(z)) for _ in range(batch)], seconds, 5)
+        rows.append({"case": name, "force_evaluations_per_s": rate, "frames": None})
     for interval in (1, 21, 210):               # every step, 50 Hz, 5 Hz
         scene, velocities = benchmark_scene(5000)
         scene.update(duration=210 * T_PAPER, output_interval=interval * T_PAPER)
-        sim = Simulation.from_dict(scene, check_stability=False)
+        run = Simulation.from_dict(scene, check_stability=False)
         start = time.perf_counter()
-        ds = sim.run(progress=False)
+        ds = run.run(progress=False)
         rows.append({"case": f"N = 5,000, 210 steps, a frame every {interval} steps",
-                     "links": 0, "steps_per_s": 210 / (time.perf_counter() - start),
+                     "force_evaluations_per_s": 210 / (time.perf_counter() - start),
                      "frames": ds.sizes["time"]})
     return pd.DataFrame(rows)
 
@@ -279,9 +278,11 @@ def summary(collision, shear, stability, crowd, hard, scaling, needs, per_step):
     lines += [f"| {r.dimension} | {r.masses} | {r.steps_per_s:.3g} | "
               f"{1e9 * r.s_per_particle_step:.3g} | {r.bytes_per_mass:.0f} | {r.pairs_examined} | "
               f"{r.all_pairs:.3g} |" for r in scaling.itertuples()]
-    lines += ["", "## Only what a scene needs", "", "| case | links | steps/s | frames |",
-              "|---|---|---|---|"]
-    lines += [f"| {r.case} | {r.links} | {r.steps_per_s:.3g} | "
+    lines += ["", "## Only what a scene needs", "",
+              "Force evaluations per second on one state (N = 20,000), then whole steps per "
+              "second of runs that store frames more or less often (N = 5,000).", "",
+              "| case | per second | frames |", "|---|---|---|"]
+    lines += [f"| {r.case} | {r.force_evaluations_per_s:.3g} | "
               f"{'' if r.frames is None or r.frames != r.frames else int(r.frames)} |"
               for r in needs.itertuples()]
     return "\n".join(lines) + "\n"
@@ -294,7 +295,10 @@ def main(argv=None):
     parser.add_argument("--profile", choices=list(PROFILES), default="quick")
     args = parser.parse_args(argv)
     settings = PROFILES[args.profile]
-    per_step = {scheme: step_seconds(scheme, seconds=settings["seconds"]) for scheme in SCHEMES}
+    # twice each, interleaved, the faster kept: a first pass also loads the compiled kernels
+    timings = [(scheme, step_seconds(scheme, seconds=settings["seconds"]))
+               for _ in range(2) for scheme in SCHEMES]
+    per_step = {scheme: min(t for s, t in timings if s == scheme) for scheme in SCHEMES}
     collision = collisions(settings["collision_steps"], per_step)
     shear = shears(settings["shear_factors"], per_step)
     stability = stability_map(settings["grid"])

@@ -1,5 +1,5 @@
 """The integration schemes: they agree as T → 0, velocity Verlet keeps energy better, the
-implicit damping survives crowds that blow the explicit scheme up, and momentum is booked."""
+exponential damping survives crowds that blow the explicit scheme up, and momentum is booked."""
 
 import numpy as np
 import pytest
@@ -12,7 +12,7 @@ from mifluid.simulation import Simulation
 M, K = 0.05, 20.0
 
 
-@pytest.mark.parametrize("scheme", ["cordis", "verlet", "implicit_viscous"])
+@pytest.mark.parametrize("scheme", ["cordis", "verlet", "exponential_viscous"])
 def test_every_scheme_converges_to_the_analytic_collision(scheme):
     exact = restitution()
     errors = [abs(collision(scheme, T) - exact) for T in (4e-4, 2e-4, 1e-4)]
@@ -40,10 +40,10 @@ def test_velocity_verlet_keeps_the_energy_of_an_oscillator_better():
     assert oscillator_energy("verlet", T) < 0.1 * oscillator_energy("cordis", T)
 
 
-def test_the_implicit_damping_survives_a_crowd_that_blows_the_explicit_scheme_up():
+def test_the_exponential_damping_survives_a_crowd_that_blows_the_explicit_scheme_up():
     """8 fixed masses around a free one, Z' = 0.7 per contact: beyond the explicit limit 4/8."""
     assert not crowd("cordis", 8, 0.7)
-    assert crowd("implicit_viscous", 8, 0.7)
+    assert crowd("exponential_viscous", 8, 0.7)
     assert crowd("cordis", 8, 0.4)
 
 

@@ -73,3 +73,11 @@ def test_measured_viscosity_of_a_viscous_gas_is_linear_in_the_amplitude():
     # the particles relax away from the affine field: slower than the estimate
     assert first.value < first.details["estimate_nu_m2_s"]
     assert run.sizes["trajectory"] == 1000 and run.attrs["box_periodic"].tolist() == [1, 1]
+
+
+def test_the_shear_wave_keeps_the_scene_s_integrator_and_step(scenes):
+    from mifluid.scene import load_scene
+    from mifluid.viscosity import shear_wave_scene
+    scene = load_scene(scenes / "example.yaml", ["integrator=verlet", "time_step=1/2000 s"])
+    wave = shear_wave_scene(scene, "upper")
+    assert wave["integrator"] == "verlet" and wave["time_step"] == 1 / 2000

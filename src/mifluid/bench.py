@@ -49,7 +49,7 @@ def benchmark_scene(n, seed=0):
     return scene, velocities
 
 
-def _timed(step, seconds, batch):
+def timed(step, seconds, batch):
     """Steps per second of ``step(batch)`` run repeatedly for about ``seconds``."""
     step(batch)                         # warm up (compilation, first neighbour list)
     done, start = 0, time.perf_counter()
@@ -64,7 +64,7 @@ def time_mifluid(n, threads, seconds):
     scene, velocities = benchmark_scene(n)
     sim = Simulation.from_dict(scene, threads=threads)
     sim.set_velocities(velocities)
-    rate = _timed(sim.step, seconds, max(1, 200_000 // n))
+    rate = timed(sim.step, seconds, max(1, 200_000 // n))
     numba.set_num_threads(numba.config.NUMBA_NUM_THREADS)
     return rate
 
@@ -94,7 +94,7 @@ def time_numpy(n, seconds):
     def step(batch):
         for _ in range(batch):
             state[0], state[1], _ = numpy_all_pairs_step(state[0], state[1], side, PAPER)
-    return _timed(step, seconds, 1)
+    return timed(step, seconds, 1)
 
 
 def time_lammps(n, threads, seconds):
@@ -106,7 +106,7 @@ def time_lammps(n, threads, seconds):
     lmp = LammpsDPD(X, V, [0.0, 0.0], side, {1: p["m"]}, pairs, p["T"], threads=threads,
                     exact_fast=True, skin=SKIN_FRACTION * p["de0"])
     try:
-        return _timed(lmp.run, seconds, max(1, 200_000 // n))
+        return timed(lmp.run, seconds, max(1, 200_000 // n))
     finally:
         lmp.close()
 
@@ -188,7 +188,7 @@ def run_phyxel_benchmark(grids, particles=400, threads=(1, 2), seconds=2.0, outp
             surface = surface_for([0, 0], [1, 1], resolution=side, preset="smoke")
             advance = surface.advance if code == "numba" else (
                 lambda pts, s=surface: numpy_surface_step(s, pts))
-            rate = _timed(lambda batch: [advance(points) for _ in range(batch)],
+            rate = timed(lambda batch: [advance(points) for _ in range(batch)],
                           seconds if side <= 500 or code == "numba" else 0.5 * seconds,
                           max(1, 20000 // side))
             rows.append({"code": code, "threads": count, "phyxels": side * side,

@@ -207,7 +207,7 @@ def all_pairs_within(X, wrap, inv_wrap, radius):
 
 
 # Integration schemes (see engine_kernels).
-SCHEMES = ("cordis", "verlet", "implicit_viscous")
+SCHEMES = ("cordis", "verlet", "exponential_viscous")
 
 
 @functools.lru_cache(maxsize=None)
@@ -224,15 +224,17 @@ def engine_kernels(dim, elastic, viscous, links, uniform, scheme="cordis"):
 
     - ``cordis`` (the paper's): S(n+1) = S(n) + A(n), X(n+1) = X(n) + S(n+1),
       F(n) at (X(n), S(n)): v is the backward difference.
-    - ``implicit_viscous``: the same with the damping of each mass taken
-      implicitly on its own, (m + T D) (v(n+1) − v(n)) = T F(n), D the sum of
-      the z of its viscous contacts and links: no viscous step limit, but pair
-      forces no longer change momentum by exactly opposite amounts.
+    - ``exponential_viscous``: the same with each mass's damping integrated
+      exponentially on its own (exponential Euler): v(n+1) = v(n) + T φ(x) F(n) / m,
+      φ(x) = (1 − e^−x) / x, x = T D / m, D the sum of the z of its viscous
+      contacts and links; a mass on a damper decays exactly as e^−x per step,
+      there is no viscous step limit, but pair forces no longer change
+      momentum by exactly opposite amounts.
     - ``verlet`` (velocity Verlet with a predicted velocity, DPD-VV λ = ½):
       X(n+1) = X(n) + S(n) + ½ A(n), F(n+1) at (X(n+1), S(n) + ½ A(n)),
       S(n+1) = S(n) + ½ (A(n) + A(n+1)).
     """
-    implicit = scheme == "implicit_viscous"
+    exponential = scheme == "exponential_viscous"
     verlet = scheme == "verlet"
 
     @numba.njit(cache=True, inline="always")
@@ -256,7 +258,7 @@ def engine_kernels(dim, elastic, viscous, links, uniform, scheme="cordis"):
     @numba.njit(cache=True, inline="always")
     def gather(i, X, S, group, ngroups, k_e, d_e, z_v, d_v, wrap, inv_wrap, nbr, nnbr,
                link_start, link_other, link_k, link_z, link_d0, inv_T):
-        """Force on mass i (three components) and its damping D (N s/m, implicit scheme only).
+        """Force on mass i (three components) and its damping D (N s/m, exponential scheme only).
 
         Proximity pair (mass i, neighbour j), X12 = X_i − X_j, r = |X12|:
             elastic  F += k (de0 − r) X12 / r                    if r < de0
@@ -289,7 +291,7 @@ def engine_kernels(dim, elastic, viscous, links, uniform, scheme="cordis"):
                 dv = d_v[p]
                 proj = approach(dx, dy, dz, sx, sy, sz, S, j)
                 scale -= z_v[p] * inv_T * proj * inv_r * inv_r if r2 < dv * dv else 0.0
-                if implicit:
+                if exponential:
                     damping += z_v[p] if r2 < dv * dv else 0.0
             fx += scale * dx
             fy += scale * dy
@@ -307,7 +309,7 @@ def engine_kernels(dim, elastic, viscous, links, uniform, scheme="cordis"):
                 fx += scale * dx
                 fy += scale * dy
                 fz += scale * dz
-                if implicit:
+                if exponential:
                     damping += link_z[m]
         return fx, fy, fz, damping
 
@@ -331,7 +333,7 @@ def engine_kernels(dim, elastic, viscous, links, uniform, scheme="cordis"):
              link_d0, inv_T, max_move, X_built, half_skin):
         """One step of the scheme; F receives the forces it used (at (X, S)).
 
-        cordis, implicit_viscous: from (X(n), S(n)) into (Xn, Sn). verlet: (X, S)
+        cordis, exponential_viscous: from (X(n), S(n)) into (Xn, Sn). verlet: (X, S)
         are the predicted X(n+1) and T ṽ(n+1) (:func:`predict`), (Xn, Sn) hold
         X(n) and S(n) and receive X(n+1) and S(n) + ½ (A(n) + A(n+1)), and ``A``
         (T² a(n)) receives A(n+1); driven masses are at their n+1 positions in X.
@@ -352,8 +354,10 @@ def engine_kernels(dim, elastic, viscous, links, uniform, scheme="cordis"):
                 F[i, 1] = fy
             if dim > 2:
                 F[i, 2] = fz
-            gain = t2_over_m[i] / (1.0 + t2_over_m[i] * damping * inv_T) if implicit else \
-                t2_over_m[i]
+            gain = t2_over_m[i]
+            if exponential:
+                x = t2_over_m[i] * damping * inv_T                    # T D / m
+                gain *= (1.0 - math.exp(-x)) / x if x > 1e-8 else 1.0 - 0.5 * x
             move2 = 0.0
             drift2 = 0.0
             for a in range(dim):
@@ -418,7 +422,7 @@ def engine_kernels(dim, elastic, viscous, links, uniform, scheme="cordis"):
                   link_d0, inv_T, max_move):
         """Up to ``nsteps`` steps; driven masses follow ``driven_path[s]`` (positions at n+1);
         the free masses among ``falling`` get the body force m g as S += T² g (``fall[q]`` = T² g, m;
-        cordis and implicit_viscous only).
+        cordis and exponential_viscous only).
 
         Momentum given to the free masses is added to ``exchange`` (N s): row 0
         by the ``held`` (fixed and driven) masses, −T Σ F_held (pair forces are

@@ -153,10 +153,10 @@ SCENE = Record({
     "time_step": Quantity("time", "integration step T", minimum=0.0, exclusive=True),
     "integrator": Scalar(str, "cordis: the paper's X(n+1) = 2 X(n) − X(n−1) + T² F(n)/m with "
                          "backward-difference velocities; verlet: velocity Verlet with a "
-                         "predicted velocity (DPD-VV); implicit_viscous: cordis with each "
-                         "mass's damping taken implicitly (no viscous step limit, momentum "
+                         "predicted velocity (DPD-VV); exponential_viscous: cordis with each "
+                         "mass's damping integrated exponentially (no viscous step limit, momentum "
                          "conserved only as T → 0); verlet supports neither sources nor gravity",
-                         default="cordis", choices=["cordis", "verlet", "implicit_viscous"]),
+                         default="cordis", choices=["cordis", "verlet", "exponential_viscous"]),
     "duration": Quantity("time", "simulated time", minimum=0.0, exclusive=True),
     "output_interval": Quantity("time", "time between stored frames (rounded to whole steps)",
                                 minimum=0.0, exclusive=True),
@@ -321,10 +321,10 @@ def _check_meaning(scene, ctx):
     if scene["integrator"] == "verlet":
         if scene["sources"]:
             ctx.problem("integrator", "verlet does not support sources (use cordis or "
-                        "implicit_viscous)")
+                        "exponential_viscous)")
         if any(group["gravity"] is not None for group in scene["groups"].values()):
             ctx.problem("integrator", "verlet does not support gravity (use cordis or "
-                        "implicit_viscous)")
+                        "exponential_viscous)")
     if not ctx.problems:
         _check_overlaps(scene, ctx)
         _check_periodic_box(scene, ctx)

@@ -78,7 +78,8 @@ def shear_wave_scene(scene, group, particles=1500, max_duration=10.0):
     duration = min(max_duration, 2.0 / (estimate * k * k)) if estimate > 0 else max_duration
     return {"name": f"{scene['name']}_{group}_shear_wave",
             "description": f"shear-wave viscosity measurement of group {group} of {scene['name']}",
-            "dimension": 2, "time_step": scene["time_step"], "duration": duration,
+            "dimension": 2, "time_step": scene["time_step"], "integrator": scene["integrator"],
+            "duration": duration,
             "output_interval": duration / 100, "seed": scene["seed"],
             "box": {"lower": [0.0, 0.0], "upper": [side, side], "periodic": [True, True]},
             "groups": {"fluid": {"mass": source["mass"], "place": place}},
