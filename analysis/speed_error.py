@@ -8,6 +8,7 @@
                  whether a stored frame holds a non-finite value where a mass exists
   scaling.csv    time per step and bytes per mass against N, 2D and 3D, beside n(n-1)/2 pairs
   needs.csv      what an unused interaction kind (compiled out) or a denser output costs
+  scenes.csv     per scene, the largest stable step (theory) and a run at 0.9 of it
   summary.md     the Pareto fronts and the conclusions; figures error_cost.png, stability.png,
                  scaling.png
 
@@ -180,6 +181,29 @@ def needs(seconds):
     return pd.DataFrame(rows)
 
 
+def scene_steps(folder="config/scenes", share=0.9, seconds_simulated=0.5):
+    """Per scene: its T, the largest stable T of its initial configuration (theory, cordis),
+    and whether 0.5 s at ``share`` of that step runs (cordis)."""
+    rows = []
+    for path in sorted(pathlib.Path(folder).glob("*.yaml")):
+        sim = Simulation(load_scene(path), check_stability=False)
+        report = sim.stability()
+        largest = report.largest_stable_step
+        pairs = min([row[5] for row in report.pair_rows] + [np.inf])
+        step = share * min(largest, pairs)
+        status = "not tried (no limit)"
+        if np.isfinite(step):
+            status, message, _ = accuracy.run_case(path, [f"time_step={step!r}",
+                                                          f"duration={seconds_simulated}",
+                                                          f"output_interval={seconds_simulated}"],
+                                                   check_stability=False)
+        rows.append({"scene": path.stem, "time_step": sim.T, "largest_stable_step": min(largest,
+                                                                                         pairs),
+                     "safety_factor": min(largest, pairs) / sim.T, "tried_step": step,
+                     "outcome": status})
+    return pd.DataFrame(rows)
+
+
 def figures(out, collision, shear, stability, crowd, scaling):
     fig, axes = plt.subplots(1, 2, figsize=(10, 3.8), constrained_layout=True)
     for ax, frame, title in ((axes[0], collision, "two-body collision (restitution)"),
@@ -307,12 +331,18 @@ def main(argv=None):
     scaling = pd.DataFrame(accuracy.scaling(settings["sizes_2d"], 2, settings["seconds"]) +
                            accuracy.scaling(settings["sizes_3d"], 3, settings["seconds"]))
     needs_frame = needs(settings["seconds"])
+    scenes = scene_steps()
     for name, frame in (("collision", collision), ("shear", shear), ("stability", stability),
                         ("crowd", crowd), ("hard", hard_frame), ("scaling", scaling),
-                        ("needs", needs_frame)):
+                        ("needs", needs_frame), ("scenes", scenes)):
         write_text(frame.to_csv(index=False), args.output / f"{name}.csv")
     figures(args.output, collision, shear, stability, crowd, scaling)
     text = summary(collision, shear, stability, crowd, hard_frame, scaling, needs_frame, per_step)
+    text += ("\n## The largest stable step of each scene (cordis, its initial configuration)\n\n"
+             "| scene | T (s) | largest stable T (s) | factor | 0.5 s at 0.9 of it |\n"
+             "|---|---|---|---|---|\n" + "".join(
+                 f"| {r.scene} | {r.time_step:.3g} | {r.largest_stable_step:.3g} | "
+                 f"{r.safety_factor:.3g} | {r.outcome} |\n" for r in scenes.itertuples()))
     write_text(text, args.output / "summary.md")
     print(text)
     return 0

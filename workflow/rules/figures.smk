@@ -152,7 +152,8 @@ rule speed_error:
         report("results/speed_error/scaling.png", caption="../report/speed_error.rst",
                category="Speed and accuracy"),
         expand("results/speed_error/{table}.csv",
-               table=["collision", "shear", "stability", "crowd", "hard", "scaling", "needs"]),
+               table=["collision", "shear", "stability", "crowd", "hard", "scaling", "needs",
+                      "scenes"]),
     params:
         code=ENGINE_CODE,
     threads: workflow.cores
