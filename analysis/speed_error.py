@@ -104,10 +104,12 @@ def shears(factors, per_step):
             rows.append({"scheme": scheme, "time_step": T, "viscosity": nu,
                          "cost": per_step[scheme] / T})
     frame = pd.DataFrame(rows)
-    reference = frame[(frame.scheme == "cordis")].sort_values("time_step").viscosity.iloc[0]
+    chosen = frame[frame.scheme == "cordis"].time_step.idxmin()     # the reference run itself
+    reference = frame.viscosity[chosen]
     frame["reference"] = reference
     frame["error"] = np.where(np.isfinite(frame.viscosity),
                               np.abs(frame.viscosity - reference) / reference, np.inf)
+    frame.loc[chosen, "error"] = np.nan          # not a measurement of its own error
     frame["pareto"] = pareto(frame)
     return frame
 
@@ -211,7 +213,7 @@ def figures(out, collision, shear, stability, crowd, scaling):
         for k, scheme in enumerate(SCHEMES):
             rows = frame[(frame.scheme == scheme) & np.isfinite(frame.error)]
             ax.loglog(rows.cost, np.maximum(rows.error, 1e-16), "o-", color=f"C{k}", label=scheme)
-            blown = frame[(frame.scheme == scheme) & ~np.isfinite(frame.error)]
+            blown = frame[(frame.scheme == scheme) & np.isinf(frame.error)]
             ax.plot(blown.cost, np.full(len(blown), ax.get_ylim()[1] if len(rows) else 1.0),
                     "x", color=f"C{k}")
         front = frame[frame.pareto].sort_values("cost")
@@ -265,6 +267,7 @@ def largest_step(frame, tolerance):
 
 def summary(collision, shear, stability, crowd, hard, scaling, needs, per_step):
     lines = ["# Speed against error", "",
+             "Crosses in error_cost.png: runs that blew up (infinite error).", "",
              "Cost: wall seconds per simulated second for the paper fluid at N = 20,000 on this "
              "machine (time per step measured here: " + ", ".join(
                  f"{s} {1e3 * t:.2f} ms" for s, t in per_step.items()) + ").", ""]
