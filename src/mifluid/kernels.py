@@ -430,9 +430,10 @@ def engine_kernels(dim, elastic, viscous, links, uniform, scheme="cordis"):
 
         Stops early when a mass has moved more than ``half_skin`` since the
         list was built (``LIST_STALE``; ``half_skin = inf`` never stops; verlet:
-        its predicted position, where the list must be built) or on a blow-up. Returns (steps done, status, work done by the driven
-        masses on the rest in J). The state after an odd number of steps is
-        in ``Xn, Sn`` (verlet: always in ``X, S``).
+        its predicted position, where the list must be built) or on a blow-up.
+        Returns (steps done, status, work done by the driven masses on the rest
+        in J). The state after an odd number of steps is in ``Xn, Sn`` (verlet:
+        always in ``X, S``).
         """
         work = 0.0
         far = 0

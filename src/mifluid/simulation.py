@@ -19,7 +19,8 @@ from .kernels import BLOW_UP, DORMANT, FREE, LIST_STALE, engine_kernels
 from .model import CellGrid, build_system, group_loads, pairs_within, wrap_positions
 from .paths import centre_of_rotation, motion, rigid, unmoved
 from .scene import Scene, load_scene
-from .sources import REMOVAL_EVERY, emit_due, make_sources, remove_leaving, steps_to_next_emission
+from .sources import (REMOVAL_EVERY, emit_due, make_sources, remove_leaving,
+                      steps_to_next_emission)
 from .stability import analyse
 
 
@@ -210,8 +211,10 @@ class Simulation:
     # ---- analysis -----------------------------------------------------------------------
     def stability(self):
         """The stability report (:class:`mifluid.stability.StabilityReport`) of the current state."""
-        contacts = pairs_within(self._X, self.system.box, self.cutoff, self._active) if self.cutoff > 0 else (
-            np.zeros(0, int), np.zeros(0, int), np.zeros(0))
+        if self.cutoff > 0:
+            contacts = pairs_within(self._X, self.system.box, self.cutoff, self._active)
+        else:
+            contacts = np.zeros(0, int), np.zeros(0, int), np.zeros(0)
         return analyse(self.system, self._X, contacts)
 
     def kinetic_energy(self, free_only=False):
