@@ -137,9 +137,7 @@ def objects(runs, group):
         if ds is None:
             path_ax.plot([], [], color=f"C{k}", label=f"{name}: {status[:40]}")
             continue
-        chosen = phenomena.group_mask(ds, [group])
-        mass = ds["mass"].values[chosen, None]
-        centre = [np.nansum(ds[a].values[chosen] * mass, axis=0) / mass.sum() for a in "xy"]
+        centre = phenomena.centre_track(ds, group).T
         path_ax.plot(*centre, color=f"C{k}", label=name)
         path_ax.plot(centre[0][0], centre[1][0], "o", color=f"C{k}", ms=3)
         index = [str(g) for g in ds["groups"].values].index(group)

@@ -763,7 +763,7 @@ def feedback(ds, reference, group):
     ``FEEDBACK_SHARE`` of the object's size (its largest extent at t = 0, or
     the distance it travels in the reference if it is a single mass).
     """
-    here, there = _centre_track(ds, group), _centre_track(reference, group)
+    here, there = centre_track(ds, group), centre_track(reference, group)
     times = np.intersect1d(np.round(ds["time"].values, 9), np.round(reference["time"].values, 9))
     if len(times) < 2:
         raise ValueError("the run and its reference share fewer than two output times")
@@ -790,7 +790,7 @@ def feedback(ds, reference, group):
     return Verdict("feedback", passed, float(gap[worst]), "m", reason, details)
 
 
-def _centre_track(ds, group):
+def centre_track(ds, group):
     """Centre of mass (time, 2) of a group's existing masses (m; NaN when none exists)."""
     chosen = group_mask(ds, [group])
     mass = ds["mass"].values[chosen, None]

@@ -355,9 +355,8 @@ def tail_length(u, surface, position, direction, epsilon):
     """Length (m) of the zone of influence behind a particle at ``position`` moving along
     ``direction``: the farthest phyxel behind it, on the line through it, above ``epsilon``."""
     direction = np.asarray(direction, float) / np.linalg.norm(direction)
-    distances = np.arange(0.0, float(np.max(np.ptp(np.c_[surface.x[[0, -1]],
-                                                           surface.y[[0, -1]]], axis=0))),
-                          0.5 * surface.spacing)
+    diagonal = surface.spacing * float(np.hypot(*surface.shape))
+    distances = np.arange(0.0, diagonal, 0.5 * surface.spacing)
     points = np.asarray(position, float)[None] - distances[:, None] * direction[None]
     i = np.floor((points[:, 0] - surface.lower[0]) / surface.spacing).astype(int)
     j = np.floor((points[:, 1] - surface.lower[1]) / surface.spacing).astype(int)
