@@ -28,6 +28,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .kernels import DORMANT, FREE
+from .model import wrap_positions
 
 REMOVAL_EVERY = 32
 
@@ -131,7 +132,7 @@ def _emit_one(source, X, S, motion, active, mass, box, T, momentum):
     carried = S[source.anchor] / T if source.anchor >= 0 else np.zeros(dim)
     jet = source.speed * _spread(direction, source.spread, source.rng)
     across = _nozzle(direction, source.width, source.rng)
-    X[i] = _wrapped(base + offset + across, box)
+    X[i] = wrap_positions((base + offset + across)[None], box)[0]
     S[i] = (carried + jet) * T
     motion[i], active[i] = FREE, True
     energy = 0.5 * mass[i] * float(np.sum((carried + jet) ** 2))
@@ -213,6 +214,3 @@ def _bearing(X, anchor, turner, box):
     d = _separation(X[turner][None], X[anchor], box)[0]
     return math.atan2(d[1], d[0])
 
-
-def _wrapped(x, box):
-    return np.where(box.periodic, box.lower + np.mod(x - box.lower, box.length), x)
