@@ -7,39 +7,21 @@
 #   snakemake --cores 2 --config profile=full    # paper-scale
 #   snakemake --report results/report.html       # tables and figures in one page
 #   snakemake --workflow-profile workflow/profiles/slurm --config profile=full   # a cluster
-import pathlib
-import sys
+#
+# Layout (the Snakemake workflow catalog's): helpers in workflow/rules/common.smk, rules in
+# workflow/rules/*.smk, each calling a script of analysis/ through `script:` (Snakemake's own
+# Python runs it), one environment for every rule (workflow/envs/mifluid.yaml).
+from snakemake.utils import min_version, validate
 
-from snakemake.utils import validate
-
-from mifluid.search import plan
+min_version("9.0")
 
 configfile: "config/config.yaml"
+
+
 validate(config, "config/config.schema.yaml")
 if config["profile"] not in config["profiles"]:
     raise ValueError(f"config: profile {config['profile']!r} is not one of "
                      f"{', '.join(config['profiles'])}")
-
-PY = sys.executable          # the environment snakemake runs in (the project's .venv)
-
-
-def source_hash(*names):
-    """Hash of mifluid modules: a rule with it in its params reruns when that code changes."""
-    import hashlib
-    import mifluid
-    package = pathlib.Path(mifluid.__file__).parent
-    digest = hashlib.sha256()
-    for name in names:
-        digest.update((package / f"{name}.py").read_bytes())
-    return digest.hexdigest()[:16]
-
-
-ENGINE_CODE = source_hash("kernels", "model", "paths", "scene", "schema", "simulation", "sources",
-                          "output", "units")
-ANALYSIS_CODE = source_hash("fields", "vortices", "phenomena", "phyxels", "render")
-PROFILE = config["profiles"][config["profile"]]
-RUNS = plan(config)
-EXPERIMENTS = list(config["experiments"])
 
 report: "workflow/report/workflow.rst"
 
@@ -49,14 +31,7 @@ wildcard_constraints:
     seed=r"\d+",
 
 
-def run_files(pattern, search=None):
-    """Every (experiment, case, seed) of the plan in ``pattern``; search: only variants (False)
-    or only simplifications (True)."""
-    return [pattern.format(experiment=e, case=c, seed=s)
-            for (e, c), run in RUNS.items() for s in run["seeds"]
-            if search is None or (run["simplification"] is not None) == search]
-
-
+include: "workflow/rules/common.smk"
 include: "workflow/rules/simulate.smk"
 include: "workflow/rules/tables.smk"
 include: "workflow/rules/figures.smk"
@@ -68,19 +43,17 @@ rule all:
         "results/minimal_search.csv",
         "results/phyxels/zone.png",
         "results/speed_error/summary.md",
-        run_files("results/fields/{experiment}/{case}/seed{seed}.nc", search=False),
         expand("results/figures/{experiment}/chronogram.png", experiment=EXPERIMENTS),
         expand("results/figures/{experiment}/vorticity.png", experiment=EXPERIMENTS),
         expand("results/figures/{experiment}/spectra.png",
-               experiment=[e for e, spec in config["experiments"].items()
-                           if "obstacle" in spec.get("analysis", {})]),
+               experiment=experiments_with(lambda spec: "obstacle" in spec.get("analysis", {}))),
         expand("results/figures/{experiment}/animation.gif",
-               experiment=[e for e, spec in config["experiments"].items() if spec.get("animation")]),
+               experiment=experiments_with(lambda spec: spec.get("animation"))),
         expand("results/figures/{experiment}/objects.png",
-               experiment=[e for e, spec in config["experiments"].items() if "object" in spec]),
+               experiment=experiments_with(lambda spec: "object" in spec)),
         [f"results/figures/{e}/refined_{preset}.{suffix}"
          for e, spec in config["experiments"].items() if "refine" in spec
          for preset in spec["refine"]["presets"] for suffix in ("png", "gif")],
         expand("results/figures/{experiment}/drag.png",
-               experiment=[e for e, spec in config["experiments"].items()
-                           if "object" in spec and "obstacle" in spec.get("analysis", {})]),
+               experiment=experiments_with(lambda spec: "object" in spec
+                                           and "obstacle" in spec.get("analysis", {}))),

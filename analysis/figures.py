@@ -21,27 +21,27 @@ import sys
 import matplotlib
 
 matplotlib.use("Agg")
-import matplotlib.pyplot as plt               # noqa: E402
-import numpy as np                             # noqa: E402
-import xarray as xr                            # noqa: E402
-from matplotlib.animation import FuncAnimation, PillowWriter   # noqa: E402
-from matplotlib.patches import Circle          # noqa: E402
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+from matplotlib.animation import FuncAnimation, PillowWriter  # noqa: E402
+from matplotlib.patches import Circle  # noqa: E402
 
-from mifluid import phenomena                  # noqa: E402
-from mifluid.fields import velocity_field      # noqa: E402
-from mifluid.output import write_atomically    # noqa: E402
-from mifluid.vortices import field_cores       # noqa: E402
+from mifluid.analysis import criteria, signals  # noqa: E402
+from mifluid.analysis.vortices import field_cores  # noqa: E402
+from mifluid.apps import workflow  # noqa: E402
+from mifluid.constants import FREE  # noqa: E402
+from mifluid.io import trajectory  # noqa: E402
+from mifluid.io.atomic import write_atomically  # noqa: E402
 
 
 def open_runs(paths):
     """(variant name, Dataset or None if the run did not complete) per path."""
     runs = []
     for path in paths:
-        with xr.open_dataset(path) as ds:
-            ds = ds.load()
+        ds = trajectory.read(path)
         name = pathlib.Path(path).parent.name
-        runs.append((name, ds if ds.attrs.get("run_status") == "complete" else None,
-                     ds.attrs.get("run_status", "")))
+        runs.append((name, ds if trajectory.status(ds) == "complete" else None,
+                     trajectory.status(ds)))
     return runs
 
 
@@ -57,8 +57,8 @@ def frames(ds, count):
 
 
 def extent(ds):
-    lower, upper = ds.attrs["box_lower"], ds.attrs["box_upper"]
-    return lower[0], upper[0], lower[1], upper[1]
+    box = trajectory.box(ds)
+    return box.lower[0], box.upper[0], box.lower[1], box.upper[1]
 
 
 def panels(runs, columns, width, height):
@@ -137,7 +137,7 @@ def objects(runs, group):
         if ds is None:
             path_ax.plot([], [], color=f"C{k}", label=f"{name}: {status[:40]}")
             continue
-        centre = phenomena.centre_track(ds, group).T
+        centre = criteria.centre_track(ds, group).T
         path_ax.plot(*centre, color=f"C{k}", label=name)
         path_ax.plot(centre[0][0], centre[1][0], "o", color=f"C{k}", ms=3)
         index = [str(g) for g in ds["groups"].values].index(group)
@@ -160,9 +160,8 @@ def objects(runs, group):
 
 def refined(path, columns=4):
     """The presence field at ``columns`` regular times, light proportional to deformation."""
-    from mifluid.render import image, record_scale
-    with xr.open_dataset(path) as field:
-        field = field.load()
+    from mifluid.refine.render import image, record_scale
+    field = trajectory.read(path)
     frames = field["presence"].values
     scale = record_scale(frames)
     ny, nx = frames.shape[1:]
@@ -201,16 +200,18 @@ def drag(records):
     return fig
 
 
-def vorticity(runs, columns=3):
+def vorticity(runs, fields, columns=3):
+    """Vorticity of each run's judged field (``fields``: the judge's field files, one per run)."""
     fig, completed = panels(runs, columns, 3.4, 1.9)
+    by_run = {name: trajectory.read(path) for (name, _, _), path in zip(runs, fields)}
     for row, name, ds in completed:
-        field = velocity_field(ds, groups=phenomena.fluid_groups(ds))
+        field = by_run[name]
         omega = field.vorticity.values
         limit = np.nanpercentile(np.abs(omega), 99) or 1.0
         for ax, t in zip(row, frames(ds, columns + 1)[1:]):
             image = ax.imshow(omega[t], origin="lower", cmap="RdBu_r", vmin=-limit, vmax=limit,
                               extent=extent(ds), interpolation="nearest")
-            solid = ds["motion"].values != 0                 # fixed and driven masses: objects
+            solid = ds["motion"].values != FREE              # fixed and driven masses: objects
             ax.scatter(ds.x.values[solid, t], ds.y.values[solid, t], s=0.5, color="0.3")
             cores = field_cores(field, t)
             for core in cores:
@@ -223,33 +224,30 @@ def vorticity(runs, columns=3):
     return fig
 
 
-def spectra(runs, obstacle):
+def spectra(runs, obstacle, fields):
+    """Periodograms of the wake probe and the lift once the wake has formed, with the shedding
+    frequency the Von Kármán criterion finds in the same record (the same functions)."""
     fig, axes = plt.subplots(len(runs), 1, figsize=(6, 1.8 * len(runs) + 0.4), squeeze=False,
                              constrained_layout=True)
-    for (ax,), (name, ds, status) in zip(axes, runs):
+    for (ax,), (name, ds, status), path in zip(axes, runs, fields):
         if ds is None:
             failed(ax, f"run did not complete: {status}")
             continue
-        geometry = phenomena.wake(ds, obstacle)
-        field = velocity_field(ds, groups=geometry.fluid)
-        times = ds.time.values
-        start = times[0] + phenomena.WAKE_FORMATION * geometry.diameter / geometry.speed
-        formed = times >= start
+        geometry = criteria.wake(ds, obstacle)
+        field = trajectory.read(path)
+        formed = criteria.wake_formed(ds.time.values, geometry)
         if formed.sum() < 8:
+            start = criteria.formation_time(ds.time.values, geometry)
             failed(ax, f"{name}: the wake forms at t = {start:.3g} s (5 D/U), after the run")
             continue
-        times = times[formed]
-        signals = {"probe v (2 D behind)": phenomena.probe_signal(field, geometry)[formed]}
+        times = ds.time.values[formed]
+        records = {"probe v (2 D behind)": criteria.probe_signal(field, geometry)[formed]}
         if "group_force_x" in ds:
-            index = [str(g) for g in ds["groups"].values].index(obstacle)
-            signals["lift"] = (ds.group_force_x.values[formed, index] * geometry.across[0] +
-                               ds.group_force_y.values[formed, index] * geometry.across[1])
-        for k, (label, values) in enumerate(signals.items()):
-            values = np.nan_to_num(values - np.nanmean(values))
-            power = np.abs(np.fft.rfft(values * np.hanning(len(values)))) ** 2
-            freqs = np.fft.rfftfreq(len(values), float(np.median(np.diff(times))))
+            records["lift"] = criteria.lift_signal(ds, obstacle, geometry)[formed]
+        for k, (label, values) in enumerate(records.items()):
+            freqs, power = signals.periodogram(times, values)
             ax.semilogy(freqs[1:], power[1:] / power[1:].max(), color=f"C{k}", label=label)
-            found = phenomena.dominant_frequency(times, values)
+            found = signals.dominant_frequency(times, values)
             if found is not None and found.valid:
                 st = found.frequency * geometry.diameter / geometry.speed
                 ax.axvline(found.frequency, color=f"C{k}", ls="--", lw=0.8,
@@ -271,11 +269,20 @@ def main(argv=None):
                         help="result files (drag: criteria JSON files)")
     parser.add_argument("--obstacle", help="obstacle group (spectra)")
     parser.add_argument("--object", help="the object's group (objects)")
+    parser.add_argument("--fields", nargs="+", type=pathlib.Path, default=[],
+                        help="the judge's field files of the runs, in the same order (vorticity, "
+                             "spectra)")
+    parser.add_argument("--movie", type=pathlib.Path,
+                        help="also the presence field's animation, a GIF (refined)")
     args = parser.parse_args(argv)
     if args.kind == "drag":
         fig = drag([json.loads(path.read_text()) for path in args.runs])
     elif args.kind == "refined":
         fig = refined(args.runs[0])
+        if args.movie is not None:
+            from mifluid.refine.render import record_scale, write_animation
+            frames = trajectory.read(args.runs[0])["presence"].values
+            write_animation(frames, args.movie, record_scale(frames), oversample=2)
     else:
         runs = open_runs(args.runs)
     if args.kind == "animation":
@@ -283,15 +290,29 @@ def main(argv=None):
         print(f"{args.output}: {len(runs)} runs")
         return 0
     if args.kind == "spectra":
-        fig = spectra(runs, args.obstacle)
+        fig = spectra(runs, args.obstacle, args.fields)
     elif args.kind == "objects":
         fig = objects(runs, args.object)
     elif args.kind not in ("drag", "refined"):
-        fig = {"chronogram": chronogram, "vorticity": vorticity}[args.kind](runs)
+        fig = chronogram(runs) if args.kind == "chronogram" else vorticity(runs, args.fields)
     write_atomically(args.output, lambda temporary: fig.savefig(temporary, dpi=150, format="png"))
     print(f"{args.output}: {len(args.runs)} inputs")
     return 0
 
 
-if __name__ == "__main__":
-    sys.exit(main())
+def rule_arguments(snakemake):
+    """The command line of a figure job: the figure's kind is the rule's name."""
+    kind = {"refined_figure": "refined"}.get(snakemake.rule, snakemake.rule)
+    words = [kind, snakemake.output[0], *snakemake.input.runs]
+    for option in ("obstacle", "object"):
+        if option in snakemake.params.keys():
+            words += [f"--{option}", snakemake.params[option]]
+    if "fields" in snakemake.input.keys():
+        words += ["--fields", *snakemake.input.fields]
+    if "movie" in snakemake.output.keys():
+        words += ["--movie", snakemake.output.movie]
+    return words
+
+
+if __name__ == "__main__":      # by hand, or by Snakemake's script: directive
+    sys.exit(workflow.run(main, rule_arguments))

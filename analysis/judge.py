@@ -1,11 +1,14 @@
-"""Judge one run with the phenomenon criteria: RESULT.nc -> OUT.json.
+"""Judge one run with the phenomenon criteria: RESULT.nc -> OUT.json (and its field FIELDS.nc).
 
 OUT holds the run status and one verdict per criterion that applies
-(mifluid.phenomena.analyze). A run that was refused, blew up, or that a
-criterion cannot analyse is recorded with its status and no verdicts, so that
-the tables show it as a failed case instead of stopping. With ``--reference``
-(the same scene in another fluid) and ``--object``, the feedback criterion
-compares the object's motion in the two runs.
+(mifluid.analysis.criteria.analyze). The gridded velocity field the criteria
+judge (mifluid.analysis.fields.fluid_field) is computed once and written to
+FIELDS (``--fields``) for the figures; a run that did not complete, or a 3D run,
+gives a field file without fields, marked with the run's status. A run that was
+refused, blew up, or that a criterion cannot analyse is recorded with its status
+and no verdicts, so that the tables show it as a failed case instead of stopping.
+With ``--reference`` (the same scene in another fluid) and ``--object``, the
+feedback criterion compares the object's motion in the two runs.
 """
 
 import argparse
@@ -15,8 +18,11 @@ import sys
 
 import xarray as xr
 
-from mifluid.output import write_text
-from mifluid.phenomena import analyze, feedback
+from mifluid.analysis.criteria import analyze, feedback, judged_field
+from mifluid.apps import workflow
+from mifluid.errors import MifluidError
+from mifluid.io import trajectory
+from mifluid.io.atomic import write_netcdf, write_text
 
 
 def main(argv=None):
@@ -24,6 +30,8 @@ def main(argv=None):
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("result", type=pathlib.Path)
     parser.add_argument("output", type=pathlib.Path)
+    parser.add_argument("--fields", type=pathlib.Path, required=True,
+                        help="where to write the gridded field the criteria judged")
     parser.add_argument("--analysis", default="{}",
                         help="JSON options of analyze: layers, obstacle, until, direction, diameter")
     parser.add_argument("--reference", type=pathlib.Path,
@@ -33,21 +41,26 @@ def main(argv=None):
     if (args.reference is None) != (args.object is None):
         parser.error("--reference and --object go together")
     options = json.loads(args.analysis)
-    with xr.open_dataset(args.result) as ds:
-        ds = ds.load()
-    status = ds.attrs.get("run_status", "unknown")
+    ds = trajectory.read(args.result)
+    status = trajectory.status(ds)
     verdicts = []
+    field = None
     if status == "complete":
         try:
-            found = analyze(ds, **options)
+            if trajectory.dimension(ds) == 2:
+                field = judged_field(ds, options.get("layers"))
+            found = analyze(ds, field=field, **options)
             if args.reference is not None:
-                with xr.open_dataset(args.reference) as reference:
-                    reference = reference.load()
-                if reference.attrs.get("run_status") == "complete":
+                reference = trajectory.read(args.reference)
+                if trajectory.status(reference) == "complete":
                     found.append(feedback(ds, reference, args.object))
             verdicts = [v.to_json() for v in found]
-        except (ValueError, IndexError) as error:
+        except MifluidError as error:
             status = f"ANALYSIS FAILED: {error}"
+    if field is None:
+        field = xr.Dataset(attrs={"Conventions": "CF-1.11", "title": "no velocity field"})
+    field.attrs["run_status"] = trajectory.status(ds)
+    write_netcdf(field, args.fields)
     record = {"result": str(args.result), "status": status, "analysis": options,
               "verdicts": verdicts}
     write_text(json.dumps(record, indent=1) + "\n", args.output)
@@ -55,5 +68,15 @@ def main(argv=None):
     return 0
 
 
-if __name__ == "__main__":
-    sys.exit(main())
+def rule_arguments(snakemake):
+    """The command line of a ``judge`` job."""
+    words = [snakemake.input.result, snakemake.output.criteria, "--fields", snakemake.output.fields,
+             "--analysis", json.dumps(snakemake.params.analysis)]
+    if snakemake.params.feedback:
+        words += ["--reference", snakemake.input.reference,
+                  "--object", snakemake.params.feedback["object"]]
+    return words
+
+
+if __name__ == "__main__":      # by hand, or by Snakemake's script: directive
+    sys.exit(workflow.run(main, rule_arguments))

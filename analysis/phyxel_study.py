@@ -14,12 +14,12 @@ import sys
 import matplotlib
 
 matplotlib.use("Agg")
-import matplotlib.pyplot as plt               # noqa: E402
-import numpy as np                             # noqa: E402
-import pandas as pd                            # noqa: E402
+import matplotlib.pyplot as plt  # noqa: E402
+import pandas as pd  # noqa: E402
 
-from mifluid.output import write_atomically, write_text   # noqa: E402
-from mifluid.phyxels import PRESETS, comet_tail, impulse_modes, resting_zone   # noqa: E402
+from mifluid.apps import workflow  # noqa: E402
+from mifluid.io.atomic import write_atomically, write_text  # noqa: E402
+from mifluid.refine.phyxels import PRESETS, comet_tail, impulse_modes, resting_zone  # noqa: E402
 
 SPEEDS = [0.1, 0.2, 0.4, 0.7, 1.0, 1.5]
 
@@ -62,5 +62,10 @@ def main(argv=None):
     return 0
 
 
-if __name__ == "__main__":
-    sys.exit(main())
+def rule_arguments(snakemake):
+    """The command line of the ``phyxel_study`` job."""
+    return [snakemake.params.folder]
+
+
+if __name__ == "__main__":      # by hand, or by Snakemake's script: directive
+    sys.exit(workflow.run(main, rule_arguments))

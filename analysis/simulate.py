@@ -10,11 +10,9 @@ configuration stops with exit status 2.
 import argparse
 import sys
 
-import xarray as xr
-import yaml
-
-from mifluid import BlowUp, SceneError, Simulation, UnstableScene, load_scene, write_netcdf
-from mifluid.output import code_version
+from mifluid.apps import workflow
+from mifluid.engine.runs import run_to_file
+from mifluid.scene import SceneError, load_scene
 
 
 def main(argv=None):
@@ -27,31 +25,25 @@ def main(argv=None):
     parser.add_argument("--set", dest="overrides", action="append", default=[],
                         metavar="KEY=VALUE", help="scene override (repeatable)")
     args = parser.parse_args(argv)
-    overrides = args.overrides + [f"seed={args.seed}"]
     try:
-        scene = load_scene(args.scene, overrides)
-        sim = Simulation(scene, threads=args.threads)
+        scene = load_scene(args.scene, args.overrides + [f"seed={args.seed}"])
     except SceneError as error:
         print(f"error: the scene has {len(error.problems)} problem(s):\n{error}", file=sys.stderr)
         return 2
-    except UnstableScene as error:
-        refused = xr.Dataset(attrs={
-            "Conventions": "CF-1.11", "title": f"mifluid run of scene {scene['name']} (refused)",
-            "run_status": f"REFUSED: {error}", "scene": yaml.safe_dump(dict(scene), sort_keys=False),
-            "scene_name": scene["name"], "mifluid_version": code_version()})
-        write_netcdf(refused, args.output)
-        print(f"refused: {error}")
-        return 0
-    try:
-        dataset = sim.run(progress=False)
-        dataset.attrs["run_status"] = "complete"
-    except BlowUp as error:
-        dataset = sim.to_dataset()
-        dataset.attrs["run_status"] = f"FAILED: {error}"
-    write_netcdf(dataset, args.output)
-    print(f"{args.output}: {dataset.attrs['run_status']}; {sim.n} masses, {sim.step_index} steps")
+    outcome = run_to_file(scene, args.output, threads=args.threads, progress=False,
+                          keep_failures=True)
+    sim = outcome.simulation
+    done = f"; {sim.n} masses, {sim.step_index} steps" if sim is not None else ""
+    print(f"{args.output}: {outcome.status}{done}")
     return 0
 
 
-if __name__ == "__main__":
-    sys.exit(main())
+def rule_arguments(snakemake):
+    """The command line of a ``simulate`` job."""
+    return ([snakemake.params.scene, snakemake.output[0], "--seed", snakemake.wildcards.seed,
+             "--threads", snakemake.threads]
+            + [word for override in snakemake.params.overrides for word in ("--set", override)])
+
+
+if __name__ == "__main__":      # by hand, or by Snakemake's script: directive
+    sys.exit(workflow.run(main, rule_arguments))

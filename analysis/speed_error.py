@@ -24,16 +24,17 @@ import time
 import matplotlib
 
 matplotlib.use("Agg")
-import matplotlib.pyplot as plt               # noqa: E402
-import numpy as np                             # noqa: E402
-import pandas as pd                            # noqa: E402
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+import pandas as pd  # noqa: E402
 
-from mifluid import accuracy                   # noqa: E402
-from mifluid.bench import benchmark_scene, timed   # noqa: E402
-from mifluid.kernels import SCHEMES, engine_kernels   # noqa: E402
-from mifluid.output import write_atomically, write_text   # noqa: E402
-from mifluid.scene import load_scene           # noqa: E402
-from mifluid.simulation import BlowUp, Simulation         # noqa: E402
+from mifluid.apps import workflow  # noqa: E402
+from mifluid.engine.kernels import SCHEMES, engine_kernels  # noqa: E402
+from mifluid.engine.simulation import BlowUp, Simulation  # noqa: E402
+from mifluid.io.atomic import write_atomically, write_text  # noqa: E402
+from mifluid.scene import load_scene  # noqa: E402
+from mifluid.study import accuracy  # noqa: E402
+from mifluid.study.bench import benchmark_scene, timed  # noqa: E402
 
 T_PAPER = 1 / 1050
 PROFILES = {
@@ -351,5 +352,10 @@ def main(argv=None):
     return 0
 
 
-if __name__ == "__main__":
-    sys.exit(main())
+def rule_arguments(snakemake):
+    """The command line of the ``speed_error`` job."""
+    return [snakemake.params.folder, "--profile", snakemake.config["profile"]]
+
+
+if __name__ == "__main__":      # by hand, or by Snakemake's script: directive
+    sys.exit(workflow.run(main, rule_arguments))

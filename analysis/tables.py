@@ -21,9 +21,9 @@ import pandas as pd
 import xarray as xr
 import yaml
 
-from mifluid.output import write_netcdf, write_text
-from mifluid.search import plan
-
+from mifluid.apps import workflow
+from mifluid.io.atomic import write_netcdf, write_text
+from mifluid.study.search import plan
 
 # laminar is the absence of vortices (a control before a perturbation), not a phenomenon to keep
 NOT_SEARCHED = ("laminar",)
@@ -128,11 +128,12 @@ def search_summary(search):
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__,
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--config", type=pathlib.Path, default=pathlib.Path("config/config.yaml"))
+    parser.add_argument("--config", type=pathlib.Path, default=pathlib.Path("config/config.yaml"),
+                        help="the workflow's configuration (YAML, or the JSON Snakemake holds)")
     parser.add_argument("--config-profile", default=None, help="profile (default: the config's)")
     parser.add_argument("--results", type=pathlib.Path, default=pathlib.Path("results"))
     args = parser.parse_args(argv)
-    config = yaml.safe_load(args.config.read_text())
+    config = yaml.safe_load(args.config.read_text())          # JSON is YAML too
     if args.config_profile:
         config["profile"] = args.config_profile
     runs = plan(config)
@@ -159,5 +160,13 @@ def main(argv=None):
     return 0
 
 
-if __name__ == "__main__":
-    sys.exit(main())
+def rule_arguments(snakemake):
+    """The command line of the ``tables`` job: the config Snakemake holds (with every --config given on its command line), written beside the log."""
+    import json
+    held = pathlib.Path(snakemake.log[0]).with_suffix(".config.json")
+    held.write_text(json.dumps(snakemake.config))
+    return ["--config", held, "--results", snakemake.params.results]
+
+
+if __name__ == "__main__":      # by hand, or by Snakemake's script: directive
+    sys.exit(workflow.run(main, rule_arguments))

@@ -36,9 +36,11 @@ CASES = {
 
 def host():
     """The CPU the kernels were compiled for: name and whether 512-bit vectors are used."""
-    import llvmlite.binding as llvm
-    import mifluid  # noqa: F401  (sets NUMBA_CPU_FEATURES before numba loads)
     import os
+
+    import llvmlite.binding as llvm
+
+    import mifluid.jit  # noqa: F401  (sets NUMBA_CPU_FEATURES before numba loads)
     return {"cpu": llvm.get_host_cpu_name(),
             "features": hashlib.sha256(os.environ.get("NUMBA_CPU_FEATURES", "").encode()
                                        ).hexdigest()[:12]}
@@ -54,7 +56,7 @@ def checksum(values):
 def run_case(name):
     """Every data variable's checksum, the step count and the verdicts of one case."""
     from mifluid import Simulation
-    from mifluid.phenomena import analyze
+    from mifluid.analysis.criteria import analyze
     scene, overrides, options = CASES[name]
     sim = Simulation.from_yaml(SCENES / scene, overrides, threads=2)
     ds = sim.run(progress=False)

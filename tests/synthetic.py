@@ -7,7 +7,7 @@ import xarray as xr
 def trajectory_dataset(x, y, vx, vy, times, lower=(0.0, 0.0), upper=(1.0, 1.0),
                        periodic=(False, False), group=None, names=("fluid",), motion=None,
                        mass=0.05, energies=None, group_force=None, scene=None):
-    """A 2D trajectory Dataset like :func:`mifluid.output.to_dataset` makes.
+    """A 2D trajectory Dataset like :func:`mifluid.io.trajectory.to_dataset` makes.
 
     ``x, y, vx, vy``: (particles, frames); ``group``: group index per particle
     (default 0); ``motion``: 0 free / 1 fixed / 2 driven per particle;

@@ -8,7 +8,7 @@ import sys
 import pytest
 import xarray as xr
 
-from mifluid.cli import main
+from mifluid.apps.cli import main
 
 QUICK = ["--set", "duration=50/1050 s", "--set", "output_interval=10/1050 s"]
 EXAMPLE = "config/scenes/example.yaml"
@@ -73,7 +73,7 @@ interactions:
 def test_bad_scene_errors_have_no_traceback(tmp_path):
     bad = tmp_path / "bad.yaml"
     bad.write_text("dimension: 2\ntime_step: 1 kg\n")
-    result = subprocess.run([sys.executable, "-m", "mifluid.cli", "check", str(bad)],
+    result = subprocess.run([sys.executable, "-m", "mifluid", "check", str(bad)],
                             capture_output=True, text=True)
     assert result.returncode == 2
     assert "bad.yaml:2: time_step: unit 'kg' is a mass" in result.stderr

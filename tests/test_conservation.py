@@ -2,9 +2,9 @@
 
 import numpy as np
 import pytest
+from conftest import points_scene, proximity, random_fluid
 
 from mifluid import Simulation
-from conftest import points_scene, proximity, random_fluid
 
 
 @pytest.mark.parametrize("dim", [2, 3])

@@ -3,7 +3,6 @@
 import json
 
 import pytest
-
 from golden_cases import CASES, GOLDEN, host, run_case
 
 RECORDED = json.loads(GOLDEN.read_text())

@@ -2,9 +2,9 @@
 
 import numpy as np
 import pytest
+from conftest import points_scene
 
 from mifluid import SceneError, Simulation, load_scene
-from conftest import points_scene
 
 
 def falling(gravity=(0.0, -9.81), velocity=(1.0, 2.0), periodic=None, motion="free"):

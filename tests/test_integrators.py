@@ -4,10 +4,10 @@ exponential damping survives crowds that blow the explicit scheme up, and moment
 import numpy as np
 import pytest
 
-from mifluid.accuracy import collision, crowd, restitution
-from mifluid.phenomena import momentum_balance
+from mifluid.analysis.criteria import momentum_balance
+from mifluid.engine.simulation import Simulation
 from mifluid.scene import SceneError, load_scene
-from mifluid.simulation import Simulation
+from mifluid.study.accuracy import collision, crowd, restitution
 
 M, K = 0.05, 20.0
 

@@ -2,9 +2,9 @@
 
 import numpy as np
 import pytest
+from conftest import PAPER, points_scene, proximity
 
 from mifluid import Simulation
-from conftest import PAPER, points_scene, proximity
 
 
 def discrete_omega(K):

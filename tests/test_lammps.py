@@ -8,10 +8,10 @@ import os
 
 import numpy as np
 import pytest
+from conftest import PAPER, random_fluid
 
 from mifluid import Simulation
-from mifluid import lammps_ref
-from conftest import PAPER, random_fluid
+from mifluid.study import lammps_ref
 
 if not lammps_ref.available():
     if os.environ.get("MIFLUID_REQUIRE_LAMMPS") == "1":

@@ -1,13 +1,13 @@
 """Cell lists against all pairs; thread-count independence; periodic wrapping."""
 
-import numba
 import numpy as np
 import pytest
+from conftest import points_scene, proximity, random_fluid
 
 from mifluid import Simulation
-from mifluid.kernels import all_pairs_within
-from mifluid.model import Box, CellGrid
-from conftest import points_scene, proximity, random_fluid
+from mifluid.engine.neighbours import CellGrid, all_pairs_within
+from mifluid.geometry import Box
+from mifluid.jit import numba
 
 
 def cell_list_pairs(X, box, radius):
@@ -85,7 +85,7 @@ def test_stepping_one_at_a_time_equals_stepping_in_one_call():
 
 @pytest.mark.parametrize("radius", [1e-9, 1e-300])
 def test_a_tiny_radius_finds_nothing_without_overflowing_the_cell_grid(radius):
-    from mifluid.model import pairs_within
+    from mifluid.engine.neighbours import pairs_within
     box = Box(np.zeros(2), np.full(2, 10.0), np.array([False, False]))
     X = np.random.default_rng(0).random((50, 2)) * 10
     i, j, r = pairs_within(X, box, radius)

@@ -4,9 +4,9 @@ import numpy as np
 import pytest
 import xarray as xr
 import yaml
+from conftest import points_scene, proximity, random_fluid
 
 from mifluid import Simulation, load_scene, write_netcdf
-from conftest import points_scene, proximity, random_fluid
 
 
 @pytest.fixture(scope="module")

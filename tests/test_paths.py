@@ -3,10 +3,10 @@
 import numpy as np
 import pytest
 import xarray as xr
+from conftest import points_scene, proximity
 
 from mifluid import SceneError, Simulation, load_scene
-from mifluid.paths import read_gesture, write_gesture
-from conftest import points_scene, proximity
+from mifluid.scene.gestures import read_gesture, write_gesture
 
 SQUARE = [[0.45, 0.45], [0.55, 0.45], [0.55, 0.55], [0.45, 0.55]]
 

@@ -7,9 +7,9 @@ engine's trajectory layout; controls without the phenomenon must fail.
 import numpy as np
 import pytest
 from matplotlib.path import Path
-
-from mifluid import phenomena
 from synthetic import lamb_oseen, trajectory_dataset
+
+from mifluid.analysis import criteria, signals
 
 # ---- curls and laminar: a Lamb-Oseen vortex whose particles turn with the flow ------------
 GAMMA, RC, STREAM = 0.5, 0.08, (0.1, -0.05)
@@ -39,17 +39,17 @@ def uniform_flow(frames, noise=0.0, n=4000, seed=0):
 
 def test_curls_turn_as_many_times_as_the_particles_of_the_vortex():
     ds, r, angular = turning_vortex(frames=51)
-    verdict = phenomena.curls(ds)
+    verdict = criteria.curls(ds)
     assert verdict.passed and verdict.details["track_duration_s"] == pytest.approx(1.0)
     inside = r < verdict.details["track_radius_m"]
     expected = np.median(angular[inside]) * 1.0 / (2 * np.pi)      # about 1.5 turns
     assert verdict.value == pytest.approx(expected, rel=0.03)
-    assert not phenomena.laminar(ds).passed
+    assert not criteria.laminar(ds).passed
 
 
 def test_a_vortex_that_turns_less_than_once_is_not_a_curl():
     ds, _, _ = turning_vortex(frames=16)          # 0.3 s: about 0.45 turns
-    verdict = phenomena.curls(ds)
+    verdict = criteria.curls(ds)
     assert not verdict.passed and 0.3 < verdict.value < 0.6
     assert "no core's particles turn" in verdict.reason
 
@@ -57,15 +57,15 @@ def test_a_vortex_that_turns_less_than_once_is_not_a_curl():
 @pytest.mark.parametrize("noise", [0.0, 0.05])
 def test_uniform_flow_has_no_curl_and_is_laminar(noise):
     ds = uniform_flow(frames=10, noise=noise)
-    assert not phenomena.curls(ds).passed
-    laminar = phenomena.laminar(ds)
+    assert not criteria.curls(ds).passed
+    laminar = criteria.laminar(ds)
     assert laminar.passed and laminar.value == 0
 
 
 def test_laminar_looks_only_before_the_perturbation():
     ds, _, _ = turning_vortex(frames=11)
-    assert phenomena.laminar(ds, until=0.0).details["frames"] == 0
-    assert not phenomena.laminar(ds, until=0.1).passed
+    assert criteria.laminar(ds, until=0.0).details["frames"] == 0
+    assert not criteria.laminar(ds, until=0.1).passed
 
 
 # ---- Kelvin-Helmholtz: tanh layer, growing mode, Stuart vortices -------------------------
@@ -123,7 +123,7 @@ def growing_mode(a0=1e-3, saturation=0.2):
 @pytest.mark.parametrize("seed", [0, 1])
 def test_growth_rate_and_wavelength_of_a_growing_mode(seed):
     ds = layer_dataset(growing_mode(), flat_interface, frames=41, seed=seed, noise=0.002)
-    verdict = phenomena.kelvin_helmholtz(ds)
+    verdict = criteria.kelvin_helmholtz(ds)
     details = verdict.details
     assert details["growth_rate_s-1"] == pytest.approx(SIGMA, rel=0.10)
     assert details["wavelength_m"] == pytest.approx(WAVELENGTH, rel=1e-6)
@@ -134,27 +134,27 @@ def test_growth_rate_and_wavelength_of_a_growing_mode(seed):
 
 
 def test_roll_up_needs_both_an_overturned_interface_and_a_row_of_cores():
-    rolled = phenomena.kelvin_helmholtz(layer_dataset(stuart(0.5), folded_interface, frames=3))
+    rolled = criteria.kelvin_helmholtz(layer_dataset(stuart(0.5), folded_interface, frames=3))
     assert rolled.passed and rolled.details["interface_cores_max"] == 2
-    flat = phenomena.kelvin_helmholtz(layer_dataset(stuart(0.5), flat_interface, frames=3))
+    flat = criteria.kelvin_helmholtz(layer_dataset(stuart(0.5), flat_interface, frames=3))
     assert not flat.passed and "never overturns" in flat.reason
     assert flat.details["interface_cores_max"] == 2
-    shear = phenomena.kelvin_helmholtz(layer_dataset(stuart(0.0), flat_interface, frames=3))
+    shear = criteria.kelvin_helmholtz(layer_dataset(stuart(0.0), flat_interface, frames=3))
     assert not shear.passed and shear.details["interface_cores_max"] == 0
 
 
 def test_a_straight_slug_of_jet_does_not_overturn():
     """Columns through a finite jet cross its two edges; those beside it none: not an overturn."""
     slug = lambda x, y: ((x < LX / 2) & (np.abs(y - Y0) < 0.1)).astype(int)
-    verdict = phenomena.kelvin_helmholtz(layer_dataset(stuart(0.0), slug, frames=3))
+    verdict = criteria.kelvin_helmholtz(layer_dataset(stuart(0.0), slug, frames=3))
     assert verdict.details["overturn_width_m"] == 0.0 and not verdict.passed
 
 
 def test_interface_crossings_ignore_mixing_noise():
     column = np.array([0.0, 0.1, 0.4, 0.6, 0.4, 0.6, 0.9, 1.0, 0.3, 0.2, 0.8])[:, None]
-    assert phenomena.interface_crossings(column)[0] == 3       # 0→1, 1→0, 0→1
-    assert phenomena.longest_run(np.array([1, 0, 0, 1, 1], bool), periodic=True) == 3
-    assert phenomena.longest_run(np.array([1, 0, 0, 1, 1], bool), periodic=False) == 2
+    assert criteria.interface_crossings(column)[0] == 3       # 0→1, 1→0, 0→1
+    assert criteria.longest_run(np.array([1, 0, 0, 1, 1], bool), periodic=True) == 3
+    assert criteria.longest_run(np.array([1, 0, 0, 1, 1], bool), periodic=False) == 2
 
 
 # ---- Von Kármán street: point vortices advected at a known speed -------------------------
@@ -197,7 +197,7 @@ def wake_dataset(velocity, lift_amplitude, frames=101, dt=0.1, n=5000, seed=0):
 
 
 def test_strouhal_number_of_a_karman_street():
-    verdict = phenomena.von_karman(wake_dataset(street_velocity, 0.3), "cylinder",
+    verdict = criteria.von_karman(wake_dataset(street_velocity, 0.3), "cylinder",
                                    diameter=D, flow_speed=U)
     expected = SHEDDING * D / U
     assert verdict.passed and verdict.value == pytest.approx(expected, rel=0.02)
@@ -210,7 +210,7 @@ def test_strouhal_number_of_a_karman_street():
 
 def test_uniform_flow_past_an_obstacle_has_no_street():
     uniform = lambda x, y, t: (np.full(np.broadcast(x, t).shape, U), np.zeros(np.broadcast(x, t).shape))
-    verdict = phenomena.von_karman(wake_dataset(uniform, 0.0, frames=41), "cylinder")
+    verdict = criteria.von_karman(wake_dataset(uniform, 0.0, frames=41), "cylinder")
     assert not verdict.passed and np.isnan(verdict.value)
     assert verdict.details["street_frames"] == 0
     assert verdict.details["flow_speed_m_s"] == pytest.approx(U)
@@ -222,9 +222,9 @@ def test_dominant_frequency_of_noise_is_not_significant():
     times = np.arange(200) * 0.05
     for seed in range(20):
         noise = np.random.default_rng(seed).normal(size=200)
-        found = phenomena.dominant_frequency(times, noise)
+        found = signals.dominant_frequency(times, noise)
         assert not found.valid
-    tone = phenomena.dominant_frequency(times, np.sin(2 * np.pi * 1.37 * times) + rng.normal(0, 0.3, 200))
+    tone = signals.dominant_frequency(times, np.sin(2 * np.pi * 1.37 * times) + rng.normal(0, 0.3, 200))
     assert tone.valid and tone.frequency == pytest.approx(1.37, abs=3 * tone.stderr)
 
 
@@ -246,15 +246,15 @@ def front_dataset(speed, x0=0.3, n=3000, frames=21, dt=0.1, length=2.0, height=0
 
 
 def test_shock_front_speed():
-    verdict = phenomena.shock(front_dataset(0.5))
+    verdict = criteria.shock(front_dataset(0.5))
     assert verdict.passed and verdict.value == pytest.approx(0.5, rel=0.05)
     assert abs(verdict.value - 0.5) < 3 * verdict.details["speed_stderr_m_s"]
 
 
 def test_a_standing_density_step_or_a_uniform_gas_is_no_shock():
-    standing = phenomena.shock(front_dataset(0.0))
+    standing = criteria.shock(front_dataset(0.0))
     assert not standing.passed and "does not travel" in standing.reason
-    uniform = phenomena.shock(front_dataset(0.0, x0=0.0))
+    uniform = criteria.shock(front_dataset(0.0, x0=0.0))
     assert not uniform.passed and uniform.details["frames_with_front"] == 0
 
 
@@ -270,46 +270,47 @@ def energy_dataset(kinetic, potential, work, mass=0.05):
 
 def test_dissipation_counts_the_work_of_driven_masses():
     t = np.arange(11) * 0.1
-    decaying = phenomena.dissipation(energy_dataset(np.exp(-2 * t), 0 * t, 0 * t))
+    decaying = criteria.dissipation(energy_dataset(np.exp(-2 * t), 0 * t, 0 * t))
     assert decaying.passed and decaying.value == pytest.approx(1 - np.exp(-2.0))
     assert decaying.details["kinetic_decay_rate_s-1"] == pytest.approx(2.0)
     # energy constant while a driven mass does 1 J of work: all of it dissipated
-    driven = phenomena.dissipation(energy_dataset(np.ones(11), np.zeros(11), t))
+    driven = criteria.dissipation(energy_dataset(np.ones(11), np.zeros(11), t))
     assert driven.passed and driven.value == pytest.approx(0.5)
     # energy exchanged between kinetic and elastic, nothing lost
-    kept = phenomena.dissipation(energy_dataset(np.cos(t) ** 2, np.sin(t) ** 2, 0 * t))
+    kept = criteria.dissipation(energy_dataset(np.cos(t) ** 2, np.sin(t) ** 2, 0 * t))
     assert not kept.passed and kept.value == pytest.approx(0.0, abs=1e-12)
 
 
 def test_a_run_without_viscosity_loses_less_than_one_percent(example_scene):
     """The measured basis of DISSIPATION_FRACTION: the buffer gas of the example scene alone."""
     import yaml
+
     from mifluid import Simulation
     scene = yaml.safe_load(example_scene.read_text())
     del scene["interactions"]["viscous"]
     sim = Simulation.from_dict(scene, ["duration=0.5 s"])
-    verdict = phenomena.dissipation(sim.run(progress=False))
+    verdict = criteria.dissipation(sim.run(progress=False))
     assert abs(verdict.value) < 0.01 and not verdict.passed
 
 
 def test_a_run_with_viscosity_dissipates(example_scene):
     from mifluid import Simulation
     sim = Simulation.from_yaml(example_scene, ["duration=0.5 s"])
-    assert phenomena.dissipation(sim.run(progress=False)).passed
+    assert criteria.dissipation(sim.run(progress=False)).passed
 
 
 def test_the_kinetic_energy_of_driven_masses_is_not_counted(scenes):
     """A paddle swinging through the fluid: its own kinetic energy is not energy put in."""
     from mifluid import Simulation
     ds = Simulation.from_yaml(scenes / "grid_and_paddle.yaml").run(progress=False)
-    verdict = phenomena.dissipation(ds)
+    verdict = criteria.dissipation(ds)
     assert 0.0 <= verdict.value <= 1.0
     assert verdict.details["energy_supplied_J"] > ds["potential_energy"].values[0]
 
 
 # ---- rows --------------------------------------------------------------------------------
 def test_verdict_rows_are_plain_json():
-    verdict = phenomena.Verdict("x", True, np.float64(np.nan), "m", "why", {"a": np.arange(2),
+    verdict = criteria.Verdict("x", True, np.float64(np.nan), "m", "why", {"a": np.arange(2),
                                                                           "b": np.float32(1.5)})
     row = verdict.row()
     assert row["value"] is None and row["details"] == '{"a": [0, 1], "b": 1.5}'
@@ -325,11 +326,11 @@ def test_two_way_force_is_the_mean_drag_with_its_block_error():
         force = ds["group_force_x"].values.copy()
         force[:, 1] = mean_drag + rng.normal(0, 0.1, len(force))      # along the flow, +x
         ds["group_force_x"] = (("time", "groups"), force)
-        verdict = phenomena.two_way_force(ds, "cylinder")
+        verdict = criteria.two_way_force(ds, "cylinder")
         assert verdict.passed == expected
         assert verdict.value == pytest.approx(mean_drag, abs=4 * verdict.details["drag_stderr_N"])
     ds["group_force_x"] = 0 * ds["group_force_x"]            # an obstacle the fluid passes through
-    assert not phenomena.two_way_force(ds, "cylinder").passed
+    assert not criteria.two_way_force(ds, "cylinder").passed
 
 
 def test_the_fluid_pushes_back_harder_on_a_faster_obstacle(scenes):
@@ -338,7 +339,7 @@ def test_the_fluid_pushes_back_harder_on_a_faster_obstacle(scenes):
     for speed in (0.2, 0.4):
         sim = Simulation.from_yaml(scenes / "e5_moved_obstacle.yaml",
                                    [f"groups.obstacle.path.velocity=[{speed}, 0]", "duration=1.5 s"])
-        verdict = phenomena.two_way_force(sim.run(progress=False), "obstacle")
+        verdict = criteria.two_way_force(sim.run(progress=False), "obstacle")
         assert verdict.passed
         drags.append(verdict.value)
     assert drags[1] > 2 * drags[0]          # faster than linear in the speed

@@ -1,16 +1,23 @@
 """The phyxel surface: its modes against the impulse response, stability, zones of influence,
 the refinement of stored results and the images."""
 
-from dataclasses import replace
 
-import numba
 import numpy as np
 import pytest
 
-from mifluid.phyxels import (PRESETS, comet_tail, impulse_modes, modes, refine, resting_zone,
-                             surface_for)
-from mifluid.render import image, record_scale
-from mifluid.simulation import Simulation
+from mifluid.engine.simulation import Simulation
+from mifluid.jit import numba
+from mifluid.refine.phyxels import (
+    PRESETS,
+    comet_tail,
+    impulse_modes,
+    modes,
+    refine,
+    resting_zone,
+    surface_for,
+)
+from mifluid.refine.render import image, record_scale
+
 
 @pytest.mark.parametrize("preset", ["rain", "smoke"])
 def test_the_impulse_response_has_the_computed_modes(preset):
@@ -98,14 +105,16 @@ def test_refining_a_stored_result():
 
 
 def test_particles_are_interpolated_the_short_way_across_a_periodic_edge():
-    from mifluid.phyxels import interpolated
+    from mifluid.geometry import Box
+    from mifluid.refine.phyxels import interpolated
     xy = np.array([[[0.95, 0.5], [0.05, 0.5]]])            # one mass, two frames, crossing x = 1
-    here = interpolated(xy, np.array([0.0, 1.0]), 0.5, np.array([1.0, 0.0]), np.array([0.0, 0.0]))
+    box = Box(np.array([0.0, 0.0]), np.array([1.0, 1.0]), np.array([True, False]))
+    here = interpolated(xy, np.array([0.0, 1.0]), 0.5, box)
     assert here[0] == pytest.approx([0.0, 0.5]) or here[0] == pytest.approx([1.0, 0.5])
 
 
 def test_the_numpy_baseline_of_the_benchmark_computes_the_same_surface():
-    from mifluid.bench import numpy_surface_step
+    from mifluid.study.bench import numpy_surface_step
     a = surface_for([0, 0], [1, 1], resolution=40, preset="rain")
     b = surface_for([0, 0], [1, 1], resolution=40, preset="rain")
     points = np.random.default_rng(1).random((30, 2))
@@ -118,7 +127,7 @@ def test_the_numpy_baseline_of_the_benchmark_computes_the_same_surface():
 def test_refining_alongside_the_simulation_equals_refining_its_stored_steps():
     """Alongside: particles interpolated between the simulation's own steps; stored: between
     output frames. With a frame every step the two are the same surface."""
-    from mifluid.phyxels import refine_alongside
+    from mifluid.refine.phyxels import refine_alongside
     scene = dict(BLOB, duration=0.1, output_interval=1 / 1050)
     stored = refine(Simulation.from_dict(scene).run(progress=False), preset="rain",
                     resolution=40, output_interval=0.01)
@@ -130,7 +139,8 @@ def test_refining_alongside_the_simulation_equals_refining_its_stored_steps():
 
 
 def test_refine_and_render_commands(tmp_path, capsys):
-    from mifluid import cli, write_netcdf
+    from mifluid import write_netcdf
+    from mifluid.apps import cli
     result = tmp_path / "blob.nc"
     dataset = Simulation.from_dict(dict(BLOB, duration=0.2)).run(progress=False)
     dataset.attrs["run_status"] = "complete"

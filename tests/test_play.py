@@ -7,9 +7,9 @@ import xarray as xr
 
 pygame = pytest.importorskip("pygame")
 
-from mifluid import cli                                  # noqa: E402
-from mifluid.play import Player                          # noqa: E402
-from mifluid.scene import load_scene                     # noqa: E402
+from mifluid.apps import cli  # noqa: E402
+from mifluid.apps.play import Player  # noqa: E402
+from mifluid.scene import load_scene  # noqa: E402
 
 SHORT = ["duration=2 s", "groups.fluid.place.upper=[3.0 m, 0.6 m]"]
 

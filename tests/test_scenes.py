@@ -4,11 +4,11 @@ import pathlib
 
 import numpy as np
 import pytest
+from conftest import points_scene, proximity
 
 from mifluid import SceneError, Simulation, load_scene
 from mifluid.scene import scene_reference
-from mifluid.units import parse_quantity
-from conftest import points_scene, proximity
+from mifluid.scene.units import parse_quantity
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 
@@ -147,7 +147,8 @@ def test_reference_page_is_up_to_date():
 @pytest.mark.parametrize("arrangement", ["square", "hex"])
 def test_lattices_have_the_asked_nearest_neighbour_spacing(dimension, arrangement):
     from scipy.spatial import cKDTree
-    from mifluid.model import place_masses
+
+    from mifluid.engine.model import place_masses
     place = {"type": "lattice", "lower": [0.0] * dimension, "upper": [0.3] * dimension,
              "spacing": 0.03, "arrangement": arrangement, "jitter": 0.0}
     X = place_masses(place, dimension, np.random.default_rng(0))

@@ -5,9 +5,9 @@ import copy
 import numpy as np
 import pytest
 
-from mifluid.phenomena import dissipation, feedback, momentum_balance
+from mifluid.analysis.criteria import dissipation, feedback, momentum_balance
+from mifluid.engine.simulation import Simulation
 from mifluid.scene import SceneError, load_scene
-from mifluid.simulation import Simulation
 
 T = 1e-3
 M_JET = 0.01          # kg per emitted mass

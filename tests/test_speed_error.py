@@ -4,10 +4,10 @@ cleanly, and what a scene does not use costs nothing."""
 import numpy as np
 import pytest
 
-from mifluid import accuracy
-from mifluid.bench import benchmark_scene
-from mifluid.kernels import engine_kernels
-from mifluid.simulation import Simulation
+from mifluid.engine.kernels import engine_kernels
+from mifluid.engine.simulation import Simulation
+from mifluid.study import accuracy
+from mifluid.study.bench import benchmark_scene
 
 
 def test_the_measured_oscillator_stability_matches_the_theory_away_from_its_boundary():

@@ -2,10 +2,10 @@
 
 import numpy as np
 import pytest
+from conftest import points_scene, proximity
 
 from mifluid import BlowUp, Simulation, UnstableScene
-from mifluid.stability import largest_stable_step, scheme_stable
-from conftest import points_scene, proximity
+from mifluid.engine.stability import largest_stable_step, scheme_stable
 
 
 def test_scheme_stability_region_matches_the_single_oscillator():

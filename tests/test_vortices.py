@@ -9,10 +9,10 @@ import pathlib
 
 import numpy as np
 import pytest
-
 import synthetic
-from mifluid.fields import velocity_field
-from mifluid.vortices import field_cores, find_cores, q_criterion
+
+from mifluid.analysis.fields import velocity_field
+from mifluid.analysis.vortices import field_cores, find_cores, q_criterion
 
 GAMMA, RC, CENTRE, STREAM = 0.5, 0.08, (0.43, 0.56), (0.1, -0.05)
 R_MAX = 1.1209 * RC          # radius of maximum tangential velocity of a Lamb-Oseen vortex
@@ -110,7 +110,7 @@ def test_fields_of_an_engine_result_in_a_periodic_box():
 
 
 def test_tracking_and_winding_of_particles_around_an_advected_vortex():
-    from mifluid.vortices import track_cores, winding_turns
+    from mifluid.analysis.vortices import track_cores, winding_turns
     # particles turning around a centre that drifts at STREAM; solid-body core, ω = 4π rad/s
     frames, dt, omega = 30, 0.025, 4 * np.pi
     t = np.arange(frames) * dt

@@ -12,7 +12,7 @@ import pytest
 import yaml
 
 from mifluid.scene import load_scene
-from mifluid.search import linearised, plan, simplifications
+from mifluid.study.search import linearised, plan, simplifications
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 CONFIG = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())

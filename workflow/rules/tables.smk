@@ -15,5 +15,9 @@ rule tables:
         "results/minimal_search.md",
     log:
         "results/logs/tables.log",
-    shell:
-        "{PY} analysis/tables.py --config-profile {config[profile]} --results results > {log} 2>&1"
+    params:
+        results=lambda w, output: pathlib.Path(output[0]).parent,
+    conda:
+        ENV
+    script:
+        "../../analysis/tables.py"

@@ -1,0 +1,222 @@
+"""The wake of an obstacle: the Von Kármán street, its Strouhal number, and the drag."""
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ...errors import AnalysisError, ResultError
+from ...io import trajectory
+from ..fields import sample, velocity_field
+from ..signals import dominant_frequency, nanmean
+from ..thresholds import (
+    MIN_CYCLES,
+    PEAK_SIGNIFICANCE,
+    ROW_CORES,
+    WAKE_FORMATION,
+    WAKE_HALF_WIDTH,
+)
+from .verdict import Verdict
+from .vortex import _cores, _periodic
+
+
+@dataclass
+class Wake:
+    """Where an obstacle's wake is: centre (time, 2) m, flow direction ``along`` and its
+    normal ``across`` (unit vectors), free-stream speed U (m/s), diameter D (m)."""
+    centre: np.ndarray
+    along: np.ndarray
+    across: np.ndarray
+    speed: float
+    diameter: float
+    fluid: list
+
+
+def wake(ds, obstacle, diameter=None, flow_speed=None):
+    """The :class:`Wake` of group ``obstacle`` (see :func:`von_karman` for the definitions)."""
+    fluid = [g for g in trajectory.fluid_groups(ds) if g != obstacle]
+    body = trajectory.group_mask(ds, [obstacle])
+    liquid = trajectory.group_mask(ds, fluid)
+    bx, by = ds["x"].values[body], ds["y"].values[body]
+    centre = np.stack([nanmean(bx, axis=0), nanmean(by, axis=0)], axis=1)   # (time, 2)
+    body_velocity = np.stack([nanmean(ds["vx"].values[body], axis=0),
+                              nanmean(ds["vy"].values[body], axis=0)], axis=1)   # (time, 2)
+    fx, fy = ds["x"].values[liquid], ds["y"].values[liquid]
+    rx = ds["vx"].values[liquid] - body_velocity[:, 0]
+    ry = ds["vy"].values[liquid] - body_velocity[:, 1]
+    relative = np.array([nanmean(rx), nanmean(ry)])
+    if not np.hypot(*relative) > 0:
+        raise AnalysisError("the fluid does not move relative to the obstacle")
+    along = relative / np.hypot(*relative)
+    across = np.array([-along[1], along[0]])
+    if diameter is None:
+        span = (bx[:, 0] - centre[0, 0]) * across[0] + (by[:, 0] - centre[0, 1]) * across[1]
+        diameter = float(np.ptp(span) + 2 * _contact_distance(trajectory.scene(ds), obstacle, fluid))
+    if flow_speed is not None:
+        speed = float(flow_speed)
+    elif trajectory.periods(ds)[int(np.argmax(np.abs(along)))] > 0:
+        # periodic along the flow: what lies ahead is the wake of the last pass; the bulk speed
+        speed = float(np.hypot(*relative))
+    else:                        # mean relative speed of the fluid more than D ahead
+        ahead = ((fx - centre[:, 0]) * along[0] + (fy - centre[:, 1]) * along[1]) < -diameter
+        speed = float(nanmean((rx * along[0] + ry * along[1])[ahead])) if ahead.any() \
+            else float(np.hypot(*relative))
+    return Wake(centre, along, across, speed, float(diameter), fluid)
+
+
+def probe_signal(field, geometry, distance=2.0):
+    """Transverse velocity (m/s) per frame at ``distance`` D behind the obstacle, on its centreline."""
+    x, y = field["x"].values, field["y"].values
+    probe = geometry.centre + distance * geometry.diameter * geometry.along
+    periodic = _periodic(field)
+    return np.array([sample(field.u.values[t], x, y, *probe[t], periodic)[0] * geometry.across[0] +
+                     sample(field.v.values[t], x, y, *probe[t], periodic)[0] * geometry.across[1]
+                     for t in range(field.sizes["time"])])
+
+
+def formation_time(times, geometry):
+    """When the fluid has travelled ``WAKE_FORMATION`` diameters past the obstacle,
+    t0 + 5 D / U (s): before, the wake's start-up transient dominates its spectrum."""
+    return times[0] + WAKE_FORMATION * geometry.diameter / geometry.speed
+
+
+def wake_formed(times, geometry):
+    """The frames once the wake has formed (t ≥ :func:`formation_time`)."""
+    return times >= formation_time(times, geometry)
+
+
+def lift_signal(ds, obstacle, geometry):
+    """The obstacle's total force across the flow per frame (N), from ``group_force_*``."""
+    index = trajectory.group_index(ds, obstacle)
+    return (ds["group_force_x"].values[:, index] * geometry.across[0] +
+            ds["group_force_y"].values[:, index] * geometry.across[1])
+
+
+def von_karman(ds, obstacle, diameter=None, flow_speed=None, probe_distance=2.0, field=None,
+               cores=None):
+    """Von Kármán street behind the group ``obstacle``, and its Strouhal number.
+
+    Flow direction e: the mean fluid velocity relative to the obstacle over
+    the run; speed U: the mean relative speed along e of the fluid more than D
+    ahead of the obstacle, or of all the fluid if the box is periodic along
+    the flow (ahead is then the wake of the previous pass); ``flow_speed``
+    overrides it. D (``diameter``, m):
+    by default the obstacle's extent across the flow plus twice the largest
+    threshold between it and the fluid (the band fluid particles are kept
+    out of). Passes when some frame has at least two cores on each side of
+    the wake centreline (behind the obstacle, within two diameters of the
+    line), one sign per side and opposite signs, and a transverse-velocity
+    probe ``probe_distance`` D behind the obstacle on the centreline has a
+    dominant frequency f (measured after t = 5 D / U, once the wake has
+    formed). St = f D / U with the standard error of f; the
+    lift (the obstacle's total force across the flow, ``group_force_*``)
+    gives a second frequency. ``cores``: the field's cores per frame, if known.
+    """
+    geometry = wake(ds, obstacle, diameter, flow_speed)
+    diameter, speed = geometry.diameter, geometry.speed
+    along, across = geometry.along, geometry.across
+    field = velocity_field(ds, groups=geometry.fluid) if field is None else field
+    cores = _cores(field, cores)
+    times = ds["time"].values
+
+    street_frames = []
+    arrangement = None
+    for t in range(len(times)):
+        upper, lower = [], []
+        for core in cores[t]:
+            offset = np.array([core.x, core.y]) - geometry.centre[t]
+            s, q = offset @ along, offset @ across
+            if s > 0.5 * diameter and abs(q) < WAKE_HALF_WIDTH * diameter:
+                (upper if q > 0 else lower).append(core.sign)
+        if (len(upper) >= ROW_CORES and len(lower) >= ROW_CORES and len(set(upper)) == 1
+                and len(set(lower)) == 1 and upper[0] != lower[0]):
+            street_frames.append(t)
+            arrangement = "classical (clockwise row on the left of the flow)" if upper[0] < 0 \
+                else "reversed (counter-clockwise row on the left of the flow)"
+    formed = wake_formed(times, geometry)
+    shedding = dominant_frequency(times[formed],
+                                  probe_signal(field, geometry, probe_distance)[formed])
+    details = {"diameter_m": diameter, "flow_speed_m_s": speed, "flow_direction": along,
+               "street_frames": len(street_frames), "arrangement": arrangement,
+               "probe_distance_D": probe_distance,
+               "spectrum_from_s": float(times[formed][0]) if formed.any() else None}
+    _frequency_details(details, "probe", shedding, diameter, speed)
+    if "group_force_x" in ds:
+        lift = lift_signal(ds, obstacle, geometry)
+        _frequency_details(details, "lift", dominant_frequency(times[formed], lift[formed]),
+                           diameter, speed)
+    found = shedding is not None and shedding.valid
+    passed = bool(street_frames) and found
+    parts = [f"two rows of opposite-sign cores in {len(street_frames)} frames, {arrangement}"
+             if street_frames else "no frame with two rows of opposite-sign cores behind the obstacle"]
+    if found:
+        parts.append(f"shedding at {shedding.frequency:.3g} ± {shedding.stderr:.2g} Hz, "
+                     f"St = {details['probe_strouhal']:.3g} ± {details['probe_strouhal_stderr']:.2g}")
+    elif shedding is None:
+        parts.append("too few probe samples after the wake formed (t >= 5 D/U): no frequency")
+    elif shedding.significance == 0:
+        parts.append("the probe's transverse velocity does not vary: no shedding")
+    else:
+        parts.append(f"no shedding frequency at the probe (peak {shedding.significance:.1f}× the "
+                     f"background, {shedding.cycles:.1f} cycles; needs {PEAK_SIGNIFICANCE:g}× "
+                     f"and {MIN_CYCLES})")
+    strouhal = details.get("probe_strouhal", np.nan) if found else np.nan
+    return Verdict("von_karman", passed, strouhal, "1", "; ".join(parts), details)
+
+
+def two_way_force(ds, obstacle, diameter=None, blocks=5):
+    """Two-way forces: the fluid pushes back on ``obstacle`` (the paper's feedback, §3.1).
+
+    Drag: the mean of the obstacle's total force (``group_force_*``) along
+    the relative flow of :func:`wake`, over the second half of the run, with
+    its standard error from ``blocks`` block means (the force is correlated
+    in time); passes when the drag is positive and at least 3 standard errors.
+    Also the lift (mean and rms across the flow), the mean torque and the
+    drag coefficient C_d = F / (½ ρ U² D), ρ the fluid's mass per area.
+    """
+    if "group_force_x" not in ds:
+        raise ResultError("the result has no group forces (it was written before mifluid stored "
+                         "them): run the scene again")
+    geometry = wake(ds, obstacle, diameter)
+    index = trajectory.group_index(ds, obstacle)
+    force = np.stack([ds["group_force_x"].values[:, index], ds["group_force_y"].values[:, index]], 1)
+    half = slice(len(force) // 2, None)
+    drag_series = force[half] @ geometry.along
+    lift_series = force[half] @ geometry.across
+    means = [chunk.mean() for chunk in np.array_split(drag_series, blocks) if len(chunk)]
+    drag = float(drag_series.mean())
+    stderr = float(np.std(means, ddof=1) / np.sqrt(len(means))) if len(means) > 1 else np.inf
+    liquid = trajectory.group_mask(ds, geometry.fluid)
+    area = float(np.prod(trajectory.box(ds).length[:2]))
+    density = float(ds["mass"].values[liquid].sum()) / area
+    coefficient = drag / (0.5 * density * geometry.speed ** 2 * geometry.diameter)
+    details = {"drag_N": drag, "drag_stderr_N": stderr, "lift_mean_N": float(lift_series.mean()),
+               "lift_rms_N": float(lift_series.std()), "flow_speed_m_s": geometry.speed,
+               "diameter_m": geometry.diameter, "drag_coefficient": coefficient}
+    if "group_torque" in ds:
+        details["torque_mean_N_m"] = float(ds["group_torque"].values[half, index].mean())
+    passed = bool(drag > 0 and drag >= 3 * stderr)
+    reason = (f"the fluid pushes back on {obstacle}: drag {drag:.3g} ± {stderr:.2g} N at "
+              f"{geometry.speed:.3g} m/s (C_d = {coefficient:.3g})" if passed else
+              f"no significant drag on {obstacle}: {drag:.3g} ± {stderr:.2g} N")
+    return Verdict("two_way_force", passed, drag, "N", reason, details)
+
+
+def _frequency_details(details, name, frequency, diameter, speed):
+    if frequency is None:
+        return
+    details.update({f"{name}_frequency_hz": frequency.frequency,
+                    f"{name}_frequency_stderr_hz": frequency.stderr,
+                    f"{name}_peak_significance": frequency.significance,
+                    f"{name}_cycles": frequency.cycles, f"{name}_valid": frequency.valid,
+                    f"{name}_strouhal": frequency.frequency * diameter / speed,
+                    f"{name}_strouhal_stderr": frequency.stderr * diameter / speed})
+
+
+def _contact_distance(scene, obstacle, fluid):
+    """Largest proximity threshold between ``obstacle`` and any group of ``fluid`` (m)."""
+    distance = 0.0
+    for interaction in scene.get("interactions", {}).values():
+        for a, b in interaction.get("between", []):
+            if {a, b} & {obstacle} and ({a, b} - {obstacle}) & set(fluid):
+                distance = max(distance, interaction.get("de0", 0.0), interaction.get("dv0", 0.0))
+    return distance

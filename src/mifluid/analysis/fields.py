@@ -1,0 +1,180 @@
+"""Gridded fields from particles: velocity by kernel interpolation, and its vorticity.
+
+Velocity at a grid node x is the Shepard-normalised kernel average
+
+    u(x) = Σ_i W(|x − x_i|, h) u_i / Σ_i W(|x − x_i|, h)
+
+with the 2D Wendland C2 kernel W(q) ∝ (1 − q/2)⁴ (1 + 2q), q = r/h ≤ 2 (support
+2h). The default smoothing length h is 1.3 × the mean particle spacing
+sqrt(area / N); the default grid spacing is h/2. Nodes with no particle within
+2h are NaN; particles that do not exist (NaN) are ignored; periodic axes of
+the box wrap. Vorticity ω = ∂v/∂x − ∂u/∂y by second-order central differences
+(s⁻¹).
+"""
+
+import numpy as np
+import xarray as xr
+from scipy import ndimage
+from scipy.spatial import cKDTree
+
+from ..errors import ResultError
+from ..io import trajectory
+
+SMOOTHING_PER_SPACING = 1.3
+
+
+def wendland(q):
+    """Unnormalised 2D Wendland C2 kernel of q = r/h (zero beyond q = 2)."""
+    q = np.clip(q, 0.0, 2.0)
+    return (1.0 - 0.5 * q) ** 4 * (1.0 + 2.0 * q)
+
+
+def default_smoothing(positions, lower, upper):
+    """1.3 × the mean spacing sqrt(area / N) of the existing particles (m)."""
+    count = np.count_nonzero(np.all(np.isfinite(positions), axis=1))
+    area = float(np.prod(np.asarray(upper) - np.asarray(lower)))
+    return SMOOTHING_PER_SPACING * np.sqrt(area / max(count, 1))
+
+
+def interpolate(positions, values, node_tree, h):
+    """Kernel average of ``values`` (N, C) at the nodes (a ``cKDTree``); NaN where none is near.
+
+    ``positions`` must lie in the node tree's box ``[0, boxsize)`` (see
+    :func:`node_frame`); rows with a non-finite position or value are ignored.
+    """
+    valid = np.all(np.isfinite(positions), axis=1) & np.all(np.isfinite(values), axis=1)
+    points, values = positions[valid], values[valid]
+    out = np.full((node_tree.n, values.shape[1]), np.nan)
+    if len(points) == 0:
+        return out
+    particle_tree = cKDTree(points, boxsize=node_tree.boxsize)
+    count = node_tree.n
+    distances = node_tree.sparse_distance_matrix(particle_tree, 2.0 * h, output_type="coo_matrix")
+    weights = wendland(distances.data / h)
+    total = np.bincount(distances.row, weights, minlength=count)
+    near = total > 0
+    for c in range(values.shape[1]):
+        summed = np.bincount(distances.row, weights * values[distances.col, c], minlength=count)
+        out[near, c] = summed[near] / total[near]
+    return out
+
+
+def node_frame(lower, upper, periodic, h):
+    """Origin and box size (m) of the frame the kernel search runs in.
+
+    Periodic axes: the box itself (the search wraps). Open axes: the box with
+    its own length plus 2h added on each side, so that nothing wraps onto the
+    grid; positions beyond that are too far from every node to matter.
+    """
+    length = upper - lower
+    margin = np.where(periodic, 0.0, length + 2.0 * h)
+    return lower - margin, length + 2.0 * margin
+
+
+def to_frame(points, origin, size, periodic):
+    """``points`` (N, 2) in the frame of :func:`node_frame`: wrapped, or NaN if outside."""
+    shifted = points - origin
+    shifted[:, periodic] = np.mod(shifted[:, periodic], size[periodic])
+    outside = np.any((shifted < 0) | (shifted >= size), axis=1)
+    shifted[outside] = np.nan
+    return shifted
+
+
+def derivative(values, spacing, axis, periodic=False):
+    """Central-difference derivative along ``axis`` (wrapping around if periodic)."""
+    if periodic:
+        return (np.roll(values, -1, axis) - np.roll(values, 1, axis)) / (2.0 * spacing)
+    return np.gradient(values, spacing, axis=axis)
+
+
+def vorticity(u, v, dx, dy, periodic=(False, False)):
+    """ω = ∂v/∂x − ∂u/∂y on a (…, y, x) grid (s⁻¹), central differences; ``periodic`` (x, y)."""
+    return derivative(v, dx, -1, periodic[0]) - derivative(u, dy, -2, periodic[1])
+
+
+def sample(values, x, y, px, py, periodic=(False, False)):
+    """Bilinear value of a (y, x) grid at the points (px, py); NaN outside an open axis."""
+    fx = (np.atleast_1d(px) - x[0]) / (x[1] - x[0])
+    fy = (np.atleast_1d(py) - y[0]) / (y[1] - y[0])
+    if periodic[0]:
+        fx = np.mod(fx, len(x))
+        values = np.concatenate([values, values[:, :1]], axis=1)
+    if periodic[1]:
+        fy = np.mod(fy, len(y))
+        values = np.concatenate([values, values[:1, :]], axis=0)
+    return ndimage.map_coordinates(values, np.array([fy, fx]), order=1, mode="constant",
+                                   cval=np.nan)
+
+
+def fluid_field(dataset, spacing=None, smoothing=None, colour=None):
+    """The velocity field of a complete 2D result's fluid (its free groups), the one the
+    criteria judge; ``colour``: a group whose local fraction is gridded too."""
+    if trajectory.status(dataset) not in ("complete", "unknown"):
+        raise ResultError(f"the run did not complete ({trajectory.status(dataset)}): no field")
+    if trajectory.dimension(dataset) != 2:
+        raise ResultError("fields are gridded for 2D results only")
+    return velocity_field(dataset, spacing=spacing, smoothing=smoothing,
+                          groups=trajectory.fluid_groups(dataset), colour=colour)
+
+
+def velocity_field(dataset, spacing=None, smoothing=None, groups=None, colour=None):
+    """Gridded velocity and vorticity ``(time, y, x)`` of a 2D trajectory Dataset.
+
+    ``dataset``: the engine's output (``x, y, vx, vy`` over ``(trajectory,
+    time)``, box attributes); ``groups``: group names to use (default all);
+    ``colour``: a group name whose local fraction c (the kernel average of
+    1 for its particles, 0 for the others) is added as ``colour``.
+    Returns a CF Dataset with ``u, v`` (m/s), ``vorticity`` (1/s) and the
+    smoothing length and kernel in the attributes.
+    """
+    box = trajectory.box(dataset)
+    lower, upper, periodic = box.lower[:2], box.upper[:2], box.periodic[:2]
+    select = np.ones(dataset.sizes["trajectory"], bool)
+    if groups is not None:
+        select = trajectory.group_mask(dataset, groups)
+    channels = 2
+    if colour is not None:
+        indicator = trajectory.group_mask(dataset, [colour])[select].astype(float)
+        channels = 3
+    x = dataset["x"].values[select]
+    y = dataset["y"].values[select]
+    vx = dataset["vx"].values[select]
+    vy = dataset["vy"].values[select]
+    if smoothing is None:
+        smoothing = default_smoothing(np.stack([x[:, 0], y[:, 0]], axis=1), lower, upper)
+    spacing = 0.5 * smoothing if spacing is None else spacing
+    counts = np.maximum(2, np.round((upper - lower) / spacing).astype(int))
+    gx = lower[0] + (np.arange(counts[0]) + 0.5) * (upper[0] - lower[0]) / counts[0]
+    gy = lower[1] + (np.arange(counts[1]) + 0.5) * (upper[1] - lower[1]) / counts[1]
+    nodes = np.stack(np.meshgrid(gx, gy, indexing="xy"), axis=-1).reshape(-1, 2)
+    origin, size = node_frame(lower, upper, periodic, smoothing)
+    node_tree = cKDTree(to_frame(nodes, origin, size, periodic), boxsize=size)
+    frames = []
+    for t in range(dataset.sizes["time"]):
+        positions = to_frame(np.stack([x[:, t], y[:, t]], axis=1), origin, size, periodic)
+        values = [vx[:, t], vy[:, t]] + ([indicator] if colour is not None else [])
+        frames.append(interpolate(positions, np.stack(values, axis=1),
+                                  node_tree, smoothing).reshape(len(gy), len(gx), channels))
+    grid = np.array(frames)
+    u, v = grid[..., 0], grid[..., 1]
+    omega = vorticity(u, v, gx[1] - gx[0], gy[1] - gy[0], periodic)
+    coords = {"time": ("time", dataset["time"].values, dict(dataset["time"].attrs)),
+              "y": ("y", gy, {"units": "m", "axis": "Y", "long_name": "y position"}),
+              "x": ("x", gx, {"units": "m", "axis": "X", "long_name": "x position"})}
+    dims = ("time", "y", "x")
+    variables = {
+        "u": (dims, u, {"units": "m s-1", "long_name": "x velocity, kernel interpolated"}),
+        "v": (dims, v, {"units": "m s-1", "long_name": "y velocity, kernel interpolated"}),
+        "vorticity": (dims, omega, {"units": "s-1", "long_name": "vorticity dv/dx - du/dy"})}
+    if colour is not None:
+        variables["colour"] = (dims, grid[..., 2], {
+            "units": "1", "long_name": f"local fraction of particles of group {colour}"})
+    return xr.Dataset(
+        variables, coords=coords,
+        attrs={"Conventions": "CF-1.11", "title": "velocity field from particles",
+               "periodic": periodic.astype(np.int8),
+               "kernel": "Wendland C2 (2D), Shepard-normalised, support 2h",
+               "smoothing_length": smoothing, "smoothing_length_units": "m",
+               "groups": " ".join(trajectory.group_names(dataset) if groups is None else groups),
+               "colour": colour or "",
+               "source": dataset.attrs.get("source", "")})

@@ -1,0 +1,94 @@
+"""Effective viscosity of a particle fluid, measured by the decay of a shear wave.
+
+The fluid of one group of a scene (its mass, density, placement and
+interactions) fills a periodic square box; a transverse velocity
+vx = A sin(k y), k = 2π / L, is imposed and its amplitude a(t) (the projection
+of vx on the initial mode) followed. A viscous fluid decays as
+a(t) = A exp(−ν k² t); a fluid with shear rigidity (a lattice held by
+buffers) oscillates, a(t) = A e^(−γt) (cos ωt − (γ/ω) sin ωt) with
+γ = ν k² / 2, and has a shear-wave speed c = √(ω² + γ²) / k.
+
+Beside it, the 2D estimate for the thresholded viscous part alone with
+uncorrelated positions (pair density ρ²) and affine relative velocities,
+η ≈ z ρ² π dv0⁴ / 32 (kg/s, the 2D dynamic viscosity) and ν = η / (m ρ)
+(m²/s). It gives the decay rate of the first steps exactly; afterwards the
+particles' velocities relax away from the affine field and a viscous gas
+decays about half as fast (tests/test_viscosity.py): measure, don't trust it.
+"""
+
+import numpy as np
+from scipy import optimize, stats
+
+from ..io import trajectory
+from .criteria import Verdict
+
+VISCOUS_TYPES = ("viscous", "visco_elastic_buffer")
+
+
+def viscosity_estimate(z, dv0, density, mass):
+    """ν ≈ z ρ π dv0⁴ / (32 m) (m²/s) for viscous pairs z (N·s/m) within dv0 (m), ρ in 1/m²."""
+    return z * density * np.pi * dv0 ** 4 / (32.0 * mass)
+
+
+def shear_wave_viscosity(ds, groups=None):
+    """Viscosity from the decay of the mode sin(k y + φ), k = 2π / box height, of vx.
+
+    a(t) = 2 ⟨vx sin(k y + φ)⟩ over the particles, φ the phase at the first
+    frame. If a(t) keeps its sign: ν = −d ln a/dt / k² (log-linear fit);
+    otherwise the damped-oscillation fit of the module docstring gives ν = 2γ/k²
+    and the shear-wave speed. Passes when the wave decayed by at least a factor
+    e over the record (so the value is measured, not extrapolated).
+    """
+    groups = trajectory.fluid_groups(ds) if groups is None else groups
+    chosen = trajectory.group_mask(ds, groups)
+    height = float(trajectory.box(ds).length[1])
+    k = 2 * np.pi / height
+    times = ds["time"].values - float(ds["time"].values[0])
+    y, vx = ds["y"].values[chosen], ds["vx"].values[chosen]
+    sine = 2 * np.nanmean(vx * np.sin(k * y), axis=0)
+    cosine = 2 * np.nanmean(vx * np.cos(k * y), axis=0)
+    phase = np.arctan2(cosine[0], sine[0])
+    amplitude = sine * np.cos(phase) + cosine * np.sin(phase)
+    a0 = amplitude[0]
+    details = {"wavenumber_m-1": k, "initial_amplitude_m_s": a0,
+               "estimate_nu_m2_s": _estimate(ds, chosen)}
+    if np.all(amplitude > 0):
+        fit = stats.linregress(times, np.log(amplitude))
+        gamma, nu, stderr = -fit.slope, -fit.slope / k ** 2, fit.stderr / k ** 2
+        decayed = amplitude[-1] <= a0 / np.e
+        details.update(model="viscous decay", r_squared=fit.rvalue ** 2)
+    else:
+        def model(t, a, g, w):
+            return a * np.exp(-g * t) * (np.cos(w * t) - g / w * np.sin(w * t))
+        crossing = times[np.argmax(amplitude <= 0)]
+        popt, pcov = optimize.curve_fit(model, times, amplitude,
+                                        p0=[a0, 0.1 / max(crossing, 1e-9), np.pi / (2 * crossing)])
+        _, gamma, omega = popt
+        nu, stderr = 2 * gamma / k ** 2, 2 * np.sqrt(pcov[1, 1]) / k ** 2
+        decayed = gamma * times[-1] >= 1.0
+        details.update(model="damped shear oscillation (elastic)",
+                       shear_wave_speed_m_s=float(np.hypot(omega, gamma) / k))
+    details.update({"nu_stderr_m2_s": stderr, "decay_rate_s-1": gamma,
+                    "duration_s": float(times[-1])})
+    estimate = details["estimate_nu_m2_s"]
+    versus = f" (estimate {estimate:.3g} m²/s)" if np.isfinite(estimate) else ""
+    if decayed:
+        reason = f"{details['model']}: ν = {nu:.3g} ± {stderr:.2g} m²/s{versus}"
+    else:
+        reason = (f"the shear wave decays by less than a factor e in {times[-1]:.3g} s: ν ≲ "
+                  f"{1 / (k * k * times[-1]):.3g} m²/s, fitted {nu:.3g} m²/s{versus}")
+    return Verdict("viscosity", bool(decayed and nu > 0), nu, "m2 s-1", reason, details)
+
+
+def _estimate(ds, chosen):
+    """The ν estimate of the module docstring for the chosen particles (NaN if no viscous pair)."""
+    if "scene" not in ds.attrs:
+        return np.nan
+    scene = trajectory.scene(ds)
+    names = set(np.array(trajectory.group_names(ds))[np.unique(ds["group"].values[chosen])])
+    area = float(np.prod(trajectory.box(ds).length[:2]))
+    density = chosen.sum() / area
+    mass = float(np.mean(ds["mass"].values[chosen]))
+    return sum(viscosity_estimate(entry["z"], entry["dv0"], density, mass)
+               for entry in scene["interactions"].values() if entry["type"] in VISCOUS_TYPES
+               and any(set(pair) <= names for pair in entry["between"]))

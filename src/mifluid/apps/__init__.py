@@ -1,0 +1,1 @@
+"""The applications: the ``mifluid`` command line and the interactive player."""

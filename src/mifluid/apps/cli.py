@@ -1,0 +1,398 @@
+"""The ``mifluid`` command line: run, check, info, fields, analyze, viscosity, bench, play,
+refine, render.
+
+User mistakes (a bad scene, a missing file, an unstable time step) end with a
+one-paragraph message and exit status 2; a blow-up during a run with status 1.
+"""
+
+import argparse
+import pathlib
+import sys
+import time
+
+import numpy as np
+
+from ..errors import MifluidError, ResultError, UsageError
+from ..io import trajectory
+from ..scene import SceneError
+
+BENCH_CSV = pathlib.Path("results/benchmark.csv")
+
+DESCRIPTION = """\
+mifluid simulates mass-interaction (CORDIS-ANIMA) particle fluids: masses in
+linear visco-elastic, thresholded elastic (buffer), thresholded viscous and
+visco-elastic buffer interactions, integrated with
+X(n+1) = 2 X(n) - X(n-1) + T^2 F(n) / m. Scenes are YAML files (see
+docs/scenes.md and config/scenes/); results are CF-1.11 NetCDF trajectories.
+"""
+
+EPILOG = """\
+examples:
+  mifluid check config/scenes/example.yaml
+  mifluid run config/scenes/example.yaml -o results/example.nc
+  mifluid run config/scenes/example.yaml -o out.nc --set interactions.viscous.z=2.5
+  mifluid info results/example.nc
+  mifluid fields results/example.nc -o results/example.fields.nc
+  mifluid analyze results/example.nc
+  mifluid analyze results/jets.nc --layers upper lower --until '1 s'
+  mifluid viscosity config/scenes/example.yaml --group upper
+  mifluid bench --sizes 1000 5000
+  mifluid play config/scenes/e5_moved_obstacle.yaml --record results/my_gesture.csv
+  mifluid run results/my_gesture.yaml -o results/replay.nc
+  mifluid refine results/example.nc -o results/example.presence.nc --preset rain
+  mifluid render results/example.presence.nc -o results/example.gif
+"""
+
+
+def _parser():
+    parser = argparse.ArgumentParser(prog="mifluid", description=DESCRIPTION, epilog=EPILOG,
+                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
+
+    def scene_args(p):
+        p.add_argument("scene", type=pathlib.Path, help="scene file (YAML)")
+        p.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
+                       help="override a scene value before validation, e.g. "
+                            "interactions.viscous.z=2.5 or duration='3 s' (repeatable)")
+
+    run = sub.add_parser("run", help="simulate a scene and write its trajectories to NetCDF",
+                         description="Validate SCENE, check that its time step can be stable, "
+                         "simulate it and write every mass's trajectory to OUT (CF-1.11 "
+                         "trajectory NetCDF, written atomically: OUT appears only when complete). "
+                         "A blow-up stops the run with the step, the time and the masses involved; "
+                         "the frames before it go to OUT.failed.nc, marked as failed.")
+    scene_args(run)
+    run.add_argument("-o", "--output", type=pathlib.Path, required=True, metavar="OUT.nc",
+                     help="result file to write")
+    run.add_argument("--threads", type=int, default=None, help="numba threads (default: all cores)")
+    run.add_argument("--force", action="store_true",
+                     help="run even if the stability analysis predicts an unstable time step "
+                          "(for studying blow-ups; the run still stops at one)")
+    run.add_argument("--progress", action=argparse.BooleanOptionalAction, default=None,
+                     help="progress bar (default: only on a terminal)")
+
+    check = sub.add_parser("check", help="validate a scene and print its stability report",
+                           description="Validate SCENE (every mistake with its line) and print "
+                           "the masses, interactions and the explicit scheme's stability margins: "
+                           "K' = k T^2/m and Z' = z T/m per pair, the number of simultaneous "
+                           "contacts that can go unstable, and the largest stable time step of "
+                           "the initial configuration. Exit status 0 if it can run, 2 if not.")
+    scene_args(check)
+
+    info = sub.add_parser("info", help="summarise a result file",
+                          description="Print what a mifluid NetCDF result holds: masses, frames, "
+                          "times, groups, energies, variables with their units, the code version.")
+    info.add_argument("result", type=pathlib.Path, help="NetCDF file written by mifluid run")
+
+    fields = sub.add_parser(
+        "fields", help="grid a 2D result's velocity and vorticity to NetCDF",
+        description="Interpolate the free masses' velocities of RESULT to a regular grid "
+        "(Wendland C2 kernel, Shepard-normalised, smoothing length h = 1.3 x the mean particle "
+        "spacing unless given, grid spacing h/2) and write u, v and the vorticity as CF "
+        "(time, y, x) NetCDF, atomically.")
+    fields.add_argument("result", type=pathlib.Path, help="NetCDF file written by mifluid run")
+    fields.add_argument("-o", "--output", type=pathlib.Path, required=True, metavar="OUT.nc")
+    fields.add_argument("--smoothing", type=_quantity("length"), default=None,
+                        help="smoothing length h (default 1.3 x the mean particle spacing)")
+    fields.add_argument("--spacing", type=_quantity("length"), default=None,
+                        help="grid spacing (default h/2)")
+    fields.add_argument("--colour", metavar="GROUP", default=None,
+                        help="also grid the local fraction of GROUP's particles (a shear layer's "
+                             "colour, what the Kelvin-Helmholtz criterion reads)")
+
+    analyze = sub.add_parser(
+        "analyze", help="judge a result: curls, laminar, shock, dissipation, K-H, Von Karman, drag",
+        description="Apply the phenomenon criteria (mifluid.analysis.criteria) to RESULT and write "
+        "one row per criterion (phenomenon, passed, value, unit, reason, details) to "
+        "PREFIX.csv and PREFIX.json. Always: dissipation; in 2D also curls, laminar and "
+        "shock; Kelvin-Helmholtz when --layers are named or the result has exactly two free "
+        "groups; Von Karman and the two-way force (drag) with --obstacle. Quantities take units, "
+        "e.g. --until '0.5 s'.")
+    analyze.add_argument("result", type=pathlib.Path, help="NetCDF file written by mifluid run")
+    analyze.add_argument("-o", "--output", type=pathlib.Path, default=None, metavar="PREFIX",
+                         help="output prefix (default: RESULT without .nc, plus .criteria)")
+    analyze.add_argument("--layers", nargs=2, metavar=("A", "B"),
+                         help="the two groups of a shear layer (stacked in y, flowing along x)")
+    analyze.add_argument("--obstacle", metavar="GROUP", help="the obstacle's group (Von Karman)")
+    analyze.add_argument("--diameter", type=_quantity("length"), default=None,
+                         help="obstacle diameter D (default: its extent plus the contact band)")
+    analyze.add_argument("--until", type=_quantity("time"), default=None,
+                         help="time of the perturbation: laminar means no vortex before it")
+    analyze.add_argument("--direction", type=float, nargs=2, default=(1.0, 0.0),
+                         metavar=("DX", "DY"), help="direction a shock travels (default 1 0)")
+
+    viscosity = sub.add_parser(
+        "viscosity", help="measure the effective viscosity of a scene's fluid",
+        description="Fill a periodic box with the fluid of GROUP of SCENE (same mass, density, "
+        "placement and interactions), impose vx = A sin(2 pi y / L) and fit its decay "
+        "exp(-nu k^2 t), or a damped shear oscillation if the fluid is elastic. Prints nu "
+        "beside the estimate z rho pi dv0^4 / (32 m) and writes the verdict as JSON.")
+    scene_args(viscosity)
+    viscosity.add_argument("--group", required=True, help="the fluid's group")
+    viscosity.add_argument("--particles", type=int, default=1500,
+                           help="about this many masses in the box (default 1500)")
+    viscosity.add_argument("--amplitude", type=_quantity("velocity"), default=0.05,
+                           help="wave amplitude A (default 0.05 m/s)")
+    viscosity.add_argument("-o", "--output", type=pathlib.Path, default=None, metavar="PREFIX",
+                           help="write PREFIX.csv, PREFIX.json and the run as PREFIX.nc")
+
+    bench = sub.add_parser("bench", help="measure steps/s against LAMMPS and numpy all-pairs",
+                           description="Benchmark 2D periodic systems at the paper's parameters "
+                           "(about 30 neighbours within de0) for 1 and 2 threads, beside LAMMPS "
+                           "(harmonic/cut + dpd/ext/tstat, 1 and 2 OpenMP threads) and a numpy "
+                           "all-pairs version (N <= 5000). Prints a table and writes CSV.")
+    bench.add_argument("--sizes", type=int, nargs="+", default=[1000, 5000, 20000, 100000],
+                       help="numbers of masses (default: 1000 5000 20000 100000)")
+    bench.add_argument("--threads", type=int, nargs="+", default=[1, 2], help="thread counts")
+    bench.add_argument("--seconds", type=float, default=2.0,
+                       help="approximate measuring time per code and size (default 2)")
+    bench.add_argument("--no-lammps", action="store_true", help="skip LAMMPS")
+    bench.add_argument("--phyxels", type=int, nargs="*", default=None, metavar="SIDE",
+                       help="benchmark the phyxel surface instead: square grids of these sides "
+                            "(default 240 500 1000) under 400 particles, numba beside numpy, "
+                            "beside the paper's 7.06 s per step")
+    bench.add_argument("-o", "--output", type=pathlib.Path, default=BENCH_CSV,
+                       help="CSV file (default results/benchmark.csv; with --phyxels "
+                            "results/phyxels.csv)")
+    play = sub.add_parser(
+        "play", help="move an object with the mouse while the scene runs, and record it",
+        description="Open a window showing SCENE's masses while it is simulated in real time "
+        "(each frame advances 1/FPS s). Hold the left mouse button to drag GROUP (a driven "
+        "group: an obstacle, the thurible's pivot): its centre follows the pointer, at most "
+        "--max-speed fast. Close the window or press Escape to stop. The motion is written to "
+        "the gesture CSV RECORD (t, x, y; straight lines between frames) and a replay scene "
+        "(RECORD with .yaml) that `mifluid run` reproduces bit for bit. Without a screen, set "
+        "SDL_VIDEODRIVER=dummy.")
+    scene_args(play)
+    play.add_argument("--group", default=None,
+                      help="the driven group the mouse moves (default: the first driven group)")
+    play.add_argument("--record", type=pathlib.Path, required=True, metavar="GESTURE.csv",
+                      help="gesture file to write (and GESTURE.yaml, the replay scene)")
+    play.add_argument("-o", "--output", type=pathlib.Path, default=None, metavar="OUT.nc",
+                      help="also write the session's frames as a result file")
+    play.add_argument("--duration", type=_quantity("time"), default=None,
+                      help="stop after this simulated time (default: when the window closes)")
+    play.add_argument("--fps", type=float, default=25.0, help="frames per second (default 25)")
+    play.add_argument("--max-speed", type=_quantity("velocity"), default=1.0,
+                      help="fastest the object follows the pointer (default 1 m/s)")
+    play.add_argument("--size", type=int, default=800, help="window's longest side in pixels")
+    play.add_argument("--threads", type=int, default=None, help="numba threads (default: all)")
+    refine = sub.add_parser(
+        "refine", help="run the phyxel surface under a 2D result's particles (presence field)",
+        description="The phyxel refinement (paper section 4): a grid of 1D masses covering the "
+        "box, each linked to a rigid substratum and to its four neighbours by linear "
+        "visco-elastic links and pressed by every particle within its footprint through a "
+        "visco-elastic buffer, stepped at RATE with the particles interpolated between the "
+        "result's frames. Writes the deformation (the presence field) as CF (time, y, x) "
+        "NetCDF, atomically. Presets: smoke and sand (damped modes), rain and liquid "
+        "(oscillating modes).")
+    refine.add_argument("result", type=pathlib.Path, help="NetCDF file written by mifluid run")
+    refine.add_argument("-o", "--output", type=pathlib.Path, required=True, metavar="OUT.nc")
+    refine.add_argument("--preset", default="smoke", help="surface parameters (default smoke)")
+    refine.add_argument("--resolution", type=int, default=240,
+                        help="phyxels along the box's longer side (default 240)")
+    refine.add_argument("--rate", type=_quantity("frequency"), default=100.0,
+                        help="surface steps per second (default 100 Hz)")
+    refine.add_argument("--interval", type=_quantity("time"), default=None,
+                        help="time between stored frames (default: the result's)")
+    refine.add_argument("--groups", nargs="+", default=None,
+                        help="groups that press the surface (default: the free ones)")
+
+    render = sub.add_parser(
+        "render", help="images of a presence field: PNG of one frame or an animated GIF",
+        description="Light proportional to the deformation (black where there is none), "
+        "oversampled by cubic interpolation, scaled so that the 99.5th percentile of the "
+        "record is full light. OUT.png: the frame nearest --time (default the last); OUT.gif: "
+        "every frame.")
+    render.add_argument("presence", type=pathlib.Path, help="NetCDF file written by refine")
+    render.add_argument("-o", "--output", type=pathlib.Path, required=True,
+                        metavar="OUT.png|OUT.gif")
+    render.add_argument("--time", type=_quantity("time"), default=None,
+                        help="frame time for a PNG (default: the last frame)")
+    render.add_argument("--colormap", default="gray", help="matplotlib colormap (default gray)")
+    render.add_argument("--oversample", type=int, default=3, help="pixels per phyxel (default 3)")
+    return parser
+
+
+def _refine(args):
+    from ..io.atomic import write_netcdf
+    from ..refine.phyxels import refine
+    started = time.perf_counter()
+    presence = refine(trajectory.read(args.result), preset=args.preset, resolution=args.resolution,
+                      rate=args.rate, output_interval=args.interval, groups=args.groups,
+                      progress=sys.stderr.isatty())
+    write_netcdf(presence, args.output, compress=True)
+    ny, nx = presence.presence.shape[1:]
+    print(f"{args.output}: {ny} x {nx} phyxels, {presence.sizes['time']} frames in "
+          f"{time.perf_counter() - started:.2f} s")
+    return 0
+
+
+def _render(args):
+    from ..refine.render import record_scale, write_animation, write_image
+    field = trajectory.read(args.presence)
+    if "presence" not in field:
+        raise ResultError(f"{args.presence}: no presence field (write one with mifluid refine)")
+    frames = field["presence"].values
+    scale = record_scale(frames)
+    if args.output.suffix == ".gif":
+        write_animation(frames, args.output, scale, args.oversample, args.colormap)
+    elif args.output.suffix == ".png":
+        index = -1 if args.time is None else int(np.argmin(np.abs(field.time.values - args.time)))
+        write_image(frames[index], args.output, scale, args.oversample, args.colormap)
+    else:
+        raise UsageError(f"{args.output}: write .png (one frame) or .gif (all frames)")
+    print(f"written: {args.output}")
+    return 0
+
+
+def _play(args):
+    from ..scene import load_scene
+    from .play import Player
+    player = Player(load_scene(args.scene, args.overrides), group=args.group, fps=args.fps,
+                    size=args.size, max_speed=args.max_speed, threads=args.threads)
+    try:
+        player.play(duration=args.duration)
+    finally:
+        player.close()
+    replay = player.save(args.record, result=args.output)
+    print(f"{player.frames} frames, t = {player.sim.time:.3g} s, {player.sim.n} masses; the "
+          f"machine managed {player.rate():.1f} frames/s ({player.rate() / args.fps:.2g} x real "
+          f"time at {args.fps:g} frames/s)")
+    print(f"written: {args.record}, {replay}" + (f", {args.output}" if args.output else ""))
+    return 0
+
+
+def _run(args):
+    from ..engine.runs import run_to_file
+    from ..scene import load_scene
+    outcome = run_to_file(load_scene(args.scene, args.overrides), args.output,
+                          threads=args.threads, check_stability=not args.force,
+                          progress=args.progress)
+    if outcome.error is not None:
+        written = f"\n(frames before the blow-up: {outcome.path})" if outcome.path else ""
+        print(f"error: {outcome.error}{written}", file=sys.stderr)
+        return 1
+    sim, elapsed = outcome.simulation, outcome.seconds
+    print(f"{args.output}: {sim.n} masses, {sim.step_index} steps in {elapsed:.2f} s "
+          f"({sim.n * sim.step_index / elapsed:.3g} particle-steps/s), {len(sim.frames)} frames")
+    return 0
+
+
+def _check(args):
+    from ..engine import Simulation
+    sim = Simulation.from_yaml(args.scene, args.overrides, check_stability=False)
+    scene, system = sim.scene, sim.system
+    print(f"{args.scene}: scene {scene['name']!r} is valid ({scene['dimension']}D, "
+          f"T = {scene['time_step']:.6g} s, {round(scene['duration'] / scene['time_step'])} steps)")
+    for g, name in enumerate(system.group_names):
+        print(f"  group {name}: {int((system.group == g).sum())} masses, "
+              f"{scene['groups'][name]['motion']}")
+    for name, interaction in scene["interactions"].items():
+        print(f"  interaction {name}: {interaction['type']} between "
+              f"{', '.join('–'.join(p) for p in interaction['between'])}")
+    print(f"  {len(system.links.i)} linear links")
+    report = sim.stability()
+    print(report.text())
+    problems = report.problems()
+    for problem in problems:
+        print(f"error: {problem}", file=sys.stderr)
+    return 2 if problems else 0
+
+
+def _info(args):
+    print(trajectory.describe(args.result))
+    return 0
+
+
+def _quantity(dimension):
+    """argparse type: a number in SI units or a string with a unit."""
+    from ..scene import UnitError, parse_quantity
+
+    def parse(text):
+        try:
+            return parse_quantity(text, dimension)
+        except UnitError as error:
+            raise argparse.ArgumentTypeError(str(error)) from None
+    parse.__name__ = dimension
+    return parse
+
+
+def _print_verdicts(verdicts):
+    for v in verdicts:
+        value = "-" if v.value is None or v.value != v.value else f"{v.value:.4g} {v.unit}"
+        print(f"  {v.phenomenon:<17} {'PASS' if v.passed else 'fail':<5} {value:<16} {v.reason}")
+
+
+def _fields(args):
+    from ..analysis.fields import fluid_field
+    from ..io.atomic import write_netcdf
+    field = fluid_field(trajectory.read(args.result), spacing=args.spacing,
+                        smoothing=args.smoothing, colour=args.colour)
+    write_netcdf(field, args.output)
+    print(f"{args.output}: {field.sizes['time']} frames of {field.sizes['y']} x "
+          f"{field.sizes['x']} nodes, h = {field.attrs['smoothing_length']:.4g} m")
+    return 0
+
+
+def _analyze(args):
+    from ..analysis.criteria import analyze, write_verdicts
+    verdicts = analyze(trajectory.read(args.result), layers=args.layers, obstacle=args.obstacle,
+                       until=args.until, direction=args.direction, diameter=args.diameter)
+    prefix = args.output or args.result.with_suffix("").with_name(args.result.stem + ".criteria")
+    csv_path, json_path = write_verdicts(verdicts, prefix)
+    print(f"{args.result}:")
+    _print_verdicts(verdicts)
+    print(f"written: {csv_path}, {json_path}")
+    return 0
+
+
+def _viscosity(args):
+    from ..analysis.criteria import write_verdicts
+    from ..io.atomic import write_netcdf
+    from ..scene import load_scene
+    from ..study.viscosity import measure_viscosity
+    scene = load_scene(args.scene, args.overrides)
+    if args.group not in scene["groups"]:
+        raise UsageError(f"{args.scene}: no group {args.group!r}; the scene has "
+                         f"{', '.join(scene['groups'])}")
+    verdict, run = measure_viscosity(scene, args.group, args.particles, args.amplitude,
+                                     progress=None)
+    _print_verdicts([verdict])
+    if args.output is not None:
+        write_netcdf(run, f"{args.output}.nc")
+        print("written: " + ", ".join(str(p) for p in write_verdicts([verdict], args.output))
+              + f", {args.output}.nc")
+    return 0
+
+
+def _bench(args):
+    from ..study.bench import run_benchmark, run_phyxel_benchmark
+    if args.phyxels is not None:
+        output = args.output if args.output != BENCH_CSV else BENCH_CSV.with_name("phyxels.csv")
+        run_phyxel_benchmark(args.phyxels or [240, 500, 1000], threads=args.threads,
+                             seconds=args.seconds, output=output)
+        return 0
+    run_benchmark(args.sizes, args.threads, args.seconds, not args.no_lammps, args.output)
+    return 0
+
+
+def main(argv=None):
+    args = _parser().parse_args(argv)
+    command = {"run": _run, "check": _check, "info": _info, "fields": _fields, "analyze": _analyze,
+               "viscosity": _viscosity, "bench": _bench, "play": _play, "refine": _refine,
+               "render": _render}[args.command]
+    try:
+        return command(args)
+    except SceneError as error:
+        print(f"error: the scene has {len(error.problems)} problem(s):\n{error}", file=sys.stderr)
+    except (MifluidError, FileNotFoundError) as error:
+        print(f"error: {error}", file=sys.stderr)
+    except KeyboardInterrupt:
+        print("interrupted: nothing was written", file=sys.stderr)
+        return 130
+    return 2
+
+
+if __name__ == "__main__":
+    sys.exit(main())

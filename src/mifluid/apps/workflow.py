@@ -1,0 +1,31 @@
+"""The bridge between Snakemake's ``script:`` directive and the workflow scripts (``analysis/``).
+
+Every script has its own command line, ``main(argv)``, so it can be run and tested by hand.
+Run by Snakemake (which defines the ``snakemake`` object in the script), :func:`run` builds that
+command line from the rule (inputs, outputs, params, wildcards, threads), sends the script's
+output to the rule's log and returns its exit status. Snakemake runs ``script:`` with its own
+interpreter, so the rules need no path to Python.
+"""
+
+import contextlib
+import sys
+import traceback
+
+
+def run(main, arguments):
+    """Exit status of ``main(arguments(snakemake))`` with output in the rule's log, or of
+    ``main()`` (the script's command line) when the script was not started by Snakemake."""
+    snakemake = sys.modules["__main__"].__dict__.get("snakemake")
+    if snakemake is None:
+        return main()
+    argv = [str(a) for a in arguments(snakemake)]
+    with open(snakemake.log[0], "w", encoding="utf-8") as log, \
+            contextlib.redirect_stdout(log), contextlib.redirect_stderr(log):
+        print("arguments:", " ".join(argv), flush=True)
+        try:
+            return main(argv)
+        except SystemExit as stop:
+            return stop.code
+        except BaseException:
+            traceback.print_exc()
+            return 1

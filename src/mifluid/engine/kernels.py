@@ -1,0 +1,375 @@
+"""Numba kernels of the engine: forces, the MAT update and the elastic energy.
+
+All arrays are plain and contiguous: positions ``X`` and displacements
+``S = X(n) − X(n−1)`` are ``(N, D)`` float64. Parallel loops run over the
+masses and *gather* into the mass they own (each pair is evaluated from both
+sides with exactly opposite results), so there are no races and the result is
+bit-identical for any number of threads.
+
+Kernels are specialised by :func:`engine_kernels` on the dimension and on the
+interaction kinds a scene uses, so that an unused kind costs nothing; numba
+caches each specialisation on disk.
+"""
+
+import functools
+import math
+
+from .. import geometry
+from ..constants import DRIVEN, FREE
+from ..jit import numba
+
+# Floating-point freedom for the force sums: reassociation (so reductions vectorise) and
+# fused multiply-adds, but NaN and infinity keep their meaning (blow-up detection needs them).
+# A pair seen from its two sides gives opposite forces to round-off (the vector body and the
+# scalar remainder of a loop may contract differently), and the same bits for any thread count.
+REASSOCIATE = {"reassoc", "contract", "nsz", "arcp"}
+
+# Status codes of ``run_steps``.
+OK, LIST_STALE, BLOW_UP = 0, 1, 2
+
+minimum_image = numba.njit(cache=True, inline="always")(geometry.minimum_image)
+into_box = numba.njit(cache=True, inline="always")(geometry.into_box)
+
+
+# Integration schemes (see engine_kernels).
+SCHEMES = ("cordis", "verlet", "exponential_viscous")
+
+
+@functools.lru_cache(maxsize=None)
+def engine_kernels(dim, elastic, viscous, links, uniform, scheme="cordis"):
+    """The force and stepping kernels for dimension ``dim``, the interaction kinds in use
+    and the integration ``scheme``.
+
+    ``elastic``/``viscous``: whether any proximity pair has that part;
+    ``links``: whether the scene has linear visco-elastic links;
+    ``uniform``: every pair of masses has the same proximity parameters (entry 0
+    of the tables), so the kernel reads no groups.
+
+    Schemes, with S = T v and A = T² F / m:
+
+    - ``cordis`` (the paper's): S(n+1) = S(n) + A(n), X(n+1) = X(n) + S(n+1),
+      F(n) at (X(n), S(n)): v is the backward difference.
+    - ``exponential_viscous``: the same with each mass's damping integrated
+      exponentially on its own (exponential Euler): v(n+1) = v(n) + T φ(x) F(n) / m,
+      φ(x) = (1 − e^−x) / x, x = T D / m, D the sum of the z of its viscous
+      contacts and links; a mass on a damper decays exactly as e^−x per step,
+      there is no viscous step limit, but pair forces no longer change
+      momentum by exactly opposite amounts.
+    - ``verlet`` (velocity Verlet with a predicted velocity, DPD-VV λ = ½):
+      X(n+1) = X(n) + S(n) + ½ A(n), F(n+1) at (X(n+1), S(n) + ½ A(n)),
+      S(n+1) = S(n) + ½ (A(n) + A(n+1)).
+    """
+    exponential = scheme == "exponential_viscous"
+    verlet = scheme == "verlet"
+
+    @numba.njit(cache=True, inline="always")
+    def separation(xi, yi, zi, X, j, wrap, inv_wrap):
+        """X_i − X_j (nearest image), as three components (0 beyond ``dim``)."""
+        dx = minimum_image(xi - X[j, 0], wrap[0], inv_wrap[0])
+        dy = minimum_image(yi - X[j, 1], wrap[1], inv_wrap[1]) if dim > 1 else 0.0
+        dz = minimum_image(zi - X[j, 2], wrap[2], inv_wrap[2]) if dim > 2 else 0.0
+        return dx, dy, dz
+
+    @numba.njit(cache=True, inline="always")
+    def approach(dx, dy, dz, sx, sy, sz, S, j):
+        """X12 · (S_i − S_j): T r dr/dt in the projected backward difference (m²)."""
+        proj = dx * (sx - S[j, 0])
+        if dim > 1:
+            proj += dy * (sy - S[j, 1])
+        if dim > 2:
+            proj += dz * (sz - S[j, 2])
+        return proj
+
+    @numba.njit(cache=True, inline="always")
+    def gather(i, X, S, group, ngroups, k_e, d_e, z_v, d_v, wrap, inv_wrap, nbr, nnbr,
+               link_start, link_other, link_k, link_z, link_d0, inv_T):
+        """Force on mass i (three components) and its damping D (N s/m, exponential scheme only).
+
+        Proximity pair (mass i, neighbour j), X12 = X_i − X_j, r = |X12|:
+            elastic  F += k (de0 − r) X12 / r                    if r < de0
+            viscous  F −= z (X12 · (S_i − S_j)) / (T r²) X12     if r < dv0
+        Link (i, j): F += (−k (r − d0) − z (X12 · (S_i − S_j)) / (T r)) X12 / r.
+        """
+        xi = X[i, 0]
+        yi = X[i, 1] if dim > 1 else 0.0
+        zi = X[i, 2] if dim > 2 else 0.0
+        sx = S[i, 0]
+        sy = S[i, 1] if dim > 1 else 0.0
+        sz = S[i, 2] if dim > 2 else 0.0
+        fx = 0.0
+        fy = 0.0
+        fz = 0.0
+        damping = 0.0
+        row = 0 if uniform else group[i] * ngroups
+        # branch-free so that the loop vectorises: out-of-range pairs get a zero factor
+        for m in range(nnbr[i]):
+            j = nbr[i, m]
+            p = 0 if uniform else row + group[j]
+            dx, dy, dz = separation(xi, yi, zi, X, j, wrap, inv_wrap)
+            r2 = dx * dx + dy * dy + dz * dz
+            inv_r = 1.0 / math.sqrt(r2) if r2 > 0.0 else 0.0
+            scale = 0.0
+            if elastic:
+                de = d_e[p]
+                scale += k_e[p] * (de * inv_r - 1.0) if r2 < de * de else 0.0
+            if viscous:
+                dv = d_v[p]
+                proj = approach(dx, dy, dz, sx, sy, sz, S, j)
+                scale -= z_v[p] * inv_T * proj * inv_r * inv_r if r2 < dv * dv else 0.0
+                if exponential:
+                    damping += z_v[p] if r2 < dv * dv else 0.0
+            fx += scale * dx
+            fy += scale * dy
+            fz += scale * dz
+        if links:
+            for m in range(link_start[i], link_start[i + 1]):
+                j = link_other[m]
+                dx, dy, dz = separation(xi, yi, zi, X, j, wrap, inv_wrap)
+                r2 = dx * dx + dy * dy + dz * dz
+                if r2 == 0.0:
+                    continue
+                r = math.sqrt(r2)
+                proj = approach(dx, dy, dz, sx, sy, sz, S, j)
+                scale = (-link_k[m] * (r - link_d0[m]) - link_z[m] * inv_T * proj / r) / r
+                fx += scale * dx
+                fy += scale * dy
+                fz += scale * dz
+                if exponential:
+                    damping += link_z[m]
+        return fx, fy, fz, damping
+
+    # Strict IEEE order here (no fastmath): numba optimises a parallel kernel loaded from its
+    # cache differently from a fresh compile (numba issue 10617), and with reassociation the
+    # reported forces then changed in the last bits between a first and a second run.
+    @numba.njit(cache=True, parallel=True)
+    def forces(X, S, F, group, ngroups, k_e, d_e, z_v, d_v, wrap, inv_wrap, nbr, nnbr,
+               link_start, link_other, link_k, link_z, link_d0, inv_T):
+        """F (N, D) of every mass at the state (X, S), N."""
+        for i in numba.prange(X.shape[0]):
+            fx, fy, fz, _ = gather(i, X, S, group, ngroups, k_e, d_e, z_v, d_v, wrap, inv_wrap,
+                                   nbr, nnbr, link_start, link_other, link_k, link_z, link_d0,
+                                   inv_T)
+            F[i, 0] = fx
+            if dim > 1:
+                F[i, 1] = fy
+            if dim > 2:
+                F[i, 2] = fz
+
+    @numba.njit(cache=True, parallel=True, fastmath=REASSOCIATE)
+    def step(X, S, Xn, Sn, F, A, motion, t2_over_m, group, ngroups, k_e, d_e, z_v, d_v, wrap,
+             inv_wrap, lower, upper, nbr, nnbr, link_start, link_other, link_k, link_z,
+             link_d0, inv_T, max_move, X_built, half_skin):
+        """One step of the scheme; F receives the forces it used (at (X, S)).
+
+        cordis, exponential_viscous: from (X(n), S(n)) into (Xn, Sn). verlet: (X, S)
+        are the predicted X(n+1) and T ṽ(n+1) (:func:`predict`), (Xn, Sn) hold
+        X(n) and S(n) and receive X(n+1) and S(n) + ½ (A(n) + A(n+1)), and ``A``
+        (T² a(n)) receives A(n+1); driven masses are at their n+1 positions in X.
+        Fixed and dormant masses keep X; cordis moves driven ones in the caller.
+        Returns the number of masses with a non-finite or too-large move, and
+        the number whose new position is more than ``half_skin`` from
+        ``X_built`` (the neighbour list must then be rebuilt).
+        """
+        n = X.shape[0]
+        bad = 0
+        far = 0
+        for i in numba.prange(n):
+            fx, fy, fz, damping = gather(i, X, S, group, ngroups, k_e, d_e, z_v, d_v, wrap,
+                                         inv_wrap, nbr, nnbr, link_start, link_other, link_k,
+                                         link_z, link_d0, inv_T)
+            F[i, 0] = fx
+            if dim > 1:
+                F[i, 1] = fy
+            if dim > 2:
+                F[i, 2] = fz
+            gain = t2_over_m[i]
+            if exponential:
+                x = t2_over_m[i] * damping * inv_T                    # T D / m
+                gain *= (1.0 - math.exp(-x)) / x if x > 1e-8 else 1.0 - 0.5 * x
+            move2 = 0.0
+            drift2 = 0.0
+            for a in range(dim):
+                if verlet:
+                    x = X[i, a]
+                    s = minimum_image(x - Xn[i, a], wrap[a], inv_wrap[a])   # X(n) → X(n+1)
+                    accel = gain * F[i, a]
+                    if motion[i] == FREE:
+                        Sn[i, a] = Sn[i, a] + 0.5 * (A[i, a] + accel)
+                    else:
+                        Sn[i, a] = s if motion[i] == DRIVEN else 0.0
+                    A[i, a] = accel
+                    Xn[i, a] = x
+                else:
+                    if motion[i] == FREE:
+                        s = S[i, a] + gain * F[i, a]
+                    elif motion[i] == DRIVEN:
+                        s = S[i, a]
+                    else:
+                        s = 0.0
+                    x = into_box(X[i, a] + s, wrap[a], lower[a], upper[a])
+                    Sn[i, a] = s
+                    Xn[i, a] = x
+                move2 += s * s
+                drift = minimum_image(x - X_built[i, a], wrap[a], inv_wrap[a])
+                drift2 += drift * drift
+            if not move2 < max_move * max_move:
+                bad += 1
+            if drift2 > half_skin * half_skin:
+                far += 1
+        return bad, far
+
+    @numba.njit(cache=True, parallel=True)
+    def predict(X, S, A, Xp, Sp, motion, wrap, lower, upper, X_built, half_skin, inv_wrap,
+                max_move):
+        """Velocity Verlet's first half: Xp = X + S + ½ A, Sp = S + ½ A for free masses (held
+        ones stay, with Sp = 0). Returns how many would move a non-finite amount or more than
+        ``max_move``, and how many land more than ``half_skin`` from the list's positions."""
+        bad = 0
+        far = 0
+        for i in numba.prange(X.shape[0]):
+            move2 = 0.0
+            drift2 = 0.0
+            for a in range(dim):
+                s = S[i, a] + 0.5 * A[i, a] if motion[i] == FREE else 0.0
+                x = into_box(X[i, a] + s, wrap[a], lower[a], upper[a])
+                Xp[i, a] = x
+                Sp[i, a] = s
+                move2 += s * s
+                drift = minimum_image(x - X_built[i, a], wrap[a], inv_wrap[a])
+                drift2 += drift * drift
+            if not move2 < max_move * max_move:
+                bad += 1
+            if drift2 > half_skin * half_skin:
+                far += 1
+        return bad, far
+
+    @numba.njit(cache=True)
+    def run_steps(nsteps, X, S, Xn, Sn, F, A, X_built, half_skin, driven, driven_path, falling,
+                  fall, held, exchange, motion, t2_over_m, group, ngroups, k_e, d_e, z_v, d_v,
+                  wrap, inv_wrap, lower, upper, nbr, nnbr, link_start, link_other, link_k, link_z,
+                  link_d0, inv_T, max_move):
+        """Up to ``nsteps`` steps; driven masses follow ``driven_path[s]`` (positions at n+1);
+        the free masses among ``falling`` get the body force m g as S += T² g (``fall[q]`` = T² g, m;
+        cordis and exponential_viscous only).
+
+        Momentum given to the free masses is added to ``exchange`` (N s): row 0
+        by the ``held`` (fixed and driven) masses, −T Σ F_held (pair forces are
+        opposite; verlet: the mean of F(n) and F(n+1)), row 1 by gravity, T m g.
+
+        Stops early when a mass has moved more than ``half_skin`` since the
+        list was built (``LIST_STALE``; ``half_skin = inf`` never stops; verlet:
+        its predicted position, where the list must be built) or on a blow-up.
+        Returns (steps done, status, work done by the driven masses on the rest
+        in J). The state after an odd number of steps is in ``Xn, Sn`` (verlet:
+        always in ``X, S``).
+        """
+        work = 0.0
+        far = 0
+        for s in range(nsteps):
+            if far > 0:
+                return s, LIST_STALE, work
+            if verlet:
+                # predicted X(n+1), T ṽ(n+1) into (Xn, Sn); the driven masses at their n+1 place
+                bad, far = predict(X, S, A, Xn, Sn, motion, wrap, lower, upper, X_built,
+                                   half_skin, inv_wrap, max_move)
+                for q in range(driven.size):
+                    i = driven[q]
+                    for a in range(dim):
+                        Xn[i, a] = driven_path[s, q, a]
+                        Sn[i, a] = minimum_image(driven_path[s, q, a] - X[i, a], wrap[a],
+                                                 inv_wrap[a])
+                        drift = minimum_image(Xn[i, a] - X_built[i, a], wrap[a], inv_wrap[a])
+                        far += drift * drift > half_skin * half_skin
+                if bad > 0:                  # the predicted moves are in Sn
+                    return s, BLOW_UP, work
+                if far > 0:                  # rebuild the list at the predicted positions first
+                    return s, LIST_STALE, work   # (the state is untouched)
+                for q in held:               # the first half of the held masses' impulse
+                    for a in range(dim):
+                        f = A[q, a] / t2_over_m[q]
+                        exchange[0, a] -= 0.5 * f / inv_T
+                        if motion[q] == DRIVEN:
+                            work -= 0.5 * f * Sn[q, a]
+                bad, far = step(Xn, Sn, X, S, F, A, motion, t2_over_m, group, ngroups, k_e, d_e,
+                                z_v, d_v, wrap, inv_wrap, lower, upper, nbr, nnbr, link_start,
+                                link_other, link_k, link_z, link_d0, inv_T, max_move, X_built,
+                                half_skin)
+                for q in held:               # and the second, with F(n+1)
+                    for a in range(dim):
+                        exchange[0, a] -= 0.5 * F[q, a] / inv_T
+                        if motion[q] == DRIVEN:
+                            work -= 0.5 * F[q, a] * S[q, a]
+                if bad > 0:
+                    return s, BLOW_UP, work
+                continue                     # the new state is in (X, S): no swap
+            bad, far = step(X, S, Xn, Sn, F, A, motion, t2_over_m, group, ngroups, k_e, d_e,
+                            z_v, d_v, wrap, inv_wrap, lower, upper, nbr, nnbr, link_start,
+                            link_other, link_k, link_z, link_d0, inv_T, max_move, X_built,
+                            half_skin)
+            for q in held:
+                for a in range(dim):
+                    exchange[0, a] -= F[q, a] / inv_T
+            for q in range(falling.size):
+                i = falling[q]
+                if motion[i] != FREE:
+                    continue
+                drift2 = 0.0
+                for a in range(dim):
+                    exchange[1, a] += fall[q, a] / (inv_T * t2_over_m[i])   # m g T
+                    Sn[i, a] += fall[q, a]
+                    x = into_box(Xn[i, a] + fall[q, a], wrap[a], lower[a], upper[a])
+                    Xn[i, a] = x
+                    drift = minimum_image(x - X_built[i, a], wrap[a], inv_wrap[a])
+                    drift2 += drift * drift
+                if drift2 > half_skin * half_skin:
+                    far += 1
+            for q in range(driven.size):
+                i = driven[q]
+                drift2 = 0.0
+                for a in range(dim):
+                    x = driven_path[s, q, a]
+                    d = minimum_image(x - X[i, a], wrap[a], inv_wrap[a])
+                    Sn[i, a] = d
+                    Xn[i, a] = x
+                    work -= F[i, a] * d
+                    drift = minimum_image(x - X_built[i, a], wrap[a], inv_wrap[a])
+                    drift2 += drift * drift
+                if drift2 > half_skin * half_skin:
+                    far += 1
+            if bad > 0:
+                return s, BLOW_UP, work
+            X, Xn = Xn, X
+            S, Sn = Sn, S
+        return nsteps, LIST_STALE if far > 0 else OK, work
+
+    return forces, run_steps
+
+
+@numba.njit(cache=True, parallel=True)
+def potential_energy(X, group, ngroups, k_e, d_e, wrap, inv_wrap, nbr, nnbr, link_i, link_j,
+                     link_k, link_d0):
+    """Elastic energy (J): Σ_pairs ½ k (de0 − r)² for r < de0, plus Σ_links ½ k (r − d0)²."""
+    n, dim = X.shape
+    energy = 0.0
+    for i in numba.prange(n):
+        row = group[i] * ngroups
+        for m in range(nnbr[i]):
+            j = nbr[i, m]
+            p = row + group[j]
+            if k_e[p] == 0.0:
+                continue
+            r2 = 0.0
+            for a in range(dim):
+                d = minimum_image(X[i, a] - X[j, a], wrap[a], inv_wrap[a])
+                r2 += d * d
+            if r2 < d_e[p] * d_e[p]:
+                gap = d_e[p] - math.sqrt(r2)
+                energy += 0.25 * k_e[p] * gap * gap   # each pair is seen from both sides
+    for m in range(link_i.size):
+        r2 = 0.0
+        for a in range(dim):
+            d = minimum_image(X[link_i[m], a] - X[link_j[m], a], wrap[a], inv_wrap[a])
+            r2 += d * d
+        stretch = math.sqrt(r2) - link_d0[m]
+        energy += 0.5 * link_k[m] * stretch * stretch
+    return energy

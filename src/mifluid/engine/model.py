@@ -1,0 +1,244 @@
+"""From a validated scene to the arrays of the model: masses (MAT) and interactions (LIA).
+
+Proximity interactions become per-pair-of-groups tables; linear links become
+explicit pairs. Paths of driven groups become functions of time.
+"""
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..constants import MOTION_CODES
+from ..geometry import Box, minimum_image, wrap_positions
+from ..scene import PROXIMITY_TYPES
+from .neighbours import pairs_within
+
+
+@dataclass
+class PairTable:
+    """Proximity parameters per ordered pair of groups, flattened as ``g1 * G + g2``.
+
+    0 where a part is absent: k (N/m), de0 (m), z (N·s/m), dv0 (m).
+    """
+    ngroups: int
+    k: np.ndarray
+    de0: np.ndarray
+    z: np.ndarray
+    dv0: np.ndarray
+
+    @property
+    def cutoff(self):
+        return float(np.max(np.maximum(self.de0, self.dv0), initial=0.0))
+
+    @property
+    def has_elastic(self):
+        return bool(np.any(self.de0 > 0))
+
+    @property
+    def has_viscous(self):
+        return bool(np.any(self.dv0 > 0))
+
+    @property
+    def uniform(self):
+        """Every pair of groups has the same parameters (a kernel then needs no groups)."""
+        return all(np.all(a == a[0]) for a in (self.k, self.de0, self.z, self.dv0))
+
+
+@dataclass
+class Links:
+    """Linear visco-elastic links (A.1) as pairs ``(i, j)`` with k (N/m), z (N·s/m), d0 (m)."""
+    i: np.ndarray
+    j: np.ndarray
+    k: np.ndarray
+    z: np.ndarray
+    d0: np.ndarray
+
+    def per_mass(self, n):
+        """CSR view for gathering: every link listed under both its masses.
+
+        Returns ``start, other, k, z, d0`` with the links of mass ``m`` at
+        ``start[m]:start[m + 1]``, ordered by link index (deterministic).
+        """
+        owner = np.concatenate([self.i, self.j])
+        other = np.concatenate([self.j, self.i])
+        order = np.argsort(owner, kind="stable")
+        start = np.zeros(n + 1, np.int64)
+        np.add.at(start, owner + 1, 1)
+        start = np.cumsum(start)
+        twice = lambda a: np.concatenate([a, a])[order]
+        return start, other[order].astype(np.int64), twice(self.k), twice(self.z), twice(self.d0)
+
+
+@dataclass
+class System:
+    """Everything the engine needs, as plain arrays (SI units)."""
+    dimension: int
+    time_step: float
+    box: Box
+    group_names: list
+    group: np.ndarray          # (N,) int64 index into group_names
+    mass: np.ndarray           # (N,) kg
+    motion: np.ndarray         # (N,) int8: FREE, FIXED, DRIVEN
+    positions: np.ndarray      # (N, D) m
+    velocities: np.ndarray     # (N, D) m/s
+    pairs: PairTable
+    links: Links
+    paths: dict = field(default_factory=dict)   # group index -> (mass indices, path dict)
+    gravity: np.ndarray = None                  # (N, D) m/s², body-force acceleration per mass
+    active: np.ndarray = None                   # (N,) bool: False for a source's reserve
+
+    @property
+    def n(self):
+        return len(self.mass)
+
+
+def place_masses(place, dimension, rng):
+    """Initial positions (M, D) of one group's masses from its ``place`` entry, without the
+    masses that fall in its ``holes``."""
+    positions = _place_all(place, dimension, rng)
+    for hole in place.get("holes", []):
+        if hole["type"] == "disc":
+            inside = np.sum((positions - np.asarray(hole["center"])) ** 2, axis=1) < hole["radius"] ** 2
+        else:
+            inside = np.all((positions >= hole["lower"]) & (positions <= hole["upper"]), axis=1)
+        positions = positions[~inside]
+    return positions
+
+
+def _place_all(place, dimension, rng):
+    kind = place["type"]
+    if kind == "points":
+        return np.asarray(place["positions"], float).reshape(-1, dimension)
+    if kind == "random":
+        lower, upper = np.asarray(place["lower"]), np.asarray(place["upper"])
+        return lower + rng.random((place["count"], dimension)) * (upper - lower)
+    if kind == "ring":
+        angle = 2 * np.pi * np.arange(place["count"]) / place["count"]
+        ring = np.zeros((place["count"], dimension))
+        ring[:, 0], ring[:, 1] = np.cos(angle), np.sin(angle)
+        return np.asarray(place["center"]) + place["radius"] * ring
+    lower, upper, spacing = np.asarray(place["lower"]), np.asarray(place["upper"]), place["spacing"]
+    step = spacing * np.ones(dimension)
+    if place["arrangement"] == "hex":          # triangular rows; in 3D hcp (ABAB) layers
+        step[1] *= np.sqrt(3) / 2
+        if dimension == 3:
+            step[2] *= np.sqrt(2 / 3)
+    counts = np.floor((upper - lower) / step + 1e-9).astype(int) + 1
+    axes = [lower[a] + step[a] * np.arange(counts[a]) for a in range(dimension)]
+    grid = np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(-1, dimension)
+    if place["arrangement"] == "hex":
+        row = np.round((grid[:, 1] - lower[1]) / step[1]).astype(int)
+        grid[:, 0] += 0.5 * spacing * (row % 2)
+        if dimension == 3:
+            layer = np.round((grid[:, 2] - lower[2]) / step[2]).astype(int)
+            grid[:, :2] += 0.5 * spacing * np.array([1.0, 1 / np.sqrt(3)]) * (layer % 2)[:, None]
+        grid = grid[np.all(grid <= upper + 1e-12, axis=1)]
+    if place["jitter"] > 0:
+        grid = grid + rng.uniform(-place["jitter"], place["jitter"], grid.shape)
+    return grid
+
+
+def build_system(scene):
+    """Arrays of masses and interactions for a validated scene."""
+    dim = scene["dimension"]
+    rng = np.random.default_rng(scene["seed"])
+    names = list(scene["groups"])
+    parts, paths = [], {}
+    offset = 0
+    for g, name in enumerate(names):
+        spec = scene["groups"][name]
+        if spec["place"]["type"] == "reserve":     # parked where its first source emits
+            park = next(s["position"] for s in scene["sources"].values() if s["group"] == name)
+            pos = np.tile(np.asarray(park, float), (spec["place"]["count"], 1))
+        else:
+            pos = place_masses(spec["place"], dim, rng)
+        vel = np.broadcast_to(np.asarray(spec["velocity"], float), pos.shape).copy()
+        if spec["velocity_noise"] > 0:
+            vel += rng.normal(0.0, spec["velocity_noise"], vel.shape)
+        if spec["motion"] != "free":
+            vel[:] = 0.0
+        parts.append((pos, vel, g, spec))
+        if spec["motion"] == "driven":
+            paths[g] = (np.arange(offset, offset + len(pos)), spec["path"])
+        offset += len(pos)
+    positions = np.concatenate([p[0] for p in parts])
+    box = Box(np.asarray(scene["box"]["lower"], float), np.asarray(scene["box"]["upper"], float),
+              np.asarray(scene["box"]["periodic"], bool))
+    positions = wrap_positions(positions, box)
+    sizes = [len(p[0]) for p in parts]
+    group = np.repeat(np.arange(len(names)), sizes).astype(np.int64)
+    system = System(
+        dimension=dim, time_step=scene["time_step"], box=box, group_names=names, group=group,
+        mass=np.repeat([p[3]["mass"] for p in parts], sizes).astype(float),
+        motion=np.repeat([MOTION_CODES[p[3]["motion"]] for p in parts], sizes).astype(np.int8),
+        positions=positions, velocities=np.concatenate([p[1] for p in parts]),
+        pairs=pair_table(scene, names), links=None, paths=paths,
+        gravity=np.repeat([np.asarray(p[3]["gravity"] or [0.0] * dim, float) for p in parts],
+                          sizes, axis=0).reshape(-1, dim),
+        active=np.repeat([p[3]["place"]["type"] != "reserve" for p in parts], sizes))
+    system.links = make_links(scene, system)
+    return system
+
+
+def group_loads(positions, forces, masses, group, ngroups, box, active):
+    """Total force (G, D) N and torque (G, 3) N·m about the centre of mass of each group.
+
+    τ = Σ (x_i − c) × F_i over the group's active masses; separations from the
+    group's first mass are nearest periodic images, so a group may straddle
+    a periodic edge (it must be shorter than half the period).
+    """
+    dim = positions.shape[1]
+    force = np.zeros((ngroups, dim))
+    np.add.at(force, group, forces)
+    torque = np.zeros((ngroups, 3))
+    for g in range(ngroups):
+        members = np.flatnonzero((group == g) & active)
+        if len(members) == 0:
+            continue
+        relative = minimum_image(positions[members] - positions[members[0]], box.wrap, box.inv_wrap)
+        weights = masses[members] / masses[members].sum()
+        arm = relative - weights @ relative
+        arm3 = np.zeros((len(members), 3))
+        f3 = np.zeros((len(members), 3))
+        arm3[:, :dim], f3[:, :dim] = arm, forces[members]
+        torque[g] = np.cross(arm3, f3).sum(axis=0)
+    return force, torque
+
+
+def pair_table(scene, names):
+    """The proximity parameter tables of a scene (symmetric in the two groups)."""
+    ng = len(names)
+    table = {key: np.zeros(ng * ng) for key in ("k", "de0", "z", "dv0")}
+    for interaction in scene["interactions"].values():
+        parts = PROXIMITY_TYPES.get(interaction["type"], ())
+        for a, b in interaction["between"]:
+            for p in {names.index(a) * ng + names.index(b), names.index(b) * ng + names.index(a)}:
+                if "elastic" in parts:
+                    table["k"][p], table["de0"][p] = interaction["k"], interaction["de0"]
+                if "viscous" in parts:
+                    table["z"][p], table["dv0"][p] = interaction["z"], interaction["dv0"]
+    return PairTable(ng, **table)
+
+
+def make_links(scene, system):
+    """Linear links between masses of the named groups closer than ``within`` at t = 0."""
+    columns = {key: [] for key in ("i", "j", "k", "z", "d0")}
+    for interaction in scene["interactions"].values():
+        if interaction["type"] != "linear":
+            continue
+        i, j, r = pairs_within(system.positions, system.box, interaction["within"], system.active)
+        names = system.group_names
+        wanted = {(names.index(a), names.index(b)) for a, b in interaction["between"]}
+        wanted |= {(b, a) for a, b in wanted}
+        keep = np.array([(gi, gj) in wanted for gi, gj in zip(system.group[i], system.group[j])],
+                        bool)
+        i, j, r = i[keep], j[keep], r[keep]
+        d0 = r if interaction["d0"] == "auto" else np.full(len(i), interaction["d0"])
+        for key, value in (("i", i), ("j", j), ("k", np.full(len(i), interaction["k"])),
+                           ("z", np.full(len(i), interaction["z"])), ("d0", d0)):
+            columns[key].append(value)
+    if not columns["i"]:
+        return Links(*(np.zeros(0, np.int64),) * 2, *(np.zeros(0),) * 3)
+    joined = {key: np.concatenate(value) for key, value in columns.items()}
+    return Links(joined["i"].astype(np.int64), joined["j"].astype(np.int64), joined["k"],
+                 joined["z"], joined["d0"])

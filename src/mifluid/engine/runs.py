@@ -1,0 +1,73 @@
+"""One run protocol: a scene simulated to a result file, used by ``mifluid run`` and the workflow.
+
+A complete run writes OUT (``run_status = complete``). A physics failure is a result too:
+
+- a blow-up stops the run with the step and the masses; the frames before it are written,
+  marked ``run_status = FAILED: …``, to ``OUT.failed.nc`` (``keep_failures=False``, the command
+  line: OUT itself is never written) or to OUT (``keep_failures=True``, the workflow, whose
+  tables then show a failed row);
+- a scene whose time step cannot be stable raises :class:`UnstableScene`, or with
+  ``keep_failures`` gives OUT without frames, marked ``REFUSED: …``.
+"""
+
+import time
+from dataclasses import dataclass
+
+import xarray as xr
+import yaml
+
+from ..io.atomic import write_netcdf
+from ..io.provenance import code_version
+from .simulation import BlowUp, Simulation, UnstableScene
+
+
+@dataclass
+class RunOutcome:
+    """What a run left: ``status`` (``complete``, ``FAILED: …``, ``REFUSED: …``), the file
+    written, the simulation (None if refused), the wall time (s) and the blow-up, if any."""
+    status: str
+    path: object
+    simulation: Simulation = None
+    seconds: float = 0.0
+    error: Exception = None
+
+
+def run_to_file(scene, output, threads=None, check_stability=True, progress=None,
+                keep_failures=False):
+    """Simulate ``scene`` (a validated :class:`~mifluid.scene.Scene`) and write the result to
+    ``output`` atomically; see the module docstring for failures. Returns a :class:`RunOutcome`."""
+    try:
+        sim = Simulation(scene, threads=threads, check_stability=check_stability)
+    except UnstableScene as error:
+        if not keep_failures:
+            raise
+        status = f"REFUSED: {error}"
+        return RunOutcome(status, write_netcdf(_without_frames(scene, status), output),
+                          error=error)
+    started = time.perf_counter()
+    try:
+        dataset = sim.run(progress=progress)
+        dataset.attrs["run_status"] = "complete"
+        return RunOutcome("complete", write_netcdf(dataset, output), sim,
+                          time.perf_counter() - started)
+    except BlowUp as error:
+        status = f"FAILED: {error}"
+        failed = output if keep_failures else output.with_suffix(".failed.nc")
+        if sim.frames:
+            partial = sim.to_dataset()
+            partial.attrs["run_status"] = status
+        elif keep_failures:
+            partial = _without_frames(scene, status)
+        else:
+            return RunOutcome(status, None, sim, time.perf_counter() - started, error)
+        return RunOutcome(status, write_netcdf(partial, failed), sim,
+                          time.perf_counter() - started, error)
+
+
+def _without_frames(scene, status):
+    """A result file that only says how the run ended, and of which scene."""
+    ended = status.split(":")[0].lower()
+    return xr.Dataset(attrs={
+        "Conventions": "CF-1.11", "title": f"mifluid run of scene {scene['name']} ({ended})",
+        "run_status": status, "scene": yaml.safe_dump(dict(scene), sort_keys=False),
+        "scene_name": scene["name"], "mifluid_version": code_version()})

@@ -1,0 +1,461 @@
+"""The simulation: state, stepping, blow-up detection, recording (the Python API).
+
+State is the CORDIS-ANIMA pair (X(n), S(n) = X(n) − X(n−1)); the velocity is
+the backward difference v(n) = S(n) / T, the one the viscous terms use.
+
+>>> sim = Simulation.from_yaml("config/scenes/example.yaml")
+>>> sim.step(100); sim.positions, sim.velocities, sim.forces
+>>> ds = sim.run()          # the whole scene, recorded as an xarray Dataset
+"""
+
+import sys
+
+import numpy as np
+from tqdm import tqdm
+
+from ..constants import DORMANT, EXCHANGES, FREE
+from ..errors import MifluidError
+from ..geometry import wrap_positions
+from ..io.trajectory import to_dataset
+from ..jit import numba
+from ..scene import Scene, load_scene
+from . import kernels
+from .kernels import BLOW_UP, LIST_STALE, engine_kernels
+from .model import build_system, group_loads
+from .motions import centre_of_rotation, motion, rigid, unmoved
+from .neighbours import CellGrid, pairs_within
+from .sources import (
+    REMOVAL_EVERY,
+    emit_due,
+    make_sources,
+    remove_leaving,
+    steps_to_next_emission,
+)
+from .stability import analyse
+
+# Verlet-list skin as a fraction of the largest threshold: measured best at the paper's
+# parameters by `mifluid bench` (a thinner skin means more rebuilds, a thicker one longer lists).
+SKIN_FRACTION = 0.15
+# Steps handed to the compiled loop at once (bounds the driven-path buffer).
+MAX_CHUNK = 4096
+
+
+class UnstableScene(MifluidError, ValueError):
+    """The scene's time step cannot be stable; the message names the largest stable step."""
+
+
+class BlowUp(MifluidError, RuntimeError):
+    """The simulation became unstable: ``step``, ``time`` (s) and the ``masses`` involved."""
+
+    def __init__(self, step, time, masses, groups, reason):
+        self.step, self.time, self.masses = step, time, masses
+        shown = ", ".join(f"{m} ({g})" for m, g in zip(masses[:10], groups[:10]))
+        more = f" and {len(masses) - 10} more" if len(masses) > 10 else ""
+        super().__init__(f"blow-up at step {step} (t = {time:.6g} s): {reason}; "
+                         f"masses involved: {shown}{more}")
+
+
+class Simulation:
+    """A scene being simulated. Arrays in and out are ``(N, D)`` numpy arrays in SI units.
+
+    ``threads``: numba threads (default: all); ``skin``: Verlet-list skin in m
+    (default 0.15 of the largest threshold); ``check_stability``: refuse
+    a scene whose time step cannot be stable (:class:`UnstableScene`; the
+    theory is the CORDIS scheme's, other integrators are only watched for
+    blow-ups).
+    """
+
+    def __init__(self, scene, threads=None, skin=None, check_stability=True):
+        self.scene = scene if isinstance(scene, Scene) else load_scene(scene)
+        self.system = system = build_system(self.scene)
+        if threads is not None:
+            numba.set_num_threads(threads)
+        self.T = system.time_step
+        self.dim = system.dimension
+        n = system.n
+        self._X = np.array(system.positions, dtype=float, order="C")   # system keeps t = 0
+        self._S = np.ascontiguousarray(system.velocities * self.T)
+        self._active = system.active.copy()
+        self._motion = np.where(self._active, system.motion, DORMANT).astype(np.int8)
+        self._S[~self._active] = 0.0
+        self.time_created = np.where(self._active, 0.0, np.nan)     # s; NaN: not (yet) emitted
+        self.time_removed = np.full(n, np.nan)                       # s; NaN: not removed
+        self.sources = make_sources(self.scene, system)
+        self._outflow = self.scene["box"]["outflow"] == "remove"
+        self.energy_out = 0.0
+        self._Xn, self._Sn = np.empty_like(self._X), np.empty_like(self._S)
+        self._F = np.zeros_like(self._X)
+        self._forces_valid = False
+        pairs = system.pairs
+        self.cutoff = pairs.cutoff
+        self.skin = (SKIN_FRACTION * self.cutoff if skin is None else float(skin)) if self.cutoff > 0 else 0.0
+        self.scheme = self.scene["integrator"]
+        self._forces_kernel, self._run_kernel = engine_kernels(
+            self.dim, pairs.has_elastic, pairs.has_viscous, len(system.links.i) > 0, pairs.uniform,
+            self.scheme)
+        self._A = np.zeros_like(self._X)          # T² F / m of the last step (verlet)
+        self._accelerations_valid = self.scheme != "verlet"
+        self._t2_over_m = self.T * self.T / system.mass
+        thresholds = [v for v in np.concatenate([pairs.de0, pairs.dv0]) if v > 0]
+        # a move of more than half the smallest threshold in one step cannot resolve a contact
+        self.max_move = 0.5 * min(thresholds) if thresholds else float(np.min(system.box.length))
+        self._pairs = (system.group, pairs.ngroups, pairs.k, pairs.de0, pairs.z, pairs.dv0,
+                       system.box.wrap, system.box.inv_wrap)
+        self._model = (self._motion, self._t2_over_m, *self._pairs, system.box.lower,
+                       system.box.upper)
+        self._links = system.links.per_mass(n)
+        self._driven = np.concatenate([idx for idx, _ in system.paths.values()] or
+                                      [np.zeros(0, np.int64)]).astype(np.int64)
+        self._driven_start = self._X[self._driven].copy()
+        self._centres = [centre_of_rotation(path, self._X[idx]) for idx, path in system.paths.values()]
+        self._falling = np.flatnonzero(np.any(system.gravity != 0, axis=1)).astype(np.int64)
+        self._fall = np.ascontiguousarray(system.gravity[self._falling] * self.T * self.T)
+        self._fall_start = self._X[self._falling].copy()
+        self._held = np.flatnonzero(system.motion != FREE).astype(np.int64)
+        # momentum (N s) given to the free masses by: held masses, gravity, sources, outflow
+        self.exchange = np.zeros((len(EXCHANGES), self.dim))
+        self._nbr = np.zeros((n, 8), np.int32)
+        self._nnbr = np.zeros(n, np.int64)
+        self._X_built = np.empty_like(self._X)
+        self._list_valid = False
+        self.rebuilds = 0
+        self.step_index = 0
+        self.work_in = 0.0
+        self.frames = []
+        if check_stability and self.scheme == "cordis":     # the theory is the CORDIS scheme's
+            report = self.stability()
+            if report.problems():
+                raise UnstableScene("; ".join(report.problems()))
+        self._energy_bound = None
+        self._most_supplied = 0.0
+        self._emit()        # the masses due at t = 0 are part of the initial state:
+        self.exchange[:] = 0.0      # their momentum is initial momentum, not momentum given
+
+    # ---- construction -------------------------------------------------------------------
+    @classmethod
+    def from_yaml(cls, path, overrides=(), **options):
+        """A simulation of the scene file ``path``, with ``KEY=VALUE`` overrides."""
+        return cls(load_scene(path, overrides), **options)
+
+    @classmethod
+    def from_dict(cls, scene, overrides=(), **options):
+        """A simulation of a scene given as a (raw, unvalidated) dict."""
+        return cls(load_scene(scene, overrides), **options)
+
+    # ---- state --------------------------------------------------------------------------
+    @property
+    def n(self):
+        return self.system.n
+
+    @property
+    def time(self):
+        """Simulated time t = n T (s)."""
+        return self.step_index * self.T
+
+    @property
+    def active(self):
+        """Which masses exist now, (N,) bool (False: a source's mass not yet emitted, or removed)."""
+        return self._active.copy()
+
+    @property
+    def positions(self):
+        """Positions X(n), (N, D) m (periodic axes wrapped into the box; NaN where a mass does
+        not exist)."""
+        return np.where(self._active[:, None], self._X, np.nan)
+
+    @property
+    def velocities(self):
+        """Backward-difference velocities (X(n) − X(n−1)) / T, (N, D) m/s (NaN where a mass
+        does not exist)."""
+        return np.where(self._active[:, None], self._S / self.T, np.nan)
+
+    @property
+    def forces(self):
+        """Total interaction force on each mass at the current state, (N, D) N."""
+        if not self._forces_valid:
+            self._forces_at_state()
+            self._forces_valid = True
+        return self._F.copy()
+
+    def set_positions(self, positions):
+        """Move the existing masses to ``positions`` (N, D) m, keeping their velocities."""
+        self._X[self._active] = self._checked(positions, "positions")[self._active]
+        self._X[:] = wrap_positions(self._X, self.system.box)
+        self._restart_paths()
+        self._list_valid = False
+        self._forces_valid = False
+        self._accelerations_valid = self.scheme != "verlet"
+
+    def set_velocities(self, velocities):
+        """Set the velocities (N, D) m/s of the free masses (others keep theirs)."""
+        v = self._checked(velocities, "velocities")
+        free = self._motion == FREE
+        self._S[free] = v[free] * self.T
+        self._forces_valid = False
+        self._accelerations_valid = self.scheme != "verlet"
+
+    def set_path(self, group, path):
+        """Drive ``group`` (a driven group's name) along ``path`` (a path dict of
+        :mod:`mifluid.paths`) instead of its scene path; only before the first step."""
+        if self.step_index != 0:
+            raise ValueError("a path can only be replaced before the first step")
+        index = self.system.group_names.index(group)
+        if index not in self.system.paths:
+            raise ValueError(f"group {group!r} is not driven: only a driven group follows a path")
+        members, _ = self.system.paths[index]
+        self.system.paths[index] = (members, path)
+        number = list(self.system.paths).index(index)
+        self._centres[number] = centre_of_rotation(path, self._X[members])
+
+    def _checked(self, array, what):
+        array = np.asarray(array, dtype=float)
+        if array.shape != self._X.shape:
+            raise ValueError(f"{what} must have shape {self._X.shape}, got {array.shape}")
+        if not np.all(np.isfinite(array[self._active])):
+            raise ValueError(f"{what} must be finite for every existing mass")
+        return array
+
+    # ---- analysis -----------------------------------------------------------------------
+    def stability(self):
+        """The stability report (:class:`mifluid.stability.StabilityReport`) of the current state."""
+        if self.cutoff > 0:
+            contacts = pairs_within(self._X, self.system.box, self.cutoff, self._active)
+        else:
+            contacts = np.zeros(0, int), np.zeros(0, int), np.zeros(0)
+        return analyse(self.system, self._X, contacts)
+
+    def kinetic_energy(self, free_only=False):
+        """Σ ½ m v² over all masses, or the free ones only (J); v the backward difference."""
+        energy = 0.5 * self.system.mass[:, None] * (self._S / self.T) ** 2
+        if free_only:
+            energy = energy[self._motion == FREE]
+        return float(np.sum(energy))
+
+    def potential_energy(self):
+        """Elastic energy of buffers and links plus the gravitational energy (J)."""
+        return self._elastic_energy() + self._gravitational_energy()
+
+    def _gravitational_energy(self):
+        """−Σ m g · (x − x(0)) over the masses with gravity (J; 0 at the start)."""
+        falling = self._falling
+        return -float(np.sum(self.system.mass[falling, None] * self.system.gravity[falling]
+                             * (self._X[falling] - self._fall_start)))
+
+    def _elastic_energy(self):
+        self._ensure_list()
+        links = self.system.links
+        return float(kernels.potential_energy(
+            self._X, self.system.group, self.system.pairs.ngroups, self.system.pairs.k,
+            self.system.pairs.de0, self.system.box.wrap, self.system.box.inv_wrap, self._nbr,
+            self._nnbr, links.i, links.j, links.k, links.d0))
+
+    def momentum(self, free_only=False):
+        """Σ m v (kg·m/s) over the existing masses, or the free ones only, length D."""
+        chosen = self._motion == FREE if free_only else slice(None)
+        return np.sum(self.system.mass[chosen, None] * self._S[chosen], axis=0) / self.T
+
+    # ---- stepping -----------------------------------------------------------------------
+    def _ensure_list(self):
+        """A neighbour list valid for the next step's forces: at X (verlet: at the predicted
+        positions, where it evaluates them)."""
+        if not self._list_valid and self.cutoff > 0:
+            self._build_list(self._X if self.scheme != "verlet" else self._predicted())
+
+    def _build_list(self, at):
+        radius = self.cutoff + self.skin
+        grid = CellGrid(self.system.box, at[self._active], radius)
+        while True:
+            longest = grid.neighbours(at, self._active, radius, self._nbr, self._nnbr)
+            if longest < self._nbr.shape[1]:      # one spare slot (see build_neighbour_list)
+                break
+            self._nbr = np.zeros((self.n, int(longest * 1.2) + 4), np.int32)
+        self._X_built[:] = at
+        self._list_valid = True
+        self.rebuilds += 1
+
+    def _forces_at_state(self):
+        """F at the current (X, S) into ``_F`` (verlet: with a list built at X for the purpose,
+        then left to be rebuilt at the predicted positions)."""
+        if self.scheme == "verlet":
+            if self.cutoff > 0:
+                self._build_list(self._X)
+            self._list_valid = False
+        else:
+            self._ensure_list()
+        self._forces_kernel(self._X, self._S, self._F, *self._pairs, self._nbr, self._nnbr,
+                            *self._links, 1.0 / self.T)
+
+    def _predicted(self):
+        """Where velocity Verlet evaluates the next forces: X + S + ½ A for the free masses, the
+        next path position for driven ones."""
+        if not self._accelerations_valid:            # it starts from A(0) = T² F(0) / m
+            self._forces_at_state()
+            self._A[:] = self._t2_over_m[:, None] * self._F
+            self._accelerations_valid = True
+        at = self._X + np.where((self._motion == FREE)[:, None], self._S + 0.5 * self._A, 0.0)
+        if len(self._driven):
+            at[self._driven] = self._path_positions(self.step_index + 1)[0]
+        return wrap_positions(at, self.system.box)
+
+    def _path_positions(self, steps):
+        """Positions (len(steps), n_driven, D) of the driven masses at the given steps."""
+        steps = np.atleast_1d(steps)
+        out = np.zeros((len(steps), len(self._driven), self.dim))
+        column = 0
+        for (idx, path), centre in zip(self.system.paths.values(), self._centres):
+            d, angle = motion(path, steps * self.T)
+            columns = slice(column, column + len(idx))
+            out[:, columns] = rigid(self._driven_start[columns], centre, d, angle)
+            column += len(idx)
+        return out
+
+    def _restart_paths(self):
+        """After the driven masses were moved by hand: the start positions (and centres) that put
+        them where they are now at the current step."""
+        column = 0
+        for number, (idx, path) in enumerate(self.system.paths.values()):
+            d, angle = motion(path, [self.step_index * self.T])
+            here = self._X[idx]
+            centre = centre_of_rotation(path, here)
+            if path["type"] != "swing":
+                centre[:self.dim] -= d[0, :self.dim]       # the centroid where the path started
+            self._centres[number] = centre
+            self._driven_start[column:column + len(idx)] = unmoved(here, centre, d[0], angle[0])
+            column += len(idx)
+
+    def step(self, nsteps=1):
+        """Advance ``nsteps`` time steps. Raises :class:`BlowUp` if the scheme blows up."""
+        remaining = int(nsteps)
+        while remaining > 0:
+            chunk = min(remaining, MAX_CHUNK)
+            if self.sources:
+                to_next = steps_to_next_emission(self.sources, self.step_index, self.T)
+                chunk = min(chunk, to_next or chunk)
+            if self._outflow:
+                chunk = min(chunk, REMOVAL_EVERY - self.step_index % REMOVAL_EVERY)
+            self._ensure_list()
+            path = _wrap_path(self._path_positions(self.step_index + 1 + np.arange(chunk)),
+                              self.system.box)
+            half_skin = 0.5 * self.skin if self.cutoff > 0 else np.inf
+            done, status, work = self._run_kernel(
+                chunk, self._X, self._S, self._Xn, self._Sn, self._F, self._A, self._X_built,
+                half_skin, self._driven, path, self._falling, self._fall, self._held,
+                self.exchange, *self._model, self._nbr, self._nnbr, *self._links,
+                1.0 / self.T, self.max_move)
+            if done % 2 == 1 and self.scheme != "verlet":
+                self._X, self._Xn = self._Xn, self._X
+                self._S, self._Sn = self._Sn, self._S
+            self.step_index += done
+            self.work_in += work
+            remaining -= done
+            # verlet's last forces are those at the state reached: F(X(n), ṽ(n))
+            self._forces_valid = self.scheme == "verlet" and done > 0 and status != BLOW_UP
+            if status == LIST_STALE:
+                self._list_valid = False
+            elif status == BLOW_UP:
+                self._raise_blow_up()
+            if self.sources:
+                self.work_in += self._emit()
+            if self._outflow and self.step_index % REMOVAL_EVERY == 0:
+                self._remove_leaving()
+
+    def _emit(self):
+        """Emit the sources' masses due now; returns the energy they bring (J)."""
+        before = sum(source.emitted for source in self.sources)
+        energy = emit_due(self.sources, self.step_index, self._X, self._S, self._motion,
+                          self._active, self.system.mass, self.system.box, self.T,
+                          self.time_created, self.exchange[2])
+        if sum(source.emitted for source in self.sources) > before:
+            self._list_valid = False
+            self._forces_valid = False
+        return energy
+
+    def _remove_leaving(self):
+        """Remove the free masses that left the box across an open side."""
+        leaving, energy = remove_leaving(self._X, self._S, self._motion, self._active,
+                                         self.system.mass, self.system.box, self.T,
+                                         self.exchange[3])
+        if len(leaving):
+            self.time_removed[leaving] = self.time
+            self.energy_out += energy
+            self._list_valid = False
+            self._forces_valid = False
+
+    def _raise_blow_up(self):
+        moves = np.sqrt(np.sum(self._Sn ** 2, axis=1))     # the failed step's, in the scratch
+        bad = np.flatnonzero(~(moves < self.max_move) & self._active)
+        bad = bad[np.argsort(-np.nan_to_num(moves[bad], nan=np.inf))]
+        groups = [self.system.group_names[g] for g in self.system.group[bad]]
+        reason = (f"{len(bad)} mass(es) would move more than {self.max_move:.3g} m in one step "
+                  "(or to a non-finite position)")
+        raise BlowUp(self.step_index, self.time, bad.tolist(), groups, reason)
+
+    def _check_energy(self, elastic, gravitational):
+        """Stop if the kinetic energy of the free masses plus the elastic energy grew beyond
+        twice its initial value plus the most energy supplied so far by driven masses, sources
+        and gravity (J): a dissipative system never holds more."""
+        energy = self.kinetic_energy(free_only=True) + elastic
+        if self._energy_bound is None:
+            self._energy_bound = energy
+        supplied = max(self.work_in, 0.0) + max(-gravitational, 0.0)
+        self._most_supplied = max(self._most_supplied, supplied)
+        allowed = 2.0 * (self._energy_bound + self._most_supplied) + 1e-12
+        if not energy <= allowed:
+            speed = np.sqrt(np.sum(self._S ** 2, axis=1)) / self.T
+            worst = np.argsort(-np.nan_to_num(speed, nan=np.inf))[:10]
+            raise BlowUp(self.step_index, self.time, worst.tolist(),
+                         [self.system.group_names[g] for g in self.system.group[worst]],
+                         f"energy {energy:.4g} J exceeds twice the initial energy plus the work "
+                         f"put in by driven masses, sources and gravity ({allowed:.4g} J); fastest masses")
+
+    # ---- recording ----------------------------------------------------------------------
+    def record(self):
+        """Store the current state as an output frame (positions, velocities, energies, and
+        the total interaction force and torque on each group)."""
+        elastic, gravitational = self._elastic_energy(), self._gravitational_energy()
+        self._check_energy(elastic, gravitational)
+        potential = elastic + gravitational
+        force, torque = group_loads(self._X, self.forces, self.system.mass, self.system.group,
+                                    len(self.system.group_names), self.system.box, self._active)
+        self.frames.append({
+            "time": self.time, "positions": self.positions, "velocities": self.velocities,
+            "kinetic_energy": self.kinetic_energy(), "potential_energy": potential,
+            "momentum": self.momentum(), "free_momentum": self.momentum(free_only=True),
+            "exchange": self.exchange.copy(), "work_in": self.work_in, "energy_out": self.energy_out,
+            "group_force": force, "group_torque": torque,
+            "source_emitted": [source.emitted for source in self.sources],
+            "source_impulse": [source.impulse.copy() for source in self.sources]})
+
+    def run(self, duration=None, output_interval=None, progress=None):
+        """Simulate ``duration`` s (default: the scene's), recording every ``output_interval``.
+
+        Returns the recorded frames as an xarray Dataset (:meth:`to_dataset`).
+        ``progress``: show a progress bar (default: when stderr is a terminal).
+        """
+        duration = self.scene["duration"] if duration is None else duration
+        interval = self.scene["output_interval"] if output_interval is None else output_interval
+        every = max(1, int(round(interval / self.T)))
+        total = int(round(duration / self.T))
+        if not self.frames or self.frames[-1]["time"] != self.time:
+            self.record()
+        show = sys.stderr.isatty() if progress is None else progress
+        with tqdm(total=total, disable=not show, unit="step", desc=self.scene["name"],
+                  file=sys.stderr) as bar:
+            done = 0
+            while done < total:
+                chunk = min(every, total - done)
+                self.step(chunk)
+                done += chunk
+                bar.update(chunk)
+                if done % every == 0 or done == total:
+                    self.record()
+        return self.to_dataset()
+
+    def to_dataset(self):
+        """The recorded frames as a CF trajectory Dataset."""
+        return to_dataset(self)
+
+
+def _wrap_path(path, box):
+    shape = path.shape
+    return np.ascontiguousarray(wrap_positions(path.reshape(-1, shape[-1]), box).reshape(shape))

@@ -1,0 +1,29 @@
+"""Atomic writing: a file appears complete under its name, or not at all."""
+
+import os
+import pathlib
+
+
+def write_atomically(path, write):
+    """Call ``write(temporary_path)``, then rename the file to ``path``: never a half file."""
+    path = pathlib.Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    temporary = path.with_name(f".{path.stem}.tmp-{os.getpid()}{path.suffix}")   # keeps the type
+    try:
+        write(temporary)
+        os.replace(temporary, path)
+    finally:
+        temporary.unlink(missing_ok=True)
+    return path
+
+
+def write_netcdf(dataset, path, compress=False):
+    """Write ``dataset`` to ``path`` atomically (NetCDF4; ``compress``: zlib on every variable)."""
+    encoding = {name: {"zlib": True, "complevel": 4} for name in dataset.data_vars} if compress else None
+    return write_atomically(path, lambda temporary: dataset.to_netcdf(
+        temporary, engine="netcdf4", encoding=encoding))
+
+
+def write_text(text, path):
+    """Write ``text`` to ``path`` atomically (UTF-8)."""
+    return write_atomically(path, lambda temporary: temporary.write_text(text, encoding="utf-8"))

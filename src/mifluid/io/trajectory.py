@@ -1,0 +1,202 @@
+"""The result file: xarray Datasets in the CF-1.11 trajectory layout; its writer and reader.
+
+Dimensions ``(trajectory, time)``: one trajectory per mass; positions ``x, y[, z]``
+(m) and backward-difference velocities ``vx, vy[, vz]`` (m/s); NaN where a mass
+does not exist (a source's mass before it is emitted, or after it left the box),
+with ``time_created`` and ``time_removed`` per mass. Time series of energies, momentum and the total interaction
+force on each group ``group_force_x, …`` over ``(time, groups)`` (N) and the torque about
+its centre of mass ``group_torque`` (2D, N m; ``group_torque_x, …`` in 3D); with sources,
+the masses each has emitted ``source_emitted`` and its cumulative recoil impulse
+``source_impulse_x, …`` over ``(time, sources)`` (N s). The normalised scene
+(YAML, SI units) and the code version are attributes.
+"""
+
+import datetime
+import pathlib
+
+import numpy as np
+import xarray as xr
+import yaml
+
+from ..constants import AXES, EXCHANGES, FREE, MOTIONS
+from ..errors import ResultError
+from ..geometry import Box
+from .provenance import code_version
+
+
+# ---- the writer ----------------------------------------------------------------------------
+def to_dataset(sim):
+    """The recorded frames of a :class:`~mifluid.simulation.Simulation` as a Dataset."""
+    frames = sim.frames
+    system = sim.system
+    dim = system.dimension
+    time = np.array([f["time"] for f in frames])
+    X = np.stack([f["positions"] for f in frames], axis=1)      # (trajectory, time, D)
+    V = np.stack([f["velocities"] for f in frames], axis=1)
+    names = system.group_names
+    data = {}
+    for a in range(dim):
+        data[AXES[a]] = (("trajectory", "time"), X[:, :, a], {
+            "units": "m", "long_name": f"{AXES[a]} position", "axis": AXES[a].upper()})
+        data[f"v{AXES[a]}"] = (("trajectory", "time"), V[:, :, a], {
+            "units": "m s-1", "long_name": f"{AXES[a]} velocity (X(n) - X(n-1)) / T"})
+    data["group"] = (("trajectory",), system.group.astype(np.int32), {
+        "long_name": "group of the mass", "flag_values": np.arange(len(names), dtype=np.int32),
+        "flag_meanings": " ".join(names)})
+    data["mass"] = (("trajectory",), system.mass, {"units": "kg", "long_name": "mass"})
+    data["motion"] = (("trajectory",), system.motion.astype(np.int32), {
+        "long_name": "motion of the mass", "flag_values": np.arange(len(MOTIONS), dtype=np.int32),
+        "flag_meanings": " ".join(MOTIONS)})
+    data["kinetic_energy"] = (("time",), [f["kinetic_energy"] for f in frames], {
+        "units": "J", "long_name": "kinetic energy, sum of m v^2 / 2"})
+    data["potential_energy"] = (("time",), [f["potential_energy"] for f in frames], {
+        "units": "J", "long_name": "elastic energy of buffers and links plus the "
+                                   "gravitational energy (0 at the start)"})
+    data["work_in"] = (("time",), [f["work_in"] for f in frames], {
+        "units": "J", "long_name": "cumulative energy put in: work done by driven masses on the "
+                                   "rest, and the kinetic energy sources bring"})
+    data["energy_out"] = (("time",), [f["energy_out"] for f in frames], {
+        "units": "J", "long_name": "cumulative kinetic energy of the masses removed at the box's "
+                                   "open sides"})
+    data["time_created"] = (("trajectory",), sim.time_created, {
+        "units": "s", "long_name": "time the mass appeared (0: from the start; NaN: never "
+                                   "emitted)"})
+    data["time_removed"] = (("trajectory",), sim.time_removed, {
+        "units": "s", "long_name": "time the mass was removed at an open side (NaN: never)"})
+    momentum = np.array([f["momentum"] for f in frames])
+    for a in range(dim):
+        data[f"momentum_{AXES[a]}"] = (("time",), momentum[:, a], {
+            "units": "kg m s-1", "long_name": f"total momentum, {AXES[a]} component"})
+    free_momentum = np.array([f["free_momentum"] for f in frames])
+    exchange = np.array([f["exchange"] for f in frames])             # (time, exchanges, D)
+    for a in range(dim):
+        data[f"free_momentum_{AXES[a]}"] = (("time",), free_momentum[:, a], {
+            "units": "kg m s-1", "long_name": f"momentum of the free masses, {AXES[a]} component"})
+        data[f"momentum_exchange_{AXES[a]}"] = (("time", "exchange"), exchange[:, :, a], {
+            "units": "N s", "long_name": f"cumulative momentum given to the free masses, "
+                                        f"{AXES[a]} component"})
+    group_force = np.array([f["group_force"] for f in frames])     # (time, groups, D)
+    for a in range(dim):
+        data[f"group_force_{AXES[a]}"] = (("time", "groups"), group_force[:, :, a], {
+            "units": "N", "long_name": f"total interaction force on the group's masses, "
+                                       f"{AXES[a]} component (internal forces cancel: the force "
+                                       "of the other groups)"})
+    group_torque = np.array([f["group_torque"] for f in frames])   # (time, groups, 3)
+    for a in (range(3) if dim == 3 else [2]):
+        name = f"group_torque_{AXES[a]}" if dim == 3 else "group_torque"
+        component = f", {AXES[a]} component" if dim == 3 else " (z, counter-clockwise positive)"
+        data[name] = (("time", "groups"), group_torque[:, :, a], {
+            "units": "N m", "long_name": "total interaction torque on the group's masses about "
+                                        "its centre of mass" + component})
+    if sim.sources:
+        data["source_emitted"] = (("time", "sources"), [f["source_emitted"] for f in frames], {
+            "long_name": "masses the source has emitted", "units": "1"})
+        impulse = np.array([f["source_impulse"] for f in frames])    # (time, sources, D)
+        for a in range(dim):
+            data[f"source_impulse_{AXES[a]}"] = (("time", "sources"), impulse[:, :, a], {
+                "units": "N s", "long_name": f"cumulative recoil impulse on the object the source "
+                                             f"is mounted on, {AXES[a]} component"})
+    coords = {
+        "groups": ("groups", np.array(names, dtype=object), {"long_name": "group name"}),
+        "exchange": ("exchange", np.array(EXCHANGES, dtype=object), {
+            "long_name": "where momentum comes from: held (fixed and driven) masses, gravity, "
+                         "sources (emitted masses less the recoil on free objects), outflow "
+                         "(masses removed)"}),
+        "time": ("time", time, {"units": "s", "long_name": "simulated time", "axis": "T"}),
+        "trajectory": ("trajectory", np.arange(system.n, dtype=np.int32), {
+            "cf_role": "trajectory_id", "long_name": "mass index"}),
+    }
+    if sim.sources:
+        coords["sources"] = ("sources", np.array([s.name for s in sim.sources], dtype=object),
+                             {"long_name": "source name"})
+    scene = dict(sim.scene)
+    attrs = {
+        "Conventions": "CF-1.11", "featureType": "trajectory",
+        "title": f"mifluid simulation of scene {scene['name']}",
+        "source": f"mifluid {code_version()} (CORDIS-ANIMA mass-interaction model)",
+        "history": f"{datetime.datetime.now(datetime.timezone.utc):%Y-%m-%dT%H:%M:%SZ} created",
+        "mifluid_version": code_version(), "scene": yaml.safe_dump(scene, sort_keys=False),
+        "scene_name": scene["name"], "dimension": dim, "time_step": sim.T,
+        "time_step_units": "s", **system.box.attributes(),
+        "steps": sim.step_index, "neighbour_list_rebuilds": sim.rebuilds,
+    }
+    return xr.Dataset(data, coords=coords, attrs=attrs)
+
+
+# ---- the reader -----------------------------------------------------------------------------
+def read(path):
+    """A result (or field, presence) file loaded into memory, the file closed again."""
+    path = pathlib.Path(path)
+    if not path.exists():
+        raise FileNotFoundError(f"no such file: {path}")
+    with xr.open_dataset(path) as ds:
+        return ds.load()
+
+
+def status(ds):
+    """How the run ended: ``complete``, ``FAILED: …``, ``REFUSED: …`` (``unknown`` if unsaid)."""
+    return ds.attrs.get("run_status", "unknown")
+
+
+def dimension(ds):
+    return int(ds.attrs.get("dimension", 2))
+
+
+def scene(ds):
+    """The normalised scene (SI units) the result was run from."""
+    return yaml.safe_load(ds.attrs["scene"]) if "scene" in ds.attrs else {"interactions": {}}
+
+
+def box(ds):
+    """The :class:`~mifluid.geometry.Box` of a result."""
+    return Box.from_attributes(ds.attrs)
+
+
+def periods(ds):
+    """Period of each of the first two axes (0 for an open axis), m."""
+    return box(ds).wrap[:2]
+
+
+def group_names(ds):
+    return ds["group"].attrs["flag_meanings"].split()
+
+
+def group_index(ds, name):
+    """Index of group ``name`` along the ``groups`` dimension."""
+    return group_names(ds).index(name)
+
+
+def group_mask(ds, groups):
+    """Boolean mask over trajectories of the masses in ``groups`` (names)."""
+    names = group_names(ds)
+    unknown = [g for g in groups if g not in names]
+    if unknown:
+        raise ResultError(f"unknown group(s) {', '.join(unknown)}; the result has "
+                          f"{', '.join(names)}")
+    return np.isin(ds["group"].values, [names.index(g) for g in groups])
+
+
+def fluid_groups(ds):
+    """Names of the groups whose masses are all free (the fluid, as opposed to objects)."""
+    names = group_names(ds)
+    group = ds["group"].values
+    motion = ds["motion"].values if "motion" in ds else np.full(len(group), FREE)
+    return [name for index, name in enumerate(names)
+            if np.any(group == index) and np.all(motion[group == index] == FREE)]
+
+
+def describe(path):
+    """A short human summary of a result file."""
+    ds = read(path)
+    lines = [f"{path}: {ds.attrs.get('title', '(no title)')}",
+             f"  {ds.sizes.get('trajectory', 0)} masses, {ds.sizes.get('time', 0)} frames, "
+             f"t = {float(ds.time[0]):.4g} .. {float(ds.time[-1]):.4g} s, "
+             f"T = {ds.attrs.get('time_step', float('nan')):.6g} s, "
+             f"dimension {ds.attrs.get('dimension')}",
+             f"  groups: {ds['group'].attrs.get('flag_meanings', '?')}",
+             f"  kinetic energy: {float(ds.kinetic_energy[0]):.4g} -> "
+             f"{float(ds.kinetic_energy[-1]):.4g} J",
+             f"  written by {ds.attrs.get('mifluid_version', '?')}; {ds.attrs.get('history', '')}"]
+    lines.append("  variables: " + ", ".join(f"{name} [{ds[name].attrs.get('units', '-')}]"
+                                             for name in ds.data_vars))
+    return "\n".join(lines)

@@ -1,0 +1,448 @@
+"""Scene files: YAML → validated, normalised scene dict (SI units, defaults filled).
+
+Every mistake is reported with its place (``file:line: key.path: message``)
+before anything runs. ``load_scene(path, overrides)`` applies command-line
+overrides such as ``interactions.viscous.z=2.5`` to the raw YAML first.
+"""
+
+import copy
+import math
+import pathlib
+
+import yaml
+
+from ..errors import MifluidError
+from .schema import (
+    Context,
+    Either,
+    Flags,
+    Named,
+    Quantity,
+    Record,
+    Scalar,
+    Sequence,
+    Tagged,
+    Vector,
+    reference_markdown,
+)
+
+PROXIMITY_TYPES = {"buffer": ("elastic",), "viscous": ("viscous",),
+                   "visco_elastic_buffer": ("elastic", "viscous")}
+
+
+class Scene(dict):
+    """A validated, normalised scene (SI units, defaults filled in)."""
+
+
+class SceneError(MifluidError, ValueError):
+    """A scene with mistakes; ``str()`` lists each with its place."""
+
+    def __init__(self, problems, source="scene"):
+        self.problems = problems
+        self.source = source
+        super().__init__("\n".join(f"{place}: {message}" for place, message in problems))
+
+
+def _length(doc, default=None, positive=True):
+    if default is None:
+        return Quantity("length", doc, minimum=0.0, exclusive=positive)
+    return Quantity("length", doc, default=default, minimum=0.0, exclusive=positive)
+
+
+_HOLES = Sequence(Tagged({
+    "disc": Record({"center": Vector("length", "centre of the hole"),
+                    "radius": _length("radius of the hole")}, "a disc (2D) or ball (3D)"),
+    "box": Record({"lower": Vector("length", "lower corner of the hole"),
+                   "upper": Vector("length", "upper corner of the hole")}, "a box")},
+    "a region left empty"), "regions left empty, e.g. where an obstacle stands", default=[])
+_REGION = {"lower": Vector("length", "lower corner of the region"),
+           "upper": Vector("length", "upper corner of the region"),
+           "holes": _HOLES}
+
+PLACEMENT = Tagged({
+    "lattice": Record({**_REGION,
+                       "spacing": _length("distance between neighbouring masses"),
+                       "arrangement": Scalar(str, "square or hexagonal (triangular in 2D) lattice",
+                                             default="square", choices=["square", "hex"]),
+                       "jitter": Quantity("length", "uniform random displacement added to each site, "
+                                          "at most this far on each axis", default=0.0, minimum=0.0)}),
+    "random": Record({**_REGION, "count": Scalar(int, "number of masses, uniform in the region",
+                                                 minimum=1)}),
+    "points": Record({"positions": Sequence(Vector("length"), "one position per mass", min_items=1)}),
+    "reserve": Record({"count": Scalar(int, "number of masses that sources may emit", minimum=1)},
+                      "dormant masses that take no part until a source emits them (each at "
+                      "most once: the count must cover the whole run)"),
+    "ring": Record({"center": Vector("length", "centre of the ring"),
+                    "radius": _length("radius of the ring"),
+                    "count": Scalar(int, "number of masses, evenly spaced (2D: a circle; "
+                                    "3D: a circle in the x-y plane)", minimum=1)}),
+}, "where the group's masses start")
+
+PATH = Tagged({
+    "line": Record({"velocity": Vector("velocity", "constant velocity: X(t) = X(0) + v t")}),
+    "circle": Record({"radius": _length("radius R"),
+                      "frequency": Quantity("frequency", "turns per second f", minimum=0.0, exclusive=True),
+                      "phase": Quantity("angle", "starting angle φ", default=0.0)},
+                     "X(t) = X(0) + R (cos(2πft+φ) − cos φ, sin(2πft+φ) − sin φ) in the x-y plane"),
+    "oscillation": Record({"amplitude": Vector("length", "amplitude vector A"),
+                           "frequency": Quantity("frequency", "f", minimum=0.0, exclusive=True)},
+                          "X(t) = X(0) + A sin(2πft)"),
+    "swing": Record({"pivot": Vector("length", "the fixed point c it turns about"),
+                     "amplitude": Quantity("angle", "largest angle A"),
+                     "frequency": Quantity("frequency", "f", minimum=0.0, exclusive=True)},
+                    "rotation by θ(t) = A sin(2πft) about the pivot, in the x-y plane"),
+    "gesture": Record({"file": Scalar(str, "CSV with the header t,x,y[,angle] or NetCDF with "
+                                           "those variables (s, m, m, rad), relative to the scene"),
+                       "interpolation": Scalar(str, "samples joined by a natural cubic spline, or "
+                                               "by straight lines (as mifluid play records)",
+                                               default="cubic", choices=["cubic", "linear"])},
+                      "a recorded motion: the group moves by p(t) − p(0) and turns by "
+                      "angle(t) − angle(0) about its centroid"),
+}, "prescribed motion of a driven group (every mass of it moves rigidly)")
+
+GROUP = Record({
+    "mass": Quantity("mass", "mass m of each mass of the group", minimum=0.0, exclusive=True),
+    "motion": Scalar(str, "free (Newton's law), fixed (never moves) or driven (follows `path`)",
+                     default="free", choices=["free", "fixed", "driven"]),
+    "place": PLACEMENT,
+    "velocity": Vector("velocity", "initial velocity of every mass (free groups)", default=None),
+    "velocity_noise": Quantity("velocity", "standard deviation of a Gaussian velocity added per "
+                               "mass and axis", default=0.0, minimum=0.0),
+    "path": Tagged(PATH.variants, PATH.doc, default=None),
+    "gravity": Vector("acceleration", "uniform acceleration g of a free group's masses (a body "
+                      "force m g, e.g. [0, -9.81 m/s^2]); not along a periodic axis", default=None),
+})
+
+_BETWEEN = Sequence(Sequence(Scalar(str), min_items=2), "pairs of group names `[a, b]` the "
+                    "interaction acts between (a may equal b)", min_items=1)
+_K = Quantity("stiffness", "stiffness k", minimum=0.0)
+_Z = Quantity("damping", "viscosity z", minimum=0.0)
+_DE0 = _length("elastic threshold de0: repulsion k (de0 − r) while r < de0")
+_DV0 = _length("viscous threshold dv0: damping −z dr/dt while r < dv0")
+
+INTERACTION = Tagged({
+    "buffer": Record({"between": _BETWEEN, "k": _K, "de0": _DE0},
+                     "thresholded elastic (A.2)"),
+    "viscous": Record({"between": _BETWEEN, "z": _Z, "dv0": _DV0}, "thresholded viscous (A.3)"),
+    "visco_elastic_buffer": Record({"between": _BETWEEN, "k": _K, "de0": _DE0, "z": _Z, "dv0": _DV0},
+                                   "A.2 and A.3 in parallel (A.4)"),
+    "linear": Record({
+        "between": _BETWEEN,
+        "within": _length("link every pair of the named groups closer than this at t = 0"),
+        "k": _K, "z": _Z,
+        "d0": Either([Scalar(str, choices=["auto"]), _length("", positive=False)],
+                     "rest length; auto: the initial distance of each pair", default="auto"),
+    }, "linear visco-elastic links (A.1), F = (−k (r − d0) − z dr/dt) u12"),
+}, "an interaction between groups")
+
+SOURCE = Record({
+    "group": Scalar(str, "the reserve group (place type reserve) whose masses it emits"),
+    "object": Scalar(str, "the group it is mounted on: it moves and, in 2D, turns with that group "
+                 "(its mass nearest to `position` and, for the turn, the one farthest from it); "
+                 "a free group receives the recoil −m v_jet per emitted mass; none: fixed in space",
+                 default=None),
+    "position": Vector("length", "where it emits at t = 0"),
+    "direction": Vector("number", "direction of the jet at t = 0 (normalised)"),
+    "speed": Quantity("velocity", "speed of the emitted masses relative to the source",
+                      minimum=0.0, exclusive=True),
+    "rate": Quantity("frequency", "masses emitted per second (mass q at start + q / rate, "
+                     "rounded up to a whole step)", minimum=0.0, exclusive=True),
+    "spread": Quantity("angle", "full opening angle of the jet: each mass's direction is "
+                       "turned by a uniform random angle within ± spread / 2 (3D: a cone)",
+                       default=0.0, minimum=0.0),
+    "width": Quantity("length", "width of the nozzle: each mass starts at a uniform random "
+                      "point of a segment (3D: a disc) of this width across the jet",
+                      default=0.0, minimum=0.0),
+    "start": Quantity("time", "first emission", default=0.0, minimum=0.0),
+    "stop": Quantity("time", "no emission after this time (default: the end of the run)",
+                     default=None, minimum=0.0),
+}, "emits masses of a reserve group as a jet")
+
+SCENE = Record({
+    "name": Scalar(str, "short name (default: the file name)", default=None),
+    "description": Scalar(str, "what the scene shows", default=""),
+    "dimension": Scalar(int, "2 or 3", choices=[2, 3]),
+    "time_step": Quantity("time", "integration step T", minimum=0.0, exclusive=True),
+    "integrator": Scalar(str, "cordis: the paper's X(n+1) = 2 X(n) − X(n−1) + T² F(n)/m with "
+                         "backward-difference velocities; verlet: velocity Verlet with a "
+                         "predicted velocity (DPD-VV); exponential_viscous: cordis with each "
+                         "mass's damping integrated exponentially (no viscous step limit, momentum "
+                         "conserved only as T → 0); verlet supports neither sources nor gravity",
+                         default="cordis", choices=["cordis", "verlet", "exponential_viscous"]),
+    "duration": Quantity("time", "simulated time", minimum=0.0, exclusive=True),
+    "output_interval": Quantity("time", "time between stored frames (rounded to whole steps)",
+                                minimum=0.0, exclusive=True),
+    "seed": Scalar(int, "seed of every random choice (placement jitter, noise)", default=0, minimum=0),
+    "box": Record({
+        "lower": Vector("length", "lower corner"),
+        "upper": Vector("length", "upper corner"),
+        "periodic": Flags("per axis: periodic (wraps) or open (masses may leave)", default=None),
+        "outflow": Scalar(str, "a free mass that leaves the box across an open side is kept, "
+                          "or removed (its values are missing from then on)", default="keep",
+                          choices=["keep", "remove"]),
+    }, "the simulation domain"),
+    "groups": Named(GROUP, "the kinds of masses", min_items=1),
+    "interactions": Named(INTERACTION, "the interactions (LIA)", default={}),
+    "sources": Named(SOURCE, "particle sources", default={}),
+})
+
+
+def _marks(node, path="", marks=None):
+    """Map each key path of a composed YAML node to its 1-based line number."""
+    marks = {} if marks is None else marks
+    marks.setdefault(path, node.start_mark.line + 1)
+    if isinstance(node, yaml.MappingNode):
+        for key, value in node.value:
+            child = f"{path}.{key.value}" if path else str(key.value)
+            marks[child] = key.start_mark.line + 1
+            _marks(value, child, marks)
+    elif isinstance(node, yaml.SequenceNode):
+        for index, value in enumerate(node.value):
+            _marks(value, f"{path}[{index}]", marks)
+    return marks
+
+
+def _place(path, marks, source):
+    """The nearest enclosing path that has a line number."""
+    probe = path
+    while probe:
+        if probe in marks:
+            return f"{source}:{marks[probe]}"
+        probe = probe.rsplit(".", 1)[0] if "." in probe else (probe.split("[")[0] if "[" in probe else "")
+    return source
+
+
+def apply_override(raw, assignment):
+    """Apply ``a.b.c=VALUE`` (VALUE read as YAML) to the raw scene dict, in place.
+
+    ``a.b.c=null`` removes the entry (an interaction, an optional key)."""
+    if "=" not in assignment:
+        raise SceneError([("--set", f"{assignment!r} is not KEY=VALUE")])
+    key, text = assignment.split("=", 1)
+    parts = key.strip().split(".")
+    target = raw
+    for depth, part in enumerate(parts[:-1]):
+        if not isinstance(target, dict) or part not in target:
+            where = ".".join(parts[:depth + 1])
+            raise SceneError([(f"--set {key}", f"{where!r} is not in the scene")])
+        target = target[part]
+    if not isinstance(target, dict):
+        raise SceneError([(f"--set {key}", f"{'.'.join(parts[:-1])!r} is not a mapping")])
+    value = yaml.safe_load(text)
+    if value is None:
+        if parts[-1] not in target:
+            raise SceneError([(f"--set {key}", f"{key!r} is not in the scene: nothing to remove")])
+        del target[parts[-1]]
+    else:
+        target[parts[-1]] = value
+
+
+def load_scene(source, overrides=()):
+    """Read, override and validate a scene from a YAML path or a dict."""
+    if isinstance(source, dict):
+        raw, marks, name, label = copy.deepcopy(source), {}, "scene", "scene"
+    else:
+        path = pathlib.Path(source)
+        label = str(path)
+        try:
+            text = path.read_text()
+        except OSError as error:
+            raise SceneError([(label, f"cannot read the scene: {error.strerror}")]) from None
+        try:
+            node = yaml.compose(text)
+            raw = yaml.safe_load(text)
+        except yaml.YAMLError as error:
+            mark = getattr(error, "problem_mark", None)
+            place = f"{label}:{mark.line + 1}" if mark else label
+            raise SceneError([(place, f"not valid YAML: {getattr(error, 'problem', error)}")]) from None
+        marks = _marks(node) if node is not None else {}
+        name = path.stem
+    if not isinstance(raw, dict):
+        raise SceneError([(label, "a scene must be a YAML mapping")])
+    for assignment in overrides:
+        apply_override(raw, assignment)
+        marks.pop(assignment.split("=", 1)[0].strip(), None)
+    base = pathlib.Path(source).parent if not isinstance(source, dict) else pathlib.Path.cwd()
+    scene = validate_scene(raw, label, marks, base)
+    if scene["name"] is None:
+        scene["name"] = name
+    return scene
+
+
+def validate_scene(raw, label="scene", marks=None, base=None):
+    """Check a raw scene dict; return it normalised or raise :class:`SceneError`.
+
+    ``base``: the folder that relative file names (gestures) start from
+    (default: the working directory)."""
+    marks = marks or {}
+    ctx = Context()
+    ctx.base = pathlib.Path.cwd() if base is None else pathlib.Path(base)
+    if raw.get("dimension") in (2, 3):
+        ctx.dimension = raw["dimension"]
+    scene = SCENE.validate(raw, "", ctx)
+    if not ctx.problems:
+        _check_meaning(scene, ctx)
+    if ctx.problems:
+        raise SceneError([(f"{_place(path, marks, label)}: {path}", message)
+                          for path, message in ctx.problems], label)
+    return Scene(scene)
+
+
+def _check_meaning(scene, ctx):
+    """Checks across fields: group names, box size, paths of driven groups."""
+    box = scene["box"]
+    if box["periodic"] is None:
+        box["periodic"] = [False] * scene["dimension"]
+    for axis, (lo, hi) in enumerate(zip(box["lower"], box["upper"])):
+        if hi <= lo:
+            ctx.problem(f"box.upper[{axis}]", f"must be above box.lower[{axis}] = {lo:g} m, got {hi:g} m")
+    if scene["output_interval"] < scene["time_step"]:
+        ctx.problem("output_interval", "must be at least one time step")
+    for name, group in scene["groups"].items():
+        here = f"groups.{name}"
+        if group["motion"] == "driven" and group["path"] is None:
+            ctx.problem(f"{here}.path", "a driven group needs a path")
+        if group["motion"] != "driven" and group["path"] is not None:
+            ctx.problem(f"{here}.path", f"only a driven group has a path (motion is {group['motion']})")
+        if group["path"] is not None and group["path"]["type"] == "gesture":
+            _check_gesture(group["path"], f"{here}.path.file", ctx)
+        if group["velocity"] is None:
+            group["velocity"] = [0.0] * scene["dimension"]
+        if group["gravity"] is not None:
+            if group["motion"] != "free":
+                ctx.problem(f"{here}.gravity", f"only a free group falls (motion is {group['motion']})")
+            for axis, (g, periodic) in enumerate(zip(group["gravity"], box["periodic"])):
+                if g != 0 and periodic:
+                    ctx.problem(f"{here}.gravity[{axis}]", "gravity along a periodic axis has no "
+                                "potential energy; make the axis open")
+        place = group["place"]
+        if place["type"] in ("lattice", "random"):
+            for axis, (lo, hi) in enumerate(zip(place["lower"], place["upper"])):
+                if hi < lo:
+                    ctx.problem(f"{here}.place.upper[{axis}]", f"must not be below lower[{axis}]")
+        if place["type"] == "ring" and scene["dimension"] not in (2, 3):
+            ctx.problem(f"{here}.place", "a ring needs 2 or 3 dimensions")
+    for name, interaction in scene["interactions"].items():
+        for index, pair in enumerate(interaction["between"]):
+            if len(pair) != 2:
+                ctx.problem(f"interactions.{name}.between[{index}]", f"must name two groups, got {pair!r}")
+            for group in pair:
+                if group not in scene["groups"]:
+                    ctx.problem(f"interactions.{name}.between[{index}]",
+                                f"undefined group {group!r}; groups are {', '.join(scene['groups'])}")
+    if scene["integrator"] == "verlet":
+        if scene["sources"]:
+            ctx.problem("integrator", "verlet does not support sources (use cordis or "
+                        "exponential_viscous)")
+        if any(group["gravity"] is not None for group in scene["groups"].values()):
+            ctx.problem("integrator", "verlet does not support gravity (use cordis or "
+                        "exponential_viscous)")
+    if not ctx.problems:
+        _check_overlaps(scene, ctx)
+        _check_periodic_box(scene, ctx)
+        _check_sources(scene, ctx)
+
+
+def _check_overlaps(scene, ctx):
+    """Two proximity interactions of the same kind on one pair of groups are ambiguous."""
+    seen = {}
+    for name, interaction in scene["interactions"].items():
+        for part in PROXIMITY_TYPES.get(interaction["type"], ()):
+            for pair in interaction["between"]:
+                key = (part, frozenset(pair))
+                if key in seen:
+                    ctx.problem(f"interactions.{name}.between",
+                                f"groups {pair[0]}–{pair[1]} already have a {part} part "
+                                f"from interactions.{seen[key]}")
+                seen[key] = name
+
+
+def _check_sources(scene, ctx):
+    """Sources emit reserve groups of free masses, from existing groups, within the reserve."""
+    groups = scene["groups"]
+    reserves = {name for name, group in groups.items() if group["place"]["type"] == "reserve"}
+    emitted = dict.fromkeys(reserves, 0)
+    for name, source in scene["sources"].items():
+        here = f"sources.{name}"
+        if source["group"] not in reserves:
+            ctx.problem(f"{here}.group", f"must name a reserve group (place type reserve); "
+                        f"reserve groups: {', '.join(sorted(reserves)) or 'none'}")
+        else:
+            stop = scene["duration"] if source["stop"] is None else min(source["stop"],
+                                                                        scene["duration"])
+            if stop >= source["start"]:
+                emitted[source["group"]] += int(math.floor((stop - source["start"]) * source["rate"]
+                                                           + 1e-9)) + 1
+        if source["object"] is not None and (source["object"] not in groups
+                                             or source["object"] in reserves):
+            ctx.problem(f"{here}.object", f"must name a group that is not a reserve; groups: "
+                        f"{', '.join(sorted(set(groups) - reserves))}")
+        if not any(source["direction"]):
+            ctx.problem(f"{here}.direction", "must not be the zero vector")
+    for name in sorted(reserves):
+        if groups[name]["motion"] != "free":
+            ctx.problem(f"groups.{name}.motion", "a reserve group's masses are free once emitted")
+        count = groups[name]["place"]["count"]
+        if emitted[name] == 0:
+            ctx.problem(f"groups.{name}.place", "no source emits this reserve group")
+        elif emitted[name] > count:
+            ctx.problem(f"groups.{name}.place.count", f"the sources emit {emitted[name]} masses "
+                        f"of this group during the run, the reserve holds {count}")
+    for name, interaction in scene["interactions"].items():
+        if interaction["type"] == "linear":
+            for index, pair in enumerate(interaction["between"]):
+                if set(pair) & reserves:
+                    ctx.problem(f"interactions.{name}.between[{index}]", "linear links are made "
+                                "at t = 0 and cannot join a reserve group's masses")
+
+
+def _check_gesture(path, where, ctx):
+    """Resolve a gesture file against the scene's folder and read it once (the problems named)."""
+    from .gestures import read_gesture
+    file = ctx.base / path["file"]
+    if not file.is_file():
+        ctx.problem(where, f"no such gesture file: {file}")
+        return
+    try:
+        read_gesture(file)
+    except ValueError as error:
+        ctx.problem(where, str(error))
+        return
+    path["file"] = str(file.resolve())
+
+
+def proximity_cutoff(scene):
+    """Largest threshold of any proximity interaction (0 if there are none), m."""
+    cutoff = 0.0
+    for interaction in scene["interactions"].values():
+        cutoff = max(cutoff, interaction.get("de0", 0.0) if "elastic" in
+                     PROXIMITY_TYPES.get(interaction["type"], ()) else 0.0,
+                     interaction.get("dv0", 0.0) if "viscous" in
+                     PROXIMITY_TYPES.get(interaction["type"], ()) else 0.0)
+    return cutoff
+
+
+def _check_periodic_box(scene, ctx):
+    """A periodic axis must be at least twice the cutoff (unique minimum image)."""
+    cutoff = proximity_cutoff(scene)
+    box = scene["box"]
+    for axis, periodic in enumerate(box["periodic"]):
+        length = box["upper"][axis] - box["lower"][axis]
+        if periodic and length < 2.0 * cutoff:
+            ctx.problem(f"box.upper[{axis}]", f"a periodic axis must be at least twice the largest "
+                        f"interaction threshold ({2 * cutoff:g} m), got {length:g} m")
+
+
+def scene_reference():
+    """The Markdown reference page of the scene format (docs/scenes.md)."""
+    intro = ("A scene is a YAML file. Quantities are numbers in SI units or strings with a unit "
+             "(`\"9 cm\"`, `\"1/1050 s\"`, `\"5 N*s/m\"`). Every key is checked before a run: an "
+             "unknown key, a missing value, a wrong unit or an impossible value is reported with "
+             "its line. Any value can be overridden from the command line with "
+             "`--set key.path=VALUE`, and removed with `--set key.path=null`. Commented examples: "
+             "`config/scenes/`.\n\n"
+             "Interaction types: `buffer` (A.2, thresholded elastic), `viscous` (A.3, thresholded "
+             "viscous, `dr/dt` projected: u12 · (X12(n) − X12(n−1)) / T), `visco_elastic_buffer` "
+             "(A.4, both), `linear` (A.1, explicit links made at t = 0 between masses closer than "
+             "`within`). Forces on mass 1, with u12 = (X1 − X2)/r; mass 2 gets the opposite.")
+    return reference_markdown(SCENE, "Scene file reference", intro)

@@ -1,0 +1,224 @@
+"""Speed against error and stability on hard cases (the study behind results/speed_error/).
+
+Reference cases, each a function of the integrator and the time step T:
+
+- :func:`collision`: two masses meet head-on through an A.4 contact with
+  de0 = dv0 (a linear spring-dashpot on the reduced mass μ = m/2), whose
+  restitution coefficient is e = exp(−ζ π / √(1 − ζ²)), ζ = z / (2 √(k μ));
+- :func:`shear_viscosity`: the effective viscosity of a scene's fluid from the
+  decay of a shear wave (:mod:`mifluid.viscosity`), compared with a converged
+  reference (a statistic, not a trajectory);
+- :func:`oscillator_stable`: one free mass on a linear link to a fixed one at
+  (K', Z'), against the theory K' + 2 Z' < 4, Z' < 2;
+- :func:`crowd_limit`: the largest stable viscous Z' per contact of a mass
+  among n fixed ones, against the theory (the damping matrix Σ u uᵀ has the
+  eigenvalue n/2 in 2D: Z' < 4/n);
+- :func:`hard_cases`: dense clusters, a fast shock, nearly coincident masses,
+  a mass squeezed between walls, a source firing into a wall;
+- :func:`scaling`: time per step and memory per mass against N, 2D and 3D.
+"""
+
+import time
+
+import numpy as np
+
+from ..engine import BlowUp, Simulation, UnstableScene
+from ..scene import load_scene
+
+CONTACT = dict(m=0.05, k=20.0, z=0.05, d0=0.09)     # a stiff, lightly damped contact
+
+
+def collision(scheme, T, k=CONTACT["k"], z=CONTACT["z"], speed=0.5):
+    """Restitution coefficient −Δv_out / Δv_in of a head-on collision of two masses."""
+    m, d0 = CONTACT["m"], CONTACT["d0"]
+    scene = {"dimension": 2, "time_step": T, "duration": 0.5, "output_interval": 0.5,
+             "integrator": scheme, "box": {"lower": [-5, -5], "upper": [5, 5]},
+             "groups": {"a": {"mass": m, "velocity": [speed, 0], "place": {
+                            "type": "points", "positions": [[-0.2, 0.0]]}},
+                        "b": {"mass": m, "velocity": [-speed, 0], "place": {
+                            "type": "points", "positions": [[0.2, 0.0]]}}},
+             "interactions": {"contact": {"type": "visco_elastic_buffer", "between": [["a", "b"]],
+                                          "k": k, "de0": d0, "z": z, "dv0": d0}}}
+    sim = Simulation.from_dict(scene, check_stability=False)
+    sim.step(int(round(0.5 / T)))
+    v = sim.velocities
+    return float(-(v[0, 0] - v[1, 0]) / (2 * speed))
+
+
+def restitution(k=CONTACT["k"], z=CONTACT["z"]):
+    """The analytic restitution coefficient of :func:`collision`."""
+    mu = CONTACT["m"] / 2
+    zeta = z / (2 * np.sqrt(k * mu))
+    return float(np.exp(-zeta * np.pi / np.sqrt(1 - zeta ** 2)))
+
+
+def shear_viscosity(scene, group, scheme, T, particles=800):
+    """ν (m²/s) of ``group``'s fluid of ``scene`` measured with ``scheme`` at step ``T``."""
+    from .viscosity import measure_viscosity
+    changed = load_scene(scene, [f"time_step={T!r}", f"integrator={scheme}"])
+    verdict, _ = measure_viscosity(changed, group, particles=particles, max_duration=6.0,
+                                   check_stability=False)
+    return float(verdict.value)
+
+
+def oscillator_stable(scheme, k_prime, z_prime, steps=1200, window=200, kick=1e-4):
+    """Whether a free mass on a linear link (K', Z') to a fixed mass, started ``kick`` m from
+    rest, stays bounded: it is unstable if it ever moves 1000 times that far (a stable
+    discrete oscillator overshoots by 1/√(1 − K'/4) at most) or if its largest excursion over
+    the last ``window`` steps is more than twice that over the first (growth above 1.0007 per
+    step)."""
+    m, T = 1.0, 1.0
+    scene = {"dimension": 2, "time_step": T, "duration": steps * T, "output_interval": steps * T,
+             "integrator": scheme, "box": {"lower": [-100, -100], "upper": [100, 100]},
+             "groups": {"free": {"mass": m, "place": {"type": "points",
+                                                      "positions": [[1.0 + kick, 0]]}},
+                        "wall": {"mass": m, "motion": "fixed",
+                                 "place": {"type": "points", "positions": [[0.0, 0.0]]}}},
+             "interactions": {"link": {"type": "linear", "between": [["free", "wall"]],
+                                       "within": 2.0, "d0": 1.0, "k": k_prime * m / T ** 2,
+                                       "z": z_prime * m / T}}}
+    sim = Simulation.from_dict(scene, check_stability=False)
+    first = last = 0.0
+    try:
+        for n in range(steps):
+            sim.step(1)
+            excursion = abs(float(sim.positions[0, 0]) - 1.0)
+            if not excursion < 1e3 * kick:
+                return False
+            if n < window:
+                first = max(first, excursion)
+            elif n >= steps - window:
+                last = max(last, excursion)
+    except BlowUp:
+        return False
+    return last <= 2.0 * first
+
+
+def crowd(scheme, n, z_prime, steps=300):
+    """A free mass at the centre of a ring of ``n`` fixed masses, all within dv0 of it,
+    with a viscous contact of Z' = z T / m each; whether it stays bounded."""
+    m, T = 0.05, 1e-3
+    angles = 2 * np.pi * np.arange(n) / n
+    ring = (0.02 * np.c_[np.cos(angles), np.sin(angles)]).tolist()
+    scene = {"dimension": 2, "time_step": T, "duration": steps * T, "output_interval": steps * T,
+             "integrator": scheme, "box": {"lower": [-1, -1], "upper": [1, 1]},
+             "groups": {"mass": {"mass": m, "velocity": [0.2, 0.1], "place": {
+                            "type": "points", "positions": [[0.0, 0.0]]}},
+                        "cage": {"mass": 1.0, "motion": "fixed", "place": {
+                            "type": "points", "positions": ring}}},
+             "interactions": {"drag": {"type": "viscous", "between": [["mass", "cage"]],
+                                       "z": z_prime * m / T, "dv0": 0.035}}}
+    sim = Simulation.from_dict(scene, check_stability=False)
+    try:
+        sim.step(steps)
+    except BlowUp:
+        return False
+    return bool(np.linalg.norm(sim.velocities[0]) < 0.3)
+
+
+def crowd_limit(scheme, n, upper=8.0, tolerance=0.01):
+    """The largest stable Z' per contact of :func:`crowd` (bisection; ``upper`` if none fails)."""
+    low, high = 0.0, upper
+    if crowd(scheme, n, high):
+        return upper
+    while high - low > tolerance * high:
+        middle = 0.5 * (low + high)
+        low, high = (middle, high) if crowd(scheme, n, middle) else (low, middle)
+    return low
+
+
+def run_case(scene, overrides=(), check_stability=True):
+    """Run a scene: ('stable', dataset), ('refused', message) or ('stopped', message,
+    dataset of the frames before)."""
+    try:
+        sim = Simulation(load_scene(scene, list(overrides)), check_stability=check_stability)
+    except UnstableScene as error:
+        return "refused", str(error), None
+    try:
+        return "stable", "", sim.run(progress=False)
+    except BlowUp as error:
+        return "stopped", str(error), sim.to_dataset() if sim.frames else None
+
+
+def hard_cases():
+    """The hard cases as (name, raw scene dict, overrides)."""
+    paper = {"k": 0.15, "de0": 0.09, "z": 5.0, "dv0": 0.035}
+    fluid = {"type": "visco_elastic_buffer", "between": [["fluid", "fluid"]], **paper}
+
+    def scene(groups, interactions, duration=0.3, box=((0, 0), (1, 1)), **extra):
+        return {"dimension": 2, "time_step": 1 / 1050, "duration": duration,
+                "output_interval": 0.01, "box": {"lower": list(box[0]), "upper": list(box[1])},
+                "groups": groups, "interactions": interactions, **extra}
+
+    cluster = {"fluid": {"mass": 0.05, "place": {"type": "lattice", "lower": [0.45, 0.45],
+                                                 "upper": [0.55, 0.55], "spacing": 0.01}}}
+    coincident = {"fluid": {"mass": 0.05, "place": {"type": "points", "positions": [
+        [0.5, 0.5], [0.5 + 1e-9, 0.5], [0.5, 0.5 + 1e-12], [0.6, 0.5]]}}}
+    shock = {"fluid": {"mass": 0.05, "place": {"type": "lattice", "lower": [0.02, 0.02],
+                                               "upper": [0.98, 0.98], "spacing": 0.04}},
+             "piston": {"mass": 1.0, "motion": "driven", "place": {
+                 "type": "lattice", "lower": [0.0, 0.0], "upper": [0.0, 1.0], "spacing": 0.02},
+                 "path": {"type": "line", "velocity": [3.0, 0.0]}}}
+    squeezed = {"fluid": {"mass": 0.05, "place": {"type": "points", "positions": [[0.5, 0.5]]}},
+                "wall": {"mass": 1.0, "motion": "fixed", "place": {
+                    "type": "lattice", "lower": [0.47, 0.0], "upper": [0.47, 1.0], "spacing": 0.01}},
+                "press": {"mass": 1.0, "motion": "driven", "place": {
+                    "type": "lattice", "lower": [0.6, 0.0], "upper": [0.6, 1.0], "spacing": 0.01},
+                    "path": {"type": "line", "velocity": [-0.3, 0.0]}}}
+    wall = {"wall": {"mass": 1.0, "motion": "fixed", "place": {
+                "type": "lattice", "lower": [0.8, 0.0], "upper": [0.8, 1.0], "spacing": 0.01}},
+            "jet": {"mass": 0.05, "place": {"type": "reserve", "count": 301}}}
+    contact = {"type": "visco_elastic_buffer", "k": 2.0, "de0": 0.05, "z": 1.0, "dv0": 0.05}
+    return [
+        ("dense cluster (1 cm lattice, 121 masses)", scene(cluster, {"fluid": fluid}), ()),
+        ("nearly coincident masses (r = 1e-9, 1e-12 m)", scene(coincident, {"fluid": fluid}), ()),
+        ("shock: piston at 3 m/s", scene(shock, {"fluid": fluid, "push": {
+            **contact, "between": [["fluid", "piston"]]}}), ()),
+        ("a mass squeezed between walls", scene(squeezed, {"walls": {
+            **contact, "between": [["fluid", "wall"], ["fluid", "press"]]}}, duration=0.5), ()),
+        ("a source firing into a wall", scene(wall, {"hit": {
+            **contact, "between": [["jet", "wall"]]}, "jet": {**fluid, "between": [["jet", "jet"]]}},
+            duration=1.0, sources={"gun": {"group": "jet", "position": [0.2, 0.5],
+                                           "direction": [1, 0], "speed": 2.0, "rate": 300}}), ()),
+    ]
+
+
+def memory_per_mass(sim):
+    """Bytes of the engine's per-mass arrays (state, buffers, neighbour list) per mass."""
+    arrays = [sim._X, sim._S, sim._Xn, sim._Sn, sim._F, sim._A, sim._X_built, sim._nbr,
+              sim._nnbr, sim.system.mass, sim.system.group, sim._motion, sim._t2_over_m]
+    return sum(a.nbytes for a in arrays) / sim.n
+
+
+def scaling(sizes, dimension, seconds=1.0):
+    """Per N: steps/s, s per particle-step, bytes per mass, and the pairs the cell lists
+    examine beside the paper's n (n − 1) / 2, for the paper's fluid at ~30 neighbours."""
+    rows = []
+    for n in sizes:
+        side = (n * (0.09 ** dimension) / (30 / (np.pi if dimension == 2 else 4.19))) ** (
+            1 / dimension)
+        spacing = side / round(n ** (1 / dimension))
+        scene = {"dimension": dimension, "time_step": 1 / 1050, "duration": 1.0,
+                 "output_interval": 1.0,
+                 "box": {"lower": [0.0] * dimension, "upper": [side] * dimension,
+                         "periodic": [True] * dimension},
+                 "groups": {"fluid": {"mass": 0.05, "velocity_noise": 0.05, "place": {
+                     "type": "lattice", "lower": [0.0] * dimension,
+                     "upper": [side - 0.5 * spacing] * dimension, "spacing": spacing,
+                     "jitter": 0.2 * spacing}}},
+                 "interactions": {"fluid": {"type": "visco_elastic_buffer",
+                                            "between": [["fluid", "fluid"]], "k": 0.15,
+                                            "de0": 0.09, "z": 5.0, "dv0": 0.035}}}
+        sim = Simulation.from_dict(scene, check_stability=False)
+        sim.step(2)
+        done, start = 0, time.perf_counter()
+        while time.perf_counter() - start < seconds or done < 2:
+            sim.step(5)
+            done += 5
+        rate = done / (time.perf_counter() - start)
+        rows.append({"dimension": dimension, "masses": sim.n, "steps_per_s": rate,
+                     "s_per_particle_step": 1.0 / (rate * sim.n),
+                     "bytes_per_mass": memory_per_mass(sim),
+                     "pairs_examined": int(sim._nnbr.sum()) // 2,
+                     "all_pairs": sim.n * (sim.n - 1) // 2})
+    return rows

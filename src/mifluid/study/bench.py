@@ -1,0 +1,216 @@
+"""``mifluid bench``: steps/s of the engine beside LAMMPS and a numpy all-pairs version.
+
+The system: N masses at the paper's parameters (m, k, de0, z, dv0, T of
+section 3) on a jittered triangular lattice in a periodic 2D box, spaced for
+about 30 neighbours within de0, with Gaussian velocities of 0.1 m/s.
+"""
+
+import csv
+import pathlib
+import time
+
+import numpy as np
+
+from ..jit import numba
+
+PAPER = dict(m=0.05, k=0.15, de0=0.09, z=5.0, dv0=0.035, T=1 / 1050)
+NEIGHBOURS = 30
+
+
+def benchmark_system(n, seed=0):
+    """Positions, velocities and box side (m) of the N-mass benchmark system."""
+    rng = np.random.default_rng(seed)
+    spacing = np.sqrt(2 * np.pi * PAPER["de0"] ** 2 / (np.sqrt(3) * NEIGHBOURS))
+    columns = max(4, int(round(np.sqrt(n * np.sqrt(3) / 2))))
+    rows = int(np.ceil(n / columns))
+    rows += rows % 2
+    i, j = np.meshgrid(np.arange(columns), np.arange(rows), indexing="xy")
+    x = (i + 0.5 * (j % 2)) * spacing
+    y = j * spacing * np.sqrt(3) / 2
+    positions = np.stack([x.ravel(), y.ravel()], axis=1)[:n]
+    side = np.array([columns * spacing, rows * spacing * np.sqrt(3) / 2])
+    positions += rng.uniform(-0.15, 0.15, positions.shape) * spacing
+    positions %= side
+    velocities = rng.normal(0.0, 0.1, positions.shape)
+    return positions, velocities, side
+
+
+def benchmark_scene(n, seed=0):
+    positions, velocities, side = benchmark_system(n, seed)
+    p = PAPER
+    scene = {
+        "name": f"bench-{n}", "dimension": 2, "time_step": p["T"], "duration": 1.0,
+        "output_interval": 1.0,
+        "box": {"lower": [0.0, 0.0], "upper": side.tolist(), "periodic": [True, True]},
+        "groups": {"fluid": {"mass": p["m"], "place": {"type": "points",
+                                                       "positions": positions.tolist()}}},
+        "interactions": {"fluid": {"type": "visco_elastic_buffer", "between": [["fluid", "fluid"]],
+                                   "k": p["k"], "de0": p["de0"], "z": p["z"], "dv0": p["dv0"]}},
+    }
+    return scene, velocities
+
+
+def timed(step, seconds, batch):
+    """Steps per second of ``step(batch)`` run repeatedly for about ``seconds``."""
+    step(batch)                         # warm up (compilation, first neighbour list)
+    done, start = 0, time.perf_counter()
+    while time.perf_counter() - start < seconds:
+        step(batch)
+        done += batch
+    return done / (time.perf_counter() - start)
+
+
+def time_mifluid(n, threads, seconds):
+    from ..engine import Simulation
+    scene, velocities = benchmark_scene(n)
+    sim = Simulation.from_dict(scene, threads=threads)
+    sim.set_velocities(velocities)
+    rate = timed(sim.step, seconds, max(1, 200_000 // n))
+    numba.set_num_threads(numba.config.NUMBA_NUM_THREADS)
+    return rate
+
+
+def numpy_all_pairs_step(X, S, side, p, chunk=512):
+    """One step of the same model with vectorised numpy over all pairs (the O(N²) baseline)."""
+    n = len(X)
+    F = np.zeros_like(X)
+    for start in range(0, n, chunk):
+        d = X[start:start + chunk, None, :] - X[None, :, :]
+        d -= side * np.rint(d / side)
+        r2 = np.einsum("ijk,ijk->ij", d, d)
+        with np.errstate(divide="ignore"):
+            inv_r = np.where(r2 > 0, 1.0 / np.sqrt(r2), 0.0)
+        elastic = np.where(r2 < p["de0"] ** 2, p["k"] * (p["de0"] * inv_r - 1.0), 0.0)
+        proj = np.einsum("ijk,ijk->ij", d, S[start:start + chunk, None, :] - S[None, :, :])
+        viscous = np.where(r2 < p["dv0"] ** 2, p["z"] / p["T"] * proj * inv_r * inv_r, 0.0)
+        F[start:start + chunk] = np.einsum("ij,ijk->ik", elastic - viscous, d)
+    S = S + p["T"] ** 2 / p["m"] * F
+    return (X + S) % side, S, F
+
+
+def time_numpy(n, seconds):
+    X, V, side = benchmark_system(n)
+    state = [X, V * PAPER["T"]]
+
+    def step(batch):
+        for _ in range(batch):
+            state[0], state[1], _ = numpy_all_pairs_step(state[0], state[1], side, PAPER)
+    return timed(step, seconds, 1)
+
+
+def time_lammps(n, threads, seconds):
+    from ..engine.simulation import SKIN_FRACTION
+    from .lammps_ref import LammpsDPD
+    X, V, side = benchmark_system(n)
+    p = PAPER
+    pairs = {(1, 1): {key: p[key] for key in ("k", "de0", "z", "dv0")}}
+    lmp = LammpsDPD(X, V, [0.0, 0.0], side, {1: p["m"]}, pairs, p["T"], threads=threads,
+                    exact_fast=True, skin=SKIN_FRACTION * p["de0"])
+    try:
+        return timed(lmp.run, seconds, max(1, 200_000 // n))
+    finally:
+        lmp.close()
+
+
+def run_benchmark(sizes, thread_counts, seconds, with_lammps, output):
+    """Measure every code at every size and thread count; print a table and write CSV."""
+    from .lammps_ref import available
+    rows = []
+    lammps_ok = with_lammps and available()
+    if with_lammps and not lammps_ok:
+        print("LAMMPS is not available: its rows are skipped (install the test extras)")
+    header = f"{'code':<16}{'threads':>8}{'N':>9}{'steps/s':>12}{'particle-steps/s':>19}{'vs LAMMPS':>11}"
+    print(header)
+    print("-" * len(header))
+    for n in sizes:
+        measured = []
+        for threads in thread_counts:
+            measured.append(("mifluid", threads, time_mifluid(n, threads, seconds)))
+            if lammps_ok:
+                measured.append(("lammps", threads, time_lammps(n, threads, seconds)))
+        if n <= 5000:
+            measured.append(("numpy-all-pairs", 1, time_numpy(n, seconds)))
+        lammps_rate = {t: r for code, t, r in measured if code == "lammps"}
+        for code, threads, rate in measured:
+            ratio = rate / lammps_rate[threads] if threads in lammps_rate else float("nan")
+            rows.append({"code": code, "threads": threads, "n": n, "steps_per_s": rate,
+                         "particle_steps_per_s": rate * n, "ratio_to_lammps": ratio})
+            print(f"{code:<16}{threads:>8}{n:>9}{rate:>12.1f}{rate * n:>19.4g}{ratio:>11.2f}",
+                  flush=True)
+    output = pathlib.Path(output)
+    output.parent.mkdir(parents=True, exist_ok=True)
+    temporary = output.with_name(f".{output.name}.tmp")
+    with open(temporary, "w", newline="") as handle:
+        writer = csv.DictWriter(handle, fieldnames=list(rows[0]))
+        writer.writeheader()
+        writer.writerows(rows)
+    temporary.replace(output)
+    print(f"written {output}")
+    return rows
+
+
+# The paper (§5): 400 smoke particles, 57,600 phyxels at 100 Hz, 7.06 s per frame (one surface
+# step per frame) on a Silicon Graphics Indigo 2 Extreme.
+PAPER_PHYXEL_SECONDS_PER_STEP = 7.06
+
+
+def numpy_surface_step(surface, particles):
+    """The same surface step with numpy array operations (the baseline of the benchmark)."""
+    from ..refine.phyxels import press
+    p = surface.parameters
+    u, s = surface.u, surface.s
+    force = np.zeros_like(u)
+    press(particles, u, s, force, surface.lower, surface.spacing, p.footprint, p.k_b, p.d_b,
+          p.z_b / p.step)
+    force -= p.k_s * u + p.z_s * s / p.step
+    for axis in (0, 1):
+        for shift in (1, -1):
+            du = u - np.roll(u, shift, axis)
+            ds = s - np.roll(s, shift, axis)
+            edge = [slice(None)] * 2
+            edge[axis] = 0 if shift == 1 else -1            # free edges: no neighbour there
+            du[tuple(edge)] = ds[tuple(edge)] = 0.0
+            force -= p.k_n * du + p.z_n * ds / p.step
+    surface.s = s + p.step ** 2 / p.mass * force
+    surface.u = u + surface.s
+
+
+def run_phyxel_benchmark(grids, particles=400, threads=(1, 2), seconds=2.0, output=None):
+    """Surface steps per second at the paper's scale (400 particles) for square grids of the
+    given sides, numba (per thread count) beside numpy; prints a table, writes CSV."""
+    from ..refine.phyxels import surface_for
+    rng = np.random.default_rng(0)
+    rows = []
+    for side in grids:
+        points = rng.random((particles, 2))
+        codes = [("numba", t) for t in threads] + [("numpy", 1)]
+        for code, count in codes:
+            numba.set_num_threads(count)
+            surface = surface_for([0, 0], [1, 1], resolution=side, preset="smoke")
+            advance = surface.advance if code == "numba" else (
+                lambda pts, s=surface: numpy_surface_step(s, pts))
+            rate = timed(lambda batch: [advance(points) for _ in range(batch)],
+                          seconds if side <= 500 or code == "numba" else 0.5 * seconds,
+                          max(1, 20000 // side))
+            rows.append({"code": code, "threads": count, "phyxels": side * side,
+                         "particles": particles, "steps_per_s": rate,
+                         "phyxel_steps_per_s": rate * side * side,
+                         "vs_paper": rate * PAPER_PHYXEL_SECONDS_PER_STEP})
+    numba.set_num_threads(numba.config.NUMBA_NUM_THREADS)
+    print(f"{'code':<8}{'threads':>8}{'phyxels':>10}{'steps/s':>12}{'phyxel-steps/s':>17}"
+          f"{'x paper':>11}")
+    print("-" * 66)
+    for row in rows:
+        print(f"{row['code']:<8}{row['threads']:>8}{row['phyxels']:>10}{row['steps_per_s']:>12.1f}"
+              f"{row['phyxel_steps_per_s']:>17.3e}{row['vs_paper']:>11.3g}")
+    print(f"(paper: {PAPER_PHYXEL_SECONDS_PER_STEP} s per step at 57600 phyxels, 400 particles, "
+          "on an SGI Indigo 2 Extreme)")
+    if output is not None:
+        output = pathlib.Path(output)
+        output.parent.mkdir(parents=True, exist_ok=True)
+        with open(output, "w", newline="") as handle:
+            writer = csv.DictWriter(handle, fieldnames=list(rows[0]))
+            writer.writeheader()
+            writer.writerows(rows)
+        print(f"written {output}")
+    return rows

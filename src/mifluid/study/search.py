@@ -1,0 +1,99 @@
+"""The minimal-model search, made systematic: every single simplification of a scene.
+
+The paper simplifies a model until the phenomenon disappears (§1.4). Here the
+simplifications of a scene are enumerated up front, each as a list of
+``--set`` overrides:
+
+- ``no_NAME``: the interaction NAME removed;
+- ``linear_NAME``: a thresholded interaction (buffer, viscous, visco-elastic
+  buffer) made linear: links, made at t = 0 between the masses closer than
+  its largest threshold, with the same k and z (rest length de0 for an
+  elastic part, else the initial distance);
+- ``half_particles``: every free group with half as many masses (lattice
+  spacing × 2^(1/D), random count / 2), the same region;
+- ``no_perturbation``: the experiment's own overrides that remove its
+  perturbation (e.g. the colliding mass of E2).
+
+A model is minimal for a phenomenon when it shows it and every
+simplification loses it. :func:`plan` turns the workflow configuration
+into the list of runs (experiment, case, seed, overrides).
+"""
+
+import pathlib
+
+from ..errors import InputError
+from ..scene import load_scene
+
+THRESHOLDED = ("buffer", "viscous", "visco_elastic_buffer")
+SEPARATOR = "~"          # case name of a simplification: VARIANT~SIMPLIFICATION
+
+
+def linearised(name, entry):
+    """Overrides turning the thresholded interaction ``name`` into linear links."""
+    prefix = f"interactions.{name}"
+    within = max(entry.get("de0", 0.0), entry.get("dv0", 0.0))
+    rest = repr(entry["de0"]) if "de0" in entry else "auto"
+    removed = [f"{prefix}.{key}=null" for key in ("de0", "dv0") if key in entry]
+    return [f"{prefix}.type=linear", f"{prefix}.within={within!r}",
+            f"{prefix}.k={entry.get('k', 0.0)!r}", f"{prefix}.z={entry.get('z', 0.0)!r}",
+            f"{prefix}.d0={rest}"] + removed
+
+
+def half_particles(scene):
+    """Overrides halving the number of masses of every free group placed on a lattice or at random."""
+    factor = 2.0 ** (1.0 / scene["dimension"])
+    overrides = []
+    for name, group in scene["groups"].items():
+        place = group["place"]
+        if group["motion"] != "free":
+            continue
+        if place["type"] == "lattice":
+            overrides.append(f"groups.{name}.place.spacing={place['spacing'] * factor!r}")
+        elif place["type"] == "random":
+            overrides.append(f"groups.{name}.place.count={max(1, place['count'] // 2)}")
+    return overrides
+
+
+def simplifications(scene, perturbation=()):
+    """Every single simplification of a (validated) scene: {name: [override, ...]}."""
+    out = {}
+    for name, entry in scene["interactions"].items():
+        out[f"no_{name}"] = [f"interactions.{name}=null"]
+        if entry["type"] in THRESHOLDED:
+            out[f"linear_{name}"] = linearised(name, entry)
+    halved = half_particles(scene)
+    if halved:
+        out["half_particles"] = halved
+    if perturbation:
+        out["no_perturbation"] = list(perturbation)
+    return out
+
+
+def plan(config, root="."):
+    """The runs of the workflow: a dict ``(experiment, case) -> run`` for the chosen profile.
+
+    A run is a dict with ``scene`` (path), ``variant``, ``simplification``
+    (None for a variant itself), ``overrides`` (profile, then variant, then
+    simplification) and ``seeds``. Simplifications are enumerated for the
+    variants marked ``search: true``.
+    """
+    profile = config["profiles"][config["profile"]]
+    runs = {}
+    for experiment, spec in config["experiments"].items():
+        base = list(spec.get("profiles", {}).get(config["profile"], []))
+        for variant, entry in spec["variants"].items():
+            reference = entry.get("feedback", {}).get("reference")
+            if reference is not None and reference not in spec["variants"]:
+                raise InputError(f"config: experiments.{experiment}.variants.{variant}.feedback."
+                                 f"reference: {reference!r} is not a variant of {experiment}")
+            overrides = base + list(entry.get("overrides", []))
+            common = {"experiment": experiment, "scene": spec["scene"], "variant": variant,
+                      "seeds": profile["seeds"]}
+            runs[experiment, variant] = {**common, "simplification": None, "overrides": overrides}
+            if not entry.get("search", False):
+                continue
+            scene = load_scene(pathlib.Path(root) / spec["scene"], overrides)
+            for name, extra in simplifications(scene, spec.get("perturbation", [])).items():
+                runs[experiment, f"{variant}{SEPARATOR}{name}"] = {
+                    **common, "simplification": name, "overrides": overrides + extra}
+    return runs

@@ -1,0 +1,95 @@
+# Helpers of the workflow (no rules here): the run plan, input functions and code hashes.
+import pathlib
+
+import mifluid
+from mifluid.study.search import plan
+
+PROFILE = config["profiles"][config["profile"]]
+RUNS = plan(config)
+EXPERIMENTS = list(config["experiments"])
+ENV = "../envs/mifluid.yaml"       # every rule's environment (relative to the rule files)
+
+
+def source_hash(*parts):
+    """Hash of every Python file of the named mifluid subpackages and modules: a rule with it
+    in its params reruns when that code changes."""
+    import hashlib
+    package = pathlib.Path(mifluid.__file__).parent
+    digest = hashlib.sha256()
+    for part in parts:
+        path = package / part
+        for file in sorted(path.rglob("*.py")) if path.is_dir() else [path]:
+            digest.update(file.relative_to(package).as_posix().encode())
+            digest.update(file.read_bytes())
+    return digest.hexdigest()[:16]
+
+
+# what every layer stands on: the package's root modules, the input layer, the file format
+_BASE = [p.name for p in pathlib.Path(mifluid.__file__).parent.glob("*.py")] + ["scene", "io"]
+ENGINE_CODE = source_hash(*_BASE, "engine")
+ANALYSIS_CODE = source_hash(*_BASE, "analysis", "refine")
+STUDY_CODE = source_hash(*_BASE, "engine", "analysis", "refine", "study")
+
+
+def run_files(pattern, search=None):
+    """Every (experiment, case, seed) of the plan in ``pattern``; search: only variants (False)
+    or only simplifications (True)."""
+    return [pattern.format(experiment=e, case=c, seed=s)
+            for (e, c), run in RUNS.items() for s in run["seeds"]
+            if search is None or (run["simplification"] is not None) == search]
+
+
+def experiments_with(predicate):
+    """The experiments whose config entry satisfies ``predicate``."""
+    return [e for e, spec in config["experiments"].items() if predicate(spec)]
+
+
+def experiment_files(folder, suffix):
+    """Input function: the first seed of every variant of the wildcard's experiment, as
+    ``results/FOLDER/EXPERIMENT/VARIANT/seedN.SUFFIX``."""
+    def files(wildcards):
+        return [f"results/{folder}/{e}/{case}/seed{run['seeds'][0]}.{suffix}"
+                for (e, case), run in RUNS.items()
+                if e == wildcards.experiment and run["simplification"] is None]
+    return files
+
+
+experiment_runs = experiment_files("runs", "nc")
+experiment_fields = experiment_files("fields", "nc")
+experiment_criteria = experiment_files("criteria", "json")
+
+
+def analysis_options(wildcards):
+    return config["experiments"][wildcards.experiment].get("analysis", {})
+
+
+def feedback_spec(wildcards):
+    """The case's feedback entry (object, reference variant), or {}."""
+    variant = RUNS[wildcards.experiment, wildcards.case]["variant"]
+    return config["experiments"][wildcards.experiment]["variants"][variant].get("feedback", {})
+
+
+def judge_inputs(wildcards):
+    inputs = {"result": f"results/runs/{wildcards.experiment}/{wildcards.case}/"
+                        f"seed{wildcards.seed}.nc"}
+    if feedback_spec(wildcards):
+        inputs["reference"] = (f"results/runs/{wildcards.experiment}/"
+                               f"{feedback_spec(wildcards)['reference']}/seed{wildcards.seed}.nc")
+    return inputs
+
+
+def refinement(wildcards):
+    return config["experiments"][wildcards.experiment]["refine"]
+
+
+def refine_input(wildcards):
+    return (f"results/runs/{wildcards.experiment}/{refinement(wildcards)['variant']}/"
+            f"seed{PROFILE['seeds'][0]}.nc")
+
+
+def refine_command(wildcards, input, output):
+    """The ``mifluid refine`` command line of a refinement job."""
+    spec = refinement(wildcards)
+    return (["refine", input[0], "-o", output[0], "--preset", wildcards.preset,
+             "--resolution", spec.get("resolution", 240), "--rate", spec.get("rate", 100)]
+            + (["--groups", *spec["groups"]] if "groups" in spec else []))
