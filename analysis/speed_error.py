@@ -158,9 +158,8 @@ def needs(seconds):
     _, sim = paper_fluid_rate(seconds=0.1)
     sim._forces_at_state()
     pairs = sim.system.pairs
-    arguments = lambda z: (sim._X, sim._S, sim._F, sim.system.group, pairs.ngroups, pairs.k,
-                           pairs.de0, z, pairs.dv0, sim.system.box.wrap, sim.system.box.inv_wrap,
-                           sim._nbr, sim._nnbr, *sim._links, 1.0 / sim.T)
+    arguments = lambda z: (sim._X, sim._S, sim._F, sim._pairs._replace(z=z), sim._box,
+                           sim._neighbours, sim._links, 1.0 / sim.T)
     kernels = {"the scene's kernel (elastic and viscous parts)": ((True, True, False), pairs.z),
                "elastic part only (a scene without viscosity)": ((True, False, False), pairs.z),
                "elastic part, and a viscous part with z = 0 compiled in": ((True, True, False),

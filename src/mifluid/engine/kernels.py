@@ -13,6 +13,7 @@ caches each specialisation on disk.
 
 import functools
 import math
+from collections import namedtuple
 
 from .. import geometry
 from ..constants import DRIVEN, FREE
@@ -26,6 +27,29 @@ REASSOCIATE = {"reassoc", "contract", "nsz", "arcp"}
 
 # Status codes of ``run_steps``.
 OK, LIST_STALE, BLOW_UP = 0, 1, 2
+
+# The kernels' arguments in named bundles of plain arrays (numba reads named tuples; a field
+# is named where it is used, so two arrays cannot be swapped by position).
+Pairs = namedtuple("Pairs", "group ngroups k de0 z dv0")
+Pairs.__doc__ = ("Proximity parameters: each mass's ``group``, and per ordered pair of groups "
+                 "(``g1 * ngroups + g2``) k (N/m), de0 (m), z (N s/m), dv0 (m); 0 where absent.")
+Periodic = namedtuple("Periodic", "wrap inv_wrap lower upper")
+Periodic.__doc__ = "The box per axis: period L (m, 0 if open), 1/L, lower and upper corners (m)."
+NeighbourList = namedtuple("NeighbourList", "nbr nnbr")
+NeighbourList.__doc__ = "Verlet list: ``nbr[i, :nnbr[i]]`` are the masses near mass i."
+LinkRows = namedtuple("LinkRows", "start other k z d0")
+LinkRows.__doc__ = ("Links per mass (CSR): those of mass i at ``start[i]:start[i + 1]``, to "
+                    "``other`` with k (N/m), z (N s/m), d0 (m).")
+Masses = namedtuple("Masses", "motion t2_over_m")
+Masses.__doc__ = "Per mass: its motion code and T² / m (s² / kg)."
+Limits = namedtuple("Limits", "max_move X_built half_skin")
+Limits.__doc__ = ("The run's watch: the largest move in one step (m), the positions where the "
+                  "neighbour list was built (N, D) m and half its skin (m).")
+Driving = namedtuple("Driving", "driven path falling fall held exchange")
+Driving.__doc__ = ("What moves the masses besides their forces: the ``driven`` masses and their "
+                   "``path`` (steps, n_driven, D) m; the ``falling`` ones and their T² g (m); the "
+                   "``held`` (fixed and driven) ones; ``exchange`` (rows, D) N s, the momentum "
+                   "given to the free masses (row 0 by held masses, row 1 by gravity).")
 
 minimum_image = numba.njit(cache=True, inline="always")(geometry.minimum_image)
 into_box = numba.njit(cache=True, inline="always")(geometry.into_box)
@@ -89,6 +113,11 @@ def engine_kernels(dim, elastic, viscous, links, uniform, scheme="cordis"):
             elastic  F += k (de0 − r) X12 / r                    if r < de0
             viscous  F −= z (X12 · (S_i − S_j)) / (T r²) X12     if r < dv0
         Link (i, j): F += (−k (r − d0) − z (X12 · (S_i − S_j)) / (T r)) X12 / r.
+
+        It and :func:`step` take the arrays one by one, unpacked from the bundles once in
+        :func:`forces` and :func:`run_steps`: handed to the reassociating parallel loop as
+        tuples, numba compiles the force sums differently and trajectories change in their
+        last bits (measured by the golden regression).
         """
         xi = X[i, 0]
         yi = X[i, 1] if dim > 1 else 0.0
@@ -142,9 +171,12 @@ def engine_kernels(dim, elastic, viscous, links, uniform, scheme="cordis"):
     # cache differently from a fresh compile (numba issue 10617), and with reassociation the
     # reported forces then changed in the last bits between a first and a second run.
     @numba.njit(cache=True, parallel=True)
-    def forces(X, S, F, group, ngroups, k_e, d_e, z_v, d_v, wrap, inv_wrap, nbr, nnbr,
-               link_start, link_other, link_k, link_z, link_d0, inv_T):
+    def forces(X, S, F, pairs, box, neighbours, links_of, inv_T):
         """F (N, D) of every mass at the state (X, S), N."""
+        group, ngroups, k_e, d_e, z_v, d_v = pairs
+        wrap, inv_wrap = box.wrap, box.inv_wrap
+        nbr, nnbr = neighbours
+        link_start, link_other, link_k, link_z, link_d0 = links_of
         for i in numba.prange(X.shape[0]):
             fx, fy, fz, _ = gather(i, X, S, group, ngroups, k_e, d_e, z_v, d_v, wrap, inv_wrap,
                                    nbr, nnbr, link_start, link_other, link_k, link_z, link_d0,
@@ -155,6 +187,17 @@ def engine_kernels(dim, elastic, viscous, links, uniform, scheme="cordis"):
             if dim > 2:
                 F[i, 2] = fz
 
+    @numba.njit(cache=True, inline="always")
+    def drifted(Xn, i, wrap, inv_wrap, X_built, half_skin):
+        """Whether mass i, now at Xn[i], is more than ``half_skin`` from where the neighbour
+        list was built (``X_built``; the list must then be rebuilt)."""
+        drift2 = 0.0
+        for a in range(dim):
+            d = minimum_image(Xn[i, a] - X_built[i, a], wrap[a], inv_wrap[a])
+            drift2 += d * d
+        return drift2 > half_skin * half_skin
+
+    # the arrays one by one, as gather (see there); only run_steps calls it
     @numba.njit(cache=True, parallel=True, fastmath=REASSOCIATE)
     def step(X, S, Xn, Sn, F, A, motion, t2_over_m, group, ngroups, k_e, d_e, z_v, d_v, wrap,
              inv_wrap, lower, upper, nbr, nnbr, link_start, link_other, link_k, link_z,
@@ -167,8 +210,7 @@ def engine_kernels(dim, elastic, viscous, links, uniform, scheme="cordis"):
         (T² a(n)) receives A(n+1); driven masses are at their n+1 positions in X.
         Fixed and dormant masses keep X; cordis moves driven ones in the caller.
         Returns the number of masses with a non-finite or too-large move, and
-        the number whose new position is more than ``half_skin`` from
-        ``X_built`` (the neighbour list must then be rebuilt).
+        the number that :func:`drifted` (the neighbour list must then be rebuilt).
         """
         n = X.shape[0]
         bad = 0
@@ -187,7 +229,6 @@ def engine_kernels(dim, elastic, viscous, links, uniform, scheme="cordis"):
                 x = t2_over_m[i] * damping * inv_T                    # T D / m
                 gain *= (1.0 - math.exp(-x)) / x if x > 1e-8 else 1.0 - 0.5 * x
             move2 = 0.0
-            drift2 = 0.0
             for a in range(dim):
                 if verlet:
                     x = X[i, a]
@@ -206,63 +247,62 @@ def engine_kernels(dim, elastic, viscous, links, uniform, scheme="cordis"):
                         s = S[i, a]
                     else:
                         s = 0.0
-                    x = into_box(X[i, a] + s, wrap[a], lower[a], upper[a])
                     Sn[i, a] = s
-                    Xn[i, a] = x
+                    Xn[i, a] = into_box(X[i, a] + s, wrap[a], lower[a], upper[a])
                 move2 += s * s
-                drift = minimum_image(x - X_built[i, a], wrap[a], inv_wrap[a])
-                drift2 += drift * drift
             if not move2 < max_move * max_move:
                 bad += 1
-            if drift2 > half_skin * half_skin:
+            if drifted(Xn, i, wrap, inv_wrap, X_built, half_skin):
                 far += 1
         return bad, far
 
     @numba.njit(cache=True, parallel=True)
-    def predict(X, S, A, Xp, Sp, motion, wrap, lower, upper, X_built, half_skin, inv_wrap,
-                max_move):
+    def predict(X, S, A, Xp, Sp, motion, box, limits):
         """Velocity Verlet's first half: Xp = X + S + ½ A, Sp = S + ½ A for free masses (held
         ones stay, with Sp = 0). Returns how many would move a non-finite amount or more than
-        ``max_move``, and how many land more than ``half_skin`` from the list's positions."""
+        ``max_move``, and how many :func:`drifted`."""
+        wrap, inv_wrap, lower, upper = box
+        max_move, X_built, half_skin = limits
         bad = 0
         far = 0
         for i in numba.prange(X.shape[0]):
             move2 = 0.0
-            drift2 = 0.0
             for a in range(dim):
                 s = S[i, a] + 0.5 * A[i, a] if motion[i] == FREE else 0.0
-                x = into_box(X[i, a] + s, wrap[a], lower[a], upper[a])
-                Xp[i, a] = x
+                Xp[i, a] = into_box(X[i, a] + s, wrap[a], lower[a], upper[a])
                 Sp[i, a] = s
                 move2 += s * s
-                drift = minimum_image(x - X_built[i, a], wrap[a], inv_wrap[a])
-                drift2 += drift * drift
             if not move2 < max_move * max_move:
                 bad += 1
-            if drift2 > half_skin * half_skin:
+            if drifted(Xp, i, wrap, inv_wrap, X_built, half_skin):
                 far += 1
         return bad, far
 
     @numba.njit(cache=True)
-    def run_steps(nsteps, X, S, Xn, Sn, F, A, X_built, half_skin, driven, driven_path, falling,
-                  fall, held, exchange, motion, t2_over_m, group, ngroups, k_e, d_e, z_v, d_v,
-                  wrap, inv_wrap, lower, upper, nbr, nnbr, link_start, link_other, link_k, link_z,
-                  link_d0, inv_T, max_move):
-        """Up to ``nsteps`` steps; driven masses follow ``driven_path[s]`` (positions at n+1);
-        the free masses among ``falling`` get the body force m g as S += T² g (``fall[q]`` = T² g, m;
-        cordis and exponential_viscous only).
+    def run_steps(nsteps, X, S, Xn, Sn, F, A, masses, pairs, box, neighbours, links_of, inv_T,
+                  limits, driving):
+        """Up to ``nsteps`` steps of the state (X, S), with (Xn, Sn) as the other buffer, F the
+        forces and A = T² F / m (verlet); driven masses follow ``driving.path[s]`` (positions at
+        n+1); the free masses among ``driving.falling`` get the body force m g as S += T² g
+        (cordis and exponential_viscous only).
 
-        Momentum given to the free masses is added to ``exchange`` (N s): row 0
-        by the ``held`` (fixed and driven) masses, −T Σ F_held (pair forces are
+        Momentum given to the free masses is added to ``driving.exchange`` (N s): row 0
+        by the held (fixed and driven) masses, −T Σ F_held (pair forces are
         opposite; verlet: the mean of F(n) and F(n+1)), row 1 by gravity, T m g.
 
-        Stops early when a mass has moved more than ``half_skin`` since the
-        list was built (``LIST_STALE``; ``half_skin = inf`` never stops; verlet:
-        its predicted position, where the list must be built) or on a blow-up.
-        Returns (steps done, status, work done by the driven masses on the rest
+        Stops early when a mass has :func:`drifted` (``LIST_STALE``; ``half_skin = inf``
+        never stops; verlet: its predicted position, where the list must be built) or on a
+        blow-up. Returns (steps done, status, work done by the driven masses on the rest
         in J). The state after an odd number of steps is in ``Xn, Sn`` (verlet:
         always in ``X, S``).
         """
+        motion, t2_over_m = masses
+        group, ngroups, k_e, d_e, z_v, d_v = pairs
+        wrap, inv_wrap, lower, upper = box
+        nbr, nnbr = neighbours
+        link_start, link_other, link_k, link_z, link_d0 = links_of
+        max_move, X_built, half_skin = limits
+        driven, driven_path, falling, fall, held, exchange = driving
         work = 0.0
         far = 0
         for s in range(nsteps):
@@ -270,16 +310,14 @@ def engine_kernels(dim, elastic, viscous, links, uniform, scheme="cordis"):
                 return s, LIST_STALE, work
             if verlet:
                 # predicted X(n+1), T ṽ(n+1) into (Xn, Sn); the driven masses at their n+1 place
-                bad, far = predict(X, S, A, Xn, Sn, motion, wrap, lower, upper, X_built,
-                                   half_skin, inv_wrap, max_move)
+                bad, far = predict(X, S, A, Xn, Sn, motion, box, limits)
                 for q in range(driven.size):
                     i = driven[q]
                     for a in range(dim):
                         Xn[i, a] = driven_path[s, q, a]
                         Sn[i, a] = minimum_image(driven_path[s, q, a] - X[i, a], wrap[a],
                                                  inv_wrap[a])
-                        drift = minimum_image(Xn[i, a] - X_built[i, a], wrap[a], inv_wrap[a])
-                        far += drift * drift > half_skin * half_skin
+                    far += drifted(Xn, i, wrap, inv_wrap, limits.X_built, limits.half_skin)
                 if bad > 0:                  # the predicted moves are in Sn
                     return s, BLOW_UP, work
                 if far > 0:                  # rebuild the list at the predicted positions first
@@ -313,29 +351,21 @@ def engine_kernels(dim, elastic, viscous, links, uniform, scheme="cordis"):
                 i = falling[q]
                 if motion[i] != FREE:
                     continue
-                drift2 = 0.0
                 for a in range(dim):
                     exchange[1, a] += fall[q, a] / (inv_T * t2_over_m[i])   # m g T
                     Sn[i, a] += fall[q, a]
-                    x = into_box(Xn[i, a] + fall[q, a], wrap[a], lower[a], upper[a])
-                    Xn[i, a] = x
-                    drift = minimum_image(x - X_built[i, a], wrap[a], inv_wrap[a])
-                    drift2 += drift * drift
-                if drift2 > half_skin * half_skin:
-                    far += 1
+                    Xn[i, a] = into_box(Xn[i, a] + fall[q, a], wrap[a], box.lower[a],
+                                        box.upper[a])
+                far += drifted(Xn, i, wrap, inv_wrap, limits.X_built, limits.half_skin)
             for q in range(driven.size):
                 i = driven[q]
-                drift2 = 0.0
                 for a in range(dim):
                     x = driven_path[s, q, a]
                     d = minimum_image(x - X[i, a], wrap[a], inv_wrap[a])
                     Sn[i, a] = d
                     Xn[i, a] = x
                     work -= F[i, a] * d
-                    drift = minimum_image(x - X_built[i, a], wrap[a], inv_wrap[a])
-                    drift2 += drift * drift
-                if drift2 > half_skin * half_skin:
-                    far += 1
+                far += drifted(Xn, i, wrap, inv_wrap, limits.X_built, limits.half_skin)
             if bad > 0:
                 return s, BLOW_UP, work
             X, Xn = Xn, X
@@ -346,9 +376,11 @@ def engine_kernels(dim, elastic, viscous, links, uniform, scheme="cordis"):
 
 
 @numba.njit(cache=True, parallel=True)
-def potential_energy(X, group, ngroups, k_e, d_e, wrap, inv_wrap, nbr, nnbr, link_i, link_j,
-                     link_k, link_d0):
+def potential_energy(X, pairs, box, neighbours, link_i, link_j, link_k, link_d0):
     """Elastic energy (J): Σ_pairs ½ k (de0 − r)² for r < de0, plus Σ_links ½ k (r − d0)²."""
+    group, ngroups, k_e, d_e = pairs.group, pairs.ngroups, pairs.k, pairs.de0
+    wrap, inv_wrap = box.wrap, box.inv_wrap
+    nbr, nnbr = neighbours
     n, dim = X.shape
     energy = 0.0
     for i in numba.prange(n):

@@ -99,11 +99,12 @@ class Simulation:
         thresholds = [v for v in np.concatenate([pairs.de0, pairs.dv0]) if v > 0]
         # a move of more than half the smallest threshold in one step cannot resolve a contact
         self.max_move = 0.5 * min(thresholds) if thresholds else float(np.min(system.box.length))
-        self._pairs = (system.group, pairs.ngroups, pairs.k, pairs.de0, pairs.z, pairs.dv0,
-                       system.box.wrap, system.box.inv_wrap)
-        self._model = (self._motion, self._t2_over_m, *self._pairs, system.box.lower,
-                       system.box.upper)
-        self._links = system.links.per_mass(n)
+        self._pairs = kernels.Pairs(system.group, pairs.ngroups, pairs.k, pairs.de0, pairs.z,
+                                    pairs.dv0)
+        self._box = kernels.Periodic(system.box.wrap, system.box.inv_wrap, system.box.lower,
+                                     system.box.upper)
+        self._masses = kernels.Masses(self._motion, self._t2_over_m)
+        self._links = kernels.LinkRows(*system.links.per_mass(n))
         self._driven = np.concatenate([idx for idx, _ in system.paths.values()] or
                                       [np.zeros(0, np.int64)]).astype(np.int64)
         self._driven_start = self._X[self._driven].copy()
@@ -244,10 +245,8 @@ class Simulation:
     def _elastic_energy(self):
         self._ensure_list()
         links = self.system.links
-        return float(kernels.potential_energy(
-            self._X, self.system.group, self.system.pairs.ngroups, self.system.pairs.k,
-            self.system.pairs.de0, self.system.box.wrap, self.system.box.inv_wrap, self._nbr,
-            self._nnbr, links.i, links.j, links.k, links.d0))
+        return float(kernels.potential_energy(self._X, self._pairs, self._box, self._neighbours,
+                                              links.i, links.j, links.k, links.d0))
 
     def momentum(self, free_only=False):
         """Σ m v (kg·m/s) over the existing masses, or the free ones only, length D."""
@@ -255,6 +254,10 @@ class Simulation:
         return np.sum(self.system.mass[chosen, None] * self._S[chosen], axis=0) / self.T
 
     # ---- stepping -----------------------------------------------------------------------
+    @property
+    def _neighbours(self):
+        return kernels.NeighbourList(self._nbr, self._nnbr)
+
     def _ensure_list(self):
         """A neighbour list valid for the next step's forces: at X (verlet: at the predicted
         positions, where it evaluates them)."""
@@ -282,8 +285,8 @@ class Simulation:
             self._list_valid = False
         else:
             self._ensure_list()
-        self._forces_kernel(self._X, self._S, self._F, *self._pairs, self._nbr, self._nnbr,
-                            *self._links, 1.0 / self.T)
+        self._forces_kernel(self._X, self._S, self._F, self._pairs, self._box, self._neighbours,
+                            self._links, 1.0 / self.T)
 
     def _predicted(self):
         """Where velocity Verlet evaluates the next forces: X + S + ½ A for the free masses, the
@@ -338,10 +341,11 @@ class Simulation:
                               self.system.box)
             half_skin = 0.5 * self.skin if self.cutoff > 0 else np.inf
             done, status, work = self._run_kernel(
-                chunk, self._X, self._S, self._Xn, self._Sn, self._F, self._A, self._X_built,
-                half_skin, self._driven, path, self._falling, self._fall, self._held,
-                self.exchange, *self._model, self._nbr, self._nnbr, *self._links,
-                1.0 / self.T, self.max_move)
+                chunk, self._X, self._S, self._Xn, self._Sn, self._F, self._A, self._masses,
+                self._pairs, self._box, self._neighbours, self._links, 1.0 / self.T,
+                kernels.Limits(self.max_move, self._X_built, half_skin),
+                kernels.Driving(self._driven, path, self._falling, self._fall, self._held,
+                                self.exchange))
             if done % 2 == 1 and self.scheme != "verlet":
                 self._X, self._Xn = self._Xn, self._X
                 self._S, self._Sn = self._Sn, self._S
