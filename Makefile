@@ -5,7 +5,7 @@ PYTHON ?= python3
 VENV := .venv
 BIN := $(VENV)/bin
 
-.PHONY: run test bench docs clean
+.PHONY: run test test-all bench docs clean
 
 # constraints.txt pins every package installed, the dependencies' dependencies too
 $(VENV)/.installed: pyproject.toml constraints.txt
@@ -20,9 +20,13 @@ run: $(VENV)/.installed
 	$(BIN)/snakemake --cores 2 --report results/report.html
 	@cat results/minimal_models.md
 
-## test: the default test suite (long physics runs are marked slow and excluded)
+## test: the default test suite (long runs are marked slow and excluded)
 test: $(VENV)/.installed
 	MIFLUID_REQUIRE_LAMMPS=1 $(BIN)/python -m pytest
+
+## test-all: every test, the slow ones too (the whole small workflow with its studies)
+test-all: $(VENV)/.installed
+	MIFLUID_REQUIRE_LAMMPS=1 $(BIN)/python -m pytest -m ''
 
 ## bench: speed against LAMMPS and numpy, written to results/benchmark.csv
 bench: $(VENV)/.installed

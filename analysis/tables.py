@@ -161,10 +161,10 @@ def main(argv=None):
 
 
 def rule_arguments(snakemake):
-    """The command line of the ``tables`` job: the config Snakemake holds (with every --config given on its command line), written beside the log."""
-    import json
-    held = pathlib.Path(snakemake.log[0]).with_suffix(".config.json")
-    held.write_text(json.dumps(snakemake.config))
+    """The command line of the ``tables`` job: the config Snakemake holds (with every
+    ``--config`` of its command line), written to the rule's ``config`` log."""
+    held = pathlib.Path(snakemake.log.config)
+    held.write_text(json.dumps(snakemake.config, indent=1))
     return ["--config", held, "--results", snakemake.params.results]
 
 

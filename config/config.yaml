@@ -1,5 +1,5 @@
 # The minimal-model search of Habibi, Luciani & Vapillon (1996), sections 2-3,
-# as experiments E1-E4 (../shared/DESIGN.md section 2). Validated against
+# as experiments E1-E5 (docs/model.md, "The experiments"). Validated against
 # config/config.schema.yaml before anything runs.
 #
 #   snakemake --cores 2                         # the quick profile (default)

@@ -124,3 +124,21 @@ def test_viscosity_command(tmp_path, capsys):
     assert "viscosity" in capsys.readouterr().out
     assert json.loads((tmp_path / "nu.json").read_text())[0]["unit"] == "m2 s-1"
     assert main(["viscosity", EXAMPLE, "--group", "nothing"]) == 2
+
+
+@pytest.mark.parametrize("command", ["info", "analyze", "fields", "refine"])
+def test_a_file_that_is_not_netcdf_is_named_and_refused(command, tmp_path, capsys):
+    text = tmp_path / "notes.nc"
+    text.write_text("not a result\n")
+    extra = [] if command in ("info", "analyze") else ["-o", str(tmp_path / "out.nc")]
+    assert main([command, str(text), *extra]) == 2
+    error = capsys.readouterr().err
+    assert error.startswith("error: ") and str(text) in error and "Traceback" not in error
+
+
+def test_a_program_error_is_not_turned_into_a_user_error(monkeypatch):
+    """Only the project's own error types become messages; a bug keeps its traceback."""
+    from mifluid.io import trajectory
+    monkeypatch.setattr(trajectory, "describe", lambda path: [][1])
+    with pytest.raises(IndexError):
+        main(["info", EXAMPLE])

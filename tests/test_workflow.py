@@ -9,6 +9,7 @@ import sys
 import jsonschema
 import pandas as pd
 import pytest
+import xarray as xr
 import yaml
 
 from mifluid.scene import load_scene
@@ -60,6 +61,20 @@ def test_the_dag_builds(profile):
     assert "simulate" in done.stdout and "tables" in done.stdout
 
 
+def test_the_workflow_passes_snakemakes_lint():
+    done = subprocess.run(SNAKEMAKE + ["--lint"], cwd=ROOT, capture_output=True, text=True,
+                          timeout=300)
+    findings = [line for line in (done.stdout + done.stderr).splitlines()
+                if line.lstrip().startswith("* ")]
+    assert done.returncode == 0 and not findings, "\n".join(findings)
+
+
+def test_the_cluster_profile_plans_the_same_workflow():
+    done = subprocess.run(SNAKEMAKE + ["-n", "--workflow-profile", "workflow/profiles/slurm"],
+                          cwd=ROOT, capture_output=True, text=True, timeout=300)
+    assert done.returncode == 0, done.stderr[-2000:]
+
+
 def test_a_config_mistake_stops_the_workflow_before_anything_runs():
     done = subprocess.run(SNAKEMAKE + ["-n", "--cores", "1", "--config", "profile=fast"],
                           cwd=ROOT, capture_output=True, text=True, timeout=300)
@@ -81,16 +96,23 @@ SMALL = {
 }
 
 
-def test_one_small_case_end_to_end(tmp_path):
-    """Simulate, judge, tabulate and draw a two-variant experiment with its search; a refused
-    scene becomes a failed row instead of stopping the workflow."""
+def small_workflow(folder, targets):
+    """Run the workflow on the SMALL config in a copy of the project in ``folder``."""
     for part in ("Snakefile", "workflow", "analysis", "config"):
         source = ROOT / part
-        (shutil.copytree if source.is_dir() else shutil.copy)(source, tmp_path / part)
-    (tmp_path / "config" / "config.yaml").write_text(yaml.safe_dump(SMALL))
-    done = subprocess.run(SNAKEMAKE + ["--cores", "2"], cwd=tmp_path, capture_output=True,
-                          text=True, timeout=900)
+        (shutil.copytree if source.is_dir() else shutil.copy)(source, folder / part)
+    (folder / "config" / "config.yaml").write_text(yaml.safe_dump(SMALL))
+    done = subprocess.run(SNAKEMAKE + ["--cores", "2", *targets], cwd=folder,
+                          capture_output=True, text=True, timeout=1800)
     assert done.returncode == 0, done.stderr[-3000:]
+
+
+def test_one_small_case_end_to_end(tmp_path):
+    """Simulate, judge, tabulate and draw a two-variant experiment with its search; a refused
+    scene becomes a failed row instead of stopping the workflow. (The studies of the phyxels
+    and of speed against error, which take no part in the tables, are left to the slow test.)"""
+    small_workflow(tmp_path, ["results/minimal_models.csv", "results/figures/X/chronogram.png",
+                              "results/figures/X/vorticity.png"])
     models = pd.read_csv(tmp_path / "results" / "minimal_models.csv")
     assert list(models.columns) == ["experiment", "variant", "phenomenon", "measured", "passed",
                                     "seeds_passed", "paper_claim", "agrees"]
@@ -106,6 +128,18 @@ def test_one_small_case_end_to_end(tmp_path):
     for figure in ("chronogram", "vorticity"):
         assert (tmp_path / "results" / "figures" / "X" / f"{figure}.png").stat().st_size > 10_000
     assert (tmp_path / "results" / "benchmarks" / "X" / "both" / "seed1.tsv").exists()
+    field = xr.open_dataset(tmp_path / "results" / "fields" / "X" / "both" / "seed1.nc")
+    assert field.attrs["run_status"] == "complete" and "vorticity" in field
+
+
+@pytest.mark.slow
+def test_the_whole_small_workflow_with_its_studies(tmp_path):
+    """``rule all`` on the SMALL config: the tables, every figure, the phyxel study and the
+    speed-against-error study (the quick profile's), the report."""
+    small_workflow(tmp_path, [])
+    for path in ("minimal_models.md", "minimal_search.md", "phyxels/zone.png",
+                 "speed_error/summary.md", "speed_error/scaling.png"):
+        assert (tmp_path / "results" / path).stat().st_size > 0, path
 
 
 def test_a_phenomenon_passes_in_a_majority_of_seeds():

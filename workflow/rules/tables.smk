@@ -1,6 +1,9 @@
 # The pass/fail table against the paper's claims, and the minimal-model search table.
 
 
+localrules: tables
+
+
 rule tables:
     input:
         variants=run_files("results/criteria/{experiment}/{case}/seed{seed}.json", search=False),
@@ -15,6 +18,7 @@ rule tables:
         "results/minimal_search.md",
     log:
         "results/logs/tables.log",
+        config="results/logs/tables.config.json",      # the config the tables were made from
     params:
         results=lambda w, output: pathlib.Path(output[0]).parent,
     conda:

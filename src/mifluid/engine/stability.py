@@ -1,4 +1,4 @@
-"""Stability of the explicit CORDIS-ANIMA scheme for a scene (DESIGN.md §1).
+"""Stability of the explicit CORDIS-ANIMA scheme for a scene (docs/model.md).
 
 One oscillator X(n+1) = 2X(n) − X(n−1) − K' X(n) − Z' (X(n) − X(n−1)) with
 K' = k T²/m and Z' = z T/m is stable iff 0 < Z' < 2 and K' + 2 Z' < 4. A

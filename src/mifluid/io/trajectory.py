@@ -129,8 +129,11 @@ def read(path):
     path = pathlib.Path(path)
     if not path.exists():
         raise FileNotFoundError(f"no such file: {path}")
-    with xr.open_dataset(path) as ds:
-        return ds.load()
+    try:
+        with xr.open_dataset(path) as ds:
+            return ds.load()
+    except (OSError, ValueError) as error:
+        raise ResultError(f"{path}: not a NetCDF file that can be read ({error})") from None
 
 
 def status(ds):

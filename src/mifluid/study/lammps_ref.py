@@ -1,7 +1,7 @@
 """The same model in LAMMPS, as an independent reference (tests and benchmark).
 
 The thresholded elastic + thresholded viscous pair is exactly zero-temperature
-DPD (DESIGN.md §1): ``pair_style hybrid/overlay dpd 0 de0 SEED dpd/ext/tstat 0 0
+DPD (docs/model.md): ``pair_style hybrid/overlay dpd 0 de0 SEED dpd/ext/tstat 0 0
 dv0 SEED`` with ``pair_coeff * * dpd (k de0) 0 de0`` and ``pair_coeff * *
 dpd/ext/tstat z 0 0 0 dv0`` under ``fix nve``. ``exact_fast=True`` replaces the
 ``dpd`` part by ``harmonic/cut`` with coefficient k/2 (E = (k/2)(de0 − r)²),

@@ -3,8 +3,10 @@
 #
 #   snakemake --workflow-profile workflow/profiles/slurm --config profile=full
 #
-# Every simulation, judgement and figure becomes one SLURM job; the repository
-# (with its .venv, made by `make`) must be on a file system the nodes share.
+# Every simulation becomes one SLURM job; the judgements (rule group `analysis`) go
+# 20 to a job, and the figures and tables run on the submitting node (localrules).
+# The repository (with its .venv, made by `make`) must be on a file system the nodes
+# share, or add `software-deployment-method: conda` to use workflow/envs/mifluid.yaml.
 # Set your account and partition here or on the command line:
 #   --default-resources slurm_account=ACCOUNT slurm_partition=PARTITION
 executor: slurm
@@ -19,3 +21,5 @@ set-resources:
   simulate:
     runtime: 120
     cpus_per_task: 2         # matches the full profile's `threads`
+group-components:
+  - analysis=20              # judge jobs bundled 20 to a SLURM job
