@@ -78,7 +78,7 @@ def panels(runs, columns, width, height):
 
 def particles(ax, ds, t, name):
     """The particles of frame ``t`` coloured by group; returns the scatter artists."""
-    names = ds["group"].attrs["flag_meanings"].split()
+    names = trajectory.group_names(ds)
     x0, x1, y0, y1 = extent(ds)
     artists = []
     for g, group in enumerate(names):
@@ -140,7 +140,7 @@ def objects(runs, group):
         centre = criteria.centre_track(ds, group).T
         path_ax.plot(*centre, color=f"C{k}", label=name)
         path_ax.plot(centre[0][0], centre[1][0], "o", color=f"C{k}", ms=3)
-        index = [str(g) for g in ds["groups"].values].index(group)
+        index = trajectory.group_index(ds, group)
         force = np.hypot(ds.group_force_x.values[:, index], ds.group_force_y.values[:, index])
         force_ax.plot(ds.time.values, force, color=f"C{k}", lw=0.8, label=name)
         if with_sources and "sources" in ds.coords:

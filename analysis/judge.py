@@ -59,8 +59,7 @@ def main(argv=None):
             status = f"ANALYSIS FAILED: {error}"
     if field is None:
         field = xr.Dataset(attrs={"Conventions": "CF-1.11", "title": "no velocity field"})
-    field.attrs["run_status"] = trajectory.status(ds)
-    write_netcdf(field, args.fields)
+    write_netcdf(trajectory.mark(field, trajectory.status(ds)), args.fields)
     record = {"result": str(args.result), "status": status, "analysis": options,
               "verdicts": verdicts}
     write_text(json.dumps(record, indent=1) + "\n", args.output)

@@ -23,6 +23,7 @@ import yaml
 
 from ..engine import Simulation
 from ..errors import UsageError
+from ..io import trajectory
 from ..io.atomic import write_netcdf, write_text
 from ..scene.gestures import write_gesture
 
@@ -184,7 +185,5 @@ class Player:
                                  f"{self.group} follows {gesture.name}")
         write_text(yaml.safe_dump(replay, sort_keys=False), scene_out)
         if result is not None:
-            dataset = self.sim.to_dataset()
-            dataset.attrs["run_status"] = "complete"
-            write_netcdf(dataset, result)
+            write_netcdf(trajectory.mark(self.sim.to_dataset(), "complete"), result)
         return scene_out

@@ -13,11 +13,8 @@ A complete run writes OUT (``run_status = complete``). A physics failure is a re
 import time
 from dataclasses import dataclass
 
-import xarray as xr
-import yaml
-
+from ..io import trajectory
 from ..io.atomic import write_netcdf
-from ..io.provenance import code_version
 from .simulation import BlowUp, Simulation, UnstableScene
 
 
@@ -42,32 +39,22 @@ def run_to_file(scene, output, threads=None, check_stability=True, progress=None
         if not keep_failures:
             raise
         status = f"REFUSED: {error}"
-        return RunOutcome(status, write_netcdf(_without_frames(scene, status), output),
+        return RunOutcome(status, write_netcdf(trajectory.without_frames(scene, status), output),
                           error=error)
     started = time.perf_counter()
     try:
-        dataset = sim.run(progress=progress)
-        dataset.attrs["run_status"] = "complete"
+        dataset = trajectory.mark(sim.run(progress=progress), "complete")
         return RunOutcome("complete", write_netcdf(dataset, output), sim,
                           time.perf_counter() - started)
     except BlowUp as error:
         status = f"FAILED: {error}"
         failed = output if keep_failures else output.with_suffix(".failed.nc")
         if sim.frames:
-            partial = sim.to_dataset()
-            partial.attrs["run_status"] = status
+            partial = trajectory.mark(sim.to_dataset(), status)
         elif keep_failures:
-            partial = _without_frames(scene, status)
+            partial = trajectory.without_frames(scene, status)
         else:
             return RunOutcome(status, None, sim, time.perf_counter() - started, error)
         return RunOutcome(status, write_netcdf(partial, failed), sim,
                           time.perf_counter() - started, error)
 
-
-def _without_frames(scene, status):
-    """A result file that only says how the run ended, and of which scene."""
-    ended = status.split(":")[0].lower()
-    return xr.Dataset(attrs={
-        "Conventions": "CF-1.11", "title": f"mifluid run of scene {scene['name']} ({ended})",
-        "run_status": status, "scene": yaml.safe_dump(dict(scene), sort_keys=False),
-        "scene_name": scene["name"], "mifluid_version": code_version()})

@@ -123,6 +123,16 @@ def to_dataset(sim):
     return xr.Dataset(data, coords=coords, attrs=attrs)
 
 
+def without_frames(scene, run_status):
+    """A result that only says how a run of ``scene`` ended (a refused scene, a blow-up before
+    the first frame), so that a workflow still has its file."""
+    ended = run_status.split(":")[0].lower()
+    return xr.Dataset(attrs={
+        "Conventions": "CF-1.11", "title": f"mifluid run of scene {scene['name']} ({ended})",
+        "run_status": run_status, "scene": yaml.safe_dump(dict(scene), sort_keys=False),
+        "scene_name": scene["name"], "mifluid_version": code_version()})
+
+
 # ---- the reader -----------------------------------------------------------------------------
 def read(path):
     """A result (or field, presence) file loaded into memory, the file closed again."""
@@ -139,6 +149,12 @@ def read(path):
 def status(ds):
     """How the run ended: ``complete``, ``FAILED: …``, ``REFUSED: …`` (``unknown`` if unsaid)."""
     return ds.attrs.get("run_status", "unknown")
+
+
+def mark(ds, run_status):
+    """Record how the run ended (see :func:`status`) in ``ds``; returns it."""
+    ds.attrs["run_status"] = run_status
+    return ds
 
 
 def dimension(ds):
