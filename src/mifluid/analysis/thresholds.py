@@ -8,7 +8,7 @@
   column typically did at the first frame (the median over the columns that
   crossed it at all: 1 for two layers, 2 for a jet), over a width of at least
   the kernel support 2h (the same resolution limit as a vortex core,
-  :mod:`mifluid.vortices`).
+  :mod:`mifluid.analysis.vortices`).
 - ``ROW_CORES = 2``: a *row* has at least two cores.
 - ``GROWTH_WINDOW = 5``: a mode's growth rate is the log-linear slope over
   the longest stretch of at least five consecutive frames before its peak

@@ -152,7 +152,7 @@ def find_cores(u, v, x, y, min_radius=None, window=WINDOW, periodic=(False, Fals
 
 
 def field_cores(field, time_index):
-    """Cores of one frame of a :func:`mifluid.fields.velocity_field` Dataset (min radius 2h)."""
+    """Cores of one frame of a :func:`mifluid.analysis.fields.velocity_field` Dataset (min radius 2h)."""
     frame = field.isel(time=time_index)
     support = 2.0 * field.attrs["smoothing_length"]
     periodic = tuple(bool(p) for p in field.attrs.get("periodic", (0, 0)))

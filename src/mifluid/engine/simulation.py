@@ -197,7 +197,7 @@ class Simulation:
 
     def set_path(self, group, path):
         """Drive ``group`` (a driven group's name) along ``path`` (a path dict of
-        :mod:`mifluid.paths`) instead of its scene path; only before the first step."""
+        :mod:`mifluid.engine.motions`) instead of its scene path; only before the first step."""
         if self.step_index != 0:
             raise ValueError("a path can only be replaced before the first step")
         index = self.system.group_names.index(group)

@@ -26,7 +26,7 @@ from .provenance import code_version
 
 # ---- the writer ----------------------------------------------------------------------------
 def to_dataset(sim):
-    """The recorded frames of a :class:`~mifluid.simulation.Simulation` as a Dataset."""
+    """The recorded frames of a :class:`~mifluid.engine.simulation.Simulation` as a Dataset."""
     frames = sim.frames
     system = sim.system
     dim = system.dimension

@@ -270,7 +270,7 @@ def refine(ds, preset="smoke", resolution=240, rate=100.0, output_interval=None,
 
 
 def refine_alongside(sim, surface, duration, groups=None, every=1):
-    """Advance a :class:`~mifluid.simulation.Simulation` and a surface together for
+    """Advance a :class:`~mifluid.engine.simulation.Simulation` and a surface together for
     ``duration`` s: at each surface step the particles of ``groups`` (default: the free
     groups) are interpolated between the simulation's own steps around it. Returns the
     times (s) and deformation frames (every ``every`` surface steps), starting with the

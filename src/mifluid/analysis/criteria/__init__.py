@@ -19,10 +19,10 @@ from ...io import trajectory
 from ..fields import fluid_field, velocity_field
 from .energy import dissipation, free_kinetic_energy, momentum_balance
 from .objects import centre_track, feedback
-from .shear import _two_layers, interface_crossings, kelvin_helmholtz, longest_run
+from .shear import interface_crossings, kelvin_helmholtz, longest_run, two_layers
 from .shock import shock
 from .verdict import Verdict, write_verdicts
-from .vortex import _cores, curls, laminar
+from .vortex import curls, frame_cores, laminar
 from .wake import (
     Wake,
     lift_signal,
@@ -46,7 +46,7 @@ def layers_of(ds, layers=None):
     free = trajectory.fluid_groups(ds)
     if layers is None and len(free) == 2:
         layers = free
-    return _two_layers(ds, layers) if layers is not None else None
+    return two_layers(ds, layers) if layers is not None else None
 
 
 def judged_field(ds, layers=None):
@@ -83,7 +83,7 @@ def analyze(ds, layers=None, obstacle=None, until=None, direction=(1.0, 0.0), di
         raise AnalysisError(f"the field given is of groups {field.attrs.get('groups')!r} with "
                             f"colour {field.attrs.get('colour')!r}; the criteria need the fluid "
                             f"{' '.join(free)!r} with colour {colour or ''!r}")
-    cores = _cores(field, None)
+    cores = frame_cores(field, None)
     verdicts += [curls(ds, field, cores), laminar(ds, until, field, cores), shock(ds, direction)]
     if layers is not None:
         same = set(layers) == set(free)

@@ -10,7 +10,7 @@ from ..fields import velocity_field
 from ..signals import exponential_stretch, nanmean
 from ..thresholds import CROSSING_BAND, ROW_CORES
 from .verdict import Verdict
-from .vortex import _cores, _support
+from .vortex import frame_cores, kernel_support
 
 # Michalke (1964), tanh layer: most unstable k δω and its temporal growth rate ω_i δω / ΔU
 KH_WAVENUMBER, KH_GROWTH = 0.889, 0.190
@@ -57,15 +57,15 @@ def kelvin_helmholtz(ds, layers=None, field=None, cores=None):
     the spreading rate dδω/dt / ΔU over the second half of the run
     (self-similar layers: 0.08–0.09).
     """
-    layers = _two_layers(ds, layers)
+    layers = two_layers(ds, layers)
     if field is None or "colour" not in field:
         field, cores = velocity_field(ds, groups=list(layers), colour=layers[0]), None
-    cores = _cores(field, cores)
+    cores = frame_cores(field, cores)
     x, y = field["x"].values, field["y"].values
     dx, dy = x[1] - x[0], y[1] - y[0]
     times = field["time"].values
     colour, u, v, omega = (field[n].values for n in ("colour", "u", "v", "vorticity"))
-    support = _support(field)
+    support = kernel_support(field)
     periods = trajectory.periods(ds)
     periodic_x = periods[0] > 0
 
@@ -130,7 +130,9 @@ def _disc_mean(values, x, y, core, periods):
     return float(nanmean(values[inside])) if inside.any() else np.nan
 
 
-def _two_layers(ds, layers):
+def two_layers(ds, layers):
+    """The two layers named (checked against the result's groups), or the result's two free
+    groups when none are named."""
     if layers is None:
         free = trajectory.fluid_groups(ds)
         if len(free) != 2:

@@ -9,20 +9,23 @@ from ..vortices import field_cores, track_cores, winding_turns
 from .verdict import Verdict
 
 
-def _fluid_field(ds, field):
+def fluid_field_of(ds, field):
+    """``field``, or the velocity field of the result's fluid if None."""
     return velocity_field(ds, groups=trajectory.fluid_groups(ds)) if field is None else field
 
 
-def _cores(field, cores):
+def frame_cores(field, cores):
     """The field's vortex cores per frame (computed unless given)."""
     return [field_cores(field, t) for t in range(field.sizes["time"])] if cores is None else cores
 
 
-def _support(field):
+def kernel_support(field):
+    """The field's kernel support 2h (m): the smallest structure it resolves."""
     return 2.0 * field.attrs["smoothing_length"]
 
 
-def _periodic(field):
+def field_periodic(field):
+    """Whether the field's x and y axes are periodic."""
     return tuple(bool(p) for p in field.attrs.get("periodic", (0, 0)))
 
 
@@ -36,8 +39,8 @@ def curls(ds, field=None, cores=None):
     median number of turns. Needs frames close enough that a particle turns
     less than half a turn between two of them.
     """
-    field = _fluid_field(ds, field)
-    cores = _cores(field, cores)
+    field = fluid_field_of(ds, field)
+    cores = frame_cores(field, cores)
     fluid = trajectory.group_mask(ds, trajectory.fluid_groups(ds))
     x, y = ds["x"].values[fluid], ds["y"].values[fluid]
     periods = trajectory.periods(ds)
@@ -79,10 +82,10 @@ def curls(ds, field=None, cores=None):
 
 def laminar(ds, until=None, field=None, cores=None):
     """Laminar: no vortex core in the frames before ``until`` (s; default: all frames)."""
-    field = _fluid_field(ds, field)
+    field = fluid_field_of(ds, field)
     times = field["time"].values
     frames = np.flatnonzero(times < until) if until is not None else np.arange(len(times))
-    cores = _cores(field, cores)
+    cores = frame_cores(field, cores)
     counts = [len(cores[t]) for t in frames]
     total = int(sum(counts))
     span = f"before t = {until:g} s" if until is not None else "in the whole run"

@@ -16,7 +16,7 @@ from ..thresholds import (
     WAKE_HALF_WIDTH,
 )
 from .verdict import Verdict
-from .vortex import _cores, _periodic
+from .vortex import field_periodic, frame_cores
 
 
 @dataclass
@@ -67,7 +67,7 @@ def probe_signal(field, geometry, distance=2.0):
     """Transverse velocity (m/s) per frame at ``distance`` D behind the obstacle, on its centreline."""
     x, y = field["x"].values, field["y"].values
     probe = geometry.centre + distance * geometry.diameter * geometry.along
-    periodic = _periodic(field)
+    periodic = field_periodic(field)
     return np.array([sample(field.u.values[t], x, y, *probe[t], periodic)[0] * geometry.across[0] +
                      sample(field.v.values[t], x, y, *probe[t], periodic)[0] * geometry.across[1]
                      for t in range(field.sizes["time"])])
@@ -115,7 +115,7 @@ def von_karman(ds, obstacle, diameter=None, flow_speed=None, probe_distance=2.0,
     diameter, speed = geometry.diameter, geometry.speed
     along, across = geometry.along, geometry.across
     field = velocity_field(ds, groups=geometry.fluid) if field is None else field
-    cores = _cores(field, cores)
+    cores = frame_cores(field, cores)
     times = ds["time"].values
 
     street_frames = []
