@@ -303,7 +303,8 @@ def main(argv=None):
 def rule_arguments(snakemake):
     """The command line of a figure job: the figure's kind is the rule's name."""
     kind = {"refined_figure": "refined"}.get(snakemake.rule, snakemake.rule)
-    words = [kind, snakemake.output[0], *snakemake.input.runs]
+    runs = snakemake.input.runs
+    words = [kind, snakemake.output[0], *([runs] if isinstance(runs, str) else runs)]
     for option in ("obstacle", "object"):
         if option in snakemake.params.keys():
             words += [f"--{option}", snakemake.params[option]]

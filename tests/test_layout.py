@@ -124,3 +124,11 @@ def test_no_import_cycles():
         if v not in index:
             visit(v)
     assert not cycles
+
+
+@pytest.mark.parametrize("module", ["mifluid.analysis.criteria", "mifluid.scene", "mifluid.engine",
+                                    "mifluid"])
+def test_every_public_name_exists(module):
+    import importlib
+    package = importlib.import_module(module)
+    assert [name for name in package.__all__ if not hasattr(package, name)] == []

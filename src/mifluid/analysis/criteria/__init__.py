@@ -25,6 +25,7 @@ from .verdict import Verdict, write_verdicts
 from .vortex import curls, frame_cores, laminar
 from .wake import (
     Wake,
+    formation_time,
     lift_signal,
     probe_signal,
     two_way_force,

@@ -1,0 +1,85 @@
+"""The workflow's figure script on real results: every kind draws, and the rules' command lines
+are built right (run by hand here, as Snakemake's script: directive would)."""
+
+import importlib.util
+import json
+import pathlib
+import types
+
+import pytest
+
+from mifluid.apps.cli import main as mifluid
+from mifluid.engine.runs import run_to_file
+from mifluid.scene import load_scene
+
+ROOT = pathlib.Path(__file__).resolve().parents[1]
+
+
+def script(name):
+    spec = importlib.util.spec_from_file_location(name, ROOT / "analysis" / f"{name}.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+@pytest.fixture(scope="module")
+def obstacle_run(tmp_path_factory):
+    """A short run of the moved obstacle (its wake forms after the run), judged."""
+    folder = tmp_path_factory.mktemp("obstacle") / "slow"
+    result, fields = folder / "seed1.nc", folder / "fields.nc"
+    run_to_file(load_scene(ROOT / "config/scenes/e5_moved_obstacle.yaml", ["duration=0.6 s"]),
+                result, progress=False)
+    assert script("judge").main([str(result), str(folder / "criteria.json"), "--fields",
+                                 str(fields), "--analysis", json.dumps({"obstacle": "obstacle"})]) == 0
+    return folder, result, fields
+
+
+@pytest.mark.parametrize("kind", ["chronogram", "vorticity", "spectra", "objects", "animation"])
+def test_every_figure_of_a_run_is_drawn(kind, obstacle_run, tmp_path):
+    folder, result, fields = obstacle_run
+    out = tmp_path / f"{kind}.{'gif' if kind == 'animation' else 'png'}"
+    extra = {"vorticity": ["--fields", str(fields)],
+             "spectra": ["--obstacle", "obstacle", "--fields", str(fields)],
+             "objects": ["--object", "obstacle"]}.get(kind, [])
+    assert script("figures").main([kind, str(out), str(result), *extra]) == 0
+    assert out.stat().st_size > 5_000
+
+
+def test_the_drag_figure_reads_the_criteria(obstacle_run, tmp_path):
+    folder, _, _ = obstacle_run
+    out = tmp_path / "drag.png"
+    assert script("figures").main(["drag", str(out), str(folder / "criteria.json")]) == 0
+    assert out.stat().st_size > 5_000
+
+
+def test_the_refined_figure_and_its_movie(obstacle_run, tmp_path):
+    _, result, _ = obstacle_run
+    presence = tmp_path / "presence.nc"
+    assert mifluid(["refine", str(result), "-o", str(presence), "--resolution", "40",
+                    "--rate", "200 Hz"]) == 0
+    strip, movie = tmp_path / "refined.png", tmp_path / "refined.gif"
+    figures = script("figures")
+    rule = types.SimpleNamespace(rule="refined_figure")
+    rule.output = _Named([str(strip), str(movie)], movie=str(movie))
+    rule.input = _Named([str(presence)], runs=str(presence))
+    rule.params = _Named([])
+    words = figures.rule_arguments(rule)
+    assert words == ["refined", str(strip), str(presence), "--movie", str(movie)]
+    assert figures.main(words) == 0
+    assert strip.stat().st_size > 5_000 and movie.stat().st_size > 5_000
+
+
+class _Named(list):
+    """A stand-in for Snakemake's named lists: positions and names."""
+
+    def __init__(self, items, **named):
+        super().__init__(items)
+        self._named = named
+        for key, value in named.items():
+            setattr(self, key, value)
+
+    def keys(self):
+        return self._named.keys()
+
+    def __getitem__(self, key):
+        return self._named[key] if isinstance(key, str) else super().__getitem__(key)
