@@ -208,6 +208,61 @@ def test_strouhal_number_of_a_karman_street():
     assert details["lift_strouhal"] == pytest.approx(expected, rel=0.02)
 
 
+def test_a_street_passes_every_check_of_one_shed_by_the_body():
+    verdict = criteria.von_karman(wake_dataset(street_velocity, 0.3), "cylinder",
+                                   diameter=D, flow_speed=U)
+    details = verdict.details
+    assert all(details[f"check_{name}"] for name in
+               ("rows", "convection", "steady", "frequency", "mirrored", "strouhal"))
+    assert details["core_convection_U"] == pytest.approx(CONVECTION / U, rel=0.05)
+    assert details["flow_steadiness"] < 0.02
+    for side in ("left", "right"):
+        assert details[f"probe_{side}_frequency_hz"] == pytest.approx(SHEDDING, rel=0.02)
+
+
+def standing_eddies(x, y, t):
+    """A uniform flow past the cylinder with a steady pair of attached eddies behind it (a
+    low-Reynolds-number wake, no shedding)."""
+    shape = np.broadcast(x, t).shape
+    u, v = np.full(shape, U), np.zeros(shape)
+    for side, sign in ((1, -1), (-1, 1)):
+        du, dv = lamb_oseen(x, y, CYLINDER[0] + 0.9 * D, CYLINDER[1] + side * 0.35 * D,
+                            sign * 0.3, 0.05)
+        u, v = u + du, v + dv
+    return u, v
+
+
+def reversed_street(x, y, t):
+    u, v = street_velocity(x, y, t)
+    return 2 * U - u, -v                     # every vortex turned the other way
+
+
+def decaying_street(x, y, t, seed=0):
+    """The street in a flow that slows to half its speed over the record, with probe noise."""
+    factor = 1.0 - 0.5 * np.asarray(t) / 10.0
+    u, v = street_velocity(x, y, t)
+    noise = np.random.default_rng(seed).normal(0.0, 0.02 * U, np.broadcast(x, t).shape)
+    return factor * u, factor * v + noise
+
+
+def poiseuille(x, y, t):
+    shape = np.broadcast(x, t).shape
+    return U * (1 - ((y - BOX[1] / 2) / (BOX[1] / 2)) ** 2) * np.ones(shape), np.zeros(shape)
+
+
+@pytest.mark.parametrize("flow", [standing_eddies, reversed_street, decaying_street, poiseuille])
+@pytest.mark.parametrize("seed", [0, 1])
+def test_flows_that_are_not_a_shed_street_give_no_street(flow, seed):
+    verdict = criteria.von_karman(wake_dataset(flow, 0.0, seed=seed), "cylinder", diameter=D)
+    assert not verdict.passed
+    if flow is reversed_street:
+        assert verdict.details["reversed_street_frames"] > 0 and "reversed" in verdict.reason
+    if flow is decaying_street:
+        assert not verdict.details["check_steady"] and "not steady" in verdict.reason
+    if flow in (standing_eddies, poiseuille):
+        assert verdict.details["street_frames"] == 0
+
+
 def test_uniform_flow_past_an_obstacle_has_no_street():
     uniform = lambda x, y, t: (np.full(np.broadcast(x, t).shape, U), np.zeros(np.broadcast(x, t).shape))
     verdict = criteria.von_karman(wake_dataset(uniform, 0.0, frames=41), "cylinder")

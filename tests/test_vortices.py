@@ -93,6 +93,54 @@ def test_controls_give_no_core(name):
     assert sum(len(c) for c in found) == 0
 
 
+SHEAR_DU, SHEAR_THICKNESS = 0.2, 0.1       # m/s, m: a tanh layer with δω = 0.1 m at y = 1/2
+
+
+def shear_flow(kind, noise, seed):
+    """Velocity fields without any vortex: a tanh mixing layer with a 2 % seed (periodic in x),
+    a Poiseuille and a Couette channel between walls at y = 0.1 and 0.9 m; ``noise``: the
+    velocity noise per particle, as a fraction of the velocity difference."""
+    rng = np.random.default_rng(seed + 100)
+    scale = SHEAR_DU
+
+    def velocity(x, y, t):
+        if kind == "tanh layer":
+            u = 0.5 * SHEAR_DU * np.tanh(2 * (y - 0.5) / SHEAR_THICKNESS)
+            v = 0.02 * SHEAR_DU * np.sin(2 * np.pi * x) * np.exp(-((y - 0.5) / SHEAR_THICKNESS) ** 2)
+        elif kind == "Poiseuille channel":
+            u, v = SHEAR_DU * (1 - ((y - 0.5) / 0.4) ** 2), np.zeros_like(x)
+        else:                                            # Couette: the walls move at ±ΔU/2
+            u, v = SHEAR_DU * (y - 0.5) / 0.8, np.zeros_like(x)
+        return (u + noise * scale * rng.standard_normal(x.shape),
+                v + noise * scale * rng.standard_normal(x.shape))
+
+    lower = (0.0, 0.0) if kind == "tanh layer" else (0.0, 0.1)
+    upper = (1.0, 1.0) if kind == "tanh layer" else (1.0, 0.9)
+    return synthetic.scattered(velocity, 4000, 8, np.arange(8) * 0.1, lower=lower, upper=upper,
+                               periodic=(True, False), seed=seed)
+
+
+@pytest.mark.parametrize("kind", ["tanh layer", "Poiseuille channel", "Couette channel"])
+@pytest.mark.parametrize("noise", [0.0, 0.005])
+@pytest.mark.parametrize("seed", [0, 1, 2])
+def test_shear_without_a_vortex_gives_no_core(kind, noise, seed):
+    """Plain shear has |Γ2| ≈ 0.626 on the window, just under 2/π: sampling noise makes Γ2
+    regions of it, which the rotation-dominance test must reject (8 frames each)."""
+    field = velocity_field(shear_flow(kind, noise, seed))
+    assert sum(len(field_cores(field, t)) for t in range(field.sizes["time"])) == 0
+
+
+def test_rotation_dominance_separates_a_vortex_from_shear():
+    """A Lamb-Oseen core's rotation dominates its strain far above the threshold; plain shear
+    stays at 1 (exact on a grid)."""
+    from mifluid.analysis.vortices import ROTATION_DOMINANCE, rotation_and_strain
+    core = find_cores(*lamb_oseen(*np.meshgrid(*grid(200))), *grid(200))[0]
+    assert core.rotation_dominance > 4 * ROTATION_DOMINANCE
+    x, y = np.meshgrid(*grid(50))
+    rotation, strain = rotation_and_strain(np.tanh(5 * (y - 0.5)), np.zeros_like(x), 0.02, 0.02)
+    assert np.allclose(rotation, strain)
+
+
 def test_fields_of_an_engine_result_in_a_periodic_box():
     from mifluid import Simulation
     example = pathlib.Path(__file__).resolve().parents[1] / "config" / "scenes" / "example.yaml"
@@ -156,3 +204,15 @@ def test_a_core_across_a_periodic_edge_is_one_core():
     ds = synthetic.scattered(wrapped, 4000, 1, [0.0], periodic=(True, False))
     (core,) = field_cores(velocity_field(ds), 0)
     assert abs(core.x - centre[0] - np.rint(core.x - centre[0])) < 0.05 * RC
+
+
+def test_the_smoothing_length_comes_from_the_area_the_particles_occupy():
+    """Empty parts of the box (beyond walls, holes) do not widen the kernel; a uniform fill
+    gives exactly 1.3 sqrt(box area / N)."""
+    from mifluid.analysis.fields import SMOOTHING_PER_SPACING, default_smoothing
+    rng = np.random.default_rng(3)
+    full = rng.random((4000, 2))
+    assert default_smoothing(full, (0, 0), (1, 1)) == SMOOTHING_PER_SPACING * np.sqrt(1 / 4000)
+    half = full * [1.0, 0.5]                          # the same count in the lower half
+    assert default_smoothing(half, (0, 0), (1, 1)) == pytest.approx(
+        SMOOTHING_PER_SPACING * np.sqrt(0.5 / 4000), rel=0.05)

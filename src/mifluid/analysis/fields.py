@@ -6,7 +6,8 @@ Velocity at a grid node x is the Shepard-normalised kernel average
 
 with the 2D Wendland C2 kernel W(q) ∝ (1 − q/2)⁴ (1 + 2q), q = r/h ≤ 2 (support
 2h). The default smoothing length h is 1.3 × the mean particle spacing
-sqrt(area / N); the default grid spacing is h/2. Nodes with no particle within
+sqrt(A / N), A the area the particles occupy (:func:`occupied_area`); the default grid
+spacing is h/2. Nodes with no particle within
 2h are NaN; particles that do not exist (NaN) are ignored; periodic axes of
 the box wrap. Vorticity ω = ∂v/∂x − ∂u/∂y by second-order central differences
 (s⁻¹).
@@ -21,6 +22,7 @@ from ..errors import ResultError
 from ..io import trajectory
 
 SMOOTHING_PER_SPACING = 1.3
+OCCUPANCY_CELL = 3.0
 
 
 def wendland(q):
@@ -29,11 +31,28 @@ def wendland(q):
     return (1.0 - 0.5 * q) ** 4 * (1.0 + 2.0 * q)
 
 
+def occupied_area(positions, lower, upper):
+    """The area (m²) the particles occupy: the box's area times the share of its cells of
+    about ``OCCUPANCY_CELL`` mean spacings that hold a particle (a uniform fill occupies
+    the whole box: a cell of 3 × 3 spacings is empty with probability e⁻⁹)."""
+    lower, upper = np.asarray(lower, float), np.asarray(upper, float)
+    finite = positions[np.all(np.isfinite(positions), axis=1)]
+    box_area = float(np.prod(upper - lower))
+    if len(finite) == 0:
+        return box_area
+    side = OCCUPANCY_CELL * np.sqrt(box_area / len(finite))
+    counts = np.maximum(1, np.floor((upper - lower) / side)).astype(int)
+    cells = np.floor((finite - lower) / (upper - lower) * counts).astype(int)
+    cells = np.clip(cells, 0, counts - 1)
+    occupied = len(np.unique(cells[:, 1] * counts[0] + cells[:, 0]))
+    return box_area * occupied / int(np.prod(counts))
+
+
 def default_smoothing(positions, lower, upper):
-    """1.3 × the mean spacing sqrt(area / N) of the existing particles (m)."""
+    """1.3 × the mean spacing sqrt(occupied area / N) of the existing particles (m): empty
+    parts of the box (walls' far side, holes, a vacuum) do not widen the kernel."""
     count = np.count_nonzero(np.all(np.isfinite(positions), axis=1))
-    area = float(np.prod(np.asarray(upper) - np.asarray(lower)))
-    return SMOOTHING_PER_SPACING * np.sqrt(area / max(count, 1))
+    return SMOOTHING_PER_SPACING * np.sqrt(occupied_area(positions, lower, upper) / max(count, 1))
 
 
 def interpolate(positions, values, node_tree, h):

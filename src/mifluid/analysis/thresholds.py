@@ -10,6 +10,11 @@
   the kernel support 2h (the same resolution limit as a vortex core,
   :mod:`mifluid.analysis.vortices`).
 - ``ROW_CORES = 2``: a *row* has at least two cores.
+- ``KH_BOX_FRACTION = 0.5``: a roll-up is a row of eddies, so its dominant
+  wavelength along the layer is at most half the box (two or more waves fit);
+  a dominant mode of the box's own length is the head of a slug or the box's
+  shape, not Kelvin-Helmholtz eddies. The wavelength is also reported against
+  the most unstable one of the tanh layer, 2π δω / 0.889 ≈ 7.07 δω.
 - ``GROWTH_WINDOW = 5``: a mode's growth rate is the log-linear slope over
   the longest stretch of at least five consecutive frames before its peak
   that one exponential fits within the noise (χ² below its 95 % quantile):
@@ -19,11 +24,26 @@
 - ``PEAK_SIGNIFICANCE = 10``: a spectral peak is a frequency if its power is
   10 times the mean power of the rest of the spectrum (for Gaussian noise a
   bin exceeds that with probability e^−10 ≈ 5·10^−5).
-- ``MIN_CYCLES = 3``: fewer than three periods in the record is not a
-  frequency.
-- ``WAKE_HALF_WIDTH = 2``: the wake is the region behind the obstacle within
-  two diameters of its centreline (a Kármán street's rows lie near ±0.3 of
-  the vortex spacing, about ±0.6 D).
+- ``MIN_CYCLES = 5``: fewer than five periods in the record is not a
+  frequency: with three, red noise in an unsteady record passed the
+  significance test (E4 small_slow, St 1.16, its frequency wandering by a
+  factor two between 5 s windows).
+- ``WAKE_HALF_WIDTH = 1``: a Kármán street's rows lie within about one
+  diameter of the wake axis (±0.3 of the vortex spacing, about ±0.6 D behind
+  a cylinder); cores farther out are the walls' or the far field's (in E3 the
+  walls' boundary-layer vorticity sat 1.2 D from the axis).
+- ``CONVECTION_RANGE = (0.5, 0.95)``: shed vortices travel downstream at a
+  fraction of U (about 0.8-0.9 U behind a cylinder; Williamson 1996); cores
+  that stand still or outrun the flow are not a street.
+- ``FLOW_STEADINESS = 0.1``: a shedding frequency is St U / D only in a
+  steady flow: the bulk speed may vary by at most ±10 % over the analysis
+  window (an undriven channel flow that slows down fails).
+- ``PROBE_OFFSET = 0.5``: two probes half a diameter to either side of the
+  axis must find the frequency of the axis probe (within three combined
+  standard errors or one periodogram bin): a street passes all three.
+- ``STROUHAL_RANGE = (0.1, 0.35)``: bluff bodies shed at St 0.12-0.21 from
+  onset to Re 10⁵ (Roshko 1954; Williamson 1988), confinement raises it; a
+  value outside 0.1-0.35 is not a street's and is flagged as a failure.
 - ``WAKE_FORMATION = 5``: shedding frequencies are measured once the fluid
   has travelled five diameters past the obstacle (t ≥ 5 D / U): before, the
   wake is still forming and its start-up transient dominates the spectrum.
@@ -42,10 +62,15 @@
 
 CROSSING_BAND = (0.25, 0.75)
 ROW_CORES = 2
+KH_BOX_FRACTION = 0.5
 GROWTH_WINDOW = 5
 PEAK_SIGNIFICANCE = 10.0
-MIN_CYCLES = 3
-WAKE_HALF_WIDTH = 2.0
+MIN_CYCLES = 5
+WAKE_HALF_WIDTH = 1.0
+CONVECTION_RANGE = (0.5, 0.95)
+FLOW_STEADINESS = 0.1
+PROBE_OFFSET = 0.5
+STROUHAL_RANGE = (0.1, 0.35)
 WAKE_FORMATION = 5.0
 FRONT_SIGMAS = 5.0
 DISSIPATION_FRACTION = 0.05

@@ -19,6 +19,16 @@ Thresholds, stated once:
   default is ``MIN_RADIUS_NODES`` = 3 grid spacings.
 - ``WINDOW = 2``: half-width in nodes of the Γ window (5 × 5 nodes), the
   smallest that gives Γ2 its averaging without merging neighbouring cores.
+- ``ROTATION_DOMINANCE = 2``: a core is a vortex, not shear: over its region
+  the mean squared rotation rate ⟨|Ω|²⟩ must be at least twice the mean
+  squared strain rate ⟨|S|²⟩ (the kinematic vorticity number, squared and
+  area-averaged). Plain shear has exactly 1 everywhere, and pure shear gives
+  |Γ2| ≈ 0.626 on the 5 × 5 window, 1.7 % under 2/π, so sampling noise alone
+  makes Γ2 regions of it: on tanh layers from 4,000 scattered particles, with
+  and without 0.5 % velocity noise, such regions measure 0.95-1.15. A
+  Lamb-Oseen core measures 4.6-5.7 from 4,000 scattered particles (10 seeds)
+  and 8.7 on an exact grid. The threshold sits between, with margin on both
+  sides (tests/test_vortices.py).
 """
 
 from dataclasses import dataclass
@@ -33,6 +43,7 @@ CORE_THRESHOLD = 2.0 / np.pi
 SUPPORTS_PER_CORE = 1.0
 MIN_RADIUS_NODES = 3
 WINDOW = 2
+ROTATION_DOMINANCE = 2.0
 
 
 def gamma_functions(u, v, dx, dy, window=WINDOW, periodic=(False, False)):
@@ -104,11 +115,18 @@ def _centroid(weight, axis, coordinate, periodic):
     return coordinate[0] + spacing * float(np.mod(mean, 2 * np.pi) * weight.shape[axis] / (2 * np.pi))
 
 
-def q_criterion(u, v, dx, dy):
-    """Q = ½ (|Ω|² − |S|²) on a (y, x) grid (s⁻²); Q > 0 where rotation dominates strain."""
+def rotation_and_strain(u, v, dx, dy):
+    """|Ω|² = ½ (∂v/∂x − ∂u/∂y)² and |S|² = (∂u/∂x)² + (∂v/∂y)² + ½ (∂u/∂y + ∂v/∂x)² on a
+    (y, x) grid (s⁻²): the squared rotation and strain rates of the velocity gradient."""
     ux, uy = np.gradient(u, dx, axis=-1), np.gradient(u, dy, axis=-2)
     vx, vy = np.gradient(v, dx, axis=-1), np.gradient(v, dy, axis=-2)
-    return -0.5 * (ux * ux + vy * vy) - uy * vx
+    return 0.5 * (vx - uy) ** 2, ux * ux + vy * vy + 0.5 * (uy + vx) ** 2
+
+
+def q_criterion(u, v, dx, dy):
+    """Q = ½ (|Ω|² − |S|²) on a (y, x) grid (s⁻²); Q > 0 where rotation dominates strain."""
+    rotation, strain = rotation_and_strain(u, v, dx, dy)
+    return 0.5 * (rotation - strain)
 
 
 @dataclass
@@ -120,6 +138,7 @@ class Core:
     radius: float
     circulation: float
     peak_gamma1: float
+    rotation_dominance: float = np.inf
 
 
 def find_cores(u, v, x, y, min_radius=None, window=WINDOW, periodic=(False, False)):
@@ -129,11 +148,14 @@ def find_cores(u, v, x, y, min_radius=None, window=WINDOW, periodic=(False, Fals
     of the region's area (for a Lamb-Oseen vortex, the radius of maximum
     tangential velocity, 1.12 r_c); circulation: line integral of the
     velocity around a circle of twice that radius (bilinear interpolation).
-    ``periodic`` (x, y): axes on which the grid wraps (a core may straddle the edge).
+    A region whose rotation does not dominate its strain (``ROTATION_DOMINANCE``) is
+    shear, not a core. ``periodic`` (x, y): axes on which the grid wraps (a core may
+    straddle the edge).
     """
     dx, dy = x[1] - x[0], y[1] - y[0]
     min_radius = MIN_RADIUS_NODES * max(dx, dy) if min_radius is None else min_radius
     g1, g2 = gamma_functions(u, v, dx, dy, window, periodic)
+    rotation, strain = rotation_and_strain(u, v, dx, dy)
     cores = []
     for sign in (1, -1):
         labels, count = periodic_labels(np.nan_to_num(sign * g2) > CORE_THRESHOLD, periodic)
@@ -142,12 +164,16 @@ def find_cores(u, v, x, y, min_radius=None, window=WINDOW, periodic=(False, Fals
             radius = float(np.sqrt(region.sum() * dx * dy / np.pi))
             if radius < min_radius:
                 continue
+            with np.errstate(invalid="ignore", divide="ignore"):
+                dominance = float(np.nanmean(rotation[region]) / np.nanmean(strain[region]))
+            if not dominance >= ROTATION_DOMINANCE:
+                continue
             weight = np.where(region, np.abs(g2), 0.0)
             cx = _centroid(weight, 1, x, periodic[0])
             cy = _centroid(weight, 0, y, periodic[1])
             cores.append(Core(cx, cy, sign, radius,
                               circulation(u, v, x, y, cx, cy, 2 * radius, periodic=periodic),
-                              float(np.nanmax(np.abs(g1[region])))))
+                              float(np.nanmax(np.abs(g1[region]))), dominance))
     return cores
 
 

@@ -25,6 +25,7 @@ from .verdict import Verdict, write_verdicts
 from .vortex import curls, frame_cores, laminar
 from .wake import (
     Wake,
+    bulk_speed,
     formation_time,
     lift_signal,
     probe_signal,
@@ -34,7 +35,7 @@ from .wake import (
     wake_formed,
 )
 
-__all__ = ["analyze", "centre_track", "curls", "dissipation", "feedback", "formation_time",
+__all__ = ["analyze", "bulk_speed", "centre_track", "curls", "dissipation", "feedback", "formation_time",
            "free_kinetic_energy", "interface_crossings", "judged_field", "kelvin_helmholtz",
            "laminar", "layers_of", "lift_signal", "longest_run", "momentum_balance",
            "probe_signal", "shock", "two_way_force", "Verdict", "von_karman", "wake", "Wake",

@@ -8,7 +8,7 @@ from ...geometry import nearest_image
 from ...io import trajectory
 from ..fields import velocity_field
 from ..signals import exponential_stretch, nanmean
-from ..thresholds import CROSSING_BAND, ROW_CORES
+from ..thresholds import CROSSING_BAND, KH_BOX_FRACTION, ROW_CORES
 from .verdict import Verdict
 from .vortex import frame_cores, kernel_support
 
@@ -108,7 +108,12 @@ def kelvin_helmholtz(ds, layers=None, field=None, cores=None):
         "growth_rate_theory_s-1": KH_GROWTH * delta_u / d0 if d0 > 0 else np.nan,
         "growth_fit_start_s": mode["fit_start_s"], "growth_fit_end_s": mode["fit_end_s"],
         "spreading_rate": spreading, "spreading_rate_reference": "0.08-0.09"}
-    passed = bool(overturned.any() and rows.any())
+    box_length = len(x) * dx
+    eddies = mode["index"] >= 1 and wavelength <= KH_BOX_FRACTION * box_length
+    details.update(box_length_m=box_length,
+                   wavelength_over_theory=wavelength / details["wavelength_theory_m"]
+                   if d0 > 0 else np.nan)
+    passed = bool(overturned.any() and rows.any() and eddies)
     parts = [f"interface overturns over {widths.max():.3g} m (support {support:.3g} m)"
              if overturned.any() else
              f"interface never overturns (widest multi-valued stretch {widths.max():.3g} m, "
@@ -116,8 +121,16 @@ def kelvin_helmholtz(ds, layers=None, field=None, cores=None):
              f"a row of {row_counts.max()} same-sign cores on the interface" if rows.any() else
              f"at most {row_counts.max()} same-sign core(s) on the interface (a row needs "
              f"{ROW_CORES})"]
+    if not eddies:
+        parts.append(f"no row of eddies: the dominant wavelength {wavelength:.3g} m is more than "
+                     f"{KH_BOX_FRACTION:g} of the box ({box_length:.3g} m)" if mode["index"] else
+                     "no dominant mode along the interface")
+    else:
+        parts.append(f"dominant wavelength {wavelength:.3g} m, "
+                     f"{details['wavelength_over_theory']:.2g} × the most unstable "
+                     f"2π δω / 0.889 = {details['wavelength_theory_m']:.3g} m")
     if np.isfinite(mode["growth"]):
-        parts.append(f"dominant wavelength {wavelength:.3g} m grows at {mode['growth']:.3g}/s "
+        parts.append(f"it grows at {mode['growth']:.3g}/s "
                      f"(tanh theory {details['growth_rate_theory_s-1']:.3g}/s)")
     return Verdict("kelvin_helmholtz", passed, float(widths.max()), "m", "; ".join(parts), details)
 

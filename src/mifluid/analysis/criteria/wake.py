@@ -3,18 +3,24 @@
 from dataclasses import dataclass
 
 import numpy as np
+from scipy import stats
 
 from ...errors import AnalysisError, ResultError
 from ...io import trajectory
 from ..fields import sample, velocity_field
 from ..signals import dominant_frequency, nanmean
 from ..thresholds import (
+    CONVECTION_RANGE,
+    FLOW_STEADINESS,
     MIN_CYCLES,
     PEAK_SIGNIFICANCE,
+    PROBE_OFFSET,
     ROW_CORES,
+    STROUHAL_RANGE,
     WAKE_FORMATION,
     WAKE_HALF_WIDTH,
 )
+from ..vortices import track_cores
 from .verdict import Verdict
 from .vortex import field_periodic, frame_cores
 
@@ -22,13 +28,15 @@ from .vortex import field_periodic, frame_cores
 @dataclass
 class Wake:
     """Where an obstacle's wake is: centre (time, 2) m, flow direction ``along`` and its
-    normal ``across`` (unit vectors), free-stream speed U (m/s), diameter D (m)."""
+    normal ``across`` (unit vectors), free-stream speed U (m/s), diameter D (m), the fluid's
+    groups and the obstacle's velocity per frame."""
     centre: np.ndarray
     along: np.ndarray
     across: np.ndarray
     speed: float
     diameter: float
     fluid: list
+    body_velocity: np.ndarray = None      # (time, 2) m/s
 
 
 def wake(ds, obstacle, diameter=None, flow_speed=None):
@@ -60,17 +68,26 @@ def wake(ds, obstacle, diameter=None, flow_speed=None):
         ahead = ((fx - centre[:, 0]) * along[0] + (fy - centre[:, 1]) * along[1]) < -diameter
         speed = float(nanmean((rx * along[0] + ry * along[1])[ahead])) if ahead.any() \
             else float(np.hypot(*relative))
-    return Wake(centre, along, across, speed, float(diameter), fluid)
+    return Wake(centre, along, across, speed, float(diameter), fluid, body_velocity)
 
 
-def probe_signal(field, geometry, distance=2.0):
-    """Transverse velocity (m/s) per frame at ``distance`` D behind the obstacle, on its centreline."""
+def probe_signal(field, geometry, distance=2.0, offset=0.0):
+    """Transverse velocity (m/s) per frame at ``distance`` D behind the obstacle and ``offset``
+    D across its centreline (positive: to the left of the flow)."""
     x, y = field["x"].values, field["y"].values
-    probe = geometry.centre + distance * geometry.diameter * geometry.along
+    probe = (geometry.centre + distance * geometry.diameter * geometry.along
+             + offset * geometry.diameter * geometry.across)
     periodic = field_periodic(field)
     return np.array([sample(field.u.values[t], x, y, *probe[t], periodic)[0] * geometry.across[0] +
                      sample(field.v.values[t], x, y, *probe[t], periodic)[0] * geometry.across[1]
                      for t in range(field.sizes["time"])])
+
+
+def bulk_speed(ds, geometry):
+    """The fluid's mean velocity along the flow relative to the obstacle, per frame (m/s)."""
+    liquid = trajectory.group_mask(ds, geometry.fluid)
+    mean = np.stack([nanmean(ds[f"v{a}"].values[liquid], axis=0) for a in "xy"], axis=1)
+    return (mean - geometry.body_velocity) @ geometry.along
 
 
 def formation_time(times, geometry):
@@ -99,17 +116,29 @@ def von_karman(ds, obstacle, diameter=None, flow_speed=None, probe_distance=2.0,
     the run; speed U: the mean relative speed along e of the fluid more than D
     ahead of the obstacle, or of all the fluid if the box is periodic along
     the flow (ahead is then the wake of the previous pass); ``flow_speed``
-    overrides it. D (``diameter``, m):
-    by default the obstacle's extent across the flow plus twice the largest
-    threshold between it and the fluid (the band fluid particles are kept
-    out of). Passes when some frame has at least two cores on each side of
-    the wake centreline (behind the obstacle, within two diameters of the
-    line), one sign per side and opposite signs, and a transverse-velocity
-    probe ``probe_distance`` D behind the obstacle on the centreline has a
-    dominant frequency f (measured after t = 5 D / U, once the wake has
-    formed). St = f D / U with the standard error of f; the
-    lift (the obstacle's total force across the flow, ``group_force_*``)
-    gives a second frequency. ``cores``: the field's cores per frame, if known.
+    overrides it. D (``diameter``, m): by default the obstacle's extent across
+    the flow plus twice the largest threshold between it and the fluid (the
+    band fluid particles are kept out of).
+
+    A street is what a bluff body sheds, so every one of these must hold
+    (thresholds and reasons in :mod:`mifluid.analysis.thresholds`):
+
+    - rows: some frame has at least two cores on each side of the wake axis,
+      behind the obstacle and within ``WAKE_HALF_WIDTH`` D of the axis, one
+      sign per side, in the sense of rotation a body sheds (clockwise on the
+      left of the flow: "classical"; the reverse arrangement is reported);
+    - the cores travel downstream at ``CONVECTION_RANGE`` of U (the median
+      speed of the wake's core tracks of at least three frames);
+    - after the wake has formed (t ≥ 5 D / U) the bulk flow is steady to
+      ``FLOW_STEADINESS`` and a transverse-velocity probe ``probe_distance`` D
+      behind the obstacle on the axis has a dominant frequency f over at least
+      ``MIN_CYCLES`` cycles, which two probes mirrored ``PROBE_OFFSET`` D to
+      either side of the axis confirm (within their errors or a periodogram bin);
+    - St = f D / U lies in ``STROUHAL_RANGE``.
+
+    The lift (the obstacle's total force across the flow) gives a frequency
+    reported beside the probe's, with its significance, but not required.
+    ``cores``: the field's cores per frame, if known.
     """
     geometry = wake(ds, obstacle, diameter, flow_speed)
     diameter, speed = geometry.diameter, geometry.speed
@@ -118,39 +147,79 @@ def von_karman(ds, obstacle, diameter=None, flow_speed=None, probe_distance=2.0,
     cores = frame_cores(field, cores)
     times = ds["time"].values
 
-    street_frames = []
-    arrangement = None
+    in_wake, street_frames, reversed_frames = [], [], []
     for t in range(len(times)):
-        upper, lower = [], []
+        upper, lower, here = [], [], []
         for core in cores[t]:
             offset = np.array([core.x, core.y]) - geometry.centre[t]
             s, q = offset @ along, offset @ across
             if s > 0.5 * diameter and abs(q) < WAKE_HALF_WIDTH * diameter:
                 (upper if q > 0 else lower).append(core.sign)
+                here.append(core)
+        in_wake.append(here)
         if (len(upper) >= ROW_CORES and len(lower) >= ROW_CORES and len(set(upper)) == 1
                 and len(set(lower)) == 1 and upper[0] != lower[0]):
-            street_frames.append(t)
-            arrangement = "classical (clockwise row on the left of the flow)" if upper[0] < 0 \
-                else "reversed (counter-clockwise row on the left of the flow)"
+            (street_frames if upper[0] < 0 else reversed_frames).append(t)
+    convection = _convection(in_wake, times, geometry, trajectory.periods(ds))
     formed = wake_formed(times, geometry)
-    shedding = dominant_frequency(times[formed],
-                                  probe_signal(field, geometry, probe_distance)[formed])
+    bulk = bulk_speed(ds, geometry)[formed]
+    steadiness = float(np.ptp(bulk) / (2 * abs(np.mean(bulk)))) if len(bulk) else np.nan
+
+    def probe(offset):
+        return dominant_frequency(
+            times[formed], probe_signal(field, geometry, probe_distance, offset)[formed])
+
+    shedding = probe(0.0)
+    mirrored = [probe(PROBE_OFFSET), probe(-PROBE_OFFSET)]
     details = {"diameter_m": diameter, "flow_speed_m_s": speed, "flow_direction": along,
-               "street_frames": len(street_frames), "arrangement": arrangement,
+               "street_frames": len(street_frames), "reversed_street_frames": len(reversed_frames),
+               "arrangement": "classical (clockwise row on the left of the flow)" if street_frames
+               else "reversed (counter-clockwise row on the left of the flow)"
+               if reversed_frames else None,
+               "core_convection_U": convection, "flow_steadiness": steadiness,
                "probe_distance_D": probe_distance,
                "spectrum_from_s": float(times[formed][0]) if formed.any() else None}
     _frequency_details(details, "probe", shedding, diameter, speed)
+    for name, found in zip(("probe_left", "probe_right"), mirrored):
+        _frequency_details(details, name, found, diameter, speed)
     if "group_force_x" in ds:
         lift = lift_signal(ds, obstacle, geometry)
         _frequency_details(details, "lift", dominant_frequency(times[formed], lift[formed]),
                            diameter, speed)
+
     found = shedding is not None and shedding.valid
-    passed = bool(street_frames) and found
-    parts = [f"two rows of opposite-sign cores in {len(street_frames)} frames, {arrangement}"
-             if street_frames else "no frame with two rows of opposite-sign cores behind the obstacle"]
+    confirmed = found and all(m is not None and m.valid and _agree(m, shedding, times[formed])
+                              for m in mirrored)
+    strouhal = details.get("probe_strouhal", np.nan)
+    checks = {
+        "rows": bool(street_frames),
+        "convection": bool(CONVECTION_RANGE[0] <= convection <= CONVECTION_RANGE[1]),
+        "steady": bool(steadiness <= FLOW_STEADINESS),
+        "frequency": bool(found), "mirrored": bool(confirmed),
+        "strouhal": bool(STROUHAL_RANGE[0] <= strouhal <= STROUHAL_RANGE[1])}
+    details.update({f"check_{name}": value for name, value in checks.items()})
+    passed = all(checks.values())
+    parts = []
+    if street_frames:
+        parts.append(f"two rows of opposite-sign cores in {len(street_frames)} frames, classical")
+    elif reversed_frames:
+        parts.append(f"two rows in {len(reversed_frames)} frames, but reversed (counter-clockwise "
+                     "on the left of the flow): not what a body sheds")
+    else:
+        parts.append("no frame with two rows of opposite-sign cores within "
+                     f"{WAKE_HALF_WIDTH:g} D of the wake axis")
+    if np.isfinite(convection):
+        parts.append(f"cores travel at {convection:.2g} U" + ("" if checks["convection"] else
+                     f" (a street's: {CONVECTION_RANGE[0]:g}-{CONVECTION_RANGE[1]:g} U)"))
+    if not checks["steady"]:
+        parts.append(f"the flow is not steady after the wake formed: its speed varies by "
+                     f"±{100 * steadiness:.0f} % (at most ±{100 * FLOW_STEADINESS:g} %)")
     if found:
         parts.append(f"shedding at {shedding.frequency:.3g} ± {shedding.stderr:.2g} Hz, "
-                     f"St = {details['probe_strouhal']:.3g} ± {details['probe_strouhal_stderr']:.2g}")
+                     f"St = {strouhal:.3g} ± {details['probe_strouhal_stderr']:.2g}"
+                     + ("" if checks["strouhal"] else
+                        f", outside {STROUHAL_RANGE[0]:g}-{STROUHAL_RANGE[1]:g}: flagged")
+                     + ("" if confirmed else "; the mirrored probes do not confirm it"))
     elif shedding is None:
         parts.append("too few probe samples after the wake formed (t >= 5 D/U): no frequency")
     elif shedding.significance == 0:
@@ -159,8 +228,32 @@ def von_karman(ds, obstacle, diameter=None, flow_speed=None, probe_distance=2.0,
         parts.append(f"no shedding frequency at the probe (peak {shedding.significance:.1f}× the "
                      f"background, {shedding.cycles:.1f} cycles; needs {PEAK_SIGNIFICANCE:g}× "
                      f"and {MIN_CYCLES})")
-    strouhal = details.get("probe_strouhal", np.nan) if found else np.nan
-    return Verdict("von_karman", passed, strouhal, "1", "; ".join(parts), details)
+    if "lift_frequency_hz" in details:
+        parts.append(f"lift at {details['lift_frequency_hz']:.3g} Hz (peak "
+                     f"{details['lift_peak_significance']:.1f}× the background)")
+    return Verdict("von_karman", passed, strouhal if found else np.nan, "1", "; ".join(parts),
+                   details)
+
+
+def _convection(cores_per_frame, times, geometry, periods):
+    """Median speed along the flow, relative to the obstacle and in units of U, of the tracks
+    of wake cores that last at least three frames (NaN if none): a core moves at most about
+    U between frames, which bounds the jump of a track."""
+    step = float(np.median(np.diff(times))) if len(times) > 1 else 0.0
+    speeds = []
+    for track in track_cores(cores_per_frame, max_jump=geometry.speed * step, periods=periods):
+        if len(track) < 3:
+            continue
+        frames = np.array([frame for frame, _ in track])
+        s = [(np.array([c.x, c.y]) - geometry.centre[f]) @ geometry.along for f, c in track]
+        speeds.append(stats.linregress(times[frames], s).slope / geometry.speed)
+    return float(np.median(speeds)) if speeds else np.nan
+
+
+def _agree(a, b, times):
+    """Two frequencies agree within three combined standard errors or one periodogram bin."""
+    return abs(a.frequency - b.frequency) <= max(3 * np.hypot(a.stderr, b.stderr),
+                                                 1.0 / float(np.ptp(times)))
 
 
 def two_way_force(ds, obstacle, diameter=None, blocks=5):
