@@ -133,6 +133,18 @@ def test_growth_rate_and_wavelength_of_a_growing_mode(seed):
     assert not verdict.passed            # a flat interface does not overturn
 
 
+def test_the_layer_is_set_in_its_regime_when_the_fluid_is_measured():
+    ds = layer_dataset(growing_mode(), flat_interface, frames=11, seed=0, noise=0.002)
+    details = criteria.kelvin_helmholtz(ds, viscosity=2e-3, sound_speed=0.2).details
+    assert details["reynolds_delta"] == pytest.approx(
+        details["delta_u_m_s"] * details["vorticity_thickness_m"] / 2e-3)
+    assert details["convective_mach"] == pytest.approx(details["delta_u_m_s"] / 0.4)
+    assert details["wavelength_over_theory"] == pytest.approx(
+        details["wavelength_m"] / (2 * np.pi * details["vorticity_thickness_m"] / 0.889))
+    unmeasured = criteria.kelvin_helmholtz(ds).details
+    assert unmeasured["reynolds_delta"] is None and unmeasured["convective_mach"] is None
+
+
 def test_roll_up_needs_both_an_overturned_interface_and_a_row_of_cores():
     rolled = criteria.kelvin_helmholtz(layer_dataset(stuart(0.5), folded_interface, frames=3))
     assert rolled.passed and rolled.details["interface_cores_max"] == 2

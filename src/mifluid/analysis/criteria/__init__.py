@@ -59,14 +59,16 @@ def judged_field(ds, layers=None):
 
 
 def analyze(ds, layers=None, obstacle=None, until=None, direction=(1.0, 0.0), diameter=None,
-            field=None):
+            field=None, viscosity=None, sound_speed=None):
     """Every criterion that applies to a result: a list of :class:`Verdict`.
 
     Always dissipation, and the momentum balance when the scene has sources; in 2D also
     curls, laminar (before ``until``) and shock (along ``direction``); Kelvin-Helmholtz when
     ``layers`` are named or the result has exactly two free groups; Von Kármán and the two-way
     force when an ``obstacle`` group is named. ``field``: the result's :func:`judged_field`,
-    if already computed (it is checked to be of the same groups and colour).
+    if already computed (it is checked to be of the same groups and colour). ``viscosity``
+    (m²/s) and ``sound_speed`` (m/s) of the fluid, where measured, give the Reynolds and Mach
+    numbers reported beside the theories.
     """
     verdicts = [dissipation(ds)]
     if "sources" in ds.coords:
@@ -90,7 +92,7 @@ def analyze(ds, layers=None, obstacle=None, until=None, direction=(1.0, 0.0), di
     if layers is not None:
         same = set(layers) == set(free)
         verdicts.append(kelvin_helmholtz(ds, layers, field if same else None,
-                                         cores if same else None))
+                                         cores if same else None, viscosity, sound_speed))
     if obstacle is not None:
         same = obstacle not in free
         verdicts.append(von_karman(ds, obstacle, diameter=diameter, field=field if same else None,

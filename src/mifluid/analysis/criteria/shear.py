@@ -42,7 +42,7 @@ def longest_run(mask, periodic):
     return min(best, len(mask))
 
 
-def kelvin_helmholtz(ds, layers=None, field=None, cores=None):
+def kelvin_helmholtz(ds, layers=None, field=None, cores=None, viscosity=None, sound_speed=None):
     """Kelvin-Helmholtz roll-up between two layers stacked in y, flowing along x.
 
     Passes when the interface overturns (a column crosses it more often than
@@ -55,7 +55,10 @@ def kelvin_helmholtz(ds, layers=None, field=None, cores=None):
     the dominant mode of the transverse velocity along the interface, its
     wavelength (theory 2π δω / 0.889) and growth rate (theory 0.190 ΔU / δω);
     the spreading rate dδω/dt / ΔU over the second half of the run
-    (self-similar layers: 0.08–0.09).
+    (self-similar layers: 0.08–0.09). With the fluid's ``viscosity`` ν (m²/s) and
+    ``sound_speed`` c (m/s), measured in its own state, the layer's Reynolds number
+    Re_δ = ΔU δω / ν and convective Mach number M_c = ΔU / (2 c) are reported: the
+    inviscid theory holds for Re_δ ≫ 1 and M_c ≪ 1.
     """
     layers = two_layers(ds, layers)
     if field is None or "colour" not in field:
@@ -107,7 +110,9 @@ def kelvin_helmholtz(ds, layers=None, field=None, cores=None):
         "growth_rate_s-1": mode["growth"], "growth_rate_stderr_s-1": mode["stderr"],
         "growth_rate_theory_s-1": KH_GROWTH * delta_u / d0 if d0 > 0 else np.nan,
         "growth_fit_start_s": mode["fit_start_s"], "growth_fit_end_s": mode["fit_end_s"],
-        "spreading_rate": spreading, "spreading_rate_reference": "0.08-0.09"}
+        "spreading_rate": spreading, "spreading_rate_reference": "0.08-0.09",
+        "reynolds_delta": delta_u * d0 / viscosity if viscosity else None,
+        "convective_mach": delta_u / (2 * sound_speed) if sound_speed else None}
     box_length = len(x) * dx
     eddies = mode["index"] >= 1 and wavelength <= KH_BOX_FRACTION * box_length
     details.update(box_length_m=box_length,
