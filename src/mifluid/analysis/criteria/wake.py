@@ -211,7 +211,7 @@ def von_karman(ds, obstacle, diameter=None, flow_speed=None, probe_distance=2.0,
     if np.isfinite(convection):
         parts.append(f"cores travel at {convection:.2g} U" + ("" if checks["convection"] else
                      f" (a street's: {CONVECTION_RANGE[0]:g}-{CONVECTION_RANGE[1]:g} U)"))
-    if not checks["steady"]:
+    if not checks["steady"] and np.isfinite(steadiness):
         parts.append(f"the flow is not steady after the wake formed: its speed varies by "
                      f"±{100 * steadiness:.0f} % (at most ±{100 * FLOW_STEADINESS:g} %)")
     if found:
