@@ -131,14 +131,15 @@ def q_criterion(u, v, dx, dy):
 
 @dataclass
 class Core:
-    """One vortex core: centre (m), sign (+1 counter-clockwise), radius (m), circulation (m²/s)."""
+    """One vortex core: centre (m), sign (+1 counter-clockwise), radius (m), circulation (m²/s),
+    peak |Γ1| and its rotation dominance ⟨|Ω|²⟩ / ⟨|S|²⟩ (see ``ROTATION_DOMINANCE``)."""
     x: float
     y: float
     sign: int
     radius: float
     circulation: float
     peak_gamma1: float
-    rotation_dominance: float = np.inf
+    rotation_dominance: float
 
 
 def find_cores(u, v, x, y, min_radius=None, window=WINDOW, periodic=(False, False)):

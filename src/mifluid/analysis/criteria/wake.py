@@ -36,7 +36,7 @@ class Wake:
     speed: float
     diameter: float
     fluid: list
-    body_velocity: np.ndarray = None      # (time, 2) m/s
+    body_velocity: np.ndarray      # (time, 2) m/s
 
 
 def wake(ds, obstacle, diameter=None, flow_speed=None):
