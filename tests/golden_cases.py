@@ -31,6 +31,8 @@ CASES = {
     "paddle_links": ("grid_and_paddle.yaml", ["duration=0.3 s"], {}),
     "thurible_gravity": ("e5_thurible.yaml", ["duration=0.4 s"], {}),
     "obstacle_moved": ("e5_moved_obstacle.yaml", ["duration=1.5 s"], {"obstacle": "obstacle"}),
+    "driven_cylinder": ("e3_driven.yaml", ["duration=0.3 s", "output_interval=0.05 s"],
+                        {"obstacle": "obstacle"}),
 }
 
 

@@ -6,7 +6,7 @@ from synthetic import trajectory_dataset
 
 from mifluid import Simulation
 from mifluid.analysis.viscosity import shear_wave_viscosity, viscosity_estimate
-from mifluid.study.viscosity import measure_viscosity
+from mifluid.study.waves import measure_viscosity
 
 K = 2 * np.pi          # unit box
 
@@ -78,7 +78,7 @@ def test_measured_viscosity_of_a_viscous_gas_is_linear_in_the_amplitude():
 
 def test_the_shear_wave_keeps_the_scene_s_integrator_and_step(scenes):
     from mifluid.scene import load_scene
-    from mifluid.study.viscosity import shear_wave_scene
+    from mifluid.study.waves import fluid_sample
     scene = load_scene(scenes / "example.yaml", ["integrator=verlet", "time_step=1/2000 s"])
-    wave = shear_wave_scene(scene, "upper")
+    wave = fluid_sample(scene, "upper")
     assert wave["integrator"] == "verlet" and wave["time_step"] == 1 / 2000

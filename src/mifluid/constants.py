@@ -10,6 +10,6 @@ MOTIONS = ("free", "fixed", "driven")          # stored flag meanings, by code
 MOTION_CODES = {name: code for code, name in enumerate(MOTIONS)}
 
 # Where the free masses' momentum comes from (the ``exchange`` coordinate, in this order).
-EXCHANGES = ("held", "gravity", "sources", "outflow")
+EXCHANGES = ("held", "gravity", "sources", "outflow", "forcing")
 
 AXES = "xyz"

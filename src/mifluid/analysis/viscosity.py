@@ -1,4 +1,4 @@
-"""Effective viscosity of a particle fluid, measured by the decay of a shear wave.
+"""Effective viscosity and sound speed of a particle fluid, measured by waves.
 
 The fluid of one group of a scene (its mass, density, placement and
 interactions) fills a periodic square box; a transverse velocity
@@ -6,7 +6,8 @@ vx = A sin(k y), k = 2π / L, is imposed and its amplitude a(t) (the projection
 of vx on the initial mode) followed. A viscous fluid decays as
 a(t) = A exp(−ν k² t); a fluid with shear rigidity (a lattice held by
 buffers) oscillates, a(t) = A e^(−γt) (cos ωt − (γ/ω) sin ωt) with
-γ = ν k² / 2, and has a shear-wave speed c = √(ω² + γ²) / k.
+γ = ν k² / 2, and has a shear-wave speed c = √(ω² + γ²) / k. A longitudinal wave vx = A sin(k x)
+oscillates the same way at the sound speed (:func:`sound_wave_speed`).
 
 Beside it, the 2D estimate for the thresholded viscous part alone with
 uncorrelated positions (pair density ρ²) and affine relative velocities,
@@ -30,25 +31,51 @@ def viscosity_estimate(z, dv0, density, mass):
     return z * density * np.pi * dv0 ** 4 / (32.0 * mass)
 
 
-def shear_wave_viscosity(ds, groups=None):
-    """Viscosity from the decay of the mode sin(k y + φ), k = 2π / box height, of vx.
+def mode_amplitude(ds, chosen, velocity, along):
+    """a(t) = 2 ⟨v sin(k x + φ)⟩ over the ``chosen`` particles: the amplitude of the mode
+    sin(k x + φ) of the velocity component ``velocity`` ("vx", "vy") along the coordinate
+    ``along`` ("x", "y"), k = 2π / box length on that axis, φ the phase at the first frame.
+    Returns (k in 1/m, a(t) in m/s)."""
+    axis = "xyz".index(along)
+    k = 2 * np.pi / float(trajectory.box(ds).length[axis])
+    x, v = ds[along].values[chosen], ds[velocity].values[chosen]
+    sine = 2 * np.nanmean(v * np.sin(k * x), axis=0)
+    cosine = 2 * np.nanmean(v * np.cos(k * x), axis=0)
+    phase = np.arctan2(cosine[0], sine[0])
+    return k, sine * np.cos(phase) + cosine * np.sin(phase)
 
-    a(t) = 2 ⟨vx sin(k y + φ)⟩ over the particles, φ the phase at the first
-    frame. If a(t) keeps its sign: ν = −d ln a/dt / k² (log-linear fit);
-    otherwise the damped-oscillation fit of the module docstring gives ν = 2γ/k²
-    and the shear-wave speed. Passes when the wave decayed by at least a factor
-    e over the record (so the value is measured, not extrapolated).
+
+def damped_oscillation(times, amplitude):
+    """Fit a(t) = a0 e^(−γt) (cos ωt − (γ/ω) sin ωt) (a velocity mode started from rest
+    positions); returns γ (1/s), ω (rad/s) and the standard error of γ. The fit starts from
+    the first zero crossing (ω t = π/2) or, if a periodogram peak is above that frequency
+    (a noisy record crosses zero early), from the peak."""
+    def model(t, a, g, w):
+        return a * np.exp(-g * t) * (np.cos(w * t) - g / w * np.sin(w * t))
+    crossing = times[np.argmax(amplitude <= 0)]
+    omega = np.pi / (2 * max(crossing, 1e-9))
+    spectrum = np.abs(np.fft.rfft(amplitude - amplitude.mean(), 8 * len(amplitude)))
+    frequencies = 2 * np.pi * np.fft.rfftfreq(8 * len(amplitude), times[1] - times[0])
+    peak = frequencies[np.argmax(spectrum[1:]) + 1]
+    omega = peak if peak < omega else omega
+    popt, pcov = optimize.curve_fit(model, times, amplitude,
+                                    p0=[amplitude[0], 0.1 * omega, omega], maxfev=20000)
+    return popt[1], abs(popt[2]), np.sqrt(pcov[1, 1])
+
+
+def shear_wave_viscosity(ds, groups=None):
+    """Viscosity from the decay of the mode sin(k y + φ), k = 2π / box height, of vx
+    (:func:`mode_amplitude`).
+
+    If a(t) keeps its sign: ν = −d ln a/dt / k² (log-linear fit); otherwise the
+    damped-oscillation fit of the module docstring gives ν = 2γ/k² and the
+    shear-wave speed. Passes when the wave decayed by at least a factor e over
+    the record (so the value is measured, not extrapolated).
     """
     groups = trajectory.fluid_groups(ds) if groups is None else groups
     chosen = trajectory.group_mask(ds, groups)
-    height = float(trajectory.box(ds).length[1])
-    k = 2 * np.pi / height
+    k, amplitude = mode_amplitude(ds, chosen, "vx", "y")
     times = ds["time"].values - float(ds["time"].values[0])
-    y, vx = ds["y"].values[chosen], ds["vx"].values[chosen]
-    sine = 2 * np.nanmean(vx * np.sin(k * y), axis=0)
-    cosine = 2 * np.nanmean(vx * np.cos(k * y), axis=0)
-    phase = np.arctan2(cosine[0], sine[0])
-    amplitude = sine * np.cos(phase) + cosine * np.sin(phase)
     a0 = amplitude[0]
     details = {"wavenumber_m-1": k, "initial_amplitude_m_s": a0,
                "estimate_nu_m2_s": _estimate(ds, chosen)}
@@ -58,13 +85,8 @@ def shear_wave_viscosity(ds, groups=None):
         decayed = amplitude[-1] <= a0 / np.e
         details.update(model="viscous decay", r_squared=fit.rvalue ** 2)
     else:
-        def model(t, a, g, w):
-            return a * np.exp(-g * t) * (np.cos(w * t) - g / w * np.sin(w * t))
-        crossing = times[np.argmax(amplitude <= 0)]
-        popt, pcov = optimize.curve_fit(model, times, amplitude,
-                                        p0=[a0, 0.1 / max(crossing, 1e-9), np.pi / (2 * crossing)])
-        _, gamma, omega = popt
-        nu, stderr = 2 * gamma / k ** 2, 2 * np.sqrt(pcov[1, 1]) / k ** 2
+        gamma, omega, gamma_error = damped_oscillation(times, amplitude)
+        nu, stderr = 2 * gamma / k ** 2, 2 * gamma_error / k ** 2
         decayed = gamma * times[-1] >= 1.0
         details.update(model="damped shear oscillation (elastic)",
                        shear_wave_speed_m_s=float(np.hypot(omega, gamma) / k))
@@ -78,6 +100,33 @@ def shear_wave_viscosity(ds, groups=None):
         reason = (f"the shear wave decays by less than a factor e in {times[-1]:.3g} s: ν ≲ "
                   f"{1 / (k * k * times[-1]):.3g} m²/s, fitted {nu:.3g} m²/s{versus}")
     return Verdict("viscosity", bool(decayed and nu > 0), nu, "m2 s-1", reason, details)
+
+
+def sound_wave_speed(ds, groups=None):
+    """Sound speed from a longitudinal wave: the mode sin(k x + φ) of vx, k = 2π / box width,
+    started from the rest positions, oscillates as a damped sound wave (the fit of
+    :func:`damped_oscillation`), c = √(ω² + γ²) / k. A mode that decays without changing
+    sign carries no sound (a fluid without pressure): no speed, and the verdict fails.
+    Passes when the record holds at least one period."""
+    groups = trajectory.fluid_groups(ds) if groups is None else groups
+    chosen = trajectory.group_mask(ds, groups)
+    k, amplitude = mode_amplitude(ds, chosen, "vx", "x")
+    times = ds["time"].values - float(ds["time"].values[0])
+    details = {"wavenumber_m-1": k, "initial_amplitude_m_s": amplitude[0],
+               "duration_s": float(times[-1]), "method": "damped longitudinal wave, "
+               "c = sqrt(omega^2 + gamma^2) / k"}
+    if np.all(amplitude > 0):
+        return Verdict("sound_speed", False, float("nan"), "m s-1",
+                       f"the longitudinal wave decays in {times[-1]:.3g} s without oscillating: "
+                       "no sound (no pressure)", details)
+    gamma, omega, _ = damped_oscillation(times, amplitude)
+    speed = float(np.hypot(omega, gamma) / k)
+    periods = omega * times[-1] / (2 * np.pi)
+    details.update({"decay_rate_s-1": gamma, "angular_frequency_s-1": omega, "periods": periods})
+    enough = periods >= 1.0
+    reason = (f"c = {speed:.3g} m/s from {periods:.2g} periods of a wave of length "
+              f"{2 * np.pi / k:.3g} m" + ("" if enough else ": less than one period recorded"))
+    return Verdict("sound_speed", bool(enough), speed, "m s-1", reason, details)
 
 
 def _estimate(ds, chosen):

@@ -6,6 +6,7 @@ one-paragraph message and exit status 2; a blow-up during a run with status 1.
 """
 
 import argparse
+import json
 import pathlib
 import sys
 import time
@@ -135,6 +136,26 @@ def _parser():
                            help="wave amplitude A (default 0.05 m/s)")
     viscosity.add_argument("-o", "--output", type=pathlib.Path, default=None, metavar="PREFIX",
                            help="write PREFIX.csv, PREFIX.json and the run as PREFIX.nc")
+
+    characterize = sub.add_parser(
+        "characterize", help="measure a scene's flow regime: viscosity, sound speed, Re, Mach",
+        description="Measure the fluid of GROUP of SCENE in a periodic box of it (same mass, "
+        "placement, velocity noise and interactions): the viscosity nu from a shear wave of "
+        "amplitude A = U / (k L) (its largest shear rate is the flow's U / L), the sound speed "
+        "c from a longitudinal wave (at most 0.05 m/s); then, for the phenomenon's key length L "
+        "(an obstacle's diameter, a layer's vorticity thickness, a jet's width) and speed U: "
+        "Re = U L / nu, Ma = U / c, particles across L and the run's length in flow times "
+        "(duration U / L). Prints them and writes PREFIX.json.")
+    scene_args(characterize)
+    characterize.add_argument("--group", required=True, help="the fluid's group")
+    characterize.add_argument("--length", type=_quantity("length"), required=True,
+                              help="the key length L, e.g. '0.4 m'")
+    characterize.add_argument("--speed", type=_quantity("velocity"), required=True,
+                              help="the key speed U, e.g. '0.2 m/s'")
+    characterize.add_argument("--particles", type=int, default=1500,
+                              help="about this many masses in the wave boxes (default 1500)")
+    characterize.add_argument("-o", "--output", type=pathlib.Path, default=None, metavar="PREFIX",
+                              help="write the regime to PREFIX.json")
 
     bench = sub.add_parser("bench", help="measure steps/s against LAMMPS and numpy all-pairs",
                            description="Benchmark 2D periodic systems at the paper's parameters "
@@ -351,7 +372,7 @@ def _viscosity(args):
     from ..analysis.criteria import write_verdicts
     from ..io.atomic import write_netcdf
     from ..scene import load_scene
-    from ..study.viscosity import measure_viscosity
+    from ..study.waves import measure_viscosity
     scene = load_scene(args.scene, args.overrides)
     if args.group not in scene["groups"]:
         raise UsageError(f"{args.scene}: no group {args.group!r}; the scene has "
@@ -363,6 +384,30 @@ def _viscosity(args):
         write_netcdf(run, f"{args.output}.nc")
         print("written: " + ", ".join(str(p) for p in write_verdicts([verdict], args.output))
               + f", {args.output}.nc")
+    return 0
+
+
+def _characterize(args):
+    from ..io.atomic import write_text
+    from ..scene import load_scene
+    from ..study.regime import characterize
+    scene = load_scene(args.scene, args.overrides)
+    if args.group not in scene["groups"]:
+        raise UsageError(f"{args.scene}: no group {args.group!r}; the scene has "
+                         f"{', '.join(scene['groups'])}")
+    if args.particles < 16:
+        raise UsageError(f"--particles must be at least 16, got {args.particles}")
+    regime = characterize(scene, args.group, args.length, args.speed, args.particles,
+                          progress=None)
+    print(f"{args.scene}, group {args.group}, L = {args.length:g} m, U = {args.speed:g} m/s:")
+    print(f"  viscosity    {regime['nu_m2_s']:.3g} m²/s   {regime['nu_reason']}")
+    print(f"  sound speed  {regime['sound_speed_m_s']:.3g} m/s    {regime['sound_reason']}")
+    print(f"  Re = {regime['reynolds']:.3g}   Ma = {regime['mach']:.3g}   "
+          f"{regime['resolution']:.3g} particles across L   {regime['flow_times']:.3g} flow times")
+    if args.output is not None:
+        path = args.output.with_name(args.output.name + ".json")
+        write_text(json.dumps(regime, indent=1, default=float) + "\n", path)
+        print(f"written: {path}")
     return 0
 
 
@@ -380,7 +425,7 @@ def _bench(args):
 def main(argv=None):
     args = _parser().parse_args(argv)
     command = {"run": _run, "check": _check, "info": _info, "fields": _fields, "analyze": _analyze,
-               "viscosity": _viscosity, "bench": _bench, "play": _play, "refine": _refine,
+               "viscosity": _viscosity, "characterize": _characterize, "bench": _bench, "play": _play, "refine": _refine,
                "render": _render}[args.command]
     try:
         return command(args)

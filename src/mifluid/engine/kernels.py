@@ -45,11 +45,17 @@ Masses.__doc__ = "Per mass: its motion code and T² / m (s² / kg)."
 Limits = namedtuple("Limits", "max_move X_built half_skin")
 Limits.__doc__ = ("The run's watch: the largest move in one step (m), the positions where the "
                   "neighbour list was built (N, D) m and half its skin (m).")
-Driving = namedtuple("Driving", "driven path falling fall held exchange")
+Driving = namedtuple("Driving", "driven path falling fall held exchange forcing")
 Driving.__doc__ = ("What moves the masses besides their forces: the ``driven`` masses and their "
                    "``path`` (steps, n_driven, D) m; the ``falling`` ones and their T² g (m); the "
                    "``held`` (fixed and driven) ones; ``exchange`` (rows, D) N s, the momentum "
-                   "given to the free masses (row 0 by held masses, row 1 by gravity).")
+                   "given to the free masses (row 0 by held masses, row 1 by gravity, row "
+                   "FORCING_ROW by the forcing); the ``forcing`` (:class:`Forcing`).")
+Forcing = namedtuple("Forcing", "members start axis shift")
+Forcing.__doc__ = ("Held mean velocities: forcing f holds the masses ``members[start[f]:start[f + "
+                   "1]]`` at a mean displacement per step ``shift[f]`` = U T (m) along ``axis[f]``.")
+# The exchange row of the momentum the forcing gives (constants.EXCHANGES).
+FORCING_ROW = 4
 
 minimum_image = numba.njit(cache=True, inline="always")(geometry.minimum_image)
 into_box = numba.njit(cache=True, inline="always")(geometry.into_box)
@@ -197,6 +203,39 @@ def engine_kernels(dim, elastic, viscous, links, uniform, scheme="cordis"):
             drift2 += d * d
         return drift2 > half_skin * half_skin
 
+    @numba.njit(cache=True, inline="always")
+    def hold(X, S, motion, t2_over_m, forcing, exchange, box, limits, inv_T):
+        """Hold each forced group's mass-weighted mean velocity along its axis: every free
+        member's S gets the same Δ = U T − Σ m S / Σ m (a uniform body force m Δ / T² for the
+        step, like a pressure gradient adjusted every step). The momentum given, Σ m Δ / T,
+        goes to ``exchange[FORCING_ROW]``. Returns the work done (J), Σ m Δ (S + Δ / 2) / T²,
+        and how many members :func:`drifted`."""
+        members, start, axis, shift = forcing
+        work = 0.0
+        far = 0
+        for f in range(axis.size):
+            a = axis[f]
+            weight = 0.0                 # Σ m / T² (kg/s²)
+            momentum = 0.0               # Σ m S / T²
+            for q in range(start[f], start[f + 1]):
+                i = members[q]
+                if motion[i] == FREE:
+                    weight += 1.0 / t2_over_m[i]
+                    momentum += S[i, a] / t2_over_m[i]
+            if weight == 0.0:
+                continue
+            delta = shift[f] - momentum / weight
+            for q in range(start[f], start[f + 1]):
+                i = members[q]
+                if motion[i] != FREE:
+                    continue
+                work += delta * (S[i, a] + 0.5 * delta) / t2_over_m[i]
+                S[i, a] += delta
+                X[i, a] = into_box(X[i, a] + delta, box.wrap[a], box.lower[a], box.upper[a])
+                far += drifted(X, i, box.wrap, box.inv_wrap, limits.X_built, limits.half_skin)
+            exchange[FORCING_ROW, a] += delta * weight / inv_T
+        return work, far
+
     # the arrays one by one, as gather (see there); only run_steps calls it
     @numba.njit(cache=True, parallel=True, fastmath=REASSOCIATE)
     def step(X, S, Xn, Sn, F, A, motion, t2_over_m, group, ngroups, k_e, d_e, z_v, d_v, wrap,
@@ -292,8 +331,9 @@ def engine_kernels(dim, elastic, viscous, links, uniform, scheme="cordis"):
 
         Stops early when a mass has :func:`drifted` (``LIST_STALE``; ``half_skin = inf``
         never stops; verlet: its predicted position, where the list must be built) or on a
-        blow-up. Returns (steps done, status, work done by the driven masses on the rest
-        in J). The state after an odd number of steps is in ``Xn, Sn`` (verlet:
+        blow-up. After each step the ``driving.forcing`` groups are held at their mean
+        velocities (:func:`hold`). Returns (steps done, status, work done by the driven masses
+        and the forcing on the rest in J). The state after an odd number of steps is in ``Xn, Sn`` (verlet:
         always in ``X, S``).
         """
         motion, t2_over_m = masses
@@ -302,7 +342,7 @@ def engine_kernels(dim, elastic, viscous, links, uniform, scheme="cordis"):
         nbr, nnbr = neighbours
         link_start, link_other, link_k, link_z, link_d0 = links_of
         max_move, X_built, half_skin = limits
-        driven, driven_path, falling, fall, held, exchange = driving
+        driven, driven_path, falling, fall, held, exchange, forcing = driving
         work = 0.0
         far = 0
         for s in range(nsteps):
@@ -339,6 +379,10 @@ def engine_kernels(dim, elastic, viscous, links, uniform, scheme="cordis"):
                             work -= 0.5 * F[q, a] * S[q, a]
                 if bad > 0:
                     return s, BLOW_UP, work
+                held_work, held_far = hold(X, S, motion, t2_over_m, forcing, exchange, box,
+                                           limits, inv_T)
+                work += held_work
+                far += held_far
                 continue                     # the new state is in (X, S): no swap
             bad, far = step(X, S, Xn, Sn, F, A, motion, t2_over_m, group, ngroups, k_e, d_e,
                             z_v, d_v, wrap, inv_wrap, lower, upper, nbr, nnbr, link_start,
@@ -368,6 +412,10 @@ def engine_kernels(dim, elastic, viscous, links, uniform, scheme="cordis"):
                 far += drifted(Xn, i, wrap, inv_wrap, limits.X_built, limits.half_skin)
             if bad > 0:
                 return s, BLOW_UP, work
+            held_work, held_far = hold(Xn, Sn, motion, t2_over_m, forcing, exchange, box, limits,
+                                       inv_T)
+            work += held_work
+            far += held_far
             X, Xn = Xn, X
             S, Sn = Sn, S
         return nsteps, LIST_STALE if far > 0 else OK, work

@@ -8,7 +8,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..constants import MOTION_CODES
+from ..constants import AXES, MOTION_CODES
 from ..geometry import Box, minimum_image, wrap_positions
 from ..scene import PROXIMITY_TYPES
 from .neighbours import pairs_within
@@ -86,6 +86,7 @@ class System:
     paths: dict = field(default_factory=dict)   # group index -> (mass indices, path dict)
     gravity: np.ndarray = None                  # (N, D) m/s², body-force acceleration per mass
     active: np.ndarray = None                   # (N,) bool: False for a source's reserve
+    forcing: list = field(default_factory=list)  # (mass indices, axis, held velocity m/s)
 
     @property
     def n(self):
@@ -177,6 +178,8 @@ def build_system(scene):
                           sizes, axis=0).reshape(-1, dim),
         active=np.repeat([p[3]["place"]["type"] != "reserve" for p in parts], sizes))
     system.links = make_links(scene, system)
+    system.forcing = [(np.flatnonzero(group == names.index(f["group"])), AXES.index(f["axis"]),
+                       f["velocity"]) for f in scene["forcing"].values()]
     return system
 
 

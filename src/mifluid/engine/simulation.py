@@ -113,6 +113,7 @@ class Simulation:
         self._fall = np.ascontiguousarray(system.gravity[self._falling] * self.T * self.T)
         self._fall_start = self._X[self._falling].copy()
         self._held = np.flatnonzero(system.motion != FREE).astype(np.int64)
+        self._forcing = _forcing_arrays(system.forcing, self.T)
         # momentum (N s) given to the free masses by: held masses, gravity, sources, outflow
         self.exchange = np.zeros((len(EXCHANGES), self.dim))
         self._nbr = np.zeros((n, 8), np.int32)
@@ -345,7 +346,7 @@ class Simulation:
                 self._pairs, self._box, self._neighbours, self._links, 1.0 / self.T,
                 kernels.Limits(self.max_move, self._X_built, half_skin),
                 kernels.Driving(self._driven, path, self._falling, self._fall, self._held,
-                                self.exchange))
+                                self.exchange, self._forcing))
             if done % 2 == 1 and self.scheme != "verlet":
                 self._X, self._Xn = self._Xn, self._X
                 self._S, self._Sn = self._Sn, self._S
@@ -396,8 +397,8 @@ class Simulation:
 
     def _check_energy(self, elastic, gravitational):
         """Stop if the kinetic energy of the free masses plus the elastic energy grew beyond
-        twice its initial value plus the most energy supplied so far by driven masses, sources
-        and gravity (J): a dissipative system never holds more."""
+        twice its initial value plus the most energy supplied so far by driven masses, sources,
+        forcing and gravity (J): a dissipative system never holds more."""
         energy = self.kinetic_energy(free_only=True) + elastic
         if self._energy_bound is None:
             self._energy_bound = energy
@@ -410,7 +411,7 @@ class Simulation:
             raise BlowUp(self.step_index, self.time, worst.tolist(),
                          [self.system.group_names[g] for g in self.system.group[worst]],
                          f"energy {energy:.4g} J exceeds twice the initial energy plus the work "
-                         f"put in by driven masses, sources and gravity ({allowed:.4g} J); fastest masses")
+                         f"put in by driven masses, sources, forcing and gravity ({allowed:.4g} J); fastest masses")
 
     # ---- recording ----------------------------------------------------------------------
     def record(self):
@@ -458,6 +459,15 @@ class Simulation:
     def to_dataset(self):
         """The recorded frames as a CF trajectory Dataset."""
         return to_dataset(self)
+
+
+def _forcing_arrays(forcing, time_step):
+    """The kernels' :class:`~mifluid.engine.kernels.Forcing` of a system's held velocities."""
+    members = [idx for idx, _, _ in forcing]
+    start = np.cumsum([0] + [len(idx) for idx in members]).astype(np.int64)
+    return kernels.Forcing(np.concatenate(members or [np.zeros(0)]).astype(np.int64), start,
+                           np.array([axis for _, axis, _ in forcing], np.int64),
+                           np.array([u * time_step for _, _, u in forcing], float))
 
 
 def _wrap_path(path, box):

@@ -54,7 +54,8 @@ def to_dataset(sim):
                                    "gravitational energy (0 at the start)"})
     data["work_in"] = (("time",), [f["work_in"] for f in frames], {
         "units": "J", "long_name": "cumulative energy put in: work done by driven masses on the "
-                                   "rest, and the kinetic energy sources bring"})
+                                   "rest and by the forcing, and the kinetic energy sources "
+                                   "bring"})
     data["energy_out"] = (("time",), [f["energy_out"] for f in frames], {
         "units": "J", "long_name": "cumulative kinetic energy of the masses removed at the box's "
                                    "open sides"})
@@ -101,7 +102,7 @@ def to_dataset(sim):
         "exchange": ("exchange", np.array(EXCHANGES, dtype=object), {
             "long_name": "where momentum comes from: held (fixed and driven) masses, gravity, "
                          "sources (emitted masses less the recoil on free objects), outflow "
-                         "(masses removed)"}),
+                         "(masses removed), forcing (held mean velocities)"}),
         "time": ("time", time, {"units": "s", "long_name": "simulated time", "axis": "T"}),
         "trajectory": ("trajectory", np.arange(system.n, dtype=np.int32), {
             "cf_role": "trajectory_id", "long_name": "mass index"}),

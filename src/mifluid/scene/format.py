@@ -11,6 +11,7 @@ import pathlib
 
 import yaml
 
+from ..constants import AXES
 from ..errors import MifluidError
 from .schema import (
     Context,
@@ -158,6 +159,15 @@ SOURCE = Record({
                      default=None, minimum=0.0),
 }, "emits masses of a reserve group as a jet")
 
+FORCING = Record({
+    "group": Scalar(str, "the free group whose mean velocity is held"),
+    "axis": Scalar(str, "the periodic axis along which it is held", choices=["x", "y", "z"]),
+    "velocity": Quantity("velocity", "the held mass-weighted mean velocity U along the axis"),
+}, "holds a group's mean velocity along a periodic axis: after every step each free mass of "
+   "the group gets the same velocity change U − Ū (a uniform body force, like a pressure "
+   "gradient adjusted every step); its work is energy put in and its momentum the exchange "
+   "'forcing'")
+
 SCENE = Record({
     "name": Scalar(str, "short name (default: the file name)", default=None),
     "description": Scalar(str, "what the scene shows", default=""),
@@ -184,6 +194,8 @@ SCENE = Record({
     "groups": Named(GROUP, "the kinds of masses", min_items=1),
     "interactions": Named(INTERACTION, "the interactions (LIA)", default={}),
     "sources": Named(SOURCE, "particle sources", default={}),
+    "forcing": Named(FORCING, "held mean velocities that drive a flow along a periodic axis",
+                     default={}),
 })
 
 
@@ -330,6 +342,7 @@ def _check_meaning(scene, ctx):
                 if group not in scene["groups"]:
                     ctx.problem(f"interactions.{name}.between[{index}]",
                                 f"undefined group {group!r}; groups are {', '.join(scene['groups'])}")
+    _check_forcing(scene, ctx)
     if scene["integrator"] == "verlet":
         if scene["sources"]:
             ctx.problem("integrator", "verlet does not support sources (use cordis or "
@@ -341,6 +354,31 @@ def _check_meaning(scene, ctx):
         _check_overlaps(scene, ctx)
         _check_periodic_box(scene, ctx)
         _check_sources(scene, ctx)
+
+
+def _check_forcing(scene, ctx):
+    """A forcing holds a free group along a periodic axis of the scene, once per axis."""
+    held = set()
+    for name, forcing in scene["forcing"].items():
+        here = f"forcing.{name}"
+        group = scene["groups"].get(forcing["group"])
+        if group is None:
+            ctx.problem(f"{here}.group", f"undefined group {forcing['group']!r}; groups are "
+                        f"{', '.join(scene['groups'])}")
+        elif group["motion"] != "free":
+            ctx.problem(f"{here}.group", f"only a free group can be held (motion is "
+                        f"{group['motion']})")
+        axis = AXES.index(forcing["axis"])
+        if axis >= scene["dimension"]:
+            ctx.problem(f"{here}.axis", f"a {scene['dimension']}D scene has no axis "
+                        f"{forcing['axis']!r}")
+        elif not scene["box"]["periodic"][axis]:
+            ctx.problem(f"{here}.axis", f"must be a periodic axis of the box (box.periodic[{axis}] "
+                        "is false): a held mean flow along an open axis leaves the box")
+        if (forcing["group"], axis) in held:
+            ctx.problem(here, f"group {forcing['group']!r} is already held along "
+                        f"{forcing['axis']}")
+        held.add((forcing["group"], axis))
 
 
 def _check_overlaps(scene, ctx):

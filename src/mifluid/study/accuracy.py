@@ -6,7 +6,7 @@ Reference cases, each a function of the integrator and the time step T:
   de0 = dv0 (a linear spring-dashpot on the reduced mass μ = m/2), whose
   restitution coefficient is e = exp(−ζ π / √(1 − ζ²)), ζ = z / (2 √(k μ));
 - :func:`shear_viscosity`: the effective viscosity of a scene's fluid from the
-  decay of a shear wave (:mod:`mifluid.study.viscosity`), compared with a converged
+  decay of a shear wave (:mod:`mifluid.study.waves`), compared with a converged
   reference (a statistic, not a trajectory);
 - :func:`oscillator_stable`: one free mass on a linear link to a fixed one at
   (K', Z'), against the theory K' + 2 Z' < 4, Z' < 2;
@@ -54,7 +54,7 @@ def restitution(k=CONTACT["k"], z=CONTACT["z"]):
 
 def shear_viscosity(scene, group, scheme, T, particles=800):
     """ν (m²/s) of ``group``'s fluid of ``scene`` measured with ``scheme`` at step ``T``."""
-    from .viscosity import measure_viscosity
+    from .waves import measure_viscosity
     changed = load_scene(scene, [f"time_step={T!r}", f"integrator={scheme}"])
     verdict, _ = measure_viscosity(changed, group, particles=particles, max_duration=6.0,
                                    check_stability=False)

@@ -1,0 +1,82 @@
+"""Held mean velocity (scene key ``forcing``): the flow is held, its momentum and work booked."""
+
+import numpy as np
+import pytest
+from conftest import points_scene, proximity
+
+from mifluid import SceneError, Simulation, load_scene
+
+U = 0.3   # m/s, held along x
+
+
+def forced(interactions=None, integrator="cordis", periodic=(True, True), axis="x",
+           group="fluid", motion="free", extra=None, seed=0):
+    """A periodic 2D gas of 60 masses at random speeds, held at mean vx = U, and a fixed mass."""
+    rng = np.random.default_rng(seed)
+    positions = rng.uniform(0.0, 1.0, (60, 2))
+    scene = points_scene(positions, interactions=interactions, box=([0.0, 0.0], [1.0, 1.0]),
+                         periodic=periodic, duration=0.5, motion=motion,
+                         extra_groups={"post": {"mass": 1.0, "motion": "fixed", "place": {
+                             "type": "points", "positions": [[0.5, 0.5]]}}})
+    scene["groups"]["fluid"]["velocity_noise"] = 0.2 if motion == "free" else 0.0
+    scene["integrator"] = integrator
+    scene["forcing"] = {"drive": {"group": group, "axis": axis, "velocity": U}, **(extra or {})}
+    return scene
+
+
+def mean_vx(ds):
+    fluid = ds["group"].values == 0
+    return ds["vx"].values[fluid].mean(axis=0)        # equal masses: the mass-weighted mean
+
+
+@pytest.mark.parametrize("integrator", ["cordis", "verlet", "exponential_viscous"])
+def test_the_mean_velocity_is_held_after_every_step(integrator):
+    ds = Simulation.from_dict(forced({"v": proximity(groups=("fluid", "post"))},
+                                     integrator)).run(progress=False)
+    assert abs(mean_vx(ds)[0] - U) > 0.05            # the noise starts it elsewhere
+    assert mean_vx(ds)[1:] == pytest.approx(U, abs=1e-12)
+
+
+def test_a_free_gas_gains_exactly_the_work_of_the_forcing():
+    """No interactions: ΔKE = Σ m Δ (v + Δ/2) booked in ``work_in``, to round-off."""
+    ds = Simulation.from_dict(forced()).run(progress=False)
+    gained = ds.kinetic_energy.values - ds.kinetic_energy.values[0]
+    assert ds.work_in.values[-1] != 0.0
+    assert gained == pytest.approx(ds.work_in.values, rel=1e-9, abs=1e-12)
+
+
+def test_momentum_given_is_booked_as_the_forcing_exchange():
+    """ΔP of the free masses = Σ of the exchanges; the held mass's share and the forcing's."""
+    ds = Simulation.from_dict(forced({"v": proximity(groups=("fluid", "post"))})).run(progress=False)
+    exchange = ds.momentum_exchange_x
+    forcing = exchange.sel(exchange="forcing").values
+    held = exchange.sel(exchange="held").values
+    assert abs(forcing[-1]) > 0.0 and abs(held[-1]) > 0.0    # the post takes momentum, U holds
+    change = ds.free_momentum_x.values - ds.free_momentum_x.values[0]
+    assert change == pytest.approx(exchange.sum("exchange").values, abs=1e-12)
+
+
+def test_a_dissipative_fluid_never_gains_more_than_the_work_put_in():
+    """Viscous and elastic pairs: E(t) − E(0) = work in − dissipated ≤ work in."""
+    fluid = {"v": proximity("visco_elastic_buffer", de0=0.1, dv0=0.1),
+             "p": proximity(groups=("fluid", "post"))}
+    ds = Simulation.from_dict(forced(fluid)).run(progress=False)
+    energy = ds.kinetic_energy.values + ds.potential_energy.values
+    assert np.all(energy - energy[0] <= ds.work_in.values + 1e-9)
+    assert ds.work_in.values[-1] > 0.0
+
+
+def test_forcing_is_checked_where_it_is_written():
+    with pytest.raises(SceneError, match=r"forcing\.drive\.axis: must be a periodic axis"):
+        load_scene(forced(periodic=(False, True)))
+    with pytest.raises(SceneError, match=r"forcing\.drive\.group: only a free group"):
+        load_scene(forced(motion="fixed"))
+    with pytest.raises(SceneError, match=r"forcing\.drive\.group: undefined group 'air'"):
+        load_scene(forced(group="air"))
+    with pytest.raises(SceneError, match=r"forcing\.drive\.axis: a 2D scene has no axis 'z'"):
+        load_scene(forced(axis="z"))
+    with pytest.raises(SceneError, match=r"forcing\.again: group 'fluid' is already held along x"):
+        load_scene(forced(extra={"again": {"group": "fluid", "axis": "x", "velocity": 0.1}}))
+    with pytest.raises(SceneError, match=r"forcing\.drive\.velocity: .*velocity"):
+        load_scene(forced(extra={}) | {"forcing": {"drive": {"group": "fluid", "axis": "x",
+                                                              "velocity": "3 m"}}})
