@@ -8,7 +8,11 @@ gives a field file without fields, marked with the run's status. A run that was
 refused, blew up, or that a criterion cannot analyse is recorded with its status
 and no verdicts, so that the tables show it as a failed case instead of stopping.
 With ``--reference`` (the same scene in another fluid) and ``--object``, the
-feedback criterion compares the object's motion in the two runs.
+feedback criterion compares the object's motion in the two runs. With
+``--regime`` (the measured regime, ``mifluid characterize``) and ``--target``
+(the experiment's target regime), the fluid's viscosity and sound speed go to the
+criteria (the layer's Reynolds and convective Mach numbers) and OUT records the
+regime and why it is outside the target, if it is.
 """
 
 import argparse
@@ -23,6 +27,7 @@ from mifluid.apps import workflow
 from mifluid.errors import MifluidError
 from mifluid.io import trajectory
 from mifluid.io.atomic import write_netcdf, write_text
+from mifluid.study.regime import outside
 
 
 def main(argv=None):
@@ -37,10 +42,22 @@ def main(argv=None):
     parser.add_argument("--reference", type=pathlib.Path,
                         help="run of the same scene in the reference fluid (feedback)")
     parser.add_argument("--object", help="the free object's group (feedback)")
+    parser.add_argument("--regime", type=pathlib.Path,
+                        help="the measured regime of the run's fluid (JSON of mifluid characterize)")
+    parser.add_argument("--target", default=None,
+                        help="JSON of the target regime the regime is checked against")
     args = parser.parse_args(argv)
     if (args.reference is None) != (args.object is None):
         parser.error("--reference and --object go together")
+    if (args.regime is None) != (args.target is None):
+        parser.error("--regime and --target go together")
     options = json.loads(args.analysis)
+    regime = None
+    if args.regime is not None:
+        regime = json.loads(args.regime.read_text())
+        regime["outside"] = outside(regime, json.loads(args.target))
+        sound = regime["sound_speed_m_s"]
+        options.update(viscosity=regime["nu_m2_s"], sound_speed=sound if sound == sound else None)
     ds = trajectory.read(args.result)
     status = trajectory.status(ds)
     verdicts = []
@@ -61,7 +78,7 @@ def main(argv=None):
         field = xr.Dataset(attrs={"Conventions": "CF-1.11", "title": "no velocity field"})
     write_netcdf(trajectory.mark(field, trajectory.status(ds)), args.fields)
     record = {"result": str(args.result), "status": status, "analysis": options,
-              "verdicts": verdicts}
+              "regime": regime, "verdicts": verdicts}
     write_text(json.dumps(record, indent=1) + "\n", args.output)
     print(f"{args.output}: {status}, {len(verdicts)} verdicts")
     return 0
@@ -74,6 +91,9 @@ def rule_arguments(snakemake):
     if snakemake.params.feedback:
         words += ["--reference", snakemake.input.reference,
                   "--object", snakemake.params.feedback["object"]]
+    if snakemake.params.regime:
+        words += ["--regime", snakemake.input.regime, "--target",
+                  json.dumps(snakemake.params.regime)]
     return words
 
 

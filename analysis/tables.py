@@ -5,11 +5,16 @@ claimed phenomenon: what was measured (per seed), whether the phenomenon was
 found (in a majority of seeds), what the paper claims (empty where it says
 nothing), and whether the two agree. A run that failed (refused, blown up,
 not analysable) is a row with ``passed`` false, ``agrees`` empty and the
-failure in ``measured``.
+failure in ``measured``. Where the experiment states a regime, every row
+carries the measured one (Re, Ma, particles across L, flow times, ν, c) and a
+phenomenon the regime bounds is judged only inside it: outside, ``judged``
+says why and ``agrees`` stays empty (never a failed claim).
 
 results/minimal_search.{csv,md}: for each variant marked ``search`` and each
 phenomenon it shows, every single simplification and whether it loses the
-phenomenon; the model is minimal for that phenomenon when all of them do.
+phenomenon, with the simplification's own regime: one that leaves the regime
+is not judged (``lost`` empty). The model is minimal for that phenomenon when
+all of them do.
 """
 
 import argparse
@@ -57,6 +62,26 @@ def outcome(records, phenomenon):
     return "; ".join(texts), passed, f"{sum(passes)}/{len(records)}"
 
 
+REGIME_COLUMNS = {"reynolds": "reynolds", "mach": "mach", "resolution": "resolution",
+                  "flow_times": "flow_times", "nu_m2_s": "nu_m2_s",
+                  "sound_speed_m_s": "sound_speed_m_s"}
+
+
+def regime_cells(records, run, phenomenon):
+    """The measured regime columns of a case and how the phenomenon is judged: "inside
+    regime", "outside regime: REASONS", or "" where the regime does not bound it."""
+    regime = records[0].get("regime") if records else None
+    cells = {column: None if regime is None else regime[key]
+             for column, key in REGIME_COLUMNS.items()}
+    bounded = run["regime"] is not None and phenomenon in run["regime"].get("phenomena", [])
+    if not bounded or regime is None:
+        cells["judged"] = "regime not measured" if bounded else ""
+    else:
+        reasons = regime["outside"]
+        cells["judged"] = ("outside regime: " + "; ".join(reasons)) if reasons else "inside regime"
+    return cells
+
+
 def markdown(frame):
     """A DataFrame as a GitHub Markdown table."""
     cells = frame.astype(object).where(frame.notna(), "").astype(str)
@@ -74,12 +99,16 @@ def models_table(config, runs, results):
         claims = config["experiments"][experiment]["variants"][case].get("claims", {})
         for phenomenon, claim in claims.items():
             measured, passed, count = outcome(records, phenomenon)
+            regime = regime_cells(records, run, phenomenon)
+            judged = not regime["judged"].startswith("outside")
             rows.append({"experiment": experiment, "variant": case, "phenomenon": phenomenon,
                          "measured": measured, "passed": bool(passed), "seeds_passed": count,
-                         "paper_claim": claim,
-                         "agrees": None if passed is None or claim is None else passed == claim})
+                         "paper_claim": claim, **regime,
+                         "agrees": None if passed is None or claim is None or not judged
+                         else passed == claim})
     return pd.DataFrame(rows, columns=["experiment", "variant", "phenomenon", "measured", "passed",
-                                       "seeds_passed", "paper_claim", "agrees"])
+                                       "seeds_passed", "paper_claim", *REGIME_COLUMNS, "judged",
+                                       "agrees"])
 
 
 def search_table(config, runs, results):
@@ -96,19 +125,25 @@ def search_table(config, runs, results):
         for phenomenon in shown:
             group = []
             for simple_case, simple in simplified:
-                measured, passed, count = outcome(load(results, experiment, simple_case,
-                                                       simple["seeds"]), phenomenon)
+                records = load(results, experiment, simple_case, simple["seeds"])
+                measured, passed, count = outcome(records, phenomenon)
+                regime = regime_cells(records, simple, phenomenon)
+                judged = not regime["judged"].startswith("outside")
                 group.append({"experiment": experiment, "variant": case, "phenomenon": phenomenon,
                               "simplification": simple["simplification"],
                               "overrides": " ".join(simple["overrides"][len(run["overrides"]):]),
-                              "measured": measured, "seeds_passed": count,
-                              "lost": None if passed is None else not passed})
-            minimal = all(row["lost"] is True for row in group)
+                              "measured": measured, "seeds_passed": count, **regime,
+                              "lost": None if passed is None or not judged else not passed})
+            lost = [row["lost"] for row in group]
+            # minimal: every simplification loses it; not: one keeps it; else undetermined
+            minimal = (True if all(x is True for x in lost) else
+                       False if any(x is False for x in lost) else None)
             for row in group:
                 row["minimal"] = minimal
             rows += group
     return pd.DataFrame(rows, columns=["experiment", "variant", "phenomenon", "simplification",
-                                       "overrides", "measured", "seeds_passed", "lost", "minimal"])
+                                       "overrides", "measured", "seeds_passed", *REGIME_COLUMNS,
+                                       "judged", "lost", "minimal"])
 
 
 def search_summary(search):
@@ -117,11 +152,16 @@ def search_summary(search):
             ["experiment", "variant", "phenomenon"], sort=False):
         needed = group.simplification[group.lost == True].tolist()         # noqa: E712
         kept = group.simplification[group.lost == False].tolist()          # noqa: E712
-        failed = group.simplification[group.lost.isna()].tolist()
-        verdict = "minimal" if group.minimal.iloc[0] else "not minimal"
+        failed = group.simplification[group.lost.isna()
+                                      & ~group.judged.str.startswith("outside")].tolist()
+        left = group.simplification[group.judged.str.startswith("outside")].tolist()
+        verdict = {True: "minimal", False: "not minimal"}.get(group.minimal.iloc[0],
+                                                              "undetermined")
         lines.append(f"- **{experiment} {variant}, {phenomenon}: {verdict}.** Lost by: "
                      f"{', '.join(needed) or 'none'}; kept by: {', '.join(kept) or 'none'}"
-                     + (f"; runs failed: {', '.join(failed)}" if failed else "") + ".")
+                     + (f"; runs failed: {', '.join(failed)}" if failed else "")
+                     + (f"; left the regime (not judged): {', '.join(left)}" if left else "")
+                     + ".")
     return "\n".join(lines) + "\n"
 
 
@@ -142,10 +182,11 @@ def main(argv=None):
     out = args.results
     write_text(models.to_csv(index=False), out / "minimal_models.csv")
     disagree = models[models.agrees == False]                                  # noqa: E712
+    outside_regime = int(models.judged.str.startswith("outside").sum())
     write_text(f"# Minimal models: measured against the paper's claims ({config['profile']} "
                f"profile)\n\n{markdown(models)}\n{len(disagree)} of {len(models)} rows disagree "
-               f"with the paper; {int(models.agrees.isna().sum())} are not judged (no claim, or "
-               f"the run failed).\n",
+               f"with the paper; {int(models.agrees.isna().sum())} are not judged (no claim, the "
+               f"run failed, or outside the phenomenon's regime: {outside_regime}).\n",
                out / "minimal_models.md")
     table = xr.Dataset.from_dataframe(models.astype({"agrees": "float"}).rename_axis("row"))
     table.attrs.update(Conventions="CF-1.11", title="minimal-model table: measured phenomena "

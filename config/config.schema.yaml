@@ -47,6 +47,11 @@ properties:
             until: {type: number, description: "time of the perturbation (s)"}
             direction: {type: array, items: {type: number}, minItems: 2, maxItems: 2}
             diameter: {type: number, description: "obstacle diameter (m)"}
+        regime:
+          description: the regime in which the experiment's phenomena can exist (docs/model.md,
+            "Regimes"); the workflow measures it (mifluid characterize) and judges the listed
+            phenomena only inside it
+          $ref: "#/$defs/regime"
         object:
           description: the object (group) whose path and load the objects figure shows (with an
             obstacle in analysis, also the drag against speed)
@@ -103,3 +108,31 @@ properties:
               search:
                 description: run every single simplification of this variant
                 type: boolean
+              regime:
+                description: this variant's changes to the experiment's regime (e.g. its speed)
+                $ref: "#/$defs/regime"
+$defs:
+  regime:
+    type: object
+    additionalProperties: false
+    properties:
+      phenomena:
+        description: the claims judged only inside the regime
+        type: array
+        items: {enum: [curls, kelvin_helmholtz, von_karman, shock]}
+      group: {type: string, description: "the fluid's group"}
+      length: {type: number, exclusiveMinimum: 0, description: "key length L (m): D, the
+        layer's vorticity thickness, the jet's width"}
+      speed: {type: number, exclusiveMinimum: 0, description: "key speed U (m/s): the flow
+        speed or the velocity difference"}
+      reynolds:
+        description: "[min, max] of Re = U L / nu (null: unbounded)"
+        type: array
+        minItems: 2
+        maxItems: 2
+        items: {type: [number, "null"]}
+      mach: {type: [number, "null"], description: "largest Ma = U / c (null: no bound, say why)"}
+      resolution: {type: number, description: "fewest particles across L"}
+      flow_times: {type: number, description: "fewest flow times L / U in the run"}
+      particles: {type: integer, minimum: 16, description: "masses in the wave boxes that
+        measure nu and c (default 1500)"}

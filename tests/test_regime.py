@@ -67,6 +67,11 @@ def test_a_fluid_without_sound_has_no_mach_number():
         "no sound speed (a fluid without pressure): Mach undefined"]
 
 
+def test_an_unmeasured_viscosity_leaves_the_reynolds_number_unknown():
+    assert outside({**REGIME, "reynolds": float("nan")}, {"reynolds": [47, None]}) == [
+        "Re unknown (the viscosity was not measured)"]
+
+
 def test_characterize_measures_a_scene_s_fluid(scenes, tmp_path, capsys):
     """E3's pressurised fluid: a sound speed near lattice theory's 0.18-0.24 m/s, a viscosity,
     and Re, Ma, resolution and length from them."""

@@ -89,6 +89,8 @@ SMALL = {
         "title": "the example scene, briefly",
         "scene": "config/scenes/example.yaml",
         "profiles": {"quick": ["duration=0.1 s", "output_interval=0.02 s"]},
+        "regime": {"phenomena": ["curls"], "group": "upper", "length": 0.1, "speed": 0.1,
+                   "flow_times": 1000, "particles": 200},
         "variants": {
             "both": {"claims": {"dissipation": True, "curls": True}, "search": True},
             "unstable": {"overrides": ["interactions.viscous.z=80"], "claims": {"dissipation": True}},
@@ -115,12 +117,17 @@ def test_one_small_case_end_to_end(tmp_path):
                               "results/figures/X/vorticity.png"])
     models = pd.read_csv(tmp_path / "results" / "minimal_models.csv")
     assert list(models.columns) == ["experiment", "variant", "phenomenon", "measured", "passed",
-                                    "seeds_passed", "paper_claim", "agrees"]
+                                    "seeds_passed", "paper_claim", "reynolds", "mach", "resolution",
+                                    "flow_times", "nu_m2_s", "sound_speed_m_s", "judged", "agrees"]
     assert len(models) == 3
+    curls = models[(models.variant == "both") & (models.phenomenon == "curls")].iloc[0]
+    assert curls.judged.startswith("outside regime") and "flow times" in curls.judged
+    assert pd.isna(curls.agrees) and curls.flow_times == pytest.approx(0.1 * 0.1 / 0.1)
+    assert curls.reynolds > 0 and curls.resolution > 1
     refused = models[models.variant == "unstable"].iloc[0]
     assert not refused.passed and pd.isna(refused.agrees) and "refused" in refused.measured
     both = models[(models.variant == "both") & (models.phenomenon == "dissipation")].iloc[0]
-    assert both.passed and both.agrees
+    assert both.passed and both.agrees and pd.isna(both.judged)      # no regime bounds it
     search = pd.read_csv(tmp_path / "results" / "minimal_search.csv")
     assert set(search.simplification) == {"no_pressure", "linear_pressure", "no_viscous",
                                           "linear_viscous", "half_particles"}

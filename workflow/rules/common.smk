@@ -69,13 +69,33 @@ def feedback_spec(wildcards):
     return config["experiments"][wildcards.experiment]["variants"][variant].get("feedback", {})
 
 
+def target_regime(wildcards):
+    """The case's target regime (experiment's, updated by its variant's), or {}."""
+    return RUNS[wildcards.experiment, wildcards.case]["regime"] or {}
+
+
 def judge_inputs(wildcards):
     inputs = {"result": f"results/runs/{wildcards.experiment}/{wildcards.case}/"
                         f"seed{wildcards.seed}.nc"}
+    if target_regime(wildcards):
+        inputs["regime"] = f"results/regime/{wildcards.experiment}/{wildcards.case}.json"
     if feedback_spec(wildcards):
         inputs["reference"] = (f"results/runs/{wildcards.experiment}/"
                                f"{feedback_spec(wildcards)['reference']}/seed{wildcards.seed}.nc")
     return inputs
+
+
+def characterize_command(wildcards, output, threads):
+    """The ``mifluid characterize`` command line of a case: its scene and overrides, the first
+    seed, and the group, length and speed of its target regime."""
+    run = RUNS[wildcards.experiment, wildcards.case]
+    regime = run["regime"]
+    return (["characterize", run["scene"], "--group", regime["group"],
+             "--length", regime["length"], "--speed", regime["speed"],
+             "-o", output[0].removesuffix(".json"), "--threads", threads,
+             "--particles", regime.get("particles", 1500)]
+            + [word for override in run["overrides"] + [f"seed={run['seeds'][0]}"]
+               for word in ("--set", override)])
 
 
 def refinement(wildcards):

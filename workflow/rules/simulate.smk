@@ -1,4 +1,5 @@
-# One simulation per (experiment, case, seed), then its criteria and the field they judged.
+# One simulation per (experiment, case, seed), the regime of its fluid, then its criteria and
+# the field they judged.
 
 
 rule simulate:
@@ -19,6 +20,23 @@ rule simulate:
         "../../analysis/simulate.py"
 
 
+rule characterize:
+    output:
+        "results/regime/{experiment}/{case}.json",
+    log:
+        "results/logs/characterize/{experiment}/{case}.log",
+    benchmark:
+        "results/benchmarks/characterize/{experiment}/{case}.tsv"
+    params:
+        command=lambda w, output, threads: characterize_command(w, output, threads),
+        code=STUDY_CODE,
+    threads: PROFILE["threads"]
+    conda:
+        ENV
+    script:
+        "../../analysis/command.py"
+
+
 rule judge:
     input:
         unpack(judge_inputs),
@@ -32,6 +50,7 @@ rule judge:
     params:
         analysis=analysis_options,
         feedback=feedback_spec,
+        regime=target_regime,
         code=ANALYSIS_CODE,
     group:
         "analysis"

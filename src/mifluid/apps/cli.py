@@ -154,6 +154,8 @@ def _parser():
                               help="the key speed U, e.g. '0.2 m/s'")
     characterize.add_argument("--particles", type=int, default=1500,
                               help="about this many masses in the wave boxes (default 1500)")
+    characterize.add_argument("--threads", type=int, default=None,
+                              help="numba threads (default: all cores)")
     characterize.add_argument("-o", "--output", type=pathlib.Path, default=None, metavar="PREFIX",
                               help="write the regime to PREFIX.json")
 
@@ -398,7 +400,7 @@ def _characterize(args):
     if args.particles < 16:
         raise UsageError(f"--particles must be at least 16, got {args.particles}")
     regime = characterize(scene, args.group, args.length, args.speed, args.particles,
-                          progress=None)
+                          threads=args.threads, progress=None)
     print(f"{args.scene}, group {args.group}, L = {args.length:g} m, U = {args.speed:g} m/s:")
     print(f"  viscosity    {regime['nu_m2_s']:.3g} m²/s   {regime['nu_reason']}")
     print(f"  sound speed  {regime['sound_speed_m_s']:.3g} m/s    {regime['sound_reason']}")

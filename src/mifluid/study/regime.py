@@ -20,6 +20,8 @@ import math
 
 import numpy as np
 
+from ..analysis.criteria import Verdict
+from ..engine import BlowUp, UnstableScene
 from ..scene import load_scene
 from .waves import fluid_sample, group_density, measure_sound_speed, measure_viscosity
 
@@ -39,10 +41,10 @@ def characterize(scene, group, length, speed, particles=1500, threads=None, prog
     scene = load_scene(scene)
     side = fluid_sample(scene, group, particles)["box"]["upper"][0]
     amplitude = speed * side / (2 * np.pi * length)
-    viscosity, _ = measure_viscosity(scene, group, particles, amplitude, SHEAR_DURATION,
-                                     threads=threads, progress=progress)
-    sound, _ = measure_sound_speed(scene, group, particles, min(amplitude, SOUND_AMPLITUDE),
-                                   threads=threads, progress=progress)
+    viscosity = _measured(measure_viscosity, scene, group, particles, amplitude, SHEAR_DURATION,
+                          threads=threads, progress=progress)
+    sound = _measured(measure_sound_speed, scene, group, particles,
+                      min(amplitude, SOUND_AMPLITUDE), threads=threads, progress=progress)
     nu, c = viscosity.value, sound.value if sound.passed else float("nan")
     spacing = group_density(scene, group) ** -0.5
     return {
@@ -52,11 +54,24 @@ def characterize(scene, group, length, speed, particles=1500, threads=None, prog
         "nu_reason": viscosity.reason,
         "sound_speed_m_s": c, "sound_method": sound.details["method"],
         "sound_reason": sound.reason,
-        "reynolds": speed * length / nu if nu > 0 else float("inf"),
+        "reynolds": speed * length / nu if nu > 0 else float("nan"),
         "mach": speed / c if c > 0 else float("nan"),
         "resolution": length / spacing, "spacing_m": spacing,
         "duration_s": scene["duration"], "flow_times": scene["duration"] * speed / length,
     }
+
+
+def _measured(measure, *args, **options):
+    """The verdict of a wave measurement; a wave run the engine refuses or that blows up is a
+    failed verdict with no value and the reason."""
+    try:
+        verdict, _ = measure(*args, **options)
+    except (UnstableScene, BlowUp) as error:
+        kind = "refused" if isinstance(error, UnstableScene) else "blew up"
+        return Verdict(measure.__name__.removeprefix("measure_"), False, float("nan"), "",
+                       f"the wave run {kind}: {error}",
+                       {"model": "none", "method": "none", "nu_stderr_m2_s": float("nan")})
+    return verdict
 
 
 def outside(regime, target):
@@ -65,9 +80,11 @@ def outside(regime, target):
     reasons = []
     low, high = (target.get("reynolds") or [None, None])
     re = regime["reynolds"]
-    if low is not None and not re >= low:
+    if (low is not None or high is not None) and math.isnan(re):
+        reasons.append("Re unknown (the viscosity was not measured)")
+    elif low is not None and re < low:
         reasons.append(f"Re = {re:.3g} below {low:g}")
-    if high is not None and not re <= high:
+    elif high is not None and re > high:
         reasons.append(f"Re = {re:.3g} above {high:g}")
     if target.get("mach") is not None:
         mach = regime["mach"]

@@ -74,8 +74,9 @@ def plan(config, root="."):
 
     A run is a dict with ``scene`` (path), ``variant``, ``simplification``
     (None for a variant itself), ``overrides`` (profile, then variant, then
-    simplification) and ``seeds``. Simplifications are enumerated for the
-    variants marked ``search: true``.
+    simplification), ``seeds`` and ``regime`` (the experiment's target regime
+    updated by the variant's, None without one). Simplifications are enumerated
+    for the variants marked ``search: true``.
     """
     profile = config["profiles"][config["profile"]]
     runs = {}
@@ -87,8 +88,9 @@ def plan(config, root="."):
                 raise InputError(f"config: experiments.{experiment}.variants.{variant}.feedback."
                                  f"reference: {reference!r} is not a variant of {experiment}")
             overrides = base + list(entry.get("overrides", []))
+            regime = {**spec.get("regime", {}), **entry.get("regime", {})} or None
             common = {"experiment": experiment, "scene": spec["scene"], "variant": variant,
-                      "seeds": profile["seeds"]}
+                      "seeds": profile["seeds"], "regime": regime}
             runs[experiment, variant] = {**common, "simplification": None, "overrides": overrides}
             if not entry.get("search", False):
                 continue

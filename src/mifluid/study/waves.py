@@ -65,6 +65,7 @@ def fluid_sample(scene, group, particles=1500, duration=None, kind="shear_wave",
                        for entry in interactions.values() if entry["type"] in VISCOUS_TYPES)
         k = 2 * np.pi / side
         duration = min(max_duration, 2.0 / (estimate * k * k)) if estimate > 0 else max_duration
+        duration = max(duration, 200 * scene["time_step"])        # 100 frames of 2 steps
     return {"name": f"{scene['name']}_{group}_{kind}",
             "description": f"{kind.replace('_', ' ')} measurement of group {group} of {scene['name']}",
             "dimension": 2, "time_step": scene["time_step"], "integrator": scene["integrator"],
