@@ -163,6 +163,7 @@ def build_system(scene):
             paths[g] = (np.arange(offset, offset + len(pos)), spec["path"])
         offset += len(pos)
     positions = np.concatenate([p[0] for p in parts])
+    velocities = np.concatenate([p[1] for p in parts])
     box = Box(np.asarray(scene["box"]["lower"], float), np.asarray(scene["box"]["upper"], float),
               np.asarray(scene["box"]["periodic"], bool))
     positions = wrap_positions(positions, box)
@@ -172,15 +173,35 @@ def build_system(scene):
         dimension=dim, time_step=scene["time_step"], box=box, group_names=names, group=group,
         mass=np.repeat([p[3]["mass"] for p in parts], sizes).astype(float),
         motion=np.repeat([MOTION_CODES[p[3]["motion"]] for p in parts], sizes).astype(np.int8),
-        positions=positions, velocities=np.concatenate([p[1] for p in parts]),
+        positions=positions, velocities=velocities,
         pairs=pair_table(scene, names), links=None, paths=paths,
         gravity=np.repeat([np.asarray(p[3]["gravity"] or [0.0] * dim, float) for p in parts],
                           sizes, axis=0).reshape(-1, dim),
         active=np.repeat([p[3]["place"]["type"] != "reserve" for p in parts], sizes))
+    if scene["initial_flow"] is not None:
+        flow = scene["initial_flow"]
+        chosen = np.isin(group, [names.index(name) for name in flow["groups"]])
+        velocities[chosen] += double_shear_layer(positions[chosen], flow)
     system.links = make_links(scene, system)
     system.forcing = [(np.flatnonzero(group == names.index(f["group"])), AXES.index(f["axis"]),
                        f["velocity"]) for f in scene["forcing"].values()]
     return system
+
+
+def double_shear_layer(positions, flow):
+    """Velocities (M, D) m/s of the scene's ``double_shear_layer`` initial flow at ``positions``:
+    vx = (ΔU/2) [tanh(2 (y − y1)/δω) − tanh(2 (y − y2)/δω) − 1],
+    vy = ε ΔU sin(2π x/λ) [e^(−((y − y1)/δω)²) − e^(−((y − y2)/δω)²)]."""
+    x, y = positions[:, 0], positions[:, 1]
+    du, thickness = flow["difference"], flow["thickness"]
+    y1, y2 = flow["lower"], flow["upper"]
+    out = np.zeros_like(positions)
+    out[:, 0] = 0.5 * du * (np.tanh(2 * (y - y1) / thickness) - np.tanh(2 * (y - y2) / thickness)
+                            - 1.0)
+    if flow["seed"] > 0:
+        out[:, 1] = flow["seed"] * du * np.sin(2 * np.pi * x / flow["wavelength"]) * (
+            np.exp(-((y - y1) / thickness) ** 2) - np.exp(-((y - y2) / thickness) ** 2))
+    return out
 
 
 def group_loads(positions, forces, masses, group, ngroups, box, active):

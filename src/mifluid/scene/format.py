@@ -168,6 +168,23 @@ FORCING = Record({
    "gradient adjusted every step); its work is energy put in and its momentum the exchange "
    "'forcing'")
 
+INITIAL_FLOW = Tagged({
+    "double_shear_layer": Record({
+        "groups": Sequence(Scalar(str), "the free groups that take the flow", min_items=1),
+        "lower": _length("height y1 of the lower layer", positive=False),
+        "upper": _length("height y2 of the upper layer (y1 < y2)", positive=False),
+        "difference": Quantity("velocity", "velocity difference ΔU across each layer: vx = +ΔU/2 "
+                               "between the layers, −ΔU/2 outside them"),
+        "thickness": _length("vorticity thickness δω of each layer"),
+        "seed": Quantity("number", "amplitude ε of the seed, a fraction of ΔU", default=0.0,
+                         minimum=0.0),
+        "wavelength": Quantity("length", "wavelength λ of the seed (along x)", default=None,
+                               minimum=0.0, exclusive=True),
+    }, "vx = (ΔU/2) [tanh(2 (y − y1)/δω) − tanh(2 (y − y2)/δω) − 1] and the seed "
+       "vy = ε ΔU sin(2π x/λ) [e^(−((y − y1)/δω)²) − e^(−((y − y2)/δω)²)], added to the groups' "
+       "velocities at t = 0: two tanh shear layers that fit a box periodic in y"),
+}, "an initial velocity field added to groups' velocities")
+
 SCENE = Record({
     "name": Scalar(str, "short name (default: the file name)", default=None),
     "description": Scalar(str, "what the scene shows", default=""),
@@ -196,6 +213,7 @@ SCENE = Record({
     "sources": Named(SOURCE, "particle sources", default={}),
     "forcing": Named(FORCING, "held mean velocities that drive a flow along a periodic axis",
                      default={}),
+    "initial_flow": Tagged(INITIAL_FLOW.variants, INITIAL_FLOW.doc, default=None),
 })
 
 
@@ -343,6 +361,7 @@ def _check_meaning(scene, ctx):
                     ctx.problem(f"interactions.{name}.between[{index}]",
                                 f"undefined group {group!r}; groups are {', '.join(scene['groups'])}")
     _check_forcing(scene, ctx)
+    _check_initial_flow(scene, ctx)
     if scene["integrator"] == "verlet":
         if scene["sources"]:
             ctx.problem("integrator", "verlet does not support sources (use cordis or "
@@ -379,6 +398,25 @@ def _check_forcing(scene, ctx):
             ctx.problem(here, f"group {forcing['group']!r} is already held along "
                         f"{forcing['axis']}")
         held.add((forcing["group"], axis))
+
+
+def _check_initial_flow(scene, ctx):
+    """The initial flow names free groups; its layers are ordered; a seed has a wavelength."""
+    flow = scene["initial_flow"]
+    if flow is None:
+        return
+    for index, name in enumerate(flow["groups"]):
+        group = scene["groups"].get(name)
+        if group is None:
+            ctx.problem(f"initial_flow.groups[{index}]", f"undefined group {name!r}; groups are "
+                        f"{', '.join(scene['groups'])}")
+        elif group["motion"] != "free":
+            ctx.problem(f"initial_flow.groups[{index}]", f"only a free group moves (motion is "
+                        f"{group['motion']})")
+    if flow["upper"] <= flow["lower"]:
+        ctx.problem("initial_flow.upper", f"must be above lower = {flow['lower']:g} m")
+    if flow["seed"] > 0 and flow["wavelength"] is None:
+        ctx.problem("initial_flow.wavelength", "a seed needs its wavelength")
 
 
 def _check_overlaps(scene, ctx):

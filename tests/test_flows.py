@@ -1,4 +1,5 @@
-"""Held mean velocity (scene key ``forcing``): the flow is held, its momentum and work booked."""
+"""Flows a scene sets up: a held mean velocity (``forcing``: the flow is held, its momentum and
+work booked) and an initial double shear layer (``initial_flow``)."""
 
 import numpy as np
 import pytest
@@ -80,3 +81,34 @@ def test_forcing_is_checked_where_it_is_written():
     with pytest.raises(SceneError, match=r"forcing\.drive\.velocity: .*velocity"):
         load_scene(forced(extra={}) | {"forcing": {"drive": {"group": "fluid", "axis": "x",
                                                               "velocity": "3 m"}}})
+
+
+def layered(**changes):
+    flow = {"type": "double_shear_layer", "groups": ["fluid"], "lower": 0.25, "upper": 0.75,
+            "difference": 0.2, "thickness": 0.1, "seed": 0.05, "wavelength": 1.0, **changes}
+    rng = np.random.default_rng(1)
+    scene = points_scene(rng.uniform(0.0, 1.0, (400, 2)), box=([0.0, 0.0], [1.0, 1.0]),
+                         periodic=(True, True))
+    scene["initial_flow"] = flow
+    return scene
+
+
+def test_the_double_shear_layer_is_the_tanh_profile_and_its_seed():
+    sim = Simulation.from_dict(layered())
+    x, y = sim.positions.T
+    u, v = sim.velocities.T
+    expected_u = 0.1 * (np.tanh(2 * (y - 0.25) / 0.1) - np.tanh(2 * (y - 0.75) / 0.1) - 1)
+    expected_v = 0.01 * np.sin(2 * np.pi * x) * (np.exp(-((y - 0.25) / 0.1) ** 2)
+                                                 - np.exp(-((y - 0.75) / 0.1) ** 2))
+    assert u == pytest.approx(expected_u, abs=1e-15) and v == pytest.approx(expected_v, abs=1e-15)
+    assert u[(y > 0.4) & (y < 0.6)] == pytest.approx(0.1, abs=1e-3)      # +ΔU/2 between
+    assert u[(y < 0.1) | (y > 0.9)] == pytest.approx(-0.1, abs=1e-3)     # −ΔU/2 outside
+
+
+def test_the_initial_flow_is_checked_where_it_is_written():
+    with pytest.raises(SceneError, match=r"initial_flow\.groups\[0\]: undefined group 'air'"):
+        load_scene(layered(groups=["air"]))
+    with pytest.raises(SceneError, match=r"initial_flow\.upper: must be above lower"):
+        load_scene(layered(upper=0.2))
+    with pytest.raises(SceneError, match=r"initial_flow\.wavelength: a seed needs its wavelength"):
+        load_scene(layered(wavelength=None))
