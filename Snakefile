@@ -41,6 +41,8 @@ rule all:
     input:
         "results/minimal_models.csv",
         "results/minimal_search.csv",
+        "results/fidelity.csv",
+        "results/figures/strouhal.png",
         "results/phyxels/zone.png",
         "results/speed_error/summary.md",
         expand("results/figures/{experiment}/chronogram.png", experiment=EXPERIMENTS),

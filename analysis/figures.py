@@ -11,6 +11,8 @@
                                     it against time; with sources, their recoil impulse
   drag OUT CRITERIA...              drag and lift on the obstacle against its speed (E5)
   refined OUT PRESENCE              the phyxel presence field at four times (paper figs. 6-8)
+  strouhal OUT FIDELITY.csv         the Strouhal number of every obstacle flow against its
+                                    Reynolds number, beside Roshko's and Williamson's curves
 """
 
 import argparse
@@ -27,6 +29,7 @@ from matplotlib.animation import FuncAnimation, PillowWriter  # noqa: E402
 from matplotlib.patches import Circle  # noqa: E402
 
 from mifluid.analysis import criteria, signals  # noqa: E402
+from mifluid.analysis.criteria.wake import strouhal_roshko, strouhal_williamson  # noqa: E402
 from mifluid.analysis.vortices import field_cores  # noqa: E402
 from mifluid.apps import workflow  # noqa: E402
 from mifluid.constants import FREE  # noqa: E402
@@ -200,6 +203,36 @@ def drag(records):
     return fig
 
 
+def strouhal(table):
+    """St (± standard error) against Re with the classical cylinder curves; filled markers
+    inside the experiment's regime, open outside; grey where no street was confirmed."""
+    fig, ax = plt.subplots(figsize=(6.4, 4.2), constrained_layout=True)
+    re = np.geomspace(45, 200, 300)
+    ax.plot(re, strouhal_williamson(re), "k-", label="Williamson (1988)")
+    ax.plot(re, strouhal_roshko(re), "k--", label="Roshko (1954)")
+    wakes = table[(table.phenomenon == "von_karman") & table.measured.notna()
+                  & table.reynolds.notna()]
+    for _, wake in wakes.iterrows():
+        colour = "tab:blue" if wake.passed else "0.55"
+        inside = wake.regime == "inside"
+        ax.errorbar(wake.reynolds, wake.measured, yerr=0 if np.isnan(wake.stderr) else wake.stderr,
+                    fmt="o", color=colour, mfc=colour if inside else "white", capsize=2)
+        ax.annotate(f"{wake.experiment} {wake.variant}\nMa {wake.mach:.2g}, D/H {wake.blockage:.2f}",
+                    (wake.reynolds, wake.measured), fontsize=6, xytext=(4, 3),
+                    textcoords="offset points")
+    ax.plot([], [], "o", color="tab:blue", label="street confirmed")
+    ax.plot([], [], "o", color="0.55", label="not confirmed (probe frequency only)")
+    ax.plot([], [], "o", color="k", mfc="white", label="open: outside its regime")
+    ax.set(xscale="log", xlabel="Reynolds number U D / ν", ylabel="Strouhal number f D / U",
+           title="shedding frequency beside the classical cylinder curves")
+    if wakes.empty:
+        ax.text(0.5, 0.5, "no obstacle flow with a measured Re and St", ha="center",
+                transform=ax.transAxes)
+    ax.legend(fontsize=7, loc="best")
+    ax.grid(alpha=0.3, which="both")
+    return fig
+
+
 def vorticity(runs, fields, columns=3):
     """Vorticity of each run's judged field (``fields``: the judge's field files, one per run)."""
     fig, completed = panels(runs, columns, 3.4, 1.9)
@@ -263,10 +296,11 @@ def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__,
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("kind", choices=["chronogram", "vorticity", "spectra", "animation",
-                                         "objects", "drag", "refined"])
+                                         "objects", "drag", "refined", "strouhal"])
     parser.add_argument("output", type=pathlib.Path)
     parser.add_argument("runs", nargs="+", type=pathlib.Path,
-                        help="result files (drag: criteria JSON files)")
+                        help="result files (drag: criteria JSON files; strouhal: "
+                             "results/fidelity.csv)")
     parser.add_argument("--obstacle", help="obstacle group (spectra)")
     parser.add_argument("--object", help="the object's group (objects)")
     parser.add_argument("--fields", nargs="+", type=pathlib.Path, default=[],
@@ -277,6 +311,9 @@ def main(argv=None):
     args = parser.parse_args(argv)
     if args.kind == "drag":
         fig = drag([json.loads(path.read_text()) for path in args.runs])
+    elif args.kind == "strouhal":
+        import pandas as pd
+        fig = strouhal(pd.read_csv(args.runs[0]))
     elif args.kind == "refined":
         fig = refined(args.runs[0])
         if args.movie is not None:
@@ -293,7 +330,7 @@ def main(argv=None):
         fig = spectra(runs, args.obstacle, args.fields)
     elif args.kind == "objects":
         fig = objects(runs, args.object)
-    elif args.kind not in ("drag", "refined"):
+    elif args.kind not in ("drag", "refined", "strouhal"):
         fig = chronogram(runs) if args.kind == "chronogram" else vorticity(runs, args.fields)
     write_atomically(args.output, lambda temporary: fig.savefig(temporary, dpi=150, format="png"))
     print(f"{args.output}: {len(args.runs)} inputs")

@@ -15,6 +15,13 @@ phenomenon it shows, every single simplification and whether it loses the
 phenomenon, with the simplification's own regime: one that leaves the regime
 is not judged (``lost`` empty). The model is minimal for that phenomenon when
 all of them do.
+
+results/fidelity.{csv,md}: every variant's Von Kármán, Kelvin-Helmholtz and curls
+verdicts beside classical fluid dynamics, with the regime they were measured in:
+the Strouhal number against Roshko (1954) and Williamson (1988) at the measured Re
+(blockage D / H beside: confinement raises St), the K-H growth rate against the
+inviscid tanh layer 0.190 ΔU / δω (Michalke 1964) with Re_δ and M_c, a tracked
+core's life against its viscous time r² / ν.
 """
 
 import argparse
@@ -26,9 +33,10 @@ import pandas as pd
 import xarray as xr
 import yaml
 
+from mifluid.analysis.criteria.wake import strouhal_roshko, strouhal_williamson
 from mifluid.apps import workflow
 from mifluid.io.atomic import write_netcdf, write_text
-from mifluid.study.search import plan
+from mifluid.study.search import plan, searched
 
 # laminar is the absence of vortices (a control before a perturbation), not a phenomenon to keep
 NOT_SEARCHED = ("laminar",)
@@ -115,7 +123,7 @@ def search_table(config, runs, results):
     rows = []
     for (experiment, case), run in runs.items():
         variant = config["experiments"][experiment]["variants"].get(case, {})
-        if run["simplification"] is not None or not variant.get("search", False):
+        if run["simplification"] is not None or not searched(variant, config["profile"]):
             continue
         base = load(results, experiment, case, run["seeds"])
         shown = sorted({v["phenomenon"] for record in base for v in record["verdicts"]
@@ -165,6 +173,61 @@ def search_summary(search):
     return "\n".join(lines) + "\n"
 
 
+FIDELITY_PHENOMENA = ("von_karman", "kelvin_helmholtz", "curls")
+
+
+def fidelity_row(experiment, variant, record, verdict):
+    """One verdict beside its classical value (see the module docstring)."""
+    regime = record.get("regime") or {}
+    outside = regime.get("outside")
+    details = verdict["details"]
+    row = {"experiment": experiment, "variant": variant, "phenomenon": verdict["phenomenon"],
+           "passed": verdict["passed"],
+           "regime": "" if outside is None else "inside" if not outside else
+           "outside: " + "; ".join(outside),
+           "reynolds": regime.get("reynolds"), "mach": regime.get("mach"),
+           "flow_times": regime.get("flow_times"), "quantity": "", "measured": None,
+           "stderr": None, "classical": None, "classical_source": "", "blockage": None}
+    re = regime.get("reynolds", float("nan"))
+    if verdict["phenomenon"] == "von_karman":
+        row.update(quantity="Strouhal number f D / U (wake probe)",
+                   measured=details.get("probe_strouhal"),
+                   stderr=details.get("probe_strouhal_stderr"),
+                   classical=float(strouhal_williamson(re)),
+                   classical_source=f"Williamson (1988); Roshko (1954) "
+                                    f"{float(strouhal_roshko(re)):.3g}",
+                   blockage=details.get("blockage"))
+    elif verdict["phenomenon"] == "kelvin_helmholtz":
+        row.update(quantity="growth rate of the dominant mode (1/s)",
+                   measured=details.get("growth_rate_s-1"),
+                   stderr=details.get("growth_rate_stderr_s-1"),
+                   classical=details.get("growth_rate_theory_s-1"),
+                   classical_source="inviscid tanh layer 0.190 ΔU/δω (Michalke 1964); Re_δ "
+                                    f"{details.get('reynolds_delta', float('nan')):.3g}, M_c "
+                                    f"{details.get('convective_mach', float('nan')):.2g}")
+    else:
+        radius, nu = details.get("track_radius_m"), regime.get("nu_m2_s")
+        row.update(quantity="tracked core's life (s)", measured=details.get("track_duration_s"),
+                   classical=radius ** 2 / nu if radius and nu else None,
+                   classical_source="viscous time r² / ν of the core")
+    return row
+
+
+def fidelity_table(runs, results):
+    rows = []
+    for (experiment, case), run in runs.items():
+        if run["simplification"] is not None:
+            continue
+        record = load(results, experiment, case, run["seeds"][:1])[0]
+        if record["status"] != "complete":
+            continue
+        rows += [fidelity_row(experiment, case, record, verdict) for verdict in record["verdicts"]
+                 if verdict["phenomenon"] in FIDELITY_PHENOMENA]
+    return pd.DataFrame(rows, columns=["experiment", "variant", "phenomenon", "passed", "regime",
+                                       "reynolds", "mach", "flow_times", "quantity", "measured",
+                                       "stderr", "classical", "classical_source", "blockage"])
+
+
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__,
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -197,6 +260,10 @@ def main(argv=None):
     write_text(f"# Minimal-model search ({config['profile']} profile)\n\n"
                f"{search_summary(search) if len(search) else 'No variant shows a phenomenon.'}\n"
                f"{markdown(search.drop(columns=['measured']))}", out / "minimal_search.md")
+    fidelity = fidelity_table(runs, args.results)
+    write_text(fidelity.to_csv(index=False), out / "fidelity.csv")
+    write_text(f"# The measured phenomena beside classical fluid dynamics ({config['profile']} "
+               f"profile)\n\n{markdown(fidelity)}", out / "fidelity.md")
     print(models.to_string())
     return 0
 

@@ -25,6 +25,11 @@ properties:
           description: numba threads per simulation job
           type: integer
           minimum: 1
+        wave_particles:
+          description: masses in the periodic boxes whose waves measure a fluid's viscosity
+            and sound speed (mifluid characterize; default 1500)
+          type: integer
+          minimum: 16
   experiments:
     type: object
     minProperties: 1
@@ -106,8 +111,11 @@ properties:
                   object: {type: string, description: "the object's group"}
                   reference: {type: string, description: "the variant run in the reference fluid"}
               search:
-                description: run every single simplification of this variant
-                type: boolean
+                description: run every single simplification of this variant (true), or
+                  only under the listed profiles
+                oneOf:
+                  - {type: boolean}
+                  - {type: array, items: {type: string}, minItems: 1}
               regime:
                 description: this variant's changes to the experiment's regime (e.g. its speed)
                 $ref: "#/$defs/regime"
@@ -134,5 +142,3 @@ $defs:
       mach: {type: [number, "null"], description: "largest Ma = U / c (null: no bound, say why)"}
       resolution: {type: number, description: "fewest particles across L"}
       flow_times: {type: number, description: "fewest flow times L / U in the run"}
-      particles: {type: integer, minimum: 16, description: "masses in the wave boxes that
-        measure nu and c (default 1500)"}

@@ -18,6 +18,7 @@ profiles:
   quick:                   # every case once, short runs: the whole workflow in minutes
     seeds: [1]
     threads: 1             # numba threads per simulation (jobs run side by side)
+    wave_particles: 600    # masses in the wave boxes of mifluid characterize
   full:                    # the paper's durations (fig. 2 spans 30 s), three seeds
     seeds: [1, 2, 3]
     threads: 2
@@ -27,6 +28,11 @@ experiments:
     title: "mixing layer with a constrained fluid (paper 2.1.3)"
     scene: config/scenes/e1_mixing_layer.yaml
     analysis: {layers: [flow, grid]}
+    # curls need circulation over viscosity in the hundreds (docs/model.md, "Regimes"): an
+    # eddy of the size the paper draws (L = 0.11 m) turned by the velocity difference 0.4 m/s;
+    # a fluid without pressure has no sound speed, so no Mach bound (curls do not need one)
+    regime: {phenomena: [curls], group: flow, length: 0.11, speed: 0.4, reynolds: [100, null],
+             mach: null, resolution: 3, flow_times: 10}
     profiles:
       quick: ["duration=4 s"]
       full: ["duration=30 s"]
@@ -43,6 +49,11 @@ experiments:
     title: "two free jets in thresholded viscous interaction, then a shock (paper 2.1.4, fig. 2)"
     scene: config/scenes/e2_jets.yaml
     analysis: {layers: [upper, lower], until: 0.5}     # the colliding mass touches at 0.5 s
+    # K-H needs Re_δ = ΔU δω / ν of tens or more, a low convective Mach number ΔU / 2c (here
+    # Ma = ΔU / c at most 0.6), 10 particles across δω and 5 growth times δω / (0.19 ΔU):
+    # the paper's jets (ΔU 0.4 m/s across a gap of 7.5 cm) in a fluid without pressure
+    regime: {phenomena: [kelvin_helmholtz], group: upper, length: 0.075, speed: 0.4,
+             reynolds: [30, null], mach: 0.6, resolution: 10, flow_times: 26}
     perturbation: ["groups.shock.velocity=[0, 0]"]    # the mass stays 0.56 m below the jets
     profiles:
       quick: ["duration=5 s"]
@@ -64,13 +75,17 @@ experiments:
     scene: config/scenes/e3_pressure.yaml
     refine: {variant: pressure_and_viscosity, presets: [smoke, rain]}   # fig. 7
     analysis: {obstacle: obstacle, direction: [-1, 0]}   # a compression travels upstream
+    # a street needs Re = U D / ν above onset (47), Ma ≲ 0.3, 10 particles across D and about
+    # 35 D / U (formation, then 5 cycles at St ~ 0.2); the paper's set-up, undriven, at 0.6 m/s
+    regime: {phenomena: [von_karman], group: fluid, length: 0.3, speed: 0.6,
+             reynolds: [47, null], mach: 0.3, resolution: 10, flow_times: 35}
     profiles:
       quick: ["duration=20 s"]   # wake formed by 5 D/U (~3 s), then 3 periods at St ~ 0.2 (~15 D/U)
       full: ["duration=30 s"]
     variants:
       pressure_and_viscosity:
         claims: {von_karman: true, dissipation: true}
-        search: true
+        search: [full]
       viscous_only:
         overrides: ["interactions.pressure=null"]
         claims: {von_karman: false}
@@ -99,6 +114,8 @@ experiments:
     title: "an obstacle in a uniform flow (E3's model), sizes and speeds (paper 3, fig. 8)"
     scene: config/scenes/e3_pressure.yaml
     analysis: {obstacle: obstacle}
+    regime: {phenomena: [von_karman], group: fluid, length: 0.3, speed: 0.4,
+             reynolds: [47, null], mach: 0.3, resolution: 10, flow_times: 35}
     profiles:
       quick: ["duration=20 s"]   # wake formed by 5 D/U (~3 s), then 3 periods at St ~ 0.2 (~15 D/U)
       full: ["duration=30 s"]
@@ -109,24 +126,73 @@ experiments:
       small_fast:
         overrides: ["groups.fluid.velocity=[1.0, 0]"]
         claims: {von_karman: true}
+        regime: {speed: 1.0}
       large_slow:
         overrides: ["groups.obstacle.place.radius=0.2", "groups.obstacle.place.count=32",
                     "groups.fluid.place.holes=[{type: disc, center: [0.6, 0.6], radius: 0.26}]",
                     "groups.fluid.velocity=[0.4, 0]"]
         claims: {von_karman: true}
+        regime: {length: 0.5}
 
   E4_jet:
     title: "a jet shot into a medium of scattered particles (paper 3, fig. 8)"
     scene: config/scenes/e4_jet.yaml
     refine: {variant: jet, groups: [jet], presets: [smoke, rain]}       # fig. 8
     analysis: {layers: [jet, medium]}
+    # the jet's shear layers: its width 0.2 m, its speed 0.8 m/s into the medium at rest
+    regime: {phenomena: [kelvin_helmholtz, curls], group: jet, length: 0.2, speed: 0.8,
+             reynolds: [30, null], mach: 0.6, resolution: 10, flow_times: 26}
     profiles:
       quick: ["duration=5 s"]
       full: ["duration=30 s"]
     variants:
       jet:
         claims: {kelvin_helmholtz: true, curls: true}
-        search: true
+        search: [full]
+
+  E3_driven:
+    title: "E3's fluid driven past a cylinder, subsonic and without walls (E3/E4 in the regime of a street)"
+    scene: config/scenes/e3_driven.yaml
+    analysis: {obstacle: obstacle}
+    regime: {phenomena: [von_karman], group: fluid, length: 0.4, speed: 0.05,
+             reynolds: [47, null], mach: 0.3, resolution: 10, flow_times: 35}
+    profiles:
+      quick: []
+      full: ["box.upper=[4.8, 2.4]", "groups.fluid.place.upper=[4.8, 2.4]",
+             "groups.fluid.place.holes=[{type: disc, center: [1.2, 1.2], radius: 0.21}]",
+             "groups.obstacle.place.center=[1.2, 1.2]"]       # D/H = 1/6
+    variants:
+      subsonic:            # U = 0.05 m/s, Ma ~ 0.27
+        claims: {von_karman: true, dissipation: true}
+      transonic:           # U = 0.15 m/s, Ma ~ 0.8: the speed at which a street was first seen
+        overrides: ["forcing.flow.velocity=0.15", "groups.fluid.velocity=[0.15, 0]",
+                    "duration=94 s"]
+        claims: {von_karman: true}
+        regime: {speed: 0.15}
+      viscous_only:        # no pressure: no sound, so no Mach number (outside the regime)
+        overrides: ["interactions.pressure=null"]
+        claims: {von_karman: false}
+
+  E2_layer:
+    title: "a seeded subsonic double shear layer in E3's fluid (E2 in the regime of a roll-up)"
+    scene: config/scenes/e2_layer.yaml
+    analysis: {layers: [inner, outer]}
+    regime: {phenomena: [kelvin_helmholtz, curls], group: inner, length: 0.4, speed: 0.1,
+             reynolds: [30, null], mach: 0.6, resolution: 10, flow_times: 26}
+    profiles:
+      quick: []
+      full: ["duration=200 s"]
+    variants:
+      pressure_and_viscosity:
+        claims: {kelvin_helmholtz: true, curls: true}
+        search: [full]
+      viscous_only:        # the paper's E2 fluid: no pressure, so no sound and no Mach number
+        overrides: ["interactions.pressure=null"]
+        claims: {kelvin_helmholtz: true}
+      linear:              # the viscous pairs replaced by dampers made at t = 0
+        overrides: ["interactions.viscous.type=linear", "interactions.viscous.within=3.5 cm",
+                    "interactions.viscous.k=0", "interactions.viscous.dv0=null"]
+        claims: {kelvin_helmholtz: false}
 
   E5_obstacle:
     title: "reactivity: an obstacle moved through the fluid, drag against speed (paper 3.1, fig. 3)"

@@ -155,6 +155,19 @@ def test_roll_up_needs_both_an_overturned_interface_and_a_row_of_cores():
     assert not shear.passed and shear.details["interface_cores_max"] == 0
 
 
+def test_an_overturn_short_against_the_wavelength_is_no_billow(monkeypatch):
+    """The folded interface overturns over 17 % of its wavelength: a billow at the threshold of
+    10 %, none if a billow had to fold over 20 %."""
+    from mifluid.analysis.criteria import shear
+    rolled = layer_dataset(stuart(0.5), folded_interface, frames=3)
+    verdict = criteria.kelvin_helmholtz(rolled)
+    ratio = verdict.details["overturn_width_m"] / verdict.details["wavelength_m"]
+    assert verdict.passed and 0.1 < ratio < 0.2
+    monkeypatch.setattr(shear, "KH_OVERTURN_FRACTION", 0.2)
+    verdict = criteria.kelvin_helmholtz(rolled)
+    assert not verdict.passed and "no billow" in verdict.reason
+
+
 def test_a_straight_slug_of_jet_does_not_overturn():
     """Columns through a finite jet cross its two edges; those beside it none: not an overturn."""
     slug = lambda x, y: ((x < LX / 2) & (np.abs(y - Y0) < 0.1)).astype(int)

@@ -84,13 +84,13 @@ def test_a_config_mistake_stops_the_workflow_before_anything_runs():
 
 SMALL = {
     "profile": "quick",
-    "profiles": {"quick": {"seeds": [1], "threads": 1}},
+    "profiles": {"quick": {"seeds": [1], "threads": 1, "wave_particles": 200}},
     "experiments": {"X": {
         "title": "the example scene, briefly",
         "scene": "config/scenes/example.yaml",
         "profiles": {"quick": ["duration=0.1 s", "output_interval=0.02 s"]},
         "regime": {"phenomena": ["curls"], "group": "upper", "length": 0.1, "speed": 0.1,
-                   "flow_times": 1000, "particles": 200},
+                   "flow_times": 1000},
         "variants": {
             "both": {"claims": {"dissipation": True, "curls": True}, "search": True},
             "unstable": {"overrides": ["interactions.viscous.z=80"], "claims": {"dissipation": True}},

@@ -3,17 +3,18 @@
 # and thresholded viscosity between all particles).
 #
 # Choices, each with its reason:
-# - two tanh layers of vorticity thickness δω = 0.3 m and ΔU = 0.1 m/s in a box
+# - two tanh layers of vorticity thickness δω = 0.4 m and ΔU = 0.1 m/s in a box
 #   periodic in x and y (initial_flow: double_shear_layer): no walls, and the two
 #   layers 4 δω apart hardly feel each other;
-# - the box one most unstable wavelength long, 2π δω / 0.889 = 2.12 m (Michalke
-#   1964), seeded at it with ε = 5 % of ΔU;
+# - the box two most unstable wavelengths long, 2π δω / 0.889 = 2.83 m (Michalke
+#   1964; 2 x 2.84 m, whole lattice rows), seeded at it with ε = 5 % of ΔU (the criterion needs a wavelength of
+#   at most half the box, to tell a roll-up from a mode of the box itself);
 # - ΔU = 0.1 m/s: E3's fluid carries sound at about 0.18 m/s (`mifluid
 #   characterize`), so the convective Mach number ΔU / 2c is about 0.28;
-# - 4 cm lattice: 7.5 particles across δω;
+# - 4 cm lattice: 10 particles across δω;
 # - the two layers' particles in two groups (inner, between the layers; outer),
 #   so that the Kelvin-Helmholtz criterion reads the interface from their colour;
-# - 120 s: about 7 inviscid growth times δω / (0.190 ΔU) = 16 s.
+# - 120 s: about 6 inviscid growth times δω / (0.190 ΔU) = 21 s.
 name: e2_layer
 description: a seeded subsonic double shear layer in E3's fluid
 dimension: 2
@@ -23,26 +24,26 @@ output_interval: 0.5 s
 seed: 1
 box:
   lower: [0 m, 0 m]
-  upper: [2.12 m, 2.4 m]
+  upper: [5.68 m, 3.2 m]
   periodic: [true, true]
 groups:
   inner:
     mass: 0.05 kg
-    place: {type: lattice, lower: [0.02 m, 0.62 m], upper: [2.12 m, 1.79 m], spacing: 4 cm,
+    place: {type: lattice, lower: [0.02 m, 0.82 m], upper: [5.68 m, 2.39 m], spacing: 4 cm,
             jitter: 2 mm}
   outer:
     mass: 0.05 kg
-    place: {type: lattice, lower: [0.02 m, 0.02 m], upper: [2.12 m, 2.4 m], spacing: 4 cm,
-            jitter: 2 mm, holes: [{type: box, lower: [0 m, 0.6 m], upper: [2.12 m, 1.8 m]}]}
+    place: {type: lattice, lower: [0.02 m, 0.02 m], upper: [5.68 m, 3.2 m], spacing: 4 cm,
+            jitter: 2 mm, holes: [{type: box, lower: [0 m, 0.8 m], upper: [5.68 m, 2.4 m]}]}
 initial_flow:
   type: double_shear_layer
   groups: [inner, outer]
-  lower: 0.6 m
-  upper: 1.8 m
+  lower: 0.8 m
+  upper: 2.4 m
   difference: 0.1 m/s
-  thickness: 0.3 m
+  thickness: 0.4 m
   seed: 0.05
-  wavelength: 2.12 m
+  wavelength: 2.84 m
 interactions:
   pressure:                   # A.2 between all fluid particles: the paper's pressure
     type: buffer

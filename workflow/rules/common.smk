@@ -93,7 +93,7 @@ def characterize_command(wildcards, output, threads):
     return (["characterize", run["scene"], "--group", regime["group"],
              "--length", regime["length"], "--speed", regime["speed"],
              "-o", output[0].removesuffix(".json"), "--threads", threads,
-             "--particles", regime.get("particles", 1500)]
+             "--particles", PROFILE.get("wave_particles", 1500)]
             + [word for override in run["overrides"] + [f"seed={run['seeds'][0]}"]
                for word in ("--set", override)])
 

@@ -3,7 +3,7 @@
 # phyxel refinement and its study; the speed-against-error study. A figure's kind is its rule's
 # name (analysis/figures.py). Figures are quick: local jobs on a cluster.
 
-localrules: chronogram, vorticity, spectra, objects, drag, refined_figure
+localrules: chronogram, vorticity, spectra, objects, drag, refined_figure, strouhal
 
 
 rule chronogram:
@@ -100,6 +100,20 @@ rule drag:
         ENV
     script:
         "../../analysis/figures.py"
+
+rule strouhal:
+    input:
+        runs="results/fidelity.csv",
+    output:
+        report("results/figures/strouhal.png", caption="../report/strouhal.rst",
+               category="Figures"),
+    log:
+        "results/logs/figures/strouhal.log",
+    conda:
+        ENV
+    script:
+        "../../analysis/figures.py"
+
 
 rule refine:
     input:

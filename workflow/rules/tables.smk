@@ -1,4 +1,5 @@
-# The pass/fail table against the paper's claims, and the minimal-model search table.
+# The pass/fail table against the paper's claims, the minimal-model search table and the
+# phenomena beside classical fluid dynamics.
 
 
 localrules: tables
@@ -16,6 +17,8 @@ rule tables:
         report("results/minimal_search.csv", caption="../report/minimal_search.rst",
                category="Tables"),
         "results/minimal_search.md",
+        report("results/fidelity.csv", caption="../report/fidelity.rst", category="Tables"),
+        "results/fidelity.md",
     log:
         "results/logs/tables.log",
         config="results/logs/tables.config.json",      # the config the tables were made from

@@ -15,6 +15,13 @@
   a dominant mode of the box's own length is the head of a slug or the box's
   shape, not Kelvin-Helmholtz eddies. The wavelength is also reported against
   the most unstable one of the tanh layer, 2π δω / 0.889 ≈ 7.07 δω.
+- ``KH_OVERTURN_FRACTION = 0.1``: a billow folds the interface over a part of its
+  wavelength that grows with it, so the overturned stretch must be at least a
+  tenth of the dominant wavelength. Set between the two cases known: the weakly
+  folded interface of the synthetic roll-up (a fold over 22 % of λ analytically,
+  17 % on the grid; tests/test_phenomena.py) and a seeded layer in E3's fluid
+  whose seed never grew, a flat wave with particles diffusing across it (0.18 m
+  of a 2.84 m wave, 6 %, with a row of noise cores along it; docs/criteria.md).
 - ``GROWTH_WINDOW = 5``: a mode's growth rate is the log-linear slope over
   the longest stretch of at least five consecutive frames before its peak
   that one exponential fits within the noise (χ² below its 95 % quantile):
@@ -63,6 +70,7 @@
 CROSSING_BAND = (0.25, 0.75)
 ROW_CORES = 2
 KH_BOX_FRACTION = 0.5
+KH_OVERTURN_FRACTION = 0.1
 GROWTH_WINDOW = 5
 PEAK_SIGNIFICANCE = 10.0
 MIN_CYCLES = 5

@@ -69,6 +69,13 @@ def simplifications(scene, perturbation=()):
     return out
 
 
+def searched(variant, profile):
+    """Whether a variant's simplifications run under ``profile``: its ``search`` is true or
+    names the profile."""
+    wanted = variant.get("search", False)
+    return wanted is True or (isinstance(wanted, list) and profile in wanted)
+
+
 def plan(config, root="."):
     """The runs of the workflow: a dict ``(experiment, case) -> run`` for the chosen profile.
 
@@ -76,7 +83,7 @@ def plan(config, root="."):
     (None for a variant itself), ``overrides`` (profile, then variant, then
     simplification), ``seeds`` and ``regime`` (the experiment's target regime
     updated by the variant's, None without one). Simplifications are enumerated
-    for the variants marked ``search: true``.
+    for the variants marked ``search: true`` or whose ``search`` lists the profile.
     """
     profile = config["profiles"][config["profile"]]
     runs = {}
@@ -92,7 +99,7 @@ def plan(config, root="."):
             common = {"experiment": experiment, "scene": spec["scene"], "variant": variant,
                       "seeds": profile["seeds"], "regime": regime}
             runs[experiment, variant] = {**common, "simplification": None, "overrides": overrides}
-            if not entry.get("search", False):
+            if not searched(entry, config["profile"]):
                 continue
             scene = load_scene(pathlib.Path(root) / spec["scene"], overrides)
             for name, extra in simplifications(scene, spec.get("perturbation", [])).items():

@@ -8,7 +8,7 @@ from ...geometry import nearest_image
 from ...io import trajectory
 from ..fields import velocity_field
 from ..signals import exponential_stretch, nanmean
-from ..thresholds import CROSSING_BAND, KH_BOX_FRACTION, ROW_CORES
+from ..thresholds import CROSSING_BAND, KH_BOX_FRACTION, KH_OVERTURN_FRACTION, ROW_CORES
 from .verdict import Verdict
 from .vortex import frame_cores, kernel_support
 
@@ -47,10 +47,9 @@ def kelvin_helmholtz(ds, layers=None, field=None, cores=None, viscosity=None, so
 
     Passes when the interface overturns (a column crosses it more often than
     the columns typically did at the first frame, over at least the kernel
-    support) and a row of at
+    support and a tenth of the dominant wavelength: a billow) and a row of at
     least two cores lies on the interface (mean colour over the core within
-    1/4..3/4) with the
-    sense of rotation of the initial shear at their height. Measured beside
+    1/4..3/4) with the sense of rotation of the initial shear at their height. Measured beside
     the tanh-layer theory: ΔU and δω = ΔU / max |dū/dy| at the first frame;
     the dominant mode of the transverse velocity along the interface, its
     wavelength (theory 2π δω / 0.889) and growth rate (theory 0.190 ΔU / δω);
@@ -118,7 +117,8 @@ def kelvin_helmholtz(ds, layers=None, field=None, cores=None, viscosity=None, so
     details.update(box_length_m=box_length,
                    wavelength_over_theory=wavelength / details["wavelength_theory_m"]
                    if d0 > 0 else np.nan)
-    passed = bool(overturned.any() and rows.any() and eddies)
+    billow = eddies and widths.max() >= KH_OVERTURN_FRACTION * wavelength
+    passed = bool(overturned.any() and rows.any() and eddies and billow)
     parts = [f"interface overturns over {widths.max():.3g} m (support {support:.3g} m)"
              if overturned.any() else
              f"interface never overturns (widest multi-valued stretch {widths.max():.3g} m, "
@@ -134,6 +134,9 @@ def kelvin_helmholtz(ds, layers=None, field=None, cores=None, viscosity=None, so
         parts.append(f"dominant wavelength {wavelength:.3g} m, "
                      f"{details['wavelength_over_theory']:.2g} × the most unstable "
                      f"2π δω / 0.889 = {details['wavelength_theory_m']:.3g} m")
+        if overturned.any() and not billow:
+            parts.append(f"no billow: the overturned stretch is less than "
+                         f"{KH_OVERTURN_FRACTION:g} of the wavelength")
     if np.isfinite(mode["growth"]):
         parts.append(f"it grows at {mode['growth']:.3g}/s "
                      f"(tanh theory {details['growth_rate_theory_s-1']:.3g}/s)")

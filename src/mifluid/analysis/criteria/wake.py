@@ -71,6 +71,36 @@ def wake(ds, obstacle, diameter=None, flow_speed=None):
     return Wake(centre, along, across, speed, float(diameter), fluid, body_velocity)
 
 
+def blockage(ds, geometry):
+    """D / H, H the width of the flow across it: the box's period along the axis nearest the
+    cross-flow direction, or else the fluid's extent across the flow at the first frame
+    (between walls). Confinement raises the Strouhal number."""
+    axis = int(np.argmax(np.abs(geometry.across)))
+    period = trajectory.periods(ds)[axis]
+    if period > 0 and abs(geometry.across[axis]) > 0.99:
+        return geometry.diameter / period
+    liquid = trajectory.group_mask(ds, geometry.fluid)
+    span = (ds["x"].values[liquid, 0] * geometry.across[0]
+            + ds["y"].values[liquid, 0] * geometry.across[1])
+    return geometry.diameter / float(np.nanmax(span) - np.nanmin(span))
+
+
+def strouhal_roshko(reynolds):
+    """St of a circular cylinder, Roshko (1954): 0.212 (1 − 21.2 / Re), for 50 < Re < 150
+    (NaN outside)."""
+    re = np.asarray(reynolds, float)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return np.where((re > 50) & (re < 150), 0.212 * (1 - 21.2 / re), np.nan)
+
+
+def strouhal_williamson(reynolds):
+    """St of a circular cylinder, Williamson (1988): −3.3265 / Re + 0.1816 + 1.6·10⁻⁴ Re, for
+    49 < Re < 178 (NaN outside)."""
+    re = np.asarray(reynolds, float)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return np.where((re > 49) & (re < 178), -3.3265 / re + 0.1816 + 1.6e-4 * re, np.nan)
+
+
 def probe_signal(field, geometry, distance=2.0, offset=0.0):
     """Transverse velocity (m/s) per frame at ``distance`` D behind the obstacle and ``offset``
     D across its centreline (positive: to the left of the flow)."""
@@ -172,6 +202,7 @@ def von_karman(ds, obstacle, diameter=None, flow_speed=None, probe_distance=2.0,
     shedding = probe(0.0)
     mirrored = [probe(PROBE_OFFSET), probe(-PROBE_OFFSET)]
     details = {"diameter_m": diameter, "flow_speed_m_s": speed, "flow_direction": along,
+               "blockage": blockage(ds, geometry),
                "street_frames": len(street_frames), "reversed_street_frames": len(reversed_frames),
                "arrangement": "classical (clockwise row on the left of the flow)" if street_frames
                else "reversed (counter-clockwise row on the left of the flow)"
