@@ -233,6 +233,24 @@ def test_strouhal_number_of_a_karman_street():
     assert details["lift_strouhal"] == pytest.approx(expected, rel=0.02)
 
 
+def test_the_classical_strouhal_curves():
+    """Williamson (1988) and Roshko (1954) at Re = 100, and NaN outside their ranges."""
+    from mifluid.analysis.criteria.wake import strouhal_roshko, strouhal_williamson
+    assert strouhal_williamson(100) == pytest.approx(-0.033265 + 0.1816 + 0.016)
+    assert strouhal_roshko(100) == pytest.approx(0.212 * (1 - 0.212))
+    assert np.isnan(strouhal_williamson([30, 200])).all() and np.isnan(strouhal_roshko(160))
+
+
+def test_the_blockage_is_the_diameter_over_the_width_of_the_flow():
+    verdict = criteria.von_karman(wake_dataset(street_velocity, 0.3), "cylinder",
+                                   diameter=D, flow_speed=U)
+    ds = wake_dataset(street_velocity, 0.3)
+    y = ds["y"].values[ds["group"].values == 0, 0]
+    # across the measured flow direction, which is the x axis to the noise
+    assert verdict.details["blockage"] == pytest.approx(D / (np.nanmax(y) - np.nanmin(y)), rel=1e-3)
+    assert verdict.details["blockage"] == pytest.approx(D / BOX[1], rel=0.01)   # between walls
+
+
 def test_a_street_passes_every_check_of_one_shed_by_the_body():
     verdict = criteria.von_karman(wake_dataset(street_velocity, 0.3), "cylinder",
                                    diameter=D, flow_speed=U)

@@ -132,6 +132,10 @@ def test_one_small_case_end_to_end(tmp_path):
     assert set(search.simplification) == {"no_pressure", "linear_pressure", "no_viscous",
                                           "linear_viscous", "half_particles"}
     assert (tmp_path / "results" / "minimal_models.md").read_text().startswith("# Minimal models")
+    fidelity = pd.read_csv(tmp_path / "results" / "fidelity.csv")
+    curl = fidelity[(fidelity.variant == "both") & (fidelity.phenomenon == "curls")].iloc[0]
+    assert curl.regime.startswith("outside") and curl.reynolds == curls.reynolds
+    assert curl.quantity == "tracked core's life (s)"
     for figure in ("chronogram", "vorticity"):
         assert (tmp_path / "results" / "figures" / "X" / f"{figure}.png").stat().st_size > 10_000
     assert (tmp_path / "results" / "benchmarks" / "X" / "both" / "seed1.tsv").exists()
