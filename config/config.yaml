@@ -153,13 +153,16 @@ experiments:
   E3_driven:
     title: "E3's fluid driven past a cylinder, subsonic and without walls (E3/E4 in the regime of a street)"
     scene: config/scenes/e3_driven.yaml
+    refine: {variant: transonic, groups: [dye], presets: [smoke]}      # the dye, as fig. 7
     analysis: {obstacle: obstacle}
     regime: {phenomena: [von_karman], group: fluid, length: 0.4, speed: 0.05,
              reynolds: [47, null], mach: 0.3, resolution: 10, flow_times: 35}
     profiles:
       quick: []
       full: ["box.upper=[4.8, 2.4]", "groups.fluid.place.upper=[4.8, 2.4]",
-             "groups.fluid.place.holes=[{type: disc, center: [1.2, 1.2], radius: 0.21}]",
+             "groups.fluid.place.holes=[{type: disc, center: [1.2, 1.2], radius: 0.21},
+                                        {type: box, lower: [0, 0.81], upper: [0.4, 1.59]}]",
+             "groups.dye.place.lower=[0.02, 0.82]", "groups.dye.place.upper=[0.4, 1.59]",
              "groups.obstacle.place.center=[1.2, 1.2]"]       # D/H = 1/6
     variants:
       subsonic:            # U = 0.05 m/s, Ma ~ 0.27

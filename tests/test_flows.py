@@ -21,7 +21,7 @@ def forced(interactions=None, integrator="cordis", periodic=(True, True), axis="
                              "type": "points", "positions": [[0.5, 0.5]]}}})
     scene["groups"]["fluid"]["velocity_noise"] = 0.2 if motion == "free" else 0.0
     scene["integrator"] = integrator
-    scene["forcing"] = {"drive": {"group": group, "axis": axis, "velocity": U}, **(extra or {})}
+    scene["forcing"] = {"drive": {"groups": [group], "axis": axis, "velocity": U}, **(extra or {})}
     return scene
 
 
@@ -36,6 +36,19 @@ def test_the_mean_velocity_is_held_after_every_step(integrator):
                                      integrator)).run(progress=False)
     assert abs(mean_vx(ds)[0] - U) > 0.05            # the noise starts it elsewhere
     assert mean_vx(ds)[1:] == pytest.approx(U, abs=1e-12)
+
+
+def test_groups_held_together_keep_their_joint_mean_not_each_their_own():
+    scene = forced()
+    scene["groups"]["dye"] = {"mass": 0.1, "place": {"type": "points", "positions": [[0.2, 0.2]]},
+                              "velocity": [1.0, 0.0]}
+    scene["forcing"]["drive"]["groups"] = ["fluid", "dye"]
+    ds = Simulation.from_dict(scene).run(progress=False)
+    free = ds["group"].values != 1                        # fluid and dye, not the post
+    mass = ds["mass"].values[free]
+    joint = (mass[:, None] * ds["vx"].values[free]).sum(axis=0) / mass.sum()
+    assert joint[1:] == pytest.approx(U, abs=1e-12)
+    assert abs(mean_vx(ds)[-1] - U) > 1e-3              # the fluid alone is not held at U
 
 
 def test_a_free_gas_gains_exactly_the_work_of_the_forcing():
@@ -70,16 +83,17 @@ def test_a_dissipative_fluid_never_gains_more_than_the_work_put_in():
 def test_forcing_is_checked_where_it_is_written():
     with pytest.raises(SceneError, match=r"forcing\.drive\.axis: must be a periodic axis"):
         load_scene(forced(periodic=(False, True)))
-    with pytest.raises(SceneError, match=r"forcing\.drive\.group: only a free group"):
+    with pytest.raises(SceneError, match=r"forcing\.drive\.groups\[0\]: only a free group"):
         load_scene(forced(motion="fixed"))
-    with pytest.raises(SceneError, match=r"forcing\.drive\.group: undefined group 'air'"):
+    with pytest.raises(SceneError, match=r"forcing\.drive\.groups\[0\]: undefined group 'air'"):
         load_scene(forced(group="air"))
     with pytest.raises(SceneError, match=r"forcing\.drive\.axis: a 2D scene has no axis 'z'"):
         load_scene(forced(axis="z"))
-    with pytest.raises(SceneError, match=r"forcing\.again: group 'fluid' is already held along x"):
-        load_scene(forced(extra={"again": {"group": "fluid", "axis": "x", "velocity": 0.1}}))
+    with pytest.raises(SceneError, match=r"forcing\.again\.groups\[0\]: group 'fluid' is "
+                                         r"already held along x"):
+        load_scene(forced(extra={"again": {"groups": ["fluid"], "axis": "x", "velocity": 0.1}}))
     with pytest.raises(SceneError, match=r"forcing\.drive\.velocity: .*velocity"):
-        load_scene(forced(extra={}) | {"forcing": {"drive": {"group": "fluid", "axis": "x",
+        load_scene(forced(extra={}) | {"forcing": {"drive": {"groups": ["fluid"], "axis": "x",
                                                               "velocity": "3 m"}}})
 
 

@@ -183,8 +183,8 @@ def build_system(scene):
         chosen = np.isin(group, [names.index(name) for name in flow["groups"]])
         velocities[chosen] += double_shear_layer(positions[chosen], flow)
     system.links = make_links(scene, system)
-    system.forcing = [(np.flatnonzero(group == names.index(f["group"])), AXES.index(f["axis"]),
-                       f["velocity"]) for f in scene["forcing"].values()]
+    system.forcing = [(np.flatnonzero(np.isin(group, [names.index(g) for g in f["groups"]])),
+                       AXES.index(f["axis"]), f["velocity"]) for f in scene["forcing"].values()]
     return system
 
 

@@ -160,11 +160,12 @@ SOURCE = Record({
 }, "emits masses of a reserve group as a jet")
 
 FORCING = Record({
-    "group": Scalar(str, "the free group whose mean velocity is held"),
+    "groups": Sequence(Scalar(str), "the free groups whose joint mean velocity is held (a fluid "
+                       "and its marker particles, say)", min_items=1),
     "axis": Scalar(str, "the periodic axis along which it is held", choices=["x", "y", "z"]),
     "velocity": Quantity("velocity", "the held mass-weighted mean velocity U along the axis"),
-}, "holds a group's mean velocity along a periodic axis: after every step each free mass of "
-   "the group gets the same velocity change U − Ū (a uniform body force, like a pressure "
+}, "holds the mean velocity of groups along a periodic axis: after every step each free mass "
+   "of them gets the same velocity change U − Ū (a uniform body force, like a pressure "
    "gradient adjusted every step); its work is energy put in and its momentum the exchange "
    "'forcing'")
 
@@ -376,17 +377,10 @@ def _check_meaning(scene, ctx):
 
 
 def _check_forcing(scene, ctx):
-    """A forcing holds a free group along a periodic axis of the scene, once per axis."""
+    """A forcing holds free groups along a periodic axis of the scene, each once per axis."""
     held = set()
     for name, forcing in scene["forcing"].items():
         here = f"forcing.{name}"
-        group = scene["groups"].get(forcing["group"])
-        if group is None:
-            ctx.problem(f"{here}.group", f"undefined group {forcing['group']!r}; groups are "
-                        f"{', '.join(scene['groups'])}")
-        elif group["motion"] != "free":
-            ctx.problem(f"{here}.group", f"only a free group can be held (motion is "
-                        f"{group['motion']})")
         axis = AXES.index(forcing["axis"])
         if axis >= scene["dimension"]:
             ctx.problem(f"{here}.axis", f"a {scene['dimension']}D scene has no axis "
@@ -394,10 +388,18 @@ def _check_forcing(scene, ctx):
         elif not scene["box"]["periodic"][axis]:
             ctx.problem(f"{here}.axis", f"must be a periodic axis of the box (box.periodic[{axis}] "
                         "is false): a held mean flow along an open axis leaves the box")
-        if (forcing["group"], axis) in held:
-            ctx.problem(here, f"group {forcing['group']!r} is already held along "
-                        f"{forcing['axis']}")
-        held.add((forcing["group"], axis))
+        for index, member in enumerate(forcing["groups"]):
+            group = scene["groups"].get(member)
+            if group is None:
+                ctx.problem(f"{here}.groups[{index}]", f"undefined group {member!r}; groups are "
+                            f"{', '.join(scene['groups'])}")
+            elif group["motion"] != "free":
+                ctx.problem(f"{here}.groups[{index}]", f"only a free group can be held (motion "
+                            f"is {group['motion']})")
+            if (member, axis) in held:
+                ctx.problem(f"{here}.groups[{index}]", f"group {member!r} is already held along "
+                            f"{forcing['axis']}")
+            held.add((member, axis))
 
 
 def _check_initial_flow(scene, ctx):
