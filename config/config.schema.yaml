@@ -116,6 +116,12 @@ properties:
                 oneOf:
                   - {type: boolean}
                   - {type: array, items: {type: string}, minItems: 1}
+              only:
+                description: run this variant only under the listed profiles (a long run the
+                  quick profile leaves out)
+                type: array
+                items: {type: string}
+                minItems: 1
               regime:
                 description: this variant's changes to the experiment's regime (e.g. its speed)
                 $ref: "#/$defs/regime"

@@ -175,6 +175,7 @@ experiments:
       viscous_only:        # no pressure: no sound, so no Mach number (outside the regime)
         overrides: ["interactions.pressure=null"]
         claims: {von_karman: false}
+        only: [full]       # without pressure the particles crowd: 111 s for 3,100 masses
 
   E2_layer:
     title: "a seeded subsonic double shear layer in E3's fluid (E2 in the regime of a roll-up)"
@@ -192,10 +193,12 @@ experiments:
       viscous_only:        # the paper's E2 fluid: no pressure, so no sound and no Mach number
         overrides: ["interactions.pressure=null"]
         claims: {kelvin_helmholtz: true}
+        only: [full]
       linear:              # the viscous pairs replaced by dampers made at t = 0
         overrides: ["interactions.viscous.type=linear", "interactions.viscous.within=3.5 cm",
                     "interactions.viscous.k=0", "interactions.viscous.dv0=null"]
         claims: {kelvin_helmholtz: false}
+        only: [full]
 
   E5_obstacle:
     title: "reactivity: an obstacle moved through the fluid, drag against speed (paper 3.1, fig. 3)"

@@ -38,6 +38,16 @@ def test_every_planned_run_is_a_valid_scene(profile):
     assert all(len(run["seeds"]) == len(CONFIG["profiles"][profile]["seeds"]) for run in runs.values())
 
 
+def test_variants_and_searches_can_be_limited_to_profiles():
+    quick = plan({**CONFIG, "profile": "quick"}, root=ROOT)
+    full = plan({**CONFIG, "profile": "full"}, root=ROOT)
+    assert ("E2_layer", "linear") in full and ("E2_layer", "linear") not in quick
+    assert ("E3", "pressure_and_viscosity~no_pressure") in full
+    assert not any(case.startswith("pressure_and_viscosity~") for e, case in quick if e == "E3")
+    assert quick["E3_driven", "transonic"]["regime"]["speed"] == 0.15      # the variant's own
+    assert quick["E3_driven", "subsonic"]["regime"]["speed"] == 0.05       # the experiment's
+
+
 def test_simplifications_of_a_scene():
     scene = load_scene(ROOT / "config" / "scenes" / "e2_jets.yaml")
     found = simplifications(scene, ["groups.shock.velocity=[0, 0]"])

@@ -83,13 +83,16 @@ def plan(config, root="."):
     (None for a variant itself), ``overrides`` (profile, then variant, then
     simplification), ``seeds`` and ``regime`` (the experiment's target regime
     updated by the variant's, None without one). Simplifications are enumerated
-    for the variants marked ``search: true`` or whose ``search`` lists the profile.
+    for the variants marked ``search: true`` or whose ``search`` lists the profile. A variant
+    with ``only`` runs under the profiles it lists.
     """
     profile = config["profiles"][config["profile"]]
     runs = {}
     for experiment, spec in config["experiments"].items():
         base = list(spec.get("profiles", {}).get(config["profile"], []))
         for variant, entry in spec["variants"].items():
+            if config["profile"] not in entry.get("only", [config["profile"]]):
+                continue
             reference = entry.get("feedback", {}).get("reference")
             if reference is not None and reference not in spec["variants"]:
                 raise InputError(f"config: experiments.{experiment}.variants.{variant}.feedback."
