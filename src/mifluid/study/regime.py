@@ -28,13 +28,6 @@ from .waves import fluid_sample, group_density, measure_sound_speed, measure_vis
 SOUND_AMPLITUDE = 0.05     # m/s, the largest sound-wave amplitude (a linear wave)
 SHEAR_DURATION = 20.0      # s, the longest shear-wave run
 
-# Keys of a target regime (config/config.yaml, ``regime``) and what each bounds.
-TARGETS = {"reynolds": "Re = U L / nu within [min, max] (null: unbounded)",
-           "mach": "Ma = U / c at most this",
-           "resolution": "at least this many particles across L",
-           "flow_times": "the run lasts at least this many L / U"}
-
-
 def characterize(scene, group, length, speed, particles=1500, threads=None, progress=False):
     """The regime of ``group``'s fluid in ``scene`` (a path, dict or Scene) for a phenomenon of
     key ``length`` (m) and ``speed`` (m/s): a flat dict of measured values (SI) and methods."""
@@ -75,8 +68,10 @@ def _measured(measure, *args, **options):
 
 
 def outside(regime, target):
-    """Why a measured ``regime`` (:func:`characterize`) is outside ``target`` (keys of
-    :data:`TARGETS`): a list of reasons, empty when it is inside."""
+    """Why a measured ``regime`` (:func:`characterize`) is outside ``target``: a list of
+    reasons, empty when it is inside. Target keys (config/config.yaml, ``regime``):
+    ``reynolds`` [min, max] of Re (None: unbounded), ``mach`` the largest Ma, ``resolution``
+    the fewest particles across L, ``flow_times`` the fewest L / U in the run."""
     reasons = []
     low, high = (target.get("reynolds") or [None, None])
     re = regime["reynolds"]
