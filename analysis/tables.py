@@ -203,8 +203,8 @@ def fidelity_row(experiment, variant, record, verdict):
                    stderr=details.get("growth_rate_stderr_s-1"),
                    classical=details.get("growth_rate_theory_s-1"),
                    classical_source="inviscid tanh layer 0.190 ΔU/δω (Michalke 1964); Re_δ "
-                                    f"{details.get('reynolds_delta', float('nan')):.3g}, M_c "
-                                    f"{details.get('convective_mach', float('nan')):.2g}")
+                                    f"{details.get('reynolds_delta') or float('nan'):.3g}, M_c "
+                                    f"{details.get('convective_mach') or float('nan'):.2g}")
     else:
         radius, nu = details.get("track_radius_m"), regime.get("nu_m2_s")
         row.update(quantity="tracked core's life (s)", measured=details.get("track_duration_s"),

@@ -18,10 +18,12 @@ profiles:
   quick:                   # every case once, short runs: the whole workflow in minutes
     seeds: [1]
     threads: 1             # numba threads per simulation (jobs run side by side)
-    wave_particles: 600    # masses in the wave boxes of mifluid characterize
+    wave_particles: 600    # masses in the wave boxes of mifluid characterize (E3's fluid:
+                           # nu 1.4, 1.8, 2.3e-3 m²/s with 300, 600, 1,500: scale-dependent)
   full:                    # the paper's durations (fig. 2 spans 30 s), three seeds
     seeds: [1, 2, 3]
     threads: 2
+    wave_particles: 600    # the same wave boxes as quick: the same regime numbers
 
 experiments:
   E1:

@@ -24,6 +24,10 @@ from ..io import trajectory
 from .criteria import Verdict
 
 VISCOUS_TYPES = ("viscous", "visco_elastic_buffer")
+# A mode whose amplitude goes below −0.2 a0 oscillates (an elastic fluid); one that decays
+# is fitted log-linearly up to where it has fallen by e² (after that the noise of the
+# particles' own motion dominates it), over at least 5 frames.
+OSCILLATION, DECAY_FRAMES = 0.2, 5
 
 
 def viscosity_estimate(z, dv0, density, mass):
@@ -67,9 +71,9 @@ def shear_wave_viscosity(ds, groups=None):
     """Viscosity from the decay of the mode sin(k y + φ), k = 2π / box height, of vx
     (:func:`mode_amplitude`).
 
-    If a(t) keeps its sign: ν = −d ln a/dt / k² (log-linear fit); otherwise the
-    damped-oscillation fit of the module docstring gives ν = 2γ/k² and the
-    shear-wave speed. Passes when the wave decayed by at least a factor e over
+    If a(t) decays without oscillating (never below −0.2 a0): ν = −d ln a/dt / k²,
+    log-linear up to where it has fallen by e²; otherwise the damped-oscillation
+    fit of the module docstring gives ν = 2γ/k² and the shear-wave speed. Passes when the wave decayed by at least a factor e over
     the record (so the value is measured, not extrapolated).
     """
     groups = trajectory.fluid_groups(ds) if groups is None else groups
@@ -79,11 +83,15 @@ def shear_wave_viscosity(ds, groups=None):
     a0 = amplitude[0]
     details = {"wavenumber_m-1": k, "initial_amplitude_m_s": a0,
                "estimate_nu_m2_s": _estimate(ds, chosen)}
-    if np.all(amplitude > 0):
-        fit = stats.linregress(times, np.log(amplitude))
+    below = np.flatnonzero(amplitude < a0 * np.exp(-2.0))
+    cut = int(below[0]) if len(below) else len(amplitude)      # decayed by e², or the record
+    oscillates = np.min(amplitude) < -OSCILLATION * a0
+    if not oscillates and cut >= DECAY_FRAMES and np.all(amplitude[:cut] > 0):
+        fit = stats.linregress(times[:cut], np.log(amplitude[:cut]))
         gamma, nu, stderr = -fit.slope, -fit.slope / k ** 2, fit.stderr / k ** 2
-        decayed = amplitude[-1] <= a0 / np.e
-        details.update(model="viscous decay", r_squared=fit.rvalue ** 2)
+        decayed = amplitude[cut - 1] <= a0 / np.e or cut < len(amplitude)
+        details.update(model="viscous decay", r_squared=fit.rvalue ** 2,
+                       fit_end_s=float(times[cut - 1]))
     else:
         gamma, omega, gamma_error = damped_oscillation(times, amplitude)
         nu, stderr = 2 * gamma / k ** 2, 2 * gamma_error / k ** 2

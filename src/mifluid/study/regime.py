@@ -26,7 +26,7 @@ from ..scene import load_scene
 from .waves import fluid_sample, group_density, measure_sound_speed, measure_viscosity
 
 SOUND_AMPLITUDE = 0.05     # m/s, the largest sound-wave amplitude (a linear wave)
-SHEAR_DURATION = 20.0      # s, the longest shear-wave run
+SHEAR_DURATION = 60.0      # s, the shear-wave run (E3's fluid: decayed by e² in about 20 s)
 
 def characterize(scene, group, length, speed, particles=1500, threads=None, progress=False):
     """The regime of ``group``'s fluid in ``scene`` (a path, dict or Scene) for a phenomenon of
@@ -34,8 +34,8 @@ def characterize(scene, group, length, speed, particles=1500, threads=None, prog
     scene = load_scene(scene)
     side = fluid_sample(scene, group, particles)["box"]["upper"][0]
     amplitude = speed * side / (2 * np.pi * length)
-    viscosity = _measured(measure_viscosity, scene, group, particles, amplitude, SHEAR_DURATION,
-                          threads=threads, progress=progress)
+    viscosity = _measured(measure_viscosity, scene, group, particles, amplitude,
+                          threads=threads, progress=progress, duration=SHEAR_DURATION)
     sound = _measured(measure_sound_speed, scene, group, particles,
                       min(amplitude, SOUND_AMPLITUDE), threads=threads, progress=progress)
     nu, c = viscosity.value, sound.value if sound.passed else float("nan")

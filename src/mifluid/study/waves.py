@@ -89,12 +89,13 @@ def _run_wave(sample, amplitude, along, threads, progress, check_stability):
 
 
 def measure_viscosity(scene, group, particles=1500, amplitude=0.05, max_duration=10.0,
-                      threads=None, progress=False, check_stability=True):
-    """Run the shear-wave measurement of ``group`` of ``scene`` (a path, dict or Scene).
+                      threads=None, progress=False, check_stability=True, duration=None):
+    """Run the shear-wave measurement of ``group`` of ``scene`` (a path, dict or Scene) for
+    ``duration`` s (default: two e-foldings of the estimate, at most ``max_duration``).
 
     Returns ``(verdict, dataset)``: the :func:`shear_wave_viscosity` verdict and the run.
     """
-    sample = fluid_sample(scene, group, particles, max_duration=max_duration)
+    sample = fluid_sample(scene, group, particles, duration, max_duration=max_duration)
     dataset = _run_wave(sample, amplitude, "y", threads, progress, check_stability)
     return shear_wave_viscosity(dataset), dataset
 
