@@ -40,7 +40,7 @@ def main(argv=None):
 
 def rule_arguments(snakemake):
     """The command line of a ``simulate`` job."""
-    return ([snakemake.params.scene, snakemake.output[0], "--seed", snakemake.wildcards.seed,
+    return ([snakemake.input[0], snakemake.output[0], "--seed", snakemake.wildcards.seed,
              "--threads", snakemake.threads]
             + [word for override in snakemake.params.overrides for word in ("--set", override)])
 

@@ -169,6 +169,20 @@ experiments:
     variants:
       subsonic:            # U = 0.05 m/s, Ma ~ 0.27
         claims: {von_karman: true, dissipation: true}
+      onset:               # Re above onset at Ma <= 0.3 needs D >= 157 nu / c = 1.5 m in this
+        # fluid (nu 1.8e-3 m²/s, c 0.19 m/s): D = 1.6 m at 0.055 m/s, 51,000 masses for 1,020 s
+        # (35 D / U), about 5.5e10 particle-steps: a run for the cluster profile
+        overrides: ["box.upper=[12.8, 6.4]", "groups.fluid.place.upper=[12.8, 6.4]",
+                    "groups.fluid.place.holes=[{type: disc, center: [3.2, 3.2], radius: 0.81},
+                                               {type: box, lower: [0, 2.41], upper: [1.6, 3.99]}]",
+                    "groups.dye.place.lower=[0.02, 2.42]", "groups.dye.place.upper=[1.6, 3.99]",
+                    "groups.obstacle.place.center=[3.2, 3.2]", "groups.obstacle.place.radius=0.75",
+                    "groups.obstacle.place.count=120", "forcing.flow.velocity=0.055",
+                    "groups.fluid.velocity=[0.055, 0]", "groups.dye.velocity=[0.055, 0]",
+                    "duration=1020 s", "output_interval=2 s"]
+        claims: {von_karman: true}
+        regime: {length: 1.6, speed: 0.055}
+        only: [full]
       transonic:           # U = 0.15 m/s, Ma ~ 0.8: the speed at which a street was first seen
         overrides: ["forcing.flow.velocity=0.15", "groups.fluid.velocity=[0.15, 0]",
                     "duration=94 s"]
@@ -183,7 +197,7 @@ experiments:
     title: "a seeded subsonic double shear layer in E3's fluid (E2 in the regime of a roll-up)"
     scene: config/scenes/e2_layer.yaml
     analysis: {layers: [inner, outer]}
-    regime: {phenomena: [kelvin_helmholtz, curls], group: inner, length: 0.4, speed: 0.1,
+    regime: {phenomena: [kelvin_helmholtz, curls], group: inner, length: 0.4, speed: 0.11,
              reynolds: [30, null], mach: 0.6, resolution: 10, flow_times: 26}
     profiles:
       quick: []

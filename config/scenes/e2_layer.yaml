@@ -3,18 +3,20 @@
 # and thresholded viscosity between all particles).
 #
 # Choices, each with its reason:
-# - two tanh layers of vorticity thickness δω = 0.4 m and ΔU = 0.1 m/s in a box
+# - two tanh layers of vorticity thickness δω = 0.4 m and ΔU = 0.11 m/s in a box
 #   periodic in x and y (initial_flow: double_shear_layer): no walls, and the two
 #   layers 4 δω apart hardly feel each other;
 # - the box two most unstable wavelengths long, 2π δω / 0.889 = 2.83 m (Michalke
 #   1964; 2 x 2.84 m, whole lattice rows), seeded at it with ε = 5 % of ΔU (the criterion needs a wavelength of
 #   at most half the box, to tell a roll-up from a mode of the box itself);
-# - ΔU = 0.1 m/s: E3's fluid carries sound at about 0.18 m/s (`mifluid
-#   characterize`), so the convective Mach number ΔU / 2c is about 0.28;
+# - ΔU = 0.11 m/s, from the regime measured in this fluid (`mifluid characterize`:
+#   c = 0.19 m/s, nu = 1.4e-3 m²/s at this shear): ΔU / c = 0.59 (convective Mach
+#   0.3) and Re_δ = 31. The fluid leaves a narrow window: Re_δ / Ma = c δω / nu is
+#   about 52 at δω = 0.4 m, where Re_δ >= 30 and Ma <= 0.6 need 50;
 # - 4 cm lattice: 10 particles across δω;
 # - the two layers' particles in two groups (inner, between the layers; outer),
 #   so that the Kelvin-Helmholtz criterion reads the interface from their colour;
-# - 120 s: about 6 inviscid growth times δω / (0.190 ΔU) = 21 s.
+# - 120 s: about 6 inviscid growth times δω / (0.190 ΔU) = 19 s.
 name: e2_layer
 description: a seeded subsonic double shear layer in E3's fluid
 dimension: 2
@@ -40,7 +42,7 @@ initial_flow:
   groups: [inner, outer]
   lower: 0.8 m
   upper: 2.4 m
-  difference: 0.1 m/s
+  difference: 0.11 m/s
   thickness: 0.4 m
   seed: 0.05
   wavelength: 2.84 m

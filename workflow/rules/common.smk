@@ -69,6 +69,11 @@ def feedback_spec(wildcards):
     return config["experiments"][wildcards.experiment]["variants"][variant].get("feedback", {})
 
 
+def scene_file(wildcards):
+    """The case's base scene: an input, so that editing it reruns the case."""
+    return RUNS[wildcards.experiment, wildcards.case]["scene"]
+
+
 def target_regime(wildcards):
     """The case's target regime (experiment's, updated by its variant's), or {}."""
     return RUNS[wildcards.experiment, wildcards.case]["regime"] or {}

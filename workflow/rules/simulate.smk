@@ -3,6 +3,8 @@
 
 
 rule simulate:
+    input:
+        scene_file,
     output:
         "results/runs/{experiment}/{case}/seed{seed}.nc",
     log:
@@ -10,7 +12,6 @@ rule simulate:
     benchmark:
         "results/benchmarks/{experiment}/{case}/seed{seed}.tsv"
     params:
-        scene=lambda w: RUNS[w.experiment, w.case]["scene"],
         overrides=lambda w: RUNS[w.experiment, w.case]["overrides"],
         code=ENGINE_CODE,
     threads: PROFILE["threads"]
@@ -21,6 +22,8 @@ rule simulate:
 
 
 rule characterize:
+    input:
+        scene_file,
     output:
         "results/regime/{experiment}/{case}.json",
     log:
