@@ -217,7 +217,8 @@ def strouhal(table):
         inside = wake.regime == "inside"
         ax.errorbar(wake.reynolds, wake.measured, yerr=0 if np.isnan(wake.stderr) else wake.stderr,
                     fmt="o", color=colour, mfc=colour if inside else "white", capsize=2)
-        ax.annotate(f"{wake.experiment} {wake.variant}\nMa {wake.mach:.2g}, D/H {wake.blockage:.2f}",
+        mach = f"Ma {wake.mach:.2g}" if np.isfinite(wake.mach) else "no sound"
+        ax.annotate(f"{wake.experiment} {wake.variant}\n{mach}, D/H {wake.blockage:.2f}",
                     (wake.reynolds, wake.measured), fontsize=6, xytext=(4, 3),
                     textcoords="offset points")
     ax.plot([], [], "o", color="tab:blue", label="street confirmed")

@@ -17,7 +17,7 @@ is not judged (``lost`` empty). The model is minimal for that phenomenon when
 all of them do.
 
 results/fidelity.{csv,md}: every variant's Von Kármán, Kelvin-Helmholtz and curls
-verdicts beside classical fluid dynamics, with the regime they were measured in:
+verdicts that it claims or its regime bounds, beside classical fluid dynamics, with the regime they were measured in:
 the Strouhal number against Roshko (1954) and Williamson (1988) at the measured Re
 (blockage D / H beside: confinement raises St), the K-H growth rate against the
 inviscid tanh layer 0.190 ΔU / δω (Michalke 1964) with Re_δ and M_c, a tracked
@@ -213,7 +213,8 @@ def fidelity_row(experiment, variant, record, verdict):
     return row
 
 
-def fidelity_table(runs, results):
+def fidelity_table(config, runs, results):
+    """The rows of every variant's claimed or regime-bounded streets, roll-ups and curls."""
     rows = []
     for (experiment, case), run in runs.items():
         if run["simplification"] is not None:
@@ -221,8 +222,11 @@ def fidelity_table(runs, results):
         record = load(results, experiment, case, run["seeds"][:1])[0]
         if record["status"] != "complete":
             continue
+        claims = config["experiments"][experiment]["variants"][case].get("claims", {})
+        wanted = (set(claims) | set((run["regime"] or {}).get("phenomena", []))) \
+            & set(FIDELITY_PHENOMENA)
         rows += [fidelity_row(experiment, case, record, verdict) for verdict in record["verdicts"]
-                 if verdict["phenomenon"] in FIDELITY_PHENOMENA]
+                 if verdict["phenomenon"] in wanted]
     return pd.DataFrame(rows, columns=["experiment", "variant", "phenomenon", "passed", "regime",
                                        "reynolds", "mach", "flow_times", "quantity", "measured",
                                        "stderr", "classical", "classical_source", "blockage"])
@@ -260,7 +264,7 @@ def main(argv=None):
     write_text(f"# Minimal-model search ({config['profile']} profile)\n\n"
                f"{search_summary(search) if len(search) else 'No variant shows a phenomenon.'}\n"
                f"{markdown(search.drop(columns=['measured']))}", out / "minimal_search.md")
-    fidelity = fidelity_table(runs, args.results)
+    fidelity = fidelity_table(config, runs, args.results)
     write_text(fidelity.to_csv(index=False), out / "fidelity.csv")
     write_text(f"# The measured phenomena beside classical fluid dynamics ({config['profile']} "
                f"profile)\n\n{markdown(fidelity)}", out / "fidelity.md")
