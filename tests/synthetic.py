@@ -61,3 +61,16 @@ def lamb_oseen(x, y, cx, cy, circulation, core):
     with np.errstate(invalid="ignore", divide="ignore"):
         factor = np.where(r2 > 0, circulation / (2 * np.pi * r2) * (1 - np.exp(-r2 / core ** 2)), 0.0)
     return -factor * dy, factor * dx
+
+
+def velocity_mode(amplitude, along, n=3000, frames=60, dt=0.05, phase=0.4, seed=0):
+    """Particles at fixed random positions in the unit periodic box with
+    vx = a(t) sin(2π q + phase) plus noise, q the coordinate ``along`` ("x": a sound wave,
+    "y": a shear wave)."""
+    rng = np.random.default_rng(seed)
+    times = np.arange(frames) * dt
+    x = np.repeat(rng.random((n, 1)), frames, axis=1)
+    y = np.repeat(rng.random((n, 1)), frames, axis=1)
+    q = x if along == "x" else y
+    vx = amplitude(times)[None, :] * np.sin(2 * np.pi * q + phase) + rng.normal(0, 1e-3, (n, frames))
+    return trajectory_dataset(x, y, vx, 0 * vx, times, periodic=(True, True))

@@ -4,7 +4,7 @@ import json
 
 import numpy as np
 import pytest
-from synthetic import trajectory_dataset
+from synthetic import velocity_mode
 
 from mifluid.analysis.viscosity import sound_wave_speed
 from mifluid.apps.cli import main
@@ -13,14 +13,9 @@ from mifluid.study.regime import outside
 K = 2 * np.pi          # unit box
 
 
-def longitudinal(amplitude, n=3000, frames=120, dt=0.05, phase=0.3, seed=0):
-    """Particles at fixed random positions with vx = a(t) sin(k x + phase) plus noise."""
-    rng = np.random.default_rng(seed)
-    times = np.arange(frames) * dt
-    x = np.repeat(rng.random((n, 1)), frames, axis=1)
-    y = np.repeat(rng.random((n, 1)), frames, axis=1)
-    vx = amplitude(times)[None, :] * np.sin(K * x + phase) + rng.normal(0, 1e-3, (n, frames))
-    return trajectory_dataset(x, y, vx, 0 * vx, times, periodic=(True, True))
+def longitudinal(amplitude, frames=120):
+    """A sound wave vx = a(t) sin(k x + 0.3) in the unit box (:func:`synthetic.velocity_mode`)."""
+    return velocity_mode(amplitude, "x", frames=frames, phase=0.3)
 
 
 @pytest.mark.parametrize("speed, gamma", [(0.2, 0.1), (0.5, 0.8), (0.3, 0.02)])

@@ -2,7 +2,7 @@
 
 import numpy as np
 import pytest
-from synthetic import trajectory_dataset
+from synthetic import velocity_mode
 
 from mifluid import Simulation
 from mifluid.analysis.viscosity import shear_wave_viscosity, viscosity_estimate
@@ -11,14 +11,9 @@ from mifluid.study.waves import measure_viscosity
 K = 2 * np.pi          # unit box
 
 
-def wave_dataset(amplitude, n=3000, frames=60, dt=0.05, phase=0.4, seed=0):
-    """Particles at fixed random positions with vx = a(t) sin(k y + phase) plus noise."""
-    rng = np.random.default_rng(seed)
-    times = np.arange(frames) * dt
-    x = np.repeat(rng.random((n, 1)), frames, axis=1)
-    y = np.repeat(rng.random((n, 1)), frames, axis=1)
-    vx = amplitude(times)[None, :] * np.sin(K * y + phase) + rng.normal(0, 1e-3, (n, frames))
-    return trajectory_dataset(x, y, vx, 0 * vx, times, periodic=(True, True))
+def wave_dataset(amplitude):
+    """A shear wave vx = a(t) sin(k y + 0.4) in the unit box (:func:`synthetic.velocity_mode`)."""
+    return velocity_mode(amplitude, "y")
 
 
 def test_viscous_decay_gives_the_viscosity():

@@ -370,15 +370,21 @@ def _analyze(args):
     return 0
 
 
-def _viscosity(args):
-    from ..analysis.criteria import write_verdicts
-    from ..io.atomic import write_netcdf
+def _scene_with_group(args):
+    """The scene of ``args.scene`` with its ``--set`` overrides, which must have ``args.group``."""
     from ..scene import load_scene
-    from ..study.waves import measure_viscosity
     scene = load_scene(args.scene, args.overrides)
     if args.group not in scene["groups"]:
         raise UsageError(f"{args.scene}: no group {args.group!r}; the scene has "
                          f"{', '.join(scene['groups'])}")
+    return scene
+
+
+def _viscosity(args):
+    from ..analysis.criteria import write_verdicts
+    from ..io.atomic import write_netcdf
+    from ..study.waves import measure_viscosity
+    scene = _scene_with_group(args)
     verdict, run = measure_viscosity(scene, args.group, args.particles, args.amplitude,
                                      progress=None)
     _print_verdicts([verdict])
@@ -391,12 +397,8 @@ def _viscosity(args):
 
 def _characterize(args):
     from ..io.atomic import write_text
-    from ..scene import load_scene
     from ..study.regime import characterize
-    scene = load_scene(args.scene, args.overrides)
-    if args.group not in scene["groups"]:
-        raise UsageError(f"{args.scene}: no group {args.group!r}; the scene has "
-                         f"{', '.join(scene['groups'])}")
+    scene = _scene_with_group(args)
     if args.particles < 16:
         raise UsageError(f"--particles must be at least 16, got {args.particles}")
     regime = characterize(scene, args.group, args.length, args.speed, args.particles,

@@ -376,6 +376,18 @@ def _check_meaning(scene, ctx):
         _check_sources(scene, ctx)
 
 
+def _check_free_groups(scene, names, where, ctx):
+    """Each of ``names`` (listed at ``where``) is a free group of the scene."""
+    for index, name in enumerate(names):
+        group = scene["groups"].get(name)
+        if group is None:
+            ctx.problem(f"{where}[{index}]", f"undefined group {name!r}; groups are "
+                        f"{', '.join(scene['groups'])}")
+        elif group["motion"] != "free":
+            ctx.problem(f"{where}[{index}]", f"only a free group takes part (motion is "
+                        f"{group['motion']})")
+
+
 def _check_forcing(scene, ctx):
     """A forcing holds free groups along a periodic axis of the scene, each once per axis."""
     held = set()
@@ -388,14 +400,8 @@ def _check_forcing(scene, ctx):
         elif not scene["box"]["periodic"][axis]:
             ctx.problem(f"{here}.axis", f"must be a periodic axis of the box (box.periodic[{axis}] "
                         "is false): a held mean flow along an open axis leaves the box")
+        _check_free_groups(scene, forcing["groups"], f"{here}.groups", ctx)
         for index, member in enumerate(forcing["groups"]):
-            group = scene["groups"].get(member)
-            if group is None:
-                ctx.problem(f"{here}.groups[{index}]", f"undefined group {member!r}; groups are "
-                            f"{', '.join(scene['groups'])}")
-            elif group["motion"] != "free":
-                ctx.problem(f"{here}.groups[{index}]", f"only a free group can be held (motion "
-                            f"is {group['motion']})")
             if (member, axis) in held:
                 ctx.problem(f"{here}.groups[{index}]", f"group {member!r} is already held along "
                             f"{forcing['axis']}")
@@ -407,14 +413,7 @@ def _check_initial_flow(scene, ctx):
     flow = scene["initial_flow"]
     if flow is None:
         return
-    for index, name in enumerate(flow["groups"]):
-        group = scene["groups"].get(name)
-        if group is None:
-            ctx.problem(f"initial_flow.groups[{index}]", f"undefined group {name!r}; groups are "
-                        f"{', '.join(scene['groups'])}")
-        elif group["motion"] != "free":
-            ctx.problem(f"initial_flow.groups[{index}]", f"only a free group moves (motion is "
-                        f"{group['motion']})")
+    _check_free_groups(scene, flow["groups"], "initial_flow.groups", ctx)
     if flow["upper"] <= flow["lower"]:
         ctx.problem("initial_flow.upper", f"must be above lower = {flow['lower']:g} m")
     if flow["seed"] > 0 and flow["wavelength"] is None:
