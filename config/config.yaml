@@ -99,6 +99,8 @@ experiments:
     title: "shock propagation in E3's fluid: a piston driven into it (paper 2.2.2)"
     scene: config/scenes/e3_shock.yaml
     analysis: {direction: [1, 0]}
+    # measured, bounding nothing: the piston's Mach number is what makes the front a shock
+    regime: {phenomena: [], group: fluid, length: 0.6, speed: 0.3}
     profiles:
       quick: ["duration=4 s"]
       full: ["duration=8 s"]
@@ -222,6 +224,8 @@ experiments:
     object: obstacle
     animation: true
     analysis: {obstacle: obstacle}
+    # measured, bounding nothing: the drag coefficient depends on Re and Ma
+    regime: {phenomena: [], group: fluid, length: 0.3, speed: 0.4}
     profiles:
       quick: ["duration=4 s"]
       full: ["duration=4 s"]       # the obstacle must not meet its own wake in the channel
@@ -229,11 +233,13 @@ experiments:
       slow:
         overrides: ["groups.obstacle.path.velocity=[0.2, 0]"]
         claims: {two_way_force: true}
+        regime: {speed: 0.2}
       medium:
         claims: {two_way_force: true}
       fast:
         overrides: ["groups.obstacle.path.velocity=[0.8, 0]"]
         claims: {two_way_force: true}
+        regime: {speed: 0.8}
 
   E5_source:
     title: "reactivity: a source on a moved, fixed or free object; its recoil (paper 3.1, fig. 4)"
