@@ -56,7 +56,9 @@ properties:
           description: the regime in which the experiment's phenomena can exist (docs/model.md,
             "Regimes"); the workflow measures it (mifluid characterize) and judges the listed
             phenomena only inside it
-          $ref: "#/$defs/regime"
+          allOf:
+            - $ref: "#/$defs/regime"
+            - required: [phenomena, group, length, speed]
         object:
           description: the object (group) whose path and load the objects figure shows (with an
             obstacle in analysis, also the drag against speed)

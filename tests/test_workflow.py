@@ -27,6 +27,10 @@ def test_config_follows_its_schema_and_mistakes_are_caught():
     wrong["experiments"]["E1"]["variants"]["linear"]["claims"]["curl"] = False
     with pytest.raises(jsonschema.ValidationError, match="curl"):
         jsonschema.validate(wrong, SCHEMA)
+    partial = json.loads(json.dumps(CONFIG))
+    del partial["experiments"]["E3"]["regime"]["speed"]      # a variant may change it, not omit
+    with pytest.raises(jsonschema.ValidationError, match="'speed' is a required property"):
+        jsonschema.validate(partial, SCHEMA)
 
 
 @pytest.mark.parametrize("profile", ["quick", "full"])
