@@ -88,3 +88,13 @@ def test_characterize_names_a_missing_group(scenes, capsys):
     assert main(["characterize", str(scenes / "e3_pressure.yaml"), "--group", "air",
                  "--length", "0.4 m", "--speed", "0.05 m/s"]) == 2
     assert "no group 'air'" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("option, value, message", [
+    ("--length", "0 m", "--length must be positive"), ("--speed", "-1 m/s", "--speed must be positive"),
+    ("--particles", "3", "--particles must be at least 16")])
+def test_characterize_names_a_bad_option(scenes, capsys, option, value, message):
+    words = {"--length": "0.4 m", "--speed": "0.05 m/s", "--particles": "400", option: value}
+    argv = ["characterize", str(scenes / "e3_pressure.yaml"), "--group", "fluid"]
+    assert main(argv + [w for pair in words.items() for w in pair]) == 2
+    assert message in capsys.readouterr().err

@@ -401,6 +401,9 @@ def _characterize(args):
     scene = _scene_with_group(args)
     if args.particles < 16:
         raise UsageError(f"--particles must be at least 16, got {args.particles}")
+    for option, value, unit in (("--length", args.length, "m"), ("--speed", args.speed, "m/s")):
+        if not value > 0:
+            raise UsageError(f"{option} must be positive, got {value:g} {unit}")
     regime = characterize(scene, args.group, args.length, args.speed, args.particles,
                           threads=args.threads, progress=None)
     print(f"{args.scene}, group {args.group}, L = {args.length:g} m, U = {args.speed:g} m/s:")
