@@ -42,10 +42,10 @@ def characterize(scene, group, length, speed, particles=1500, threads=None, prog
     spacing = group_density(scene, group) ** -0.5
     return {
         "group": group, "length_m": length, "speed_m_s": speed, "wave_amplitude_m_s": amplitude,
-        "nu_m2_s": nu, "nu_stderr_m2_s": viscosity.details["nu_stderr_m2_s"],
-        "nu_measured": viscosity.passed, "nu_method": viscosity.details["model"],
+        "nu_m2_s": nu, "nu_stderr_m2_s": viscosity.details.get("nu_stderr_m2_s", float("nan")),
+        "nu_measured": viscosity.passed, "nu_method": viscosity.details.get("model", "none"),
         "nu_reason": viscosity.reason,
-        "sound_speed_m_s": c, "sound_method": sound.details["method"],
+        "sound_speed_m_s": c, "sound_method": sound.details.get("method", "none"),
         "sound_reason": sound.reason,
         "reynolds": speed * length / nu if nu > 0 else float("nan"),
         "mach": speed / c if c > 0 else float("nan"),
@@ -62,8 +62,7 @@ def _measured(measure, *args, **options):
     except (UnstableScene, BlowUp) as error:
         kind = "refused" if isinstance(error, UnstableScene) else "blew up"
         return Verdict(measure.__name__.removeprefix("measure_"), False, float("nan"), "",
-                       f"the wave run {kind}: {error}",
-                       {"model": "none", "method": "none", "nu_stderr_m2_s": float("nan")})
+                       f"the wave run {kind}: {error}", {})
     return verdict
 
 
