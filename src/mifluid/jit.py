@@ -22,4 +22,20 @@ _prefer_wide_vectors()
 
 import numba  # noqa: E402
 
-__all__ = ["numba"]
+__all__ = ["numba", "cached"]
+
+
+def cached(key=(), **options):
+    """``numba.njit(cache=True, **options)`` whose disk cache hits in every new process.
+
+    numba keys the cache of a closure on its pickled cells, and a kernel pickles with a uuid
+    drawn at random in each process: a kernel made by a factory (:func:`engine_kernels`) that
+    calls other kernels was compiled again by every run and added its index entries to the
+    cache each time. Here the uuid is the function's module and qualified name with ``key``
+    (the factory's arguments): the same in every process, different for every specialisation.
+    """
+    def compile_kernel(function):
+        kernel = numba.njit(cache=True, **options)(function)
+        kernel._set_uuid(f"{function.__module__}.{function.__qualname__}{tuple(key)!r}")
+        return kernel
+    return compile_kernel

@@ -8,7 +8,8 @@ bit-identical for any number of threads.
 
 Kernels are specialised by :func:`engine_kernels` on the dimension and on the
 interaction kinds a scene uses, so that an unused kind costs nothing; numba
-caches each specialisation on disk.
+caches each specialisation on disk (:func:`mifluid.jit.cached`), except the stepping
+kernels (see ``step``).
 """
 
 import functools
@@ -17,7 +18,7 @@ from collections import namedtuple
 
 from .. import geometry
 from ..constants import DRIVEN, FREE
-from ..jit import numba
+from ..jit import cached, numba
 
 # Floating-point freedom for the force sums: reassociation (so reductions vectorise) and
 # fused multiply-adds, but NaN and infinity keep their meaning (blow-up detection needs them).
@@ -57,8 +58,8 @@ Forcing.__doc__ = ("Held mean velocities: forcing f holds the masses ``members[s
 # The exchange row of the momentum the forcing gives (constants.EXCHANGES).
 FORCING_ROW = 4
 
-minimum_image = numba.njit(cache=True, inline="always")(geometry.minimum_image)
-into_box = numba.njit(cache=True, inline="always")(geometry.into_box)
+minimum_image = cached(inline="always")(geometry.minimum_image)
+into_box = cached(inline="always")(geometry.into_box)
 
 
 # Integration schemes (see engine_kernels).
@@ -91,8 +92,10 @@ def engine_kernels(dim, elastic, viscous, links, uniform, scheme="cordis"):
     """
     exponential = scheme == "exponential_viscous"
     verlet = scheme == "verlet"
+    specialisation = (dim, elastic, viscous, links, uniform, scheme)
+    specialisation = (dim, elastic, viscous, links, uniform, scheme)
 
-    @numba.njit(cache=True, inline="always")
+    @cached(specialisation, inline="always")
     def separation(xi, yi, zi, X, j, wrap, inv_wrap):
         """X_i − X_j (nearest image), as three components (0 beyond ``dim``)."""
         dx = minimum_image(xi - X[j, 0], wrap[0], inv_wrap[0])
@@ -100,7 +103,7 @@ def engine_kernels(dim, elastic, viscous, links, uniform, scheme="cordis"):
         dz = minimum_image(zi - X[j, 2], wrap[2], inv_wrap[2]) if dim > 2 else 0.0
         return dx, dy, dz
 
-    @numba.njit(cache=True, inline="always")
+    @cached(specialisation, inline="always")
     def approach(dx, dy, dz, sx, sy, sz, S, j):
         """X12 · (S_i − S_j): T r dr/dt in the projected backward difference (m²)."""
         proj = dx * (sx - S[j, 0])
@@ -110,7 +113,7 @@ def engine_kernels(dim, elastic, viscous, links, uniform, scheme="cordis"):
             proj += dz * (sz - S[j, 2])
         return proj
 
-    @numba.njit(cache=True, inline="always")
+    @cached(specialisation, inline="always")
     def gather(i, X, S, group, ngroups, k_e, d_e, z_v, d_v, wrap, inv_wrap, nbr, nnbr,
                link_start, link_other, link_k, link_z, link_d0, inv_T):
         """Force on mass i (three components) and its damping D (N s/m, exponential scheme only).
@@ -176,7 +179,7 @@ def engine_kernels(dim, elastic, viscous, links, uniform, scheme="cordis"):
     # Strict IEEE order here (no fastmath): numba optimises a parallel kernel loaded from its
     # cache differently from a fresh compile (numba issue 10617), and with reassociation the
     # reported forces then changed in the last bits between a first and a second run.
-    @numba.njit(cache=True, parallel=True)
+    @cached(specialisation, parallel=True)
     def forces(X, S, F, pairs, box, neighbours, links_of, inv_T):
         """F (N, D) of every mass at the state (X, S), N."""
         group, ngroups, k_e, d_e, z_v, d_v = pairs
@@ -193,7 +196,7 @@ def engine_kernels(dim, elastic, viscous, links, uniform, scheme="cordis"):
             if dim > 2:
                 F[i, 2] = fz
 
-    @numba.njit(cache=True, inline="always")
+    @cached(specialisation, inline="always")
     def drifted(Xn, i, wrap, inv_wrap, X_built, half_skin):
         """Whether mass i, now at Xn[i], is more than ``half_skin`` from where the neighbour
         list was built (``X_built``; the list must then be rebuilt)."""
@@ -203,7 +206,7 @@ def engine_kernels(dim, elastic, viscous, links, uniform, scheme="cordis"):
             drift2 += d * d
         return drift2 > half_skin * half_skin
 
-    @numba.njit(cache=True, inline="always")
+    @cached(specialisation, inline="always")
     def hold(X, S, motion, t2_over_m, forcing, exchange, box, limits, inv_T):
         """Hold each forced group's mass-weighted mean velocity along its axis: every free
         member's S gets the same Δ = U T − Σ m S / Σ m (a uniform body force m Δ / T² for the
@@ -236,8 +239,13 @@ def engine_kernels(dim, elastic, viscous, links, uniform, scheme="cordis"):
             exchange[FORCING_ROW, a] += delta * weight / inv_T
         return work, far
 
-    # the arrays one by one, as gather (see there); only run_steps calls it
-    @numba.njit(cache=True, parallel=True, fastmath=REASSOCIATE)
+    # the arrays one by one, as gather (see there); only run_steps calls it. Not cached on
+    # disk, nor is run_steps that contains it: loaded from the cache, this reassociating
+    # parallel loop rounds differently from a fresh compile (numba issue 10617), and the
+    # example's trajectory differed in its last bits between a first and a second run. A
+    # fresh compile in every process (about 3 s) keeps every run bit-identical; without
+    # reassociation the kernel is 2.6 times slower (mifluid bench, 5,000-20,000 masses).
+    @numba.njit(parallel=True, fastmath=REASSOCIATE)
     def step(X, S, Xn, Sn, F, A, motion, t2_over_m, group, ngroups, k_e, d_e, z_v, d_v, wrap,
              inv_wrap, lower, upper, nbr, nnbr, link_start, link_other, link_k, link_z,
              link_d0, inv_T, max_move, X_built, half_skin):
@@ -295,7 +303,7 @@ def engine_kernels(dim, elastic, viscous, links, uniform, scheme="cordis"):
                 far += 1
         return bad, far
 
-    @numba.njit(cache=True, parallel=True)
+    @cached(specialisation, parallel=True)
     def predict(X, S, A, Xp, Sp, motion, box, limits):
         """Velocity Verlet's first half: Xp = X + S + ½ A, Sp = S + ½ A for free masses (held
         ones stay, with Sp = 0). Returns how many would move a non-finite amount or more than
@@ -317,7 +325,7 @@ def engine_kernels(dim, elastic, viscous, links, uniform, scheme="cordis"):
                 far += 1
         return bad, far
 
-    @numba.njit(cache=True)
+    @numba.njit
     def run_steps(nsteps, X, S, Xn, Sn, F, A, masses, pairs, box, neighbours, links_of, inv_T,
                   limits, driving):
         """Up to ``nsteps`` steps of the state (X, S), with (Xn, Sn) as the other buffer, F the
@@ -423,7 +431,7 @@ def engine_kernels(dim, elastic, viscous, links, uniform, scheme="cordis"):
     return forces, run_steps
 
 
-@numba.njit(cache=True, parallel=True)
+@cached(parallel=True)
 def potential_energy(X, pairs, box, neighbours, link_i, link_j, link_k, link_d0):
     """Elastic energy (J): Σ_pairs ½ k (de0 − r)² for r < de0, plus Σ_links ½ k (r − d0)²."""
     group, ngroups, k_e, d_e = pairs.group, pairs.ngroups, pairs.k, pairs.de0

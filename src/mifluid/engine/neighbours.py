@@ -12,11 +12,11 @@ import math
 import numpy as np
 
 from .. import geometry
-from ..jit import numba
+from ..jit import cached, numba
 from .kernels import minimum_image
 
 
-@numba.njit(cache=True)
+@cached()
 def cell_coordinate(x, lower, width, count, periodic):
     """Cell index of a coordinate on one axis; wrapped if periodic, clamped if open."""
     c = int(math.floor((x - lower) / width))
@@ -29,7 +29,7 @@ def cell_coordinate(x, lower, width, count, periodic):
     return c
 
 
-@numba.njit(cache=True)
+@cached()
 def bin_into_cells(X, active, lower, width, counts, periodic):
     """Counting sort of the active masses into cells: (cell_of, cell_start, members).
 
@@ -63,7 +63,7 @@ def bin_into_cells(X, active, lower, width, counts, periodic):
     return cell_of, cell_start, members
 
 
-@numba.njit(cache=True)
+@cached()
 def _offset_range(count, periodic):
     """First and last neighbouring cell offset on one axis, never visiting a cell twice."""
     if count >= 3 or not periodic:
@@ -90,7 +90,7 @@ def build_neighbour_list(X, active, lower, width, counts, periodic, wrap, inv_wr
 
 @functools.lru_cache(maxsize=None)
 def _neighbour_kernel(dim):
-    @numba.njit(cache=True, parallel=True)
+    @cached((dim,), parallel=True)
     def build(X, active, lower, width, counts, periodic, wrap, inv_wrap, radius, nbr, nnbr):
         n = X.shape[0]
         cell_of, cell_start, members = bin_into_cells(X, active, lower, width, counts, periodic)
@@ -148,7 +148,7 @@ def _neighbour_kernel(dim):
     return build
 
 
-@numba.njit(cache=True, inline="always")
+@cached(inline="always")
 def _neighbour_cell(c, count, periodic):
     """Cell index c on an axis of ``count`` cells: wrapped if periodic, −1 if outside."""
     if c < 0:
@@ -158,7 +158,7 @@ def _neighbour_cell(c, count, periodic):
     return c
 
 
-@numba.njit(cache=True)
+@cached()
 def all_pairs_within(X, wrap, inv_wrap, radius):
     """Reference neighbour search: every pair i < j closer than ``radius`` (O(N²))."""
     n, dim = X.shape

@@ -39,7 +39,7 @@ from ..errors import AnalysisError, ResultError, UsageError
 from ..geometry import minimum_image, wrap_positions
 from ..io import trajectory
 from ..io.provenance import code_version
-from ..jit import numba
+from ..jit import cached, numba
 
 
 @dataclass(frozen=True)
@@ -178,7 +178,7 @@ def mode_shape(nx, ny, p, q):
             np.cos(np.pi * q * (np.arange(ny) + 0.5) / ny)[:, None])
 
 
-@numba.njit(cache=True)
+@cached()
 def press(points, u, s, force, lower, spacing, footprint, k_b, d_b, z_b_over_T):
     """Add the particles' buffer forces k_b (d_b − u) − z_b u̇ on every phyxel within
     ``footprint`` of a particle while u < d_b (serial: particles may share phyxels)."""
@@ -196,7 +196,7 @@ def press(points, u, s, force, lower, spacing, footprint, k_b, d_b, z_b_over_T):
                     force[j, i] += k_b * (d_b - u[j, i]) - z_b_over_T * s[j, i]
 
 
-@numba.njit(cache=True, parallel=True)
+@cached(parallel=True)
 def surface_step(u, s, un, sn, force, t2_over_m, k_s, z_s, k_n, z_n, inv_T):
     """One CORDIS-ANIMA step of every phyxel (rows in parallel; each writes only its own)."""
     ny, nx = u.shape
