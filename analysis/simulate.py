@@ -8,6 +8,8 @@ configuration stops with exit status 2.
 """
 
 import argparse
+import json
+import pathlib
 import sys
 
 from mifluid.apps import workflow
@@ -24,9 +26,13 @@ def main(argv=None):
     parser.add_argument("--threads", type=int, default=1, help="numba threads")
     parser.add_argument("--set", dest="overrides", action="append", default=[],
                         metavar="KEY=VALUE", help="scene override (repeatable)")
+    parser.add_argument("--matched", type=pathlib.Path, default=None, metavar="REGIME.json",
+                        help="a mifluid characterize --match output: its re-chosen z and k "
+                        "are applied after the overrides")
     args = parser.parse_args(argv)
+    matched = [] if args.matched is None else json.loads(args.matched.read_text())["match"]["overrides"]
     try:
-        scene = load_scene(args.scene, args.overrides + [f"seed={args.seed}"])
+        scene = load_scene(args.scene, args.overrides + matched + [f"seed={args.seed}"])
     except SceneError as error:
         print(f"error: the scene has {len(error.problems)} problem(s):\n{error}", file=sys.stderr)
         return 2
@@ -40,8 +46,9 @@ def main(argv=None):
 
 def rule_arguments(snakemake):
     """The command line of a ``simulate`` job."""
-    return ([snakemake.input[0], snakemake.output[0], "--seed", snakemake.wildcards.seed,
-             "--threads", snakemake.threads]
+    matched = ["--matched", snakemake.input.regime] if "regime" in snakemake.input.keys() else []
+    return ([snakemake.input.scene, snakemake.output[0], "--seed", snakemake.wildcards.seed,
+             "--threads", snakemake.threads] + matched
             + [word for override in snakemake.params.overrides for word in ("--set", override)])
 
 

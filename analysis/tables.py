@@ -12,9 +12,11 @@ says why and ``agrees`` stays empty (never a failed claim).
 
 results/minimal_search.{csv,md}: for each variant marked ``search`` and each
 phenomenon it shows, every single simplification and whether it loses the
-phenomenon, with the simplification's own regime: one that leaves the regime
-is not judged (``lost`` empty). The model is minimal for that phenomenon when
-all of them do.
+phenomenon, with the simplification's own regime: each simplification's z and
+k were first re-chosen to keep the variant's ν and c where they can be
+(``regime_kept`` says what was kept and how; ``overrides`` has the re-chosen
+values). One that still leaves the regime is not judged (``lost`` empty). The
+model is minimal for that phenomenon when all of them lose it.
 
 results/fidelity.{csv,md}: every variant's Von Kármán, Kelvin-Helmholtz and curls
 verdicts that it claims or its regime bounds, beside classical fluid dynamics, with the regime they were measured in:
@@ -137,10 +139,13 @@ def search_table(config, runs, results):
                 measured, passed, count = outcome(records, phenomenon)
                 regime = regime_cells(records, simple, phenomenon)
                 judged = not regime["judged"].startswith("outside")
+                match = (records[0].get("regime") or {}).get("match") or {}
+                changes = simple["overrides"][len(run["overrides"]):] + match.get("overrides", [])
                 group.append({"experiment": experiment, "variant": case, "phenomenon": phenomenon,
                               "simplification": simple["simplification"],
-                              "overrides": " ".join(simple["overrides"][len(run["overrides"]):]),
+                              "overrides": " ".join(changes),
                               "measured": measured, "seeds_passed": count, **regime,
+                              "regime_kept": "; ".join(match.get("status", {}).values()),
                               "lost": None if passed is None or not judged else not passed})
             lost = [row["lost"] for row in group]
             # minimal: every simplification loses it; not: one keeps it; else undetermined
@@ -151,7 +156,7 @@ def search_table(config, runs, results):
             rows += group
     return pd.DataFrame(rows, columns=["experiment", "variant", "phenomenon", "simplification",
                                        "overrides", "measured", "seeds_passed", *REGIME_COLUMNS,
-                                       "judged", "lost", "minimal"])
+                                       "judged", "regime_kept", "lost", "minimal"])
 
 
 def search_summary(search):

@@ -8,8 +8,9 @@
 # An experiment is a base scene, per-profile overrides, and variants (more
 # overrides); `claims` are what the paper says each variant shows (true) or
 # does not show (false), null for a phenomenon measured where the paper says
-# nothing; `search: true` runs every single simplification of
-# that variant (mifluid.search) for the minimal-model table. Overrides use
+# nothing; `search: true` (or a list of profiles) runs every single simplification of
+# that variant (mifluid.search) for the minimal-model table, each with its z and k
+# re-chosen to keep the variant's viscosity and sound speed (mifluid characterize --match). Overrides use
 # the `--set` syntax of `mifluid run`; KEY=null removes an entry.
 
 profile: quick
@@ -41,7 +42,7 @@ experiments:
     variants:
       thresholded:
         claims: {curls: true, dissipation: true}
-        search: true
+        search: [full]     # outside its regime: a search would judge nothing in quick
       linear:              # the fluids coupled by dampers made at t = 0 (A.1 with k = 0)
         overrides: ["interactions.mixing.type=linear", "interactions.mixing.within=3.5 cm",
                     "interactions.mixing.k=0", "interactions.mixing.dv0=null"]
@@ -63,7 +64,7 @@ experiments:
     variants:
       shock:
         claims: {kelvin_helmholtz: true, laminar: true}
-        search: true
+        search: [full]
       no_shock:
         overrides: ["groups.shock.velocity=[0, 0]"]
         claims: {kelvin_helmholtz: false, laminar: true}
@@ -207,7 +208,7 @@ experiments:
     variants:
       pressure_and_viscosity:
         claims: {kelvin_helmholtz: true, curls: true}
-        search: [full]
+        search: true       # inside its regime: each simplification at the same ν and c
       viscous_only:        # the paper's E2 fluid: no pressure, so no sound and no Mach number
         overrides: ["interactions.pressure=null"]
         claims: {kelvin_helmholtz: true}

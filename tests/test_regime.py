@@ -1,6 +1,7 @@
 """The flow regime: the sound-wave fit on synthetic waves, the targets, and the command."""
 
 import json
+import math
 
 import numpy as np
 import pytest
@@ -8,7 +9,8 @@ from synthetic import velocity_mode
 
 from mifluid.analysis.viscosity import sound_wave_speed
 from mifluid.apps.cli import main
-from mifluid.study.regime import outside
+from mifluid.scene import load_scene
+from mifluid.study.regime import MATCH_TOLERANCE, MATCH_TRIES, match_regime, outside
 
 K = 2 * np.pi          # unit box
 
@@ -98,3 +100,78 @@ def test_characterize_names_a_bad_option(scenes, capsys, option, value, message)
     argv = ["characterize", str(scenes / "e3_pressure.yaml"), "--group", "fluid"]
     assert main(argv + [w for pair in words.items() for w in pair]) == 2
     assert message in capsys.readouterr().err
+
+
+# The matched regime: a simplified model's z and k re-chosen to keep its parent's ν and c.
+# The measure is a law with a known answer; the interactions are those of E3's fluid.
+
+def _law(nu, c):
+    """A measure whose ν and c are functions of the scene's viscous z and pressure k."""
+    def measure(scene):
+        z = scene["interactions"]["viscous"]["z"] if "viscous" in scene["interactions"] else 0.0
+        k = scene["interactions"]["pressure"]["k"] if "pressure" in scene["interactions"] else 0.0
+        return {"nu_m2_s": nu(z), "sound_speed_m_s": c(k), "reynolds": 1.0, "mach": 1.0}
+    return measure
+
+
+PARENT = {"nu_m2_s": 2e-3, "sound_speed_m_s": 0.2}
+
+
+def test_match_reaches_a_parent_s_viscosity_and_sound_speed(scenes):
+    # ν = 1e-4 z^0.8 + 1e-4 (z = 5: 4.8e-4) and c = 0.3 √k (k = 0.15: 0.116)
+    measure = _law(lambda z: 1e-4 * z ** 0.8 + 1e-4, lambda k: 0.3 * math.sqrt(k))
+    regime = match_regime(scenes / "e3_driven.yaml", "fluid", 0.4, 0.05, PARENT, measure=measure)
+    assert regime["nu_m2_s"] == pytest.approx(2e-3, rel=MATCH_TOLERANCE)
+    assert regime["sound_speed_m_s"] == pytest.approx(0.2, rel=MATCH_TOLERANCE)
+    match = regime["match"]
+    assert match["interactions"] == {"z": ["viscous"], "k": ["pressure"]}   # not the obstacle's
+    assert len(match["tries"]) <= MATCH_TRIES + 1
+    z = 5.0 * match["scales"]["z"]
+    assert f"interactions.viscous.z={z!r}" in match["overrides"]
+    assert match["status"]["ν"].startswith("kept") and match["status"]["c"].startswith("kept")
+
+
+def test_match_says_when_the_viscosity_does_not_follow_z(scenes):
+    measure = _law(lambda z: 1.2e-3 + 1e-6 * z, lambda k: 0.2 * (k / 0.15) ** 0.5)
+    regime = match_regime(scenes / "e3_driven.yaml", "fluid", 0.4, 0.05, PARENT, measure=measure)
+    status = regime["match"]["status"]
+    assert status["c"] == "kept: c 0.2 against the parent's 0.2"
+    assert status["ν"].startswith("not kept: ν 0.0012") and "does not follow z" in status["ν"]
+    assert len(regime["match"]["tries"]) == 2        # one step of z, then left alone
+
+
+def test_match_says_what_a_model_without_pressure_cannot_keep(scenes):
+    measure = _law(lambda z: 4e-4 * z, lambda k: float("nan"))
+    regime = match_regime(scenes / "e3_driven.yaml", "fluid", 0.4, 0.05, PARENT, measure=measure)
+    assert regime["match"]["status"]["c"] == "no c in this model (parent 0.2): it cannot be kept"
+    assert regime["match"]["status"]["ν"].startswith("kept")
+
+
+def test_match_keeps_the_nearest_try_whose_waves_were_measured(scenes):
+    # ν ∝ z, but the wave run fails (no ν) beyond z = 8: the step to z = 20 is not kept
+    measure = _law(lambda z: 1e-4 * z if z < 8 else float("nan"), lambda k: 0.2)
+    regime = match_regime(scenes / "e3_driven.yaml", "fluid", 0.4, 0.05, PARENT, measure=measure)
+    assert regime["nu_m2_s"] == pytest.approx(5e-4)                 # the model's own, z = 5
+    assert regime["match"]["overrides"] == []
+    assert regime["match"]["status"]["ν"].startswith("not kept: ν 0.0005")
+
+
+def test_match_says_when_no_interaction_has_the_parameter(scenes):
+    measure = _law(lambda z: 1e-3, lambda k: 0.2)
+    scene = load_scene(scenes / "e3_driven.yaml", ["interactions.viscous=null"])
+    regime = match_regime(scene, "fluid", 0.4, 0.05, PARENT, measure=measure)
+    assert regime["match"]["status"]["ν"] == ("not kept: ν 0.001 against the parent's 0.002; no "
+                                              "interaction of the fluid has a z to re-choose")
+    assert regime["match"]["overrides"] == [] and len(regime["match"]["tries"]) == 1
+
+
+@pytest.mark.parametrize("content, message", [
+    (None, "cannot read it"), ("{", "not JSON"), ('{"nu_m2_s": 1}', "not a mifluid characterize output (it needs nu_m2_s and")])
+def test_characterize_names_a_bad_parent_regime(scenes, tmp_path, capsys, content, message):
+    parent = tmp_path / "parent.json"
+    if content is not None:
+        parent.write_text(content)
+    assert main(["characterize", str(scenes / "e3_pressure.yaml"), "--group", "fluid",
+                 "--length", "0.4 m", "--speed", "0.05 m/s", "--match", str(parent)]) == 2
+    error = capsys.readouterr().err
+    assert error.startswith(f"error: --match {parent}: {message}") and "Traceback" not in error

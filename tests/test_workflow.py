@@ -145,6 +145,19 @@ def test_one_small_case_end_to_end(tmp_path):
     search = pd.read_csv(tmp_path / "results" / "minimal_search.csv")
     assert set(search.simplification) == {"no_pressure", "linear_pressure", "no_viscous",
                                           "linear_viscous", "half_particles"}
+    # each simplification re-chose its z and k to keep the variant's ν and c, and ran with them
+    kept = search.set_index("simplification").regime_kept
+    assert all(k.endswith("the parent has no c: nothing to keep") for k in kept)  # no sound
+    assert "no interaction of the fluid has a z" in kept["no_viscous"]
+    assert kept["linear_viscous"].startswith("kept: ν")
+    for name in search.simplification:
+        regime = json.loads((tmp_path / "results" / "regime" / "X" / f"both~{name}.json").read_text())
+        with xr.open_dataset(tmp_path / "results" / "runs" / "X" / f"both~{name}" / "seed1.nc") as run:
+            scene = yaml.safe_load(run.attrs["scene"])
+        for override in regime["match"]["overrides"]:
+            key, value = override.split("=")
+            _, interaction, knob = key.split(".")
+            assert scene["interactions"][interaction][knob] == float(value), override
     assert (tmp_path / "results" / "minimal_models.md").read_text().startswith("# Minimal models")
     fidelity = pd.read_csv(tmp_path / "results" / "fidelity.csv")
     curl = fidelity[(fidelity.variant == "both") & (fidelity.phenomenon == "curls")].iloc[0]

@@ -90,15 +90,41 @@ def judge_inputs(wildcards):
     return inputs
 
 
-def characterize_command(wildcards, output, threads):
+def parent_regime(wildcards):
+    """The regime file of the variant a simplification simplifies (the regime it must keep),
+    or None for a variant or a case without a target regime."""
+    run = RUNS[wildcards.experiment, wildcards.case]
+    if run["simplification"] is None or run["regime"] is None:
+        return None
+    return f"results/regime/{wildcards.experiment}/{run['variant']}.json"
+
+
+def simulate_inputs(wildcards):
+    """The scene, and for a simplification the regime file whose re-chosen z and k it runs with."""
+    inputs = {"scene": scene_file(wildcards)}
+    if parent_regime(wildcards):
+        inputs["regime"] = f"results/regime/{wildcards.experiment}/{wildcards.case}.json"
+    return inputs
+
+
+def characterize_inputs(wildcards):
+    inputs = {"scene": scene_file(wildcards)}
+    if parent_regime(wildcards):
+        inputs["parent"] = parent_regime(wildcards)
+    return inputs
+
+
+def characterize_command(wildcards, input, output, threads):
     """The ``mifluid characterize`` command line of a case: its scene and overrides, the first
-    seed, and the group, length and speed of its target regime."""
+    seed, and the group, length and speed of its target regime; a simplification re-chooses
+    its z and k to keep its parent's regime (``--match``)."""
     run = RUNS[wildcards.experiment, wildcards.case]
     regime = run["regime"]
+    match = ["--match", input.parent] if "parent" in input.keys() else []
     return (["characterize", run["scene"], "--group", regime["group"],
              "--length", regime["length"], "--speed", regime["speed"],
              "-o", output[0].removesuffix(".json"), "--threads", threads,
-             "--particles", PROFILE.get("wave_particles", 1500)]
+             "--particles", PROFILE.get("wave_particles", 1500)] + match
             + [word for override in run["overrides"] + [f"seed={run['seeds'][0]}"]
                for word in ("--set", override)])
 

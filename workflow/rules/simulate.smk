@@ -1,10 +1,12 @@
 # One simulation per (experiment, case, seed), the regime of its fluid, then its criteria and
-# the field they judged.
+# the field they judged. A simplification of a variant with a target regime first re-chooses
+# its z and k to keep the variant's viscosity and sound speed (characterize --match), then
+# runs with them.
 
 
 rule simulate:
     input:
-        scene_file,
+        unpack(simulate_inputs),
     output:
         "results/runs/{experiment}/{case}/seed{seed}.nc",
     log:
@@ -23,7 +25,7 @@ rule simulate:
 
 rule characterize:
     input:
-        scene_file,
+        unpack(characterize_inputs),
     output:
         "results/regime/{experiment}/{case}.json",
     log:
@@ -31,7 +33,7 @@ rule characterize:
     benchmark:
         "results/benchmarks/characterize/{experiment}/{case}.tsv"
     params:
-        command=lambda w, output, threads: characterize_command(w, output, threads),
+        command=lambda w, input, output, threads: characterize_command(w, input, output, threads),
         code=STUDY_CODE,
     threads: PROFILE["threads"]
     conda:

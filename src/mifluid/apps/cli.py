@@ -156,6 +156,11 @@ def _parser():
                               help="about this many masses in the wave boxes (default 1500)")
     characterize.add_argument("--threads", type=int, default=None,
                               help="numba threads (default: all cores)")
+    characterize.add_argument("--match", type=pathlib.Path, default=None, metavar="PARENT.json",
+                              help="re-choose the z and k of the fluid's interactions (one "
+                              "factor each) until nu and c are those of PARENT.json, the "
+                              "characterize output of the model this one simplifies (at most "
+                              "3 more wave runs); the output then says what was kept and how")
     characterize.add_argument("-o", "--output", type=pathlib.Path, default=None, metavar="PREFIX",
                               help="write the regime to PREFIX.json")
 
@@ -397,25 +402,49 @@ def _viscosity(args):
 
 def _characterize(args):
     from ..io.atomic import write_text
-    from ..study.regime import characterize
+    from ..study.regime import characterize, match_regime
     scene = _scene_with_group(args)
     if args.particles < 16:
         raise UsageError(f"--particles must be at least 16, got {args.particles}")
     for option, value, unit in (("--length", args.length, "m"), ("--speed", args.speed, "m/s")):
         if not value > 0:
             raise UsageError(f"{option} must be positive, got {value:g} {unit}")
-    regime = characterize(scene, args.group, args.length, args.speed, args.particles,
-                          threads=args.threads, progress=None)
+    options = {"particles": args.particles, "threads": args.threads, "progress": None}
+    if args.match is None:
+        regime = characterize(scene, args.group, args.length, args.speed, **options)
+    else:
+        regime = match_regime(scene, args.group, args.length, args.speed,
+                              _parent_regime(args.match), **options)
     print(f"{args.scene}, group {args.group}, L = {args.length:g} m, U = {args.speed:g} m/s:")
     print(f"  viscosity    {regime['nu_m2_s']:.3g} m²/s   {regime['nu_reason']}")
     print(f"  sound speed  {regime['sound_speed_m_s']:.3g} m/s    {regime['sound_reason']}")
     print(f"  Re = {regime['reynolds']:.3g}   Ma = {regime['mach']:.3g}   "
           f"{regime['resolution']:.3g} particles across L   {regime['flow_times']:.3g} flow times")
+    if args.match is not None:
+        match = regime["match"]
+        for status in match["status"].values():
+            print(f"  {status}")
+        print("  re-chosen: " + (" ".join(match["overrides"]) or "nothing"))
     if args.output is not None:
         path = args.output.with_name(args.output.name + ".json")
         write_text(json.dumps(regime, indent=1, default=float) + "\n", path)
         print(f"written: {path}")
     return 0
+
+
+def _parent_regime(path):
+    """The regime a simplified model must keep: a ``mifluid characterize`` output (JSON)."""
+    try:
+        regime = json.loads(pathlib.Path(path).read_text())
+    except OSError as error:
+        raise UsageError(f"--match {path}: cannot read it: {error.strerror}") from None
+    except ValueError:
+        raise UsageError(f"--match {path}: not JSON (a mifluid characterize output)") from None
+    keys = ("nu_m2_s", "sound_speed_m_s")
+    if not isinstance(regime, dict) or any(key not in regime for key in keys):
+        raise UsageError(f"--match {path}: not a mifluid characterize output (it needs "
+                         f"{' and '.join(keys)})")
+    return regime
 
 
 def _bench(args):

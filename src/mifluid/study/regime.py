@@ -13,9 +13,12 @@ the velocity difference ΔU), in the fluid of one group of the scene:
   (a = ρ^(−1/2), the mean spacing of the particles, ρ their number density),
   and the run's length in flow times, duration · U / L.
 
-:func:`outside` compares them with an experiment's target regime.
+:func:`outside` compares them with an experiment's target regime. :func:`match_regime`
+re-chooses a simplified model's z and k so that its ν and c are its parent's (the minimal-model
+search at fixed regime).
 """
 
+import copy
 import math
 
 import numpy as np
@@ -27,6 +30,12 @@ from .waves import fluid_sample, group_density, measure_sound_speed, measure_vis
 
 SOUND_AMPLITUDE = 0.05     # m/s, the largest sound-wave amplitude (a linear wave)
 SHEAR_DURATION = 60.0      # s, the shear-wave run (E3's fluid: decayed by e² in about 20 s)
+MATCH_TOLERANCE = 0.1      # a matched ν or c is within 10 % of the parent's
+MATCH_TRIES = 3            # wave runs of re-chosen parameters after the model's own
+SCALE_RANGE = (0.01, 100.0)  # the factors a parameter may be scaled by
+# What each knob scales, the value it sets and the power law it is first assumed to follow
+# (ν ∝ z for a damping viscosity; c ∝ √k for an elastic pressure).
+KNOBS = {"z": ("nu_m2_s", 1.0, "ν"), "k": ("sound_speed_m_s", 0.5, "c")}
 
 def characterize(scene, group, length, speed, particles=1500, threads=None, progress=False):
     """The regime of ``group``'s fluid in ``scene`` (a path, dict or Scene) for a phenomenon of
@@ -93,3 +102,137 @@ def outside(regime, target):
         reasons.append(f"{regime['flow_times']:.3g} flow times L / U, fewer than "
                        f"{target['flow_times']:g}")
     return reasons
+
+
+def knob_interactions(scene, group):
+    """The interactions that set ``group``'s fluid: {"z": [names], "k": [names]}, those acting
+    between ``group`` and a free group with a damping z > 0 or a stiffness k > 0."""
+    free = {name for name, entry in scene["groups"].items() if entry["motion"] == "free"}
+    out = {"z": [], "k": []}
+    for name, entry in scene["interactions"].items():
+        if not any(group in pair and set(pair) <= free for pair in entry["between"]):
+            continue
+        for knob in out:
+            if entry.get(knob, 0.0) > 0.0:
+                out[knob].append(name)
+    return out
+
+
+def scaled(scene, names, scales):
+    """The scene with the z (k) of the interactions ``names["z"]`` (``["k"]``) multiplied by
+    ``scales["z"]`` (``["k"]``), and the ``--set`` overrides that make it (none for a factor 1)."""
+    scene = copy.deepcopy(scene)
+    overrides = []
+    for knob, factor in scales.items():
+        for name in names[knob] if factor != 1.0 else ():
+            value = scene["interactions"][name][knob] * factor
+            scene["interactions"][name][knob] = value
+            overrides.append(f"interactions.{name}.{knob}={value!r}")
+    return scene, overrides
+
+
+def match_regime(scene, group, length, speed, target, measure=None, **options):
+    """The regime of a simplified model with its z and k re-chosen to keep its parent's ν and c.
+
+    ``target``: the parent's regime (:func:`characterize`). Each knob scales every
+    interaction of the fluid that has it (:func:`knob_interactions`) by one factor s: z for ν,
+    k for c. The first step assumes ν ∝ z and c ∝ √k; then each factor follows the secant of
+    log value against log s; a knob whose factor moved the value by less than a fifth of the
+    power law is left where it did best (the value does not depend on it). At most
+    :data:`MATCH_TRIES` wave runs after the model's own; the try nearest to the parent (sum of
+    squared log ratios) is kept. Returns its regime with ``match``: the overrides, the
+    factors, each quantity's status and every try. ``measure(scene)``: the regime of a scene
+    (default :func:`characterize` with ``options``).
+    """
+    if measure is None:
+        def measure(candidate):
+            return characterize(candidate, group, length, speed, **options)
+    scene = load_scene(scene)
+    names = knob_interactions(scene, group)
+    scales = {knob: 1.0 for knob in KNOBS}
+    tries = []
+    frozen = {}
+    previous = {}
+    while True:
+        regime = measure(scaled(scene, names, scales)[0])
+        errors = _log_errors(regime, target)
+        tries.append({"scales": dict(scales), "regime": regime, "errors": errors})
+        if len(tries) > MATCH_TRIES:
+            break
+        moved = False
+        for knob, (key, power, _) in KNOBS.items():
+            error = errors[knob]
+            if knob in frozen or not names[knob] or error is None:
+                continue
+            if abs(error) <= math.log1p(MATCH_TOLERANCE):
+                continue
+            slope = power
+            if knob in previous:
+                old_scale, old_error = previous[knob]
+                step = math.log(scales[knob] / old_scale)
+                slope = (error - old_error) / step if step else 0.0
+                if not slope >= 0.2 * power:
+                    frozen[knob] = (f"{KNOBS[knob][2]} changed ×{math.exp(error - old_error):.3g} "
+                                    f"when {knob} was scaled ×{math.exp(step):.3g}: it does not "
+                                    f"follow {knob}")
+                    continue
+            previous[knob] = (scales[knob], error)
+            low, high = SCALE_RANGE
+            scales[knob] = min(max(scales[knob] * math.exp(-error / slope), low), high)
+            moved = True
+        if not moved:
+            break
+    best = min(tries, key=lambda t: _distance(t["errors"], target))
+    regime = dict(best["regime"])
+    regime["match"] = {
+        "overrides": scaled(scene, names, best["scales"])[1],
+        "scales": best["scales"], "interactions": names,
+        "status": {KNOBS[k][2]: _status(k, names, best, target, frozen) for k in KNOBS},
+        "tries": [{"scales": t["scales"], "nu_m2_s": t["regime"]["nu_m2_s"],
+                   "sound_speed_m_s": t["regime"]["sound_speed_m_s"]} for t in tries],
+    }
+    return regime
+
+
+def _distance(errors, target):
+    """How far a try is from the parent: the sum of squared log ratios; a quantity the parent
+    has and the try lost (a wave run that failed) is infinitely far."""
+    total = 0.0
+    for knob, error in errors.items():
+        if error is not None:
+            total += error * error
+        elif _known(target[KNOBS[knob][0]]):
+            total = math.inf
+    return total
+
+
+def _known(value):
+    return isinstance(value, float) and math.isfinite(value) and value > 0
+
+
+def _log_errors(regime, target):
+    """log(value / parent's value) per knob; None where either is unknown."""
+    errors = {}
+    for knob, (key, _, _) in KNOBS.items():
+        value, wanted = regime[key], target[key]
+        errors[knob] = math.log(value / wanted) if _known(value) and _known(wanted) else None
+    return errors
+
+
+def _status(knob, names, best, target, frozen):
+    """One line: whether the quantity of ``knob`` was kept at the parent's, and how."""
+    key, _, symbol = KNOBS[knob]
+    value, wanted, error = best["regime"][key], target[key], best["errors"][knob]
+    if not _known(wanted):
+        return f"the parent has no {symbol}: nothing to keep"
+    if error is None:
+        return f"no {symbol} in this model (parent {wanted:.3g}): it cannot be kept"
+    within = abs(error) <= math.log1p(MATCH_TOLERANCE)
+    scale = best["scales"][knob]
+    how = f"{symbol} {value:.3g} against the parent's {wanted:.3g}"
+    if within:
+        return f"kept: {how}" + (f" ({knob} ×{scale:.3g})" if scale != 1.0 else "")
+    if not names[knob]:
+        return f"not kept: {how}; no interaction of the fluid has a {knob} to re-choose"
+    reason = frozen.get(knob, f"{knob} ×{scale:.3g} is the nearest tried")
+    return f"not kept: {how}; {reason}"
