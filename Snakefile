@@ -43,6 +43,7 @@ rule all:
         "results/minimal_search.csv",
         "results/fidelity.csv",
         "results/figures/strouhal.png",
+        "results/figures/regime_map.png",
         "results/phyxels/zone.png",
         "results/speed_error/summary.md",
         expand("results/figures/{experiment}/chronogram.png", experiment=EXPERIMENTS),

@@ -13,6 +13,8 @@
   refined OUT PRESENCE              the phyxel presence field at four times (paper figs. 6-8)
   strouhal OUT FIDELITY.csv         the Strouhal number of every obstacle flow against its
                                     Reynolds number, beside Roshko's and Williamson's curves
+  regime_map OUT REGIME_MAP.csv     for each fluid model, which phenomenon appeared at which
+                                    Reynolds and Mach numbers (one panel per phenomenon)
 """
 
 import argparse
@@ -234,6 +236,51 @@ def strouhal(table):
     return fig
 
 
+PHENOMENON_TITLES = {"von_karman": "Kármán street", "kelvin_helmholtz": "Kelvin-Helmholtz roll-up",
+                     "curls": "curls"}
+NO_SOUND = 0.03         # where a fluid without sound (Ma undefined) is drawn on the Ma axis
+
+
+def regime_map(table):
+    """Re against Ma of every case whose regime bounds a phenomenon, one panel per phenomenon:
+    colour the fluid's model, filled where the phenomenon appeared, circles inside the case's
+    regime and squares outside ("Re at least" where the fluid did not damp its shear wave:
+    a lower bound); a fluid without sound below the axis."""
+    phenomena = [p for p in PHENOMENON_TITLES if p in set(table.phenomenon)] or ["von_karman"]
+    fig, axes = plt.subplots(1, len(phenomena), figsize=(4.6 * len(phenomena), 4.2),
+                             constrained_layout=True, squeeze=False, sharey=True)
+    models = sorted(set(table.model))
+    colours = {m: plt.cm.tab10(i % 10) for i, m in enumerate(models)}
+    for ax, phenomenon in zip(axes[0], phenomena):
+        rows = table[(table.phenomenon == phenomenon) & table.reynolds.notna()]
+        for _, row in rows.iterrows():
+            colour = colours[row.model]
+            mach = row.mach if np.isfinite(row.mach) else NO_SOUND
+            ax.plot(row.reynolds, mach, "o" if row.inside_regime else "s", ms=7, color=colour,
+                    mfc=colour if row.shown else "white", mew=1.5)
+            at_least = " (Re at least)" if row.reynolds_is_lower_bound else ""
+            ax.annotate(f"{row.experiment} {row.case}{at_least}", (row.reynolds, mach),
+                        fontsize=5, xytext=(4, 2), textcoords="offset points")
+        ax.axhspan(0.02, 0.045, color="0.9", zorder=0)
+        ax.text(0.98, NO_SOUND, "no sound", transform=ax.get_yaxis_transform(), fontsize=6,
+                va="center", ha="right")
+        ax.set(xscale="log", yscale="log", ylim=(0.02, 20),
+               xlabel="Reynolds number (its key length and speed)",
+               title=PHENOMENON_TITLES[phenomenon])
+        ax.grid(alpha=0.3, which="both")
+        if rows.empty:
+            ax.text(0.5, 0.5, "no case measured", ha="center", transform=ax.transAxes)
+    axes[0][0].set_ylabel("Mach number U / c")
+    for model in models:
+        axes[0][-1].plot([], [], "o", color=colours[model], label=model)
+    axes[0][-1].plot([], [], "o", color="k", label="filled: appeared")
+    axes[0][-1].plot([], [], "o", color="k", mfc="white", label="open: not seen")
+    axes[0][-1].plot([], [], "s", color="k", mfc="white", label="square: outside its regime")
+    fig.legend(*axes[0][-1].get_legend_handles_labels(), fontsize=7, loc="outside lower center",
+               ncols=5)
+    return fig
+
+
 def vorticity(runs, fields, columns=3):
     """Vorticity of each run's judged field (``fields``: the judge's field files, one per run)."""
     fig, completed = panels(runs, columns, 3.4, 1.9)
@@ -297,11 +344,12 @@ def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__,
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("kind", choices=["chronogram", "vorticity", "spectra", "animation",
-                                         "objects", "drag", "refined", "strouhal"])
+                                         "objects", "drag", "refined", "strouhal",
+                                         "regime_map"])
     parser.add_argument("output", type=pathlib.Path)
     parser.add_argument("runs", nargs="+", type=pathlib.Path,
                         help="result files (drag: criteria JSON files; strouhal: "
-                             "results/fidelity.csv)")
+                             "results/fidelity.csv; regime_map: results/regime_map.csv)")
     parser.add_argument("--obstacle", help="obstacle group (spectra)")
     parser.add_argument("--object", help="the object's group (objects)")
     parser.add_argument("--fields", nargs="+", type=pathlib.Path, default=[],
@@ -312,9 +360,9 @@ def main(argv=None):
     args = parser.parse_args(argv)
     if args.kind == "drag":
         fig = drag([json.loads(path.read_text()) for path in args.runs])
-    elif args.kind == "strouhal":
+    elif args.kind in ("strouhal", "regime_map"):
         import pandas as pd
-        fig = strouhal(pd.read_csv(args.runs[0]))
+        fig = (strouhal if args.kind == "strouhal" else regime_map)(pd.read_csv(args.runs[0]))
     elif args.kind == "refined":
         fig = refined(args.runs[0])
         if args.movie is not None:
@@ -331,7 +379,7 @@ def main(argv=None):
         fig = spectra(runs, args.obstacle, args.fields)
     elif args.kind == "objects":
         fig = objects(runs, args.object)
-    elif args.kind not in ("drag", "refined", "strouhal"):
+    elif args.kind not in ("drag", "refined", "strouhal", "regime_map"):
         fig = chronogram(runs) if args.kind == "chronogram" else vorticity(runs, args.fields)
     write_atomically(args.output, lambda temporary: fig.savefig(temporary, dpi=150, format="png"))
     print(f"{args.output}: {len(args.runs)} inputs")

@@ -24,6 +24,12 @@ the Strouhal number against Roshko (1954) and Williamson (1988) at the measured 
 (blockage D / H beside: confinement raises St), the K-H growth rate against the
 inviscid tanh layer 0.190 ΔU / δω (Michalke 1964) with Re_δ and M_c, a tracked
 core's life against its viscous time r² / ν.
+
+results/regime_map.csv: the regime map, for every case (variants and
+simplifications) whose regime bounds a street, a roll-up or curls: the fluid's
+model (its interaction kinds), Re (a lower bound where the shear wave did not
+decay), Ma and whether the phenomenon appeared (figure:
+results/figures/regime_map.png).
 """
 
 import argparse
@@ -38,6 +44,8 @@ import yaml
 from mifluid.analysis.criteria.wake import strouhal_roshko, strouhal_williamson
 from mifluid.apps import workflow
 from mifluid.io.atomic import write_netcdf, write_text
+from mifluid.scene import load_scene
+from mifluid.study.regime import fluid_model
 from mifluid.study.search import plan, searched
 
 # laminar is the absence of vortices (a control before a perturbation), not a phenomenon to keep
@@ -237,6 +245,33 @@ def fidelity_table(config, runs, results):
                                        "stderr", "classical", "classical_source", "blockage"])
 
 
+def regime_map_table(runs, results):
+    """One row per case and phenomenon its regime bounds: model, Re, Ma, shown, judged."""
+    rows = []
+    for (experiment, case), run in runs.items():
+        bounded = [p for p in (run["regime"] or {}).get("phenomena", [])
+                   if p in FIDELITY_PHENOMENA]
+        records = load(results, experiment, case, run["seeds"]) if bounded else []
+        if not records or records[0]["status"] != "complete" or not records[0].get("regime"):
+            continue
+        scene = load_scene(run["scene"], run["overrides"])
+        model = fluid_model(scene, run["regime"]["group"])
+        regime = records[0]["regime"]
+        floor = regime.get("reynolds_lower_bound", float("nan"))
+        bound = not regime["reynolds"] == regime["reynolds"] and floor == floor   # only Re ≳
+        for phenomenon in bounded:
+            _, passed, count = outcome(records, phenomenon)
+            rows.append({"experiment": experiment, "case": case, "model": model,
+                         "phenomenon": phenomenon,
+                         "reynolds": floor if bound else regime["reynolds"],
+                         "reynolds_is_lower_bound": bound, "mach": regime["mach"],
+                         "shown": bool(passed), "seeds_shown": count,
+                         "inside_regime": not regime["outside"]})
+    return pd.DataFrame(rows, columns=["experiment", "case", "model", "phenomenon", "reynolds",
+                                       "reynolds_is_lower_bound", "mach", "shown", "seeds_shown",
+                                       "inside_regime"])
+
+
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__,
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -273,6 +308,7 @@ def main(argv=None):
     write_text(fidelity.to_csv(index=False), out / "fidelity.csv")
     write_text(f"# The measured phenomena beside classical fluid dynamics ({config['profile']} "
                f"profile)\n\n{markdown(fidelity)}", out / "fidelity.md")
+    write_text(regime_map_table(runs, args.results).to_csv(index=False), out / "regime_map.csv")
     print(models.to_string())
     return 0
 

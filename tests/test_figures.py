@@ -83,3 +83,16 @@ class _Named(list):
 
     def __getitem__(self, key):
         return self._named[key] if isinstance(key, str) else super().__getitem__(key)
+
+
+def test_the_regime_map_draws_every_kind_of_row(tmp_path):
+    table = tmp_path / "regime_map.csv"
+    table.write_text(
+        "experiment,case,model,phenomenon,reynolds,reynolds_is_lower_bound,mach,shown,"
+        "seeds_shown,inside_regime\n"
+        "E3_driven,subsonic,buffer + viscous,von_karman,60.0,False,0.26,True,1/1,True\n"
+        "E3,viscous_only,viscous,von_karman,115.0,False,,False,0/1,False\n"
+        "E2,shock~no_viscous,no interaction,kelvin_helmholtz,190.0,True,9.1,False,0/1,True\n")
+    out = tmp_path / "regime_map.png"
+    assert script("figures").main(["regime_map", str(out), str(table)]) == 0
+    assert out.stat().st_size > 20_000

@@ -69,6 +69,15 @@ def test_an_unmeasured_viscosity_leaves_the_reynolds_number_unknown():
         "Re unknown (the viscosity was not measured)"]
 
 
+def test_a_shear_wave_that_did_not_decay_bounds_the_reynolds_number_from_below():
+    bounded = {**REGIME, "reynolds": float("nan"), "reynolds_lower_bound": 190.0}
+    assert outside(bounded, {"reynolds": [100, None]}) == []
+    assert outside(bounded, {"reynolds": [300, None]}) == [
+        "Re ≳ 190 (the shear wave did not decay), not known to reach 300"]
+    assert outside(bounded, {"reynolds": [47, 1000]}) == [
+        "Re ≳ 190 (the shear wave did not decay), not known to be below 1000"]
+
+
 def test_characterize_measures_a_scene_s_fluid(scenes, tmp_path, capsys):
     """E3's pressurised fluid: a sound speed near lattice theory's 0.18-0.24 m/s, a viscosity,
     and Re, Ma, resolution and length from them."""
@@ -175,3 +184,14 @@ def test_characterize_names_a_bad_parent_regime(scenes, tmp_path, capsys, conten
                  "--length", "0.4 m", "--speed", "0.05 m/s", "--match", str(parent)]) == 2
     error = capsys.readouterr().err
     assert error.startswith(f"error: --match {parent}: {message}") and "Traceback" not in error
+
+
+def test_characterize_bounds_the_reynolds_number_of_a_fluid_that_does_not_damp(scenes, tmp_path):
+    # the E2 jets without their viscous pairs: free particles, a shear wave that never decays
+    assert main(["characterize", str(scenes / "e2_jets.yaml"), "--group", "upper", "--length",
+                 "0.075 m", "--speed", "0.4 m/s", "--particles", "200", "--threads", "1",
+                 "--set", "interactions.viscous=null", "-o", str(tmp_path / "free")]) == 0
+    regime = json.loads((tmp_path / "free.json").read_text())
+    assert math.isnan(regime["nu_m2_s"]) and math.isnan(regime["reynolds"])
+    assert regime["reynolds_lower_bound"] == pytest.approx(
+        0.4 * 0.075 / regime["nu_upper_bound_m2_s"])

@@ -158,6 +158,10 @@ def test_one_small_case_end_to_end(tmp_path):
             key, value = override.split("=")
             _, interaction, knob = key.split(".")
             assert scene["interactions"][interaction][knob] == float(value), override
+    regime_map = pd.read_csv(tmp_path / "results" / "regime_map.csv")
+    assert set(regime_map.case) == {"both"} | {f"both~{name}" for name in search.simplification}
+    assert set(regime_map.phenomenon) == {"curls"}
+    assert regime_map.set_index("case").model["both~no_viscous"] == "buffer"
     assert (tmp_path / "results" / "minimal_models.md").read_text().startswith("# Minimal models")
     fidelity = pd.read_csv(tmp_path / "results" / "fidelity.csv")
     curl = fidelity[(fidelity.variant == "both") & (fidelity.phenomenon == "curls")].iloc[0]

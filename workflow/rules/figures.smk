@@ -3,7 +3,7 @@
 # phyxel refinement and its study; the speed-against-error study. A figure's kind is its rule's
 # name (analysis/figures.py). Figures are quick: local jobs on a cluster.
 
-localrules: chronogram, vorticity, spectra, objects, drag, refined_figure, strouhal
+localrules: chronogram, vorticity, spectra, objects, drag, refined_figure, strouhal, regime_map
 
 
 rule chronogram:
@@ -109,6 +109,20 @@ rule strouhal:
                category="Figures"),
     log:
         "results/logs/figures/strouhal.log",
+    conda:
+        ENV
+    script:
+        "../../analysis/figures.py"
+
+
+rule regime_map:
+    input:
+        runs="results/regime_map.csv",
+    output:
+        report("results/figures/regime_map.png", caption="../report/regime_map_figure.rst",
+               category="Figures"),
+    log:
+        "results/logs/figures/regime_map.log",
     conda:
         ENV
     script:

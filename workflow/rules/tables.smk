@@ -19,6 +19,7 @@ rule tables:
         "results/minimal_search.md",
         report("results/fidelity.csv", caption="../report/fidelity.rst", category="Tables"),
         "results/fidelity.md",
+        report("results/regime_map.csv", caption="../report/regime_map.rst", category="Tables"),
     log:
         "results/logs/tables.log",
         config="results/logs/tables.config.json",      # the config the tables were made from

@@ -105,8 +105,9 @@ def shear_wave_viscosity(ds, groups=None):
     if decayed:
         reason = f"{details['model']}: ν = {nu:.3g} ± {stderr:.2g} m²/s{versus}"
     else:
+        details["nu_upper_bound_m2_s"] = 1 / (k * k * times[-1])
         reason = (f"the shear wave decays by less than a factor e in {times[-1]:.3g} s: ν ≲ "
-                  f"{1 / (k * k * times[-1]):.3g} m²/s, fitted {nu:.3g} m²/s{versus}")
+                  f"{details['nu_upper_bound_m2_s']:.3g} m²/s, fitted {nu:.3g} m²/s{versus}")
     return Verdict("viscosity", bool(decayed and nu > 0), nu, "m2 s-1", reason, details)
 
 

@@ -9,7 +9,9 @@ the velocity difference ΔU), in the fluid of one group of the scene:
   of that fluid (:mod:`mifluid.study.waves`), with the amplitude of motion of
   the scene: a wave of amplitude A = U / (k L), whose largest shear rate A k is
   the flow's U / L (the sound wave at most 0.05 m/s: linear acoustics);
-- Re = U L / ν, Ma = U / c (none for a fluid without sound), resolution L / a
+- Re = U L / ν (a shear wave that does not decay within the run gives only
+  ν ≲ 1 / (k² t), so Re ≳ U L k² t: ``reynolds_lower_bound``), Ma = U / c (none
+  for a fluid without sound), resolution L / a
   (a = ρ^(−1/2), the mean spacing of the particles, ρ their number density),
   and the run's length in flow times, duration · U / L.
 
@@ -47,16 +49,20 @@ def characterize(scene, group, length, speed, particles=1500, threads=None, prog
                           threads=threads, progress=progress, duration=SHEAR_DURATION)
     sound = _measured(measure_sound_speed, scene, group, particles,
                       min(amplitude, SOUND_AMPLITUDE), threads=threads, progress=progress)
-    nu, c = viscosity.value, sound.value if sound.passed else float("nan")
+    nu = viscosity.value if viscosity.passed else float("nan")
+    c = sound.value if sound.passed else float("nan")
+    bound = viscosity.details.get("nu_upper_bound_m2_s", float("nan"))
     spacing = group_density(scene, group) ** -0.5
     return {
         "group": group, "length_m": length, "speed_m_s": speed, "wave_amplitude_m_s": amplitude,
         "nu_m2_s": nu, "nu_stderr_m2_s": viscosity.details.get("nu_stderr_m2_s", float("nan")),
+        "nu_upper_bound_m2_s": bound,
         "nu_measured": viscosity.passed, "nu_method": viscosity.details.get("model", "none"),
         "nu_reason": viscosity.reason,
         "sound_speed_m_s": c, "sound_method": sound.details.get("method", "none"),
         "sound_reason": sound.reason,
         "reynolds": speed * length / nu if nu > 0 else float("nan"),
+        "reynolds_lower_bound": speed * length / bound if bound > 0 else float("nan"),
         "mach": speed / c if c > 0 else float("nan"),
         "resolution": length / spacing, "spacing_m": spacing,
         "duration_s": scene["duration"], "flow_times": scene["duration"] * speed / length,
@@ -82,9 +88,16 @@ def outside(regime, target):
     the fewest particles across L, ``flow_times`` the fewest L / U in the run."""
     reasons = []
     low, high = (target.get("reynolds") or [None, None])
-    re = regime["reynolds"]
+    re, floor = regime["reynolds"], regime.get("reynolds_lower_bound", float("nan"))
     if (low is not None or high is not None) and math.isnan(re):
-        reasons.append("Re unknown (the viscosity was not measured)")
+        if math.isnan(floor):
+            reasons.append("Re unknown (the viscosity was not measured)")
+        elif high is not None:
+            reasons.append(f"Re ≳ {floor:.3g} (the shear wave did not decay), not known to be "
+                           f"below {high:g}")
+        elif floor < low:
+            reasons.append(f"Re ≳ {floor:.3g} (the shear wave did not decay), not known to "
+                           f"reach {low:g}")
     elif low is not None and re < low:
         reasons.append(f"Re = {re:.3g} below {low:g}")
     elif high is not None and re > high:
@@ -116,6 +129,15 @@ def knob_interactions(scene, group):
             if entry.get(knob, 0.0) > 0.0:
                 out[knob].append(name)
     return out
+
+
+def fluid_model(scene, group):
+    """The model of ``group``'s fluid in words: the kinds of the interactions acting between it
+    and free groups, e.g. "buffer + viscous" (the regime map's legend)."""
+    free = {name for name, entry in scene["groups"].items() if entry["motion"] == "free"}
+    kinds = {entry["type"] for entry in scene["interactions"].values()
+             if any(group in pair and set(pair) <= free for pair in entry["between"])}
+    return " + ".join(sorted(kinds)) or "no interaction"
 
 
 def scaled(scene, names, scales):
