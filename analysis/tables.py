@@ -11,12 +11,15 @@ phenomenon the regime bounds is judged only inside it: outside, ``judged``
 says why and ``agrees`` stays empty (never a failed claim).
 
 results/minimal_search.{csv,md}: for each variant marked ``search`` and each
-phenomenon it shows, every single simplification and whether it loses the
-phenomenon, with the simplification's own regime: each simplification's z and
+phenomenon it shows, claims or has its regime bound, every single
+simplification, whether it shows the phenomenon and (where the variant shows
+it) whether it loses it, with the simplification's own regime: each simplification's z and
 k were first re-chosen to keep the variant's ν and c where they can be
 (``regime_kept`` says what was kept and how; ``overrides`` has the re-chosen
 values). One that still leaves the regime is not judged (``lost`` empty). The
-model is minimal for that phenomenon when all of them lose it.
+model is minimal for that phenomenon when it shows it and all of them lose it;
+a phenomenon the variant does not show but a simplification does is listed
+with the simplifications that show it.
 
 results/fidelity.{csv,md}: every variant's Von Kármán, Kelvin-Helmholtz and curls
 verdicts that it claims or its regime bounds, beside classical fluid dynamics, with the regime they were measured in:
@@ -130,17 +133,22 @@ def models_table(config, runs, results):
 
 
 def search_table(config, runs, results):
+    """The simplifications of every searched variant, per phenomenon the variant shows, claims
+    or has its regime bound: whether each simplification shows it, loses it (only where the
+    variant shows it, inside the regime) and whether the variant is minimal for it."""
     rows = []
     for (experiment, case), run in runs.items():
         variant = config["experiments"][experiment]["variants"].get(case, {})
         if run["simplification"] is not None or not searched(variant, config["profile"]):
             continue
         base = load(results, experiment, case, run["seeds"])
-        shown = sorted({v["phenomenon"] for record in base for v in record["verdicts"]
-                        if v["phenomenon"] not in NOT_SEARCHED and outcome(base, v["phenomenon"])[1]})
+        analysed = {v["phenomenon"] for record in base for v in record["verdicts"]}
+        shown = {p for p in analysed if outcome(base, p)[1]}
+        asked = ({p for p, claim in variant.get("claims", {}).items() if claim}
+                 | set((run["regime"] or {}).get("phenomena", [])))
         simplified = [(c, r) for (e, c), r in runs.items()
                       if e == experiment and r["variant"] == case and r["simplification"]]
-        for phenomenon in shown:
+        for phenomenon in sorted((shown | asked) & analysed - set(NOT_SEARCHED)):
             group = []
             for simple_case, simple in simplified:
                 records = load(results, experiment, simple_case, simple["seeds"])
@@ -149,33 +157,48 @@ def search_table(config, runs, results):
                 judged = not regime["judged"].startswith("outside")
                 match = (records[0].get("regime") or {}).get("match") or {}
                 changes = simple["overrides"][len(run["overrides"]):] + match.get("overrides", [])
+                lost = (None if phenomenon not in shown or passed is None or not judged
+                        else not passed)
                 group.append({"experiment": experiment, "variant": case, "phenomenon": phenomenon,
+                              "variant_shows": phenomenon in shown,
                               "simplification": simple["simplification"],
                               "overrides": " ".join(changes),
-                              "measured": measured, "seeds_passed": count, **regime,
-                              "regime_kept": "; ".join(match.get("status", {}).values()),
-                              "lost": None if passed is None or not judged else not passed})
+                              "measured": measured, "shown": passed, "seeds_passed": count,
+                              **regime, "regime_kept": "; ".join(match.get("status", {}).values()),
+                              "lost": lost})
             lost = [row["lost"] for row in group]
-            # minimal: every simplification loses it; not: one keeps it; else undetermined
-            minimal = (True if all(x is True for x in lost) else
+            # minimal: it shows it and every simplification loses it; not: one keeps it; else
+            # undetermined (also where the variant itself does not show it)
+            minimal = (None if phenomenon not in shown else
+                       True if all(x is True for x in lost) else
                        False if any(x is False for x in lost) else None)
             for row in group:
                 row["minimal"] = minimal
             rows += group
-    return pd.DataFrame(rows, columns=["experiment", "variant", "phenomenon", "simplification",
-                                       "overrides", "measured", "seeds_passed", *REGIME_COLUMNS,
-                                       "judged", "regime_kept", "lost", "minimal"])
+    return pd.DataFrame(rows, columns=["experiment", "variant", "phenomenon", "variant_shows",
+                                       "simplification", "overrides", "measured", "shown",
+                                       "seeds_passed", *REGIME_COLUMNS, "judged", "regime_kept",
+                                       "lost", "minimal"])
 
 
 def search_summary(search):
     lines = []
     for (experiment, variant, phenomenon), group in search.groupby(
             ["experiment", "variant", "phenomenon"], sort=False):
+        outside = group.judged.str.startswith("outside")
+        if not group.variant_shows.iloc[0]:
+            inside = group.simplification[(group.shown == True) & ~outside].tolist()    # noqa: E712
+            beyond = group.simplification[(group.shown == True) & outside].tolist()     # noqa: E712
+            lines.append(f"- **{experiment} {variant}, {phenomenon}: not shown by the variant.** "
+                         f"Shown by its simplifications inside the regime: "
+                         f"{', '.join(inside) or 'none'}"
+                         + (f"; outside it (not judged): {', '.join(beyond)}" if beyond else "")
+                         + ".")
+            continue
         needed = group.simplification[group.lost == True].tolist()         # noqa: E712
         kept = group.simplification[group.lost == False].tolist()          # noqa: E712
-        failed = group.simplification[group.lost.isna()
-                                      & ~group.judged.str.startswith("outside")].tolist()
-        left = group.simplification[group.judged.str.startswith("outside")].tolist()
+        failed = group.simplification[group.lost.isna() & ~outside].tolist()
+        left = group.simplification[outside].tolist()
         verdict = {True: "minimal", False: "not minimal"}.get(group.minimal.iloc[0],
                                                               "undetermined")
         lines.append(f"- **{experiment} {variant}, {phenomenon}: {verdict}.** Lost by: "

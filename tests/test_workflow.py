@@ -146,7 +146,10 @@ def test_one_small_case_end_to_end(tmp_path):
     assert set(search.simplification) == {"no_pressure", "linear_pressure", "no_viscous",
                                           "linear_viscous", "half_particles"}
     # each simplification re-chose its z and k to keep the variant's ν and c, and ran with them
-    kept = search.set_index("simplification").regime_kept
+    assert set(search.phenomenon) == {"dissipation", "curls"}     # shown; claimed and bounded
+    assert not search[search.phenomenon == "curls"].variant_shows.any()
+    assert search[search.phenomenon == "curls"].lost.isna().all()
+    kept = search[search.phenomenon == "dissipation"].set_index("simplification").regime_kept
     assert all(k.endswith("the parent has no c: nothing to keep") for k in kept)  # no sound
     assert "no interaction of the fluid has a z" in kept["no_viscous"]
     assert kept["linear_viscous"].startswith("kept: ν")
@@ -185,10 +188,7 @@ def test_the_whole_small_workflow_with_its_studies(tmp_path):
 
 
 def test_a_phenomenon_passes_in_a_majority_of_seeds():
-    import importlib.util
-    spec = importlib.util.spec_from_file_location("tables", ROOT / "analysis" / "tables.py")
-    tables = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(tables)
+    tables = _tables_module()
     found = lambda passed: {"status": "complete", "verdicts": [
         {"phenomenon": "curls", "passed": passed, "value": 1.2, "unit": "turns", "reason": "r"}]}
     refused = {"status": "REFUSED: unstable", "verdicts": []}
@@ -196,3 +196,41 @@ def test_a_phenomenon_passes_in_a_majority_of_seeds():
     assert tables.outcome([found(True), found(False), refused], "curls")[1:] == (False, "1/3")
     text, passed, count = tables.outcome([refused], "curls")
     assert passed is None and count == "0/1" and text.startswith("run refused")
+
+
+def _tables_module():
+    import importlib.util
+    spec = importlib.util.spec_from_file_location("tables", ROOT / "analysis" / "tables.py")
+    tables = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(tables)
+    return tables
+
+
+def test_the_search_lists_a_phenomenon_only_a_simplification_shows(tmp_path):
+    """A variant that does not show a claimed phenomenon is not minimal for it, and the search
+    names the simplifications that show it, inside and outside the regime."""
+    tables = _tables_module()
+    config = {"profile": "quick", "profiles": {"quick": {"seeds": [1]}}, "experiments": {"X": {
+        "scene": "config/scenes/example.yaml",
+        "regime": {"phenomena": ["kelvin_helmholtz"], "group": "upper", "length": 0.4,
+                   "speed": 0.1, "mach": 0.6},
+        "variants": {"v": {"claims": {"kelvin_helmholtz": True}, "search": True}}}}}
+    runs = tables.plan(config, root=ROOT)
+    shown = {"v~no_viscous": (True, 0.5), "v~linear_viscous": (True, 0.9)}
+    for (_, case), run in runs.items():
+        passed, mach = shown.get(case, (False, 0.5))
+        record = {"status": "complete", "regime": {
+            "reynolds": 80.0, "mach": mach, "resolution": 10.0, "flow_times": 30.0,
+            "nu_m2_s": 5e-4, "sound_speed_m_s": 0.2,
+            "outside": [] if mach <= 0.6 else [f"Ma = {mach} above 0.6"]},
+            "verdicts": [{"phenomenon": "kelvin_helmholtz", "passed": passed, "value": 1.0,
+                          "unit": "m", "reason": "r"}]}
+        folder = tmp_path / "criteria" / "X" / case
+        folder.mkdir(parents=True)
+        (folder / "seed1.json").write_text(json.dumps(record))
+    search = tables.search_table(config, runs, tmp_path)
+    assert not search.variant_shows.any() and search.lost.isna().all()
+    assert search.minimal.isna().all()
+    assert tables.search_summary(search) == (
+        "- **X v, kelvin_helmholtz: not shown by the variant.** Shown by its simplifications "
+        "inside the regime: no_viscous; outside it (not judged): linear_viscous.\n")
