@@ -78,7 +78,7 @@ def main(argv=None):
         field = xr.Dataset(attrs={"Conventions": "CF-1.11", "title": "no velocity field"})
     write_netcdf(trajectory.mark(field, trajectory.status(ds)), args.fields)
     record = {"result": str(args.result), "status": status, "analysis": options,
-              "regime": regime, "verdicts": verdicts}
+              "regime": regime, "links_made": trajectory.links_made(ds), "verdicts": verdicts}
     write_text(json.dumps(record, indent=1) + "\n", args.output)
     print(f"{args.output}: {status}, {len(verdicts)} verdicts")
     return 0

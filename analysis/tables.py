@@ -159,13 +159,14 @@ def search_table(config, runs, results):
                 changes = simple["overrides"][len(run["overrides"]):] + match.get("overrides", [])
                 lost = (None if phenomenon not in shown or passed is None or not judged
                         else not passed)
+                linked = _links_made(records, simple)
                 group.append({"experiment": experiment, "variant": case, "phenomenon": phenomenon,
                               "variant_shows": phenomenon in shown,
                               "simplification": simple["simplification"],
                               "overrides": " ".join(changes),
                               "measured": measured, "shown": passed, "seeds_passed": count,
                               **regime, "regime_kept": "; ".join(match.get("status", {}).values()),
-                              "lost": lost})
+                              "links_made": linked, "lost": lost})
             lost = [row["lost"] for row in group]
             # minimal: it shows it and every simplification loses it; not: one keeps it; else
             # undetermined (also where the variant itself does not show it)
@@ -178,11 +179,26 @@ def search_table(config, runs, results):
     return pd.DataFrame(rows, columns=["experiment", "variant", "phenomenon", "variant_shows",
                                        "simplification", "overrides", "measured", "shown",
                                        "seeds_passed", *REGIME_COLUMNS, "judged", "regime_kept",
-                                       "lost", "minimal"])
+                                       "links_made", "lost", "minimal"])
+
+
+def _links_made(records, run):
+    """The links a ``linear_NAME`` simplification's interaction NAME made at t = 0 (its first
+    seed's run), None for another simplification or a run without frames."""
+    name = run["simplification"].removeprefix("linear_")
+    if name == run["simplification"] or not records:
+        return None
+    return records[0].get("links_made", {}).get(name)
 
 
 def search_summary(search):
     lines = []
+    for (experiment, variant), group in search.groupby(["experiment", "variant"], sort=False):
+        empty = sorted(set(group.simplification[group.links_made == 0]))
+        if empty:
+            lines.append(f"- {experiment} {variant}: {', '.join(empty)} made no link (no pair "
+                         f"closer than the threshold at t = 0): the model without that "
+                         f"interaction under another name.")
     for (experiment, variant, phenomenon), group in search.groupby(
             ["experiment", "variant", "phenomenon"], sort=False):
         outside = group.judged.str.startswith("outside")

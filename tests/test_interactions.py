@@ -2,6 +2,7 @@
 
 import numpy as np
 import pytest
+import xarray as xr
 from conftest import PAPER, points_scene, proximity
 
 from mifluid import Simulation
@@ -113,3 +114,27 @@ def test_link_to_a_fixed_mass_with_damping_decays_like_the_discrete_oscillator()
     predicted = (2 - K - Z) * x[1:-1] - (1 - Z) * x[:-2]
     assert x[2:] == pytest.approx(predicted, abs=1e-15)
     assert sim.positions[0, 1] == 0.0
+
+
+def test_each_linear_interaction_says_how_many_links_it_made(tmp_path):
+    """A linear interaction whose threshold is below every initial distance links nothing
+    (E2_layer's viscous pairs made linear: 3.5 cm on a 4 cm lattice); the count is in the
+    result and read back."""
+    from mifluid.engine.model import build_system
+    from mifluid.engine.runs import run_to_file
+    from mifluid.io import trajectory
+    from mifluid.scene import load_scene
+    linear = ["interactions.viscous.type=linear", "interactions.viscous.k=0",
+              "interactions.viscous.d0=auto", "interactions.viscous.dv0=null"]
+    scene = "config/scenes/e2_layer.yaml"
+    short = load_scene(scene, linear + ["interactions.viscous.within=3.5 cm"])
+    assert build_system(short).links.made == {"viscous": 0}
+    wide = load_scene(scene, linear + ["interactions.viscous.within=4.5 cm",
+                                       "groups.inner.place.upper=[1 m, 1.2 m]",
+                                       "groups.outer.place.upper=[1 m, 0.8 m]",
+                                       "duration=0.01 s", "output_interval=0.01 s"])
+    made = build_system(wide).links.made["viscous"]
+    assert made > 0
+    run_to_file(wide, tmp_path / "wide.nc", progress=False)
+    with xr.open_dataset(tmp_path / "wide.nc") as ds:
+        assert trajectory.links_made(ds) == {"viscous": made}

@@ -317,8 +317,10 @@ def _check(args):
         print(f"  group {name}: {int((system.group == g).sum())} masses, "
               f"{scene['groups'][name]['motion']}")
     for name, interaction in scene["interactions"].items():
+        made = (f", {system.links.made[name]} links made at t = 0"
+                if name in system.links.made else "")
         print(f"  interaction {name}: {interaction['type']} between "
-              f"{', '.join('–'.join(p) for p in interaction['between'])}")
+              f"{', '.join('–'.join(p) for p in interaction['between'])}{made}")
     print(f"  {len(system.links.i)} linear links")
     report = sim.stability()
     print(report.text())

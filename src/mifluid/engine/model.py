@@ -52,6 +52,7 @@ class Links:
     k: np.ndarray
     z: np.ndarray
     d0: np.ndarray
+    made: dict = field(default_factory=dict)    # links each linear interaction made at t = 0
 
     def per_mass(self, n):
         """CSR view for gathering: every link listed under both its masses.
@@ -247,7 +248,8 @@ def pair_table(scene, names):
 def make_links(scene, system):
     """Linear links between masses of the named groups closer than ``within`` at t = 0."""
     columns = {key: [] for key in ("i", "j", "k", "z", "d0")}
-    for interaction in scene["interactions"].values():
+    made = {}
+    for name, interaction in scene["interactions"].items():
         if interaction["type"] != "linear":
             continue
         i, j, r = pairs_within(system.positions, system.box, interaction["within"], system.active)
@@ -257,6 +259,7 @@ def make_links(scene, system):
         keep = np.array([(gi, gj) in wanted for gi, gj in zip(system.group[i], system.group[j])],
                         bool)
         i, j, r = i[keep], j[keep], r[keep]
+        made[name] = len(i)
         d0 = r if interaction["d0"] == "auto" else np.full(len(i), interaction["d0"])
         for key, value in (("i", i), ("j", j), ("k", np.full(len(i), interaction["k"])),
                            ("z", np.full(len(i), interaction["z"])), ("d0", d0)):
@@ -265,4 +268,4 @@ def make_links(scene, system):
         return Links(*(np.zeros(0, np.int64),) * 2, *(np.zeros(0),) * 3)
     joined = {key: np.concatenate(value) for key, value in columns.items()}
     return Links(joined["i"].astype(np.int64), joined["j"].astype(np.int64), joined["k"],
-                 joined["z"], joined["d0"])
+                 joined["z"], joined["d0"], made)

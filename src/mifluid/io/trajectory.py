@@ -121,6 +121,9 @@ def to_dataset(sim):
         "time_step_units": "s", **system.box.attributes(),
         "steps": sim.step_index, "neighbour_list_rebuilds": sim.rebuilds,
     }
+    if system.links.made:
+        attrs["linear_links_made"] = ", ".join(f"{name}: {count}"
+                                               for name, count in system.links.made.items())
     return xr.Dataset(data, coords=coords, attrs=attrs)
 
 
@@ -165,6 +168,12 @@ def dimension(ds):
 def scene(ds):
     """The normalised scene (SI units) the result was run from."""
     return yaml.safe_load(ds.attrs["scene"]) if "scene" in ds.attrs else {"interactions": {}}
+
+
+def links_made(ds):
+    """How many links each linear interaction of the scene made at t = 0: {name: count}."""
+    text = ds.attrs.get("linear_links_made", "")
+    return yaml.safe_load("{" + text + "}") if text else {}
 
 
 def box(ds):
