@@ -21,8 +21,8 @@ model is minimal for that phenomenon when it shows it and all of them lose it;
 a phenomenon the variant does not show but a simplification does is listed
 with the simplifications that show it.
 
-results/fidelity.{csv,md}: every variant's Von Kármán, Kelvin-Helmholtz and curls
-verdicts that it claims or its regime bounds, beside classical fluid dynamics, with the regime they were measured in:
+results/fidelity.{csv,md}: every case's (variants and simplifications) Von Kármán,
+Kelvin-Helmholtz and curls verdicts that it claims or its regime bounds, beside classical fluid dynamics, with the regime they were measured in:
 the Strouhal number against Roshko (1954) and Williamson (1988) at the measured Re
 (blockage D / H beside: confinement raises St), the K-H growth rate against the
 inviscid tanh layer 0.190 ΔU / δω (Michalke 1964) with Re_δ and M_c, a tracked
@@ -266,15 +266,14 @@ def fidelity_row(experiment, variant, record, verdict):
 
 
 def fidelity_table(config, runs, results):
-    """The rows of every variant's claimed or regime-bounded streets, roll-ups and curls."""
+    """The rows of every case's claimed or regime-bounded streets, roll-ups and curls (a
+    simplification's claims are its variant's)."""
     rows = []
     for (experiment, case), run in runs.items():
-        if run["simplification"] is not None:
-            continue
         record = load(results, experiment, case, run["seeds"][:1])[0]
         if record["status"] != "complete":
             continue
-        claims = config["experiments"][experiment]["variants"][case].get("claims", {})
+        claims = config["experiments"][experiment]["variants"][run["variant"]].get("claims", {})
         wanted = (set(claims) | set((run["regime"] or {}).get("phenomena", []))) \
             & set(FIDELITY_PHENOMENA)
         rows += [fidelity_row(experiment, case, record, verdict) for verdict in record["verdicts"]

@@ -107,7 +107,7 @@ def outside(regime, target):
         if math.isnan(mach):
             reasons.append("no sound speed (a fluid without pressure): Mach undefined")
         elif mach > target["mach"]:
-            reasons.append(f"Ma = {mach:.2g} above {target['mach']:g}")
+            reasons.append(f"Ma = {mach:.3g} above {target['mach']:g}")
     if target.get("resolution") is not None and regime["resolution"] < target["resolution"]:
         reasons.append(f"{regime['resolution']:.3g} particles across L, fewer than "
                        f"{target['resolution']:g}")
