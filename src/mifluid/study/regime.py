@@ -117,26 +117,26 @@ def outside(regime, target):
     return reasons
 
 
-def knob_interactions(scene, group):
-    """The interactions that set ``group``'s fluid: {"z": [names], "k": [names]}, those acting
-    between ``group`` and a free group with a damping z > 0 or a stiffness k > 0."""
+def fluid_interactions(scene, group):
+    """The interactions that make ``group``'s fluid: {name: entry} of those acting between it
+    and a free group (not its contact with an obstacle or a wall)."""
     free = {name for name, entry in scene["groups"].items() if entry["motion"] == "free"}
-    out = {"z": [], "k": []}
-    for name, entry in scene["interactions"].items():
-        if not any(group in pair and set(pair) <= free for pair in entry["between"]):
-            continue
-        for knob in out:
-            if entry.get(knob, 0.0) > 0.0:
-                out[knob].append(name)
-    return out
+    return {name: entry for name, entry in scene["interactions"].items()
+            if any(group in pair and set(pair) <= free for pair in entry["between"])}
+
+
+def knob_interactions(scene, group):
+    """The fluid's interactions with a damping z > 0 and with a stiffness k > 0:
+    {"z": [names], "k": [names]}."""
+    fluid = fluid_interactions(scene, group)
+    return {knob: [name for name, entry in fluid.items() if entry.get(knob, 0.0) > 0.0]
+            for knob in KNOBS}
 
 
 def fluid_model(scene, group):
-    """The model of ``group``'s fluid in words: the kinds of the interactions acting between it
-    and free groups, e.g. "buffer + viscous" (the regime map's legend)."""
-    free = {name for name, entry in scene["groups"].items() if entry["motion"] == "free"}
-    kinds = {entry["type"] for entry in scene["interactions"].values()
-             if any(group in pair and set(pair) <= free for pair in entry["between"])}
+    """The model of ``group``'s fluid in words: the kinds of its interactions, e.g.
+    "buffer + viscous" (the regime map's legend)."""
+    kinds = {entry["type"] for entry in fluid_interactions(scene, group).values()}
     return " + ".join(sorted(kinds)) or "no interaction"
 
 
