@@ -18,6 +18,10 @@ class InputError(MifluidError, ValueError):
     """An input file (a gesture, a configuration) that cannot be used (names the file)."""
 
 
+class OutputError(MifluidError, ValueError):
+    """An output path that cannot be written or would destroy an input (names the path)."""
+
+
 class ResultError(MifluidError, ValueError):
     """A file that is not a mifluid result of the kind needed (names the file)."""
 

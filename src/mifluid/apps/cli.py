@@ -293,8 +293,13 @@ def _play(args):
 
 def _run(args):
     from ..engine.runs import run_to_file
+    from ..io.atomic import check_output
     from ..scene import load_scene
-    outcome = run_to_file(load_scene(args.scene, args.overrides), args.output,
+    scene = load_scene(args.scene, args.overrides)
+    gestures = [group["path"]["file"] for group in scene["groups"].values()
+                if group["path"] is not None and group["path"]["type"] == "gesture"]
+    check_output(args.output, [args.scene, *gestures])
+    outcome = run_to_file(scene, args.output,
                           threads=args.threads, check_stability=not args.force,
                           progress=args.progress)
     if outcome.error is not None:

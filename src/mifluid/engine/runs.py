@@ -14,7 +14,7 @@ import time
 from dataclasses import dataclass
 
 from ..io import trajectory
-from ..io.atomic import write_netcdf
+from ..io.atomic import check_output, write_netcdf
 from .simulation import BlowUp, Simulation, UnstableScene
 
 
@@ -32,7 +32,9 @@ class RunOutcome:
 def run_to_file(scene, output, threads=None, check_stability=True, progress=None,
                 keep_failures=False):
     """Simulate ``scene`` (a validated :class:`~mifluid.scene.Scene`) and write the result to
-    ``output`` atomically; see the module docstring for failures. Returns a :class:`RunOutcome`."""
+    ``output`` atomically; see the module docstring for failures. Returns a :class:`RunOutcome`.
+    An output that cannot be written is refused before the run (:func:`check_output`)."""
+    check_output(output)
     try:
         sim = Simulation(scene, threads=threads, check_stability=check_stability)
     except UnstableScene as error:

@@ -3,6 +3,25 @@
 import os
 import pathlib
 
+from ..errors import OutputError
+
+
+def check_output(path, inputs=()):
+    """Refuse, before any work is done, an output ``path`` that is a folder, that is one of
+    the ``inputs`` (writing it would destroy it), or whose folder cannot be written (the
+    nearest existing one: :func:`write_atomically` makes the missing ones)."""
+    path = pathlib.Path(path)
+    if path.is_dir():
+        raise OutputError(f"{path}: is a folder; give a file name to write the result to")
+    for source in inputs:
+        if path.exists() and pathlib.Path(source).exists() and os.path.samefile(path, source):
+            raise OutputError(f"{path}: is the input {source}; writing there would destroy it")
+    folder = path.absolute().parent
+    while not folder.exists():
+        folder = folder.parent
+    if not folder.is_dir() or not os.access(folder, os.W_OK | os.X_OK):
+        raise OutputError(f"{path}: cannot write in {folder} (not a writable folder)")
+
 
 def write_atomically(path, write):
     """Call ``write(temporary_path)``, then rename the file to ``path``: never a half file."""

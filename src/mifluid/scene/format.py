@@ -218,19 +218,61 @@ SCENE = Record({
 })
 
 
-def _marks(node, path="", marks=None):
-    """Map each key path of a composed YAML node to its 1-based line number."""
+MOST_YAML_NODES = 1_000_000   # a scene's document, its aliases expanded (a real one: < 10⁴)
+
+
+def _marks(node, path="", marks=None, seen=None):
+    """Map each key path of a composed YAML node to its 1-based line number. A node reached
+    again through an alias is not walked again (its lines are those of its anchor; the
+    alias's own path resolves to the alias's key)."""
     marks = {} if marks is None else marks
+    seen = set() if seen is None else seen
     marks.setdefault(path, node.start_mark.line + 1)
+    if id(node) in seen:
+        return marks
+    seen.add(id(node))
     if isinstance(node, yaml.MappingNode):
         for key, value in node.value:
             child = f"{path}.{key.value}" if path else str(key.value)
             marks[child] = key.start_mark.line + 1
-            _marks(value, child, marks)
+            _marks(value, child, marks, seen)
     elif isinstance(node, yaml.SequenceNode):
         for index, value in enumerate(node.value):
-            _marks(value, f"{path}[{index}]", marks)
+            _marks(value, f"{path}[{index}]", marks, seen)
     return marks
+
+
+def _document_problems(node, label):
+    """What PyYAML accepts but a scene must not have: a key given twice in one mapping (YAML
+    keeps the last silently), and aliases that expand the document beyond
+    :data:`MOST_YAML_NODES` nodes (nested anchors, "billion laughs"). Each node is visited
+    once: the expanded size is summed over shared nodes without expanding them."""
+    problems, sizes = [], {}
+
+    def size(n):
+        if id(n) in sizes:
+            return sizes[id(n)]
+        sizes[id(n)] = 1                     # a recursive alias counts once
+        children = ([part for pair in n.value for part in pair]
+                    if isinstance(n, yaml.MappingNode) else
+                    n.value if isinstance(n, yaml.SequenceNode) else [])
+        if isinstance(n, yaml.MappingNode):
+            first = {}
+            for key, _ in n.value:
+                line = key.start_mark.line + 1
+                if isinstance(key, yaml.ScalarNode) and key.value in first:
+                    problems.append((f"{label}:{line}", f"key {key.value!r} is given twice "
+                                     f"(also on line {first[key.value]}); YAML would keep the "
+                                     f"last without a word"))
+                first.setdefault(key.value, line)
+        sizes[id(n)] = min(1 + sum(size(c) for c in children), 10 * MOST_YAML_NODES)
+        return sizes[id(n)]
+
+    if size(node) > MOST_YAML_NODES:
+        problems.append((label, f"the document expands to more than {MOST_YAML_NODES:,} YAML "
+                         f"nodes through its anchors and aliases: refused (a scene needs "
+                         f"thousands)"))
+    return problems
 
 
 def _place(path, marks, source):
@@ -281,6 +323,9 @@ def load_scene(source, overrides=()):
             raise SceneError([(label, f"cannot read the scene: {error.strerror}")]) from None
         try:
             node = yaml.compose(text)
+            problems = _document_problems(node, label) if node is not None else []
+            if problems:
+                raise SceneError(problems)
             raw = yaml.safe_load(text)
         except yaml.YAMLError as error:
             mark = getattr(error, "problem_mark", None)

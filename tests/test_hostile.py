@@ -1,0 +1,63 @@
+"""Hostile input and faults (issue 15): every refusal a located one-line message, exit 2,
+nothing lost, nothing hung. Each case is a command line a careful user could type."""
+
+import subprocess
+import sys
+
+import pytest
+
+from mifluid.apps.cli import main
+from mifluid.scene import SceneError, load_scene
+
+LAUGHS = "name: bomb\na: &a [x, x, x, x, x, x, x, x, x, x]\n" + "".join(
+    f"{b}: &{b} [{', '.join([f'*{a}'] * 10)}]\n" for a, b in zip("abcdefgh", "bcdefghi"))
+
+
+def _refused(argv, capsys):
+    """The command exits 2 with a one-line error (per problem) and no traceback."""
+    assert main(argv) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("error:") and "Traceback" not in err
+    return err
+
+
+def test_nested_aliases_are_refused_at_once(tmp_path):
+    """A 1 KB "billion laughs" document (10⁹ nodes once expanded) is refused in seconds, in a
+    child process so that a hang would fail the test rather than the suite."""
+    scene = tmp_path / "laughs.yaml"
+    scene.write_text(LAUGHS)
+    done = subprocess.run([sys.executable, "-m", "mifluid", "check", str(scene)],
+                          capture_output=True, text=True, timeout=60)
+    assert done.returncode == 2
+    assert "expands to more than 1,000,000 YAML nodes" in done.stderr
+
+
+def test_an_anchor_that_a_scene_reuses_is_still_welcome(tmp_path, scenes):
+    text = (scenes / "example.yaml").read_text()
+    pairs = "[[upper, upper], [upper, lower], [lower, lower]]"
+    assert text.count(f"between: {pairs}") == 2
+    text = text.replace(f"between: {pairs}", f"between: &fluid {pairs}", 1)
+    text = text.replace(f"between: {pairs}", "between: *fluid", 1)
+    (tmp_path / "anchored.yaml").write_text(text)
+    assert load_scene(tmp_path / "anchored.yaml") == load_scene(scenes / "example.yaml")
+
+
+def test_a_key_given_twice_is_refused_with_both_lines(tmp_path, capsys):
+    scene = tmp_path / "twice.yaml"
+    scene.write_text("name: twice\ndimension: 2\ngroups:\n  fluid: {mass: 1 kg}\n"
+                     "  fluid: {mass: 2 kg}\n")
+    with pytest.raises(SceneError) as raised:
+        load_scene(scene)
+    assert str(raised.value) == (f"{scene}:5: key 'fluid' is given twice (also on line 4); YAML "
+                                 f"would keep the last without a word")
+    _refused(["check", str(scene)], capsys)
+
+
+def test_a_run_never_writes_over_its_scene_or_into_a_folder(tmp_path, scenes, capsys):
+    scene = tmp_path / "scene.yaml"
+    text = (scenes / "example.yaml").read_text()
+    scene.write_text(text)
+    err = _refused(["run", str(scene), "-o", str(scene)], capsys)
+    assert "is the input" in err and scene.read_text() == text
+    err = _refused(["run", str(scene), "-o", str(tmp_path)], capsys)
+    assert err == f"error: {tmp_path}: is a folder; give a file name to write the result to\n"
