@@ -61,3 +61,27 @@ def test_a_run_never_writes_over_its_scene_or_into_a_folder(tmp_path, scenes, ca
     assert "is the input" in err and scene.read_text() == text
     err = _refused(["run", str(scene), "-o", str(tmp_path)], capsys)
     assert err == f"error: {tmp_path}: is a folder; give a file name to write the result to\n"
+
+
+@pytest.mark.parametrize("argv, message", [
+    (["fields", "R.nc", "-o", "F.nc", "--spacing", "0"], "argument --spacing: must be positive"),
+    (["fields", "R.nc", "-o", "F.nc", "--spacing", "-1 m"], "argument --spacing: must be positive"),
+    (["fields", "R.nc", "-o", "F.nc", "--smoothing", "0 m"],
+     "argument --smoothing: must be positive"),
+    (["render", "P.nc", "-o", "P.png", "--oversample", "-3"],
+     "argument --oversample: must be at least 1, got -3"),
+    (["refine", "R.nc", "-o", "P.nc", "--resolution", "0"],
+     "argument --resolution: must be at least 2, got 0"),
+    (["refine", "R.nc", "-o", "P.nc", "--rate", "0 Hz"], "argument --rate: must be positive"),
+    (["bench", "--sizes", "0"], "argument --sizes: must be at least 16, got 0"),
+    (["viscosity", "S.yaml", "--group", "g", "--particles", "-5"],
+     "argument --particles: must be at least 16, got -5"),
+    (["run", "S.yaml", "-o", "R.nc", "--threads", "0"], "argument --threads: must be at least 1"),
+    (["run", "S.yaml", "-o", "R.nc", "--threads", "two"],
+     "argument --threads: not a whole number: 'two'")])
+def test_an_option_out_of_range_is_named_before_anything_runs(argv, message, capsys):
+    with pytest.raises(SystemExit) as stopped:
+        main(argv)
+    assert stopped.value.code == 2
+    err = capsys.readouterr().err
+    assert message in err and "Traceback" not in err

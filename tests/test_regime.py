@@ -102,13 +102,16 @@ def test_characterize_names_a_missing_group(scenes, capsys):
 
 
 @pytest.mark.parametrize("option, value, message", [
-    ("--length", "0 m", "--length must be positive"), ("--speed", "-1 m/s", "--speed must be positive"),
-    ("--particles", "3", "--particles must be at least 16")])
+    ("--length", "0 m", "argument --length: must be positive, got '0 m'"),
+    ("--speed", "-1 m/s", "argument --speed: must be positive, got '-1 m/s'"),
+    ("--particles", "3", "argument --particles: must be at least 16, got 3")])
 def test_characterize_names_a_bad_option(scenes, capsys, option, value, message):
     words = {"--length": "0.4 m", "--speed": "0.05 m/s", "--particles": "400", option: value}
     argv = ["characterize", str(scenes / "e3_pressure.yaml"), "--group", "fluid"]
-    assert main(argv + [w for pair in words.items() for w in pair]) == 2
-    assert message in capsys.readouterr().err
+    with pytest.raises(SystemExit) as stopped:
+        main(argv + [w for pair in words.items() for w in pair])
+    assert stopped.value.code == 2
+    assert capsys.readouterr().err.endswith(f"error: {message}\n")
 
 
 # The matched regime: a simplified model's z and k re-chosen to keep its parent's ν and c.

@@ -65,7 +65,7 @@ def _parser():
     scene_args(run)
     run.add_argument("-o", "--output", type=pathlib.Path, required=True, metavar="OUT.nc",
                      help="result file to write")
-    run.add_argument("--threads", type=int, default=None, help="numba threads (default: all cores)")
+    run.add_argument("--threads", type=_count(1), default=None, help="numba threads (default: all cores)")
     run.add_argument("--force", action="store_true",
                      help="run even if the stability analysis predicts an unstable time step "
                           "(for studying blow-ups; the run still stops at one)")
@@ -93,9 +93,9 @@ def _parser():
         "(time, y, x) NetCDF, atomically.")
     fields.add_argument("result", type=pathlib.Path, help="NetCDF file written by mifluid run")
     fields.add_argument("-o", "--output", type=pathlib.Path, required=True, metavar="OUT.nc")
-    fields.add_argument("--smoothing", type=_quantity("length"), default=None,
+    fields.add_argument("--smoothing", type=_quantity("length", positive=True), default=None,
                         help="smoothing length h (default 1.3 x the mean particle spacing)")
-    fields.add_argument("--spacing", type=_quantity("length"), default=None,
+    fields.add_argument("--spacing", type=_quantity("length", positive=True), default=None,
                         help="grid spacing (default h/2)")
     fields.add_argument("--colour", metavar="GROUP", default=None,
                         help="also grid the local fraction of GROUP's particles (a shear layer's "
@@ -130,7 +130,7 @@ def _parser():
         "beside the estimate z rho pi dv0^4 / (32 m) and writes the verdict as JSON.")
     scene_args(viscosity)
     viscosity.add_argument("--group", required=True, help="the fluid's group")
-    viscosity.add_argument("--particles", type=int, default=1500,
+    viscosity.add_argument("--particles", type=_count(16), default=1500,
                            help="about this many masses in the box (default 1500)")
     viscosity.add_argument("--amplitude", type=_quantity("velocity"), default=0.05,
                            help="wave amplitude A (default 0.05 m/s)")
@@ -148,13 +148,13 @@ def _parser():
         "(duration U / L). Prints them and writes PREFIX.json.")
     scene_args(characterize)
     characterize.add_argument("--group", required=True, help="the fluid's group")
-    characterize.add_argument("--length", type=_quantity("length"), required=True,
+    characterize.add_argument("--length", type=_quantity("length", positive=True), required=True,
                               help="the key length L, e.g. '0.4 m'")
-    characterize.add_argument("--speed", type=_quantity("velocity"), required=True,
+    characterize.add_argument("--speed", type=_quantity("velocity", positive=True), required=True,
                               help="the key speed U, e.g. '0.2 m/s'")
-    characterize.add_argument("--particles", type=int, default=1500,
+    characterize.add_argument("--particles", type=_count(16), default=1500,
                               help="about this many masses in the wave boxes (default 1500)")
-    characterize.add_argument("--threads", type=int, default=None,
+    characterize.add_argument("--threads", type=_count(1), default=None,
                               help="numba threads (default: all cores)")
     characterize.add_argument("--match", type=pathlib.Path, default=None, metavar="PARENT.json",
                               help="re-choose the z and k of the fluid's interactions (one "
@@ -169,9 +169,9 @@ def _parser():
                            "(about 30 neighbours within de0) for 1 and 2 threads, beside LAMMPS "
                            "(harmonic/cut + dpd/ext/tstat, 1 and 2 OpenMP threads) and a numpy "
                            "all-pairs version (N <= 5000). Prints a table and writes CSV.")
-    bench.add_argument("--sizes", type=int, nargs="+", default=[1000, 5000, 20000, 100000],
+    bench.add_argument("--sizes", type=_count(16), nargs="+", default=[1000, 5000, 20000, 100000],
                        help="numbers of masses (default: 1000 5000 20000 100000)")
-    bench.add_argument("--threads", type=int, nargs="+", default=[1, 2], help="thread counts")
+    bench.add_argument("--threads", type=_count(1), nargs="+", default=[1, 2], help="thread counts")
     bench.add_argument("--seconds", type=float, default=2.0,
                        help="approximate measuring time per code and size (default 2)")
     bench.add_argument("--no-lammps", action="store_true", help="skip LAMMPS")
@@ -204,7 +204,7 @@ def _parser():
     play.add_argument("--max-speed", type=_quantity("velocity"), default=1.0,
                       help="fastest the object follows the pointer (default 1 m/s)")
     play.add_argument("--size", type=int, default=800, help="window's longest side in pixels")
-    play.add_argument("--threads", type=int, default=None, help="numba threads (default: all)")
+    play.add_argument("--threads", type=_count(1), default=None, help="numba threads (default: all)")
     refine = sub.add_parser(
         "refine", help="run the phyxel surface under a 2D result's particles (presence field)",
         description="The phyxel refinement (paper section 4): a grid of 1D masses covering the "
@@ -217,11 +217,11 @@ def _parser():
     refine.add_argument("result", type=pathlib.Path, help="NetCDF file written by mifluid run")
     refine.add_argument("-o", "--output", type=pathlib.Path, required=True, metavar="OUT.nc")
     refine.add_argument("--preset", default="smoke", help="surface parameters (default smoke)")
-    refine.add_argument("--resolution", type=int, default=240,
+    refine.add_argument("--resolution", type=_count(2), default=240,
                         help="phyxels along the box's longer side (default 240)")
-    refine.add_argument("--rate", type=_quantity("frequency"), default=100.0,
+    refine.add_argument("--rate", type=_quantity("frequency", positive=True), default=100.0,
                         help="surface steps per second (default 100 Hz)")
-    refine.add_argument("--interval", type=_quantity("time"), default=None,
+    refine.add_argument("--interval", type=_quantity("time", positive=True), default=None,
                         help="time between stored frames (default: the result's)")
     refine.add_argument("--groups", nargs="+", default=None,
                         help="groups that press the surface (default: the free ones)")
@@ -238,7 +238,8 @@ def _parser():
     render.add_argument("--time", type=_quantity("time"), default=None,
                         help="frame time for a PNG (default: the last frame)")
     render.add_argument("--colormap", default="gray", help="matplotlib colormap (default gray)")
-    render.add_argument("--oversample", type=int, default=3, help="pixels per phyxel (default 3)")
+    render.add_argument("--oversample", type=_count(1), default=3,
+                        help="pixels per phyxel (default 3)")
     return parser
 
 
@@ -340,16 +341,33 @@ def _info(args):
     return 0
 
 
-def _quantity(dimension):
-    """argparse type: a number in SI units or a string with a unit."""
+def _quantity(dimension, positive=False):
+    """argparse type: a number in SI units or a string with a unit (``positive``: above 0)."""
     from ..scene import UnitError, parse_quantity
 
     def parse(text):
         try:
-            return parse_quantity(text, dimension)
+            value = parse_quantity(text, dimension)
         except UnitError as error:
             raise argparse.ArgumentTypeError(str(error)) from None
+        if positive and not value > 0:
+            raise argparse.ArgumentTypeError(f"must be positive, got {text!r}")
+        return value
     parse.__name__ = dimension
+    return parse
+
+
+def _count(minimum):
+    """argparse type: a whole number of at least ``minimum``."""
+    def parse(text):
+        try:
+            value = int(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"not a whole number: {text!r}") from None
+        if value < minimum:
+            raise argparse.ArgumentTypeError(f"must be at least {minimum}, got {value}")
+        return value
+    parse.__name__ = "count"
     return parse
 
 
@@ -411,11 +429,6 @@ def _characterize(args):
     from ..io.atomic import write_text
     from ..study.regime import characterize, match_regime
     scene = _scene_with_group(args)
-    if args.particles < 16:
-        raise UsageError(f"--particles must be at least 16, got {args.particles}")
-    for option, value, unit in (("--length", args.length, "m"), ("--speed", args.speed, "m/s")):
-        if not value > 0:
-            raise UsageError(f"{option} must be positive, got {value:g} {unit}")
     options = {"particles": args.particles, "threads": args.threads, "progress": None}
     if args.match is None:
         regime = characterize(scene, args.group, args.length, args.speed, **options)
