@@ -85,3 +85,55 @@ def test_an_option_out_of_range_is_named_before_anything_runs(argv, message, cap
     assert stopped.value.code == 2
     err = capsys.readouterr().err
     assert message in err and "Traceback" not in err
+
+
+@pytest.mark.parametrize("value, message", [
+    ("[1, ", "'[1, ' is not a YAML value: expected the node content"),
+    ("!!python/object:os.system x", "could not determine a constructor for the tag")])
+def test_a_set_value_that_is_not_plain_yaml_is_named(value, message, scenes, capsys):
+    err = _refused(["check", str(scenes / "example.yaml"), "--set", f"duration={value}"], capsys)
+    assert "--set duration: " in err and message in err
+
+
+def test_deeply_nested_yaml_is_refused(tmp_path, capsys):
+    scene = tmp_path / "deep.yaml"
+    scene.write_text("name: deep\nx: " + "[" * 5000 + "]" * 5000 + "\n")
+    err = _refused(["check", str(scene)], capsys)
+    assert err.endswith(f"{scene}: nested too deeply to be a scene\n")
+
+
+@pytest.fixture(scope="module")
+def results(tmp_path_factory):
+    """A short result, the same truncated, a NetCDF of another program, a refused run's result."""
+    import numpy as np
+    import xarray as xr
+
+    from mifluid.engine.runs import run_to_file
+    folder = tmp_path_factory.mktemp("results")
+    scene = load_scene("config/scenes/example.yaml", ["duration=0.05 s"])
+    good = run_to_file(scene, folder / "good.nc", progress=False).path
+    (folder / "truncated.nc").write_bytes(good.read_bytes()[:20_000])
+    xr.Dataset({"t": ("x", np.arange(3.0))}).to_netcdf(folder / "foreign.nc")
+    unstable = load_scene("config/scenes/example.yaml", ["interactions.viscous.z=8000"])
+    run_to_file(unstable, folder / "refused.nc", keep_failures=True)
+    return folder
+
+
+@pytest.mark.parametrize("command", ["info", "analyze", "fields", "refine"])
+@pytest.mark.parametrize("name, message", [
+    ("truncated", "not a NetCDF file that can be read"),
+    ("foreign", "not a mifluid result (no run_status or scene attribute"),
+    ("missing", "no such file")])
+def test_a_result_that_is_not_ours_or_is_damaged_is_refused_by_name(command, name, message,
+                                                                     results, capsys):
+    path = results / f"{name}.nc"
+    extra = ["-o", str(results / "out.nc")] if command in ("fields", "refine") else []
+    err = _refused([command, str(path), *extra], capsys)
+    assert str(path) in err and message in err and not (results / "out.nc").exists()
+
+
+def test_a_refused_run_s_result_says_how_it_ended(results, capsys):
+    assert main(["info", str(results / "refused.nc")]) == 0
+    assert "no frames: REFUSED: " in capsys.readouterr().out
+    err = _refused(["analyze", str(results / "refused.nc")], capsys)
+    assert "no frames to work on (REFUSED: " in err

@@ -247,7 +247,7 @@ def _refine(args):
     from ..io.atomic import write_netcdf
     from ..refine.phyxels import refine
     started = time.perf_counter()
-    presence = refine(trajectory.read(args.result), preset=args.preset, resolution=args.resolution,
+    presence = refine(_frames_of(args.result), preset=args.preset, resolution=args.resolution,
                       rate=args.rate, output_interval=args.interval, groups=args.groups,
                       progress=sys.stderr.isatty())
     write_netcdf(presence, args.output, compress=True)
@@ -336,6 +336,15 @@ def _check(args):
     return 2 if problems else 0
 
 
+def _frames_of(path):
+    """The result at ``path`` with its frames (:func:`trajectory.read_result`); a result
+    without frames is refused with how its run ended."""
+    ds = trajectory.read_result(path)
+    if not trajectory.has_frames(ds):
+        raise ResultError(f"{path}: no frames to work on ({trajectory.status(ds)})")
+    return ds
+
+
 def _info(args):
     print(trajectory.describe(args.result))
     return 0
@@ -380,7 +389,7 @@ def _print_verdicts(verdicts):
 def _fields(args):
     from ..analysis.fields import fluid_field
     from ..io.atomic import write_netcdf
-    field = fluid_field(trajectory.read(args.result), spacing=args.spacing,
+    field = fluid_field(_frames_of(args.result), spacing=args.spacing,
                         smoothing=args.smoothing, colour=args.colour)
     write_netcdf(field, args.output)
     print(f"{args.output}: {field.sizes['time']} frames of {field.sizes['y']} x "
@@ -390,7 +399,7 @@ def _fields(args):
 
 def _analyze(args):
     from ..analysis.criteria import analyze, write_verdicts
-    verdicts = analyze(trajectory.read(args.result), layers=args.layers, obstacle=args.obstacle,
+    verdicts = analyze(_frames_of(args.result), layers=args.layers, obstacle=args.obstacle,
                        until=args.until, direction=args.direction, diameter=args.diameter)
     prefix = args.output or args.result.with_suffix("").with_name(args.result.stem + ".criteria")
     csv_path, json_path = write_verdicts(verdicts, prefix)

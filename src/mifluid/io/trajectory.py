@@ -150,6 +150,28 @@ def read(path):
         raise ResultError(f"{path}: not a NetCDF file that can be read ({error})") from None
 
 
+RESULT_VARIABLES = ("time", "x", "group", "mass", "motion")   # what every reader of a run needs
+
+
+def read_result(path):
+    """A ``mifluid run`` result (:func:`read`), refused with its name when another program
+    wrote it or when it lacks what a run writes; a run that ended before its first frame
+    (refused, blown up at once) is a result without frames."""
+    ds = read(path)
+    if "run_status" not in ds.attrs or "scene" not in ds.attrs:
+        raise ResultError(f"{path}: not a mifluid result (no run_status or scene attribute; "
+                          f"written by another program?)")
+    missing = [name for name in RESULT_VARIABLES if name not in ds.variables]
+    if missing and len(missing) < len(RESULT_VARIABLES):
+        raise ResultError(f"{path}: a mifluid result without {', '.join(missing)}: damaged")
+    return ds
+
+
+def has_frames(ds):
+    """Whether a result holds frames (a refused run's result has none)."""
+    return "time" in ds.variables
+
+
 def status(ds):
     """How the run ended: ``complete``, ``FAILED: …``, ``REFUSED: …`` (``unknown`` if unsaid)."""
     return ds.attrs.get("run_status", "unknown")
@@ -216,7 +238,10 @@ def fluid_groups(ds):
 
 def describe(path):
     """A short human summary of a result file."""
-    ds = read(path)
+    ds = read_result(path)
+    if not has_frames(ds):
+        return (f"{path}: {ds.attrs.get('title', '(no title)')}\n  no frames: "
+                f"{status(ds)}\n  written by {ds.attrs.get('mifluid_version', '?')}")
     lines = [f"{path}: {ds.attrs.get('title', '(no title)')}",
              f"  {ds.sizes.get('trajectory', 0)} masses, {ds.sizes.get('time', 0)} frames, "
              f"t = {float(ds.time[0]):.4g} .. {float(ds.time[-1]):.4g} s, "

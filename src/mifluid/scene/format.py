@@ -301,7 +301,11 @@ def apply_override(raw, assignment):
         target = target[part]
     if not isinstance(target, dict):
         raise SceneError([(f"--set {key}", f"{'.'.join(parts[:-1])!r} is not a mapping")])
-    value = yaml.safe_load(text)
+    try:
+        value = yaml.safe_load(text)
+    except yaml.YAMLError as error:
+        raise SceneError([(f"--set {key}", f"{text!r} is not a YAML value: "
+                                           f"{getattr(error, 'problem', None) or error}")]) from None
     if value is None:
         if parts[-1] not in target:
             raise SceneError([(f"--set {key}", f"{key!r} is not in the scene: nothing to remove")])
@@ -327,6 +331,8 @@ def load_scene(source, overrides=()):
             if problems:
                 raise SceneError(problems)
             raw = yaml.safe_load(text)
+        except RecursionError:
+            raise SceneError([(label, "nested too deeply to be a scene")]) from None
         except yaml.YAMLError as error:
             mark = getattr(error, "problem_mark", None)
             place = f"{label}:{mark.line + 1}" if mark else label
