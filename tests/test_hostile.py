@@ -137,3 +137,48 @@ def test_a_refused_run_s_result_says_how_it_ended(results, capsys):
     assert "no frames: REFUSED: " in capsys.readouterr().out
     err = _refused(["analyze", str(results / "refused.nc")], capsys)
     assert "no frames to work on (REFUSED: " in err
+
+
+def test_sigterm_while_writing_leaves_no_temporary(tmp_path):
+    import os
+    import signal
+
+    from mifluid.io.atomic import Terminated, terminate_like_ctrl_c, write_atomically
+
+    def write(temporary):
+        temporary.write_text("half")
+        os.kill(os.getpid(), signal.SIGTERM)
+    with pytest.raises(Terminated), terminate_like_ctrl_c():
+        write_atomically(tmp_path / "out.nc", write)
+    assert list(tmp_path.iterdir()) == []
+    assert signal.getsignal(signal.SIGTERM) is signal.SIG_DFL      # restored
+
+
+def test_sigterm_stops_a_run_with_nothing_written(tmp_path, scenes):
+    import signal
+    import time
+    out = tmp_path / "out.nc"
+    child = subprocess.Popen([sys.executable, "-m", "mifluid", "run",
+                              str(scenes / "example.yaml"), "-o", str(out), "--threads", "1",
+                              "--set", "duration=600 s"], stderr=subprocess.PIPE, text=True)
+    time.sleep(15)                   # compiled and stepping
+    child.send_signal(signal.SIGTERM)
+    _, err = child.communicate(timeout=120)
+    assert child.returncode == 143 and "terminated: nothing was written" in err
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_temporaries_of_dead_processes_are_cleaned(tmp_path):
+    from mifluid.io.atomic import write_text
+    alive = subprocess.Popen([sys.executable, "-c", "import time; time.sleep(60)"])
+    try:
+        dead = tmp_path / ".out.tmp-999999999.txt"
+        busy = tmp_path / f".out.tmp-{alive.pid}.txt"
+        other = tmp_path / ".other.tmp-999999999.txt"
+        for path in (dead, busy, other):
+            path.write_text("half")
+        write_text("whole", tmp_path / "out.txt")
+        assert sorted(p.name for p in tmp_path.iterdir()) == sorted(
+            [busy.name, other.name, "out.txt"])
+    finally:
+        alive.kill()

@@ -492,15 +492,19 @@ def main(argv=None):
     command = {"run": _run, "check": _check, "info": _info, "fields": _fields, "analyze": _analyze,
                "viscosity": _viscosity, "characterize": _characterize, "bench": _bench, "play": _play, "refine": _refine,
                "render": _render}[args.command]
+    from ..io.atomic import Terminated, terminate_like_ctrl_c
     try:
-        return command(args)
+        with terminate_like_ctrl_c():
+            return command(args)
     except SceneError as error:
         print(f"error: the scene has {len(error.problems)} problem(s):\n{error}", file=sys.stderr)
     except (MifluidError, FileNotFoundError) as error:
         print(f"error: {error}", file=sys.stderr)
-    except KeyboardInterrupt:
-        print("interrupted: nothing was written", file=sys.stderr)
-        return 130
+    except KeyboardInterrupt as stop:
+        terminated = isinstance(stop, Terminated)
+        print(f"{'terminated' if terminated else 'interrupted'}: nothing was written",
+              file=sys.stderr)
+        return 143 if terminated else 130
     return 2
 
 

@@ -11,6 +11,8 @@ import contextlib
 import sys
 import traceback
 
+from ..io.atomic import terminate_like_ctrl_c
+
 
 def run(main, arguments):
     """Exit status of ``main(arguments(snakemake))`` with output in the rule's log, or of
@@ -23,7 +25,8 @@ def run(main, arguments):
             contextlib.redirect_stdout(log), contextlib.redirect_stderr(log):
         print("arguments:", " ".join(argv), flush=True)
         try:
-            return main(argv)
+            with terminate_like_ctrl_c():      # Snakemake stops a job with SIGTERM
+                return main(argv)
         except SystemExit as stop:
             return stop.code
         except BaseException:

@@ -1,7 +1,11 @@
 """Atomic writing: a file appears complete under its name, or not at all."""
 
+import contextlib
+import glob
 import os
 import pathlib
+import signal
+import threading
 
 from ..errors import OutputError
 
@@ -23,10 +27,50 @@ def check_output(path, inputs=()):
         raise OutputError(f"{path}: cannot write in {folder} (not a writable folder)")
 
 
+class Terminated(KeyboardInterrupt):
+    """SIGTERM (``timeout``, ``kill``, a batch scheduler), raised like Ctrl-C so that every
+    ``finally`` runs and no temporary file is left behind (see :func:`terminate_like_ctrl_c`)."""
+
+
+def _raise_terminated(signum, frame):
+    raise Terminated()
+
+
+@contextlib.contextmanager
+def terminate_like_ctrl_c():
+    """Within: SIGTERM raises :class:`Terminated` instead of killing the process outright
+    (from the main thread only, where Python handles signals)."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    previous = signal.signal(signal.SIGTERM, _raise_terminated)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGTERM, previous)
+
+
+def _remove_stale_temporaries(path):
+    """Delete the temporaries of ``path`` left by processes that no longer run (killed with
+    SIGKILL, a power cut): ``.STEM.tmp-PID.SUFFIX`` beside it."""
+    for stale in path.parent.glob(f".{glob.escape(path.stem)}.tmp-*{path.suffix}"):
+        pid = stale.name[len(path.stem) + 6:len(stale.name) - len(path.suffix)]
+        if not pid.isdigit() or int(pid) == os.getpid():
+            continue
+        try:
+            os.kill(int(pid), 0)
+        except ProcessLookupError:
+            stale.unlink(missing_ok=True)
+        except PermissionError:        # alive, someone else's
+            pass
+
+
 def write_atomically(path, write):
-    """Call ``write(temporary_path)``, then rename the file to ``path``: never a half file."""
+    """Call ``write(temporary_path)``, then rename the file to ``path``: never a half file.
+    Temporaries that dead processes left for ``path`` are removed first."""
     path = pathlib.Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
+    _remove_stale_temporaries(path)
     temporary = path.with_name(f".{path.stem}.tmp-{os.getpid()}{path.suffix}")   # keeps the type
     try:
         write(temporary)
