@@ -182,3 +182,24 @@ def test_temporaries_of_dead_processes_are_cleaned(tmp_path):
             [busy.name, other.name, "out.txt"])
     finally:
         alive.kill()
+
+
+def test_an_absurd_value_is_refused_with_its_key(scenes, capsys):
+    err = _refused(["run", str(scenes / "example.yaml"), "-o", "never.nc",
+                    "--set", "interactions.pressure.k=1e308"], capsys)
+    assert ("interactions.pressure.k: '1e308' is beyond any physical value (1e-30 to 1e+30 "
+            "N/m): check the units") in err
+    err = _refused(["check", str(scenes / "example.yaml"), "--set", "time_step=1e-300 s"], capsys)
+    assert "time_step: '1e-300 s' is beyond any physical value" in err
+
+
+def test_a_huge_stiffness_within_range_gets_its_stable_step(scenes, capsys):
+    err = _refused(["run", str(scenes / "example.yaml"), "-o", "never.nc",
+                    "--set", "interactions.pressure.k=1e29"], capsys)
+    assert "largest stable time step 1e-15 s" in err and "ARPACK" not in err
+
+
+def test_a_step_count_beyond_any_run_is_refused(scenes, capsys):
+    err = _refused(["check", str(scenes / "example.yaml"), "--set", "time_step=1e-10 s",
+                    "--set", "duration=1e25 s"], capsys)
+    assert "duration: duration / time_step = 1e+35 steps, more than 1e+12" in err

@@ -8,6 +8,7 @@ stiffness and damping matrices Σ c_ij (e_i − e_j)(e_i − e_j)ᵀ ⊗ u_ij u_
 the contacts (a pair of equal masses: K', Z' doubled).
 """
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -70,8 +71,8 @@ def largest_stable_step(k_per_mass, z_per_mass):
     limits = [np.inf]
     if b > 0:
         limits.append(2.0 / b)
-    if a > 0:
-        limits.append((-2 * b + np.sqrt(4 * b * b + 16 * a)) / (2 * a))
+    if a > 0:       # the root (−2b + √(4b² + 16a)) / 2a, written without cancellation or inf/inf
+        limits.append(8.0 / (2 * b + np.sqrt(4 * b * b + 16 * a)))
     return float(min(limits)) * (1 - 1e-12)
 
 
@@ -83,6 +84,11 @@ def _largest_eigenvalue(matrix):
     matrix = matrix[used][:, used]
     if matrix.shape[0] == 0:
         return 0.0
+    largest = abs(matrix).max()
+    if not np.isfinite(largest):
+        return math.inf
+    if largest > 1e100:       # LAPACK and ARPACK overflow near the largest float: scale first
+        return largest * _largest_eigenvalue(matrix / largest)
     if matrix.shape[0] < 400:
         return float(np.linalg.eigvalsh(matrix.toarray())[-1])
     start = np.random.default_rng(0).random(matrix.shape[0])

@@ -219,6 +219,7 @@ SCENE = Record({
 
 
 MOST_YAML_NODES = 1_000_000   # a scene's document, its aliases expanded (a real one: < 10⁴)
+MOST_STEPS = 1e12             # time steps in one run
 
 
 def _marks(node, path="", marks=None, seen=None):
@@ -380,6 +381,10 @@ def _check_meaning(scene, ctx):
             ctx.problem(f"box.upper[{axis}]", f"must be above box.lower[{axis}] = {lo:g} m, got {hi:g} m")
     if scene["output_interval"] < scene["time_step"]:
         ctx.problem("output_interval", "must be at least one time step")
+    steps = scene["duration"] / scene["time_step"]
+    if not steps <= MOST_STEPS:
+        ctx.problem("duration", f"duration / time_step = {steps:.3g} steps, more than "
+                    f"{MOST_STEPS:.0e} (about a day at 10⁷ steps/s): check the units")
     for name, group in scene["groups"].items():
         here = f"groups.{name}"
         if group["motion"] == "driven" and group["path"] is None:

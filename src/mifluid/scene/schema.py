@@ -31,6 +31,11 @@ class Node:
         raise NotImplementedError
 
 
+# The magnitudes a quantity of a scene may have (SI): products such as k T² / m or a step count
+# stay far from the float range (1e±308) for any value between them.
+LEAST_MAGNITUDE, LARGEST_MAGNITUDE = 1e-30, 1e30
+
+
 class Quantity(Node):
     """A number with a physical dimension; ``minimum``/``exclusive`` bound it."""
 
@@ -46,6 +51,10 @@ class Quantity(Node):
             return None
         if number != number or abs(number) == float("inf"):
             ctx.problem(path, f"must be finite, got {value!r}")
+            return None
+        if not LEAST_MAGNITUDE <= abs(number) <= LARGEST_MAGNITUDE and number != 0:
+            ctx.problem(path, f"{value!r} is beyond any physical value ({LEAST_MAGNITUDE:g} to "
+                        f"{LARGEST_MAGNITUDE:g} {SI_UNIT[self.dimension]}): check the units")
             return None
         if self.minimum is not None:
             if self.exclusive and number <= self.minimum:
