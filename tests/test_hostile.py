@@ -203,3 +203,27 @@ def test_a_step_count_beyond_any_run_is_refused(scenes, capsys):
     err = _refused(["check", str(scenes / "example.yaml"), "--set", "time_step=1e-10 s",
                     "--set", "duration=1e25 s"], capsys)
     assert "duration: duration / time_step = 1e+35 steps, more than 1e+12" in err
+
+
+@pytest.mark.parametrize("override, message", [
+    ("groups.medium.place.count=1000000000", "groups.medium.place: 1e+09 masses (medium: 1e+09)"),
+    ("groups.medium.place.count=3000", None),                         # 3,000 masses: fine
+    ("groups.jet.place.spacing=0.00001 m", "groups.jet.place: 2.36e+09 masses (jet: 2.36e+09)")])
+def test_a_scene_larger_than_the_machine_is_refused_before_allocating(override, message, scenes,
+                                                                     capsys):
+    argv = ["check", str(scenes / "e4_jet.yaml"), "--set", override]
+    if message is None:
+        assert main(argv) == 0
+        return
+    err = _refused(argv, capsys)
+    assert message in err and "more than this machine's" in err and "GiB of memory" in err
+
+
+@pytest.mark.parametrize("command, option, message", [
+    ("fields", ["--smoothing", "1e-7 m"], "a grid of 2e+07 × 2e+07 nodes × 2 frames needs"),
+    ("refine", ["--resolution", "1000000"], "a surface of 1e+12 phyxels with")])
+def test_a_grid_larger_than_the_machine_is_refused_before_allocating(command, option, message,
+                                                                    results, capsys):
+    err = _refused([command, str(results / "good.nc"), "-o", str(results / "big.nc"), *option],
+                   capsys)
+    assert message in err and "more than this machine's" in err

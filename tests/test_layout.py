@@ -45,14 +45,15 @@ def test_lower_layers_never_import_the_engine(layer):
 @pytest.mark.parametrize("layer", ["io", "scene"])
 def test_the_file_format_and_the_input_stand_alone(layer):
     """io and scene import only the package's root modules and themselves."""
-    allowed = ("mifluid.constants", "mifluid.errors", "mifluid.geometry", f"mifluid.{layer}")
+    allowed = ("mifluid.constants", "mifluid.errors", "mifluid.geometry", "mifluid.memory",
+               f"mifluid.{layer}")
     for f in layer_files(layer):
         outside = [m for m in imports_of(f) if m != "mifluid" and not m.startswith(allowed)]
         assert not outside, f"{f.relative_to(PACKAGE)} imports {outside}"
 
 
 def test_root_modules_import_no_layer():
-    for name in ("constants.py", "errors.py", "geometry.py", "jit.py"):
+    for name in ("constants.py", "errors.py", "geometry.py", "jit.py", "memory.py"):
         assert not [m for m in imports_of(PACKAGE / name) if m != "mifluid.errors"], name
 
 

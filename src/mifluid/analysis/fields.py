@@ -20,6 +20,7 @@ from scipy.spatial import cKDTree
 
 from ..errors import ResultError
 from ..io import trajectory
+from ..memory import check_fits
 
 SMOOTHING_PER_SPACING = 1.3
 OCCUPANCY_CELL = 3.0
@@ -162,7 +163,12 @@ def velocity_field(dataset, spacing=None, smoothing=None, groups=None, colour=No
     if smoothing is None:
         smoothing = default_smoothing(np.stack([x[:, 0], y[:, 0]], axis=1), lower, upper)
     spacing = 0.5 * smoothing if spacing is None else spacing
-    counts = np.maximum(2, np.round((upper - lower) / spacing).astype(int))
+    cells = (upper - lower) / spacing
+    needed = float(np.prod(np.maximum(2, cells))) * dataset.sizes["time"] * (channels + 2) * 8
+    check_fits(needed, f"a grid of {cells[0]:.3g} × {cells[1]:.3g} nodes × "
+               f"{dataset.sizes['time']} frames", "choose a coarser spacing or a longer "
+               "smoothing length")
+    counts = np.maximum(2, np.round(cells).astype(int))
     gx = lower[0] + (np.arange(counts[0]) + 0.5) * (upper[0] - lower[0]) / counts[0]
     gy = lower[1] + (np.arange(counts[1]) + 0.5) * (upper[1] - lower[1]) / counts[1]
     nodes = np.stack(np.meshgrid(gx, gy, indexing="xy"), axis=-1).reshape(-1, 2)

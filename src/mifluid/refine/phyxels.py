@@ -40,6 +40,7 @@ from ..geometry import minimum_image, wrap_positions
 from ..io import trajectory
 from ..io.provenance import code_version
 from ..jit import cached, numba
+from ..memory import check_fits
 
 
 @dataclass(frozen=True)
@@ -247,6 +248,12 @@ def refine(ds, preset="smoke", resolution=240, rate=100.0, output_interval=None,
     if trajectory.dimension(ds) != 2:
         raise ResultError("the phyxel refinement renders 2D results")
     xy, times, box = particle_track(ds, groups)
+    interval = float(np.median(np.diff(times))) if output_interval is None else output_interval
+    longest = float(np.max(box.upper - box.lower))
+    phyxels = resolution * resolution * float(np.min(box.upper - box.lower)) / longest
+    stored = (times[-1] - times[0]) / interval + 1
+    check_fits(phyxels * (stored * 4 + 64), f"a surface of {phyxels:.3g} phyxels with {stored:.0f} "
+               f"stored frames", "choose a lower resolution or a longer interval")
     surface = surface_for(box.lower, box.upper, resolution, preset, step=1.0 / rate, **changes)
     crowd = most_pressing(surface, xy)
     problems = stability_problems(surface.parameters, crowd)
@@ -255,7 +262,6 @@ def refine(ds, preset="smoke", resolution=240, rate=100.0, output_interval=None,
                          f"be stable: {'; '.join(problems)}; refine at a higher rate or with a "
                          "smaller footprint")
     T = surface.parameters.step
-    interval = float(np.median(np.diff(times))) if output_interval is None else output_interval
     every = max(1, int(round(interval / T)))
     total = int(np.floor((times[-1] - times[0]) / T + 1e-9))
     frames, stamps = [surface.u.astype(np.float32)], [times[0]]

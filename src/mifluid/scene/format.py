@@ -13,6 +13,7 @@ import yaml
 
 from ..constants import AXES
 from ..errors import MifluidError
+from ..memory import gib, physical_memory
 from .schema import (
     Context,
     Either,
@@ -409,6 +410,7 @@ def _check_meaning(scene, ctx):
                     ctx.problem(f"{here}.place.upper[{axis}]", f"must not be below lower[{axis}]")
         if place["type"] == "ring" and scene["dimension"] not in (2, 3):
             ctx.problem(f"{here}.place", "a ring needs 2 or 3 dimensions")
+    _check_size(scene, ctx)
     for name, interaction in scene["interactions"].items():
         for index, pair in enumerate(interaction["between"]):
             if len(pair) != 2:
@@ -527,6 +529,43 @@ def _check_sources(scene, ctx):
                 if set(pair) & reserves:
                     ctx.problem(f"interactions.{name}.between[{index}]", "linear links are made "
                                 "at t = 0 and cannot join a reserve group's masses")
+
+
+BYTES_PER_MASS = 2048         # state, neighbour list and cells of one mass (about)
+
+
+def placed_count(place, dimension):
+    """How many masses a placement makes (a lattice: its sites, holes not subtracted)."""
+    if place["type"] == "points":
+        return len(place["positions"])
+    if place["type"] != "lattice":
+        return place["count"]
+    steps = [place["spacing"]] * dimension
+    if place["arrangement"] == "hex":
+        steps[1] *= math.sqrt(3) / 2
+        if dimension == 3:
+            steps[2] *= math.sqrt(2 / 3)
+    return math.prod(math.floor((hi - lo) / step + 1e-9) + 1
+                     for lo, hi, step in zip(place["lower"], place["upper"], steps))
+
+
+def _check_size(scene, ctx):
+    """Refuse a scene whose masses and frames would not fit in this machine's memory: every
+    mass's state (:data:`BYTES_PER_MASS`) and its positions and velocities in every frame."""
+    counts = {name: placed_count(group["place"], scene["dimension"])
+              for name, group in scene["groups"].items()
+              if group["place"] is not None and all(
+                  v is not None for v in group["place"].values())}
+    if not counts:
+        return
+    frames = math.floor(scene["duration"] / scene["output_interval"]) + 1
+    needed = sum(counts.values()) * (BYTES_PER_MASS + frames * 16 * scene["dimension"])
+    available = physical_memory()
+    if needed > available:
+        largest = max(counts, key=counts.get)
+        ctx.problem(f"groups.{largest}.place", f"{sum(counts.values()):.3g} masses ({largest}: "
+                    f"{counts[largest]:.3g}) over {frames} frames need {gib(needed)}, more than "
+                    f"this machine's {gib(available)} of memory")
 
 
 def _check_gesture(path, where, ctx):
