@@ -227,3 +227,44 @@ def test_a_grid_larger_than_the_machine_is_refused_before_allocating(command, op
     err = _refused([command, str(results / "good.nc"), "-o", str(results / "big.nc"), *option],
                    capsys)
     assert message in err and "more than this machine's" in err
+
+
+def _with_file_size_limit(limit):
+    """preexec_fn: files of at most ``limit`` bytes (writes beyond fail with EFBIG)."""
+    def apply():
+        import resource
+        import signal
+        signal.signal(signal.SIGXFSZ, signal.SIG_IGN)
+        resource.setrlimit(resource.RLIMIT_FSIZE, (limit, limit))
+    return apply
+
+
+def test_a_result_the_disk_refuses_is_named_and_leaves_nothing(tmp_path, scenes):
+    out = tmp_path / "out.nc"
+    done = subprocess.run([sys.executable, "-m", "mifluid", "run", str(scenes / "example.yaml"),
+                           "-o", str(out), "--threads", "1", "--set", "duration=0.2 s"],
+                          capture_output=True, text=True, timeout=300,
+                          preexec_fn=_with_file_size_limit(50_000))
+    assert done.returncode == 2, done.stderr
+    assert done.stderr.startswith(f"error: {out}: could not be written (")
+    assert "Traceback" not in done.stderr and list(tmp_path.iterdir()) == []
+
+
+def test_a_blow_up_whose_frames_cannot_be_written_still_says_why(tmp_path):
+    import yaml
+    scene = tmp_path / "cluster.yaml"
+    scene.write_text(yaml.safe_dump({
+        "name": "cluster", "dimension": 2, "time_step": 1 / 1050, "duration": 1.0,
+        "output_interval": 10 / 1050, "box": {"lower": [-1, -1], "upper": [1, 1]},
+        "groups": {"fluid": {"mass": 0.05, "velocity_noise": 0.1, "place": {
+            "type": "random", "lower": [0, 0], "upper": [0.01, 0.01], "count": 40}}},
+        "interactions": {"v": {"type": "viscous", "between": [["fluid", "fluid"]], "z": 5.0,
+                               "dv0": 0.035}}}))
+    done = subprocess.run([sys.executable, "-m", "mifluid", "run", str(scene), "--force",
+                           "-o", str(tmp_path / "out.nc"), "--threads", "1"],
+                          capture_output=True, text=True, timeout=300,
+                          preexec_fn=_with_file_size_limit(2_000))
+    assert done.returncode == 1, done.stderr
+    assert done.stderr.startswith("error: blow-up at step ")
+    assert "(frames before the blow-up lost: " in done.stderr and "could not be written" in done.stderr
+    assert "Traceback" not in done.stderr

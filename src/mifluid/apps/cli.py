@@ -304,7 +304,8 @@ def _run(args):
                           threads=args.threads, check_stability=not args.force,
                           progress=args.progress)
     if outcome.error is not None:
-        written = f"\n(frames before the blow-up: {outcome.path})" if outcome.path else ""
+        written = (f"\n(frames before the blow-up: {outcome.path})" if outcome.path else
+                   f"\n(frames before the blow-up lost: {outcome.lost})" if outcome.lost else "")
         print(f"error: {outcome.error}{written}", file=sys.stderr)
         return 1
     sim, elapsed = outcome.simulation, outcome.seconds

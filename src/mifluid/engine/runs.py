@@ -13,6 +13,7 @@ A complete run writes OUT (``run_status = complete``). A physics failure is a re
 import time
 from dataclasses import dataclass
 
+from ..errors import OutputError
 from ..io import trajectory
 from ..io.atomic import check_output, write_netcdf
 from .simulation import BlowUp, Simulation, UnstableScene
@@ -21,12 +22,14 @@ from .simulation import BlowUp, Simulation, UnstableScene
 @dataclass
 class RunOutcome:
     """What a run left: ``status`` (``complete``, ``FAILED: …``, ``REFUSED: …``), the file
-    written, the simulation (None if refused), the wall time (s) and the blow-up, if any."""
+    written, the simulation (None if refused), the wall time (s), the blow-up, if any, and
+    why its frames could not be written (``lost``)."""
     status: str
     path: object
     simulation: Simulation = None
     seconds: float = 0.0
     error: Exception = None
+    lost: str = ""
 
 
 def run_to_file(scene, output, threads=None, check_stability=True, progress=None,
@@ -57,6 +60,9 @@ def run_to_file(scene, output, threads=None, check_stability=True, progress=None
             partial = trajectory.without_frames(scene, status)
         else:
             return RunOutcome(status, None, sim, time.perf_counter() - started, error)
-        return RunOutcome(status, write_netcdf(partial, failed), sim,
-                          time.perf_counter() - started, error)
+        try:
+            written, lost = write_netcdf(partial, failed), ""
+        except OutputError as unwritten:      # the blow-up stays the error; say what was lost
+            written, lost = None, str(unwritten)
+        return RunOutcome(status, written, sim, time.perf_counter() - started, error, lost)
 

@@ -67,14 +67,19 @@ def _remove_stale_temporaries(path):
 
 def write_atomically(path, write):
     """Call ``write(temporary_path)``, then rename the file to ``path``: never a half file.
-    Temporaries that dead processes left for ``path`` are removed first."""
+    Temporaries that dead processes left for ``path`` are removed first. A write the system
+    refuses (a full disk, a file-size limit, a folder that cannot be made) raises
+    :class:`OutputError` naming ``path`` (netCDF reports a full disk as a RuntimeError)."""
     path = pathlib.Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    _remove_stale_temporaries(path)
     temporary = path.with_name(f".{path.stem}.tmp-{os.getpid()}{path.suffix}")   # keeps the type
     try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        _remove_stale_temporaries(path)
         write(temporary)
         os.replace(temporary, path)
+    except (OSError, RuntimeError) as error:
+        raise OutputError(f"{path}: could not be written ({error}); nothing was left "
+                          f"there") from None
     finally:
         temporary.unlink(missing_ok=True)
     return path
