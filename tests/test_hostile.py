@@ -268,3 +268,30 @@ def test_a_blow_up_whose_frames_cannot_be_written_still_says_why(tmp_path):
     assert done.stderr.startswith("error: blow-up at step ")
     assert "(frames before the blow-up lost: " in done.stderr and "could not be written" in done.stderr
     assert "Traceback" not in done.stderr
+
+
+def test_a_binary_scene_is_refused_by_name(tmp_path, results, capsys):
+    scene = tmp_path / "binary.yaml"
+    scene.write_bytes((results / "good.nc").read_bytes()[:3000])
+    err = _refused(["check", str(scene)], capsys)
+    assert err.endswith(f"{scene}: not a text file (a scene is YAML in UTF-8)\n")
+
+
+@pytest.mark.parametrize("content, message", [
+    (b"", "not a NetCDF file that can be read ([Errno -51] NetCDF: Unknown file format"),
+    (b"hello\n", "not a NetCDF file that can be read ([Errno -51] NetCDF: Unknown file format"),
+    (None, "is a folder, not a result file")])
+def test_an_empty_text_or_folder_result_is_refused_in_one_line(content, message, tmp_path,
+                                                               capsys):
+    path = tmp_path / "result.nc"
+    path.mkdir() if content is None else path.write_bytes(content)
+    err = _refused(["info", str(path)], capsys)
+    assert err.startswith(f"error: {path}: {message}") and err.count("\n") == 1
+
+
+def test_a_damaged_gesture_is_named_at_its_key(tmp_path, results, scenes, capsys):
+    gesture = tmp_path / "hand.nc"
+    gesture.write_bytes((results / "good.nc").read_bytes()[:3000])
+    err = _refused(["check", str(scenes / "e5_thurible.yaml"), "--set",
+                    f"groups.pivot.path={{type: gesture, file: {gesture}}}"], capsys)
+    assert f"groups.pivot.path.file: {gesture}: cannot be read as a gesture (" in err

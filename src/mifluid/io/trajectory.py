@@ -143,11 +143,14 @@ def read(path):
     path = pathlib.Path(path)
     if not path.exists():
         raise FileNotFoundError(f"no such file: {path}")
+    if path.is_dir():
+        raise ResultError(f"{path}: is a folder, not a result file")
     try:
-        with xr.open_dataset(path) as ds:
+        with xr.open_dataset(path, engine="netcdf4") as ds:
             return ds.load()
-    except (OSError, ValueError) as error:
-        raise ResultError(f"{path}: not a NetCDF file that can be read ({error})") from None
+    except (OSError, ValueError, RuntimeError) as error:
+        reason = str(error).splitlines()[0] if str(error) else type(error).__name__
+        raise ResultError(f"{path}: not a NetCDF file that can be read ({reason})") from None
 
 
 RESULT_VARIABLES = ("time", "x", "group", "mass", "motion")   # what every reader of a run needs

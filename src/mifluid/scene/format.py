@@ -324,9 +324,11 @@ def load_scene(source, overrides=()):
         path = pathlib.Path(source)
         label = str(path)
         try:
-            text = path.read_text()
+            text = path.read_text(encoding="utf-8")
         except OSError as error:
             raise SceneError([(label, f"cannot read the scene: {error.strerror}")]) from None
+        except UnicodeDecodeError:
+            raise SceneError([(label, "not a text file (a scene is YAML in UTF-8)")]) from None
         try:
             node = yaml.compose(text)
             problems = _document_problems(node, label) if node is not None else []

@@ -20,16 +20,11 @@ def read_gesture(path):
     times not increasing, non-finite values).
     """
     path = pathlib.Path(path)
-    if path.suffix == ".nc":
-        import xarray as xr
-        with xr.open_dataset(path) as ds:
-            columns = {name: np.asarray(ds[name].values, float).ravel()
-                       for name in GESTURE_COLUMNS if name in ds}
-    else:
-        table = np.genfromtxt(path, delimiter=",", names=True, dtype=float, encoding="utf-8")
-        names = table.dtype.names or ()
-        columns = {name: np.atleast_1d(table[name]).astype(float)
-                   for name in GESTURE_COLUMNS if name in names}
+    try:
+        columns = _gesture_columns(path)
+    except (OSError, ValueError, RuntimeError) as error:      # unreadable, damaged, not text
+        reason = str(error).splitlines()[0] if str(error) else type(error).__name__
+        raise InputError(f"{path}: cannot be read as a gesture ({reason})") from None
     missing = [name for name in ("t", "x", "y") if name not in columns]
     if missing:
         raise InputError(f"{path}: no column {', '.join(missing)} (needs t, x, y and optionally angle)")
@@ -42,6 +37,19 @@ def read_gesture(path):
     if not np.all(np.diff(t) > 0):
         raise InputError(f"{path}: times must increase strictly")
     return columns
+
+
+def _gesture_columns(path):
+    """The columns t, x, y, angle that a gesture file has (NetCDF or CSV)."""
+    if path.suffix == ".nc":
+        import xarray as xr
+        with xr.open_dataset(path, engine="netcdf4") as ds:
+            return {name: np.asarray(ds[name].values, float).ravel()
+                    for name in GESTURE_COLUMNS if name in ds}
+    table = np.genfromtxt(path, delimiter=",", names=True, dtype=float, encoding="utf-8")
+    names = table.dtype.names or ()
+    return {name: np.atleast_1d(table[name]).astype(float)
+            for name in GESTURE_COLUMNS if name in names}
 
 
 def write_gesture(path, t, x, y, angle=None):
