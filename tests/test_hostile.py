@@ -295,3 +295,21 @@ def test_a_damaged_gesture_is_named_at_its_key(tmp_path, results, scenes, capsys
     err = _refused(["check", str(scenes / "e5_thurible.yaml"), "--set",
                     f"groups.pivot.path={{type: gesture, file: {gesture}}}"], capsys)
     assert f"groups.pivot.path.file: {gesture}: cannot be read as a gesture (" in err
+
+
+def test_an_unwritable_folder_is_refused_before_the_run(tmp_path, scenes, capsys, monkeypatch):
+    """The suite runs as root, whom permissions do not stop, so the folder's answer to
+    os.access is what this test sets: the run must not start (no kernel is compiled)."""
+    import os
+
+    import mifluid.engine.simulation as simulation
+    folder = tmp_path / "read-only"
+    folder.mkdir()
+    real = os.access
+    monkeypatch.setattr(os, "access", lambda p, mode: False if str(p) == str(folder)
+                        else real(p, mode))
+    monkeypatch.setattr(simulation.Simulation, "__init__", lambda *a, **k: pytest.fail("ran"))
+    err = _refused(["run", str(scenes / "example.yaml"), "-o", str(folder / "deep" / "out.nc")],
+                   capsys)
+    assert err == (f"error: {folder / 'deep' / 'out.nc'}: cannot write in {folder} (not a "
+                   f"writable folder)\n")
