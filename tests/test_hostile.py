@@ -313,3 +313,12 @@ def test_an_unwritable_folder_is_refused_before_the_run(tmp_path, scenes, capsys
                    capsys)
     assert err == (f"error: {folder / 'deep' / 'out.nc'}: cannot write in {folder} (not a "
                    f"writable folder)\n")
+
+
+@pytest.mark.parametrize("name, message", [
+    ("truncated", "not a NetCDF file that can be read"), ("missing", "no such file"),
+    ("foreign", "no presence field (write one with mifluid refine)")])
+def test_render_refuses_a_damaged_or_foreign_presence_file(name, message, results, capsys):
+    path = results / f"{name}.nc"
+    err = _refused(["render", str(path), "-o", str(results / "image.png")], capsys)
+    assert str(path) in err and message in err and not (results / "image.png").exists()
