@@ -153,10 +153,12 @@ def test_match_says_when_the_viscosity_does_not_follow_z(scenes):
 
 
 def test_match_says_what_a_model_without_pressure_cannot_keep(scenes):
-    measure = _law(lambda z: 4e-4 * z, lambda k: float("nan"))
+    measure = _law(lambda z: 1e-4 * z, lambda k: float("nan"))      # z = 5: 5e-4, a quarter
     regime = match_regime(scenes / "e3_driven.yaml", "fluid", 0.4, 0.05, PARENT, measure=measure)
     assert regime["match"]["status"]["c"] == "no c in this model (parent 0.2): it cannot be kept"
-    assert regime["match"]["status"]["ν"].startswith("kept")
+    assert regime["match"]["status"]["ν"].startswith("kept")      # not the first try
+    assert regime["nu_m2_s"] == pytest.approx(2e-3, rel=MATCH_TOLERANCE)
+    assert regime["match"]["overrides"] == ["interactions.viscous.z=20.0"]
 
 
 def test_match_keeps_the_nearest_try_whose_waves_were_measured(scenes):

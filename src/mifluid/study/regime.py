@@ -204,7 +204,8 @@ def match_regime(scene, group, length, speed, target, measure=None, **options):
             moved = True
         if not moved:
             break
-    best = min(tries, key=lambda t: _distance(t["errors"], target))
+    measured = {knob for t in tries for knob, error in t["errors"].items() if error is not None}
+    best = min(tries, key=lambda t: _distance(t["errors"], measured))
     regime = dict(best["regime"])
     regime["match"] = {
         "overrides": scaled(scene, names, best["scales"])[1],
@@ -216,14 +217,14 @@ def match_regime(scene, group, length, speed, target, measure=None, **options):
     return regime
 
 
-def _distance(errors, target):
-    """How far a try is from the parent: the sum of squared log ratios; a quantity the parent
-    has and the try lost (a wave run that failed) is infinitely far."""
+def _distance(errors, measured):
+    """How far a try is from the parent: the sum of squared log ratios; a try that lost a
+    quantity another try measured (its wave run failed) is infinitely far."""
     total = 0.0
     for knob, error in errors.items():
         if error is not None:
             total += error * error
-        elif _known(target[KNOBS[knob][0]]):
+        elif knob in measured:
             total = math.inf
     return total
 
