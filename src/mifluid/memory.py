@@ -23,10 +23,17 @@ def gib(count):
     return f"{count / 2 ** 30:.3g} GiB"
 
 
-def check_fits(needed, what, advice):
-    """Raise :class:`TooLarge` if ``needed`` bytes exceed the physical memory: ``what`` asked
-    for them (e.g. "a grid of 10⁸ nodes × 400 frames"), ``advice`` says what to change."""
+def too_large(needed, what):
+    """Why ``needed`` bytes, asked for by ``what`` (e.g. "a grid of 10⁸ nodes × 400 frames"),
+    cannot be held here, or None if the physical memory holds them."""
     available = physical_memory()
-    if needed > available:
-        raise TooLarge(f"{what} needs {gib(needed)}, more than this machine's "
-                       f"{gib(available)} of memory: {advice}")
+    if needed <= available:
+        return None
+    return f"{what} needs {gib(needed)}, more than this machine's {gib(available)} of memory"
+
+
+def check_fits(needed, what, advice):
+    """Raise :class:`TooLarge` (:func:`too_large`), ``advice`` saying what to change."""
+    reason = too_large(needed, what)
+    if reason is not None:
+        raise TooLarge(f"{reason}: {advice}")

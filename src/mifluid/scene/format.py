@@ -13,7 +13,7 @@ import yaml
 
 from ..constants import AXES
 from ..errors import MifluidError
-from ..memory import gib, physical_memory
+from ..memory import too_large
 from .schema import (
     Context,
     Either,
@@ -555,19 +555,18 @@ def _check_size(scene, ctx):
     """Refuse a scene whose masses and frames would not fit in this machine's memory: every
     mass's state (:data:`BYTES_PER_MASS`) and its positions and velocities in every frame."""
     counts = {name: placed_count(group["place"], scene["dimension"])
-              for name, group in scene["groups"].items()
-              if group["place"] is not None and all(
+              for name, group in scene["groups"].items()     # a placement with an invalid
+              if group["place"] is not None and all(         # value has its own problem
                   v is not None for v in group["place"].values())}
     if not counts:
         return
     frames = math.floor(scene["duration"] / scene["output_interval"]) + 1
     needed = sum(counts.values()) * (BYTES_PER_MASS + frames * 16 * scene["dimension"])
-    available = physical_memory()
-    if needed > available:
-        largest = max(counts, key=counts.get)
-        ctx.problem(f"groups.{largest}.place", f"{sum(counts.values()):.3g} masses ({largest}: "
-                    f"{counts[largest]:.3g}) over {frames} frames need {gib(needed)}, more than "
-                    f"this machine's {gib(available)} of memory")
+    largest = max(counts, key=counts.get)
+    reason = too_large(needed, f"{sum(counts.values()):.3g} masses ({largest}: "
+                               f"{counts[largest]:.3g}) over {frames} frames")
+    if reason is not None:
+        ctx.problem(f"groups.{largest}.place", reason)
 
 
 def _check_gesture(path, where, ctx):
