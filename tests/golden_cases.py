@@ -3,10 +3,13 @@
 A refactor must leave these bit for bit (``tests/test_golden.py``). Record them
 again only when a change is meant to alter results, and say so in the commit:
 
-    .venv/bin/python tests/golden_cases.py        # rewrites tests/golden/golden.json
+    .venv/bin/python tests/golden_cases.py        # writes tests/golden/<this CPU>.json
 
 Checksums are of the exact bytes, so they hold on the CPU they were recorded on
-(the kernels vectorise to the host's width); elsewhere the test says so and skips.
+(the kernels vectorise to the host's width): one file per CPU, and on a CPU with
+none the test says so and skips. A refactor may add this CPU's file, recorded
+on the commit before it. A change meant to alter results records this CPU's
+file again and deletes the others (they cannot be recorded here), saying so.
 """
 
 import hashlib
@@ -17,7 +20,7 @@ import numpy as np
 
 HERE = pathlib.Path(__file__).resolve().parent
 SCENES = HERE.parent / "config" / "scenes"
-GOLDEN = HERE / "golden" / "golden.json"
+GOLDEN_DIR = HERE / "golden"
 
 # name: (scene, overrides, analyze options); each runs in a few seconds
 CASES = {
@@ -48,6 +51,11 @@ def host():
                                        ).hexdigest()[:12]}
 
 
+def golden_file(cpu):
+    """The file of the checksums recorded on ``cpu`` (a :func:`host` dict)."""
+    return GOLDEN_DIR / f"{cpu['cpu']}-{cpu['features']}.json"
+
+
 def checksum(values):
     array = np.ascontiguousarray(np.asarray(values))
     if array.dtype == object:
@@ -71,9 +79,10 @@ def run_case(name):
 
 def record():
     golden = {"host": host(), "cases": {name: run_case(name) for name in CASES}}
-    GOLDEN.parent.mkdir(exist_ok=True)
-    GOLDEN.write_text(json.dumps(golden, indent=1, sort_keys=True) + "\n")
-    print(f"written: {GOLDEN}")
+    path = golden_file(golden["host"])
+    path.parent.mkdir(exist_ok=True)
+    path.write_text(json.dumps(golden, indent=1, sort_keys=True) + "\n")
+    print(f"written: {path}")
 
 
 if __name__ == "__main__":

@@ -3,17 +3,22 @@
 import json
 
 import pytest
-from golden_cases import CASES, GOLDEN, host, run_case
+from golden_cases import CASES, GOLDEN_DIR, golden_file, host, run_case
 
-RECORDED = json.loads(GOLDEN.read_text())
+
+@pytest.fixture(scope="module")
+def recorded():
+    path = golden_file(host())
+    if not path.exists():
+        known = ", ".join(sorted(p.stem for p in GOLDEN_DIR.glob("*.json")))
+        pytest.skip(f"no golden checksums for this CPU {host()} (recorded on: {known}): "
+                    "bit-for-bit results hold only on the same CPU")
+    return json.loads(path.read_text())
 
 
 @pytest.mark.parametrize("name", sorted(CASES))
-def test_golden_run_is_unchanged(name):
-    if host() != RECORDED["host"]:
-        pytest.skip(f"golden checksums were recorded on {RECORDED['host']}, this is {host()}: "
-                    "bit-for-bit results hold only on the same CPU")
-    expected = RECORDED["cases"][name]
+def test_golden_run_is_unchanged(name, recorded):
+    expected = recorded["cases"][name]
     found = run_case(name)
     changed = [v for v in expected["variables"]
                if found["variables"].get(v) != expected["variables"][v]]
