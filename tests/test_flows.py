@@ -97,6 +97,55 @@ def test_forcing_is_checked_where_it_is_written():
                                                               "velocity": "3 m"}}})
 
 
+def banded():
+    """The gas held at U in the band 0.4 ≤ y < 0.6 (a jet's strip) and at rest below and above
+    it: three forcings along x, each in its own region."""
+    def band(lower, upper, velocity):
+        return {"groups": ["fluid"], "axis": "x", "velocity": velocity,
+                "region": {"lower": [0.0, lower], "upper": [1.0, upper]}}
+    scene = forced()
+    scene["forcing"] = {"jet": band(0.4, 0.6, U), "below": band(0.0, 0.4, 0.0),
+                        "above": band(0.6, 1.0, 0.0)}
+    return scene
+
+
+def test_a_region_holds_the_mean_of_the_masses_inside_it_and_moves_no_other():
+    """Held along x, a mass stays in its band (y does not change with the forcing): after every
+    step the masses in the band have mean vx = U, the others mean 0; momentum and work booked."""
+    ds = Simulation.from_dict(banded()).run(progress=False)
+    fluid = ds["group"].values == 0
+    y, vx = ds["y"].values[fluid], ds["vx"].values[fluid]
+    in_band = (y >= 0.4) & (y < 0.6)
+    for t in range(1, ds.sizes["time"]):
+        assert vx[in_band[:, t], t].mean() == pytest.approx(U, abs=1e-12)
+        assert vx[~in_band[:, t], t].mean() == pytest.approx(0.0, abs=1e-12)
+    change = ds.free_momentum_x.values - ds.free_momentum_x.values[0]
+    assert change == pytest.approx(ds.momentum_exchange_x.sum("exchange").values, abs=1e-12)
+    gained = ds.kinetic_energy.values - ds.kinetic_energy.values[0]
+    assert gained == pytest.approx(ds.work_in.values, rel=1e-9, abs=1e-12)
+
+
+def test_a_region_is_checked_where_it_is_written():
+    scene = banded()
+    scene["forcing"]["below"]["region"]["upper"] = [1.0, 0.5]
+    with pytest.raises(SceneError, match=r"forcing\.below\.groups\[0\]: group 'fluid' is already "
+                                         r"held along x in a region that overlaps this one"):
+        load_scene(scene)
+    scene = banded()
+    scene["forcing"]["above"]["region"]["upper"] = [1.0, 1.2]
+    with pytest.raises(SceneError, match=r"forcing\.above\.region: axis y: needs box\.lower ≤ "
+                                         r"lower < upper ≤ box\.upper \(0 ≤ 0\.6 < 1\.2 ≤ 1 m\)"):
+        load_scene(scene)
+    scene = banded()
+    scene["forcing"]["all"] = {"groups": ["fluid"], "axis": "x", "velocity": 0.0}
+    with pytest.raises(SceneError, match=r"forcing\.all\.groups\[0\]: group 'fluid' is already "
+                                         r"held along x$"):
+        load_scene(scene)
+    scene = banded()
+    scene["forcing"]["across"] = {"groups": ["fluid"], "axis": "y", "velocity": 0.0}
+    load_scene(scene)                                   # another axis: allowed
+
+
 def layered(**changes):
     flow = {"type": "double_shear_layer", "groups": ["fluid"], "lower": 0.25, "upper": 0.75,
             "difference": 0.2, "thickness": 0.1, "seed": 0.05, "wavelength": 1.0, **changes}

@@ -52,9 +52,11 @@ Driving.__doc__ = ("What moves the masses besides their forces: the ``driven`` m
                    "``held`` (fixed and driven) ones; ``exchange`` (rows, D) N s, the momentum "
                    "given to the free masses (row 0 by held masses, row 1 by gravity, row "
                    "FORCING_ROW by the forcing); the ``forcing`` (:class:`Forcing`).")
-Forcing = namedtuple("Forcing", "members start axis shift")
-Forcing.__doc__ = ("Held mean velocities: forcing f holds the masses ``members[start[f]:start[f + "
-                   "1]]`` at a mean displacement per step ``shift[f]`` = U T (m) along ``axis[f]``.")
+Forcing = namedtuple("Forcing", "members start axis shift lower upper")
+Forcing.__doc__ = ("Held mean velocities: forcing f holds those of the masses ``members[start[f]:"
+                   "start[f + 1]]`` inside the box ``lower[f]``..``upper[f]`` (m; ±inf: "
+                   "everywhere) at a mean displacement per step ``shift[f]`` = U T (m) along "
+                   "``axis[f]``.")
 # The exchange row of the momentum the forcing gives (constants.EXCHANGES).
 FORCING_ROW = 4
 
@@ -207,13 +209,21 @@ def engine_kernels(dim, elastic, viscous, links, uniform, scheme="cordis"):
         return drift2 > half_skin * half_skin
 
     @cached(specialisation, inline="always")
+    def inside(X, i, lower, upper):
+        """Whether mass i lies in the box lower ≤ X[i] < upper."""
+        for a in range(dim):
+            if not lower[a] <= X[i, a] < upper[a]:
+                return False
+        return True
+
+    @cached(specialisation, inline="always")
     def hold(X, S, motion, t2_over_m, forcing, exchange, box, limits, inv_T):
-        """Hold each forced group's mass-weighted mean velocity along its axis: every free
-        member's S gets the same Δ = U T − Σ m S / Σ m (a uniform body force m Δ / T² for the
-        step, like a pressure gradient adjusted every step). The momentum given, Σ m Δ / T,
-        goes to ``exchange[FORCING_ROW]``. Returns the work done (J), Σ m Δ (S + Δ / 2) / T²,
-        and how many members :func:`drifted`."""
-        members, start, axis, shift = forcing
+        """Hold each forcing's mass-weighted mean velocity along its axis: every free member
+        inside its region (at the end of the step) gets the same Δ = U T − Σ m S / Σ m (a
+        uniform body force m Δ / T² for the step, like a pressure gradient adjusted every
+        step). The momentum given, Σ m Δ / T, goes to ``exchange[FORCING_ROW]``. Returns the
+        work done (J), Σ m Δ (S + Δ / 2) / T², and how many members :func:`drifted`."""
+        members, start, axis, shift, lower, upper = forcing
         work = 0.0
         far = 0
         for f in range(axis.size):
@@ -222,7 +232,7 @@ def engine_kernels(dim, elastic, viscous, links, uniform, scheme="cordis"):
             momentum = 0.0               # Σ m S / T²
             for q in range(start[f], start[f + 1]):
                 i = members[q]
-                if motion[i] == FREE:
+                if motion[i] == FREE and inside(X, i, lower[f], upper[f]):
                     weight += 1.0 / t2_over_m[i]
                     momentum += S[i, a] / t2_over_m[i]
             if weight == 0.0:
@@ -230,7 +240,7 @@ def engine_kernels(dim, elastic, viscous, links, uniform, scheme="cordis"):
             delta = shift[f] - momentum / weight
             for q in range(start[f], start[f + 1]):
                 i = members[q]
-                if motion[i] != FREE:
+                if motion[i] != FREE or not inside(X, i, lower[f], upper[f]):
                     continue
                 work += delta * (S[i, a] + 0.5 * delta) / t2_over_m[i]
                 S[i, a] += delta

@@ -15,6 +15,17 @@ from .neighbours import pairs_within
 
 
 @dataclass
+class Held:
+    """A held mean velocity: the free ``members`` inside the box ``lower``..``upper`` (m; ±inf:
+    everywhere) kept at a mass-weighted mean ``velocity`` (m/s) along ``axis``."""
+    members: np.ndarray
+    axis: int
+    velocity: float
+    lower: np.ndarray
+    upper: np.ndarray
+
+
+@dataclass
 class PairTable:
     """Proximity parameters per ordered pair of groups, flattened as ``g1 * G + g2``.
 
@@ -87,7 +98,7 @@ class System:
     paths: dict = field(default_factory=dict)   # group index -> (mass indices, path dict)
     gravity: np.ndarray = None                  # (N, D) m/s², body-force acceleration per mass
     active: np.ndarray = None                   # (N,) bool: False for a source's reserve
-    forcing: list = field(default_factory=list)  # (mass indices, axis, held velocity m/s)
+    forcing: list = field(default_factory=list)  # one :class:`Held` per forcing
 
     @property
     def n(self):
@@ -184,8 +195,13 @@ def build_system(scene):
         chosen = np.isin(group, [names.index(name) for name in flow["groups"]])
         velocities[chosen] += double_shear_layer(positions[chosen], flow)
     system.links = make_links(scene, system)
-    system.forcing = [(np.flatnonzero(np.isin(group, [names.index(g) for g in f["groups"]])),
-                       AXES.index(f["axis"]), f["velocity"]) for f in scene["forcing"].values()]
+    everywhere = (np.full(scene["dimension"], -np.inf), np.full(scene["dimension"], np.inf))
+    system.forcing = [
+        Held(np.flatnonzero(np.isin(group, [names.index(g) for g in f["groups"]])),
+             AXES.index(f["axis"]), f["velocity"],
+             *(everywhere if f["region"] is None else
+               (np.asarray(f["region"]["lower"], float), np.asarray(f["region"]["upper"], float))))
+        for f in scene["forcing"].values()]
     return system
 
 

@@ -463,11 +463,14 @@ class Simulation:
 
 def _forcing_arrays(forcing, time_step):
     """The kernels' :class:`~mifluid.engine.kernels.Forcing` of a system's held velocities."""
-    members = [idx for idx, _, _ in forcing]
+    members = [held.members for held in forcing]
     start = np.cumsum([0] + [len(idx) for idx in members]).astype(np.int64)
+    dim = len(forcing[0].lower) if forcing else 1
     return kernels.Forcing(np.concatenate(members or [np.zeros(0)]).astype(np.int64), start,
-                           np.array([axis for _, axis, _ in forcing], np.int64),
-                           np.array([u * time_step for _, _, u in forcing], float))
+                           np.array([held.axis for held in forcing], np.int64),
+                           np.array([held.velocity * time_step for held in forcing], float),
+                           np.array([held.lower for held in forcing], float).reshape(-1, dim),
+                           np.array([held.upper for held in forcing], float).reshape(-1, dim))
 
 
 def _wrap_path(path, box):

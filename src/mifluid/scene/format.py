@@ -165,6 +165,12 @@ FORCING = Record({
                        "and its marker particles, say)", min_items=1),
     "axis": Scalar(str, "the periodic axis along which it is held", choices=["x", "y", "z"]),
     "velocity": Quantity("velocity", "the held mass-weighted mean velocity U along the axis"),
+    "region": Record({"lower": Vector("length", "lower corner of the region"),
+                      "upper": Vector("length", "upper corner of the region")},
+                     "held only in this box: the mean is that of the groups' masses inside it "
+                     "at the end of the step, and only they are moved (a band of body force: "
+                     "a jet held along its strip, a medium held at rest beside it)",
+                     default=None),
 }, "holds the mean velocity of groups along a periodic axis: after every step each free mass "
    "of them gets the same velocity change U − Ū (a uniform body force, like a pressure "
    "gradient adjusted every step); its work is energy put in and its momentum the exchange "
@@ -449,23 +455,42 @@ def _check_free_groups(scene, names, where, ctx):
 
 
 def _check_forcing(scene, ctx):
-    """A forcing holds free groups along a periodic axis of the scene, each once per axis."""
-    held = set()
+    """A forcing holds free groups along a periodic axis of the scene, in a region inside the
+    box or everywhere; a group is held along an axis once, or in regions that do not overlap."""
+    held = {}                             # (group, axis) → the regions it is held in so far
+    box = scene["box"]
     for name, forcing in scene["forcing"].items():
         here = f"forcing.{name}"
         axis = AXES.index(forcing["axis"])
         if axis >= scene["dimension"]:
             ctx.problem(f"{here}.axis", f"a {scene['dimension']}D scene has no axis "
                         f"{forcing['axis']!r}")
-        elif not scene["box"]["periodic"][axis]:
+        elif not box["periodic"][axis]:
             ctx.problem(f"{here}.axis", f"must be a periodic axis of the box (box.periodic[{axis}] "
                         "is false): a held mean flow along an open axis leaves the box")
+        region = forcing["region"]
+        if region is not None:
+            for a, (lo, hi) in enumerate(zip(region["lower"], region["upper"])):
+                if not box["lower"][a] <= lo < hi <= box["upper"][a]:
+                    ctx.problem(f"{here}.region", f"axis {AXES[a]}: needs box.lower ≤ lower < "
+                                f"upper ≤ box.upper ({box['lower'][a]:g} ≤ {lo:g} < {hi:g} ≤ "
+                                f"{box['upper'][a]:g} m)")
         _check_free_groups(scene, forcing["groups"], f"{here}.groups", ctx)
         for index, member in enumerate(forcing["groups"]):
-            if (member, axis) in held:
+            regions = held.setdefault((member, axis), [])
+            if any(_overlap(region, other) for other in regions):
                 ctx.problem(f"{here}.groups[{index}]", f"group {member!r} is already held along "
-                            f"{forcing['axis']}")
-            held.add((member, axis))
+                            f"{forcing['axis']}" + (" in a region that overlaps this one"
+                                                    if region and all(regions) else ""))
+            regions.append(region)
+
+
+def _overlap(region, other):
+    """Whether two forcing regions (None: the whole box) share a volume."""
+    if region is None or other is None:
+        return True
+    return all(lo < other_hi and other_lo < hi for lo, hi, other_lo, other_hi in
+               zip(region["lower"], region["upper"], other["lower"], other["upper"]))
 
 
 def _check_initial_flow(scene, ctx):
