@@ -55,8 +55,8 @@ rule all:
         expand("results/figures/{experiment}/objects.png",
                experiment=experiments_with(lambda spec: "object" in spec)),
         [f"results/figures/{e}/refined_{preset}.{suffix}"
-         for e, spec in config["experiments"].items() if "refine" in spec
-         for preset in spec["refine"]["presets"] for suffix in ("png", "gif")],
+         for e in experiments_with(lambda spec: "refine" in spec)
+         for preset in config["experiments"][e]["refine"]["presets"] for suffix in ("png", "gif")],
         expand("results/figures/{experiment}/drag.png",
                experiment=experiments_with(lambda spec: "object" in spec
                                            and "obstacle" in spec.get("analysis", {}))),

@@ -155,6 +155,21 @@ experiments:
         claims: {kelvin_helmholtz: true, curls: true}
         search: [full]
 
+  E4_steady_jet:
+    title: "a plane jet of E3's fluid held steady in a medium at rest (E4_jet in the regime of a roll-up)"
+    scene: config/scenes/e4_steady_jet.yaml
+    analysis: {layers: [jet, medium]}
+    # the jet's edges: its width 0.8 m, its speed 0.11 m/s into the medium at rest
+    regime: {phenomena: [kelvin_helmholtz, curls], group: jet, length: 0.8, speed: 0.11,
+             reynolds: [30, null], mach: 0.6, resolution: 10, flow_times: 26}
+    profiles:
+      full: []
+    variants:
+      held:                # 9,940 masses for 190 s: 4.1 min on 2 threads, 2.0e9 particle-
+        claims: {kelvin_helmholtz: true, curls: true}     # steps: over the quick budget
+        search: [full]
+        only: [full]
+
   E3_driven:
     title: "E3's fluid driven past a cylinder, subsonic and without walls (E3/E4 in the regime of a street)"
     scene: config/scenes/e3_driven.yaml

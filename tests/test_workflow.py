@@ -36,7 +36,8 @@ def test_config_follows_its_schema_and_mistakes_are_caught():
 @pytest.mark.parametrize("profile", ["quick", "full"])
 def test_every_planned_run_is_a_valid_scene(profile):
     runs = plan({**CONFIG, "profile": profile}, root=ROOT)
-    assert {e for e, _ in runs} == set(CONFIG["experiments"])
+    left_out = set(CONFIG["experiments"]) - {e for e, _ in runs}
+    assert left_out == ({"E4_steady_jet"} if profile == "quick" else set())   # only: [full]
     for (experiment, case), run in runs.items():
         load_scene(ROOT / run["scene"], run["overrides"])     # raises on a bad override
     assert all(len(run["seeds"]) == len(CONFIG["profiles"][profile]["seeds"]) for run in runs.values())

@@ -6,7 +6,7 @@ from mifluid.study.search import plan
 
 PROFILE = config["profiles"][config["profile"]]
 RUNS = plan(config)
-EXPERIMENTS = list(config["experiments"])
+EXPERIMENTS = list(dict.fromkeys(e for e, _ in RUNS))   # those with a run in this profile
 ENV = "../envs/mifluid.yaml"       # every rule's environment (relative to the rule files)
 
 
@@ -40,8 +40,8 @@ def run_files(pattern, search=None):
 
 
 def experiments_with(predicate):
-    """The experiments whose config entry satisfies ``predicate``."""
-    return [e for e, spec in config["experiments"].items() if predicate(spec)]
+    """The experiments of this profile whose config entry satisfies ``predicate``."""
+    return [e for e in EXPERIMENTS if predicate(config["experiments"][e])]
 
 
 def experiment_files(folder, suffix):
