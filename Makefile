@@ -5,7 +5,7 @@ PYTHON ?= python3
 VENV := .venv
 BIN := $(VENV)/bin
 
-.PHONY: run test test-all bench docs clean
+.PHONY: run test phenomena test-all bench docs clean
 
 # constraints.txt pins every package installed, the dependencies' dependencies too
 $(VENV)/.installed: pyproject.toml constraints.txt
@@ -24,7 +24,11 @@ run: $(VENV)/.installed
 test: $(VENV)/.installed
 	MIFLUID_REQUIRE_LAMMPS=1 $(BIN)/python -m pytest
 
-## test-all: every test, the slow ones too (the whole small workflow with its studies)
+## phenomena: the phenomenon suite: each variant of the quick profile against config/expected.yaml
+phenomena: $(VENV)/.installed
+	$(BIN)/python -m pytest -m phenomena -n 2
+
+## test-all: every test, the slow ones and the phenomenon suite too (the whole small workflow, its studies)
 test-all: $(VENV)/.installed
 	MIFLUID_REQUIRE_LAMMPS=1 $(BIN)/python -m pytest -m ''
 

@@ -22,12 +22,10 @@ import sys
 
 import xarray as xr
 
-from mifluid.analysis.criteria import analyze, feedback, judged_field
 from mifluid.apps import workflow
-from mifluid.errors import MifluidError
 from mifluid.io import trajectory
 from mifluid.io.atomic import write_netcdf, write_text
-from mifluid.study.regime import outside
+from mifluid.study.phenomena import judge_run
 
 
 def main(argv=None):
@@ -51,36 +49,17 @@ def main(argv=None):
         parser.error("--reference and --object go together")
     if (args.regime is None) != (args.target is None):
         parser.error("--regime and --target go together")
-    options = json.loads(args.analysis)
-    regime = None
-    if args.regime is not None:
-        regime = json.loads(args.regime.read_text())
-        regime["outside"] = outside(regime, json.loads(args.target))
-        sound = regime["sound_speed_m_s"]
-        options.update(viscosity=regime["nu_m2_s"], sound_speed=sound if sound == sound else None)
+    regime = None if args.regime is None else json.loads(args.regime.read_text())
+    target = None if args.target is None else json.loads(args.target)
     ds = trajectory.read(args.result)
-    status = trajectory.status(ds)
-    verdicts = []
-    field = None
-    if status == "complete":
-        try:
-            if trajectory.dimension(ds) == 2:
-                field = judged_field(ds, options.get("layers"))
-            found = analyze(ds, field=field, **options)
-            if args.reference is not None:
-                reference = trajectory.read(args.reference)
-                if trajectory.status(reference) == "complete":
-                    found.append(feedback(ds, reference, args.object))
-            verdicts = [v.to_json() for v in found]
-        except MifluidError as error:
-            status = f"ANALYSIS FAILED: {error}"
+    reference = None if args.reference is None else trajectory.read(args.reference)
+    record, field = judge_run(ds, json.loads(args.analysis), regime, target, reference, args.object)
     if field is None:
         field = xr.Dataset(attrs={"Conventions": "CF-1.11", "title": "no velocity field"})
     write_netcdf(trajectory.mark(field, trajectory.status(ds)), args.fields)
-    record = {"result": str(args.result), "status": status, "analysis": options,
-              "regime": regime, "links_made": trajectory.links_made(ds), "verdicts": verdicts}
+    record = {"result": str(args.result), **record}
     write_text(json.dumps(record, indent=1) + "\n", args.output)
-    print(f"{args.output}: {status}, {len(verdicts)} verdicts")
+    print(f"{args.output}: {record['status']}, {len(record['verdicts'])} verdicts")
     return 0
 
 

@@ -56,7 +56,7 @@ rule judge:
         analysis=analysis_options,
         feedback=feedback_spec,
         regime=target_regime,
-        code=ANALYSIS_CODE,
+        code=JUDGE_CODE,
     group:
         "analysis"
     conda:

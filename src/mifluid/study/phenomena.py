@@ -1,0 +1,253 @@
+"""Phenomenon tests: what a model shows in a scene, as a verdict a test can assert.
+
+The verdict of one phenomenon in one run is one of :data:`VERDICTS`:
+
+- ``outside regime``: the case states a target regime that bounds the phenomenon
+  (``phenomena`` of ``regime`` in config/config.yaml) and the fluid's measured regime
+  (:func:`~mifluid.study.regime.characterize`) misses it (:func:`~mifluid.study.regime.outside`);
+- ``present`` / ``absent``: otherwise, whether its criterion passes;
+- ``run failed``: the run blew up, was refused, or could not be analysed.
+
+The same run, regime and criteria as the workflow's simulate, characterize and judge
+rules, so the verdicts recorded from a workflow run (``analysis/expected.py``) are the
+ones :func:`observe` finds. For one's own scene::
+
+    from mifluid.study.phenomena import check
+
+    def test_my_cylinder_sheds_a_street():
+        check("scenes/cylinder.yaml", {"von_karman": "present"},
+              analysis={"obstacle": "cylinder"},
+              regime={"phenomena": ["von_karman"], "group": "fluid", "length": 0.4,
+                      "speed": 0.05, "reynolds": [47, None], "mach": 0.3})
+"""
+
+import json
+import pathlib
+import tempfile
+from dataclasses import dataclass, field
+
+import yaml
+
+from ..analysis.criteria import analyze, feedback, judged_field
+from ..errors import InputError, MifluidError
+from ..io import trajectory
+from ..scene import load_scene
+from .regime import characterize, outside
+from .search import plan
+
+VERDICTS = ("present", "absent", "outside regime", "run failed")
+WAVE_PARTICLES = 1500        # masses in the wave boxes of characterize, as its default
+
+
+@dataclass
+class Observation:
+    """One phenomenon's verdict in a run, with what it rests on: the criterion's value
+    (``unit``) and reason, and the measured regime and why it misses the target, if it does."""
+    phenomenon: str
+    verdict: str
+    value: float = None
+    unit: str = ""
+    reason: str = ""
+    regime: dict = None
+    outside: list = field(default_factory=list)
+
+    def describe(self):
+        """One line: the verdict, the measured value and its reason, the regime."""
+        value = "" if self.value is None else f"{self.value:.4g} {self.unit}".strip() + ": "
+        text = f"{self.verdict} ({value}{self.reason})"
+        if self.regime is not None:
+            text += (f"; Re {self.regime['reynolds']:.3g}, Ma {self.regime['mach']:.3g}, "
+                     f"{self.regime['resolution']:.3g} particles across L, "
+                     f"{self.regime['flow_times']:.3g} flow times")
+        if self.outside:
+            text += "; outside: " + "; ".join(self.outside)
+        return text
+
+
+def verdict_of(status, passed, bounded, reasons):
+    """The verdict word of a run's ``status``, a criterion that ``passed`` (None: not
+    analysed), whether the target regime ``bounded`` the phenomenon and the ``reasons``
+    the measured regime is outside it."""
+    if bounded and reasons:
+        return "outside regime"
+    if status != "complete" or passed is None:
+        return "run failed"
+    return "present" if passed else "absent"
+
+
+def record_observations(record, phenomena, target):
+    """The :class:`Observation` of each of ``phenomena`` in a judged run's ``record`` (the
+    workflow's criteria JSON: status, regime with its ``outside`` reasons, verdicts) for the
+    case's ``target`` regime (None: none)."""
+    regime = record.get("regime")
+    bounds = (target or {}).get("phenomena", [])
+    observations = {}
+    for phenomenon in phenomena:
+        found = next((v for v in record["verdicts"] if v["phenomenon"] == phenomenon), None)
+        reasons = regime["outside"] if regime is not None and phenomenon in bounds else []
+        if phenomenon in bounds and regime is None:
+            reasons = ["regime not measured"]
+        word = verdict_of(record["status"], None if found is None else found["passed"],
+                          phenomenon in bounds, reasons)
+        observations[phenomenon] = Observation(
+            phenomenon, word, None if found is None else found["value"],
+            "" if found is None else found["unit"],
+            found["reason"] if found is not None else
+            (record["status"] if record["status"] != "complete" else "not analysed"),
+            regime, reasons)
+    return observations
+
+
+def judge_run(ds, analysis=None, regime=None, target=None, reference=None, object_group=None):
+    """The workflow's criteria record of a result ``ds`` (see analysis/judge.py): its status,
+    the measured ``regime`` with why it is outside ``target``, and the verdicts (with the
+    feedback criterion against ``reference`` for ``object_group``)."""
+    options = dict(analysis or {})
+    if regime is not None:
+        regime = {**regime, "outside": outside(regime, target)}
+        sound = regime["sound_speed_m_s"]
+        options.update(viscosity=regime["nu_m2_s"], sound_speed=sound if sound == sound else None)
+    status = trajectory.status(ds)
+    verdicts, field_ = [], None
+    if status == "complete":
+        try:
+            if trajectory.dimension(ds) == 2:
+                field_ = judged_field(ds, options.get("layers"))
+            found = analyze(ds, field=field_, **options)
+            if reference is not None and trajectory.status(reference) == "complete":
+                found.append(feedback(ds, reference, object_group))
+            verdicts = [v.to_json() for v in found]
+        except MifluidError as error:
+            status = f"ANALYSIS FAILED: {error}"
+    return {"status": status, "analysis": options, "regime": regime,
+            "links_made": trajectory.links_made(ds), "verdicts": verdicts}, field_
+
+
+def simulate(scene, overrides=(), seed=None, threads=None, folder=None):
+    """The result of ``scene`` (a path or dict) with ``overrides`` and ``seed``, as the
+    workflow's simulate rule writes and reads it back (a blow-up keeps its frames, marked)."""
+    from ..engine.runs import run_to_file
+    words = list(overrides) + ([f"seed={seed}"] if seed is not None else [])
+    with tempfile.TemporaryDirectory(dir=folder) as where:
+        path = pathlib.Path(where) / "run.nc"
+        run_to_file(load_scene(scene, words), path, threads=threads, progress=False,
+                    keep_failures=True)
+        return trajectory.read(path).load()
+
+
+def measure_regime(scene, target, overrides=(), seed=None, threads=None,
+                   particles=WAVE_PARTICLES):
+    """The fluid's regime for a ``target`` (group, length, speed), as ``mifluid
+    characterize`` writes it (None without a target)."""
+    if target is None:
+        return None
+    words = list(overrides) + ([f"seed={seed}"] if seed is not None else [])
+    regime = characterize(load_scene(scene, words), target["group"], target["length"],
+                          target["speed"], particles=particles, threads=threads)
+    return json.loads(json.dumps(regime, default=float))     # as the workflow reads it back
+
+
+def observe(scene, phenomena, overrides=(), analysis=None, regime=None, seed=None,
+            threads=None, particles=WAVE_PARTICLES, reference=None, object_group=None,
+            measured=None):
+    """Run ``scene`` and return the :class:`Observation` of each of ``phenomena``.
+    ``regime``: the target (config/config.yaml's ``regime``: phenomena, group, length,
+    speed, reynolds, mach, resolution, flow_times), measured with wave boxes of about
+    ``particles`` masses unless ``measured`` gives the fluid's regime already (a ``mifluid
+    characterize`` output); ``reference`` (a result) and ``object_group`` give the feedback
+    criterion."""
+    ds = simulate(scene, overrides, seed, threads)
+    if measured is None:
+        measured = measure_regime(scene, regime, overrides, seed, threads, particles)
+    record, _ = judge_run(ds, analysis, measured, regime, reference, object_group)
+    return record_observations(record, phenomena, regime)
+
+
+class VerdictChanged(AssertionError):
+    """A phenomenon's verdict is not the expected one; the message lists each, with the
+    measured value, its reason and the regime."""
+
+
+def mismatches(observations, expected, name="case"):
+    """The message lines of the phenomena whose verdict is not ``expected`` (a dict
+    phenomenon → verdict)."""
+    lines = []
+    for phenomenon, wanted in expected.items():
+        if wanted not in VERDICTS:
+            raise InputError(f"{name}: {phenomenon}: expected verdict {wanted!r} is not one of "
+                             f"{', '.join(VERDICTS)}")
+        found = observations[phenomenon]
+        if found.verdict != wanted:
+            lines.append(f"{name}: {phenomenon}: expected {wanted}, found {found.describe()}")
+    return lines
+
+
+def check(scene, expected, **options):
+    """Assert that ``scene`` shows each phenomenon of ``expected`` (phenomenon → verdict):
+    :func:`observe` with ``options``; raises :class:`VerdictChanged` naming every mismatch."""
+    observations = observe(scene, list(expected), **options)
+    lines = mismatches(observations, expected, str(scene))
+    if lines:
+        raise VerdictChanged("\n".join(lines))
+    return observations
+
+
+# ---- the config's cases and their recorded verdicts ------------------------------------------
+
+def config_cases(config, root="."):
+    """The variants of the config's profile (``config["profile"]``) as phenomenon cases: a dict
+    ``(experiment, variant) -> case`` with the scene, overrides, first seed, analysis options,
+    target regime, claimed phenomena and the feedback reference variant (or None)."""
+    profile = config["profiles"][config["profile"]]
+    cases = {}
+    for (experiment, variant), run in plan(config, root).items():
+        if run["simplification"] is not None:
+            continue
+        spec = config["experiments"][experiment]
+        entry = spec["variants"][variant]
+        cases[experiment, variant] = {
+            "scene": str(pathlib.Path(root) / run["scene"]), "overrides": run["overrides"],
+            "seed": run["seeds"][0], "analysis": spec.get("analysis", {}),
+            "regime": run["regime"], "phenomena": list(entry.get("claims", {})),
+            "particles": profile.get("wave_particles", WAVE_PARTICLES),
+            "feedback": entry.get("feedback")}
+    return cases
+
+
+def read_expected(path, profile):
+    """The recorded verdicts of ``profile`` in ``path`` (config/expected.yaml): a dict
+    ``(experiment, variant) -> {phenomenon: verdict}``."""
+    path = pathlib.Path(path)
+    try:
+        document = yaml.safe_load(path.read_text()) or {}
+    except (OSError, yaml.YAMLError) as error:
+        raise InputError(f"{path}: cannot read the expected verdicts: {error}") from None
+    recorded = document.get(profile)
+    if recorded is None:
+        raise InputError(f"{path}: no verdicts recorded for the profile {profile!r}")
+    expected = {}
+    for experiment, variants in recorded.items():
+        for variant, verdicts in variants.items():
+            for phenomenon, verdict in verdicts.items():
+                if verdict not in VERDICTS:
+                    raise InputError(f"{path}: {profile}.{experiment}.{variant}.{phenomenon}: "
+                                     f"{verdict!r} is not one of {', '.join(VERDICTS)}")
+            expected[experiment, variant] = dict(verdicts)
+    return expected
+
+
+def expected_document(config, results, root="."):
+    """The verdicts of a workflow run (``results``: its folder) for the config's profile, as
+    the ``{profile: {experiment: {variant: {phenomenon: verdict}}}}`` of config/expected.yaml."""
+    results = pathlib.Path(results)
+    recorded = {}
+    for (experiment, variant), case in config_cases(config, root).items():
+        path = results / "criteria" / experiment / variant / f"seed{case['seed']}.json"
+        try:
+            record = json.loads(path.read_text())
+        except (OSError, ValueError) as error:
+            raise InputError(f"{path}: cannot read the run's criteria ({error}); run the "
+                             f"workflow's {config['profile']} profile first") from None
+        found = record_observations(record, case["phenomena"], case["regime"])
+        recorded.setdefault(experiment, {})[variant] = {p: o.verdict for p, o in found.items()}
+    return {config["profile"]: recorded}

@@ -1,0 +1,53 @@
+"""The phenomenon suite: every variant of the config's profile shows, in its own regime, what
+config/expected.yaml records (``pytest -m phenomena``, ``make phenomena``; one experiment:
+``-k E3_driven``). The profile is ``MIFLUID_PROFILE`` (default quick). Each case runs its scene,
+measures its regime and applies the criteria as the workflow does (mifluid.study.phenomena)."""
+
+import os
+import pathlib
+
+import pytest
+import yaml
+
+from mifluid.study.phenomena import (
+    config_cases,
+    mismatches,
+    observe,
+    read_expected,
+    simulate,
+)
+
+ROOT = pathlib.Path(__file__).resolve().parents[1]
+CONFIG = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
+PROFILE = os.environ.get("MIFLUID_PROFILE", "quick")
+CASES = config_cases({**CONFIG, "profile": PROFILE}, ROOT)
+EXPECTED_FILE = ROOT / "config" / "expected.yaml"
+
+pytestmark = pytest.mark.phenomena
+
+
+def threads():
+    """All cores, shared among pytest-xdist's workers when it runs them side by side."""
+    workers = int(os.environ.get("PYTEST_XDIST_WORKER_COUNT", "1"))
+    return max(1, (os.cpu_count() or 1) // workers)
+
+
+@pytest.mark.parametrize("key", sorted(CASES), ids="-".join)
+def test_the_variant_shows_the_recorded_verdicts(key):
+    experiment, variant = key
+    case = CASES[key]
+    expected = read_expected(EXPECTED_FILE, PROFILE).get(key)
+    assert expected is not None, (f"{experiment}.{variant}: no verdicts recorded in "
+                                  f"{EXPECTED_FILE.name}; record them with analysis/expected.py")
+    assert set(expected) == set(case["phenomena"]), (
+        f"{experiment}.{variant}: {EXPECTED_FILE.name} records {sorted(expected)}, the config "
+        f"claims {sorted(case['phenomena'])}; record them again with analysis/expected.py")
+    reference = None
+    if case["feedback"] is not None:
+        other = CASES[experiment, case["feedback"]["reference"]]
+        reference = simulate(other["scene"], other["overrides"], other["seed"], threads())
+    found = observe(case["scene"], case["phenomena"], case["overrides"], case["analysis"],
+                    case["regime"], case["seed"], threads(), case["particles"], reference,
+                    (case["feedback"] or {}).get("object"))
+    lines = mismatches(found, expected, f"{experiment}.{variant}")
+    assert not lines, "verdicts changed:\n" + "\n".join(lines)
