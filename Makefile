@@ -26,7 +26,7 @@ test: $(VENV)/.installed
 
 ## phenomena: the phenomenon suite: each variant of the quick profile against config/expected.yaml
 phenomena: $(VENV)/.installed
-	$(BIN)/python -m pytest -m phenomena -n 2
+	$(BIN)/python -m pytest -m phenomena -n auto
 
 ## test-all: every test, the slow ones and the phenomenon suite too (the whole small workflow, its studies)
 test-all: $(VENV)/.installed
