@@ -50,4 +50,5 @@ def test_the_variant_shows_the_recorded_verdicts(key):
                     case["regime"], case["seed"], threads(), case["particles"], reference,
                     (case["feedback"] or {}).get("object"))
     lines = mismatches(found, expected, f"{experiment}.{variant}")
-    assert not lines, "verdicts changed:\n" + "\n".join(lines)
+    if lines:
+        pytest.fail("verdicts changed:\n" + "\n".join(lines), pytrace=False)
