@@ -29,6 +29,7 @@ from dataclasses import dataclass, field
 import yaml
 
 from ..analysis.criteria import analyze, feedback, judged_field
+from ..engine.runs import run_to_file
 from ..errors import InputError, MifluidError
 from ..io import trajectory
 from ..scene import load_scene
@@ -85,8 +86,6 @@ def record_observations(record, phenomena, target):
     for phenomenon in phenomena:
         found = next((v for v in record["verdicts"] if v["phenomenon"] == phenomenon), None)
         reasons = regime["outside"] if regime is not None and phenomenon in bounds else []
-        if phenomenon in bounds and regime is None:
-            reasons = ["regime not measured"]
         word = verdict_of(record["status"], None if found is None else found["passed"],
                           phenomenon in bounds, reasons)
         observations[phenomenon] = Observation(
@@ -123,12 +122,11 @@ def judge_run(ds, analysis=None, regime=None, target=None, reference=None, objec
             "links_made": trajectory.links_made(ds), "verdicts": verdicts}, field_
 
 
-def simulate(scene, overrides=(), seed=None, threads=None, folder=None):
+def simulate(scene, overrides=(), seed=None, threads=None):
     """The result of ``scene`` (a path or dict) with ``overrides`` and ``seed``, as the
     workflow's simulate rule writes and reads it back (a blow-up keeps its frames, marked)."""
-    from ..engine.runs import run_to_file
     words = list(overrides) + ([f"seed={seed}"] if seed is not None else [])
-    with tempfile.TemporaryDirectory(dir=folder) as where:
+    with tempfile.TemporaryDirectory() as where:
         path = pathlib.Path(where) / "run.nc"
         run_to_file(load_scene(scene, words), path, threads=threads, progress=False,
                     keep_failures=True)
