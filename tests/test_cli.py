@@ -88,6 +88,18 @@ def test_every_command_explains_itself(command, capsys):
     assert len(capsys.readouterr().out) > 200
 
 
+def test_the_version_is_the_package_s(capsys):
+    """``mifluid --version`` prints the version pyproject.toml declares."""
+    import pathlib
+    import tomllib
+    project = tomllib.loads((pathlib.Path(__file__).resolve().parents[1] / "pyproject.toml")
+                            .read_text())["project"]
+    with pytest.raises(SystemExit) as caught:
+        main(["--version"])
+    assert caught.value.code == 0
+    assert capsys.readouterr().out == f"mifluid {project['version']}\n"
+
+
 def test_analyze_writes_one_row_per_criterion(tmp_path, capsys):
     out = tmp_path / "r.nc"
     assert main(["run", EXAMPLE, "-o", str(out), *QUICK]) == 0

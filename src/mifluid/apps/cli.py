@@ -13,6 +13,7 @@ import time
 
 import numpy as np
 
+from .. import __version__
 from ..errors import MifluidError, ResultError, UsageError
 from ..io import trajectory
 from ..scene import SceneError
@@ -48,6 +49,7 @@ examples:
 def _parser():
     parser = argparse.ArgumentParser(prog="mifluid", description=DESCRIPTION, epilog=EPILOG,
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--version", action="version", version=f"mifluid {__version__}")
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
 
     def scene_args(p):
