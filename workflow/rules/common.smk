@@ -28,9 +28,6 @@ def source_hash(*parts):
 _BASE = [p.name for p in pathlib.Path(mifluid.__file__).parent.glob("*.py")] + ["scene", "io"]
 ENGINE_CODE = source_hash(*_BASE, "engine")
 ANALYSIS_CODE = source_hash(*_BASE, "analysis", "refine")
-# the judge: the criteria, and the verdicts and the regime check of mifluid.study
-JUDGE_CODE = source_hash(*_BASE, "analysis", "refine", "study/phenomena.py", "study/regime.py",
-                         "study/search.py")
 STUDY_CODE = source_hash(*_BASE, "engine", "analysis", "refine", "study")
 
 

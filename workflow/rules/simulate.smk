@@ -56,7 +56,8 @@ rule judge:
         analysis=analysis_options,
         feedback=feedback_spec,
         regime=target_regime,
-        code=JUDGE_CODE,
+        code=STUDY_CODE,     # the criteria and mifluid.study's verdicts (an engine change reruns
+                             # the simulation, hence the judge, anyway)
     group:
         "analysis"
     conda:
