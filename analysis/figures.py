@@ -134,7 +134,7 @@ def animation(runs, output, most=150, fps=15):
 
 def objects(runs, group):
     """Path of ``group``'s centre of mass per variant, the force on it, and sources' recoil."""
-    with_sources = any(ds is not None and "sources" in ds.coords for _, ds, _ in runs)
+    with_sources = any(ds is not None and "sources" in ds.dims for _, ds, _ in runs)
     fig, axes = plt.subplots(1, 3 if with_sources else 2, figsize=(11 if with_sources else 8, 3.4),
                              constrained_layout=True)
     path_ax, force_ax = axes[0], axes[1]
@@ -146,11 +146,11 @@ def objects(runs, group):
         path_ax.plot(*centre, color=f"C{k}", label=name)
         path_ax.plot(centre[0][0], centre[1][0], "o", color=f"C{k}", ms=3)
         index = trajectory.group_index(ds, group)
-        force = np.hypot(ds.group_force_x.values[:, index], ds.group_force_y.values[:, index])
+        force = np.hypot(ds.group_force_x.values[index], ds.group_force_y.values[index])
         force_ax.plot(ds.time.values, force, color=f"C{k}", lw=0.8, label=name)
-        if with_sources and "sources" in ds.coords:
-            for j, source in enumerate(ds["sources"].values):
-                impulse = np.hypot(ds.source_impulse_x.values[:, j], ds.source_impulse_y.values[:, j])
+        if with_sources and "sources" in ds.dims:
+            for j, source in enumerate(ds["source_name"].values):
+                impulse = np.hypot(ds.source_impulse_x.values[j], ds.source_impulse_y.values[j])
                 axes[2].plot(ds.time.values, impulse, color=f"C{k}", label=f"{name}: {source}")
     path_ax.set(xlabel="x (m)", ylabel="y (m)", aspect="equal", title=f"centre of {group}")
     force_ax.set(xlabel="time (s)", ylabel="|force| (N)",

@@ -23,7 +23,7 @@ import sys
 import xarray as xr
 
 from mifluid.apps import workflow
-from mifluid.io import trajectory
+from mifluid.io import conventions, trajectory
 from mifluid.io.atomic import write_netcdf, write_text
 from mifluid.study.phenomena import judge_run
 
@@ -55,7 +55,8 @@ def main(argv=None):
     reference = None if args.reference is None else trajectory.read(args.reference)
     record, field = judge_run(ds, json.loads(args.analysis), regime, target, reference, args.object)
     if field is None:
-        field = xr.Dataset(attrs={"Conventions": "CF-1.11", "title": "no velocity field"})
+        field = xr.Dataset(attrs=conventions.global_attributes(
+            "no velocity field", ds.attrs.get("source", "mifluid")))
     write_netcdf(trajectory.mark(field, trajectory.status(ds)), args.fields)
     record = {"result": str(args.result), **record}
     write_text(json.dumps(record, indent=1) + "\n", args.output)

@@ -41,11 +41,11 @@ import pathlib
 import sys
 
 import pandas as pd
-import xarray as xr
 import yaml
 
 from mifluid.analysis.criteria.wake import strouhal_roshko, strouhal_williamson
 from mifluid.apps import workflow
+from mifluid.io import conventions
 from mifluid.io.atomic import write_netcdf, write_text
 from mifluid.scene import load_scene
 from mifluid.study.regime import fluid_model
@@ -333,10 +333,11 @@ def main(argv=None):
                f"with the paper; {int(models.agrees.isna().sum())} are not judged (no claim, the "
                f"run failed, or outside the phenomenon's regime: {outside_regime}).\n",
                out / "minimal_models.md")
-    table = xr.Dataset.from_dataframe(models.astype({"agrees": "float"}).rename_axis("row"))
-    table.attrs.update(Conventions="CF-1.11", title="minimal-model table: measured phenomena "
-                       "against the claims of Habibi, Luciani & Vapillon (1996)",
-                       profile=config["profile"], agrees_meaning="1 agrees, 0 disagrees, NaN not judged")
+    table = conventions.table(
+        models.astype({"agrees": "float"}), "minimal-model table: measured phenomena against "
+        "the claims of Habibi, Luciani & Vapillon (1996)", "mifluid minimal-model workflow",
+        descriptions={"agrees": "1 agrees with the paper, 0 disagrees, NaN not judged"})
+    table.attrs["profile"] = config["profile"]
     write_netcdf(table, out / "minimal_models.nc")
     write_text(search.to_csv(index=False), out / "minimal_search.csv")
     write_text(f"# Minimal-model search ({config['profile']} profile)\n\n"

@@ -58,13 +58,14 @@ def golden_file(cpu):
 
 def checksum(values):
     array = np.ascontiguousarray(np.asarray(values))
-    if array.dtype == object:
+    if array.dtype.kind in "OU":
         return hashlib.sha256("\x1f".join(map(str, array.ravel())).encode()).hexdigest()[:20]
     return hashlib.sha256(array.tobytes()).hexdigest()[:20]
 
 
 def run_case(name):
-    """Every data variable's checksum, the step count and the verdicts of one case."""
+    """Every variable's checksum (its dimensions in alphabetical order, so that a change of
+    layout alone keeps it), the step count and the verdicts of one case."""
     from mifluid import Simulation
     from mifluid.analysis.criteria import analyze
     scene, overrides, options = CASES[name]
@@ -73,7 +74,8 @@ def run_case(name):
     verdicts = [v.to_json() for v in analyze(ds, **options)]
     return {"steps": int(ds.attrs["steps"]),
             "rebuilds": int(ds.attrs["neighbour_list_rebuilds"]),
-            "variables": {v: checksum(ds[v].values) for v in sorted(ds.variables)},
+            "variables": {v: checksum(ds[v].transpose(*sorted(ds[v].dims)).values)
+                          for v in sorted(ds.variables)},
             "verdicts": json.loads(json.dumps(verdicts))}
 
 

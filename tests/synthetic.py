@@ -33,9 +33,9 @@ def trajectory_dataset(x, y, vx, vy, times, lower=(0.0, 0.0), upper=(1.0, 1.0),
         data[name] = (("time",), np.asarray(values, float), {"units": "J"})
     coords = {"time": ("time", np.asarray(times, float), {"units": "s"})}
     if group_force is not None:
-        coords["groups"] = ("groups", np.array(names, dtype=object))
-        data["group_force_x"] = (("time", "groups"), group_force[..., 0], {"units": "N"})
-        data["group_force_y"] = (("time", "groups"), group_force[..., 1], {"units": "N"})
+        coords["group_name"] = ("groups", np.array(names, dtype=str))
+        data["group_force_x"] = (("groups", "time"), group_force[..., 0].T, {"units": "N"})
+        data["group_force_y"] = (("groups", "time"), group_force[..., 1].T, {"units": "N"})
     attrs = {"box_lower": list(lower), "box_upper": list(upper),
              "box_periodic": [int(p) for p in periodic], "dimension": 2}
     if scene is not None:

@@ -6,6 +6,7 @@ import pytest
 from conftest import points_scene, proximity
 
 from mifluid import SceneError, Simulation, load_scene
+from mifluid.constants import EXCHANGES
 
 U = 0.3   # m/s, held along x
 
@@ -63,8 +64,8 @@ def test_momentum_given_is_booked_as_the_forcing_exchange():
     """ΔP of the free masses = Σ of the exchanges; the held mass's share and the forcing's."""
     ds = Simulation.from_dict(forced({"v": proximity(groups=("fluid", "post"))})).run(progress=False)
     exchange = ds.momentum_exchange_x
-    forcing = exchange.sel(exchange="forcing").values
-    held = exchange.sel(exchange="held").values
+    forcing = exchange.isel(exchange=EXCHANGES.index("forcing")).values
+    held = exchange.isel(exchange=EXCHANGES.index("held")).values
     assert abs(forcing[-1]) > 0.0 and abs(held[-1]) > 0.0    # the post takes momentum, U holds
     change = ds.free_momentum_x.values - ds.free_momentum_x.values[0]
     assert change == pytest.approx(exchange.sum("exchange").values, abs=1e-12)

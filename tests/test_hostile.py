@@ -250,7 +250,9 @@ def test_a_result_the_disk_refuses_is_named_and_leaves_nothing(tmp_path, scenes)
     assert "Traceback" not in done.stderr and list(tmp_path.iterdir()) == []
 
 
-def test_a_blow_up_whose_frames_cannot_be_written_still_says_why(tmp_path):
+def test_frames_that_cannot_be_written_stop_the_run_before_its_blow_up(tmp_path):
+    """Frames are streamed: the first one the disk refuses stops the run there, named, and
+    leaves nothing (the run would have blown up later and lost them all)."""
     import yaml
     scene = tmp_path / "cluster.yaml"
     scene.write_text(yaml.safe_dump({
@@ -264,10 +266,10 @@ def test_a_blow_up_whose_frames_cannot_be_written_still_says_why(tmp_path):
                            "-o", str(tmp_path / "out.nc"), "--threads", "1"],
                           capture_output=True, text=True, timeout=300,
                           preexec_fn=_with_file_size_limit(2_000))
-    assert done.returncode == 1, done.stderr
-    assert done.stderr.startswith("error: blow-up at step ")
-    assert "(frames before the blow-up lost: " in done.stderr and "could not be written" in done.stderr
+    assert done.returncode == 2, done.stderr
+    assert done.stderr.startswith(f"error: {tmp_path / 'out.nc'}: could not be written (frame ")
     assert "Traceback" not in done.stderr
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["cluster.yaml"]
 
 
 def test_a_binary_scene_is_refused_by_name(tmp_path, results, capsys):

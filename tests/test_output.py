@@ -7,6 +7,7 @@ import yaml
 from conftest import points_scene, proximity, random_fluid
 
 from mifluid import Simulation, load_scene, write_netcdf
+from mifluid.io import trajectory
 
 
 @pytest.fixture(scope="module")
@@ -24,7 +25,8 @@ def test_dataset_layout_and_units(result):
     assert ds.attrs["Conventions"] == "CF-1.11" and ds.attrs["featureType"] == "trajectory"
     assert ds.x.dims == ("trajectory", "time") and ds.sizes["time"] == 11
     assert ds.trajectory.attrs["cf_role"] == "trajectory_id"
-    for name in list(ds.data_vars) + ["time"]:
+    assert "x" in ds.coords and ds.vx.coords["y"].dims == ("trajectory", "time")
+    for name in list(ds.data_vars) + ["time", "x", "y"]:
         if name not in ("group", "motion"):
             assert "units" in ds[name].attrs, name
     assert ds["group"].attrs["flag_meanings"] == "fluid"
@@ -39,10 +41,10 @@ def test_dataset_layout_and_units(result):
 def test_netcdf_round_trip(result, tmp_path):
     _, ds = result
     path = write_netcdf(ds, tmp_path / "out.nc")
-    with xr.open_dataset(path) as back:
-        xr.testing.assert_equal(back.load(), ds)     # values, coordinates
-        assert back.attrs.keys() == ds.attrs.keys()
-        assert all(back[name].attrs.keys() == ds[name].attrs.keys() for name in ds.variables)
+    back = trajectory.read(path)
+    xr.testing.assert_equal(back, ds)     # values, coordinates
+    assert back.attrs.keys() == ds.attrs.keys()
+    assert all(back[name].attrs.keys() == ds[name].attrs.keys() for name in ds.variables)
     assert [p.name for p in tmp_path.iterdir()] == ["out.nc"]
 
 
@@ -69,9 +71,9 @@ def test_group_force_and_torque_about_the_centre_of_mass():
     scene["output_interval"] = 1 / 1050
     ds = Simulation.from_dict(scene).run(progress=False)
     push = 2.0 * (0.09 - 0.05)
-    rod = list(ds.groups.values).index("rod")
-    assert ds.group_force_y.values[0, rod] == pytest.approx(-push)
-    assert ds.group_force_y.values[0, 1 - rod] == pytest.approx(push)
-    assert ds.group_torque.values[0, rod] == pytest.approx(-0.1 * push)
-    assert ds.group_torque.values[0, 1 - rod] == pytest.approx(0.0, abs=1e-15)
+    rod = trajectory.group_index(ds, "rod")
+    assert ds.group_force_y.values[rod, 0] == pytest.approx(-push)
+    assert ds.group_force_y.values[1 - rod, 0] == pytest.approx(push)
+    assert ds.group_torque.values[rod, 0] == pytest.approx(-0.1 * push)
+    assert ds.group_torque.values[1 - rod, 0] == pytest.approx(0.0, abs=1e-15)
     assert ds.group_torque.attrs["units"] == "N m"

@@ -6,6 +6,7 @@ import xarray as xr
 from conftest import points_scene, proximity
 
 from mifluid import SceneError, Simulation, load_scene
+from mifluid.io import trajectory
 from mifluid.scene.gestures import read_gesture, write_gesture
 
 SQUARE = [[0.45, 0.45], [0.55, 0.45], [0.55, 0.55], [0.45, 0.55]]
@@ -23,7 +24,7 @@ def driven_scene(path, fluid=False, duration=1.0):
 
 
 def body_positions(ds):
-    body = ds["group"].values == list(ds["groups"].values).index("body")
+    body = ds["group"].values == trajectory.group_index(ds, "body")
     return np.stack([ds.x.values[body], ds.y.values[body]], axis=-1)      # (4, time, 2)
 
 
@@ -50,7 +51,7 @@ def test_a_gesture_replays_bit_for_bit(tmp_path):
     second = Simulation.from_dict(scene).run(progress=False)
     assert np.array_equal(first.x.values, second.x.values)
     assert np.array_equal(first.vy.values, second.vy.values)
-    fluid = first["group"].values == list(first["groups"].values).index("fluid")
+    fluid = first["group"].values == trajectory.group_index(first, "fluid")
     assert np.abs(first.vx.values[fluid, -1]).max() > 0              # the fluid was pushed
 
 

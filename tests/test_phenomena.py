@@ -422,8 +422,8 @@ def test_two_way_force_is_the_mean_drag_with_its_block_error():
         ds = wake_dataset(lambda x, y, t: (np.full(np.broadcast(x, t).shape, U),
                                            np.zeros(np.broadcast(x, t).shape)), 0.0, frames=41)
         force = ds["group_force_x"].values.copy()
-        force[:, 1] = mean_drag + rng.normal(0, 0.1, len(force))      # along the flow, +x
-        ds["group_force_x"] = (("time", "groups"), force)
+        force[1] = mean_drag + rng.normal(0, 0.1, force.shape[1])      # along the flow, +x
+        ds["group_force_x"] = (("groups", "time"), force)
         verdict = criteria.two_way_force(ds, "cylinder")
         assert verdict.passed == expected
         assert verdict.value == pytest.approx(mean_drag, abs=4 * verdict.details["drag_stderr_N"])

@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 from mifluid.engine.simulation import Simulation
+from mifluid.io.conventions import TIME_UNITS
 from mifluid.jit import numba
 from mifluid.refine.phyxels import (
     PRESETS,
@@ -85,7 +86,7 @@ def test_refining_a_stored_result():
     presence = refine(ds, preset="smoke", resolution=60, rate=100.0)
     assert presence.presence.dims == ("time", "y", "x")
     assert presence.presence.attrs["units"] == "m" and presence.attrs["Conventions"] == "CF-1.11"
-    assert presence.x.attrs["units"] == "m" and presence.time.attrs["units"] == "s"
+    assert presence.x.attrs["units"] == "m" and presence.time.attrs["units"] == TIME_UNITS
     interval = float(np.median(np.diff(ds.time.values)))          # frames about as often
     assert presence.time.values[0] == 0 and abs(presence.time.values[-1] - 0.3) <= 0.01 + 1e-9
     assert np.median(np.diff(presence.time.values)) == pytest.approx(interval, abs=0.005)

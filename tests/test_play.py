@@ -3,12 +3,12 @@ the recorded gesture replays to the same final state, bit for bit."""
 
 import numpy as np
 import pytest
-import xarray as xr
 
 pygame = pytest.importorskip("pygame")
 
 from mifluid.apps import cli  # noqa: E402
 from mifluid.apps.play import Player  # noqa: E402
+from mifluid.io import trajectory  # noqa: E402
 from mifluid.scene import load_scene  # noqa: E402
 
 SHORT = ["duration=2 s", "groups.fluid.place.upper=[3.0 m, 0.6 m]"]
@@ -56,13 +56,11 @@ def test_a_dragged_obstacle_replays_exactly(screen, scenes, tmp_path):
     replay_scene = player.save(tmp_path / "gesture.csv", result=tmp_path / "play.nc")
     player.close()
     assert cli.main(["run", str(replay_scene), "-o", str(tmp_path / "replay.nc")]) == 0
-    with xr.open_dataset(tmp_path / "play.nc") as played, \
-            xr.open_dataset(tmp_path / "replay.nc") as replayed:
-        assert played.sizes == replayed.sizes
-        for name in ("x", "y", "vx", "vy"):
-            assert np.array_equal(played[name].values, replayed[name].values, equal_nan=True)
-        assert float(replayed.time[-1]) == pytest.approx(27 * player.steps_per_frame *
-                                                         player.sim.T)
+    played, replayed = trajectory.read(tmp_path / "play.nc"), trajectory.read(tmp_path / "replay.nc")
+    assert played.sizes == replayed.sizes
+    for name in ("x", "y", "vx", "vy"):
+        assert np.array_equal(played[name].values, replayed[name].values, equal_nan=True)
+    assert float(replayed.time[-1]) == pytest.approx(27 * player.steps_per_frame * player.sim.T)
 
 
 def test_play_command_without_a_driven_group_says_so(screen, scenes, tmp_path, capsys):

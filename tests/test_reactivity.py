@@ -3,12 +3,13 @@
 import numpy as np
 
 from mifluid import Simulation
+from mifluid.io import trajectory
 
 
 def censer_x(scenes, overrides):
     ds = Simulation.from_yaml(scenes / "e5_thurible.yaml", overrides + ["duration=3 s"]).run(
         progress=False)
-    censer = ds["group"].values == list(ds["groups"].values).index("censer")
+    censer = ds["group"].values == trajectory.group_index(ds, "censer")
     return np.nanmean(ds.x.values[censer], axis=0)
 
 
@@ -23,7 +24,7 @@ def test_the_medium_damps_the_swinging_thurible(scenes):
 def test_a_leaf_rises_in_the_current_then_falls(scenes):
     """The paper's leaf (§3.1): lifted by a rising puff, it falls back when the puff is spent."""
     ds = Simulation.from_yaml(scenes / "e5_leaf.yaml").run(progress=False)
-    leaf = ds["group"].values == list(ds["groups"].values).index("leaf")
+    leaf = ds["group"].values == trajectory.group_index(ds, "leaf")
     height = np.nanmean(ds.y.values[leaf], axis=0)
     top = int(np.argmax(height))
     assert height[top] - height[0] > 0.5                  # carried up by the current

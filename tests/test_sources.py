@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 from mifluid.analysis.criteria import dissipation, feedback, momentum_balance
+from mifluid.constants import EXCHANGES
 from mifluid.engine.simulation import Simulation
 from mifluid.scene import SceneError, load_scene
 
@@ -45,18 +46,18 @@ def test_rocket_recoil_and_momentum_balance():
     had as part of the rocket, Σ_k m v_rocket(t_k) = −(m² u / M) N (N − 1) / 2."""
     sim = Simulation(scene())
     ds = sim.run()
-    N = int(ds.source_emitted[-1, 0])
+    N = int(ds.source_emitted[0, -1])
     assert N == int(0.5 * RATE) + 1
     M = 4 * 0.5
     rocket = ds.group.values == 0
     v_rocket = ds.vx.values[rocket, -1]
     assert np.allclose(v_rocket, N * M_JET * U / M, rtol=1e-9)     # pushed forward (+x)
-    assert float(ds.source_impulse_x[-1, 0]) == pytest.approx(N * M_JET * U, rel=1e-12)
+    assert float(ds.source_impulse_x[0, -1]) == pytest.approx(N * M_JET * U, rel=1e-12)
     expected = -(M_JET ** 2 * U / M) * N * (N - 1) / 2 * -1         # jet to −x: rocket to +x
     assert float(ds.momentum_x[-1]) == pytest.approx(expected, rel=1e-6)
     assert abs(float(ds.momentum_y[-1])) < 1e-12
     # the mean recoil force is rate × m u
-    t, impulse = ds.time.values, ds.source_impulse_x.values[:, 0]
+    t, impulse = ds.time.values, ds.source_impulse_x.isel(sources=0).values
     assert np.polyfit(t, impulse, 1)[0] == pytest.approx(RATE * M_JET * U, rel=0.02)
 
 
@@ -132,7 +133,7 @@ def test_outflow_removes_masses_and_their_energy():
         assert 0.44 - 0.1 < travelled < 0.44 + 32 * T * U + 0.1   # left 0.44 m away, within a check
     # every mass emitted after t = 0 brings ½ m u² in (the first is part of the initial state);
     # what left the box is not counted as dissipated
-    later = int(ds.source_emitted[-1, 0]) - 1
+    later = int(ds.source_emitted[0, -1]) - 1
     assert float(ds.work_in[-1]) == pytest.approx(0.5 * M_JET * U ** 2 * later, rel=1e-12)
     assert float(ds.energy_out[-1]) > 0
     assert dissipation(ds).value < 0.2
@@ -195,7 +196,7 @@ def test_momentum_balance_with_fluid_walls_gravity_and_outflow(motion):
                if name != "gravity" or motion == "free"), exchanged
     # the check can fail: without the recoil the jet's momentum is unaccounted for
     broken = ds.copy(deep=True)
-    broken["momentum_exchange_x"].values[:, 2] += ds.source_impulse_x.values[:, 0]
+    broken["momentum_exchange_x"].values[EXCHANGES.index("sources")] += ds.source_impulse_x.isel(sources=0).values
     assert not momentum_balance(broken).passed
 
 

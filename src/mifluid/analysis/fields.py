@@ -19,7 +19,7 @@ from scipy import ndimage
 from scipy.spatial import cKDTree
 
 from ..errors import ResultError
-from ..io import trajectory
+from ..io import conventions, trajectory
 from ..memory import check_fits
 
 SMOOTHING_PER_SPACING = 1.3
@@ -184,8 +184,7 @@ def velocity_field(dataset, spacing=None, smoothing=None, groups=None, colour=No
     u, v = grid[..., 0], grid[..., 1]
     omega = vorticity(u, v, gx[1] - gx[0], gy[1] - gy[0], periodic)
     coords = {"time": ("time", dataset["time"].values, dict(dataset["time"].attrs)),
-              "y": ("y", gy, {"units": "m", "axis": "Y", "long_name": "y position"}),
-              "x": ("x", gx, {"units": "m", "axis": "X", "long_name": "x position"})}
+              "y": conventions.grid_coordinate("y", gy), "x": conventions.grid_coordinate("x", gx)}
     dims = ("time", "y", "x")
     variables = {
         "u": (dims, u, {"units": "m s-1", "long_name": "x velocity, kernel interpolated"}),
@@ -196,10 +195,10 @@ def velocity_field(dataset, spacing=None, smoothing=None, groups=None, colour=No
             "units": "1", "long_name": f"local fraction of particles of group {colour}"})
     return xr.Dataset(
         variables, coords=coords,
-        attrs={"Conventions": "CF-1.11", "title": "velocity field from particles",
+        attrs={**conventions.global_attributes("velocity field from particles",
+                                               dataset.attrs.get("source", "")),
                "periodic": periodic.astype(np.int8),
                "kernel": "Wendland C2 (2D), Shepard-normalised, support 2h",
                "smoothing_length": smoothing, "smoothing_length_units": "m",
                "groups": " ".join(trajectory.group_names(dataset) if groups is None else groups),
-               "colour": colour or "",
-               "source": dataset.attrs.get("source", "")})
+               "colour": colour or ""})

@@ -47,22 +47,21 @@ def run_to_file(scene, output, threads=None, check_stability=True, progress=None
         return RunOutcome(status, write_netcdf(trajectory.without_frames(scene, status), output),
                           error=error)
     started = time.perf_counter()
-    try:
-        dataset = trajectory.mark(sim.run(progress=progress), "complete")
-        return RunOutcome("complete", write_netcdf(dataset, output), sim,
-                          time.perf_counter() - started)
-    except BlowUp as error:
-        status = f"FAILED: {error}"
-        failed = output if keep_failures else output.with_suffix(".failed.nc")
-        if sim.frames:
-            partial = trajectory.mark(sim.to_dataset(), status)
-        elif keep_failures:
-            partial = trajectory.without_frames(scene, status)
-        else:
-            return RunOutcome(status, None, sim, time.perf_counter() - started, error)
+    with trajectory.FrameWriter(output) as writer:       # frames go to disk as they come
         try:
-            written, lost = write_netcdf(partial, failed), ""
-        except OutputError as unwritten:      # the blow-up stays the error; say what was lost
-            written, lost = None, str(unwritten)
-        return RunOutcome(status, written, sim, time.perf_counter() - started, error, lost)
+            sim.run(progress=progress, writer=writer)
+            return RunOutcome("complete", writer.finish(sim, "complete", output), sim,
+                              time.perf_counter() - started)
+        except BlowUp as error:
+            status = f"FAILED: {error}"
+            failed = output if keep_failures else output.with_suffix(".failed.nc")
+            written, lost = None, ""
+            try:
+                if writer.frames:
+                    written = writer.finish(sim, status, failed)
+                elif keep_failures:
+                    written = write_netcdf(trajectory.without_frames(scene, status), failed)
+            except (OSError, RuntimeError, OutputError) as unwritten:  # the blow-up stays the error
+                lost = str(unwritten)
+            return RunOutcome(status, written, sim, time.perf_counter() - started, error, lost)
 

@@ -124,6 +124,7 @@ class Simulation:
         self.step_index = 0
         self.work_in = 0.0
         self.frames = []
+        self.writer = None              # where record() sends frames (None: kept in memory)
         if check_stability and self.scheme == "cordis":     # the theory is the CORDIS scheme's
             report = self.stability()
             if report.problems():
@@ -422,25 +423,37 @@ class Simulation:
         potential = elastic + gravitational
         force, torque = group_loads(self._X, self.forces, self.system.mass, self.system.group,
                                     len(self.system.group_names), self.system.box, self._active)
-        self.frames.append({
+        frame = {
             "time": self.time, "positions": self.positions, "velocities": self.velocities,
             "kinetic_energy": self.kinetic_energy(), "potential_energy": potential,
             "momentum": self.momentum(), "free_momentum": self.momentum(free_only=True),
             "exchange": self.exchange.copy(), "work_in": self.work_in, "energy_out": self.energy_out,
             "group_force": force, "group_torque": torque,
             "source_emitted": [source.emitted for source in self.sources],
-            "source_impulse": [source.impulse.copy() for source in self.sources]})
+            "source_impulse": [source.impulse.copy() for source in self.sources]}
+        if self.writer is None:
+            self.frames.append(frame)
+        else:                          # streamed: only the last frame stays in memory
+            self.writer.append(self, frame)
+            self.frames[:] = [frame]
 
-    def run(self, duration=None, output_interval=None, progress=None):
+    def run(self, duration=None, output_interval=None, progress=None, writer=None,
+            callback=None, callback_every=None):
         """Simulate ``duration`` s (default: the scene's), recording every ``output_interval``.
 
-        Returns the recorded frames as an xarray Dataset (:meth:`to_dataset`).
+        Returns the recorded frames as an xarray Dataset (:meth:`to_dataset`), or, with a
+        ``writer`` (:class:`~mifluid.io.trajectory.FrameWriter`), hands each frame to it as it
+        is recorded, keeps only the last in memory and returns None.
         ``progress``: show a progress bar (default: when stderr is a terminal).
+        ``callback(sim)`` is called every ``callback_every`` steps (default: at every frame),
+        e.g. to plot a notebook's figure as the run goes.
         """
         duration = self.scene["duration"] if duration is None else duration
         interval = self.scene["output_interval"] if output_interval is None else output_interval
         every = max(1, int(round(interval / self.T)))
+        call_every = every if callback_every is None else max(1, int(callback_every))
         total = int(round(duration / self.T))
+        self.writer = writer
         if not self.frames or self.frames[-1]["time"] != self.time:
             self.record()
         show = sys.stderr.isatty() if progress is None else progress
@@ -448,13 +461,17 @@ class Simulation:
                   file=sys.stderr) as bar:
             done = 0
             while done < total:
-                chunk = min(every, total - done)
+                chunk = min(every - done % every, total - done)
+                if callback is not None:
+                    chunk = min(chunk, call_every - done % call_every)
                 self.step(chunk)
                 done += chunk
                 bar.update(chunk)
                 if done % every == 0 or done == total:
                     self.record()
-        return self.to_dataset()
+                if callback is not None and done % call_every == 0:
+                    callback(self)
+        return self.to_dataset() if writer is None else None
 
     def to_dataset(self):
         """The recorded frames as a CF trajectory Dataset."""

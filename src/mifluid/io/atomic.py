@@ -8,6 +8,7 @@ import signal
 import threading
 
 from ..errors import OutputError
+from . import conventions
 
 
 def check_output(path, inputs=()):
@@ -65,29 +66,47 @@ def _remove_stale_temporaries(path):
             pass
 
 
+def temporary_for(path):
+    """The temporary name of ``path`` for this process, beside it (same suffix, hidden);
+    temporaries that dead processes left for ``path`` are removed first."""
+    path = pathlib.Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    _remove_stale_temporaries(path)
+    return path.with_name(f".{path.stem}.tmp-{os.getpid()}{path.suffix}")   # keeps the type
+
+
+def move_into_place(temporary, path):
+    """Rename a complete ``temporary`` to ``path`` (atomic on one file system)."""
+    os.replace(temporary, path)
+    return pathlib.Path(path)
+
+
 def write_atomically(path, write):
     """Call ``write(temporary_path)``, then rename the file to ``path``: never a half file.
     Temporaries that dead processes left for ``path`` are removed first. A write the system
     refuses (a full disk, a file-size limit, a folder that cannot be made) raises
     :class:`OutputError` naming ``path`` (netCDF reports a full disk as a RuntimeError)."""
     path = pathlib.Path(path)
-    temporary = path.with_name(f".{path.stem}.tmp-{os.getpid()}{path.suffix}")   # keeps the type
+    temporary = None
     try:
-        path.parent.mkdir(parents=True, exist_ok=True)
-        _remove_stale_temporaries(path)
+        temporary = temporary_for(path)
         write(temporary)
-        os.replace(temporary, path)
+        move_into_place(temporary, path)
     except (OSError, RuntimeError) as error:
         raise OutputError(f"{path}: could not be written ({error}); nothing was left "
                           f"there") from None
     finally:
-        temporary.unlink(missing_ok=True)
+        if temporary is not None:
+            temporary.unlink(missing_ok=True)
     return path
 
 
 def write_netcdf(dataset, path, compress=False):
-    """Write ``dataset`` to ``path`` atomically (NetCDF4; ``compress``: zlib on every variable)."""
-    encoding = {name: {"zlib": True, "complevel": 4} for name in dataset.data_vars} if compress else None
+    """Write ``dataset`` to ``path`` atomically (NetCDF4, with :mod:`conventions`' encoding;
+    ``compress``: zlib on every data variable)."""
+    encoding = conventions.encoding(dataset)
+    if compress:
+        encoding.update({name: {"zlib": True, "complevel": 4} for name in dataset.data_vars})
     return write_atomically(path, lambda temporary: dataset.to_netcdf(
         temporary, engine="netcdf4", encoding=encoding))
 

@@ -1,17 +1,19 @@
 """The result file: xarray Datasets in the CF-1.11 trajectory layout; its writer and reader.
 
 Dimensions ``(trajectory, time)``: one trajectory per mass; positions ``x, y[, z]``
-(m) and backward-difference velocities ``vx, vy[, vz]`` (m/s); NaN where a mass
-does not exist (a source's mass before it is emitted, or after it left the box),
-with ``time_created`` and ``time_removed`` per mass. Time series of energies, momentum and the total interaction
-force on each group ``group_force_x, …`` over ``(time, groups)`` (N) and the torque about
-its centre of mass ``group_torque`` (2D, N m; ``group_torque_x, …`` in 3D); with sources,
-the masses each has emitted ``source_emitted`` and its cumulative recoil impulse
-``source_impulse_x, …`` over ``(time, sources)`` (N s). The normalised scene
-(YAML, SI units) and the code version are attributes.
+(m), auxiliary coordinates of the backward-difference velocities ``vx, vy[, vz]`` (m/s);
+NaN where a mass does not exist (a source's mass before it is emitted, or after it left
+the box), with ``time_created`` and ``time_removed`` per mass. Time series of energies,
+momentum and the total interaction force on each group ``group_force_x, …`` over
+``(groups, time)`` (N) and the torque about its centre of mass ``group_torque`` (2D, N m;
+``group_torque_x, …`` in 3D); with sources, the masses each has emitted ``source_emitted``
+and its cumulative recoil impulse ``source_impulse_x, …`` over ``(sources, time)`` (N s).
+Names along ``groups``, ``exchange`` and ``sources`` are the labels ``group_name``,
+``exchange_name`` and ``source_name``; time and the other CF metadata are
+:mod:`~mifluid.io.conventions`'. The normalised scene (YAML, SI units) and the code version
+are attributes.
 """
 
-import datetime
 import pathlib
 
 import numpy as np
@@ -19,25 +21,27 @@ import xarray as xr
 import yaml
 
 from ..constants import AXES, EXCHANGES, FREE, MOTIONS
-from ..errors import ResultError
+from ..errors import OutputError, ResultError
 from ..geometry import Box
+from . import atomic, conventions
 from .provenance import code_version
 
 
 # ---- the writer ----------------------------------------------------------------------------
-def to_dataset(sim):
-    """The recorded frames of a :class:`~mifluid.engine.simulation.Simulation` as a Dataset."""
-    frames = sim.frames
+def to_dataset(sim, frames=None):
+    """The recorded frames (default: all ``sim.frames``) of a
+    :class:`~mifluid.engine.simulation.Simulation` as a Dataset."""
+    frames = sim.frames if frames is None else frames
     system = sim.system
     dim = system.dimension
     time = np.array([f["time"] for f in frames])
     X = np.stack([f["positions"] for f in frames], axis=1)      # (trajectory, time, D)
     V = np.stack([f["velocities"] for f in frames], axis=1)
     names = system.group_names
-    data = {}
+    data, positions = {}, {}
     for a in range(dim):
-        data[AXES[a]] = (("trajectory", "time"), X[:, :, a], {
-            "units": "m", "long_name": f"{AXES[a]} position", "axis": AXES[a].upper()})
+        positions[AXES[a]] = (("trajectory", "time"), X[:, :, a],
+                              conventions.position_attributes(AXES[a]))
         data[f"v{AXES[a]}"] = (("trajectory", "time"), V[:, :, a], {
             "units": "m s-1", "long_name": f"{AXES[a]} velocity (X(n) - X(n-1)) / T"})
     data["group"] = (("trajectory",), system.group.astype(np.int32), {
@@ -73,12 +77,12 @@ def to_dataset(sim):
     for a in range(dim):
         data[f"free_momentum_{AXES[a]}"] = (("time",), free_momentum[:, a], {
             "units": "kg m s-1", "long_name": f"momentum of the free masses, {AXES[a]} component"})
-        data[f"momentum_exchange_{AXES[a]}"] = (("time", "exchange"), exchange[:, :, a], {
+        data[f"momentum_exchange_{AXES[a]}"] = (("exchange", "time"), exchange[:, :, a].T, {
             "units": "N s", "long_name": f"cumulative momentum given to the free masses, "
                                         f"{AXES[a]} component"})
     group_force = np.array([f["group_force"] for f in frames])     # (time, groups, D)
     for a in range(dim):
-        data[f"group_force_{AXES[a]}"] = (("time", "groups"), group_force[:, :, a], {
+        data[f"group_force_{AXES[a]}"] = (("groups", "time"), group_force[:, :, a].T, {
             "units": "N", "long_name": f"total interaction force on the group's masses, "
                                        f"{AXES[a]} component (internal forces cancel: the force "
                                        "of the other groups)"})
@@ -86,37 +90,37 @@ def to_dataset(sim):
     for a in (range(3) if dim == 3 else [2]):
         name = f"group_torque_{AXES[a]}" if dim == 3 else "group_torque"
         component = f", {AXES[a]} component" if dim == 3 else " (z, counter-clockwise positive)"
-        data[name] = (("time", "groups"), group_torque[:, :, a], {
+        data[name] = (("groups", "time"), group_torque[:, :, a].T, {
             "units": "N m", "long_name": "total interaction torque on the group's masses about "
                                         "its centre of mass" + component})
     if sim.sources:
-        data["source_emitted"] = (("time", "sources"), [f["source_emitted"] for f in frames], {
+        data["source_emitted"] = (("sources", "time"), np.transpose([f["source_emitted"] for f in frames]), {
             "long_name": "masses the source has emitted", "units": "1"})
         impulse = np.array([f["source_impulse"] for f in frames])    # (time, sources, D)
         for a in range(dim):
-            data[f"source_impulse_{AXES[a]}"] = (("time", "sources"), impulse[:, :, a], {
+            data[f"source_impulse_{AXES[a]}"] = (("sources", "time"), impulse[:, :, a].T, {
                 "units": "N s", "long_name": f"cumulative recoil impulse on the object the source "
                                              f"is mounted on, {AXES[a]} component"})
     coords = {
-        "groups": ("groups", np.array(names, dtype=object), {"long_name": "group name"}),
-        "exchange": ("exchange", np.array(EXCHANGES, dtype=object), {
-            "long_name": "where momentum comes from: held (fixed and driven) masses, gravity, "
-                         "sources (emitted masses less the recoil on free objects), outflow "
-                         "(masses removed), forcing (held mean velocities)"}),
-        "time": ("time", time, {"units": "s", "long_name": "simulated time", "axis": "T"}),
+        **positions,
+        "group_name": conventions.label("groups", names, "group name"),
+        "exchange_name": conventions.label("exchange", EXCHANGES, (
+            "where momentum comes from: held (fixed and driven) masses, gravity, sources "
+            "(emitted masses less the recoil on free objects), outflow (masses removed), "
+            "forcing (held mean velocities)")),
+        "time": conventions.time_coordinate(time),
         "trajectory": ("trajectory", np.arange(system.n, dtype=np.int32), {
             "cf_role": "trajectory_id", "long_name": "mass index"}),
     }
     if sim.sources:
-        coords["sources"] = ("sources", np.array([s.name for s in sim.sources], dtype=object),
-                             {"long_name": "source name"})
+        coords["source_name"] = conventions.label("sources", [s.name for s in sim.sources],
+                                                  "source name")
     scene = dict(sim.scene)
     attrs = {
-        "Conventions": "CF-1.11", "featureType": "trajectory",
-        "title": f"mifluid simulation of scene {scene['name']}",
-        "source": f"mifluid {code_version()} (CORDIS-ANIMA mass-interaction model)",
-        "history": f"{datetime.datetime.now(datetime.timezone.utc):%Y-%m-%dT%H:%M:%SZ} created",
-        "mifluid_version": code_version(), "scene": yaml.safe_dump(scene, sort_keys=False),
+        **conventions.global_attributes(
+            f"mifluid simulation of scene {scene['name']}",
+            f"mifluid {code_version()} (CORDIS-ANIMA mass-interaction model)"),
+        "featureType": "trajectory", "mifluid_version": code_version(), "scene": yaml.safe_dump(scene, sort_keys=False),
         "scene_name": scene["name"], "dimension": dim, "time_step": sim.T,
         "time_step_units": "s", **system.box.attributes(),
         "steps": sim.step_index, "neighbour_list_rebuilds": sim.rebuilds,
@@ -127,12 +131,73 @@ def to_dataset(sim):
     return xr.Dataset(data, coords=coords, attrs=attrs)
 
 
+class FrameWriter:
+    """A run's frames written to NetCDF as they are recorded, so that memory does not grow
+    with their number: the first frame makes the file in :func:`to_dataset`'s layout, with
+    ``time`` unlimited, and every later frame is appended to it. The file has a temporary
+    name until :meth:`finish` writes what only the end knows (the run status, the step count,
+    when masses were created and removed) and renames it into place; :meth:`discard` (or an
+    exception inside ``with``) removes it, so an interrupted run leaves no file."""
+
+    def __init__(self, path):
+        self.path = pathlib.Path(path)
+        self.temporary = atomic.temporary_for(path)
+        self.frames = 0
+        self._file = None
+
+    def append(self, sim, frame):
+        """Write ``frame`` (a dict of :meth:`Simulation.record`) after the others."""
+        try:
+            self._append(to_dataset(sim, [frame]))
+        except (OSError, RuntimeError) as error:      # a full disk, a file-size limit
+            raise OutputError(f"{self.path}: could not be written (frame {self.frames}: "
+                              f"{error}); nothing was left there") from None
+
+    def _append(self, dataset):
+        if self._file is None:
+            dataset.to_netcdf(self.temporary, engine="netcdf4", unlimited_dims=["time"],
+                              encoding=conventions.encoding(dataset))
+            import netCDF4
+            self._file = netCDF4.Dataset(self.temporary, "a")
+        else:
+            for name, variable in dataset.variables.items():
+                if "time" in variable.dims:
+                    where = tuple(self.frames if d == "time" else slice(None) for d in variable.dims)
+                    self._file[name][where] = variable.values
+        self.frames += 1
+
+    def finish(self, sim, run_status, path):
+        """Complete the file (``run_status``, see :func:`status`) and rename it to ``path``."""
+        last = to_dataset(sim, [sim.frames[-1]])
+        for name in ("time_created", "time_removed"):
+            self._file[name][:] = last[name].values
+        for name in ("run_status", "steps", "neighbour_list_rebuilds"):
+            value = run_status if name == "run_status" else last.attrs[name]
+            self._file.setncattr(name, value)
+        self._file.close()
+        self._file = None
+        return atomic.move_into_place(self.temporary, path)
+
+    def discard(self):
+        if self._file is not None:
+            self._file.close()
+            self._file = None
+        self.temporary.unlink(missing_ok=True)
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, kind, error, trace):
+        self.discard()
+
+
 def without_frames(scene, run_status):
     """A result that only says how a run of ``scene`` ended (a refused scene, a blow-up before
     the first frame), so that a workflow still has its file."""
     ended = run_status.split(":")[0].lower()
     return xr.Dataset(attrs={
-        "Conventions": "CF-1.11", "title": f"mifluid run of scene {scene['name']} ({ended})",
+        **conventions.global_attributes(f"mifluid run of scene {scene['name']} ({ended})",
+                                        f"mifluid {code_version()}"),
         "run_status": run_status, "scene": yaml.safe_dump(dict(scene), sort_keys=False),
         "scene_name": scene["name"], "mifluid_version": code_version()})
 
@@ -146,7 +211,7 @@ def read(path):
     if path.is_dir():
         raise ResultError(f"{path}: is a folder, not a result file")
     try:
-        with xr.open_dataset(path, engine="netcdf4") as ds:
+        with xr.open_dataset(path, engine="netcdf4", decode_times=False) as ds:
             return ds.load()
     except (OSError, ValueError, RuntimeError) as error:
         reason = str(error).splitlines()[0] if str(error) else type(error).__name__
@@ -254,6 +319,7 @@ def describe(path):
              f"  kinetic energy: {float(ds.kinetic_energy[0]):.4g} -> "
              f"{float(ds.kinetic_energy[-1]):.4g} J",
              f"  written by {ds.attrs.get('mifluid_version', '?')}; {ds.attrs.get('history', '')}"]
-    lines.append("  variables: " + ", ".join(f"{name} [{ds[name].attrs.get('units', '-')}]"
-                                             for name in ds.data_vars))
+    lines.append("  variables: " + ", ".join(
+        f"{name} [{ds[name].attrs.get('units', '-')}]"
+        for name in [*ds.coords, *ds.data_vars] if name not in ds.dims))
     return "\n".join(lines)

@@ -37,7 +37,7 @@ import numpy as np
 from ..constants import FREE
 from ..errors import AnalysisError, ResultError, UsageError
 from ..geometry import minimum_image, wrap_positions
-from ..io import trajectory
+from ..io import conventions, trajectory
 from ..io.provenance import code_version
 from ..jit import cached, numba
 from ..memory import check_fits
@@ -311,8 +311,9 @@ def presence_dataset(surface, times, frames, preset, source=None):
 
     import xarray as xr
     p = surface.parameters
-    attrs = {"Conventions": "CF-1.11", "title": "mifluid phyxel presence field",
-             "source": f"mifluid {code_version()} phyxel refinement", "preset": preset,
+    attrs = {**conventions.global_attributes("mifluid phyxel presence field",
+                                             f"mifluid {code_version()} phyxel refinement"),
+             "preset": preset,
              "phyxel_spacing": surface.spacing, "phyxel_spacing_units": "m",
              **{f"surface_{key}": value for key, value in asdict(p).items()}}
     if source is not None:
@@ -320,11 +321,10 @@ def presence_dataset(surface, times, frames, preset, source=None):
         attrs["scene"] = source.attrs.get("scene", "")
     return xr.Dataset(
         {"presence": (("time", "y", "x"), frames, {
-            "units": "m", "long_name": "phyxel deformation (presence field)",
-            "standard_name": "surface_upward_displacement_of_phyxels"})},
-        coords={"time": ("time", times, {"units": "s", "axis": "T", "long_name": "time"}),
-                "y": ("y", surface.y, {"units": "m", "axis": "Y", "long_name": "y position"}),
-                "x": ("x", surface.x, {"units": "m", "axis": "X", "long_name": "x position"})},
+            "units": "m", "long_name": "phyxel deformation (presence field)"})},
+        coords={"time": conventions.time_coordinate(times),
+                "y": conventions.grid_coordinate("y", surface.y),
+                "x": conventions.grid_coordinate("x", surface.x)},
         attrs=attrs)
 
 

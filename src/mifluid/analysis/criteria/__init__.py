@@ -71,7 +71,7 @@ def analyze(ds, layers=None, obstacle=None, until=None, direction=(1.0, 0.0), di
     numbers reported beside the theories.
     """
     verdicts = [dissipation(ds)]
-    if "sources" in ds.coords:
+    if "sources" in ds.dims:
         verdicts.append(momentum_balance(ds))
     if trajectory.dimension(ds) != 2:
         return verdicts

@@ -58,16 +58,16 @@ def momentum_balance(ds):
     """
     axes = [a for a in "xyz" if f"free_momentum_{a}" in ds]
     P = np.stack([ds[f"free_momentum_{a}"].values for a in axes], axis=-1)
-    J = np.stack([ds[f"momentum_exchange_{a}"].values for a in axes], axis=-1)  # (t, e, D)
+    J = np.stack([ds[f"momentum_exchange_{a}"].values.T for a in axes], axis=-1)  # (t, e, D)
     residual = np.linalg.norm(P - P[0] - J.sum(axis=1), axis=-1)
     scale = np.linalg.norm(P - P[0], axis=-1) + np.linalg.norm(J, axis=-1).sum(axis=-1)
     value = float(residual.max() / scale.max()) if scale.max() > 0 else 0.0
     details = {f"exchange_{name}_N_s": np.linalg.norm(J[-1, e]).item()
-               for e, name in enumerate(ds["exchange"].values)}
-    if "sources" in ds.coords:
-        for k, name in enumerate(ds["sources"].values):
-            details[f"recoil_{name}_N_s"] = [float(ds[f"source_impulse_{a}"][-1, k]) for a in axes]
-            details[f"emitted_{name}"] = int(ds["source_emitted"][-1, k])
+               for e, name in enumerate(ds["exchange_name"].values)}
+    if "sources" in ds.dims:
+        for k, name in enumerate(ds["source_name"].values):
+            details[f"recoil_{name}_N_s"] = [float(ds[f"source_impulse_{a}"][k, -1]) for a in axes]
+            details[f"emitted_{name}"] = int(ds["source_emitted"][k, -1])
     passed = bool(value <= MOMENTUM_TOLERANCE)
     reason = (f"momentum of the free masses {'balances' if passed else 'does not balance'} what "
               f"was given to them: residual {value:.2g} of the {scale.max():.3g} N s exchanged")

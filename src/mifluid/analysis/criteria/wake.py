@@ -134,8 +134,8 @@ def wake_formed(times, geometry):
 def lift_signal(ds, obstacle, geometry):
     """The obstacle's total force across the flow per frame (N), from ``group_force_*``."""
     index = trajectory.group_index(ds, obstacle)
-    return (ds["group_force_x"].values[:, index] * geometry.across[0] +
-            ds["group_force_y"].values[:, index] * geometry.across[1])
+    return (ds["group_force_x"].values[index] * geometry.across[0] +
+            ds["group_force_y"].values[index] * geometry.across[1])
 
 
 def von_karman(ds, obstacle, diameter=None, flow_speed=None, probe_distance=2.0, field=None,
@@ -302,7 +302,7 @@ def two_way_force(ds, obstacle, diameter=None, blocks=5):
                          "them): run the scene again")
     geometry = wake(ds, obstacle, diameter)
     index = trajectory.group_index(ds, obstacle)
-    force = np.stack([ds["group_force_x"].values[:, index], ds["group_force_y"].values[:, index]], 1)
+    force = np.stack([ds["group_force_x"].values[index], ds["group_force_y"].values[index]], 1)
     half = slice(len(force) // 2, None)
     drag_series = force[half] @ geometry.along
     lift_series = force[half] @ geometry.across
@@ -317,7 +317,7 @@ def two_way_force(ds, obstacle, diameter=None, blocks=5):
                "lift_rms_N": float(lift_series.std()), "flow_speed_m_s": geometry.speed,
                "diameter_m": geometry.diameter, "drag_coefficient": coefficient}
     if "group_torque" in ds:
-        details["torque_mean_N_m"] = float(ds["group_torque"].values[half, index].mean())
+        details["torque_mean_N_m"] = float(ds["group_torque"].values[index, half].mean())
     passed = bool(drag > 0 and drag >= 3 * stderr)
     reason = (f"the fluid pushes back on {obstacle}: drag {drag:.3g} ± {stderr:.2g} N at "
               f"{geometry.speed:.3g} m/s (C_d = {coefficient:.3g})" if passed else
