@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 import xarray as xr
 import yaml
-from conftest import points_scene, proximity, random_fluid
+from conftest import SCENES, points_scene, proximity, random_fluid
 
 from mifluid import Simulation, load_scene, write_netcdf
 from mifluid.io import trajectory
@@ -77,3 +77,58 @@ def test_group_force_and_torque_about_the_centre_of_mass():
     assert ds.group_torque.values[rod, 0] == pytest.approx(-0.1 * push)
     assert ds.group_torque.values[1 - rod, 0] == pytest.approx(0.0, abs=1e-15)
     assert ds.group_torque.attrs["units"] == "N m"
+
+
+def test_a_streamed_result_is_the_in_memory_one(tmp_path):
+    """run_to_file streams frames to disk; the file holds what Simulation.run returns."""
+    from mifluid.engine.runs import run_to_file
+    scene = load_scene(SCENES / "e5_source.yaml", ["duration=0.3 s"])
+    memory = Simulation(scene).run(progress=False)
+    outcome = run_to_file(scene, tmp_path / "out.nc", progress=False)
+    streamed = trajectory.read(outcome.path)
+    assert streamed.attrs["run_status"] == "complete"
+    assert streamed.attrs["steps"] == memory.attrs["steps"]
+    for name in memory.variables:
+        assert np.array_equal(streamed[name].values, memory[name].values,
+                              equal_nan=streamed[name].dtype.kind == "f"), name
+        assert streamed[name].dims == memory[name].dims
+    assert [p.name for p in tmp_path.iterdir()] == ["out.nc"]
+
+
+def test_streamed_memory_does_not_grow_with_the_frames(tmp_path):
+    """Peak memory traced during a streamed run of 40 frames is that of 4 frames, within a
+    frame's worth; kept in memory, 40 frames take ten times more."""
+    import tracemalloc
+
+    from mifluid.io.trajectory import FrameWriter
+    T = 1 / 1050
+    scene = {"dimension": 2, "time_step": T, "duration": 40 * T, "output_interval": T,
+             "box": {"lower": [0, 0], "upper": [1, 1], "periodic": [True, True]},
+             "groups": {"gas": {"mass": 0.05, "velocity_noise": 0.1, "place": {
+                 "type": "lattice", "lower": [0, 0], "upper": [1, 1], "spacing": 0.007}}}}
+
+    def peak(frames, stream):
+        sim = Simulation.from_dict({**scene, "output_interval": 40 * T / frames})
+        tracemalloc.start()
+        with FrameWriter(tmp_path / f"{frames}.nc") as writer:
+            sim.run(progress=False, writer=writer if stream else None)
+        used = tracemalloc.get_traced_memory()[1]
+        tracemalloc.stop()
+        return used, sim.n
+
+    (streamed_4, n), (streamed_40, _) = peak(4, True), peak(40, True)
+    frame = n * 2 * 2 * 8                # positions and velocities of one frame, bytes
+    assert streamed_40 - streamed_4 < frame
+    kept_4, kept_40 = peak(4, False)[0], peak(40, False)[0]
+    assert kept_40 - kept_4 > 30 * frame
+
+
+def test_a_callback_sees_the_run_as_it_goes_and_changes_nothing():
+    scene = load_scene(SCENES / "example.yaml", ["duration=0.1 s"])
+    seen = []
+    with_callback = Simulation(scene).run(progress=False, callback_every=7,
+                                          callback=lambda sim: seen.append(sim.step_index))
+    assert seen == list(range(7, 106, 7))
+    plain = Simulation(scene).run(progress=False)
+    for name in ("x", "y", "vx", "vy", "kinetic_energy"):
+        assert np.array_equal(with_callback[name].values, plain[name].values), name

@@ -87,6 +87,23 @@ def _parser():
                           "times, groups, energies, variables with their units, the code version.")
     info.add_argument("result", type=pathlib.Path, help="NetCDF file written by mifluid run")
 
+    export = sub.add_parser(
+        "export", help="write a result for other particle tools: gsd, lammps-dump, extxyz, vtk",
+        description="Write RESULT's frames (the masses that exist in each, with index, group, "
+        "mass, position and velocity, SI units) as GSD (HOOMD-blue, OVITO; types are the group "
+        "names), a LAMMPS text dump (OVITO, VMD, ASE; type = group number + 1), extended XYZ "
+        "(ASE, OVITO; a group column with the names) or a folder of legacy VTK files with a "
+        "frames.vtk.series index (ParaView), atomically. gsd needs the export extra: pip "
+        "install 'mifluid[export]'.",
+        epilog="examples:\n  mifluid export results/example.nc --format gsd\n"
+               "  mifluid export results/example.nc --format vtk -o example_vtk",
+        formatter_class=argparse.RawDescriptionHelpFormatter)
+    export.add_argument("result", type=pathlib.Path, help="NetCDF file written by mifluid run")
+    export.add_argument("--format", required=True, choices=["gsd", "lammps-dump", "extxyz", "vtk"])
+    export.add_argument("-o", "--output", type=pathlib.Path, default=None,
+                        help="file (a folder for vtk) to write (default: RESULT with the "
+                             "format's suffix: .gsd, .dump, .extxyz, _vtk)")
+
     fields = sub.add_parser(
         "fields", help="grid a 2D result's velocity and vorticity to NetCDF",
         description="Interpolate the free masses' velocities of RESULT to a regular grid "
@@ -353,6 +370,20 @@ def _info(args):
     return 0
 
 
+def _export(args):
+    from ..io import export
+    output = args.output or args.result.with_name(args.result.stem + export.FORMATS[args.format])
+    if args.format == "gsd":
+        try:
+            import gsd  # noqa: F401
+        except ImportError:
+            raise UsageError("--format gsd needs the gsd package: pip install "
+                             "'mifluid[export]'") from None
+    written = export.export(_frames_of(args.result), output, args.format)
+    print(f"written: {written}")
+    return 0
+
+
 def _quantity(dimension, positive=False):
     """argparse type: a number in SI units or a string with a unit (``positive``: above 0)."""
     from ..scene import UnitError, parse_quantity
@@ -492,7 +523,8 @@ def _bench(args):
 
 def main(argv=None):
     args = _parser().parse_args(argv)
-    command = {"run": _run, "check": _check, "info": _info, "fields": _fields, "analyze": _analyze,
+    command = {"run": _run, "check": _check, "info": _info, "export": _export, "fields": _fields,
+               "analyze": _analyze,
                "viscosity": _viscosity, "characterize": _characterize, "bench": _bench, "play": _play, "refine": _refine,
                "render": _render}[args.command]
     from ..io.atomic import Terminated, terminate_like_ctrl_c

@@ -24,7 +24,7 @@ STANDARD_NAMES = {"x": "projection_x_coordinate", "y": "projection_y_coordinate"
 
 def time_coordinate(values):
     """The ``time`` coordinate (s since the start of the run)."""
-    return ("time", values, dict(TIME))
+    return (("time",), values, dict(TIME))
 
 
 def position_attributes(axis, long_name=None):

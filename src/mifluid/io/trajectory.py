@@ -28,29 +28,17 @@ from .provenance import code_version
 
 
 # ---- the writer ----------------------------------------------------------------------------
-def to_dataset(sim, frames=None):
-    """The recorded frames (default: all ``sim.frames``) of a
-    :class:`~mifluid.engine.simulation.Simulation` as a Dataset."""
-    frames = sim.frames if frames is None else frames
-    system = sim.system
-    dim = system.dimension
-    time = np.array([f["time"] for f in frames])
+def _per_frame(sim, frames):
+    """The variables along ``time`` of ``frames``: {name: (dimensions, values, attributes)}."""
+    dim = sim.system.dimension
     X = np.stack([f["positions"] for f in frames], axis=1)      # (trajectory, time, D)
     V = np.stack([f["velocities"] for f in frames], axis=1)
-    names = system.group_names
-    data, positions = {}, {}
+    data = {"time": conventions.time_coordinate(np.array([f["time"] for f in frames]))}
     for a in range(dim):
-        positions[AXES[a]] = (("trajectory", "time"), X[:, :, a],
-                              conventions.position_attributes(AXES[a]))
+        data[AXES[a]] = (("trajectory", "time"), X[:, :, a],
+                         conventions.position_attributes(AXES[a]))
         data[f"v{AXES[a]}"] = (("trajectory", "time"), V[:, :, a], {
             "units": "m s-1", "long_name": f"{AXES[a]} velocity (X(n) - X(n-1)) / T"})
-    data["group"] = (("trajectory",), system.group.astype(np.int32), {
-        "long_name": "group of the mass", "flag_values": np.arange(len(names), dtype=np.int32),
-        "flag_meanings": " ".join(names)})
-    data["mass"] = (("trajectory",), system.mass, {"units": "kg", "long_name": "mass"})
-    data["motion"] = (("trajectory",), system.motion.astype(np.int32), {
-        "long_name": "motion of the mass", "flag_values": np.arange(len(MOTIONS), dtype=np.int32),
-        "flag_meanings": " ".join(MOTIONS)})
     data["kinetic_energy"] = (("time",), [f["kinetic_energy"] for f in frames], {
         "units": "J", "long_name": "kinetic energy, sum of m v^2 / 2"})
     data["potential_energy"] = (("time",), [f["potential_energy"] for f in frames], {
@@ -63,11 +51,6 @@ def to_dataset(sim, frames=None):
     data["energy_out"] = (("time",), [f["energy_out"] for f in frames], {
         "units": "J", "long_name": "cumulative kinetic energy of the masses removed at the box's "
                                    "open sides"})
-    data["time_created"] = (("trajectory",), sim.time_created, {
-        "units": "s", "long_name": "time the mass appeared (0: from the start; NaN: never "
-                                   "emitted)"})
-    data["time_removed"] = (("trajectory",), sim.time_removed, {
-        "units": "s", "long_name": "time the mass was removed at an open side (NaN: never)"})
     momentum = np.array([f["momentum"] for f in frames])
     for a in range(dim):
         data[f"momentum_{AXES[a]}"] = (("time",), momentum[:, a], {
@@ -101,6 +84,31 @@ def to_dataset(sim, frames=None):
             data[f"source_impulse_{AXES[a]}"] = (("sources", "time"), impulse[:, :, a].T, {
                 "units": "N s", "long_name": f"cumulative recoil impulse on the object the source "
                                              f"is mounted on, {AXES[a]} component"})
+    return data
+
+
+def to_dataset(sim, frames=None):
+    """The recorded frames (default: all ``sim.frames``) of a
+    :class:`~mifluid.engine.simulation.Simulation` as a Dataset."""
+    frames = sim.frames if frames is None else frames
+    system = sim.system
+    dim = system.dimension
+    names = system.group_names
+    data = _per_frame(sim, frames)
+    positions = {AXES[a]: data.pop(AXES[a]) for a in range(dim)}
+    time = data.pop("time")
+    data["group"] = (("trajectory",), system.group.astype(np.int32), {
+        "long_name": "group of the mass", "flag_values": np.arange(len(names), dtype=np.int32),
+        "flag_meanings": " ".join(names)})
+    data["mass"] = (("trajectory",), system.mass, {"units": "kg", "long_name": "mass"})
+    data["motion"] = (("trajectory",), system.motion.astype(np.int32), {
+        "long_name": "motion of the mass", "flag_values": np.arange(len(MOTIONS), dtype=np.int32),
+        "flag_meanings": " ".join(MOTIONS)})
+    data["time_created"] = (("trajectory",), sim.time_created, {
+        "units": "s", "long_name": "time the mass appeared (0: from the start; NaN: never "
+                                   "emitted)"})
+    data["time_removed"] = (("trajectory",), sim.time_removed, {
+        "units": "s", "long_name": "time the mass was removed at an open side (NaN: never)"})
     coords = {
         **positions,
         "group_name": conventions.label("groups", names, "group name"),
@@ -108,7 +116,7 @@ def to_dataset(sim, frames=None):
             "where momentum comes from: held (fixed and driven) masses, gravity, sources "
             "(emitted masses less the recoil on free objects), outflow (masses removed), "
             "forcing (held mean velocities)")),
-        "time": conventions.time_coordinate(time),
+        "time": time,
         "trajectory": ("trajectory", np.arange(system.n, dtype=np.int32), {
             "cf_role": "trajectory_id", "long_name": "mass index"}),
     }
@@ -148,32 +156,30 @@ class FrameWriter:
     def append(self, sim, frame):
         """Write ``frame`` (a dict of :meth:`Simulation.record`) after the others."""
         try:
-            self._append(to_dataset(sim, [frame]))
+            self._append(sim, frame)
         except (OSError, RuntimeError) as error:      # a full disk, a file-size limit
             raise OutputError(f"{self.path}: could not be written (frame {self.frames}: "
                               f"{error}); nothing was left there") from None
 
-    def _append(self, dataset):
+    def _append(self, sim, frame):
         if self._file is None:
+            dataset = to_dataset(sim, [frame])
             dataset.to_netcdf(self.temporary, engine="netcdf4", unlimited_dims=["time"],
                               encoding=conventions.encoding(dataset))
             import netCDF4
             self._file = netCDF4.Dataset(self.temporary, "a")
         else:
-            for name, variable in dataset.variables.items():
-                if "time" in variable.dims:
-                    where = tuple(self.frames if d == "time" else slice(None) for d in variable.dims)
-                    self._file[name][where] = variable.values
+            for name, (dims, values, _) in _per_frame(sim, [frame]).items():
+                where = tuple(self.frames if d == "time" else slice(None) for d in dims)
+                self._file[name][where] = np.asarray(values)
         self.frames += 1
 
     def finish(self, sim, run_status, path):
         """Complete the file (``run_status``, see :func:`status`) and rename it to ``path``."""
-        last = to_dataset(sim, [sim.frames[-1]])
-        for name in ("time_created", "time_removed"):
-            self._file[name][:] = last[name].values
-        for name in ("run_status", "steps", "neighbour_list_rebuilds"):
-            value = run_status if name == "run_status" else last.attrs[name]
-            self._file.setncattr(name, value)
+        self._file["time_created"][:] = sim.time_created
+        self._file["time_removed"][:] = sim.time_removed
+        self._file.setncatts({"run_status": run_status, "steps": sim.step_index,
+                              "neighbour_list_rebuilds": sim.rebuilds})
         self._file.close()
         self._file = None
         return atomic.move_into_place(self.temporary, path)

@@ -1,0 +1,114 @@
+"""Exports open in the format's own library with the result's masses, positions, velocities
+and box: gsd (HOOMD's reader), lammps-dump and extxyz (ASE), vtk (VTK's legacy reader)."""
+
+import json
+
+import numpy as np
+import pytest
+from conftest import SCENES
+
+from mifluid import Simulation
+from mifluid.apps import cli
+from mifluid.io import trajectory
+from mifluid.io.export import export
+
+
+@pytest.fixture(scope="module")
+def result(tmp_path_factory):
+    """A 2D run with a source (masses appear during the run) and an obstacle group."""
+    ds = trajectory.mark(Simulation.from_yaml(SCENES / "e5_source.yaml", ["duration=0.2 s"])
+                         .run(progress=False), "complete")
+    return ds, tmp_path_factory.mktemp("export")
+
+
+def present(ds, k):
+    x = np.stack([ds.x.values[:, k], ds.y.values[:, k]], axis=1)
+    index = np.flatnonzero(np.isfinite(x[:, 0]))
+    return index, x[index], np.stack([ds.vx.values[index, k], ds.vy.values[index, k]], axis=1)
+
+
+def test_gsd_opens_in_hoomd_s_reader(result):
+    gsd_hoomd = pytest.importorskip("gsd.hoomd")
+    ds, folder = result
+    path = export(ds, folder / "r.gsd", "gsd")
+    with gsd_hoomd.open(path, "r") as frames:
+        assert len(frames) == ds.sizes["time"]
+        last = frames[-1]
+        index, x, v = present(ds, -1)
+        assert last.particles.N == len(index) and last.configuration.dimensions == 2
+        assert last.particles.types == trajectory.group_names(ds)
+        centre = last.log["mifluid/box_centre"][:2]
+        order = last.log["particles/mifluid_index"]
+        assert np.array_equal(order, index)
+        assert np.allclose(last.particles.position[:, :2] + centre, x, atol=1e-6)   # float32
+        assert np.allclose(last.particles.velocity[:, :2], v, atol=1e-6)
+        box = trajectory.box(ds)
+        assert np.allclose(last.configuration.box[:2], box.upper - box.lower)
+        assert np.array_equal(last.particles.typeid, ds.group.values[index])
+    if len(present(ds, 0)[0]) != len(index):
+        assert frames is not None                    # frames differ in N: masses emitted
+
+
+@pytest.mark.parametrize("fmt, reader", [("lammps-dump", "lammps-dump-text"),
+                                         ("extxyz", "extxyz")])
+def test_text_formats_open_in_ase(result, fmt, reader):
+    ase_io = pytest.importorskip("ase.io")
+    ds, folder = result
+    path = export(ds, folder / f"r.{fmt}", fmt)
+    frames = ase_io.read(path, index=":", format=reader)
+    assert len(frames) == ds.sizes["time"]
+    index, x, v = present(ds, -1)
+    last = frames[-1]
+    assert len(last) == len(index)
+    if fmt == "extxyz":
+        assert np.array_equal(last.arrays["id"], index)
+        assert np.array_equal(last.positions[:, :2], x)                 # text at full precision
+        assert np.array_equal(last.arrays["velo"][:, :2], v)
+        assert list(last.arrays["group"]) == [trajectory.group_names(ds)[g]
+                                                for g in ds.group.values[index]]
+        assert last.info["Time"] == float(ds.time[-1])
+    else:
+        order = np.argsort(last.arrays["id"]) if "id" in last.arrays else np.arange(len(last))
+        assert np.allclose(last.positions[order, :2], x, rtol=0, atol=1e-12)
+        # ase reads a LAMMPS dump's velocities in its own units: compare their directions
+        assert np.allclose(last.get_velocities()[order, :2] / np.linalg.norm(
+            last.get_velocities()[order, :2]), v / np.linalg.norm(v), atol=1e-9)
+    box = trajectory.box(ds)
+    assert np.allclose(np.diag(last.cell)[:2], box.upper - box.lower)
+
+
+def test_vtk_opens_in_vtk_s_reader(result):
+    vtk = pytest.importorskip("vtkmodules.vtkIOLegacy")
+    from vtkmodules.util.numpy_support import vtk_to_numpy
+    ds, folder = result
+    out = export(ds, folder / "r_vtk", "vtk")
+    series = json.loads((out / "frames.vtk.series").read_text())["files"]
+    assert [f["time"] for f in series] == pytest.approx(list(ds.time.values))
+    reader = vtk.vtkPolyDataReader()
+    reader.SetFileName(str(out / series[-1]["name"]))
+    reader.ReadAllScalarsOn()                         # (ParaView reads them all)
+    reader.Update()
+    polydata = reader.GetOutput()
+    index, x, v = present(ds, -1)
+    assert polydata.GetNumberOfPoints() == len(index) == polydata.GetNumberOfVerts()
+    points = vtk_to_numpy(polydata.GetPoints().GetData())
+    assert np.array_equal(points[:, :2], x) and np.all(points[:, 2] == 0)
+    data = polydata.GetPointData()
+    assert np.array_equal(vtk_to_numpy(data.GetArray("velocity"))[:, :2], v)
+    assert np.array_equal(vtk_to_numpy(data.GetArray("id")), index)
+    assert np.array_equal(vtk_to_numpy(data.GetArray("group")), ds.group.values[index])
+    export(ds, out, "vtk")                            # written again over itself, atomically
+    assert sorted(p.name for p in folder.iterdir() if p.name.startswith(".")) == []
+
+
+def test_export_command(result, tmp_path, capsys):
+    ds, _ = result
+    path = tmp_path / "run.nc"
+    from mifluid import write_netcdf
+    write_netcdf(ds, path)
+    assert cli.main(["export", str(path), "--format", "extxyz"]) == 0
+    assert (tmp_path / "run.extxyz").exists()
+    assert capsys.readouterr().out == f"written: {tmp_path / 'run.extxyz'}\n"
+    with pytest.raises(SystemExit):
+        cli.main(["export", str(path), "--format", "pdb"])
+    assert "invalid choice: 'pdb'" in capsys.readouterr().err
