@@ -329,7 +329,7 @@ def _run(args):
         return 1
     sim, elapsed = outcome.simulation, outcome.seconds
     print(f"{args.output}: {sim.n} masses, {sim.step_index} steps in {elapsed:.2f} s "
-          f"({sim.n * sim.step_index / elapsed:.3g} particle-steps/s), {len(sim.frames)} frames")
+          f"({sim.n * sim.step_index / elapsed:.3g} particle-steps/s), {outcome.frames} frames")
     return 0
 
 

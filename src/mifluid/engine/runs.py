@@ -22,14 +22,15 @@ from .simulation import BlowUp, Simulation, UnstableScene
 @dataclass
 class RunOutcome:
     """What a run left: ``status`` (``complete``, ``FAILED: …``, ``REFUSED: …``), the file
-    written, the simulation (None if refused), the wall time (s), the blow-up, if any, and
-    why its frames could not be written (``lost``)."""
+    written, the simulation (None if refused), the wall time (s), the blow-up, if any, why
+    its frames could not be written (``lost``) and how many frames were recorded."""
     status: str
     path: object
     simulation: Simulation = None
     seconds: float = 0.0
     error: Exception = None
     lost: str = ""
+    frames: int = 0
 
 
 def run_to_file(scene, output, threads=None, check_stability=True, progress=None,
@@ -51,7 +52,7 @@ def run_to_file(scene, output, threads=None, check_stability=True, progress=None
         try:
             sim.run(progress=progress, writer=writer)
             return RunOutcome("complete", writer.finish(sim, "complete", output), sim,
-                              time.perf_counter() - started)
+                              time.perf_counter() - started, frames=writer.frames)
         except BlowUp as error:
             status = f"FAILED: {error}"
             failed = output if keep_failures else output.with_suffix(".failed.nc")
@@ -63,5 +64,6 @@ def run_to_file(scene, output, threads=None, check_stability=True, progress=None
                     written = write_netcdf(trajectory.without_frames(scene, status), failed)
             except (OSError, RuntimeError, OutputError) as unwritten:  # the blow-up stays the error
                 lost = str(unwritten)
-            return RunOutcome(status, written, sim, time.perf_counter() - started, error, lost)
+            return RunOutcome(status, written, sim, time.perf_counter() - started, error, lost,
+                              writer.frames)
 
