@@ -104,6 +104,34 @@ def _parser():
                         help="file (a folder for vtk) to write (default: RESULT with the "
                              "format's suffix: .gsd, .dump, .extxyz, _vtk)")
 
+    deck = sub.add_parser(
+        "lammps", help="write a scene as a LAMMPS data file and input deck (to run with MPI)",
+        description="Write DIR/scene.data (the scene's initial masses) and DIR/in.mifluid (the "
+        "same model: harmonic/cut for buffers, dpd/ext/tstat at zero temperature for viscous "
+        "pairs, fix nve, fix gravity) that run the scene in LAMMPS, e.g. on many ranks: cd DIR "
+        "&& mpirun -np 2 lmp -in in.mifluid; read its trajectory.dump back with mifluid "
+        "import. What LAMMPS cannot reproduce exactly (sources, forcing, driven groups, links, "
+        "masses removed at open sides, other integrators) is refused by name.",
+        epilog="example:\n  mifluid lammps config/scenes/example.yaml -o lammps_run\n"
+               "  (cd lammps_run && mpirun -np 2 lmp -in in.mifluid)\n"
+               "  mifluid import lammps_run/trajectory.dump --scene config/scenes/example.yaml "
+               "-o example_lammps.nc",
+        formatter_class=argparse.RawDescriptionHelpFormatter)
+    scene_args(deck)
+    deck.add_argument("-o", "--output", type=pathlib.Path, required=True, metavar="DIR")
+    imported = sub.add_parser(
+        "import", help="read a LAMMPS dump of an exported scene back as a mifluid result",
+        description="Turn DUMP, written by the deck of mifluid lammps, into a mifluid NetCDF "
+        "result of SCENE (the same scene and --set overrides): positions, the velocities "
+        "(X(n) - X(n-1)) / T, energies and group forces at each frame, so that mifluid analyze "
+        "and the workflow read a LAMMPS run. The momentum exchanges, which need every step, "
+        "are missing (NaN).")
+    imported.add_argument("dump", type=pathlib.Path, help="LAMMPS text dump (trajectory.dump)")
+    imported.add_argument("--scene", type=pathlib.Path, required=True, help="the scene it ran")
+    imported.add_argument("--set", dest="overrides", action="append", default=[],
+                          metavar="KEY=VALUE", help="the overrides the deck was written with")
+    imported.add_argument("-o", "--output", type=pathlib.Path, required=True, metavar="OUT.nc")
+
     fields = sub.add_parser(
         "fields", help="grid a 2D result's velocity and vorticity to NetCDF",
         description="Interpolate the free masses' velocities of RESULT to a regular grid "
@@ -370,6 +398,28 @@ def _info(args):
     return 0
 
 
+def _lammps(args):
+    from ..scene import load_scene
+    from ..study.lammps_deck import write_deck
+    deck = write_deck(load_scene(args.scene, args.overrides), args.output)
+    print(f"written: {deck} and {deck.with_name('scene.data')}; run: cd {args.output} && "
+          "mpirun -np 2 lmp -in in.mifluid")
+    return 0
+
+
+def _import(args):
+    from ..io.atomic import check_output, write_netcdf
+    from ..scene import load_scene
+    from ..study.lammps_deck import import_dump
+    check_output(args.output, [args.dump, args.scene])
+    if not args.dump.exists():
+        raise FileNotFoundError(f"no such file: {args.dump}")
+    written = write_netcdf(import_dump(load_scene(args.scene, args.overrides), args.dump),
+                           args.output)
+    print(f"written: {written}")
+    return 0
+
+
 def _export(args):
     from ..io import export
     output = args.output or args.result.with_name(args.result.stem + export.FORMATS[args.format])
@@ -523,7 +573,8 @@ def _bench(args):
 
 def main(argv=None):
     args = _parser().parse_args(argv)
-    command = {"run": _run, "check": _check, "info": _info, "export": _export, "fields": _fields,
+    command = {"run": _run, "check": _check, "info": _info, "export": _export, "lammps": _lammps,
+               "import": _import, "fields": _fields,
                "analyze": _analyze,
                "viscosity": _viscosity, "characterize": _characterize, "bench": _bench, "play": _play, "refine": _refine,
                "render": _render}[args.command]

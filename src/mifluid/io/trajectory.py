@@ -168,6 +168,8 @@ class FrameWriter:
                               encoding=conventions.encoding(dataset))
             import netCDF4
             self._file = netCDF4.Dataset(self.temporary, "a")
+            for variable in self._file.variables.values():   # whole chunks are written:
+                variable.set_var_chunk_cache(size=0)          # HDF5 need not cache them
         else:
             for name, (dims, values, _) in _per_frame(sim, [frame]).items():
                 where = tuple(self.frames if d == "time" else slice(None) for d in dims)

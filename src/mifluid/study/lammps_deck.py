@@ -1,0 +1,190 @@
+"""A scene as a LAMMPS input (``mifluid lammps``), and a LAMMPS dump back as a result
+(``mifluid import``): LAMMPS as the engine of a scene too big for one machine.
+
+The mapping is exact where the models are the same (docs/model.md): masses of one group are a
+type; thresholded elastic pairs are ``harmonic/cut`` with K = k/2 and cutoff de0, thresholded
+viscous pairs ``dpd/ext/tstat`` at zero temperature with gamma = z and cutoff dv0
+(``hybrid/overlay``); fixed masses are not integrated; gravity is ``fix gravity``; periodic axes
+are ``p``, open ones (masses kept) ``m``. The integrators agree: LAMMPS's velocity Verlet
+computes the viscous forces with v(n − ½) = (x(n) − x(n−1)) / T, as the CORDIS scheme does, once
+its first half-kick is given the velocity v(0) + T F(0) / 2m (the deck does this before the
+run). The dump's full-step velocities are turned back into v(n − ½) by the importer.
+
+What LAMMPS cannot reproduce exactly is refused, each named with its place in the scene:
+sources, forcing, driven groups (``fix move`` gives a mass its analytic velocity; mifluid
+uses the backward difference), links (linear interactions), masses removed at open sides,
+integrators other than ``cordis``.
+"""
+
+import pathlib
+
+import numpy as np
+
+from ..constants import FREE
+from ..errors import UsageError
+from ..io import trajectory
+from ..io.atomic import write_text
+
+DUMP = "trajectory.dump"
+
+
+def refusals(scene):
+    """What of ``scene`` (normalised) LAMMPS cannot run exactly: a list of 'place: why'."""
+    found = []
+    if scene["integrator"] != "cordis":
+        found.append(f"integrator: {scene['integrator']} (only cordis maps to fix nve exactly)")
+    for name in scene["sources"]:
+        found.append(f"sources.{name}: LAMMPS has no source of masses")
+    for name in scene["forcing"]:
+        found.append(f"forcing.{name}: a held mean velocity has no exact LAMMPS fix")
+    for name, group in scene["groups"].items():
+        if group["motion"] == "driven":
+            found.append(f"groups.{name}.path: fix move gives the analytic velocity, mifluid "
+                         "the backward difference (X(n) - X(n-1)) / T")
+    for name, interaction in scene["interactions"].items():
+        if interaction["type"] == "linear":
+            found.append(f"interactions.{name}: links (linear interactions) are not mapped")
+    if scene["box"]["outflow"] == "remove" and not all(scene["box"]["periodic"]):
+        found.append("box.outflow: remove (LAMMPS would keep or lose masses otherwise)")
+    return found
+
+
+def _number(value):
+    return f"{float(value):.17g}"
+
+
+def data_file(sim):
+    """The LAMMPS data file (atomic style) of the simulation's initial state."""
+    system = sim.system
+    dim, n = system.dimension, system.n
+    lower, upper = np.full(3, -0.5), np.full(3, 0.5)
+    lower[:dim], upper[:dim] = system.box.lower, system.box.upper
+    positions, velocities = np.zeros((n, 3)), np.zeros((n, 3))
+    positions[:, :dim], velocities[:, :dim] = sim.positions, sim.velocities
+    masses = [float(system.mass[system.group == g][0]) if np.any(system.group == g) else 1.0
+              for g in range(len(system.group_names))]
+    lines = [f"LAMMPS data file: mifluid scene {sim.scene['name']}", "",
+             f"{n} atoms", f"{len(masses)} atom types", ""]
+    lines += [f"{_number(lo)} {_number(hi)} {a}lo {a}hi" for lo, hi, a in zip(lower, upper, "xyz")]
+    lines += ["", "Masses", ""]
+    lines += [f"{g + 1} {_number(m)}  # {system.group_names[g]}" for g, m in enumerate(masses)]
+    lines += ["", "Atoms # atomic", ""]
+    lines += [f"{i + 1} {system.group[i] + 1} " + " ".join(map(_number, positions[i]))
+              for i in range(n)]
+    lines += ["", "Velocities", ""]
+    lines += [f"{i + 1} " + " ".join(map(_number, velocities[i])) for i in range(n)]
+    return "\n".join(lines) + "\n"
+
+
+def input_deck(sim, steps, every):
+    """The LAMMPS input that runs ``steps`` steps, dumping every ``every`` steps."""
+    system, T = sim.system, sim.T
+    dim, pairs, names = system.dimension, system.pairs, system.group_names
+    cutoff = max(float(np.max(pairs.de0)), float(np.max(pairs.dv0)), 1e-9)
+    periodic = list(system.box.wrap[:dim] > 0) + [True] * (3 - dim)
+    free_types = sorted({int(g) + 1 for g in system.group[system.motion == FREE]})
+    held_types = sorted({int(g) + 1 for g in system.group[system.motion != FREE]})
+    lines = [f"# mifluid scene {sim.scene['name']} as a LAMMPS input (SI units); written by "
+             "mifluid lammps", "# run: mpirun -np 2 lmp -in in.mifluid", "units si",
+             f"dimension {dim}", "atom_style atomic", "atom_modify map array sort 0 0.0",
+             "boundary " + " ".join("p" if p else "m" for p in periodic),
+             "comm_modify vel yes", "newton on", "read_data scene.data",
+             f"pair_style hybrid/overlay harmonic/cut dpd/ext/tstat 0.0 0.0 {_number(cutoff)} 1",
+             f"pair_coeff * * harmonic/cut 0.0 {_number(cutoff)}",
+             f"pair_coeff * * dpd/ext/tstat 0.0 0.0 0.0 0.0 {_number(cutoff)}"]
+    for a in range(pairs.ngroups):
+        for b in range(a, pairs.ngroups):
+            p = a * pairs.ngroups + b
+            if pairs.de0[p] > 0 and pairs.k[p] > 0:
+                lines.append(f"pair_coeff {a + 1} {b + 1} harmonic/cut {_number(pairs.k[p] / 2)} "
+                             f"{_number(pairs.de0[p])}  # {names[a]}-{names[b]} buffer")
+            if pairs.dv0[p] > 0 and pairs.z[p] > 0:
+                lines.append(f"pair_coeff {a + 1} {b + 1} dpd/ext/tstat {_number(pairs.z[p])} 0.0 "
+                             f"0.0 0.0 {_number(pairs.dv0[p])}  # {names[a]}-{names[b]} viscous")
+    lines += [f"neighbor {_number(sim.skin or 0.25 * cutoff)} bin",
+              "neigh_modify every 1 delay 0 check yes", f"timestep {_number(T)}",
+              "group free type " + " ".join(map(str, free_types))]
+    if held_types:
+        lines += ["group held type " + " ".join(map(str, held_types)), "velocity held set 0 0 0"]
+    lines.append("fix integrate free nve")
+    for g, name in enumerate(names):
+        members = system.group == g
+        if np.any(members) and np.any(system.gravity[members] != 0):
+            g3 = np.zeros(3)
+            g3[:dim] = system.gravity[members][0]
+            lines += [f"group {name}_g type {g + 1}",
+                      f"fix gravity_{name} {name}_g gravity {_number(np.linalg.norm(g3))} vector "
+                      + " ".join(map(_number, g3 / np.linalg.norm(g3)))]
+    if dim == 2:
+        lines.append("fix flat all enforce2d")
+    lines += ["compute pe all pe/atom pair",
+              f"dump trajectory all custom {every} {DUMP} id type x y z vx vy vz fx fy fz c_pe",
+              "dump_modify trajectory sort id format float %.17g", f"thermo {every}",
+              "run 0 post no     # F(0) with v(-1/2), the scene's velocities; dumps step 0",
+              "# the first half-kick: v(0) = v(-1/2) + T F(0) / 2m, so that v(1/2) = v(-1/2) + "
+              "T F(0) / m",
+              *[f"variable kick_{a} atom v{a}+f{a}*{_number(T)}/(2*mass)" for a in "xyz"[:dim]],
+              "velocity free set " + " ".join(f"v_kick_{a}" for a in "xyz"[:dim]) +
+              " NULL" * (3 - dim),
+              f"run {steps} pre no     # keeps F(0): a new setup would recompute it with v(0)"]
+    return "\n".join(lines) + "\n"
+
+
+def write_deck(scene, folder, threads=None):
+    """Write ``scene.data`` and ``in.mifluid`` for ``scene`` into ``folder``; refuses, naming
+    each, the parts LAMMPS cannot reproduce exactly."""
+    from ..engine.simulation import Simulation
+    problems = refusals(scene)
+    if problems:
+        raise UsageError("the scene cannot run exactly in LAMMPS:\n  " + "\n  ".join(problems))
+    sim = Simulation(scene, threads=threads, check_stability=False)
+    every = max(1, int(round(scene["output_interval"] / sim.T)))
+    steps = int(round(scene["duration"] / sim.T))
+    folder = pathlib.Path(folder)
+    write_text(data_file(sim), folder / "scene.data")
+    write_text(input_deck(sim, steps, every), folder / "in.mifluid")
+    return folder / "in.mifluid"
+
+
+def read_dump(path):
+    """The frames of a LAMMPS text dump: list of (step, {column: array}) sorted by id."""
+    frames, lines = [], pathlib.Path(path).read_text().splitlines()
+    k = 0
+    while k < len(lines):
+        if lines[k] != "ITEM: TIMESTEP":
+            raise UsageError(f"{path}: line {k + 1}: not a LAMMPS text dump ({lines[k][:40]!r})")
+        step, count = int(lines[k + 1]), int(lines[k + 3])
+        columns = lines[k + 8].split()[2:]
+        values = np.loadtxt(lines[k + 9:k + 9 + count], ndmin=2)
+        order = np.argsort(values[:, columns.index("id")])
+        frames.append((step, {c: values[order, j] for j, c in enumerate(columns)}))
+        k += 9 + count
+    return frames
+
+
+def import_dump(scene, dump, threads=None):
+    """The result (a Dataset in mifluid's layout) of a LAMMPS run of ``scene`` from its
+    ``dump``: positions wrapped into the box, velocities v(n − ½) = v(n) − T f(n) / 2m (the
+    dump of step 0 is made before the first half-kick and holds v(−½) itself),
+    energies, momentum and group forces recomputed by mifluid at each frame's state; the
+    momentum exchanges, which need every step, are NaN."""
+    from ..engine.simulation import Simulation
+    sim = Simulation(scene, threads=threads, check_stability=False)
+    dim, T = sim.dim, sim.T
+    mass = sim.system.mass[:, None]
+    for step, columns in read_dump(dump):
+        if len(columns["id"]) != sim.n:
+            raise UsageError(f"{dump}: step {step} has {len(columns['id'])} atoms, the scene "
+                             f"{sim.n} masses")
+        x = np.stack([columns[a] for a in "xyz"[:dim]], axis=1)
+        v = np.stack([columns[f"v{a}"] for a in "xyz"[:dim]], axis=1)
+        f = np.stack([columns[f"f{a}"] for a in "xyz"[:dim]], axis=1)
+        sim.step_index = step
+        sim.set_positions(x)
+        sim.set_velocities(v if step == 0 else v - T * f / (2 * mass))   # step 0: v(-1/2)
+        sim.exchange[:] = np.nan
+        sim.record()
+    ds = sim.to_dataset()
+    ds.attrs["source"] = f"LAMMPS dump {dump}, imported by mifluid"
+    ds.attrs["steps"] = sim.step_index
+    return trajectory.mark(ds, "complete")

@@ -1,0 +1,85 @@
+"""A scene exported with mifluid lammps runs in LAMMPS on 2 MPI ranks, and its dump, imported,
+is mifluid's own run to round-off; what LAMMPS cannot reproduce exactly is refused by name."""
+
+import os
+import pathlib
+import shutil
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+from conftest import SCENES
+
+from mifluid.apps import cli
+from mifluid.errors import UsageError
+from mifluid.io import trajectory
+from mifluid.scene import load_scene
+from mifluid.study.lammps_deck import refusals, write_deck
+
+BIN = pathlib.Path(sys.executable).parent
+LMP, MPIRUN = shutil.which("lmp", path=str(BIN)), shutil.which("mpirun", path=str(BIN))
+needs_lammps = pytest.mark.skipif(
+    (LMP is None or MPIRUN is None) and os.environ.get("MIFLUID_REQUIRE_LAMMPS") != "1",
+    reason="the lammps and mpich wheels ([test] extra) are not installed")
+QUICK = ["--set", "duration=0.1 s", "--set", "output_interval=0.02 s"]
+
+
+def run_in_lammps(scene_file, folder, extra=()):
+    overrides = [*QUICK, *extra]
+    assert cli.main(["lammps", str(scene_file), *overrides, "-o", str(folder / "deck")]) == 0
+    done = subprocess.run([MPIRUN, "-np", "2", LMP, "-in", "in.mifluid", "-log", "none",
+                           "-screen", "none"], cwd=folder / "deck", timeout=300)
+    assert done.returncode == 0
+    assert cli.main(["import", str(folder / "deck" / "trajectory.dump"), "--scene",
+                     str(scene_file), *overrides, "-o", str(folder / "lammps.nc")]) == 0
+    assert cli.main(["run", str(scene_file), *overrides, "-o", str(folder / "ours.nc")]) == 0
+    return trajectory.read(folder / "lammps.nc"), trajectory.read(folder / "ours.nc")
+
+
+@needs_lammps
+def test_an_exported_scene_on_two_ranks_is_mifluid_s_run_to_round_off(tmp_path):
+    theirs, ours = run_in_lammps(SCENES / "example.yaml", tmp_path)
+    assert theirs.sizes == ours.sizes
+    assert np.array_equal(theirs.time.values, ours.time.values)
+    for name, scale in (("x", 1.0), ("y", 1.0), ("vx", 0.2), ("vy", 0.2),
+                        ("kinetic_energy", 1.6), ("potential_energy", 2.9),
+                        ("group_force_x", 63.0), ("group_force_y", 63.0)):
+        difference = np.abs(theirs[name].values - ours[name].values).max()
+        assert difference < 1e-12 * scale, (name, difference)
+    assert np.all(np.isnan(theirs.momentum_exchange_x.values))   # needs every step: not known
+    assert cli.main(["analyze", str(tmp_path / "lammps.nc"), "--layers", "upper", "lower"]) == 0
+
+
+@needs_lammps
+def test_fixed_masses_and_gravity_map_exactly(tmp_path):
+    """A fixed post in a falling gas: the post is not integrated, gravity is fix gravity."""
+    scene = tmp_path / "post.yaml"
+    scene.write_text(
+        "name: post\ndimension: 2\ntime_step: 1/1050 s\nduration: 1 s\noutput_interval: 0.1 s\n"
+        "box: {lower: [0 m, 0 m], upper: [1 m, 1 m], periodic: [true, false]}\n"
+        "groups:\n"
+        "  gas: {mass: 0.05 kg, gravity: [0 m/s^2, -9.81 m/s^2], velocity_noise: 0.05 m/s,\n"
+        "        place: {type: lattice, lower: [0.1 m, 0.3 m], upper: [0.9 m, 0.9 m],\n"
+        "                spacing: 3 cm}}\n"
+        "  post: {mass: 1 kg, motion: fixed, place: {type: lattice, lower: [0.4 m, 0.1 m],\n"
+        "         upper: [0.6 m, 0.25 m], spacing: 3 cm}}\n"
+        "interactions:\n"
+        "  p: {type: visco_elastic_buffer, between: [[gas, gas], [gas, post]], k: 0.15 N/m,\n"
+        "      de0: 5 cm, z: 0.5 N*s/m, dv0: 3.5 cm}\n")
+    theirs, ours = run_in_lammps(scene, tmp_path)
+    for name in ("x", "y", "vx", "vy"):
+        assert np.nanmax(np.abs(theirs[name].values - ours[name].values)) < 1e-11, name
+    post = trajectory.group_index(ours, "post")
+    assert np.abs(theirs.group_force_y.values[post] - ours.group_force_y.values[post]).max() < 1e-10
+
+
+def test_what_lammps_cannot_reproduce_is_refused_by_place(tmp_path):
+    for scene, place in (("e5_source.yaml", "sources.blower"), ("e5_thurible.yaml", "groups."),
+                         ("grid_and_paddle.yaml", "interactions."),
+                         ("e4_steady_jet.yaml", "forcing.")):
+        assert any(line.startswith(place) for line in refusals(load_scene(SCENES / scene))), scene
+    with pytest.raises(UsageError, match="cannot run exactly in LAMMPS:\n  sources.blower"):
+        write_deck(load_scene(SCENES / "e5_source.yaml"), tmp_path / "deck")
+    assert not (tmp_path / "deck").exists()
+    assert refusals(load_scene(SCENES / "example.yaml")) == []
