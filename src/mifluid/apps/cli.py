@@ -74,6 +74,18 @@ def _parser():
     run.add_argument("--progress", action=argparse.BooleanOptionalAction, default=None,
                      help="progress bar (default: only on a terminal)")
 
+    going_on = sub.add_parser(
+        "continue", help="continue a complete run from its last frame, exactly",
+        description="Go on simulating RESULT's scene from its last frame for DURATION and write "
+        "the new frames (the first is RESULT's last) to OUT: the numbers are those the run would "
+        "have given had it been longer, bit for bit. Not for scenes with sources or the verlet "
+        "integrator.")
+    going_on.add_argument("result", type=pathlib.Path, help="complete result of mifluid run")
+    going_on.add_argument("--for", dest="duration", type=_quantity("time", positive=True),
+                          required=True, help="how much longer to simulate, e.g. '2 s'")
+    going_on.add_argument("-o", "--output", type=pathlib.Path, required=True, metavar="OUT.nc")
+    going_on.add_argument("--threads", type=_count(1), default=None, help="numba threads")
+
     check = sub.add_parser("check", help="validate a scene and print its stability report",
                            description="Validate SCENE (every mistake with its line) and print "
                            "the masses, interactions and the explicit scheme's stability margins: "
@@ -398,6 +410,20 @@ def _info(args):
     return 0
 
 
+def _continue(args):
+    from ..engine.simulation import Simulation
+    from ..io.atomic import check_output
+    check_output(args.output, [args.result])
+    sim = Simulation.continued(trajectory.read_result(args.result), threads=args.threads)
+    started = time.perf_counter()
+    with trajectory.FrameWriter(args.output) as writer:
+        sim.run(duration=args.duration, writer=writer)
+        writer.finish(sim, "complete", args.output)
+    print(f"{args.output}: {sim.n} masses, t = {sim.time:.6g} s, {writer.frames} frames in "
+          f"{time.perf_counter() - started:.2f} s")
+    return 0
+
+
 def _lammps(args):
     from ..scene import load_scene
     from ..study.lammps_deck import write_deck
@@ -574,6 +600,7 @@ def _bench(args):
 def main(argv=None):
     args = _parser().parse_args(argv)
     command = {"run": _run, "check": _check, "info": _info, "export": _export, "lammps": _lammps,
+               "continue": _continue,
                "import": _import, "fields": _fields,
                "analyze": _analyze,
                "viscosity": _viscosity, "characterize": _characterize, "bench": _bench, "play": _play, "refine": _refine,

@@ -8,13 +8,18 @@ the backward difference v(n) = S(n) / T, the one the viscous terms use.
 >>> ds = sim.run()          # the whole scene, recorded as an xarray Dataset
 """
 
+from __future__ import annotations
+
+import os
 import sys
+from collections.abc import Callable, Sequence
+from typing import TYPE_CHECKING
 
 import numpy as np
 from tqdm import tqdm
 
 from ..constants import DORMANT, EXCHANGES, FREE
-from ..errors import MifluidError
+from ..errors import MifluidError, UsageError
 from ..geometry import wrap_positions
 from ..io.trajectory import to_dataset
 from ..jit import numba
@@ -32,6 +37,11 @@ from .sources import (
     steps_to_next_emission,
 )
 from .stability import analyse
+
+if TYPE_CHECKING:
+    import xarray as xr
+
+    from ..io.trajectory import FrameWriter
 
 # Verlet-list skin as a fraction of the largest threshold: measured best at the paper's
 # parameters by `mifluid bench` (a thinner skin means more rebuilds, a thicker one longer lists).
@@ -65,7 +75,8 @@ class Simulation:
     blow-ups).
     """
 
-    def __init__(self, scene, threads=None, skin=None, check_stability=True):
+    def __init__(self, scene: Scene | dict, threads: int | None = None,
+                 skin: float | None = None, check_stability: bool = True) -> None:
         self.scene = scene if isinstance(scene, Scene) else load_scene(scene)
         self.system = system = build_system(self.scene)
         if threads is not None:
@@ -123,8 +134,8 @@ class Simulation:
         self.rebuilds = 0
         self.step_index = 0
         self.work_in = 0.0
-        self.frames = []
-        self.writer = None              # where record() sends frames (None: kept in memory)
+        self.frames: list[dict] = []
+        self.writer: FrameWriter | None = None   # where record() sends frames (None: memory)
         if check_stability and self.scheme == "cordis":     # the theory is the CORDIS scheme's
             report = self.stability()
             if report.problems():
@@ -136,12 +147,13 @@ class Simulation:
 
     # ---- construction -------------------------------------------------------------------
     @classmethod
-    def from_yaml(cls, path, overrides=(), **options):
+    def from_yaml(cls, path: str | os.PathLike, overrides: Sequence[str] = (),
+                  **options) -> Simulation:
         """A simulation of the scene file ``path``, with ``KEY=VALUE`` overrides."""
         return cls(load_scene(path, overrides), **options)
 
     @classmethod
-    def from_dict(cls, scene, overrides=(), **options):
+    def from_dict(cls, scene: dict, overrides: Sequence[str] = (), **options) -> Simulation:
         """A simulation of a scene given as a (raw, unvalidated) dict."""
         return cls(load_scene(scene, overrides), **options)
 
@@ -180,7 +192,7 @@ class Simulation:
             self._forces_valid = True
         return self._F.copy()
 
-    def set_positions(self, positions):
+    def set_positions(self, positions: np.ndarray) -> None:
         """Move the existing masses to ``positions`` (N, D) m, keeping their velocities."""
         self._X[self._active] = self._checked(positions, "positions")[self._active]
         self._X[:] = wrap_positions(self._X, self.system.box)
@@ -189,7 +201,7 @@ class Simulation:
         self._forces_valid = False
         self._accelerations_valid = self.scheme != "verlet"
 
-    def set_velocities(self, velocities):
+    def set_velocities(self, velocities: np.ndarray) -> None:
         """Set the velocities (N, D) m/s of the free masses (others keep theirs)."""
         v = self._checked(velocities, "velocities")
         free = self._motion == FREE
@@ -328,7 +340,7 @@ class Simulation:
             self._driven_start[column:column + len(idx)] = unmoved(here, centre, d[0], angle[0])
             column += len(idx)
 
-    def step(self, nsteps=1):
+    def step(self, nsteps: int = 1) -> None:
         """Advance ``nsteps`` time steps. Raises :class:`BlowUp` if the scheme blows up."""
         remaining = int(nsteps)
         while remaining > 0:
@@ -437,8 +449,58 @@ class Simulation:
             self.writer.append(self, frame)
             self.frames[:] = [frame]
 
-    def run(self, duration=None, output_interval=None, progress=None, writer=None,
-            callback=None, callback_every=None):
+    # ---- continuing a run ---------------------------------------------------------------
+    def restart_state(self) -> dict:
+        """The state beyond positions that :meth:`continued` needs to go on bit for bit:
+        ``step`` S = X(n) − X(n−1) (N, D) m, ``list`` the positions the neighbour list was
+        built at (N, D) m (NaN: none built), ``energy_bound`` and ``most_supplied`` (J) of the
+        blow-up watch."""
+        built = self._X_built if self._list_valid else np.full_like(self._X, np.nan)
+        return {"step": np.where(self._active[:, None], self._S, np.nan), "list": built.copy(),
+                "energy_bound": np.nan if self._energy_bound is None else self._energy_bound,
+                "most_supplied": self._most_supplied}
+
+    @classmethod
+    def continued(cls, result: xr.Dataset, threads: int | None = None) -> Simulation:
+        """A simulation at the last frame of ``result`` (a complete run of mifluid), which
+        goes on exactly as the run would have: the same numbers, bit for bit. Refused for
+        scenes with sources (their random draws are not stored) and the verlet integrator
+        (its last accelerations are not)."""
+        from ..io import trajectory
+        if trajectory.status(result) != "complete" or "restart_step_x" not in result:
+            raise UsageError("only a complete result of mifluid run (this version) can be "
+                             f"continued; this one is {trajectory.status(result)!r}")
+        scene = load_scene(trajectory.scene(result))
+        if scene["sources"] or scene["integrator"] == "verlet":
+            raise UsageError("a run with sources or the verlet integrator cannot be continued "
+                             "exactly (their random draws or last accelerations are not stored)")
+        sim = cls(scene, threads=threads, check_stability=False)
+        axes = "xyz"[:sim.dim]
+        last = result.isel(time=-1)
+        X = np.stack([last[a].values for a in axes], axis=1)
+        sim._active = np.all(np.isfinite(X), axis=1)
+        sim._motion = np.where(sim._active, sim.system.motion, DORMANT).astype(np.int8)
+        sim._X[sim._active] = X[sim._active]
+        sim._S[:] = np.nan_to_num(np.stack([result[f"restart_step_{a}"].values for a in axes], 1))
+        built = np.stack([result[f"restart_list_{a}"].values for a in axes], axis=1)
+        if np.all(np.isfinite(built[sim._active])):
+            sim._build_list(np.where(np.isfinite(built), built, sim._X))
+        sim.rebuilds = int(result.attrs["neighbour_list_rebuilds"])
+        sim.step_index = int(result.attrs["steps"])
+        sim.work_in, sim.energy_out = float(last["work_in"]), float(last["energy_out"])
+        sim.exchange[:] = np.stack([last[f"momentum_exchange_{a}"].values for a in axes], 1)
+        sim.time_created[:] = result["time_created"].values
+        sim.time_removed[:] = result["time_removed"].values
+        bound = float(result.attrs["restart_energy_bound"])
+        sim._energy_bound = None if np.isnan(bound) else bound
+        sim._most_supplied = float(result.attrs["restart_most_supplied"])
+        sim._forces_valid = False
+        return sim
+
+    def run(self, duration: float | None = None, output_interval: float | None = None,
+            progress: bool | None = None, writer: FrameWriter | None = None,
+            callback: Callable[[Simulation], object] | None = None,
+            callback_every: int | None = None) -> xr.Dataset | None:
         """Simulate ``duration`` s (default: the scene's), recording every ``output_interval``.
 
         Returns the recorded frames as an xarray Dataset (:meth:`to_dataset`), or, with a
@@ -473,7 +535,7 @@ class Simulation:
                     callback(self)
         return self.to_dataset() if writer is None else None
 
-    def to_dataset(self):
+    def to_dataset(self) -> xr.Dataset:
         """The recorded frames as a CF trajectory Dataset."""
         return to_dataset(self)
 

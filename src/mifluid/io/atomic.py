@@ -6,9 +6,13 @@ import os
 import pathlib
 import signal
 import threading
+from typing import TYPE_CHECKING
 
 from ..errors import OutputError
 from . import conventions
+
+if TYPE_CHECKING:
+    import xarray as xr
 
 
 def check_output(path, inputs=()):
@@ -101,7 +105,8 @@ def write_atomically(path, write):
     return path
 
 
-def write_netcdf(dataset, path, compress=False):
+def write_netcdf(dataset: "xr.Dataset", path: "str | os.PathLike",
+                 compress: bool = False) -> pathlib.Path:
     """Write ``dataset`` to ``path`` atomically (NetCDF4, with :mod:`conventions`' encoding;
     ``compress``: zlib on every data variable)."""
     encoding = conventions.encoding(dataset)

@@ -87,6 +87,23 @@ def _per_frame(sim, frames):
     return data
 
 
+def _restart_state(sim):
+    """What a run continued from the last frame needs beyond positions, bit for bit: the
+    last step X(n) − X(n−1) (the stored velocity is it divided by T, rounded) and where the
+    neighbour list in use was built (its order is the order forces are summed in)."""
+    state = sim.restart_state()
+    data = {}
+    for a in range(sim.system.dimension):
+        data[f"restart_step_{AXES[a]}"] = (("trajectory",), state["step"][:, a], {
+            "units": "m", "long_name": f"X(n) - X(n-1) at the last frame, {AXES[a]} component "
+                                       "(with the positions: the state a continued run starts "
+                                       "from)"})
+        data[f"restart_list_{AXES[a]}"] = (("trajectory",), state["list"][:, a], {
+            "units": "m", "long_name": f"positions at which the neighbour list of the last frame "
+                                       f"was built, {AXES[a]} component"})
+    return data
+
+
 def to_dataset(sim, frames=None):
     """The recorded frames (default: all ``sim.frames``) of a
     :class:`~mifluid.engine.simulation.Simulation` as a Dataset."""
@@ -109,6 +126,7 @@ def to_dataset(sim, frames=None):
                                    "emitted)"})
     data["time_removed"] = (("trajectory",), sim.time_removed, {
         "units": "s", "long_name": "time the mass was removed at an open side (NaN: never)"})
+    data.update(_restart_state(sim))
     coords = {
         **positions,
         "group_name": conventions.label("groups", names, "group name"),
@@ -132,6 +150,8 @@ def to_dataset(sim, frames=None):
         "scene_name": scene["name"], "dimension": dim, "time_step": sim.T,
         "time_step_units": "s", **system.box.attributes(),
         "steps": sim.step_index, "neighbour_list_rebuilds": sim.rebuilds,
+        **{f"restart_{key}": value for key, value in sim.restart_state().items()
+           if np.ndim(value) == 0},
     }
     if system.links.made:
         attrs["linear_links_made"] = ", ".join(f"{name}: {count}"
@@ -180,8 +200,13 @@ class FrameWriter:
         """Complete the file (``run_status``, see :func:`status`) and rename it to ``path``."""
         self._file["time_created"][:] = sim.time_created
         self._file["time_removed"][:] = sim.time_removed
+        for name, (_, values, _) in _restart_state(sim).items():
+            self._file[name][:] = values
+        state = sim.restart_state()
         self._file.setncatts({"run_status": run_status, "steps": sim.step_index,
-                              "neighbour_list_rebuilds": sim.rebuilds})
+                              "neighbour_list_rebuilds": sim.rebuilds,
+                              **{f"restart_{key}": value for key, value in state.items()
+                                 if np.ndim(value) == 0}})
         self._file.close()
         self._file = None
         return atomic.move_into_place(self.temporary, path)

@@ -7,7 +7,9 @@ overrides such as ``interactions.viscous.z=2.5`` to the raw YAML first.
 
 import copy
 import math
+import os
 import pathlib
+import typing
 
 import yaml
 
@@ -322,10 +324,11 @@ def apply_override(raw, assignment):
         target[parts[-1]] = value
 
 
-def load_scene(source, overrides=()):
+def load_scene(source: "str | os.PathLike | dict", overrides: "typing.Sequence[str]" = ()) -> "Scene":
     """Read, override and validate a scene from a YAML path or a dict."""
+    marks: dict = {}
     if isinstance(source, dict):
-        raw, marks, name, label = copy.deepcopy(source), {}, "scene", "scene"
+        raw, name, label = copy.deepcopy(source), "scene", "scene"
     else:
         path = pathlib.Path(source)
         label = str(path)
