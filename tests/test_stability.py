@@ -2,9 +2,9 @@
 
 import numpy as np
 import pytest
-from conftest import points_scene, proximity
+from conftest import SCENES, points_scene, proximity
 
-from mifluid import BlowUp, Simulation, UnstableScene
+from mifluid import BlowUp, Simulation, UnstableScene, load_scene
 from mifluid.engine.stability import largest_stable_step, scheme_stable
 
 
@@ -54,3 +54,16 @@ def test_blow_up_stops_with_the_step_and_the_masses():
     assert f"step {error.step}" in str(error) and "fluid" in str(error)
     # the state kept is the last good one: finite
     assert np.all(np.isfinite(sim.positions)) and sim.step_index == error.step
+
+
+def test_a_stability_analysis_too_large_for_memory_is_refused_with_the_way_round(monkeypatch):
+    """A million masses' contact matrices took 24 GB before the run was killed; now the
+    analysis is refused first, with its size and --force."""
+    from mifluid import memory
+    from mifluid.errors import MifluidError
+    scene = load_scene(SCENES / "example.yaml")
+    monkeypatch.setattr(memory, "physical_memory", lambda: 10 ** 6)
+    with pytest.raises(MifluidError, match=r"the stability analysis of 1600 masses with \d+ "
+                                           r"contacts needs .* run with --force"):
+        Simulation(scene)
+    Simulation(scene, check_stability=False)       # the way round

@@ -17,6 +17,11 @@ import scipy.sparse.linalg as spla
 
 from ..constants import FREE
 from ..geometry import minimum_image
+from ..memory import check_fits
+
+# peak memory of the sparse contact matrices and their eigenvalue, per contact (measured:
+# 1.36 kB at 40,401 masses with 808,000 contacts)
+BYTES_PER_CONTACT = 1500
 
 
 @dataclass
@@ -155,6 +160,11 @@ def analyse(system, positions, contacts):
     k = np.concatenate([k, links.k])
     z = np.concatenate([z, links.z])
     active = (k > 0) | (z > 0)
+    contacts = int(active.sum())
+    check_fits(BYTES_PER_CONTACT * contacts,
+               f"the stability analysis of {system.n} masses with {contacts} contacts",
+               "run with --force (Simulation(check_stability=False)) to skip it; the run still "
+               "stops at a blow-up")
     degree = np.bincount(np.concatenate([i[active], j[active]]), minlength=system.n)
     degree = degree[system.motion == FREE]
     K_matrix, Z_matrix = contact_matrices(system, positions, i[active], j[active], k[active],
