@@ -55,6 +55,21 @@ def terminate_like_ctrl_c():
         signal.signal(signal.SIGTERM, previous)
 
 
+@contextlib.contextmanager
+def signals_deferred():
+    """Within: Ctrl-C and SIGTERM wait until the block ends, then act (from the main thread
+    only). A write into an HDF5 file stopped halfway can leave the library's lock held and the
+    process hanging at exit."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    previous = signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT, signal.SIGTERM})
+    try:
+        yield
+    finally:
+        signal.pthread_sigmask(signal.SIG_SETMASK, previous)
+
+
 def _remove_stale_temporaries(path):
     """Delete the temporaries of ``path`` left by processes that no longer run (killed with
     SIGKILL, a power cut): ``.STEM.tmp-PID.SUFFIX`` beside it."""

@@ -176,7 +176,8 @@ class FrameWriter:
     def append(self, sim, frame):
         """Write ``frame`` (a dict of :meth:`Simulation.record`) after the others."""
         try:
-            self._append(sim, frame)
+            with atomic.signals_deferred():
+                self._append(sim, frame)
         except (OSError, RuntimeError) as error:      # a full disk, a file-size limit
             raise OutputError(f"{self.path}: could not be written (frame {self.frames}: "
                               f"{error}); nothing was left there") from None
@@ -198,6 +199,10 @@ class FrameWriter:
 
     def finish(self, sim, run_status, path):
         """Complete the file (``run_status``, see :func:`status`) and rename it to ``path``."""
+        with atomic.signals_deferred():
+            return self._finish(sim, run_status, path)
+
+    def _finish(self, sim, run_status, path):
         self._file["time_created"][:] = sim.time_created
         self._file["time_removed"][:] = sim.time_removed
         for name, (_, values, _) in _restart_state(sim).items():
@@ -212,10 +217,11 @@ class FrameWriter:
         return atomic.move_into_place(self.temporary, path)
 
     def discard(self):
-        if self._file is not None:
-            self._file.close()
-            self._file = None
-        self.temporary.unlink(missing_ok=True)
+        with atomic.signals_deferred():
+            if self._file is not None:
+                self._file.close()
+                self._file = None
+            self.temporary.unlink(missing_ok=True)
 
     def __enter__(self):
         return self
