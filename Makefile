@@ -22,7 +22,7 @@ run: $(VENV)/.installed
 
 ## test: the default test suite (long runs are marked slow and excluded)
 test: $(VENV)/.installed
-	MIFLUID_REQUIRE_LAMMPS=1 $(BIN)/python -m pytest
+	MIFLUID_REQUIRE_LAMMPS=1 $(BIN)/python -m pytest -n auto --dist loadfile --durations=15
 
 ## phenomena: the phenomenon suite: each variant of the quick profile against config/expected.yaml
 phenomena: $(VENV)/.installed

@@ -324,3 +324,20 @@ def test_render_refuses_a_damaged_or_foreign_presence_file(name, message, result
     path = results / f"{name}.nc"
     err = _refused(["render", str(path), "-o", str(results / "image.png")], capsys)
     assert str(path) in err and message in err and not (results / "image.png").exists()
+
+
+def test_a_signal_during_a_file_write_acts_after_it():
+    """Ctrl-C inside signals_deferred is held until the block ends, then raised."""
+    import os
+    import signal
+
+    from mifluid.io.atomic import signals_deferred
+    done = []
+    with pytest.raises(KeyboardInterrupt):
+        with signals_deferred():
+            os.kill(os.getpid(), signal.SIGINT)
+            for _ in range(1000):          # the handler has run by now, had it not been held
+                pass
+            done.append(True)
+    assert done == [True]
+    assert signal.getsignal(signal.SIGINT) is signal.default_int_handler

@@ -57,17 +57,28 @@ def terminate_like_ctrl_c():
 
 @contextlib.contextmanager
 def signals_deferred():
-    """Within: Ctrl-C and SIGTERM wait until the block ends, then act (from the main thread
-    only). A write into an HDF5 file stopped halfway can leave the library's lock held and the
-    process hanging at exit."""
+    """Within: Ctrl-C and SIGTERM are held and act when the block ends (from the main thread
+    only, where Python runs its handlers). A write into an HDF5 file stopped halfway can
+    leave the library's lock held and the process hanging at exit. The handlers are replaced,
+    not the signal mask: a signal the main thread blocks is taken by another thread (numba's
+    workers) and Python runs its handler in the main thread all the same."""
     if threading.current_thread() is not threading.main_thread():
         yield
         return
-    previous = signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT, signal.SIGTERM})
+    held = []
+    previous = {number: signal.signal(number, lambda caught, frame: held.append(caught))
+                for number in (signal.SIGINT, signal.SIGTERM)}
     try:
         yield
     finally:
-        signal.pthread_sigmask(signal.SIG_SETMASK, previous)
+        for number, handler in previous.items():
+            signal.signal(number, handler)
+        if held:
+            handler = previous[held[0]]
+            if callable(handler):
+                handler(held[0], None)
+            elif handler != signal.SIG_IGN:             # the default action, now
+                os.kill(os.getpid(), held[0])
 
 
 def _remove_stale_temporaries(path):
