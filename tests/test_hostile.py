@@ -1,6 +1,7 @@
 """Hostile input and faults (issue 15): every refusal a located one-line message, exit 2,
 nothing lost, nothing hung. Each case is a command line a careful user could type."""
 
+import shutil
 import subprocess
 import sys
 
@@ -239,10 +240,21 @@ def _with_file_size_limit(limit):
     return apply
 
 
+def _compile_first(command, tmp_path):
+    """Run ``command`` for two steps without a file-size limit: numba's cache files, written
+    when a kernel is first compiled, are larger than the limits these tests set."""
+    done = subprocess.run([*command, "-o", str(tmp_path / "warm" / "out.nc"), "--set",
+                           "duration=0.002"], capture_output=True, timeout=300)
+    assert done.returncode in (0, 1), done.stderr          # 1: a scene made to blow up
+    shutil.rmtree(tmp_path / "warm")
+
+
 def test_a_result_the_disk_refuses_is_named_and_leaves_nothing(tmp_path, scenes):
     out = tmp_path / "out.nc"
-    done = subprocess.run([sys.executable, "-m", "mifluid", "run", str(scenes / "example.yaml"),
-                           "-o", str(out), "--threads", "1", "--set", "duration=0.2 s"],
+    command = [sys.executable, "-m", "mifluid", "run", str(scenes / "example.yaml"),
+               "--threads", "1"]
+    _compile_first(command, tmp_path)
+    done = subprocess.run([*command, "-o", str(out), "--set", "duration=0.2 s"],
                           capture_output=True, text=True, timeout=300,
                           preexec_fn=_with_file_size_limit(50_000))
     assert done.returncode == 2, done.stderr
@@ -262,10 +274,10 @@ def test_frames_that_cannot_be_written_stop_the_run_before_its_blow_up(tmp_path)
             "type": "random", "lower": [0, 0], "upper": [0.01, 0.01], "count": 40}}},
         "interactions": {"v": {"type": "viscous", "between": [["fluid", "fluid"]], "z": 5.0,
                                "dv0": 0.035}}}))
-    done = subprocess.run([sys.executable, "-m", "mifluid", "run", str(scene), "--force",
-                           "-o", str(tmp_path / "out.nc"), "--threads", "1"],
-                          capture_output=True, text=True, timeout=300,
-                          preexec_fn=_with_file_size_limit(2_000))
+    command = [sys.executable, "-m", "mifluid", "run", str(scene), "--force", "--threads", "1"]
+    _compile_first(command, tmp_path)
+    done = subprocess.run([*command, "-o", str(tmp_path / "out.nc")], capture_output=True,
+                          text=True, timeout=300, preexec_fn=_with_file_size_limit(2_000))
     assert done.returncode == 2, done.stderr
     assert done.stderr.startswith(f"error: {tmp_path / 'out.nc'}: could not be written (frame ")
     assert "Traceback" not in done.stderr
