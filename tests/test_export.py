@@ -45,8 +45,7 @@ def test_gsd_opens_in_hoomd_s_reader(result):
         box = trajectory.box(ds)
         assert np.allclose(last.configuration.box[:2], box.upper - box.lower)
         assert np.array_equal(last.particles.typeid, ds.group.values[index])
-    if len(present(ds, 0)[0]) != len(index):
-        assert frames is not None                    # frames differ in N: masses emitted
+        assert frames[0].particles.N == len(present(ds, 0)[0]) < len(index)   # masses emitted
 
 
 @pytest.mark.parametrize("fmt, reader", [("lammps-dump", "lammps-dump-text"),

@@ -98,7 +98,8 @@ def _lammps_dump_text(ds):
                f"ITEM: BOX BOUNDS {bounds}\n" +
                "".join(f"{lo:.17g} {hi:.17g}\n" for lo, hi in zip(lower, upper)) +
                "ITEM: ATOMS id type mass x y z vx vy vz\n")
-        yield _rows([present + 1, group[present] + 1], [mass[present], positions, velocities])
+        yield _rows("%d %d" + " %.17g" * 7, present + 1, group[present] + 1, mass[present],
+                    positions, velocities)
 
 
 def _extxyz_text(ds):
@@ -113,22 +114,16 @@ def _extxyz_text(ds):
                f"Properties=species:S:1:pos:R:3:velo:R:3:mass:R:1:id:I:1:group:S:1 "
                f"Time={t:.17g} "
                f"pbc=\"{pbc}\"\n")
-        numbers = _rows([], [positions, velocities, mass[present]], [present]).splitlines()
+        numbers = _rows(" ".join(["%.17g"] * 7) + " %d", positions, velocities, mass[present],
+                        present).splitlines()
         yield "".join(f"X {line} {names[g]}\n" for g, line in zip(group[present], numbers))
 
 
-def _rows(integers_first, reals, integers_last=()):
-    """Text rows of integer columns, real columns (all digits: %.17g) and integer columns."""
-    columns = [np.asarray(c).reshape(len(np.asarray(c)), -1) for c in
-               (*integers_first, *reals, *integers_last)]
-    kinds = ["%d"] * sum(c.shape[1] for c in columns[:len(integers_first)])
-    kinds += ["%.17g"] * sum(c.shape[1] for c in columns[len(integers_first):
-                                                          len(columns) - len(integers_last)])
-    kinds += ["%d"] * sum(c.shape[1] for c in columns[len(columns) - len(integers_last):])
-    if not columns or len(columns[0]) == 0:
-        return ""
+def _rows(fmt, *columns):
+    """Text rows of ``columns`` ((n,) or (n, k) arrays side by side) in the printf ``fmt``."""
+    table = np.hstack([np.asarray(c, float).reshape(len(c), -1) for c in columns])
     text = io.StringIO()
-    np.savetxt(text, np.hstack([c.astype(float) for c in columns]), fmt=" ".join(kinds))
+    np.savetxt(text, table, fmt=fmt)
     return text.getvalue()
 
 
