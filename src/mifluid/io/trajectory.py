@@ -104,6 +104,14 @@ def _restart_state(sim):
     return data
 
 
+def _end_attributes(sim):
+    """What only the end of the run knows: the step count, the list rebuilds and the blow-up
+    watch's bounds (``restart_energy_bound``, ``restart_most_supplied``, J)."""
+    return {"steps": sim.step_index, "neighbour_list_rebuilds": sim.rebuilds,
+            **{f"restart_{key}": value for key, value in sim.restart_state().items()
+               if np.ndim(value) == 0}}
+
+
 def to_dataset(sim, frames=None):
     """The recorded frames (default: all ``sim.frames``) of a
     :class:`~mifluid.engine.simulation.Simulation` as a Dataset."""
@@ -149,9 +157,7 @@ def to_dataset(sim, frames=None):
         "featureType": "trajectory", "mifluid_version": code_version(), "scene": yaml.safe_dump(scene, sort_keys=False),
         "scene_name": scene["name"], "dimension": dim, "time_step": sim.T,
         "time_step_units": "s", **system.box.attributes(),
-        "steps": sim.step_index, "neighbour_list_rebuilds": sim.rebuilds,
-        **{f"restart_{key}": value for key, value in sim.restart_state().items()
-           if np.ndim(value) == 0},
+        **_end_attributes(sim),
     }
     if system.links.made:
         attrs["linear_links_made"] = ", ".join(f"{name}: {count}"
@@ -207,11 +213,7 @@ class FrameWriter:
         self._file["time_removed"][:] = sim.time_removed
         for name, (_, values, _) in _restart_state(sim).items():
             self._file[name][:] = values
-        state = sim.restart_state()
-        self._file.setncatts({"run_status": run_status, "steps": sim.step_index,
-                              "neighbour_list_rebuilds": sim.rebuilds,
-                              **{f"restart_{key}": value for key, value in state.items()
-                                 if np.ndim(value) == 0}})
+        self._file.setncatts({"run_status": run_status, **_end_attributes(sim)})
         self._file.close()
         self._file = None
         return atomic.move_into_place(self.temporary, path)
