@@ -5,7 +5,7 @@ PYTHON ?= python3
 VENV := .venv
 BIN := $(VENV)/bin
 
-.PHONY: run test phenomena test-all bench docs clean
+.PHONY: run test phenomena test-all bench docs install-check clean
 
 # constraints.txt pins every package installed, the dependencies' dependencies too
 $(VENV)/.installed: pyproject.toml constraints.txt
@@ -39,6 +39,21 @@ bench: $(VENV)/.installed
 ## docs: regenerate the scene reference page from the schema
 docs: $(VENV)/.installed
 	$(BIN)/python -c "from mifluid.scene import scene_reference; print(scene_reference(), end='')" > docs/scenes.md
+
+## install-check: plain pip (no pins) into a fresh venv of every Python 3.11+ here, beside an
+## unrelated scientific stack, then pip check and a short run (minutes: it downloads)
+PYTHONS ?= python3.11 python3.12 python3.13
+install-check:
+	@for py in $(PYTHONS); do \
+	  dir=$$(mktemp -d); \
+	  $$py -m venv $$dir/venv && \
+	  $$dir/venv/bin/python -m pip install --quiet . scikit-learn astropy h5py && \
+	  $$dir/venv/bin/python -m pip check && \
+	  (cd $$dir && venv/bin/mifluid run $(CURDIR)/config/scenes/example.yaml \
+	     --set duration=0.05 -o ex.nc) && echo "$$py: installed, consistent, ran" || \
+	  { echo "$$py: FAILED"; rm -rf $$dir; exit 1; }; \
+	  rm -rf $$dir; \
+	done
 
 clean:
 	rm -rf $(VENV) results .pytest_cache .snakemake
