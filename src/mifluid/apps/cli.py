@@ -16,6 +16,7 @@ import numpy as np
 from .. import __version__
 from ..errors import MifluidError, ResultError, UsageError
 from ..io import trajectory
+from ..io.export import FORMATS as EXPORT_FORMATS
 from ..scene import SceneError
 
 BENCH_CSV = pathlib.Path("results/benchmark.csv")
@@ -111,7 +112,7 @@ def _parser():
                "  mifluid export results/example.nc --format vtk -o example_vtk",
         formatter_class=argparse.RawDescriptionHelpFormatter)
     export.add_argument("result", type=pathlib.Path, help="NetCDF file written by mifluid run")
-    export.add_argument("--format", required=True, choices=["gsd", "lammps-dump", "extxyz", "vtk"])
+    export.add_argument("--format", required=True, choices=list(EXPORT_FORMATS))
     export.add_argument("-o", "--output", type=pathlib.Path, default=None,
                         help="file (a folder for vtk) to write (default: RESULT with the "
                              "format's suffix: .gsd, .dump, .extxyz, _vtk)")
