@@ -1,9 +1,19 @@
-"""Golden regression: the stored checksums of short runs hold bit for bit (see golden_cases.py)."""
+"""Golden regression: the stored checksums of short runs hold bit for bit on the CPU they were
+recorded on, and their physics within round-off on any CPU (see golden_cases.py)."""
 
 import json
 
 import pytest
 from golden_cases import CASES, GOLDEN_DIR, golden_file, host, run_case
+
+RUNS = {}
+
+
+def case_run(name):
+    """Each case runs once for both tests."""
+    if name not in RUNS:
+        RUNS[name] = run_case(name)
+    return RUNS[name]
 
 
 @pytest.fixture(scope="module")
@@ -19,13 +29,30 @@ def recorded():
 @pytest.mark.parametrize("name", sorted(CASES))
 def test_golden_run_is_unchanged(name, recorded):
     expected = recorded["cases"][name]
-    found = run_case(name)
+    found = case_run(name)
     changed = [v for v in expected["variables"]
                if found["variables"].get(v) != expected["variables"][v]]
     assert not changed, f"{name}: these stored variables changed: {changed}"
     assert found["variables"].keys() == expected["variables"].keys()
     assert (found["steps"], found["rebuilds"]) == (expected["steps"], expected["rebuilds"])
     assert found["verdicts"] == expected["verdicts"]
+
+
+@pytest.mark.parametrize("name", sorted(CASES))
+def test_golden_physics_within_round_off(name):
+    """Energies, momentum, work and mean speeds as recorded before the last change of
+    summation order, within ten times the spread that a start one ulp away gives them (plus
+    1e-12 relative); the verdicts the same."""
+    expected = json.loads((GOLDEN_DIR / "statistics.json").read_text())["cases"][name]
+    found = case_run(name)
+    verdicts = {v["phenomenon"]: v["passed"] for v in found["verdicts"]}
+    assert verdicts == expected["verdicts"]
+    moved = {}
+    for key, value in expected["statistics"].items():
+        tolerance = 10 * expected["round_off_spread"][key] + 1e-12 * max(abs(value), 1.0)
+        if not abs(found["statistics"][key] - value) <= tolerance:
+            moved[key] = (found["statistics"][key], value, tolerance)
+    assert not moved, f"{name}: moved beyond round-off (found, recorded, tolerance): {moved}"
 
 
 def test_checksum_sees_one_bit():
