@@ -34,3 +34,13 @@ def test_second_run_hits_the_cache_with_the_same_bits(tmp_path):
     with xr.open_dataset(first) as a, xr.open_dataset(second) as b:
         for name in ("x", "y", "vx", "vy", "kinetic_energy", "potential_energy"):
             np.testing.assert_array_equal(a[name].values, b[name].values, err_msg=name)
+
+
+def test_each_specialisation_has_its_own_cache_file():
+    """Two processes compiling different specialisations at once must not share an index (numba
+    numbers a file's entries as it read them, and could pair one's entry with the other's
+    code: a kernel of the wrong specialisation, silently)."""
+    from mifluid.engine.kernels import engine_kernels
+    files = {engine_kernels(2, elastic, viscous, False, True, "cordis")[1]._cache._cache_file
+             ._index_name for elastic, viscous in ((True, True), (True, False), (False, True))}
+    assert len(files) == 3

@@ -155,3 +155,19 @@ def test_a_program_error_is_not_turned_into_a_user_error(monkeypatch):
     monkeypatch.setattr(trajectory, "describe", lambda path: [][1])
     with pytest.raises(IndexError):
         main(["info", EXAMPLE])
+
+
+def test_bench_names_the_cpu_and_writes_every_rate(tmp_path, capsys):
+    """The benchmark table says which CPU and vector instructions it ran on, and its CSV has a
+    row per code and thread count with the ratios (speed itself is not asserted)."""
+    import csv
+    out = tmp_path / "bench.csv"
+    main(["bench", "--sizes", "200", "--threads", "1", "2", "--seconds", "0.2", "--no-lammps",
+          "-o", str(out)])
+    printed = capsys.readouterr().out
+    assert "CPU: " in printed and "vector instructions" in printed
+    rows = list(csv.DictReader(out.open()))
+    assert [(r["code"], r["threads"]) for r in rows] == [("mifluid", "1"), ("mifluid", "2"),
+                                                         ("numpy-all-pairs", "1")]
+    assert all(float(r["steps_per_s"]) > 0 and r["vector_instructions"] for r in rows)
+    assert float(rows[0]["ratio_to_one_thread"]) == 1.0

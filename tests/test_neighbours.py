@@ -10,27 +10,46 @@ from mifluid.geometry import Box
 from mifluid.jit import numba
 
 
-def cell_list_pairs(X, box, radius):
-    grid = CellGrid(box, X, radius)
-    nbr = np.zeros((len(X), len(X)), np.int32)
-    nnbr = np.zeros(len(X), np.int64)
-    grid.neighbours(X, np.ones(len(X), bool), radius, nbr, nnbr)
-    return {(i, int(j)) for i in range(len(X)) for j in nbr[i, :nnbr[i]] if i < j}
+def half_list_pairs(lists):
+    """The (i, j) rows of a half list pair by pair, as listed (i the owner)."""
+    return [(i, int(j)) for i in range(len(lists.nnbr)) for j in lists.nbr[i, :lists.nnbr[i]]]
 
 
 @pytest.mark.parametrize("dim", [2, 3])
 @pytest.mark.parametrize("periodic", [(True, True, True), (False, False, False), (True, False, True)])
 @pytest.mark.parametrize("side", [0.25, 0.6, 1.3])       # 1 or 2 cells per axis, and many
-def test_cell_lists_equal_all_pairs(dim, periodic, side):
+def test_half_lists_hold_every_pair_once(dim, periodic, side):
     rng = np.random.default_rng(int(side * 10) + dim)
     X = rng.random((500, dim)) * side
     flags = np.array(periodic[:dim])
     box = Box(np.zeros(dim), np.full(dim, side), flags)
     if not flags.all():
         X[:20] += rng.normal(0, 0.3, (20, dim)) * ~flags   # some masses outside open axes
-    radius = 0.12
-    reference = {tuple(p) for p in all_pairs_within(X, box.wrap, box.inv_wrap, radius)}
-    assert cell_list_pairs(X, box, radius) == reference
+    radius, viscous_radius = 0.12, 0.05
+    grid = CellGrid(box, X, radius)
+    lists = grid.half_lists(X, np.ones(len(X), bool), (radius, viscous_radius))
+    for within, listed in ((radius, half_list_pairs(lists)),
+                           (viscous_radius, half_list_pairs(lists._replace(
+                               nbr=lists.vnbr, nnbr=lists.nvnbr)))):
+        reference = {tuple(p) for p in all_pairs_within(X, box.wrap, box.inv_wrap, within)}
+        assert len(listed) == len(set(listed))                       # none twice ...
+        assert {(min(p), max(p)) for p in listed} == reference       # ... or both ways
+    # the rule that makes the parallel sums race-free: a pair's masses are in one slab or in
+    # two consecutive ones, the owner's first, and the even slabs never share a mass's slab
+    slab = np.empty(len(X), int)
+    for s in range(len(lists.slab_start) - 1):
+        slab[lists.order[lists.slab_start[s]:lists.slab_start[s + 1]]] = s
+    count = len(lists.slab_start) - 1
+    assert sorted(lists.order) == list(range(len(X)))
+    assert count == 1 or not box.periodic[grid.slab_axis] or count % 2 == 0
+    for i, j in half_list_pairs(lists):
+        assert slab[j] == slab[i] or slab[j] == (slab[i] + 1) % count
+
+
+def test_the_slab_axis_is_the_longest_and_periodic_slabs_are_even():
+    box = Box(np.zeros(2), np.array([3.3, 0.5]), np.array([True, True]))
+    grid = CellGrid(box, np.zeros((10, 2)), 0.1)
+    assert grid.slab_axis == 0 and grid.counts[0] % 2 == 0 and np.all(grid.width >= 0.1)
 
 
 @pytest.mark.parametrize("dim", [2, 3])

@@ -5,6 +5,7 @@ about 15 % faster with 512 (measured by ``mifluid bench``). The setting must be 
 numba loads, and only when the user has not chosen features.
 """
 
+import hashlib
 import os
 import sys
 
@@ -32,10 +33,20 @@ def cached(key=(), **options):
     drawn at random in each process: a kernel made by a factory (:func:`engine_kernels`) that
     calls other kernels was compiled again by every run and added its index entries to the
     cache each time. Here the uuid is the function's module and qualified name with ``key``
-    (the factory's arguments): the same in every process, different for every specialisation.
+    (the factory's arguments): the same in every process, different for every specialisation,
+    and each specialisation has its own cache file.
     """
     def compile_kernel(function):
+        name = f"{function.__module__}.{function.__qualname__}{tuple(key)!r}"
+        if key:
+            # one cache file per specialisation: numba numbers the entries of a file by its
+            # index as read, so two processes adding different entries to one file at once
+            # can pair one's index entry with the other's code, and a process then loaded a
+            # kernel of another specialisation with the same argument types (seen with
+            # pytest -n 2: a viscous fluid without its viscous forces)
+            tag = hashlib.sha256(repr(tuple(key)).encode()).hexdigest()[:12]
+            function.__qualname__ = f"{function.__qualname__}.{tag}"
         kernel = numba.njit(cache=True, **options)(function)
-        kernel._set_uuid(f"{function.__module__}.{function.__qualname__}{tuple(key)!r}")
+        kernel._set_uuid(name)
         return kernel
     return compile_kernel

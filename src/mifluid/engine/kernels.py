@@ -1,15 +1,18 @@
 """Numba kernels of the engine: forces, the MAT update and the elastic energy.
 
 All arrays are plain and contiguous: positions ``X`` and displacements
-``S = X(n) − X(n−1)`` are ``(N, D)`` float64. Parallel loops run over the
-masses and *gather* into the mass they own (each pair is evaluated from both
-sides with exactly opposite results), so there are no races and the result is
-bit-identical for any number of threads.
+``S = X(n) − X(n−1)`` are ``(N, D)`` float64. Each proximity pair is evaluated
+once, by the mass that owns it in the half lists (:mod:`.neighbours`), and its
+force added to both masses with opposite signs (Newton's third law). A pair's
+masses lie in one slab of cells or in two consecutive ones, so the even slabs
+are summed in parallel, then the odd ones: no races, and every force is summed
+in an order fixed by the lists alone, the same for any number of threads.
+Links are gathered by each of their two masses.
 
 Kernels are specialised by :func:`engine_kernels` on the dimension and on the
 interaction kinds a scene uses, so that an unused kind costs nothing; numba
-caches each specialisation on disk (:func:`mifluid.jit.cached`), except the stepping
-kernels (see ``step``).
+caches each specialisation on disk (:func:`mifluid.jit.cached`): the arithmetic is strict
+IEEE (no fastmath), so a kernel loaded from the cache gives the bits of a fresh compile.
 """
 
 import functools
@@ -18,13 +21,9 @@ from collections import namedtuple
 
 from .. import geometry
 from ..constants import DRIVEN, FREE
-from ..jit import cached, numba
+import numpy as np
 
-# Floating-point freedom for the force sums: reassociation (so reductions vectorise) and
-# fused multiply-adds, but NaN and infinity keep their meaning (blow-up detection needs them).
-# A pair seen from its two sides gives opposite forces to round-off (the vector body and the
-# scalar remainder of a loop may contract differently), and the same bits for any thread count.
-REASSOCIATE = {"reassoc", "contract", "nsz", "arcp"}
+from ..jit import cached, numba
 
 # Status codes of ``run_steps``.
 OK, LIST_STALE, BLOW_UP = 0, 1, 2
@@ -36,8 +35,11 @@ Pairs.__doc__ = ("Proximity parameters: each mass's ``group``, and per ordered p
                  "(``g1 * ngroups + g2``) k (N/m), de0 (m), z (N s/m), dv0 (m); 0 where absent.")
 Periodic = namedtuple("Periodic", "wrap inv_wrap lower upper")
 Periodic.__doc__ = "The box per axis: period L (m, 0 if open), 1/L, lower and upper corners (m)."
-NeighbourList = namedtuple("NeighbourList", "nbr nnbr")
-NeighbourList.__doc__ = "Verlet list: ``nbr[i, :nnbr[i]]`` are the masses near mass i."
+NeighbourList = namedtuple("NeighbourList", "nbr nnbr vnbr nvnbr order slab_start")
+NeighbourList.__doc__ = ("Half Verlet lists (:func:`~mifluid.engine.neighbours.build_half_lists`): "
+                         "``nbr[i, :nnbr[i]]`` the masses within the elastic radius whose pair "
+                         "mass i owns, ``vnbr[i, :nvnbr[i]]`` those within the viscous radius; "
+                         "the masses of slab s are ``order[slab_start[s]:slab_start[s + 1]]``.")
 LinkRows = namedtuple("LinkRows", "start other k z d0")
 LinkRows.__doc__ = ("Links per mass (CSR): those of mass i at ``start[i]:start[i + 1]``, to "
                     "``other`` with k (N/m), z (N s/m), d0 (m).")
@@ -95,7 +97,6 @@ def engine_kernels(dim, elastic, viscous, links, uniform, scheme="cordis"):
     exponential = scheme == "exponential_viscous"
     verlet = scheme == "verlet"
     specialisation = (dim, elastic, viscous, links, uniform, scheme)
-    specialisation = (dim, elastic, viscous, links, uniform, scheme)
 
     @cached(specialisation, inline="always")
     def separation(xi, yi, zi, X, j, wrap, inv_wrap):
@@ -116,19 +117,15 @@ def engine_kernels(dim, elastic, viscous, links, uniform, scheme="cordis"):
         return proj
 
     @cached(specialisation, inline="always")
-    def gather(i, X, S, group, ngroups, k_e, d_e, z_v, d_v, wrap, inv_wrap, nbr, nnbr,
-               link_start, link_other, link_k, link_z, link_d0, inv_T):
-        """Force on mass i (three components) and its damping D (N s/m, exponential scheme only).
+    def owned_pairs(i, X, S, F, damping, group, ngroups, k_e, d_e, z_v, d_v, wrap, inv_wrap, nbr,
+                    nnbr, vnbr, nvnbr, inv_T):
+        """Add the forces of the pairs mass i owns to both masses (N), and, for the
+        exponential scheme, their z to both dampings (N s/m).
 
-        Proximity pair (mass i, neighbour j), X12 = X_i − X_j, r = |X12|:
-            elastic  F += k (de0 − r) X12 / r                    if r < de0
-            viscous  F −= z (X12 · (S_i − S_j)) / (T r²) X12     if r < dv0
-        Link (i, j): F += (−k (r − d0) − z (X12 · (S_i − S_j)) / (T r)) X12 / r.
-
-        It and :func:`step` take the arrays one by one, unpacked from the bundles once in
-        :func:`forces` and :func:`run_steps`: handed to the reassociating parallel loop as
-        tuples, numba compiles the force sums differently and trajectories change in their
-        last bits (measured by the golden regression).
+        Pair (mass i, neighbour j), X12 = X_i − X_j, r = |X12|, force on i (j: the opposite):
+            elastic  k (de0 − r) X12 / r                    if r < de0    (list ``nbr``)
+            viscous  −z (X12 · (S_i − S_j)) / (T r²) X12    if r < dv0    (list ``vnbr``)
+        Branch-free: a listed pair out of range gets a zero factor.
         """
         xi = X[i, 0]
         yi = X[i, 1] if dim > 1 else 0.0
@@ -139,64 +136,109 @@ def engine_kernels(dim, elastic, viscous, links, uniform, scheme="cordis"):
         fx = 0.0
         fy = 0.0
         fz = 0.0
-        damping = 0.0
         row = 0 if uniform else group[i] * ngroups
-        # branch-free so that the loop vectorises: out-of-range pairs get a zero factor
-        for m in range(nnbr[i]):
-            j = nbr[i, m]
-            p = 0 if uniform else row + group[j]
-            dx, dy, dz = separation(xi, yi, zi, X, j, wrap, inv_wrap)
-            r2 = dx * dx + dy * dy + dz * dz
-            inv_r = 1.0 / math.sqrt(r2) if r2 > 0.0 else 0.0
-            scale = 0.0
-            if elastic:
-                de = d_e[p]
-                scale += k_e[p] * (de * inv_r - 1.0) if r2 < de * de else 0.0
-            if viscous:
-                dv = d_v[p]
-                proj = approach(dx, dy, dz, sx, sy, sz, S, j)
-                scale -= z_v[p] * inv_T * proj * inv_r * inv_r if r2 < dv * dv else 0.0
-                if exponential:
-                    damping += z_v[p] if r2 < dv * dv else 0.0
-            fx += scale * dx
-            fy += scale * dy
-            fz += scale * dz
-        if links:
-            for m in range(link_start[i], link_start[i + 1]):
-                j = link_other[m]
+        if elastic:
+            for m in range(nnbr[i]):
+                j = nbr[i, m]
+                p = 0 if uniform else row + group[j]
                 dx, dy, dz = separation(xi, yi, zi, X, j, wrap, inv_wrap)
                 r2 = dx * dx + dy * dy + dz * dz
-                if r2 == 0.0:
-                    continue
-                r = math.sqrt(r2)
-                proj = approach(dx, dy, dz, sx, sy, sz, S, j)
-                scale = (-link_k[m] * (r - link_d0[m]) - link_z[m] * inv_T * proj / r) / r
+                de = d_e[p]
+                scale = k_e[p] * (de / math.sqrt(r2) - 1.0) if 0.0 < r2 < de * de else 0.0
                 fx += scale * dx
                 fy += scale * dy
                 fz += scale * dz
-                if exponential:
-                    damping += link_z[m]
-        return fx, fy, fz, damping
+                push(F, j, -scale * dx, -scale * dy, -scale * dz)
+        if viscous:
+            for m in range(nvnbr[i]):
+                j = vnbr[i, m]
+                p = 0 if uniform else row + group[j]
+                dx, dy, dz = separation(xi, yi, zi, X, j, wrap, inv_wrap)
+                r2 = dx * dx + dy * dy + dz * dz
+                dv = d_v[p]
+                near = 0.0 < r2 < dv * dv
+                proj = approach(dx, dy, dz, sx, sy, sz, S, j)
+                scale = -z_v[p] * inv_T * proj / r2 if near else 0.0
+                fx += scale * dx
+                fy += scale * dy
+                fz += scale * dz
+                push(F, j, -scale * dx, -scale * dy, -scale * dz)
+                if exponential and near:
+                    damping[i] += z_v[p]
+                    damping[j] += z_v[p]
+        push(F, i, fx, fy, fz)
 
-    # Strict IEEE order here (no fastmath): numba optimises a parallel kernel loaded from its
-    # cache differently from a fresh compile (numba issue 10617), and with reassociation the
-    # reported forces then changed in the last bits between a first and a second run.
+    @cached(specialisation, inline="always")
+    def push(F, i, fx, fy, fz):
+        """F[i] += (fx, fy, fz), in the scene's dimensions."""
+        F[i, 0] += fx
+        if dim > 1:
+            F[i, 1] += fy
+        if dim > 2:
+            F[i, 2] += fz
+
+    # Strict IEEE arithmetic in every kernel (no fastmath): any compilation then gives the
+    # same bits, so the kernels are cached on disk. With reassociation, numba optimised a
+    # parallel loop loaded from its cache differently from a fresh compile (numba issue
+    # 10617) and trajectories differed in their last bits; the stepping kernels were then
+    # compiled in every process (13 s on a 2 GHz Xeon). The half lists' scattered writes do
+    # not vectorise, and reassociation and contraction gained 5-10 % here (mifluid bench).
     @cached(specialisation, parallel=True)
+    def pair_forces(X, S, F, damping, group, ngroups, k_e, d_e, z_v, d_v, wrap, inv_wrap, nbr,
+                    nnbr, vnbr, nvnbr, order, slab_start, inv_T):
+        """F (N, D) := the proximity forces at (X, S), N; ``damping`` := Σ z of each mass's
+        viscous contacts (N s/m, exponential scheme only). The even slabs first, then the odd
+        ones, each slab's masses in list order: the same sums for any thread count."""
+        for i in numba.prange(X.shape[0]):
+            for a in range(dim):
+                F[i, a] = 0.0
+            damping[i] = 0.0
+        slabs = slab_start.size - 1
+        for parity in range(2):
+            for half in numba.prange((slabs - parity + 1) // 2):
+                slab = parity + 2 * half
+                for q in range(slab_start[slab], slab_start[slab + 1]):
+                    owned_pairs(order[q], X, S, F, damping, group, ngroups, k_e, d_e, z_v, d_v,
+                                wrap, inv_wrap, nbr, nnbr, vnbr, nvnbr, inv_T)
+
+    @cached(specialisation, inline="always")
+    def add_links(i, X, S, F, damping, wrap, inv_wrap, link_start, link_other, link_k, link_z,
+                  link_d0, inv_T):
+        """Add the forces of mass i's links to F[i] and, for the exponential scheme, their z to
+        damping[i]. Link (i, j): F += (−k (r − d0) − z (X12 · (S_i − S_j)) / (T r)) X12 / r."""
+        xi = X[i, 0]
+        yi = X[i, 1] if dim > 1 else 0.0
+        zi = X[i, 2] if dim > 2 else 0.0
+        sx = S[i, 0]
+        sy = S[i, 1] if dim > 1 else 0.0
+        sz = S[i, 2] if dim > 2 else 0.0
+        for m in range(link_start[i], link_start[i + 1]):
+            j = link_other[m]
+            dx, dy, dz = separation(xi, yi, zi, X, j, wrap, inv_wrap)
+            r2 = dx * dx + dy * dy + dz * dz
+            if r2 == 0.0:
+                continue
+            r = math.sqrt(r2)
+            proj = approach(dx, dy, dz, sx, sy, sz, S, j)
+            scale = (-link_k[m] * (r - link_d0[m]) - link_z[m] * inv_T * proj / r) / r
+            push(F, i, scale * dx, scale * dy, scale * dz)
+            if exponential:
+                damping[i] += link_z[m]
+
+    @cached(specialisation)
     def forces(X, S, F, pairs, box, neighbours, links_of, inv_T):
-        """F (N, D) of every mass at the state (X, S), N."""
+        """F (N, D) of every mass at the state (X, S), N: the forces a step uses."""
         group, ngroups, k_e, d_e, z_v, d_v = pairs
         wrap, inv_wrap = box.wrap, box.inv_wrap
-        nbr, nnbr = neighbours
+        nbr, nnbr, vnbr, nvnbr, order, slab_start = neighbours
         link_start, link_other, link_k, link_z, link_d0 = links_of
-        for i in numba.prange(X.shape[0]):
-            fx, fy, fz, _ = gather(i, X, S, group, ngroups, k_e, d_e, z_v, d_v, wrap, inv_wrap,
-                                   nbr, nnbr, link_start, link_other, link_k, link_z, link_d0,
-                                   inv_T)
-            F[i, 0] = fx
-            if dim > 1:
-                F[i, 1] = fy
-            if dim > 2:
-                F[i, 2] = fz
+        damping = np.empty(X.shape[0])
+        pair_forces(X, S, F, damping, group, ngroups, k_e, d_e, z_v, d_v, wrap, inv_wrap, nbr,
+                    nnbr, vnbr, nvnbr, order, slab_start, inv_T)
+        if links:
+            for i in range(X.shape[0]):
+                add_links(i, X, S, F, damping, wrap, inv_wrap, link_start, link_other, link_k,
+                          link_z, link_d0, inv_T)
 
     @cached(specialisation, inline="always")
     def drifted(Xn, i, wrap, inv_wrap, X_built, half_skin):
@@ -249,16 +291,12 @@ def engine_kernels(dim, elastic, viscous, links, uniform, scheme="cordis"):
             exchange[FORCING_ROW, a] += delta * weight / inv_T
         return work, far
 
-    # the arrays one by one, as gather (see there); only run_steps calls it. Not cached on
-    # disk, nor is run_steps that contains it: loaded from the cache, this reassociating
-    # parallel loop rounds differently from a fresh compile (numba issue 10617), and the
-    # example's trajectory differed in its last bits between a first and a second run. A
-    # fresh compile in every process (about 3 s) keeps every run bit-identical; without
-    # reassociation the kernel is 2.6 times slower (mifluid bench, 5,000-20,000 masses).
-    @numba.njit(parallel=True, fastmath=REASSOCIATE)
-    def step(X, S, Xn, Sn, F, A, motion, t2_over_m, group, ngroups, k_e, d_e, z_v, d_v, wrap,
-             inv_wrap, lower, upper, nbr, nnbr, link_start, link_other, link_k, link_z,
-             link_d0, inv_T, max_move, X_built, half_skin):
+    # the arrays one by one, unpacked from the bundles once in run_steps (only it calls step)
+    @cached(specialisation, parallel=True)
+    def step(X, S, Xn, Sn, F, A, damping, motion, t2_over_m, group, ngroups, k_e, d_e, z_v, d_v,
+             wrap, inv_wrap, lower, upper, nbr, nnbr, vnbr, nvnbr, order, slab_start,
+             link_start, link_other, link_k, link_z, link_d0, inv_T, max_move, X_built,
+             half_skin):
         """One step of the scheme; F receives the forces it used (at (X, S)).
 
         cordis, exponential_viscous: from (X(n), S(n)) into (Xn, Sn). verlet: (X, S)
@@ -270,20 +308,17 @@ def engine_kernels(dim, elastic, viscous, links, uniform, scheme="cordis"):
         the number that :func:`drifted` (the neighbour list must then be rebuilt).
         """
         n = X.shape[0]
+        pair_forces(X, S, F, damping, group, ngroups, k_e, d_e, z_v, d_v, wrap, inv_wrap, nbr,
+                    nnbr, vnbr, nvnbr, order, slab_start, inv_T)
         bad = 0
         far = 0
         for i in numba.prange(n):
-            fx, fy, fz, damping = gather(i, X, S, group, ngroups, k_e, d_e, z_v, d_v, wrap,
-                                         inv_wrap, nbr, nnbr, link_start, link_other, link_k,
-                                         link_z, link_d0, inv_T)
-            F[i, 0] = fx
-            if dim > 1:
-                F[i, 1] = fy
-            if dim > 2:
-                F[i, 2] = fz
+            if links:
+                add_links(i, X, S, F, damping, wrap, inv_wrap, link_start, link_other, link_k,
+                          link_z, link_d0, inv_T)
             gain = t2_over_m[i]
             if exponential:
-                x = t2_over_m[i] * damping * inv_T                    # T D / m
+                x = t2_over_m[i] * damping[i] * inv_T                    # T D / m
                 gain *= (1.0 - math.exp(-x)) / x if x > 1e-8 else 1.0 - 0.5 * x
             move2 = 0.0
             for a in range(dim):
@@ -335,7 +370,7 @@ def engine_kernels(dim, elastic, viscous, links, uniform, scheme="cordis"):
                 far += 1
         return bad, far
 
-    @numba.njit
+    @cached(specialisation)
     def run_steps(nsteps, X, S, Xn, Sn, F, A, masses, pairs, box, neighbours, links_of, inv_T,
                   limits, driving):
         """Up to ``nsteps`` steps of the state (X, S), with (Xn, Sn) as the other buffer, F the
@@ -357,10 +392,11 @@ def engine_kernels(dim, elastic, viscous, links, uniform, scheme="cordis"):
         motion, t2_over_m = masses
         group, ngroups, k_e, d_e, z_v, d_v = pairs
         wrap, inv_wrap, lower, upper = box
-        nbr, nnbr = neighbours
+        nbr, nnbr, vnbr, nvnbr, order, slab_start = neighbours
         link_start, link_other, link_k, link_z, link_d0 = links_of
         max_move, X_built, half_skin = limits
         driven, driven_path, falling, fall, held, exchange, forcing = driving
+        damping = np.empty(X.shape[0])
         work = 0.0
         far = 0
         for s in range(nsteps):
@@ -386,10 +422,10 @@ def engine_kernels(dim, elastic, viscous, links, uniform, scheme="cordis"):
                         exchange[0, a] -= 0.5 * f / inv_T
                         if motion[q] == DRIVEN:
                             work -= 0.5 * f * Sn[q, a]
-                bad, far = step(Xn, Sn, X, S, F, A, motion, t2_over_m, group, ngroups, k_e, d_e,
-                                z_v, d_v, wrap, inv_wrap, lower, upper, nbr, nnbr, link_start,
-                                link_other, link_k, link_z, link_d0, inv_T, max_move, X_built,
-                                half_skin)
+                bad, far = step(Xn, Sn, X, S, F, A, damping, motion, t2_over_m, group, ngroups,
+                                k_e, d_e, z_v, d_v, wrap, inv_wrap, lower, upper, nbr, nnbr,
+                                vnbr, nvnbr, order, slab_start, link_start, link_other, link_k,
+                                link_z, link_d0, inv_T, max_move, X_built, half_skin)
                 for q in held:               # and the second, with F(n+1)
                     for a in range(dim):
                         exchange[0, a] -= 0.5 * F[q, a] / inv_T
@@ -402,10 +438,10 @@ def engine_kernels(dim, elastic, viscous, links, uniform, scheme="cordis"):
                 work += held_work
                 far += held_far
                 continue                     # the new state is in (X, S): no swap
-            bad, far = step(X, S, Xn, Sn, F, A, motion, t2_over_m, group, ngroups, k_e, d_e,
-                            z_v, d_v, wrap, inv_wrap, lower, upper, nbr, nnbr, link_start,
-                            link_other, link_k, link_z, link_d0, inv_T, max_move, X_built,
-                            half_skin)
+            bad, far = step(X, S, Xn, Sn, F, A, damping, motion, t2_over_m, group, ngroups, k_e,
+                            d_e, z_v, d_v, wrap, inv_wrap, lower, upper, nbr, nnbr, vnbr, nvnbr,
+                            order, slab_start, link_start, link_other, link_k, link_z, link_d0,
+                            inv_T, max_move, X_built, half_skin)
             for q in held:
                 for a in range(dim):
                     exchange[0, a] -= F[q, a] / inv_T
@@ -446,7 +482,7 @@ def potential_energy(X, pairs, box, neighbours, link_i, link_j, link_k, link_d0)
     """Elastic energy (J): Σ_pairs ½ k (de0 − r)² for r < de0, plus Σ_links ½ k (r − d0)²."""
     group, ngroups, k_e, d_e = pairs.group, pairs.ngroups, pairs.k, pairs.de0
     wrap, inv_wrap = box.wrap, box.inv_wrap
-    nbr, nnbr = neighbours
+    nbr, nnbr = neighbours.nbr, neighbours.nnbr
     n, dim = X.shape
     energy = 0.0
     for i in numba.prange(n):
@@ -462,7 +498,7 @@ def potential_energy(X, pairs, box, neighbours, link_i, link_j, link_k, link_d0)
                 r2 += d * d
             if r2 < d_e[p] * d_e[p]:
                 gap = d_e[p] - math.sqrt(r2)
-                energy += 0.25 * k_e[p] * gap * gap   # each pair is seen from both sides
+                energy += 0.5 * k_e[p] * gap * gap    # each pair is listed once
     for m in range(link_i.size):
         r2 = 0.0
         for a in range(dim):

@@ -1,9 +1,10 @@
 """Neighbour search: cell lists, Verlet lists with a skin, and the all-pairs reference.
 
 Cells are at least the search radius wide, so a mass's neighbours are in the 3^D
-cells around its own; the list build is parallel over masses and gathers into the
-mass it owns (no races). ``all_pairs_within`` is the O(N²) reference the tests
-compare against.
+cells around its own; the list build is parallel over masses and writes only the rows
+of the mass it owns (no races). Each pair is listed once, under the mass that owns it
+(half lists, for Newton's third law). ``all_pairs_within`` is the O(N²) reference the
+tests compare against.
 """
 
 import functools
@@ -13,7 +14,7 @@ import numpy as np
 
 from .. import geometry
 from ..jit import cached, numba
-from .kernels import minimum_image
+from .kernels import NeighbourList, minimum_image
 
 
 @cached()
@@ -73,25 +74,33 @@ def _offset_range(count, periodic):
     return 0, 0
 
 
-def build_neighbour_list(X, active, lower, width, counts, periodic, wrap, inv_wrap, radius, nbr,
-                         nnbr):
-    """Fill ``nbr[i, :nnbr[i]]`` with every active j ≠ i closer than ``radius`` (cell lists);
-    an inactive mass has no neighbours and is nobody's.
+def build_half_lists(X, active, grid, radii, lists):
+    """Fill the half lists ``lists`` (:class:`~mifluid.engine.kernels.NeighbourList`) of the
+    active masses at ``X``: every pair closer than ``radii[0]`` once in ``nbr``/``nnbr``,
+    every pair closer than ``radii[1]`` once in ``vnbr``/``nvnbr`` (a radius of 0: none), and
+    the masses in slab order (``order``, ``slab_start``). An inactive mass has no neighbours
+    and is nobody's.
 
-    Cells are at least ``radius`` wide, so the candidates are the 3^D cells
-    around a mass's own. Returns the largest count. A row is complete only if
-    its count is below ``nbr.shape[1]`` (the last slot is scratch for the
-    branch-free append): the caller must rebuild with more capacity when the
-    largest count reaches it.
+    A pair is listed under its *owner*: the mass of lower index within one slab, else the
+    mass whose slab comes first along the slab axis (``grid.slab_axis``; across a periodic
+    boundary the last slab comes before the first). Forces summed pair by pair then write
+    only into a slab and the next one, so the even slabs, and then the odd ones, can be
+    summed in parallel without races, in an order that does not depend on the thread count
+    (:func:`~mifluid.engine.kernels.engine_kernels`). Returns the longest row of each list; a
+    row is complete only if its count is below its list's width (the last slot is scratch
+    for the branch-free append): the caller must rebuild with more capacity when a longest
+    row reaches it.
     """
     kernel = _neighbour_kernel(X.shape[1])
-    return kernel(X, active, lower, width, counts, periodic, wrap, inv_wrap, radius, nbr, nnbr)
+    return kernel(X, active, grid.lower, grid.width, grid.counts, grid.box.periodic, grid.wrap,
+                  grid.inv_wrap, grid.slab_axis, radii[0], radii[1], *lists)
 
 
 @functools.lru_cache(maxsize=None)
 def _neighbour_kernel(dim):
     @cached((dim,), parallel=True)
-    def build(X, active, lower, width, counts, periodic, wrap, inv_wrap, radius, nbr, nnbr):
+    def build(X, active, lower, width, counts, periodic, wrap, inv_wrap, slab_axis, radius,
+              viscous_radius, nbr, nnbr, vnbr, nvnbr, order, slab_start):
         n = X.shape[0]
         cell_of, cell_start, members = bin_into_cells(X, active, lower, width, counts, periodic)
         sorted_X = np.empty((members.size, 3))   # positions in cell order: contiguous candidates
@@ -99,23 +108,31 @@ def _neighbour_kernel(dim):
             for a in range(dim):
                 sorted_X[m, a] = X[members[m], a]
         capacity = nbr.shape[1]
+        viscous_capacity = vnbr.shape[1]
         r2max = radius * radius
+        rv2max = viscous_radius * viscous_radius
         x0, x1 = _offset_range(counts[0], periodic[0])
         y0, y1 = _offset_range(counts[1], periodic[1]) if dim > 1 else (0, 0)
         z0, z1 = _offset_range(counts[2], periodic[2]) if dim > 2 else (0, 0)
         nx = counts[0]
         ny = counts[1] if dim > 1 else 1
         nz = counts[2] if dim > 2 else 1
+        nslab = counts[slab_axis]
+        wraps = periodic[slab_axis] and nslab > 2    # the last slab owns pairs with the first
+        stride = 1 if slab_axis == 0 else (nx if slab_axis == 1 else nx * ny)
         for i in numba.prange(n):
             c = cell_of[i]
             if c < 0:
                 nnbr[i] = 0
+                nvnbr[i] = 0
                 continue
             cx, cy, cz = c % nx, (c // nx) % ny, c // (nx * ny)
+            si = (c // stride) % nslab
             xi = X[i, 0]
             yi = X[i, 1] if dim > 1 else 0.0
             zi = X[i, 2] if dim > 2 else 0.0
             found = 0
+            viscous_found = 0
             for dz in range(z0, z1 + 1):
                 z = _neighbour_cell(cz + dz, nz, periodic[2] if dim > 2 else False)
                 if z < 0:
@@ -129,6 +146,13 @@ def _neighbour_kernel(dim):
                         if x < 0:
                             continue
                         cell = (z * ny + y) * nx + x
+                        sj = (cell // stride) % nslab
+                        if sj == si:
+                            lowest = i             # the owner: the lower index
+                        elif sj == si + 1 or (wraps and si == nslab - 1 and sj == 0):
+                            lowest = -1            # i owns every pair with the next slab
+                        else:
+                            continue               # the previous slab's masses own these
                         for m in range(cell_start[cell], cell_start[cell + 1]):
                             d = minimum_image(xi - sorted_X[m, 0], wrap[0], inv_wrap[0])
                             r2 = d * d
@@ -139,11 +163,28 @@ def _neighbour_kernel(dim):
                                 d = minimum_image(zi - sorted_X[m, 2], wrap[2], inv_wrap[2])
                                 r2 += d * d
                             j = members[m]
+                            owned = j > lowest
                             # branch-free append: the slot is overwritten unless the pair is kept
                             nbr[i, min(found, capacity - 1)] = j
-                            found += (r2 < r2max) & (j != i)
+                            found += (r2 < r2max) & owned
+                            vnbr[i, min(viscous_found, viscous_capacity - 1)] = j
+                            viscous_found += (r2 < rv2max) & owned
             nnbr[i] = found
-        return nnbr.max() if n > 0 else 0
+            nvnbr[i] = viscous_found
+        # the masses slab by slab (counting sort of the cell order: stable)
+        slab_start[:] = 0
+        for m in range(members.size):
+            slab_start[(cell_of[members[m]] // stride) % nslab + 1] += 1
+        for s in range(nslab):
+            slab_start[s + 1] += slab_start[s]
+        fill = slab_start[:-1].copy()
+        for m in range(members.size):
+            s = (cell_of[members[m]] // stride) % nslab
+            order[fill[s]] = members[m]
+            fill[s] += 1
+        if n == 0:
+            return 0, 0
+        return nnbr.max(), nvnbr.max()
 
     return build
 
@@ -179,25 +220,28 @@ def pairs_within(X, box, radius, active=None):
     returns i, j, r."""
     active = np.ones(len(X), bool) if active is None else active
     grid = CellGrid(box, X[active], radius)
-    capacity = 16
-    while True:
-        nbr = np.empty((len(X), capacity), np.int32)
-        nnbr = np.empty(len(X), np.int64)
-        longest = grid.neighbours(X, active, radius, nbr, nnbr)
-        if longest < capacity:                 # one spare slot (see build_neighbour_list)
-            break
-        capacity = longest + 1
-    rows = np.repeat(np.arange(len(X)), nnbr)
-    cols = nbr[np.arange(capacity)[None, :] < nnbr[:, None]]
-    upper = rows < cols
-    i, j = rows[upper], cols[upper]
+    lists = grid.half_lists(X, active, (radius, 0.0))
+    rows = np.repeat(np.arange(len(X)), lists.nnbr)
+    cols = lists.nbr[np.arange(lists.nbr.shape[1])[None, :] < lists.nnbr[:, None]]
+    i, j = np.minimum(rows, cols), np.maximum(rows, cols)
+    ordered = np.lexsort((j, i))
+    i, j = i[ordered], j[ordered]
     d = geometry.minimum_image(X[i] - X[j], box.wrap, box.inv_wrap)
     return i, j, np.sqrt(np.sum(d * d, axis=1))
 
 
+def empty_lists(n):
+    """Half lists of ``n`` masses with no pairs and no slabs."""
+    return NeighbourList(np.zeros((n, 1), np.int32), np.zeros(n, np.int64),
+                         np.zeros((n, 1), np.int32), np.zeros(n, np.int64),
+                         np.zeros(n, np.int64), np.zeros(1, np.int64))
+
+
 class CellGrid:
     """Cells of at least ``radius`` per side over the box (open axes: extended to the masses
-    ``X``, the active ones)."""
+    ``X``, the active ones). The axis with the most cells is the slab axis of the half lists;
+    a periodic one gets an even number of cells (or fewer than three), so that the even
+    slabs never write into each other (:func:`build_half_lists`)."""
 
     def __init__(self, box, X, radius):
         self.box = box
@@ -209,11 +253,27 @@ class CellGrid:
         # cap the number of cells so that very small radii stay affordable
         while np.prod(self.counts.astype(float)) > 8 * max(len(X), 1) and np.any(self.counts > 1):
             self.counts = np.maximum(1, self.counts // 2)
+        self.slab_axis = int(len(self.counts) - 1 - np.argmax(self.counts[::-1]))
+        if box.periodic[self.slab_axis] and self.counts[self.slab_axis] >= 3:
+            self.counts[self.slab_axis] -= self.counts[self.slab_axis] % 2
         self.width = length / self.counts
         self.wrap, self.inv_wrap = box.wrap, box.inv_wrap
 
-    def neighbours(self, X, active, radius, nbr, nnbr):
-        """Verlet list of every active mass within ``radius`` (``active``: (N,) bool); returns
-        the longest row."""
-        return build_neighbour_list(X, active, self.lower, self.width, self.counts,
-                                    self.box.periodic, self.wrap, self.inv_wrap, radius, nbr, nnbr)
+    def half_lists(self, X, active, radii, lists=None):
+        """The half lists (:func:`build_half_lists`) of the active masses within ``radii``
+        (elastic, viscous; m), in ``lists`` (a NeighbourList) or new arrays, widened until
+        every row fits; returns them."""
+        n = len(X)
+        if lists is None or len(lists.nnbr) != n:
+            lists = empty_lists(n)
+        if len(lists.slab_start) != self.counts[self.slab_axis] + 1:
+            lists = lists._replace(slab_start=np.zeros(self.counts[self.slab_axis] + 1, np.int64))
+        while True:
+            longest, viscous_longest = build_half_lists(X, active, self, radii, lists)
+            if longest < lists.nbr.shape[1] and viscous_longest < lists.vnbr.shape[1]:
+                return lists              # one spare slot in each (see build_half_lists)
+            if longest >= lists.nbr.shape[1]:
+                lists = lists._replace(nbr=np.zeros((n, int(longest * 1.2) + 4), np.int32))
+            if viscous_longest >= lists.vnbr.shape[1]:
+                lists = lists._replace(vnbr=np.zeros((n, int(viscous_longest * 1.2) + 4),
+                                                     np.int32))

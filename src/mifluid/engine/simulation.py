@@ -28,7 +28,7 @@ from . import kernels
 from .kernels import BLOW_UP, LIST_STALE, engine_kernels
 from .model import build_system, group_loads
 from .motions import centre_of_rotation, motion, rigid, unmoved
-from .neighbours import CellGrid, pairs_within
+from .neighbours import CellGrid, empty_lists, pairs_within
 from .sources import (
     REMOVAL_EVERY,
     emit_due,
@@ -37,6 +37,7 @@ from .sources import (
     steps_to_next_emission,
 )
 from .stability import analyse
+from .timestep import choose_time_step
 
 if TYPE_CHECKING:
     import xarray as xr
@@ -77,7 +78,12 @@ class Simulation:
 
     def __init__(self, scene: Scene | dict, threads: int | None = None,
                  skin: float | None = None, check_stability: bool = True) -> None:
-        self.scene = scene if isinstance(scene, Scene) else load_scene(scene)
+        scene = scene if isinstance(scene, Scene) else load_scene(scene)
+        self.step_choice = None            # what time_step: auto measured (StepChoice)
+        if scene["time_step"] == "auto":
+            self.step_choice = choose_time_step(scene, type(self))
+            scene = Scene({**scene, "time_step": self.step_choice.time_step})
+        self.scene = scene
         self.system = system = build_system(self.scene)
         if threads is not None:
             numba.set_num_threads(threads)
@@ -127,8 +133,7 @@ class Simulation:
         self._forcing = _forcing_arrays(system.forcing, self.T)
         # momentum (N s) given to the free masses by: held masses, gravity, sources, outflow
         self.exchange = np.zeros((len(EXCHANGES), self.dim))
-        self._nbr = np.zeros((n, 8), np.int32)
-        self._nnbr = np.zeros(n, np.int64)
+        self._lists = empty_lists(n)              # the half lists, until built
         self._X_built = np.empty_like(self._X)
         self._list_valid = False
         self.rebuilds = 0
@@ -259,7 +264,7 @@ class Simulation:
     def _elastic_energy(self):
         self._ensure_list()
         links = self.system.links
-        return float(kernels.potential_energy(self._X, self._pairs, self._box, self._neighbours,
+        return float(kernels.potential_energy(self._X, self._pairs, self._box, self._lists,
                                               links.i, links.j, links.k, links.d0))
 
     def momentum(self, free_only=False):
@@ -268,10 +273,6 @@ class Simulation:
         return np.sum(self.system.mass[chosen, None] * self._S[chosen], axis=0) / self.T
 
     # ---- stepping -----------------------------------------------------------------------
-    @property
-    def _neighbours(self):
-        return kernels.NeighbourList(self._nbr, self._nnbr)
-
     def _ensure_list(self):
         """A neighbour list valid for the next step's forces: at X (verlet: at the predicted
         positions, where it evaluates them)."""
@@ -279,13 +280,13 @@ class Simulation:
             self._build_list(self._X if self.scheme != "verlet" else self._predicted())
 
     def _build_list(self, at):
-        radius = self.cutoff + self.skin
-        grid = CellGrid(self.system.box, at[self._active], radius)
-        while True:
-            longest = grid.neighbours(at, self._active, radius, self._nbr, self._nnbr)
-            if longest < self._nbr.shape[1]:      # one spare slot (see build_neighbour_list)
-                break
-            self._nbr = np.zeros((self.n, int(longest * 1.2) + 4), np.int32)
+        """The half lists at ``at``: the pairs within the largest elastic threshold plus the
+        skin, and those within the largest viscous threshold plus the skin."""
+        pairs = self.system.pairs
+        radii = tuple(float(np.max(d, initial=0.0)) + self.skin if np.any(d > 0) else 0.0
+                      for d in (pairs.de0, pairs.dv0))
+        grid = CellGrid(self.system.box, at[self._active], max(radii))
+        self._lists = grid.half_lists(at, self._active, radii, self._lists)
         self._X_built[:] = at
         self._list_valid = True
         self.rebuilds += 1
@@ -299,7 +300,7 @@ class Simulation:
             self._list_valid = False
         else:
             self._ensure_list()
-        self._forces_kernel(self._X, self._S, self._F, self._pairs, self._box, self._neighbours,
+        self._forces_kernel(self._X, self._S, self._F, self._pairs, self._box, self._lists,
                             self._links, 1.0 / self.T)
 
     def _predicted(self):
@@ -356,7 +357,7 @@ class Simulation:
             half_skin = 0.5 * self.skin if self.cutoff > 0 else np.inf
             done, status, work = self._run_kernel(
                 chunk, self._X, self._S, self._Xn, self._Sn, self._F, self._A, self._masses,
-                self._pairs, self._box, self._neighbours, self._links, 1.0 / self.T,
+                self._pairs, self._box, self._lists, self._links, 1.0 / self.T,
                 kernels.Limits(self.max_move, self._X_built, half_skin),
                 kernels.Driving(self._driven, path, self._falling, self._fall, self._held,
                                 self.exchange, self._forcing))

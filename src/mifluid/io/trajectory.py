@@ -157,6 +157,7 @@ def to_dataset(sim, frames=None):
         "featureType": "trajectory", "mifluid_version": code_version(), "scene": yaml.safe_dump(scene, sort_keys=False),
         "scene_name": scene["name"], "dimension": dim, "time_step": sim.T,
         "time_step_units": "s", **system.box.attributes(),
+        **(sim.step_choice.attributes() if sim.step_choice else {}),
         **_end_attributes(sim),
     }
     if system.links.made:

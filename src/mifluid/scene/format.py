@@ -199,7 +199,19 @@ SCENE = Record({
     "name": Scalar(str, "short name (default: the file name)", default=None),
     "description": Scalar(str, "what the scene shows", default=""),
     "dimension": Scalar(int, "2 or 3", choices=[2, 3]),
-    "time_step": Quantity("time", "integration step T", minimum=0.0, exclusive=True),
+    "time_step": Either([Scalar(str, choices=["auto"]),
+                         Quantity("time", minimum=0.0, exclusive=True)],
+                        "integration step T, or auto: the largest step, a whole fraction of "
+                        "output_interval, whose probe agrees with the probe at T/4 within "
+                        "time_step_error (kinetic and potential energy, each free group's "
+                        "granular temperature, the force on each held group; "
+                        "mifluid.engine.timestep)"),
+    "time_step_error": Quantity("number", "with time_step: auto, the largest relative error "
+                                "allowed against the step T/4", default=0.02, minimum=0.0,
+                                exclusive=True),
+    "time_step_probe": Quantity("time", "with time_step: auto, the simulated time of each "
+                                "probe (at most the duration)", default=1.0, minimum=0.0,
+                                exclusive=True),
     "integrator": Scalar(str, "cordis: the paper's X(n+1) = 2 X(n) − X(n−1) + T² F(n)/m with "
                          "backward-difference velocities; verlet: velocity Verlet with a "
                          "predicted velocity (DPD-VV); exponential_viscous: cordis with each "
@@ -391,9 +403,10 @@ def _check_meaning(scene, ctx):
     for axis, (lo, hi) in enumerate(zip(box["lower"], box["upper"])):
         if hi <= lo:
             ctx.problem(f"box.upper[{axis}]", f"must be above box.lower[{axis}] = {lo:g} m, got {hi:g} m")
-    if scene["output_interval"] < scene["time_step"]:
+    auto = scene["time_step"] == "auto"
+    if not auto and scene["output_interval"] < scene["time_step"]:
         ctx.problem("output_interval", "must be at least one time step")
-    steps = scene["duration"] / scene["time_step"]
+    steps = 0 if auto else scene["duration"] / scene["time_step"]
     if not steps <= MOST_STEPS:
         ctx.problem("duration", f"duration / time_step = {steps:.3g} steps, more than "
                     f"{MOST_STEPS:.0e} (about a day at 10⁷ steps/s): check the units")

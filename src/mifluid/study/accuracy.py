@@ -185,8 +185,8 @@ def hard_cases():
 
 def memory_per_mass(sim):
     """Bytes of the engine's per-mass arrays (state, buffers, neighbour list) per mass."""
-    arrays = [sim._X, sim._S, sim._Xn, sim._Sn, sim._F, sim._A, sim._X_built, sim._nbr,
-              sim._nnbr, sim.system.mass, sim.system.group, sim._motion, sim._t2_over_m]
+    arrays = [sim._X, sim._S, sim._Xn, sim._Sn, sim._F, sim._A, sim._X_built, *sim._lists,
+              sim.system.mass, sim.system.group, sim._motion, sim._t2_over_m]
     return sum(a.nbytes for a in arrays) / sim.n
 
 
@@ -219,6 +219,6 @@ def scaling(sizes, dimension, seconds=1.0):
         rows.append({"dimension": dimension, "masses": sim.n, "steps_per_s": rate,
                      "s_per_particle_step": 1.0 / (rate * sim.n),
                      "bytes_per_mass": memory_per_mass(sim),
-                     "pairs_examined": int(sim._nnbr.sum()) // 2,
+                     "pairs_examined": int(sim._lists.nnbr.sum()),
                      "all_pairs": sim.n * (sim.n - 1) // 2})
     return rows

@@ -3,10 +3,16 @@
 The system: N masses at the paper's parameters (m, k, de0, z, dv0, T of
 section 3) on a jittered triangular lattice in a periodic 2D box, spaced for
 about 30 neighbours within de0, with Gaussian velocities of 0.1 m/s.
+
+Machines differ (the vector width, a shared or virtual core): the table names the CPU
+and its vector instructions, and the codes are timed in alternating rounds, each
+code's best round kept, so that a neighbour's load on a shared machine slows a
+round and not a ratio.
 """
 
 import csv
 import pathlib
+import platform
 import time
 
 import numpy as np
@@ -60,14 +66,51 @@ def timed(step, seconds, batch):
     return done / (time.perf_counter() - start)
 
 
-def time_mifluid(n, threads, seconds):
+def best_rates(steppers, seconds, rounds=5):
+    """Steps per second of each ``name: (step, batch)``: ``rounds`` alternating rounds of
+    about ``seconds / rounds`` each, the best round of each code kept."""
+    best = {name: 0.0 for name in steppers}
+    for step, batch in steppers.values():
+        step(batch)                     # warm up (compilation, first neighbour list)
+    for _ in range(rounds):
+        for name, (step, batch) in steppers.items():
+            best[name] = max(best[name], timed(step, seconds / rounds, batch))
+    return best
+
+
+def cpu_description():
+    """The CPU's model name, the target numba compiles for and its widest vector
+    instructions, e.g. ``("AMD EPYC 7B13", "znver3", "AVX2")``."""
+    import llvmlite.binding as llvm
+
+    from ..jit import numba  # noqa: F401  (the CPU features mifluid compiles for)
+    model = platform.processor() or platform.machine()
+    try:
+        for line in pathlib.Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("model name"):
+                model = line.split(":", 1)[1].strip()
+                break
+    except OSError:
+        pass
+    features = set(llvm.get_host_cpu_features().flatten().split(","))
+    vector = next((name for flag, name in (("+avx512f", "AVX-512"), ("+avx2", "AVX2"),
+                                           ("+avx", "AVX"), ("+sse4.2", "SSE4.2"),
+                                           ("+neon", "NEON"), ("+sve", "SVE"))
+                   if flag in features), "none known")
+    return model, llvm.get_host_cpu_name(), vector
+
+
+def mifluid_stepper(n, threads):
+    """(step, batch) of the engine on the N-mass system, with ``threads`` numba threads."""
     from ..engine import Simulation
     scene, velocities = benchmark_scene(n)
     sim = Simulation.from_dict(scene, threads=threads)
     sim.set_velocities(velocities)
-    rate = timed(sim.step, seconds, max(1, 200_000 // n))
-    numba.set_num_threads(numba.config.NUMBA_NUM_THREADS)
-    return rate
+
+    def step(batch):
+        numba.set_num_threads(threads)
+        sim.step(batch)
+    return step, max(1, 200_000 // n)
 
 
 def numpy_all_pairs_step(X, S, side, p, chunk=512):
@@ -88,17 +131,19 @@ def numpy_all_pairs_step(X, S, side, p, chunk=512):
     return (X + S) % side, S, F
 
 
-def time_numpy(n, seconds):
+def numpy_stepper(n):
+    """(step, batch) of the numpy all-pairs version on the N-mass system."""
     X, V, side = benchmark_system(n)
     state = [X, V * PAPER["T"]]
 
     def step(batch):
         for _ in range(batch):
             state[0], state[1], _ = numpy_all_pairs_step(state[0], state[1], side, PAPER)
-    return timed(step, seconds, 1)
+    return step, 1
 
 
-def time_lammps(n, threads, seconds):
+def lammps_stepper(n, threads):
+    """(step, batch) of LAMMPS on the N-mass system (the exact fast deck), and its closer."""
     from ..engine.simulation import SKIN_FRACTION
     from .lammps_ref import LammpsDPD
     X, V, side = benchmark_system(n)
@@ -106,37 +151,50 @@ def time_lammps(n, threads, seconds):
     pairs = {(1, 1): {key: p[key] for key in ("k", "de0", "z", "dv0")}}
     lmp = LammpsDPD(X, V, [0.0, 0.0], side, {1: p["m"]}, pairs, p["T"], threads=threads,
                     exact_fast=True, skin=SKIN_FRACTION * p["de0"])
-    try:
-        return timed(lmp.run, seconds, max(1, 200_000 // n))
-    finally:
-        lmp.close()
+    return (lmp.run, max(1, 200_000 // n)), lmp.close
 
 
-def run_benchmark(sizes, thread_counts, seconds, with_lammps, output):
-    """Measure every code at every size and thread count; print a table and write CSV."""
+def run_benchmark(sizes, thread_counts, seconds, with_lammps, output, rounds=5):
+    """Measure every code at every size and thread count in alternating rounds; print a
+    table with the CPU, the ratio to LAMMPS at the same thread count and each code's gain
+    over its one-thread rate, and write CSV."""
     from .lammps_ref import available
     rows = []
     lammps_ok = with_lammps and available()
     if with_lammps and not lammps_ok:
         print("LAMMPS is not available: its rows are skipped (install the test extras)")
-    header = f"{'code':<16}{'threads':>8}{'N':>9}{'steps/s':>12}{'particle-steps/s':>19}{'vs LAMMPS':>11}"
+    model, target, vector = cpu_description()
+    print(f"CPU: {model} (numba target {target}, vector instructions {vector}), "
+          f"{rounds} alternating rounds, best kept")
+    header = (f"{'code':<16}{'threads':>8}{'N':>9}{'steps/s':>12}{'particle-steps/s':>19}"
+              f"{'vs LAMMPS':>11}{'vs 1 thread':>13}")
     print(header)
     print("-" * len(header))
     for n in sizes:
-        measured = []
+        steppers, closers = {}, []
         for threads in thread_counts:
-            measured.append(("mifluid", threads, time_mifluid(n, threads, seconds)))
+            steppers[("mifluid", threads)] = mifluid_stepper(n, threads)
             if lammps_ok:
-                measured.append(("lammps", threads, time_lammps(n, threads, seconds)))
+                stepper, close = lammps_stepper(n, threads)
+                steppers[("lammps", threads)] = stepper
+                closers.append(close)
         if n <= 5000:
-            measured.append(("numpy-all-pairs", 1, time_numpy(n, seconds)))
-        lammps_rate = {t: r for code, t, r in measured if code == "lammps"}
-        for code, threads, rate in measured:
-            ratio = rate / lammps_rate[threads] if threads in lammps_rate else float("nan")
+            steppers[("numpy-all-pairs", 1)] = numpy_stepper(n)
+        try:
+            rates = best_rates(steppers, seconds, rounds)
+        finally:
+            for close in closers:
+                close()
+        numba.set_num_threads(numba.config.NUMBA_NUM_THREADS)
+        for (code, threads), rate in rates.items():
+            lammps = rates.get(("lammps", threads), float("nan"))
+            one = rates.get((code, 1), float("nan"))
             rows.append({"code": code, "threads": threads, "n": n, "steps_per_s": rate,
-                         "particle_steps_per_s": rate * n, "ratio_to_lammps": ratio})
-            print(f"{code:<16}{threads:>8}{n:>9}{rate:>12.1f}{rate * n:>19.4g}{ratio:>11.2f}",
-                  flush=True)
+                         "particle_steps_per_s": rate * n, "ratio_to_lammps": rate / lammps,
+                         "ratio_to_one_thread": rate / one, "cpu": model, "cpu_target": target,
+                         "vector_instructions": vector})
+            print(f"{code:<16}{threads:>8}{n:>9}{rate:>12.1f}{rate * n:>19.4g}"
+                  f"{rate / lammps:>11.2f}{rate / one:>13.2f}", flush=True)
     output = pathlib.Path(output)
     output.parent.mkdir(parents=True, exist_ok=True)
     temporary = output.with_name(f".{output.name}.tmp")
