@@ -1,9 +1,28 @@
 """Shared helpers: small scenes built as dicts, with the paper's parameters by default."""
 
+import os
 import pathlib
 
 import numpy as np
 import pytest
+
+from mifluid.jit import numba
+
+# Under pytest-xdist the workers share the machine's cores: one numba thread each, in the
+# workers and in the commands they start. A parallel region whose second thread waits for a
+# core that another worker holds costs a time slice per barrier (characterize of a 400-mass
+# fluid took 600 s instead of 22 with two workers of two threads on two cores). Tests that
+# compare thread counts set theirs.
+SHARED_CORES = int(os.environ.get("PYTEST_XDIST_WORKER_COUNT", "1")) > 1
+if SHARED_CORES:
+    os.environ["NUMBA_NUM_THREADS"] = "1"      # read by the commands tests start, not by numba
+    #                                            here, which has loaded already
+
+
+@pytest.fixture(autouse=True)
+def one_numba_thread_per_worker():
+    if SHARED_CORES:
+        numba.set_num_threads(1)
 
 SCENES = pathlib.Path(__file__).resolve().parents[1] / "config" / "scenes"
 PAPER = dict(m=0.05, k=0.15, de0=0.09, z=5.0, dv0=0.035, T=1 / 1050)

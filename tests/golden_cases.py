@@ -76,7 +76,7 @@ def run_case(name):
     from mifluid import Simulation
     from mifluid.analysis.criteria import analyze
     scene, overrides, options = CASES[name]
-    sim = Simulation.from_yaml(SCENES / scene, overrides, threads=2)
+    sim = Simulation.from_yaml(SCENES / scene, overrides, threads=1)
     ds = sim.run(progress=False)
     verdicts = [v.to_json() for v in analyze(ds, **options)]
     return {"statistics": statistics(ds),
@@ -113,7 +113,7 @@ def run_statistics(name, nudge=0.0):
     from mifluid import Simulation
     from mifluid.analysis.criteria import analyze
     scene, overrides, options = CASES[name]
-    sim = Simulation.from_yaml(SCENES / scene, overrides, threads=2)
+    sim = Simulation.from_yaml(SCENES / scene, overrides, threads=1)
     if nudge:
         sim.set_positions(np.where(sim.active[:, None], sim.positions * (1.0 + nudge), 0.0))
     ds = sim.run(progress=False)

@@ -37,7 +37,7 @@ from .sources import (
     steps_to_next_emission,
 )
 from .stability import analyse
-from .timestep import choose_time_step
+from .timestep import choose_time_step, observables, with_step
 
 if TYPE_CHECKING:
     import xarray as xr
@@ -81,8 +81,9 @@ class Simulation:
         scene = scene if isinstance(scene, Scene) else load_scene(scene)
         self.step_choice = None            # what time_step: auto measured (StepChoice)
         if scene["time_step"] == "auto":
-            self.step_choice = choose_time_step(scene, type(self))
-            scene = Scene({**scene, "time_step": self.step_choice.time_step})
+            self.step_choice = choose_time_step(scene, _stable_limit(scene),
+                                                lambda *probe: _probe(scene, *probe))
+            scene = with_step(scene, self.step_choice.time_step)
         self.scene = scene
         self.system = system = build_system(self.scene)
         if threads is not None:
@@ -539,6 +540,25 @@ class Simulation:
     def to_dataset(self) -> xr.Dataset:
         """The recorded frames as a CF trajectory Dataset."""
         return to_dataset(self)
+
+
+def _stable_limit(scene):
+    """The largest stable step (s) of a scene's initial configuration, per pair of groups
+    and for the contacts each mass has at once (CORDIS theory); inf where nothing limits it."""
+    trial = Simulation(with_step(scene, scene["output_interval"]), check_stability=False)
+    report = trial.stability()
+    return min([report.largest_stable_step] + [row[5] for row in report.pair_rows])
+
+
+def _probe(scene, step, duration, interval):
+    """The :func:`~mifluid.engine.timestep.observables` of ``duration`` s of the scene at the
+    time step ``step``, a frame every ``interval`` s; None if it blew up."""
+    sim = Simulation(with_step(scene, step), check_stability=False)
+    try:
+        return observables(sim.run(duration=duration, output_interval=interval, progress=False),
+                           sim.system)
+    except BlowUp:
+        return None
 
 
 def _forcing_arrays(forcing, time_step):

@@ -90,29 +90,19 @@ def relative_errors(trial, reference):
     return errors
 
 
-def choose_time_step(scene, simulation_class):
-    """The :class:`StepChoice` of a scene whose ``time_step`` is ``auto``; raises
-    :class:`NoStepWithinBudget` when no candidate meets the budget."""
-    from .simulation import BlowUp
-    budget, probe = scene["time_step_error"], min(scene["time_step_probe"], scene["duration"])
+def choose_time_step(scene, stable_limit, probe):
+    """The :class:`StepChoice` of a scene whose ``time_step`` is ``auto``, given the largest
+    stable step of its initial configuration (s; inf: none) and ``probe(step, duration,
+    interval)``, the :func:`observables` of a run of the scene at that step (None if it blew
+    up); raises :class:`NoStepWithinBudget` when no candidate meets the budget."""
+    budget, duration = scene["time_step_error"], min(scene["time_step_probe"], scene["duration"])
     interval = scene["output_interval"]
-    trial = simulation_class(_with_step(scene, min(interval, probe / PROBE_FRAMES)),
-                             check_stability=False)
-    report = trial.stability()
-    limit = min([report.largest_stable_step] + [row[5] for row in report.pair_rows])
-    if not np.isfinite(limit):
-        limit = min(interval, probe / PROBE_FRAMES)     # no contact limits it: the frames do
+    limit = stable_limit if np.isfinite(stable_limit) else min(interval, duration / PROBE_FRAMES)
     runs = {}
 
     def measured(step):
         if step not in runs:
-            sim = simulation_class(_with_step(scene, step), check_stability=False)
-            try:
-                ds = sim.run(duration=probe, output_interval=probe / PROBE_FRAMES,
-                             progress=False)
-                runs[step] = observables(ds, sim.system)
-            except BlowUp:
-                runs[step] = None
+            runs[step] = probe(step, duration, duration / PROBE_FRAMES)
         return runs[step]
 
     tried = []
@@ -127,7 +117,7 @@ def choose_time_step(scene, simulation_class):
             errors = relative_errors(found, reference)
             error = max(errors.values(), default=0.0)
             if error <= budget:
-                return StepChoice(step, error, errors, budget, limit, probe)
+                return StepChoice(step, error, errors, budget, limit, duration)
             tried.append(f"{step:.4g} s: {error:.3g}")
         else:
             tried.append(f"{step:.4g} s: blew up")
@@ -141,8 +131,6 @@ def _whole_fraction(step, interval):
     return interval / max(1, int(np.ceil(interval / step - 1e-9)))
 
 
-def _with_step(scene, step):
-    """The scene with a numeric time step."""
-    resolved = type(scene)(scene)
-    resolved["time_step"] = float(step)
-    return resolved
+def with_step(scene, step):
+    """The scene with the numeric time step ``step`` (s)."""
+    return type(scene)({**scene, "time_step": float(step)})

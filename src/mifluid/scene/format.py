@@ -199,8 +199,8 @@ SCENE = Record({
     "name": Scalar(str, "short name (default: the file name)", default=None),
     "description": Scalar(str, "what the scene shows", default=""),
     "dimension": Scalar(int, "2 or 3", choices=[2, 3]),
-    "time_step": Either([Scalar(str, choices=["auto"]),
-                         Quantity("time", minimum=0.0, exclusive=True)],
+    "time_step": Either([Quantity("time", minimum=0.0, exclusive=True),
+                         Scalar(str, choices=["auto"])],
                         "integration step T, or auto: the largest step, a whole fraction of "
                         "output_interval, whose probe agrees with the probe at T/4 within "
                         "time_step_error (kinetic and potential energy, each free group's "
