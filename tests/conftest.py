@@ -8,15 +8,13 @@ import pytest
 
 from mifluid.jit import numba
 
-# Under pytest-xdist the workers share the machine's cores: one numba thread each, in the
-# workers and in the commands they start. A parallel region whose second thread waits for a
-# core that another worker holds costs a time slice per barrier (characterize of a 400-mass
-# fluid took 600 s instead of 22 with two workers of two threads on two cores). Tests that
-# compare thread counts set theirs.
+# Under pytest-xdist the workers share the machine's cores: one numba thread each. A
+# parallel region whose second thread waits for a core that another worker holds costs a time
+# slice per barrier (characterize of a 400-mass fluid took 600 s instead of 22 with two
+# workers of two threads on two cores). Tests that compare thread counts set theirs; the
+# commands tests start take --threads 1. (Not NUMBA_NUM_THREADS: numba reads its environment
+# again when it compiles, and a worker's pool would then have one thread.)
 SHARED_CORES = int(os.environ.get("PYTEST_XDIST_WORKER_COUNT", "1")) > 1
-if SHARED_CORES:
-    os.environ["NUMBA_NUM_THREADS"] = "1"      # read by the commands tests start, not by numba
-    #                                            here, which has loaded already
 
 
 @pytest.fixture(autouse=True)
