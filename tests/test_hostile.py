@@ -342,14 +342,15 @@ def test_a_signal_during_a_file_write_acts_after_it():
     """Ctrl-C inside signals_deferred is held until the block ends, then raised."""
     import os
     import signal
+    import time
 
     from mifluid.io.atomic import signals_deferred
     done = []
     with pytest.raises(KeyboardInterrupt):
         with signals_deferred():
             os.kill(os.getpid(), signal.SIGINT)
-            for _ in range(1000):          # the handler has run by now, had it not been held
-                pass
-            done.append(True)
+            for _ in range(50):            # the handler has run by now, had it not been held
+                time.sleep(0.01)           # (a numba thread may take the signal: the main
+            done.append(True)              # thread runs the handler at its next check)
     assert done == [True]
     assert signal.getsignal(signal.SIGINT) is signal.default_int_handler

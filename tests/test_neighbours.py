@@ -62,9 +62,10 @@ def test_results_do_not_depend_on_the_thread_count(dim):
         sim = Simulation.from_dict(scene, threads=threads)
         sim.set_velocities(v)
         sim.step(300)
-        results.append(sim.positions)
+        results.append((sim.positions, sim.forces, sim.potential_energy()))
     numba.set_num_threads(numba.config.NUMBA_NUM_THREADS)
-    assert np.array_equal(results[0], results[1])
+    for one, two in zip(*results):
+        assert np.array_equal(one, two)
 
 
 def test_periodic_wrap_and_interaction_across_the_boundary():

@@ -479,12 +479,15 @@ def engine_kernels(dim, elastic, viscous, links, uniform, scheme="cordis"):
 
 @cached(parallel=True)
 def potential_energy(X, pairs, box, neighbours, link_i, link_j, link_k, link_d0):
-    """Elastic energy (J): Σ_pairs ½ k (de0 − r)² for r < de0, plus Σ_links ½ k (r − d0)²."""
+    """Elastic energy (J): Σ_pairs ½ k (de0 − r)² for r < de0, plus Σ_links ½ k (r − d0)².
+
+    Each mass's owned pairs in parallel, then summed in mass order: the same bits for any
+    thread count (a parallel reduction would add per-thread partial sums)."""
     group, ngroups, k_e, d_e = pairs.group, pairs.ngroups, pairs.k, pairs.de0
     wrap, inv_wrap = box.wrap, box.inv_wrap
     nbr, nnbr = neighbours.nbr, neighbours.nnbr
     n, dim = X.shape
-    energy = 0.0
+    owned = np.zeros(n)
     for i in numba.prange(n):
         row = group[i] * ngroups
         for m in range(nnbr[i]):
@@ -498,7 +501,10 @@ def potential_energy(X, pairs, box, neighbours, link_i, link_j, link_k, link_d0)
                 r2 += d * d
             if r2 < d_e[p] * d_e[p]:
                 gap = d_e[p] - math.sqrt(r2)
-                energy += 0.5 * k_e[p] * gap * gap    # each pair is listed once
+                owned[i] += 0.5 * k_e[p] * gap * gap    # each pair is listed once
+    energy = 0.0
+    for i in range(n):
+        energy += owned[i]
     for m in range(link_i.size):
         r2 = 0.0
         for a in range(dim):
