@@ -346,11 +346,17 @@ def test_a_signal_during_a_file_write_acts_after_it():
 
     from mifluid.io.atomic import signals_deferred
     done = []
-    with pytest.raises(KeyboardInterrupt):
-        with signals_deferred():
-            os.kill(os.getpid(), signal.SIGINT)
-            for _ in range(50):            # the handler has run by now, had it not been held
-                time.sleep(0.01)           # (a numba thread may take the signal: the main
-            done.append(True)              # thread runs the handler at its next check)
-    assert done == [True]
-    assert signal.getsignal(signal.SIGINT) is signal.default_int_handler
+    # Python's own Ctrl-C handler, whatever the runner was started with (a job started with
+    # & in a script ignores SIGINT, and so then does Python)
+    runner = signal.signal(signal.SIGINT, signal.default_int_handler)
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            with signals_deferred():
+                os.kill(os.getpid(), signal.SIGINT)
+                for _ in range(50):        # the handler has run by now, had it not been held
+                    time.sleep(0.01)       # (a numba thread may take the signal: the main
+                done.append(True)          # thread runs the handler at its next check)
+        assert done == [True]
+        assert signal.getsignal(signal.SIGINT) is signal.default_int_handler
+    finally:
+        signal.signal(signal.SIGINT, runner)
