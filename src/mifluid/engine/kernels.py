@@ -100,11 +100,12 @@ def engine_kernels(dim, elastic, viscous, links, uniform, scheme="cordis"):
 
     @cached(specialisation, inline="always")
     def separation(xi, yi, zi, X, j, wrap, inv_wrap):
-        """X_i − X_j (nearest image), as three components (0 beyond ``dim``)."""
+        """X_i − X_j (nearest image), as three components (0 beyond ``dim``), and its square
+        length r² (m²)."""
         dx = minimum_image(xi - X[j, 0], wrap[0], inv_wrap[0])
         dy = minimum_image(yi - X[j, 1], wrap[1], inv_wrap[1]) if dim > 1 else 0.0
         dz = minimum_image(zi - X[j, 2], wrap[2], inv_wrap[2]) if dim > 2 else 0.0
-        return dx, dy, dz
+        return dx, dy, dz, dx * dx + dy * dy + dz * dz
 
     @cached(specialisation, inline="always")
     def approach(dx, dy, dz, sx, sy, sz, S, j):
@@ -141,8 +142,7 @@ def engine_kernels(dim, elastic, viscous, links, uniform, scheme="cordis"):
             for m in range(nnbr[i]):
                 j = nbr[i, m]
                 p = 0 if uniform else row + group[j]
-                dx, dy, dz = separation(xi, yi, zi, X, j, wrap, inv_wrap)
-                r2 = dx * dx + dy * dy + dz * dz
+                dx, dy, dz, r2 = separation(xi, yi, zi, X, j, wrap, inv_wrap)
                 de = d_e[p]
                 scale = k_e[p] * (de / math.sqrt(r2) - 1.0) if 0.0 < r2 < de * de else 0.0
                 fx += scale * dx
@@ -153,8 +153,7 @@ def engine_kernels(dim, elastic, viscous, links, uniform, scheme="cordis"):
             for m in range(nvnbr[i]):
                 j = vnbr[i, m]
                 p = 0 if uniform else row + group[j]
-                dx, dy, dz = separation(xi, yi, zi, X, j, wrap, inv_wrap)
-                r2 = dx * dx + dy * dy + dz * dz
+                dx, dy, dz, r2 = separation(xi, yi, zi, X, j, wrap, inv_wrap)
                 dv = d_v[p]
                 near = 0.0 < r2 < dv * dv
                 proj = approach(dx, dy, dz, sx, sy, sz, S, j)
@@ -214,8 +213,7 @@ def engine_kernels(dim, elastic, viscous, links, uniform, scheme="cordis"):
         sz = S[i, 2] if dim > 2 else 0.0
         for m in range(link_start[i], link_start[i + 1]):
             j = link_other[m]
-            dx, dy, dz = separation(xi, yi, zi, X, j, wrap, inv_wrap)
-            r2 = dx * dx + dy * dy + dz * dz
+            dx, dy, dz, r2 = separation(xi, yi, zi, X, j, wrap, inv_wrap)
             if r2 == 0.0:
                 continue
             r = math.sqrt(r2)
