@@ -27,7 +27,13 @@ __all__ = ["numba", "cached"]
 
 
 def cached(key=(), **options):
-    """``numba.njit(cache=True, **options)`` whose disk cache hits in every new process.
+    """``numba.njit(cache=True, error_model="numpy", **options)`` whose disk cache hits in
+    every new process.
+
+    numpy's error model: a float division by zero gives inf or nan (IEEE) instead of
+    raising, so a division carries no branch and loops of arithmetic vectorise; the
+    kernels never divide by zero where the result is used (each division is guarded by
+    the range test it is selected by).
 
     numba keys the cache of a closure on its pickled cells, and a kernel pickles with a uuid
     drawn at random in each process: a kernel made by a factory (:func:`engine_kernels`) that
@@ -46,7 +52,7 @@ def cached(key=(), **options):
             # pytest -n 2: a viscous fluid without its viscous forces)
             tag = hashlib.sha256(repr(tuple(key)).encode()).hexdigest()[:12]
             function.__qualname__ = f"{function.__qualname__}.{tag}"
-        kernel = numba.njit(cache=True, **options)(function)
+        kernel = numba.njit(cache=True, error_model="numpy", **options)(function)
         kernel._set_uuid(name)
         return kernel
     return compile_kernel

@@ -118,53 +118,86 @@ def engine_kernels(dim, elastic, viscous, links, uniform, scheme="cordis"):
         return proj
 
     @cached(specialisation, inline="always")
-    def owned_pairs(i, X, S, F, damping, group, ngroups, k_e, d_e, z_v, d_v, wrap, inv_wrap, nbr,
-                    nnbr, vnbr, nvnbr, inv_T):
-        """Add the forces of the pairs mass i owns to both masses (N), and, for the
-        exponential scheme, their z to both dampings (N s/m).
-
-        Pair (mass i, neighbour j), X12 = X_i − X_j, r = |X12|, force on i (j: the opposite):
-            elastic  k (de0 − r) X12 / r                    if r < de0    (list ``nbr``)
-            viscous  −z (X12 · (S_i − S_j)) / (T r²) X12    if r < dv0    (list ``vnbr``)
-        Branch-free: a listed pair out of range gets a zero factor.
-        """
+    def gather(i, listed, count, X, S, group, row, wrap, inv_wrap, scratch, with_approach):
+        """Fill ``scratch`` for the ``count`` pairs (i, listed[:count]): rows 0-2 X12
+        (m), row 3 r² (m²), row 4 the pair's table entry, row 5 X12 · (S_i − S_j) (m², if
+        ``with_approach``)."""
         xi = X[i, 0]
         yi = X[i, 1] if dim > 1 else 0.0
         zi = X[i, 2] if dim > 2 else 0.0
         sx = S[i, 0]
         sy = S[i, 1] if dim > 1 else 0.0
         sz = S[i, 2] if dim > 2 else 0.0
+        for m in range(count):
+            j = listed[m]
+            dx, dy, dz, r2 = separation(xi, yi, zi, X, j, wrap, inv_wrap)
+            scratch[0, m] = dx
+            if dim > 1:
+                scratch[1, m] = dy
+            if dim > 2:
+                scratch[2, m] = dz
+            scratch[3, m] = r2
+            if not uniform:
+                scratch[4, m] = row + group[j]
+            if with_approach:
+                scratch[5, m] = approach(dx, dy, dz, sx, sy, sz, S, j)
+
+    @cached(specialisation, inline="always")
+    def scatter(listed, count, F, scratch, fx, fy, fz):
+        """F_j −= scale_m X12_m for the listed masses j (N), the scales in ``scratch[6]``;
+        returns (fx, fy, fz) + Σ_m scale_m X12_m, summed in list order (the force on i)."""
+        for m in range(count):
+            scale = scratch[6, m]
+            dx = scratch[0, m]
+            dy = scratch[1, m] if dim > 1 else 0.0
+            dz = scratch[2, m] if dim > 2 else 0.0
+            fx += scale * dx
+            fy += scale * dy
+            fz += scale * dz
+            push(F, listed[m], -scale * dx, -scale * dy, -scale * dz)
+        return fx, fy, fz
+
+    @cached(specialisation, inline="always")
+    def owned_pairs(i, X, S, F, damping, group, ngroups, k_e, d_e, z_v, d_v, wrap, inv_wrap, nbr,
+                    nnbr, vnbr, nvnbr, inv_T, scratch):
+        """Add the forces of the pairs mass i owns to both masses (N), and, for the
+        exponential scheme, their z to both dampings (N s/m).
+
+        Pair (mass i, neighbour j), X12 = X_i − X_j, r = |X12|, force on i (j: the opposite):
+            elastic  k (de0 − r) X12 / r                    if r < de0    (list ``nbr``)
+            viscous  −z (X12 · (S_i − S_j)) / (T r²) X12    if r < dv0    (list ``vnbr``)
+        Branch-free: a listed pair out of range gets a zero factor. Each list in three
+        loops: the separations gathered into ``scratch`` (7, width), the scales (contiguous
+        arithmetic, which vectorises), the forces scattered in list order.
+        """
+        row = 0 if uniform else group[i] * ngroups
         fx = 0.0
         fy = 0.0
         fz = 0.0
-        row = 0 if uniform else group[i] * ngroups
         if elastic:
-            for m in range(nnbr[i]):
-                j = nbr[i, m]
-                p = 0 if uniform else row + group[j]
-                dx, dy, dz, r2 = separation(xi, yi, zi, X, j, wrap, inv_wrap)
+            count = nnbr[i]
+            listed = nbr[i]
+            gather(i, listed, count, X, S, group, row, wrap, inv_wrap, scratch, False)
+            for m in range(count):
+                p = 0 if uniform else int(scratch[4, m])
                 de = d_e[p]
-                scale = k_e[p] * (de / math.sqrt(r2) - 1.0) if 0.0 < r2 < de * de else 0.0
-                fx += scale * dx
-                fy += scale * dy
-                fz += scale * dz
-                push(F, j, -scale * dx, -scale * dy, -scale * dz)
+                r2 = scratch[3, m]
+                scratch[6, m] = k_e[p] * (de / math.sqrt(r2) - 1.0) if 0.0 < r2 < de * de else 0.0
+            fx, fy, fz = scatter(listed, count, F, scratch, fx, fy, fz)
         if viscous:
-            for m in range(nvnbr[i]):
-                j = vnbr[i, m]
-                p = 0 if uniform else row + group[j]
-                dx, dy, dz, r2 = separation(xi, yi, zi, X, j, wrap, inv_wrap)
+            count = nvnbr[i]
+            listed = vnbr[i]
+            gather(i, listed, count, X, S, group, row, wrap, inv_wrap, scratch, True)
+            for m in range(count):
+                p = 0 if uniform else int(scratch[4, m])
                 dv = d_v[p]
+                r2 = scratch[3, m]
                 near = 0.0 < r2 < dv * dv
-                proj = approach(dx, dy, dz, sx, sy, sz, S, j)
-                scale = -z_v[p] * inv_T * proj / r2 if near else 0.0
-                fx += scale * dx
-                fy += scale * dy
-                fz += scale * dz
-                push(F, j, -scale * dx, -scale * dy, -scale * dz)
+                scratch[6, m] = -z_v[p] * inv_T * scratch[5, m] / r2 if near else 0.0
                 if exponential and near:
                     damping[i] += z_v[p]
-                    damping[j] += z_v[p]
+                    damping[listed[m]] += z_v[p]
+            fx, fy, fz = scatter(listed, count, F, scratch, fx, fy, fz)
         push(F, i, fx, fy, fz)
 
     @cached(specialisation, inline="always")
@@ -196,9 +229,10 @@ def engine_kernels(dim, elastic, viscous, links, uniform, scheme="cordis"):
         for parity in range(2):
             for half in numba.prange((slabs - parity + 1) // 2):
                 slab = parity + 2 * half
+                scratch = np.empty((7, max(nbr.shape[1], vnbr.shape[1])))
                 for q in range(slab_start[slab], slab_start[slab + 1]):
                     owned_pairs(order[q], X, S, F, damping, group, ngroups, k_e, d_e, z_v, d_v,
-                                wrap, inv_wrap, nbr, nnbr, vnbr, nvnbr, inv_T)
+                                wrap, inv_wrap, nbr, nnbr, vnbr, nvnbr, inv_T, scratch)
 
     @cached(specialisation, inline="always")
     def add_links(i, X, S, F, damping, wrap, inv_wrap, link_start, link_other, link_k, link_z,
