@@ -11,8 +11,16 @@ from mifluid.jit import numba
 
 
 def half_list_pairs(lists):
-    """The (i, j) rows of a half list pair by pair, as listed (i the owner)."""
-    return [(i, int(j)) for i in range(len(lists.nnbr)) for j in lists.nbr[i, :lists.nnbr[i]]]
+    """The (i, j) mass pairs of a half list pair by pair, as listed (i the owner)."""
+    order = lists.order
+    return [(int(order[q]), int(order[p])) for q in range(len(lists.nnbr))
+            for p in lists.nbr[q, :lists.nnbr[q]]]
+
+
+def grid_cell(grid, x):
+    """The cell (a tuple of indices) of position x in ``grid``."""
+    c = np.floor((x - grid.lower) / grid.width).astype(int)
+    return tuple(np.where(grid.box.periodic, c % grid.counts, np.clip(c, 0, grid.counts - 1)))
 
 
 @pytest.mark.parametrize("dim", [2, 3])
@@ -41,6 +49,11 @@ def test_half_lists_hold_every_pair_once(dim, periodic, side):
         slab[lists.order[lists.slab_start[s]:lists.slab_start[s + 1]]] = s
     count = len(lists.slab_start) - 1
     assert sorted(lists.order) == list(range(len(X)))
+    # a cell's masses are consecutive places, in index order
+    cells = [grid_cell(grid, X[i]) for i in lists.order]
+    for cell in set(cells):
+        places = np.flatnonzero([c == cell for c in cells])
+        assert np.all(np.diff(places) == 1) and np.all(np.diff(lists.order[places]) > 0)
     assert count == 1 or not box.periodic[grid.slab_axis] or count % 2 == 0
     for i, j in half_list_pairs(lists):
         assert slab[j] == slab[i] or slab[j] == (slab[i] + 1) % count

@@ -6,7 +6,9 @@ once, by the mass that owns it in the half lists (:mod:`.neighbours`), and its
 force added to both masses with opposite signs (Newton's third law). A pair's
 masses lie in one slab of cells or in two consecutive ones, so the even slabs
 are summed in parallel, then the odd ones: no races, and every force is summed
-in an order fixed by the lists alone, the same for any number of threads.
+in an order fixed by the lists alone, the same for any number of threads. The pair
+kernels work on a copy of the state in the lists' slab order, where a cell's masses are
+consecutive in memory.
 Links are gathered by each of their two masses.
 
 Kernels are specialised by :func:`engine_kernels` on the dimension and on the
@@ -36,10 +38,11 @@ Pairs.__doc__ = ("Proximity parameters: each mass's ``group``, and per ordered p
 Periodic = namedtuple("Periodic", "wrap inv_wrap lower upper")
 Periodic.__doc__ = "The box per axis: period L (m, 0 if open), 1/L, lower and upper corners (m)."
 NeighbourList = namedtuple("NeighbourList", "nbr nnbr vnbr nvnbr order slab_start")
-NeighbourList.__doc__ = ("Half Verlet lists (:func:`~mifluid.engine.neighbours.build_half_lists`): "
-                         "``nbr[i, :nnbr[i]]`` the masses within the elastic radius whose pair "
-                         "mass i owns, ``vnbr[i, :nvnbr[i]]`` those within the viscous radius; "
-                         "the masses of slab s are ``order[slab_start[s]:slab_start[s + 1]]``.")
+NeighbourList.__doc__ = ("Half Verlet lists (:func:`~mifluid.engine.neighbours.build_half_lists`) "
+                         "over places in the slab order: place q is mass ``order[q]``, the "
+                         "places of slab s are ``slab_start[s]:slab_start[s + 1]``; "
+                         "``nbr[q, :nnbr[q]]`` the places within the elastic radius whose pair "
+                         "place q owns, ``vnbr[q, :nvnbr[q]]`` those within the viscous radius.")
 LinkRows = namedtuple("LinkRows", "start other k z d0")
 LinkRows.__doc__ = ("Links per mass (CSR): those of mass i at ``start[i]:start[i + 1]``, to "
                     "``other`` with k (N/m), z (N s/m), d0 (m).")
@@ -219,20 +222,42 @@ def engine_kernels(dim, elastic, viscous, links, uniform, scheme="cordis"):
     def pair_forces(X, S, F, damping, group, ngroups, k_e, d_e, z_v, d_v, wrap, inv_wrap, nbr,
                     nnbr, vnbr, nvnbr, order, slab_start, inv_T):
         """F (N, D) := the proximity forces at (X, S), N; ``damping`` := Σ z of each mass's
-        viscous contacts (N s/m, exponential scheme only). The even slabs first, then the odd
-        ones, each slab's masses in list order: the same sums for any thread count."""
-        for i in numba.prange(X.shape[0]):
+        viscous contacts (N s/m, exponential scheme only).
+
+        The state is copied into the lists' slab order first (neighbours then sit close in
+        memory, however the masses were numbered or have mixed), the even slabs are summed,
+        then the odd ones, each slab's places in order: the same sums for any thread count
+        and any numbering; the forces are copied back to the masses."""
+        placed = slab_start[slab_start.size - 1]
+        X_at = np.empty((placed, dim))
+        S_at = np.empty((placed, dim))
+        F_at = np.zeros((placed, dim))
+        damping_at = np.zeros(placed)
+        group_at = np.empty(placed if not uniform else 0, group.dtype)
+        for q in numba.prange(placed):
+            i = order[q]
             for a in range(dim):
-                F[i, a] = 0.0
-            damping[i] = 0.0
+                X_at[q, a] = X[i, a]
+                S_at[q, a] = S[i, a]
+            if not uniform:
+                group_at[q] = group[i]
         slabs = slab_start.size - 1
         for parity in range(2):
             for half in numba.prange((slabs - parity + 1) // 2):
                 slab = parity + 2 * half
                 scratch = np.empty((7, max(nbr.shape[1], vnbr.shape[1])))
                 for q in range(slab_start[slab], slab_start[slab + 1]):
-                    owned_pairs(order[q], X, S, F, damping, group, ngroups, k_e, d_e, z_v, d_v,
-                                wrap, inv_wrap, nbr, nnbr, vnbr, nvnbr, inv_T, scratch)
+                    owned_pairs(q, X_at, S_at, F_at, damping_at, group_at, ngroups, k_e, d_e,
+                                z_v, d_v, wrap, inv_wrap, nbr, nnbr, vnbr, nvnbr, inv_T, scratch)
+        for i in numba.prange(X.shape[0]):          # masses in no list: no proximity force
+            for a in range(dim):
+                F[i, a] = 0.0
+            damping[i] = 0.0
+        for q in numba.prange(placed):
+            i = order[q]
+            for a in range(dim):
+                F[i, a] = F_at[q, a]
+            damping[i] = damping_at[q]
 
     @cached(specialisation, inline="always")
     def add_links(i, X, S, F, damping, wrap, inv_wrap, link_start, link_other, link_k, link_z,
@@ -517,13 +542,14 @@ def potential_energy(X, pairs, box, neighbours, link_i, link_j, link_k, link_d0)
     thread count (a parallel reduction would add per-thread partial sums)."""
     group, ngroups, k_e, d_e = pairs.group, pairs.ngroups, pairs.k, pairs.de0
     wrap, inv_wrap = box.wrap, box.inv_wrap
-    nbr, nnbr = neighbours.nbr, neighbours.nnbr
+    nbr, nnbr, order = neighbours.nbr, neighbours.nnbr, neighbours.order
     n, dim = X.shape
     owned = np.zeros(n)
-    for i in numba.prange(n):
+    for q in numba.prange(neighbours.slab_start[neighbours.slab_start.size - 1]):
+        i = order[q]
         row = group[i] * ngroups
-        for m in range(nnbr[i]):
-            j = nbr[i, m]
+        for m in range(nnbr[q]):
+            j = order[nbr[q, m]]
             p = row + group[j]
             if k_e[p] == 0.0:
                 continue

@@ -76,10 +76,12 @@ def _offset_range(count, periodic):
 
 def build_half_lists(X, active, grid, radii, lists):
     """Fill the half lists ``lists`` (:class:`~mifluid.engine.kernels.NeighbourList`) of the
-    active masses at ``X``: every pair closer than ``radii[0]`` once in ``nbr``/``nnbr``,
-    every pair closer than ``radii[1]`` once in ``vnbr``/``nvnbr`` (a radius of 0: none), and
-    the masses in slab order (``order``, ``slab_start``). An inactive mass has no neighbours
-    and is nobody's.
+    active masses at ``X``: the masses in slab order (``order``, ``slab_start``; within a
+    slab, cell by cell), every pair closer than ``radii[0]`` once in ``nbr``/``nnbr``, every
+    pair closer than ``radii[1]`` once in ``vnbr``/``nvnbr`` (a radius of 0: none). Rows and
+    entries are places in the slab order, not mass indices: the q-th row is mass
+    ``order[q]``'s, so that the force kernels read neighbouring masses from neighbouring
+    memory (a cell's masses are consecutive). An inactive mass has no place.
 
     A pair is listed under its *owner*: the mass of lower index within one slab, else the
     mass whose slab comes first along the slab axis (``grid.slab_axis``; across a periodic
@@ -103,6 +105,25 @@ def _neighbour_kernel(dim):
               viscous_radius, nbr, nnbr, vnbr, nvnbr, order, slab_start):
         n = X.shape[0]
         cell_of, cell_start, members = bin_into_cells(X, active, lower, width, counts, periodic)
+        nx = counts[0]
+        ny = counts[1] if dim > 1 else 1
+        nz = counts[2] if dim > 2 else 1
+        nslab = counts[slab_axis]
+        stride = 1 if slab_axis == 0 else (nx if slab_axis == 1 else nx * ny)
+        # the masses slab by slab (a stable counting sort of the cell order: a cell's masses
+        # stay together, in index order), and each one's place in that order
+        slab_start[:] = 0
+        for m in range(members.size):
+            slab_start[(cell_of[members[m]] // stride) % nslab + 1] += 1
+        for s in range(nslab):
+            slab_start[s + 1] += slab_start[s]
+        fill = slab_start[:-1].copy()
+        place = np.empty(members.size, np.int64)     # of the cell order's m-th mass
+        for m in range(members.size):
+            s = (cell_of[members[m]] // stride) % nslab
+            order[fill[s]] = members[m]
+            place[m] = fill[s]
+            fill[s] += 1
         sorted_X = np.empty((members.size, 3))   # positions in cell order: contiguous candidates
         for m in range(members.size):
             for a in range(dim):
@@ -114,18 +135,10 @@ def _neighbour_kernel(dim):
         x0, x1 = _offset_range(counts[0], periodic[0])
         y0, y1 = _offset_range(counts[1], periodic[1]) if dim > 1 else (0, 0)
         z0, z1 = _offset_range(counts[2], periodic[2]) if dim > 2 else (0, 0)
-        nx = counts[0]
-        ny = counts[1] if dim > 1 else 1
-        nz = counts[2] if dim > 2 else 1
-        nslab = counts[slab_axis]
         wraps = periodic[slab_axis] and nslab > 2    # the last slab owns pairs with the first
-        stride = 1 if slab_axis == 0 else (nx if slab_axis == 1 else nx * ny)
-        for i in numba.prange(n):
+        for q in numba.prange(members.size):
+            i = order[q]
             c = cell_of[i]
-            if c < 0:
-                nnbr[i] = 0
-                nvnbr[i] = 0
-                continue
             cx, cy, cz = c % nx, (c // nx) % ny, c // (nx * ny)
             si = (c // stride) % nslab
             xi = X[i, 0]
@@ -162,26 +175,16 @@ def _neighbour_kernel(dim):
                             if dim > 2:
                                 d = minimum_image(zi - sorted_X[m, 2], wrap[2], inv_wrap[2])
                                 r2 += d * d
-                            j = members[m]
-                            owned = j > lowest
+                            owned = members[m] > lowest
                             # branch-free append: the slot is overwritten unless the pair is kept
-                            nbr[i, min(found, capacity - 1)] = j
+                            nbr[q, min(found, capacity - 1)] = place[m]
                             found += (r2 < r2max) & owned
-                            vnbr[i, min(viscous_found, viscous_capacity - 1)] = j
+                            vnbr[q, min(viscous_found, viscous_capacity - 1)] = place[m]
                             viscous_found += (r2 < rv2max) & owned
-            nnbr[i] = found
-            nvnbr[i] = viscous_found
-        # the masses slab by slab (counting sort of the cell order: stable)
-        slab_start[:] = 0
-        for m in range(members.size):
-            slab_start[(cell_of[members[m]] // stride) % nslab + 1] += 1
-        for s in range(nslab):
-            slab_start[s + 1] += slab_start[s]
-        fill = slab_start[:-1].copy()
-        for m in range(members.size):
-            s = (cell_of[members[m]] // stride) % nslab
-            order[fill[s]] = members[m]
-            fill[s] += 1
+            nnbr[q] = found
+            nvnbr[q] = viscous_found
+        nnbr[members.size:] = 0
+        nvnbr[members.size:] = 0
         if n == 0:
             return 0, 0
         return nnbr.max(), nvnbr.max()
@@ -221,8 +224,8 @@ def pairs_within(X, box, radius, active=None):
     active = np.ones(len(X), bool) if active is None else active
     grid = CellGrid(box, X[active], radius)
     lists = grid.half_lists(X, active, (radius, 0.0))
-    rows = np.repeat(np.arange(len(X)), lists.nnbr)
-    cols = lists.nbr[np.arange(lists.nbr.shape[1])[None, :] < lists.nnbr[:, None]]
+    rows = lists.order[np.repeat(np.arange(len(X)), lists.nnbr)]
+    cols = lists.order[lists.nbr[np.arange(lists.nbr.shape[1])[None, :] < lists.nnbr[:, None]]]
     i, j = np.minimum(rows, cols), np.maximum(rows, cols)
     ordered = np.lexsort((j, i))
     i, j = i[ordered], j[ordered]
