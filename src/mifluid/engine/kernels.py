@@ -222,7 +222,7 @@ def engine_kernels(dim, elastic, viscous, links, uniform, scheme="cordis"):
     def pair_forces(X, S, F, damping, group, ngroups, k_e, d_e, z_v, d_v, wrap, inv_wrap, nbr,
                     nnbr, vnbr, nvnbr, order, slab_start, inv_T):
         """F (N, D) := the proximity forces at (X, S), N; ``damping`` := Σ z of each mass's
-        viscous contacts (N s/m, exponential scheme only).
+        viscous contacts (N s/m; the exponential scheme only: other schemes leave it).
 
         The state is copied into the lists' slab order first (neighbours then sit close in
         memory, however the masses were numbered or have mixed), the even slabs are summed,
@@ -230,15 +230,16 @@ def engine_kernels(dim, elastic, viscous, links, uniform, scheme="cordis"):
         and any numbering; the forces are copied back to the masses."""
         placed = slab_start[slab_start.size - 1]
         X_at = np.empty((placed, dim))
-        S_at = np.empty((placed, dim))
+        S_at = np.empty((placed if viscous else 0, dim))
         F_at = np.zeros((placed, dim))
-        damping_at = np.zeros(placed)
+        damping_at = np.zeros(placed if exponential else 0)
         group_at = np.empty(placed if not uniform else 0, group.dtype)
         for q in numba.prange(placed):
             i = order[q]
             for a in range(dim):
                 X_at[q, a] = X[i, a]
-                S_at[q, a] = S[i, a]
+                if viscous:
+                    S_at[q, a] = S[i, a]
             if not uniform:
                 group_at[q] = group[i]
         slabs = slab_start.size - 1
@@ -249,15 +250,18 @@ def engine_kernels(dim, elastic, viscous, links, uniform, scheme="cordis"):
                 for q in range(slab_start[slab], slab_start[slab + 1]):
                     owned_pairs(q, X_at, S_at, F_at, damping_at, group_at, ngroups, k_e, d_e,
                                 z_v, d_v, wrap, inv_wrap, nbr, nnbr, vnbr, nvnbr, inv_T, scratch)
-        for i in numba.prange(X.shape[0]):          # masses in no list: no proximity force
-            for a in range(dim):
-                F[i, a] = 0.0
-            damping[i] = 0.0
+        if placed < X.shape[0]:                     # masses in no list: no proximity force
+            for i in numba.prange(X.shape[0]):
+                for a in range(dim):
+                    F[i, a] = 0.0
+                if exponential:
+                    damping[i] = 0.0
         for q in numba.prange(placed):
             i = order[q]
             for a in range(dim):
                 F[i, a] = F_at[q, a]
-            damping[i] = damping_at[q]
+            if exponential:
+                damping[i] = damping_at[q]
 
     @cached(specialisation, inline="always")
     def add_links(i, X, S, F, damping, wrap, inv_wrap, link_start, link_other, link_k, link_z,
