@@ -9,6 +9,9 @@
   scaling.csv    time per step and bytes per mass against N, 2D and 3D, beside n(n-1)/2 pairs
   needs.csv      what an unused interaction kind (compiled out) or a denser output costs
   scenes.csv     per scene, the largest stable step (theory) and a run at 0.9 of it
+  medium.csv     E3's fluid at T from T/4 of the paper's up to the stable limit: shear-wave
+                 viscosity, sound speed and the granular temperature of E3_driven's own flow,
+                 each against the run at a quarter of the paper's step (figure medium.png)
   summary.md     the Pareto fronts and the conclusions; figures error_cost.png, stability.png,
                  scaling.png
 
@@ -41,12 +44,16 @@ PROFILES = {
     "quick": {"collision_steps": [1e-4, 3e-4, 1e-3, 3e-3, 1e-2, 2e-2, 4e-2, 6e-2],
               "shear_factors": [0.25, 0.5, 1, 2, 4], "grid": 12, "crowds": [3, 4, 6, 8, 12],
               "sizes_2d": [100, 1000, 10_000, 100_000, 1_000_000],
-              "sizes_3d": [100, 1000, 10_000, 100_000], "seconds": 0.5},
+              "sizes_3d": [100, 1000, 10_000, 100_000], "seconds": 0.5,
+              "medium_factors": [0.25, 1, 2, 4, 8], "medium_particles": 400,
+              "medium_flow": 3.0},
     "full": {"collision_steps": list(np.geomspace(5e-5, 6.5e-2, 16)),
              "shear_factors": [0.125, 0.25, 0.5, 1, 2, 4, 8], "grid": 24,
              "crowds": [3, 4, 5, 6, 8, 10, 12, 16], "sizes_2d": [100, 1000, 10_000, 100_000,
                                                                  1_000_000],
-             "sizes_3d": [100, 1000, 10_000, 100_000, 1_000_000], "seconds": 2.0},
+             "sizes_3d": [100, 1000, 10_000, 100_000, 1_000_000], "seconds": 2.0,
+             "medium_factors": [0.25, 1, 1.5, 2, 3, 4, 6, 8], "medium_particles": 1500,
+             "medium_flow": 10.0},
 }
 
 
@@ -206,6 +213,62 @@ def scene_steps(folder="config/scenes", share=0.9, seconds_simulated=0.5):
     return pd.DataFrame(rows)
 
 
+MEDIUM_SCENE, MEDIUM_GROUP = "config/scenes/e3_driven.yaml", "fluid"
+MEDIUM_OBSERVABLES = {"viscosity": "shear-wave ν", "sound_speed": "sound speed c",
+                      "granular_temperature": "granular temperature of the flow"}
+
+
+def medium(factors, particles, flow_duration, budget=0.02):
+    """E3's fluid at T = factor × the paper's step, for the factors below the stable limit of
+    E3_driven's initial configuration (cordis theory) and one at 0.9 of it: each observable
+    and its relative difference from the run at the smallest factor (the reference)."""
+    sim = Simulation(load_scene(MEDIUM_SCENE), check_stability=False)
+    report = sim.stability()
+    limit = min([report.largest_stable_step] + [row[5] for row in report.pair_rows])
+    steps = sorted({f * T_PAPER for f in factors if f * T_PAPER < 0.9 * limit} | {0.9 * limit})
+    rows = []
+    for T in steps:
+        try:
+            values = accuracy.medium_at_step(MEDIUM_SCENE, MEDIUM_GROUP, T, flow_duration,
+                                             particles)
+            outcome = "ran"
+        except BlowUp:
+            values = {name: np.nan for name in MEDIUM_OBSERVABLES}
+            outcome = "blew up"
+        rows.append({"time_step": T, "factor_of_paper_step": T / T_PAPER,
+                     "stable_limit": limit, "outcome": outcome, **values})
+    frame = pd.DataFrame(rows)
+    reference = frame.iloc[0]
+    for name in MEDIUM_OBSERVABLES:
+        frame[f"{name}_error"] = (frame[name] - reference[name]).abs() / abs(reference[name])
+    frame.loc[0, [f"{name}_error" for name in MEDIUM_OBSERVABLES]] = np.nan   # the reference
+    frame["within_budget"] = (frame[[f"{n}_error" for n in MEDIUM_OBSERVABLES]].max(axis=1)
+                              <= budget)
+    frame.loc[0, "within_budget"] = True
+    frame["budget"] = budget
+    return frame
+
+
+def medium_figure(out, frame):
+    fig, ax = plt.subplots(figsize=(6, 3.8), constrained_layout=True)
+    rows = frame.iloc[1:]
+    for k, (name, label) in enumerate(MEDIUM_OBSERVABLES.items()):
+        ax.loglog(rows.time_step, np.maximum(rows[f"{name}_error"], 1e-6), "o-",
+                  color=f"C{k}", label=label)
+    blown = frame[frame.outcome != "ran"]
+    if len(blown):
+        ax.plot(blown.time_step, np.full(len(blown), 0.5), "kx", label="blew up")
+    ax.axhline(frame.budget.iloc[0], color="k", ls=":", lw=1,
+               label=f"budget {frame.budget.iloc[0]:g}")
+    ax.axvline(T_PAPER, color="0.5", ls="--", lw=1, label="paper's T = 1/1050 s")
+    ax.axvline(frame.stable_limit.iloc[0], color="tab:red", lw=1, label="stable limit (theory)")
+    ax.set(xlabel="time step T (s)", ylabel=f"relative error against T = "
+           f"{frame.time_step.iloc[0]:.3g} s",
+           title="E3's fluid: what the time step does to the medium")
+    ax.legend(fontsize=7)
+    write_atomically(out / "medium.png", lambda t: fig.savefig(t, dpi=150, format="png"))
+
+
 def figures(out, collision, shear, stability, crowd, scaling):
     fig, axes = plt.subplots(1, 2, figsize=(10, 3.8), constrained_layout=True)
     for ax, frame, title in ((axes[0], collision, "two-body collision (restitution)"),
@@ -315,6 +378,33 @@ def summary(collision, shear, stability, crowd, hard, scaling, needs, per_step):
     return "\n".join(lines) + "\n"
 
 
+def medium_summary(frame):
+    """The medium table as markdown, with the largest step within the budget."""
+    names = list(MEDIUM_OBSERVABLES)
+    good = frame[frame.within_budget]
+    lines = ["", "## E3's fluid against the time step (medium.csv, medium.png)", "",
+             f"Reference: T = {frame.time_step.iloc[0]:.4g} s; stable limit of E3_driven's "
+             f"initial configuration (theory): {frame.stable_limit.iloc[0]:.4g} s = "
+             f"{frame.stable_limit.iloc[0] / T_PAPER:.3g} × the paper's step.", "",
+             "| T (s) | × paper | " + " | ".join(MEDIUM_OBSERVABLES.values()) +
+             " | largest error |", "|---|---|" + "---|" * (len(names) + 1)]
+    for index, r in enumerate(frame.itertuples()):
+        errors = [getattr(r, f"{n}_error") for n in names]
+        if r.outcome != "ran":
+            lines.append(f"| {r.time_step:.4g} | {r.factor_of_paper_step:.3g} | " +
+                         " | ".join("–" for _ in names) + f" | {r.outcome} |")
+            continue
+        lines.append(f"| {r.time_step:.4g} | {r.factor_of_paper_step:.3g} | " + " | ".join(
+            f"{getattr(r, n):.3g} ({e:.1%})" if np.isfinite(e) else f"{getattr(r, n):.3g}"
+            for n, e in zip(names, errors)) + " | " + (
+            "reference" if index == 0 else f"{np.nanmax(errors):.1%}") + " |")
+    lines += ["", f"Largest T with every observable within {frame.budget.iloc[0]:.0%}: "
+              f"{good.time_step.max():.4g} s ({good.factor_of_paper_step.max():.3g} × the "
+              "paper's step). A street's Strouhal number is not in the table: no run sheds "
+              "a street (the regime map), so there is none to measure.", ""]
+    return "\n".join(lines)
+
+
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__,
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -335,7 +425,10 @@ def main(argv=None):
                            accuracy.scaling(settings["sizes_3d"], 3, settings["seconds"]))
     needs_frame = needs(settings["seconds"])
     scenes = scene_steps()
-    for name, frame in (("collision", collision), ("shear", shear), ("stability", stability),
+    medium_frame = medium(settings["medium_factors"], settings["medium_particles"],
+                          settings["medium_flow"])
+    medium_figure(args.output, medium_frame)
+    for name, frame in (("medium", medium_frame), ("collision", collision), ("shear", shear), ("stability", stability),
                         ("crowd", crowd), ("hard", hard_frame), ("scaling", scaling),
                         ("needs", needs_frame), ("scenes", scenes)):
         write_text(frame.to_csv(index=False), args.output / f"{name}.csv")
@@ -346,6 +439,7 @@ def main(argv=None):
              "|---|---|---|---|---|\n" + "".join(
                  f"| {r.scene} | {r.time_step:.3g} | {r.largest_stable_step:.3g} | "
                  f"{r.safety_factor:.3g} | {r.outcome} |\n" for r in scenes.itertuples()))
+    text += medium_summary(medium_frame)
     write_text(text, args.output / "summary.md")
     print(text)
     return 0

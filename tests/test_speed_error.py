@@ -62,3 +62,24 @@ def test_outputs_are_decimated_as_the_scene_asks():
     ds = Simulation.from_dict(scene, check_stability=False).run(progress=False)
     assert ds.sizes["time"] == 11
     assert np.allclose(np.diff(ds.time.values), 21 / 1050)   # 0.02 s rounded to whole steps
+
+
+def test_granular_temperature_is_the_variance_about_the_local_mean():
+    """Synthetic cases with known answers: thermal noise of variance σ² per axis about a
+    uniform flow gives σ²; a noiseless linear shear u = γ̇ y gives the within-cell variance
+    (γ̇ h)² / 12 / D of the profile (cells of side h); a uniform flow gives 0."""
+    from mifluid.analysis.fields import granular_temperature
+    rng = np.random.default_rng(3)
+    x = rng.random((40_000, 2)) * [2.0, 1.0]
+    sigma, shear, cell = 0.02, 0.5, 0.1
+    flow = np.column_stack([0.3 + 0 * x[:, 1], np.zeros(len(x))])
+    noisy = flow + rng.normal(0.0, sigma, x.shape)
+    assert granular_temperature(x, noisy, [0, 0], [2, 1], cell) == pytest.approx(sigma ** 2,
+                                                                                 rel=0.03)
+    sheared = np.column_stack([shear * x[:, 1], np.zeros(len(x))])
+    assert granular_temperature(x, sheared, [0, 0], [2, 1], cell) == pytest.approx(
+        (shear * cell) ** 2 / 12 / 2, rel=0.05)
+    assert granular_temperature(x, flow, [0, 0], [2, 1], cell) == pytest.approx(0.0, abs=1e-20)
+    frames = granular_temperature(np.stack([x, x]), np.stack([noisy, np.full_like(x, np.nan)]),
+                                  [0, 0], [2, 1], cell)
+    assert frames[0] == pytest.approx(sigma ** 2, rel=0.03) and np.isnan(frames[1])

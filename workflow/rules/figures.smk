@@ -194,9 +194,11 @@ rule speed_error:
                category="Speed and accuracy"),
         report("results/speed_error/scaling.png", caption="../report/speed_error.rst",
                category="Speed and accuracy"),
+        report("results/speed_error/medium.png", caption="../report/speed_error.rst",
+               category="Speed and accuracy"),
         expand("results/speed_error/{table}.csv",
                table=["collision", "shear", "stability", "crowd", "hard", "scaling", "needs",
-                      "scenes"]),
+                      "scenes", "medium"]),
     log:
         "results/logs/speed_error.log",
     benchmark:

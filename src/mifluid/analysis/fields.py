@@ -202,3 +202,35 @@ def velocity_field(dataset, spacing=None, smoothing=None, groups=None, colour=No
                "smoothing_length": smoothing, "smoothing_length_units": "m",
                "groups": " ".join(trajectory.group_names(dataset) if groups is None else groups),
                "colour": colour or ""})
+
+
+def granular_temperature(positions, velocities, lower, upper, cell):
+    """Granular temperature T_g = ⟨|v − ⟨v⟩_cell|²⟩ / D (m²/s², kT/m per degree of freedom):
+    the velocity fluctuation about the local mean, the mean taken over square cells of side
+    ``cell`` (m) in each frame, each cell's fluctuation scaled by n / (n − 1) for the mean it
+    removed (cells with fewer than two masses are left out). ``positions``/``velocities``:
+    (frames, N, D) or (N, D), NaN where a mass does not exist; ``lower``/``upper``: the
+    region binned (m). Returns one value per frame (NaN where no cell holds two masses)."""
+    positions = np.asarray(positions, float)
+    velocities = np.asarray(velocities, float)
+    single = positions.ndim == 2
+    if single:
+        positions, velocities = positions[None], velocities[None]
+    lower, upper = np.asarray(lower, float), np.asarray(upper, float)
+    counts = np.maximum(1, np.floor((upper - lower) / cell).astype(int))
+    dim = positions.shape[-1]
+    out = np.full(len(positions), np.nan)
+    for f, (x, v) in enumerate(zip(positions, velocities)):
+        ok = np.all(np.isfinite(x), axis=1) & np.all(np.isfinite(v), axis=1)
+        ok &= np.all((x >= lower) & (x < upper), axis=1)
+        index = np.clip(((x[ok] - lower) / (upper - lower) * counts).astype(int), 0, counts - 1)
+        flat = np.ravel_multi_index(index.T, counts)
+        n = np.bincount(flat, minlength=np.prod(counts))
+        mean = np.stack([np.bincount(flat, v[ok][:, a], minlength=n.size) for a in range(dim)],
+                        axis=1) / np.maximum(n, 1)[:, None]
+        fluctuation = np.sum((v[ok] - mean[flat]) ** 2, axis=1)
+        per_cell = np.bincount(flat, fluctuation, minlength=n.size)
+        used = n >= 2
+        if used.any():
+            out[f] = np.sum(per_cell[used] * (n[used] / (n[used] - 1))) / np.sum(n[used]) / dim
+    return out[0] if single else out

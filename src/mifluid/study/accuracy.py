@@ -15,7 +15,10 @@ Reference cases, each a function of the integrator and the time step T:
   eigenvalue n/2 in 2D: Z' < 4/n);
 - :func:`hard_cases`: dense clusters, a fast shock, nearly coincident masses,
   a mass squeezed between walls, a source firing into a wall;
-- :func:`scaling`: time per step and memory per mass against N, 2D and 3D.
+- :func:`scaling`: time per step and memory per mass against N, 2D and 3D;
+- :func:`medium_at_step`: what the time step does to the medium of a scene: its
+  shear-wave viscosity, its sound speed and the granular temperature the scene's own flow
+  gives it.
 """
 
 import time
@@ -59,6 +62,36 @@ def shear_viscosity(scene, group, scheme, T, particles=800):
     verdict, _ = measure_viscosity(changed, group, particles=particles, max_duration=6.0,
                                    check_stability=False)
     return float(verdict.value)
+
+
+def medium_at_step(scene, group, T, flow_duration, particles=800, wave_duration=8.0):
+    """The medium of ``group`` of ``scene`` run at step ``T`` (cordis): a dict of its
+    shear-wave ν (m²/s) and sound speed c (m/s) in periodic samples at rest
+    (:mod:`.waves`), and the granular temperature T_g (m²/s², :func:`~mifluid.analysis.
+    fields.granular_temperature` over cells of three lattice spacings) of the group in the
+    scene's own run of ``flow_duration`` s, the mean over its second half."""
+    from ..analysis.fields import granular_temperature
+    from ..io.trajectory import group_mask
+    from .waves import group_density, measure_sound_speed, measure_viscosity
+    changed = load_scene(scene, [f"time_step={T!r}", "integrator=cordis"])
+    viscosity, _ = measure_viscosity(changed, group, particles=particles, max_duration=6.0,
+                                     check_stability=False)
+    sound, _ = measure_sound_speed(changed, group, particles=particles, duration=wave_duration,
+                                   check_stability=False)
+    run = load_scene(changed, [f"duration={flow_duration!r}",
+                               f"output_interval={flow_duration / 20!r}"])
+    ds = Simulation(run, check_stability=False).run(progress=False)
+    members = group_mask(ds, [group])
+    axes = "xyz"[:run["dimension"]]
+    positions = np.stack([ds[a].values[members] for a in axes], axis=-1).transpose(1, 0, 2)
+    velocities = np.stack([ds[f"v{a}"].values[members] for a in axes], axis=-1).transpose(
+        1, 0, 2)
+    spacing = group_density(changed, group) ** (-1.0 / run["dimension"])
+    temperature = granular_temperature(positions, velocities, run["box"]["lower"],
+                                       run["box"]["upper"], 3 * spacing)
+    half = len(temperature) // 2
+    return {"viscosity": float(viscosity.value), "sound_speed": float(sound.value),
+            "granular_temperature": float(np.nanmean(temperature[half:]))}
 
 
 def oscillator_stable(scheme, k_prime, z_prime, steps=1200, window=200, kick=1e-4):
