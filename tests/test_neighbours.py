@@ -81,6 +81,18 @@ def test_results_do_not_depend_on_the_thread_count(dim):
         assert np.array_equal(one, two)
 
 
+def test_the_skin_changes_the_lists_but_not_the_physics():
+    x, v, side = random_fluid(400, 2, seed=5, speed=0.5)
+    scene = points_scene(x, box=([0, 0], [side, side]), periodic=[True, True],
+                         interactions={"p": proximity()})
+    thin, thick = Simulation.from_dict(scene, skin=0.004), Simulation.from_dict(scene, skin=0.03)
+    for sim in (thin, thick):
+        sim.set_velocities(v)
+        sim.step(300)
+    assert thin.rebuilds > 3 * thick.rebuilds
+    assert np.allclose(thin.positions, thick.positions, rtol=0, atol=1e-12)
+
+
 def test_periodic_wrap_and_interaction_across_the_boundary():
     sim = Simulation.from_dict(points_scene(
         [[0.01, 0.5], [0.99, 0.5]], box=([0, 0], [1, 1]), periodic=[True, True],

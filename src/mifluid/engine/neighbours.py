@@ -98,8 +98,41 @@ def build_half_lists(X, active, grid, radii, lists):
                   grid.inv_wrap, grid.slab_axis, radii[0], radii[1], *lists)
 
 
+# Places per task of the parallel list build (each task has its own scratch).
+BLOCK = 256
+
+
 @functools.lru_cache(maxsize=None)
 def _neighbour_kernel(dim):
+    @cached((dim,), inline="always")
+    def scan_cell(q, xi, yi, zi, first, end, lowest, along, members, place, wrap, inv_wrap, r2,
+                  r2max, rv2max, nbr, vnbr, found, viscous_found):
+        """Append to row q the candidates ``first:end`` (cell order) closer than the radii
+        whose mass index is above ``lowest``; returns the rows' new lengths. The distances
+        first, over contiguous positions (this loop vectorises), then the appends, branch-free:
+        each slot is written and kept only if the pair is (the last slot is scratch)."""
+        count = end - first
+        for k in range(count):
+            d = minimum_image(xi - along[0, first + k], wrap[0], inv_wrap[0])
+            s2 = d * d
+            if dim > 1:
+                d = minimum_image(yi - along[1, first + k], wrap[1], inv_wrap[1])
+                s2 += d * d
+            if dim > 2:
+                d = minimum_image(zi - along[2, first + k], wrap[2], inv_wrap[2])
+                s2 += d * d
+            r2[k] = s2
+        capacity = nbr.shape[1]
+        viscous_capacity = vnbr.shape[1]
+        for k in range(count):
+            m = first + k
+            owned = members[m] > lowest
+            nbr[q, min(found, capacity - 1)] = place[m]
+            found += (r2[k] < r2max) & owned
+            vnbr[q, min(viscous_found, viscous_capacity - 1)] = place[m]
+            viscous_found += (r2[k] < rv2max) & owned
+        return found, viscous_found
+
     @cached((dim,), parallel=True)
     def build(X, active, lower, width, counts, periodic, wrap, inv_wrap, slab_axis, radius,
               viscous_radius, nbr, nnbr, vnbr, nvnbr, order, slab_start):
@@ -124,65 +157,58 @@ def _neighbour_kernel(dim):
             order[fill[s]] = members[m]
             place[m] = fill[s]
             fill[s] += 1
-        sorted_X = np.empty((members.size, 3))   # positions in cell order: contiguous candidates
+        along = np.empty((dim, members.size))   # positions in cell order, axis by axis
         for m in range(members.size):
             for a in range(dim):
-                sorted_X[m, a] = X[members[m], a]
-        capacity = nbr.shape[1]
-        viscous_capacity = vnbr.shape[1]
+                along[a, m] = X[members[m], a]
+        widest = 0
+        for c in range(cell_start.size - 1):
+            widest = max(widest, cell_start[c + 1] - cell_start[c])
         r2max = radius * radius
         rv2max = viscous_radius * viscous_radius
         x0, x1 = _offset_range(counts[0], periodic[0])
         y0, y1 = _offset_range(counts[1], periodic[1]) if dim > 1 else (0, 0)
         z0, z1 = _offset_range(counts[2], periodic[2]) if dim > 2 else (0, 0)
         wraps = periodic[slab_axis] and nslab > 2    # the last slab owns pairs with the first
-        for q in numba.prange(members.size):
-            i = order[q]
-            c = cell_of[i]
-            cx, cy, cz = c % nx, (c // nx) % ny, c // (nx * ny)
-            si = (c // stride) % nslab
-            xi = X[i, 0]
-            yi = X[i, 1] if dim > 1 else 0.0
-            zi = X[i, 2] if dim > 2 else 0.0
-            found = 0
-            viscous_found = 0
-            for dz in range(z0, z1 + 1):
-                z = _neighbour_cell(cz + dz, nz, periodic[2] if dim > 2 else False)
-                if z < 0:
-                    continue
-                for dy in range(y0, y1 + 1):
-                    y = _neighbour_cell(cy + dy, ny, periodic[1] if dim > 1 else False)
-                    if y < 0:
+        blocks = (members.size + BLOCK - 1) // BLOCK
+        for block in numba.prange(blocks):
+            r2 = np.empty(widest)                  # one cell's candidates' distances²
+            for q in range(block * BLOCK, min(members.size, (block + 1) * BLOCK)):
+                i = order[q]
+                c = cell_of[i]
+                cx, cy, cz = c % nx, (c // nx) % ny, c // (nx * ny)
+                si = (c // stride) % nslab
+                xi = X[i, 0]
+                yi = X[i, 1] if dim > 1 else 0.0
+                zi = X[i, 2] if dim > 2 else 0.0
+                found = 0
+                viscous_found = 0
+                for dz in range(z0, z1 + 1):
+                    z = _neighbour_cell(cz + dz, nz, periodic[2] if dim > 2 else False)
+                    if z < 0:
                         continue
-                    for dx in range(x0, x1 + 1):
-                        x = _neighbour_cell(cx + dx, nx, periodic[0])
-                        if x < 0:
+                    for dy in range(y0, y1 + 1):
+                        y = _neighbour_cell(cy + dy, ny, periodic[1] if dim > 1 else False)
+                        if y < 0:
                             continue
-                        cell = (z * ny + y) * nx + x
-                        sj = (cell // stride) % nslab
-                        if sj == si:
-                            lowest = i             # the owner: the lower index
-                        elif sj == si + 1 or (wraps and si == nslab - 1 and sj == 0):
-                            lowest = -1            # i owns every pair with the next slab
-                        else:
-                            continue               # the previous slab's masses own these
-                        for m in range(cell_start[cell], cell_start[cell + 1]):
-                            d = minimum_image(xi - sorted_X[m, 0], wrap[0], inv_wrap[0])
-                            r2 = d * d
-                            if dim > 1:
-                                d = minimum_image(yi - sorted_X[m, 1], wrap[1], inv_wrap[1])
-                                r2 += d * d
-                            if dim > 2:
-                                d = minimum_image(zi - sorted_X[m, 2], wrap[2], inv_wrap[2])
-                                r2 += d * d
-                            owned = members[m] > lowest
-                            # branch-free append: the slot is overwritten unless the pair is kept
-                            nbr[q, min(found, capacity - 1)] = place[m]
-                            found += (r2 < r2max) & owned
-                            vnbr[q, min(viscous_found, viscous_capacity - 1)] = place[m]
-                            viscous_found += (r2 < rv2max) & owned
-            nnbr[q] = found
-            nvnbr[q] = viscous_found
+                        for dx in range(x0, x1 + 1):
+                            x = _neighbour_cell(cx + dx, nx, periodic[0])
+                            if x < 0:
+                                continue
+                            cell = (z * ny + y) * nx + x
+                            sj = (cell // stride) % nslab
+                            if sj == si:
+                                lowest = i             # the owner: the lower index
+                            elif sj == si + 1 or (wraps and si == nslab - 1 and sj == 0):
+                                lowest = -1            # i owns every pair with the next slab
+                            else:
+                                continue               # the previous slab's masses own these
+                            found, viscous_found = scan_cell(
+                                q, xi, yi, zi, cell_start[cell], cell_start[cell + 1], lowest,
+                                along, members, place, wrap, inv_wrap, r2, r2max, rv2max, nbr,
+                                vnbr, found, viscous_found)
+                nnbr[q] = found
+                nvnbr[q] = viscous_found
         nnbr[members.size:] = 0
         nvnbr[members.size:] = 0
         if n == 0:
