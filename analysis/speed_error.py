@@ -166,7 +166,7 @@ def needs(seconds):
     sim._forces_at_state()
     pairs = sim.system.pairs
     arguments = lambda z: (sim._X, sim._S, sim._F, sim._pairs._replace(z=z), sim._box,
-                           sim._lists, sim._links, 1.0 / sim.T)
+                           sim._lists, sim._links, 1.0 / sim.T, 0)
     kernels = {"the scene's kernel (elastic and viscous parts)": ((True, True, False), pairs.z),
                "elastic part only (a scene without viscosity)": ((True, False, False), pairs.z),
                "elastic part, and a viscous part with z = 0 compiled in": ((True, True, False),

@@ -51,6 +51,7 @@ def proximity(kind="visco_elastic_buffer", groups=("fluid", "fluid"), **params):
     values.update(params)
     keep = {"buffer": ("k", "de0"), "viscous": ("z", "dv0"),
             "visco_elastic_buffer": ("k", "de0", "z", "dv0")}[kind]
+    keep += ("temperature",) if "temperature" in params else ()
     return {"type": kind, "between": [list(groups)], **{key: values[key] for key in keep}}
 
 

@@ -15,6 +15,7 @@ from mifluid.io import trajectory
     ("example.yaml", ["output_interval=0.1 s"]),
     ("lattice_shear_3d.yaml", ["output_interval=0.1 s"]),
     ("e5_moved_obstacle.yaml", ["output_interval=0.1 s"]),
+    ("example.yaml", ["output_interval=0.1 s", "interactions.viscous.temperature=1e-5 J"]),
 ])
 def test_a_continued_run_is_the_uninterrupted_one(tmp_path, scene, overrides):
     whole = load_scene(SCENES / scene, [*overrides, "duration=0.4 s"])

@@ -83,3 +83,30 @@ def test_what_lammps_cannot_reproduce_is_refused_by_place(tmp_path):
         write_deck(load_scene(SCENES / "e5_source.yaml"), tmp_path / "deck")
     assert not (tmp_path / "deck").exists()
     assert refusals(load_scene(SCENES / "example.yaml")) == []
+
+
+@needs_lammps
+def test_a_temperature_maps_to_dpd_tstat_and_agrees_in_distribution(tmp_path):
+    """A lattice at rest heated by the random forces: LAMMPS (its own random numbers) and
+    mifluid both bring it to the set kT, within the 2 % of the equipartition test and of each
+    other."""
+    kT, m = 2e-5, 0.05
+    scene = tmp_path / "thermal.yaml"
+    scene.write_text(
+        "name: thermal\ndimension: 2\ntime_step: 1/4200 s\nduration: 2 s\n"
+        "output_interval: 0.025 s\n"
+        "box: {lower: [0 m, 0 m], upper: [0.93 m, 0.93 m], periodic: [true, true]}\n"
+        "groups:\n  gas: {mass: 0.05 kg, place: {type: lattice, lower: [0 m, 0 m],\n"
+        "                 upper: [0.92 m, 0.92 m], spacing: 3.1 cm}}\n"
+        "interactions:\n"
+        "  p: {type: visco_elastic_buffer, between: [[gas, gas]], k: 0.15 N/m, de0: 9 cm,\n"
+        f"      z: 0.5 N*s/m, dv0: 3.5 cm, temperature: {kT} J}}\n")
+    results = run_in_lammps(scene, tmp_path, ["--set", "duration=2 s",
+                                              "--set", "output_interval=0.025 s"])
+    assert "dpd/ext/tstat 1.448" in (tmp_path / "deck" / "in.mifluid").read_text()
+    measured = []
+    for result in results:
+        ds = result.isel(time=slice(20, None))                          # after 0.5 s
+        v2 = ds.vx.values ** 2 + ds.vy.values ** 2
+        measured.append(m * np.mean(v2) / 2)
+    assert measured[0] == pytest.approx(kT, rel=0.02) and measured[1] == pytest.approx(kT, rel=0.02)

@@ -32,9 +32,10 @@ OK, LIST_STALE, BLOW_UP = 0, 1, 2
 
 # The kernels' arguments in named bundles of plain arrays (numba reads named tuples; a field
 # is named where it is used, so two arrays cannot be swapped by position).
-Pairs = namedtuple("Pairs", "group ngroups k de0 z dv0")
+Pairs = namedtuple("Pairs", "group ngroups k de0 z dv0 sigma seed")
 Pairs.__doc__ = ("Proximity parameters: each mass's ``group``, and per ordered pair of groups "
-                 "(``g1 * ngroups + g2``) k (N/m), de0 (m), z (N s/m), dv0 (m); 0 where absent.")
+                 "(``g1 * ngroups + g2``) k (N/m), de0 (m), z (N s/m), dv0 (m), the random "
+                 "force's σ (N s^½); 0 where absent; the ``seed`` of the random forces.")
 Periodic = namedtuple("Periodic", "wrap inv_wrap lower upper")
 Periodic.__doc__ = "The box per axis: period L (m, 0 if open), 1/L, lower and upper corners (m)."
 NeighbourList = namedtuple("NeighbourList", "nbr nnbr vnbr nvnbr order slab_start")
@@ -69,19 +70,48 @@ minimum_image = cached(inline="always")(geometry.minimum_image)
 into_box = cached(inline="always")(geometry.into_box)
 
 
+@cached(inline="always")
+def mix(x):
+    """SplitMix64's finaliser: a bijective scramble of a 64-bit word (uint64)."""
+    x = (x ^ (x >> np.uint64(30))) * np.uint64(0xBF58476D1CE4E5B9)
+    x = (x ^ (x >> np.uint64(27))) * np.uint64(0x94D049BB133111EB)
+    return x ^ (x >> np.uint64(31))
+
+
+@cached(inline="always")
+def pair_gaussian(seed, step, a, b):
+    """A standard normal number drawn for the pair of masses a < b at step ``step``: a
+    counter-based draw (a hash of seed, step and the pair, then Box-Muller), the same in
+    any order and on any thread, and again when a run is continued."""
+    key = mix(np.uint64(seed) * np.uint64(0x9E3779B97F4A7C15) + np.uint64(step))
+    key = mix(key ^ (np.uint64(a) * np.uint64(0x100000001B3) + np.uint64(b)))
+    first = mix(key ^ np.uint64(0x5851F42D4C957F2D))
+    second = mix(key ^ np.uint64(0x14057B7EF767814F))
+    u = (float(first >> np.uint64(11)) + 0.5) * (1.0 / 9007199254740992.0)     # (0, 1)
+    v = float(second >> np.uint64(11)) * (1.0 / 9007199254740992.0)            # [0, 1)
+    return math.sqrt(-2.0 * math.log(u)) * math.cos(2.0 * math.pi * v)
+
+
 # Integration schemes (see engine_kernels).
 SCHEMES = ("cordis", "verlet", "exponential_viscous")
 
 
+def engine_kernels(dim, elastic, viscous, links, uniform, scheme="cordis", thermal=False):
+    """The (forces, run_steps) kernels of a specialisation (:func:`_engine_kernels`), made once
+    per process however the arguments are passed."""
+    return _engine_kernels(dim, elastic, viscous, links, uniform, scheme, thermal)
+
+
 @functools.lru_cache(maxsize=None)
-def engine_kernels(dim, elastic, viscous, links, uniform, scheme="cordis"):
+def _engine_kernels(dim, elastic, viscous, links, uniform, scheme, thermal):
     """The force and stepping kernels for dimension ``dim``, the interaction kinds in use
     and the integration ``scheme``.
 
     ``elastic``/``viscous``: whether any proximity pair has that part;
     ``links``: whether the scene has linear visco-elastic links;
     ``uniform``: every pair of masses has the same proximity parameters (entry 0
-    of the tables), so the kernel reads no groups.
+    of the tables), so the kernel reads no groups; ``thermal``: some viscous pairs have a
+    temperature (the random force of DPD).
 
     Schemes, with S = T v and A = T² F / m:
 
@@ -99,7 +129,8 @@ def engine_kernels(dim, elastic, viscous, links, uniform, scheme="cordis"):
     """
     exponential = scheme == "exponential_viscous"
     verlet = scheme == "verlet"
-    specialisation = (dim, elastic, viscous, links, uniform, scheme)
+    specialisation = (dim, elastic, viscous, links, uniform, scheme) + (("thermal",) if thermal
+                                                                        else ())
 
     @cached(specialisation, inline="always")
     def separation(xi, yi, zi, X, j, wrap, inv_wrap):
@@ -161,14 +192,16 @@ def engine_kernels(dim, elastic, viscous, links, uniform, scheme="cordis"):
         return fx, fy, fz
 
     @cached(specialisation, inline="always")
-    def owned_pairs(i, X, S, F, damping, group, ngroups, k_e, d_e, z_v, d_v, wrap, inv_wrap, nbr,
-                    nnbr, vnbr, nvnbr, inv_T, scratch):
+    def owned_pairs(i, X, S, F, damping, group, ngroups, k_e, d_e, z_v, d_v, sigma, seed,
+                    step_number, order, wrap, inv_wrap, nbr, nnbr, vnbr, nvnbr, inv_T, scratch):
         """Add the forces of the pairs mass i owns to both masses (N), and, for the
         exponential scheme, their z to both dampings (N s/m).
 
         Pair (mass i, neighbour j), X12 = X_i − X_j, r = |X12|, force on i (j: the opposite):
             elastic  k (de0 − r) X12 / r                    if r < de0    (list ``nbr``)
             viscous  −z (X12 · (S_i − S_j)) / (T r²) X12    if r < dv0    (list ``vnbr``)
+            random   σ ξ / √T X12 / r                        if r < dv0 (``thermal``)
+        with ξ the pair's standard normal draw of the step (:func:`pair_gaussian`).
         Branch-free: a listed pair out of range gets a zero factor. Each list in three
         loops: the separations gathered into ``scratch`` (7, width), the scales (contiguous
         arithmetic, which vectorises), the forces scattered in list order.
@@ -197,6 +230,11 @@ def engine_kernels(dim, elastic, viscous, links, uniform, scheme="cordis"):
                 r2 = scratch[3, m]
                 near = 0.0 < r2 < dv * dv
                 scratch[6, m] = -z_v[p] * inv_T * scratch[5, m] / r2 if near else 0.0
+                if thermal and near and sigma[p] > 0.0:
+                    a = order[i]
+                    b = order[listed[m]]
+                    xi = pair_gaussian(seed, step_number, min(a, b), max(a, b))
+                    scratch[6, m] += sigma[p] * math.sqrt(inv_T) * xi / math.sqrt(r2)
                 if exponential and near:
                     damping[i] += z_v[p]
                     damping[listed[m]] += z_v[p]
@@ -219,8 +257,9 @@ def engine_kernels(dim, elastic, viscous, links, uniform, scheme="cordis"):
     # compiled in every process (13 s on a 2 GHz Xeon). The half lists' scattered writes do
     # not vectorise, and reassociation and contraction gained 5-10 % here (mifluid bench).
     @cached(specialisation, parallel=True)
-    def pair_forces(X, S, F, damping, group, ngroups, k_e, d_e, z_v, d_v, wrap, inv_wrap, nbr,
-                    nnbr, vnbr, nvnbr, order, slab_start, inv_T):
+    def pair_forces(X, S, F, damping, group, ngroups, k_e, d_e, z_v, d_v, sigma, seed,
+                    step_number, wrap, inv_wrap, nbr, nnbr, vnbr, nvnbr, order, slab_start,
+                    inv_T):
         """F (N, D) := the proximity forces at (X, S), N; ``damping`` := Σ z of each mass's
         viscous contacts (N s/m; the exponential scheme only: other schemes leave it).
 
@@ -249,7 +288,8 @@ def engine_kernels(dim, elastic, viscous, links, uniform, scheme="cordis"):
                 scratch = np.empty((7, max(nbr.shape[1], vnbr.shape[1])))
                 for q in range(slab_start[slab], slab_start[slab + 1]):
                     owned_pairs(q, X_at, S_at, F_at, damping_at, group_at, ngroups, k_e, d_e,
-                                z_v, d_v, wrap, inv_wrap, nbr, nnbr, vnbr, nvnbr, inv_T, scratch)
+                                z_v, d_v, sigma, seed, step_number, order, wrap, inv_wrap, nbr,
+                                nnbr, vnbr, nvnbr, inv_T, scratch)
         if placed < X.shape[0]:                     # masses in no list: no proximity force
             for i in numba.prange(X.shape[0]):
                 for a in range(dim):
@@ -287,15 +327,16 @@ def engine_kernels(dim, elastic, viscous, links, uniform, scheme="cordis"):
                 damping[i] += link_z[m]
 
     @cached(specialisation)
-    def forces(X, S, F, pairs, box, neighbours, links_of, inv_T):
-        """F (N, D) of every mass at the state (X, S), N: the forces a step uses."""
-        group, ngroups, k_e, d_e, z_v, d_v = pairs
+    def forces(X, S, F, pairs, box, neighbours, links_of, inv_T, step_number):
+        """F (N, D) of every mass at the state (X, S), N: the forces step ``step_number``
+        uses."""
+        group, ngroups, k_e, d_e, z_v, d_v, sigma, seed = pairs
         wrap, inv_wrap = box.wrap, box.inv_wrap
         nbr, nnbr, vnbr, nvnbr, order, slab_start = neighbours
         link_start, link_other, link_k, link_z, link_d0 = links_of
         damping = np.empty(X.shape[0])
-        pair_forces(X, S, F, damping, group, ngroups, k_e, d_e, z_v, d_v, wrap, inv_wrap, nbr,
-                    nnbr, vnbr, nvnbr, order, slab_start, inv_T)
+        pair_forces(X, S, F, damping, group, ngroups, k_e, d_e, z_v, d_v, sigma, seed,
+                    step_number, wrap, inv_wrap, nbr, nnbr, vnbr, nvnbr, order, slab_start, inv_T)
         if links:
             for i in range(X.shape[0]):
                 add_links(i, X, S, F, damping, wrap, inv_wrap, link_start, link_other, link_k,
@@ -355,7 +396,7 @@ def engine_kernels(dim, elastic, viscous, links, uniform, scheme="cordis"):
     # the arrays one by one, unpacked from the bundles once in run_steps (only it calls step)
     @cached(specialisation, parallel=True)
     def step(X, S, Xn, Sn, F, A, damping, motion, t2_over_m, group, ngroups, k_e, d_e, z_v, d_v,
-             wrap, inv_wrap, lower, upper, nbr, nnbr, vnbr, nvnbr, order, slab_start,
+             sigma, seed, step_number, wrap, inv_wrap, lower, upper, nbr, nnbr, vnbr, nvnbr, order, slab_start,
              link_start, link_other, link_k, link_z, link_d0, inv_T, max_move, X_built,
              half_skin):
         """One step of the scheme; F receives the forces it used (at (X, S)).
@@ -369,8 +410,8 @@ def engine_kernels(dim, elastic, viscous, links, uniform, scheme="cordis"):
         the number that :func:`drifted` (the neighbour list must then be rebuilt).
         """
         n = X.shape[0]
-        pair_forces(X, S, F, damping, group, ngroups, k_e, d_e, z_v, d_v, wrap, inv_wrap, nbr,
-                    nnbr, vnbr, nvnbr, order, slab_start, inv_T)
+        pair_forces(X, S, F, damping, group, ngroups, k_e, d_e, z_v, d_v, sigma, seed,
+                    step_number, wrap, inv_wrap, nbr, nnbr, vnbr, nvnbr, order, slab_start, inv_T)
         bad = 0
         far = 0
         for i in numba.prange(n):
@@ -432,9 +473,10 @@ def engine_kernels(dim, elastic, viscous, links, uniform, scheme="cordis"):
         return bad, far
 
     @cached(specialisation)
-    def run_steps(nsteps, X, S, Xn, Sn, F, A, masses, pairs, box, neighbours, links_of, inv_T,
-                  limits, driving):
-        """Up to ``nsteps`` steps of the state (X, S), with (Xn, Sn) as the other buffer, F the
+    def run_steps(nsteps, first_step, X, S, Xn, Sn, F, A, masses, pairs, box, neighbours,
+                  links_of, inv_T, limits, driving):
+        """Up to ``nsteps`` steps, numbered from ``first_step`` (the key of the random forces),
+        of the state (X, S), with (Xn, Sn) as the other buffer, F the
         forces and A = T² F / m (verlet); driven masses follow ``driving.path[s]`` (positions at
         n+1); the free masses among ``driving.falling`` get the body force m g as S += T² g
         (cordis and exponential_viscous only).
@@ -451,7 +493,7 @@ def engine_kernels(dim, elastic, viscous, links, uniform, scheme="cordis"):
         always in ``X, S``).
         """
         motion, t2_over_m = masses
-        group, ngroups, k_e, d_e, z_v, d_v = pairs
+        group, ngroups, k_e, d_e, z_v, d_v, sigma, seed = pairs
         wrap, inv_wrap, lower, upper = box
         nbr, nnbr, vnbr, nvnbr, order, slab_start = neighbours
         link_start, link_other, link_k, link_z, link_d0 = links_of
@@ -484,7 +526,8 @@ def engine_kernels(dim, elastic, viscous, links, uniform, scheme="cordis"):
                         if motion[q] == DRIVEN:
                             work -= 0.5 * f * Sn[q, a]
                 bad, far = step(Xn, Sn, X, S, F, A, damping, motion, t2_over_m, group, ngroups,
-                                k_e, d_e, z_v, d_v, wrap, inv_wrap, lower, upper, nbr, nnbr,
+                                k_e, d_e, z_v, d_v, sigma, seed, first_step + s + 1, wrap,
+                                inv_wrap, lower, upper, nbr, nnbr,
                                 vnbr, nvnbr, order, slab_start, link_start, link_other, link_k,
                                 link_z, link_d0, inv_T, max_move, X_built, half_skin)
                 for q in held:               # and the second, with F(n+1)
@@ -500,7 +543,7 @@ def engine_kernels(dim, elastic, viscous, links, uniform, scheme="cordis"):
                 far += held_far
                 continue                     # the new state is in (X, S): no swap
             bad, far = step(X, S, Xn, Sn, F, A, damping, motion, t2_over_m, group, ngroups, k_e,
-                            d_e, z_v, d_v, wrap, inv_wrap, lower, upper, nbr, nnbr, vnbr, nvnbr,
+                            d_e, z_v, d_v, sigma, seed, first_step + s, wrap, inv_wrap, lower, upper, nbr, nnbr, vnbr, nvnbr,
                             order, slab_start, link_start, link_other, link_k, link_z, link_d0,
                             inv_T, max_move, X_built, half_skin)
             for q in held:

@@ -29,13 +29,24 @@ class Held:
 class PairTable:
     """Proximity parameters per ordered pair of groups, flattened as ``g1 * G + g2``.
 
-    0 where a part is absent: k (N/m), de0 (m), z (N·s/m), dv0 (m).
+    0 where a part is absent: k (N/m), de0 (m), z (N·s/m), dv0 (m), the temperature kT (J)
+    of the viscous part's random force.
     """
     ngroups: int
     k: np.ndarray
     de0: np.ndarray
     z: np.ndarray
     dv0: np.ndarray
+    kT: np.ndarray
+
+    @property
+    def sigma(self):
+        """The random force's amplitude σ = √(2 z kT) per pair of groups (N s^½)."""
+        return np.sqrt(2.0 * self.z * self.kT)
+
+    @property
+    def has_temperature(self):
+        return bool(np.any(self.sigma > 0))
 
     @property
     def cutoff(self):
@@ -52,7 +63,7 @@ class PairTable:
     @property
     def uniform(self):
         """Every pair of groups has the same parameters (a kernel then needs no groups)."""
-        return all(np.all(a == a[0]) for a in (self.k, self.de0, self.z, self.dv0))
+        return all(np.all(a == a[0]) for a in (self.k, self.de0, self.z, self.dv0, self.kT))
 
 
 @dataclass
@@ -249,7 +260,7 @@ def group_loads(positions, forces, masses, group, ngroups, box, active):
 def pair_table(scene, names):
     """The proximity parameter tables of a scene (symmetric in the two groups)."""
     ng = len(names)
-    table = {key: np.zeros(ng * ng) for key in ("k", "de0", "z", "dv0")}
+    table = {key: np.zeros(ng * ng) for key in ("k", "de0", "z", "dv0", "kT")}
     for interaction in scene["interactions"].values():
         parts = PROXIMITY_TYPES.get(interaction["type"], ())
         for a, b in interaction["between"]:
@@ -258,6 +269,7 @@ def pair_table(scene, names):
                     table["k"][p], table["de0"][p] = interaction["k"], interaction["de0"]
                 if "viscous" in parts:
                     table["z"][p], table["dv0"][p] = interaction["z"], interaction["dv0"]
+                    table["kT"][p] = interaction["temperature"]
     return PairTable(ng, **table)
 
 

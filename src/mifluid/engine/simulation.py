@@ -47,6 +47,7 @@ if TYPE_CHECKING:
 # Verlet-list skin as a fraction of the largest threshold: measured best at the paper's
 # parameters by `mifluid bench` (a thinner skin means more rebuilds, a thicker one longer lists).
 SKIN_FRACTION = 0.15
+
 # Steps handed to the compiled loop at once (bounds the driven-path buffer).
 MAX_CHUNK = 4096
 
@@ -110,7 +111,7 @@ class Simulation:
         self.scheme = self.scene["integrator"]
         self._forces_kernel, self._run_kernel = engine_kernels(
             self.dim, pairs.has_elastic, pairs.has_viscous, len(system.links.i) > 0, pairs.uniform,
-            self.scheme)
+            self.scheme, pairs.has_temperature)
         self._A = np.zeros_like(self._X)          # T² F / m of the last step (verlet)
         self._accelerations_valid = self.scheme != "verlet"
         self._t2_over_m = self.T * self.T / system.mass
@@ -118,7 +119,7 @@ class Simulation:
         # a move of more than half the smallest threshold in one step cannot resolve a contact
         self.max_move = 0.5 * min(thresholds) if thresholds else float(np.min(system.box.length))
         self._pairs = kernels.Pairs(system.group, pairs.ngroups, pairs.k, pairs.de0, pairs.z,
-                                    pairs.dv0)
+                                    pairs.dv0, pairs.sigma, int(self.scene["seed"]))
         self._box = kernels.Periodic(system.box.wrap, system.box.inv_wrap, system.box.lower,
                                      system.box.upper)
         self._masses = kernels.Masses(self._motion, self._t2_over_m)
@@ -302,7 +303,7 @@ class Simulation:
         else:
             self._ensure_list()
         self._forces_kernel(self._X, self._S, self._F, self._pairs, self._box, self._lists,
-                            self._links, 1.0 / self.T)
+                            self._links, 1.0 / self.T, self.step_index)
 
     def _predicted(self):
         """Where velocity Verlet evaluates the next forces: X + S + ½ A for the free masses, the
@@ -357,7 +358,7 @@ class Simulation:
                               self.system.box)
             half_skin = 0.5 * self.skin if self.cutoff > 0 else np.inf
             done, status, work = self._run_kernel(
-                chunk, self._X, self._S, self._Xn, self._Sn, self._F, self._A, self._masses,
+                chunk, self.step_index, self._X, self._S, self._Xn, self._Sn, self._F, self._A, self._masses,
                 self._pairs, self._box, self._lists, self._links, 1.0 / self.T,
                 kernels.Limits(self.max_move, self._X_built, half_skin),
                 kernels.Driving(self._driven, path, self._falling, self._fall, self._held,

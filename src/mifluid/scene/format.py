@@ -123,12 +123,19 @@ _K = Quantity("stiffness", "stiffness k", minimum=0.0)
 _Z = Quantity("damping", "viscosity z", minimum=0.0)
 _DE0 = _length("elastic threshold de0: repulsion k (de0 − r) while r < de0")
 _DV0 = _length("viscous threshold dv0: damping −z dr/dt while r < dv0")
+_TEMPERATURE = Quantity("energy", "temperature kT of the medium (J; 0: none): each pair within "
+                        "dv0 also gets a random force σ ξ / √T along it, σ² = 2 z kT (DPD's "
+                        "fluctuation-dissipation pair), which agitates the medium until each "
+                        "free mass's velocity fluctuates by √(kT / m) per axis: a liquid or gas "
+                        "instead of a soft solid at rest", default=0.0, minimum=0.0)
 
 INTERACTION = Tagged({
     "buffer": Record({"between": _BETWEEN, "k": _K, "de0": _DE0},
                      "thresholded elastic (A.2)"),
-    "viscous": Record({"between": _BETWEEN, "z": _Z, "dv0": _DV0}, "thresholded viscous (A.3)"),
-    "visco_elastic_buffer": Record({"between": _BETWEEN, "k": _K, "de0": _DE0, "z": _Z, "dv0": _DV0},
+    "viscous": Record({"between": _BETWEEN, "z": _Z, "dv0": _DV0, "temperature": _TEMPERATURE},
+                      "thresholded viscous (A.3)"),
+    "visco_elastic_buffer": Record({"between": _BETWEEN, "k": _K, "de0": _DE0, "z": _Z, "dv0": _DV0,
+                                    "temperature": _TEMPERATURE},
                                    "A.2 and A.3 in parallel (A.4)"),
     "linear": Record({
         "between": _BETWEEN,

@@ -19,6 +19,7 @@ UNITS = {
     "stiffness": {"N/m": 1.0, "kg/s^2": 1.0, "kg/s2": 1.0},
     "damping": {"N*s/m": 1.0, "N.s/m": 1.0, "N s/m": 1.0, "Ns/m": 1.0, "kg/s": 1.0},
     "frequency": {"Hz": 1.0, "1/s": 1.0},
+    "energy": {"J": 1.0, "mJ": 1e-3, "uJ": 1e-6},
     "angle": {"rad": 1.0, "deg": 3.141592653589793 / 180.0},
     "number": {"1": 1.0},
 }

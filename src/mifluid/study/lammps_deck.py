@@ -3,8 +3,9 @@
 
 The mapping is exact where the models are the same (docs/model.md): masses of one group are a
 type; thresholded elastic pairs are ``harmonic/cut`` with K = k/2 and cutoff de0, thresholded
-viscous pairs ``dpd/ext/tstat`` at zero temperature with gamma = z and cutoff dv0
-(``hybrid/overlay``); fixed masses are not integrated; gravity is ``fix gravity``; periodic axes
+viscous pairs ``dpd/ext/tstat`` with gamma = z and cutoff dv0 (``hybrid/overlay``), at the
+scene's temperature T = kT / k_B (0 without one: then exact; with one, LAMMPS draws its own
+random numbers, so the runs agree in distribution, not number for number); fixed masses are not integrated; gravity is ``fix gravity``; periodic axes
 are ``p``, open ones (masses kept) ``m``. The integrators agree: LAMMPS's velocity Verlet
 computes the viscous forces with v(n − ½) = (x(n) − x(n−1)) / T, as the CORDIS scheme does, once
 its first half-kick is given the velocity v(0) + T F(0) / 2m (the deck does this before the
@@ -44,9 +45,18 @@ def refusals(scene):
     for name, interaction in scene["interactions"].items():
         if interaction["type"] == "linear":
             found.append(f"interactions.{name}: links (linear interactions) are not mapped")
+    temperatures = {interaction.get("temperature", 0.0)
+                    for interaction in scene["interactions"].values()
+                    if interaction["type"] in ("viscous", "visco_elastic_buffer")}
+    if len(temperatures) > 1:
+        found.append("interactions: viscous pairs at different temperatures (dpd/ext/tstat has "
+                     "one for all pairs)")
     if scene["box"]["outflow"] == "remove" and not all(scene["box"]["periodic"]):
         found.append("box.outflow: remove (LAMMPS would keep or lose masses otherwise)")
     return found
+
+
+BOLTZMANN = 1.380649e-23     # J/K: LAMMPS's si units take temperatures in kelvin
 
 
 def _number(value):
@@ -84,12 +94,18 @@ def input_deck(sim, steps, every):
     periodic = list(system.box.wrap[:dim] > 0) + [True] * (3 - dim)
     free_types = sorted({int(g) + 1 for g in system.group[system.motion == FREE]})
     held_types = sorted({int(g) + 1 for g in system.group[system.motion != FREE]})
+    kT = float(np.max(pairs.kT, initial=0.0))     # one temperature (refusals)
+    kelvin = kT / BOLTZMANN
     lines = [f"# mifluid scene {sim.scene['name']} as a LAMMPS input (SI units); written by "
              "mifluid lammps", "# run: mpirun -np 2 lmp -in in.mifluid", "units si",
              f"dimension {dim}", "atom_style atomic", "atom_modify map array sort 0 0.0",
              "boundary " + " ".join("p" if p else "m" for p in periodic),
              "comm_modify vel yes", "newton on", "read_data scene.data",
-             f"pair_style hybrid/overlay harmonic/cut dpd/ext/tstat 0.0 0.0 {_number(cutoff)} 1",
+             *([] if kelvin == 0 else [
+                 f"# the random forces of kT = {_number(kT)} J: LAMMPS draws its own numbers, "
+                 "so this run agrees with mifluid's in distribution only"]),
+             f"pair_style hybrid/overlay harmonic/cut dpd/ext/tstat {_number(kelvin)} "
+             f"{_number(kelvin)} {_number(cutoff)} {int(sim.scene['seed']) + 1}",
              f"pair_coeff * * harmonic/cut 0.0 {_number(cutoff)}",
              f"pair_coeff * * dpd/ext/tstat 0.0 0.0 0.0 0.0 {_number(cutoff)}"]
     for a in range(pairs.ngroups):
