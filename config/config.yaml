@@ -163,12 +163,12 @@ experiments:
     regime: {phenomena: [kelvin_helmholtz, curls], group: jet, length: 0.8, speed: 0.11,
              reynolds: [30, null], mach: 0.6, resolution: 10, flow_times: 26}
     profiles:
+      quick: []
       full: []
     variants:
-      held:                # 9,940 masses for 190 s: 4.1 min on 2 threads, 2.0e9 particle-
-        claims: {kelvin_helmholtz: true, curls: true}     # steps: over the quick budget
+      held:                # 9,940 masses for 190 s, 2.0e9 particle-steps: the quick profile's
+        claims: {kelvin_helmholtz: true, curls: true}     # one roll-up inside its regime
         search: [full]
-        only: [full]
 
   E3_driven:
     title: "E3's fluid driven past a cylinder, subsonic and without walls (E3/E4 in the regime of a street)"

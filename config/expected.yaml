@@ -47,6 +47,10 @@ quick:
     jet:
       kelvin_helmholtz: outside regime
       curls: outside regime
+  E4_steady_jet:
+    held:
+      kelvin_helmholtz: present
+      curls: present
   E3_driven:
     subsonic:
       von_karman: outside regime
