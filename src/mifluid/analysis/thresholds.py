@@ -59,9 +59,26 @@
 - ``MOMENTUM_TOLERANCE = 1e-6``: the free masses' momentum balances what was
   given to them when the residual is below a millionth of the momentum
   exchanged (round-off over 10^5 steps is about 10^−10 of it).
-- ``FEEDBACK_SHARE = 0.1``: an object's motion changed with the fluid when
+- ``FEEDBACK_SHARE = 0.1
+HEX_ORDER = 0.7
+CRYSTAL_FRACTION = 0.5
+LINDEMANN = 0.033
+GAS_ENERGY_RATIO = 1.0``: an object's motion changed with the fluid when
   its centre moved at least a tenth of its own size away from where it went
   in the reference fluid (a change a figure shows).
+- ``HEX_ORDER = 0.7``: a particle is locally crystalline when its bond order |ψ6|
+  (six nearest neighbours) exceeds 0.7: a triangular lattice vibrating by 10 % of its
+  spacing keeps |ψ6| near 0.9, a random arrangement gives 0.3-0.4 (both measured on
+  synthetic cases in tests/test_state.py); 0.7 is the value the issue's measurements of
+  E3's recrystallising fluid used.
+- ``CRYSTAL_FRACTION = 0.5``: a solid is a crystal when at least half its particles are
+  locally crystalline, a glass otherwise.
+- ``LINDEMANN = 0.033``: the dynamic Lindemann parameter γ_L of a 2D solid stays below
+  about 0.033 as the lag grows, and a fluid's passes it and keeps growing (Zahn & Maret,
+  PRL 85 3656, 2000, colloidal crystals at melting): above it, neighbours have parted.
+- ``GAS_ENERGY_RATIO = 1``: a fluid is a gas when the kinetic energy of its velocity
+  fluctuations exceeds the elastic energy of its contacts (per mass): collisions, not a
+  contact network, then carry its momentum.
 - ``DISSIPATION_FRACTION = 0.05``: dissipation is present when at least 5 %
   of the energy put in (initial plus work of driven masses) is lost. A run
   without viscosity loses less than 1 % (measured in tests/test_phenomena.py).
@@ -84,3 +101,7 @@ FRONT_SIGMAS = 5.0
 DISSIPATION_FRACTION = 0.05
 MOMENTUM_TOLERANCE = 1e-6
 FEEDBACK_SHARE = 0.1
+HEX_ORDER = 0.7
+CRYSTAL_FRACTION = 0.5
+LINDEMANN = 0.033
+GAS_ENERGY_RATIO = 1.0

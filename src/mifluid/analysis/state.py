@@ -1,0 +1,101 @@
+"""The state of a medium from its particles: crystal, glass, liquid or gas.
+
+Three measurements, each a standard one of 2D particle systems:
+
+- the local bond order |ψ6| of each particle, ψ6 = (1/6) Σ_k exp(6 i θ_k) over its six
+  nearest neighbours (θ_k the bond angles): 1 on a perfect triangular lattice, about
+  0.3-0.4 in a random arrangement;
+- the dynamic Lindemann parameter γ_L = ⟨|Δu_i − Δu_j|²⟩ / (2 a²) over the nearest-neighbour
+  pairs (i, j) of the first frame, Δu the displacement between two frames and a the mean
+  neighbour distance (Zahn & Maret, PRL 85 3656, 2000): it stays bounded in a solid, where
+  neighbours vibrate about shared sites, and grows without bound in a fluid, where they part;
+- the kinetic energy of the velocity fluctuations against the elastic energy, per mass: a
+  fluid whose fluctuations carry more energy than its contacts store moves by collisions
+  (a gas), one held by its contact network is a liquid.
+
+The thresholds and their reasons are in :mod:`mifluid.analysis.thresholds` (``HEX_ORDER``,
+``CRYSTAL_FRACTION``, ``LINDEMANN``, ``GAS_ENERGY_RATIO``). 2D only: in 3D the functions
+return NaN (and the state "unknown").
+"""
+
+import numpy as np
+from scipy.spatial import cKDTree
+
+from . import thresholds
+
+STATES = ("crystal", "glass", "liquid", "gas", "unknown")
+
+
+def _tree(positions, lower, upper, periodic):
+    """A k-d tree of ``positions`` (N, 2) m wrapping the periodic axes, and its periods (an
+    open axis gets three times the particles' extent, so that nothing wraps across it)."""
+    periodic = np.asarray(periodic, bool)
+    origin = np.where(periodic, np.asarray(lower, float), positions.min(axis=0))
+    size = np.where(periodic, np.asarray(upper, float) - np.asarray(lower, float),
+                    3.0 * np.ptp(positions, axis=0) + 1.0)
+    return cKDTree(np.mod(positions - origin, size), boxsize=size), size
+
+
+def _neighbours(positions, lower, upper, periodic, count=6):
+    """The ``count`` nearest neighbours of each particle: (distances, indices, tree, box)."""
+    tree, boxsize = _tree(positions, lower, upper, periodic)
+    distances, indices = tree.query(tree.data, k=count + 1)
+    return distances[:, 1:], indices[:, 1:], tree, boxsize
+
+
+def bond_order(positions, lower, upper, periodic):
+    """|ψ6| of each particle (N,) over its six nearest neighbours; ``positions`` (N, D) m
+    with no NaN, the box ``lower``/``upper`` (m) and its ``periodic`` axes (D,)."""
+    positions = np.asarray(positions, float)
+    if positions.shape[1] != 2 or len(positions) < 7:
+        return np.full(len(positions), np.nan)
+    _, indices, tree, boxsize = _neighbours(positions, lower, upper, periodic)
+    bonds = tree.data[indices] - tree.data[:, None, :]
+    bonds -= boxsize * np.rint(bonds / boxsize)
+    angles = np.arctan2(bonds[..., 1], bonds[..., 0])
+    return np.abs(np.mean(np.exp(6j * angles), axis=1))
+
+
+def lindemann(first, last, lower, upper, periodic):
+    """γ_L between two frames of the same particles (N, 2) m: ⟨|Δu_i − Δu_j|²⟩ / (2 a²)
+    over the six-nearest-neighbour pairs of ``first``, a their mean distance; displacements
+    taken to the nearest periodic image."""
+    first, last = np.asarray(first, float), np.asarray(last, float)
+    if first.shape[1] != 2 or len(first) < 7:
+        return np.nan
+    distances, indices, _, _ = _neighbours(first, lower, upper, periodic)
+    period = np.where(periodic, np.asarray(upper, float) - np.asarray(lower, float), 0.0)
+    moved = last - first
+    moved -= period * np.rint(moved / np.where(period > 0, period, 1.0))
+    relative = moved[indices] - moved[:, None, :]
+    return float(np.mean(np.sum(relative ** 2, axis=-1)) / (2.0 * np.mean(distances) ** 2))
+
+
+def state_word(crystalline_fraction, lindemann_parameter, kinetic, elastic):
+    """crystal, glass, liquid or gas (``unknown`` where a measurement is missing):
+    a solid when γ_L is at most ``LINDEMANN`` (a crystal if at least ``CRYSTAL_FRACTION``
+    of its particles have |ψ6| above ``HEX_ORDER``, else a glass), a fluid otherwise (a gas
+    when the fluctuations' kinetic energy per mass is above ``GAS_ENERGY_RATIO`` times the
+    elastic energy per mass, else a liquid)."""
+    if not np.isfinite(lindemann_parameter) or not np.isfinite(crystalline_fraction):
+        return "unknown"
+    if lindemann_parameter <= thresholds.LINDEMANN:
+        return "crystal" if crystalline_fraction >= thresholds.CRYSTAL_FRACTION else "glass"
+    if not (np.isfinite(kinetic) and np.isfinite(elastic)):
+        return "unknown"
+    return "gas" if kinetic > thresholds.GAS_ENERGY_RATIO * elastic else "liquid"
+
+
+def medium_state(first, last, lower, upper, periodic, kinetic, elastic):
+    """The state of a medium between two frames ``first`` and ``last`` (N, 2) m of its
+    particles, with its fluctuations' kinetic energy and its elastic energy per mass (J):
+    a dict of the mean |ψ6| and its crystalline fraction (on ``last``), γ_L, the energy
+    ratio and the state word."""
+    order = bond_order(last, lower, upper, periodic)
+    crystalline = float(np.mean(order > thresholds.HEX_ORDER)) if np.all(
+        np.isfinite(order)) and len(order) else np.nan
+    gamma = lindemann(first, last, lower, upper, periodic)
+    return {"bond_order": float(np.mean(order)) if len(order) else np.nan,
+            "crystalline_fraction": crystalline, "lindemann": gamma,
+            "kinetic_to_elastic": kinetic / elastic if elastic > 0 else np.inf,
+            "state": state_word(crystalline, gamma, kinetic, elastic)}
