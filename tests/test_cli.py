@@ -111,6 +111,8 @@ def test_analyze_writes_one_row_per_criterion(tmp_path, capsys):
     assert main(["analyze", str(out), "--until", "20 ms"]) == 0
     text = capsys.readouterr().out
     assert "kelvin_helmholtz" in text and "written:" in text
+    assert any(f"medium: {state} from t =" in text
+               for state in ("crystal", "glass", "liquid", "gas", "unknown"))
     rows = list(csv.DictReader((tmp_path / "r.criteria.csv").open()))
     phenomena = [row["phenomenon"] for row in rows]
     assert phenomena == ["dissipation", "curls", "laminar", "shock", "kelvin_helmholtz"]

@@ -43,7 +43,9 @@ def test_a_vibrating_lattice_is_a_crystal():
     order = bond_order(last, [0, 0], upper, PERIODIC)
     assert np.mean(order) > 0.85 and np.mean(order > 0.7) > 0.95
     gamma = lindemann(first, last, [0, 0], upper, PERIODIC)
-    assert gamma == pytest.approx(4 * 0.05 ** 2, rel=0.15)    # 8 σ² / (2 a²)
+    # 8 σ² / (2 a²) per bond, less the part the fitted affine map (4 of the 12 numbers of
+    # six bonds) absorbs: about 2/3 of it
+    assert gamma == pytest.approx(4 * 0.05 ** 2 * 2 / 3, rel=0.15)
     assert medium_state(first, last, [0, 0], upper, PERIODIC, 0.1, 1.0)["state"] == "crystal"
 
 
@@ -60,6 +62,18 @@ def test_random_arrangements_frozen_and_parting():
     assert medium_state(x, walked, [0, 0], upper, PERIODIC, 3.0, 1.0)["state"] == "gas"
 
 
+def test_a_lattice_that_a_flow_shears_and_turns_is_still_a_solid():
+    x, upper = triangular()
+    inside = x[(x[:, 0] > 0.3) & (x[:, 0] < 0.9) & (x[:, 1] > 0.2) & (x[:, 1] < 0.8)]
+    open_box = np.array([False, False])
+    angle = 0.3
+    turn = np.array([[np.cos(angle), -np.sin(angle)], [np.sin(angle), np.cos(angle)]])
+    sheared = inside @ np.array([[1.0, 0.0], [0.8, 1.0]]) @ turn.T   # strain 0.8, then a turn
+    assert lindemann(inside, sheared, [0, 0], upper, open_box) == pytest.approx(0.0, abs=1e-12)
+    jostled = sheared + np.random.default_rng(4).normal(0, 0.5 * SPACING, inside.shape)
+    assert lindemann(inside, jostled, [0, 0], upper, open_box) > 10 * 0.033
+
+
 def test_displacements_wrap_across_periodic_sides_and_open_boxes_do_not_wrap():
     x, upper = triangular()
     across = (x + [upper[0] / 3, 0]) % upper             # a rigid shift by a third of the box
@@ -73,3 +87,16 @@ def test_a_missing_measurement_gives_an_unknown_state():
     assert state_word(np.nan, 0.0, 0.0, 1.0) == "unknown"
     assert state_word(0.0, 1.0, np.nan, 1.0) == "unknown"
     assert np.isnan(bond_order(np.zeros((10, 3)), [0] * 3, [1] * 3, [True] * 3)).all()
+
+
+def test_a_result_s_state_is_measured_over_the_second_half_of_its_record():
+    from mifluid import Simulation
+    from mifluid.analysis.state import STATES, result_state
+    from conftest import SCENES
+    ds = Simulation.from_yaml(SCENES / "example.yaml", ["duration=0.4 s",
+                                                         "output_interval=0.05 s"]).run(
+        progress=False)
+    state = result_state(ds)
+    assert state["state"] in STATES and state["end"] == pytest.approx(0.4, abs=1e-9)
+    assert state["start"] == pytest.approx(0.2, abs=0.026)         # the frame nearest 0.2 s
+    assert 0 <= state["crystalline_fraction"] <= 1 and state["granular_temperature"] > 0

@@ -7,8 +7,10 @@ Three measurements, each a standard one of 2D particle systems:
   0.3-0.4 in a random arrangement;
 - the dynamic Lindemann parameter γ_L = ⟨|Δu_i − Δu_j|²⟩ / (2 a²) over the nearest-neighbour
   pairs (i, j) of the first frame, Δu the displacement between two frames and a the mean
-  neighbour distance (Zahn & Maret, PRL 85 3656, 2000): it stays bounded in a solid, where
-  neighbours vibrate about shared sites, and grows without bound in a fluid, where they part;
+  neighbour distance (Zahn & Maret, PRL 85 3656, 2000), here of the non-affine part of the
+  displacements (the local strain and rotation a flow imposes removed, Falk & Langer, PRE 57
+  7192, 1998): it stays bounded in a solid, where neighbours vibrate about shared sites,
+  deformed or not, and grows without bound in a fluid, where they part;
 - the kinetic energy of the velocity fluctuations against the elastic energy, per mass: a
   fluid whose fluctuations carry more energy than its contacts store moves by collisions
   (a gas), one held by its contact network is a liquid.
@@ -21,7 +23,9 @@ return NaN (and the state "unknown").
 import numpy as np
 from scipy.spatial import cKDTree
 
+from ..io import trajectory
 from . import thresholds
+from .fields import granular_temperature
 
 STATES = ("crystal", "glass", "liquid", "gas", "unknown")
 
@@ -57,18 +61,27 @@ def bond_order(positions, lower, upper, periodic):
 
 
 def lindemann(first, last, lower, upper, periodic):
-    """γ_L between two frames of the same particles (N, 2) m: ⟨|Δu_i − Δu_j|²⟩ / (2 a²)
-    over the six-nearest-neighbour pairs of ``first``, a their mean distance; displacements
-    taken to the nearest periodic image."""
+    """γ_L between two frames of the same particles (N, 2) m: the mean over the six-nearest-
+    neighbour bonds of ``first`` of their non-affine change, |Δr_ij − A_i r_ij|² / (2 a²),
+    with A_i the linear map that best carries particle i's bonds from ``first`` to ``last``
+    (Falk & Langer's D²_min per bond) and a the mean bond length. Without A_i this is Zahn
+    & Maret's ⟨|Δu_i − Δu_j|²⟩ / (2 a²); removing the local strain and rotation keeps a
+    solid that a flow deforms, or turns, a solid. Bonds to the nearest periodic image."""
     first, last = np.asarray(first, float), np.asarray(last, float)
     if first.shape[1] != 2 or len(first) < 7:
         return np.nan
     distances, indices, _, _ = _neighbours(first, lower, upper, periodic)
-    period = np.where(periodic, np.asarray(upper, float) - np.asarray(lower, float), 0.0)
-    moved = last - first
-    moved -= period * np.rint(moved / np.where(period > 0, period, 1.0))
-    relative = moved[indices] - moved[:, None, :]
-    return float(np.mean(np.sum(relative ** 2, axis=-1)) / (2.0 * np.mean(distances) ** 2))
+    period = np.where(periodic, np.asarray(upper, float) - np.asarray(lower, float), np.inf)
+
+    def bonds(x):
+        d = x[indices] - x[:, None, :]
+        return d - np.where(np.isfinite(period), period, 0.0) * np.rint(d / period)
+
+    before, after = bonds(first), bonds(last)                      # (N, 6, 2)
+    fit = np.einsum("nka,nkb->nab", after, before) @ np.linalg.pinv(
+        np.einsum("nka,nkb->nab", before, before))                 # A_i, (N, 2, 2)
+    residual = after - np.einsum("nab,nkb->nka", fit, before)
+    return float(np.mean(np.sum(residual ** 2, axis=-1)) / (2.0 * np.mean(distances) ** 2))
 
 
 def state_word(crystalline_fraction, lindemann_parameter, kinetic, elastic):
@@ -99,3 +112,36 @@ def medium_state(first, last, lower, upper, periodic, kinetic, elastic):
             "crystalline_fraction": crystalline, "lindemann": gamma,
             "kinetic_to_elastic": kinetic / elastic if elastic > 0 else np.inf,
             "state": state_word(crystalline, gamma, kinetic, elastic)}
+
+
+def result_state(ds, groups=None, start=None):
+    """The state of the fluid ``groups`` (default: the free groups) of a result between the
+    frame nearest ``start`` (s; default: halfway through the record, once the flow has formed)
+    and the last frame: :func:`medium_state` of the masses present in both, with the
+    fluctuations' kinetic energy ½ m D T_g per mass (T_g over cells of three mean spacings,
+    the window's mean) and the elastic energy per existing mass (the window's mean of
+    ``potential_energy``), and the window (``start``, ``end``, s)."""
+    groups = trajectory.fluid_groups(ds) if groups is None else groups
+    members = trajectory.group_mask(ds, groups)
+    times = ds.time.values.astype(float) if ds.time.dtype.kind == "f" else (
+        (ds.time.values - ds.time.values[0]) / np.timedelta64(1, "s"))
+    first = int(np.argmin(np.abs(times - (0.5 * times[-1] if start is None else start))))
+    axes = "xyz"[:trajectory.dimension(ds)]
+    window = ds.isel(time=slice(first, None), trajectory=np.flatnonzero(members))
+    positions = np.stack([window[a].values for a in axes], axis=-1)        # (N, time, D)
+    velocities = np.stack([window[f"v{a}"].values for a in axes], axis=-1)
+    present = np.all(np.isfinite(positions[:, [0, -1]]), axis=(1, 2))
+    box = trajectory.box(ds)
+    lower, upper, periodic = box.lower, box.upper, box.periodic
+    spacing = (np.prod(upper - lower) / max(present.sum(), 1)) ** (1.0 / len(axes))
+    temperature = np.nanmean(granular_temperature(positions.transpose(1, 0, 2),
+                                                  velocities.transpose(1, 0, 2), lower, upper,
+                                                  3 * spacing))
+    mass = float(np.mean(window["mass"].values))
+    existing = np.sum(np.all(np.isfinite(ds[axes[0]].isel(time=slice(first, None)).values),
+                             axis=1))
+    elastic = float(np.mean(window["potential_energy"].values)) / max(existing, 1)
+    state = medium_state(positions[present, 0], positions[present, -1], lower, upper,
+                         periodic, 0.5 * mass * len(axes) * temperature, elastic)
+    return {**state, "granular_temperature": float(temperature), "start": float(times[first]),
+            "end": float(times[-1])}

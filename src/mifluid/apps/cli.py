@@ -510,12 +510,21 @@ def _fields(args):
 
 def _analyze(args):
     from ..analysis.criteria import analyze, write_verdicts
-    verdicts = analyze(_frames_of(args.result), layers=args.layers, obstacle=args.obstacle,
+    from ..analysis.state import result_state
+    frames = _frames_of(args.result)
+    verdicts = analyze(frames, layers=args.layers, obstacle=args.obstacle,
                        until=args.until, direction=args.direction, diameter=args.diameter)
     prefix = args.output or args.result.with_suffix("").with_name(args.result.stem + ".criteria")
     csv_path, json_path = write_verdicts(verdicts, prefix)
     print(f"{args.result}:")
     _print_verdicts(verdicts)
+    if trajectory.dimension(frames) == 2:
+        state = result_state(frames)
+        print(f"  medium: {state['state']} from t = {state['start']:.3g} s to {state['end']:.3g} s "
+              f"(|psi6| {state['bond_order']:.2f}, {state['crystalline_fraction']:.0%} "
+              f"crystalline, non-affine Lindemann {state['lindemann']:.3g}, granular "
+              f"temperature {state['granular_temperature']:.3g} m^2/s^2, kinetic/elastic "
+              f"{state['kinetic_to_elastic']:.3g})")
     print(f"written: {csv_path}, {json_path}")
     return 0
 
