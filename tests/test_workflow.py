@@ -37,7 +37,7 @@ def test_config_follows_its_schema_and_mistakes_are_caught():
 def test_every_planned_run_is_a_valid_scene(profile):
     runs = plan({**CONFIG, "profile": profile}, root=ROOT)
     left_out = set(CONFIG["experiments"]) - {e for e, _ in runs}
-    assert left_out == ({"E4_steady_jet"} if profile == "quick" else set())   # only: [full]
+    assert left_out == set()            # every experiment has a variant in both profiles
     for (experiment, case), run in runs.items():
         load_scene(ROOT / run["scene"], run["overrides"])     # raises on a bad override
     assert all(len(run["seeds"]) == len(CONFIG["profiles"][profile]["seeds"]) for run in runs.values())

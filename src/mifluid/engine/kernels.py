@@ -152,10 +152,9 @@ def _engine_kernels(dim, elastic, viscous, links, uniform, scheme, thermal):
         return proj
 
     @cached(specialisation, inline="always")
-    def gather(i, listed, count, X, S, group, row, wrap, inv_wrap, scratch, with_approach):
+    def gather(i, listed, count, X, S, wrap, inv_wrap, scratch, with_approach):
         """Fill ``scratch`` for the ``count`` pairs (i, listed[:count]): rows 0-2 X12
-        (m), row 3 r² (m²), row 4 the pair's table entry, row 5 X12 · (S_i − S_j) (m², if
-        ``with_approach``)."""
+        (m), row 3 r² (m²), row 4 X12 · (S_i − S_j) (m², if ``with_approach``)."""
         xi = X[i, 0]
         yi = X[i, 1] if dim > 1 else 0.0
         zi = X[i, 2] if dim > 2 else 0.0
@@ -171,17 +170,15 @@ def _engine_kernels(dim, elastic, viscous, links, uniform, scheme, thermal):
             if dim > 2:
                 scratch[2, m] = dz
             scratch[3, m] = r2
-            if not uniform:
-                scratch[4, m] = row + group[j]
             if with_approach:
-                scratch[5, m] = approach(dx, dy, dz, sx, sy, sz, S, j)
+                scratch[4, m] = approach(dx, dy, dz, sx, sy, sz, S, j)
 
     @cached(specialisation, inline="always")
     def scatter(listed, count, F, scratch, fx, fy, fz):
-        """F_j −= scale_m X12_m for the listed masses j (N), the scales in ``scratch[6]``;
+        """F_j −= scale_m X12_m for the listed masses j (N), the scales in ``scratch[5]``;
         returns (fx, fy, fz) + Σ_m scale_m X12_m, summed in list order (the force on i)."""
         for m in range(count):
-            scale = scratch[6, m]
+            scale = scratch[5, m]
             dx = scratch[0, m]
             dy = scratch[1, m] if dim > 1 else 0.0
             dz = scratch[2, m] if dim > 2 else 0.0
@@ -203,7 +200,7 @@ def _engine_kernels(dim, elastic, viscous, links, uniform, scheme, thermal):
             random   σ ξ / √T X12 / r                        if r < dv0 (``thermal``)
         with ξ the pair's standard normal draw of the step (:func:`pair_gaussian`).
         Branch-free: a listed pair out of range gets a zero factor. Each list in three
-        loops: the separations gathered into ``scratch`` (7, width), the scales (contiguous
+        loops: the separations gathered into ``scratch`` (6, width), the scales (contiguous
         arithmetic, which vectorises), the forces scattered in list order.
         """
         row = 0 if uniform else group[i] * ngroups
@@ -213,28 +210,28 @@ def _engine_kernels(dim, elastic, viscous, links, uniform, scheme, thermal):
         if elastic:
             count = nnbr[i]
             listed = nbr[i]
-            gather(i, listed, count, X, S, group, row, wrap, inv_wrap, scratch, False)
+            gather(i, listed, count, X, S, wrap, inv_wrap, scratch, False)
             for m in range(count):
-                p = 0 if uniform else int(scratch[4, m])
+                p = 0 if uniform else row + group[listed[m]]
                 de = d_e[p]
                 r2 = scratch[3, m]
-                scratch[6, m] = k_e[p] * (de / math.sqrt(r2) - 1.0) if 0.0 < r2 < de * de else 0.0
+                scratch[5, m] = k_e[p] * (de / math.sqrt(r2) - 1.0) if 0.0 < r2 < de * de else 0.0
             fx, fy, fz = scatter(listed, count, F, scratch, fx, fy, fz)
         if viscous:
             count = nvnbr[i]
             listed = vnbr[i]
-            gather(i, listed, count, X, S, group, row, wrap, inv_wrap, scratch, True)
+            gather(i, listed, count, X, S, wrap, inv_wrap, scratch, True)
             for m in range(count):
-                p = 0 if uniform else int(scratch[4, m])
+                p = 0 if uniform else row + group[listed[m]]
                 dv = d_v[p]
                 r2 = scratch[3, m]
                 near = 0.0 < r2 < dv * dv
-                scratch[6, m] = -z_v[p] * inv_T * scratch[5, m] / r2 if near else 0.0
+                scratch[5, m] = -z_v[p] * inv_T * scratch[4, m] / r2 if near else 0.0
                 if thermal and near and sigma[p] > 0.0:
                     a = order[i]
                     b = order[listed[m]]
                     xi = pair_gaussian(seed, step_number, min(a, b), max(a, b))
-                    scratch[6, m] += sigma[p] * math.sqrt(inv_T) * xi / math.sqrt(r2)
+                    scratch[5, m] += sigma[p] * math.sqrt(inv_T) * xi / math.sqrt(r2)
                 if exponential and near:
                     damping[i] += z_v[p]
                     damping[listed[m]] += z_v[p]
@@ -285,7 +282,7 @@ def _engine_kernels(dim, elastic, viscous, links, uniform, scheme, thermal):
         for parity in range(2):
             for half in numba.prange((slabs - parity + 1) // 2):
                 slab = parity + 2 * half
-                scratch = np.empty((7, max(nbr.shape[1], vnbr.shape[1])))
+                scratch = np.empty((6, max(nbr.shape[1], vnbr.shape[1])))
                 for q in range(slab_start[slab], slab_start[slab + 1]):
                     owned_pairs(q, X_at, S_at, F_at, damping_at, group_at, ngroups, k_e, d_e,
                                 z_v, d_v, sigma, seed, step_number, order, wrap, inv_wrap, nbr,
