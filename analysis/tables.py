@@ -88,12 +88,22 @@ REGIME_COLUMNS = {"reynolds": "reynolds", "mach": "mach", "resolution": "resolut
                   "sound_speed_m_s": "sound_speed_m_s"}
 
 
+MEDIUM_COLUMNS = {"medium_state": "state", "bond_order": "bond_order",
+                  "crystalline_fraction": "crystalline_fraction", "lindemann": "lindemann",
+                  "granular_temperature_m2_s2": "granular_temperature"}
+
+
 def regime_cells(records, run, phenomenon):
-    """The measured regime columns of a case and how the phenomenon is judged: "inside
-    regime", "outside regime: REASONS", or "" where the regime does not bound it."""
+    """The measured regime columns of a case, the state of its medium (the first seed's,
+    over the second half of its record: mifluid.analysis.state) and how the phenomenon is
+    judged: "inside regime", "outside regime: REASONS", or "" where the regime does not
+    bound it."""
     regime = records[0].get("regime") if records else None
+    medium = records[0].get("medium") if records else None
     cells = {column: None if regime is None else regime[key]
              for column, key in REGIME_COLUMNS.items()}
+    cells.update({column: None if medium is None else medium[key]
+                  for column, key in MEDIUM_COLUMNS.items()})
     bounded = run["regime"] is not None and phenomenon in run["regime"].get("phenomena", [])
     if not bounded or regime is None:
         cells["judged"] = "regime not measured" if bounded else ""
@@ -128,7 +138,8 @@ def models_table(config, runs, results):
                          "agrees": None if passed is None or claim is None or not judged
                          else passed == claim})
     return pd.DataFrame(rows, columns=["experiment", "variant", "phenomenon", "measured", "passed",
-                                       "seeds_passed", "paper_claim", *REGIME_COLUMNS, "judged",
+                                       "seeds_passed", "paper_claim", *REGIME_COLUMNS, *MEDIUM_COLUMNS,
+                                       "judged",
                                        "agrees"])
 
 
@@ -178,7 +189,8 @@ def search_table(config, runs, results):
             rows += group
     return pd.DataFrame(rows, columns=["experiment", "variant", "phenomenon", "variant_shows",
                                        "simplification", "overrides", "measured", "shown",
-                                       "seeds_passed", *REGIME_COLUMNS, "judged", "regime_kept",
+                                       "seeds_passed", *REGIME_COLUMNS, *MEDIUM_COLUMNS, "judged",
+                                       "regime_kept",
                                        "links_made", "lost", "minimal"])
 
 

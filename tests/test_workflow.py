@@ -133,12 +133,16 @@ def test_one_small_case_end_to_end(tmp_path):
     models = pd.read_csv(tmp_path / "results" / "minimal_models.csv")
     assert list(models.columns) == ["experiment", "variant", "phenomenon", "measured", "passed",
                                     "seeds_passed", "paper_claim", "reynolds", "mach", "resolution",
-                                    "flow_times", "nu_m2_s", "sound_speed_m_s", "judged", "agrees"]
+                                    "flow_times", "nu_m2_s", "sound_speed_m_s", "medium_state",
+                                    "bond_order", "crystalline_fraction", "lindemann",
+                                    "granular_temperature_m2_s2", "judged", "agrees"]
     assert len(models) == 3
     curls = models[(models.variant == "both") & (models.phenomenon == "curls")].iloc[0]
     assert curls.judged.startswith("outside regime") and "flow times" in curls.judged
     assert pd.isna(curls.agrees) and curls.flow_times == pytest.approx(0.1 * 0.1 / 0.1)
     assert curls.reynolds > 0 and curls.resolution > 1
+    assert curls.medium_state in ("crystal", "glass", "liquid", "gas", "unknown")
+    assert 0 <= curls.crystalline_fraction <= 1 and curls.granular_temperature_m2_s2 >= 0
     refused = models[models.variant == "unstable"].iloc[0]
     assert not refused.passed and pd.isna(refused.agrees) and "refused" in refused.measured
     both = models[(models.variant == "both") & (models.phenomenon == "dissipation")].iloc[0]

@@ -29,6 +29,7 @@ from dataclasses import dataclass, field
 import yaml
 
 from ..analysis.criteria import analyze, feedback, judged_field
+from ..analysis.state import result_state
 from ..engine.runs import run_to_file
 from ..errors import InputError, MifluidError
 from ..io import trajectory
@@ -99,15 +100,17 @@ def record_observations(record, phenomena, target):
 
 def judge_run(ds, analysis=None, regime=None, target=None, reference=None, object_group=None):
     """The workflow's criteria record of a result ``ds`` (see analysis/judge.py): its status,
-    the measured ``regime`` with why it is outside ``target``, and the verdicts (with the
-    feedback criterion against ``reference`` for ``object_group``)."""
+    the measured ``regime`` with why it is outside ``target``, the state of its medium (2D:
+    :func:`~mifluid.analysis.state.result_state` of the regime's group, or the fluid groups)
+    and the verdicts (with the feedback criterion against ``reference`` for
+    ``object_group``)."""
     options = dict(analysis or {})
     if regime is not None:
         regime = {**regime, "outside": outside(regime, target)}
         sound = regime["sound_speed_m_s"]
         options.update(viscosity=regime["nu_m2_s"], sound_speed=sound if sound == sound else None)
     status = trajectory.status(ds)
-    verdicts, field_ = [], None
+    verdicts, field_, medium = [], None, None
     if status == "complete":
         try:
             if trajectory.dimension(ds) == 2:
@@ -118,7 +121,10 @@ def judge_run(ds, analysis=None, regime=None, target=None, reference=None, objec
             verdicts = [v.to_json() for v in found]
         except MifluidError as error:
             status = f"ANALYSIS FAILED: {error}"
-    return {"status": status, "analysis": options, "regime": regime,
+        group = (regime or {}).get("group")
+        if trajectory.dimension(ds) == 2 and (group is None or group in trajectory.group_names(ds)):
+            medium = result_state(ds, None if group is None else [group])
+    return {"status": status, "analysis": options, "regime": regime, "medium": medium,
             "links_made": trajectory.links_made(ds), "verdicts": verdicts}, field_
 
 
