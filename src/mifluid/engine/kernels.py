@@ -133,6 +133,11 @@ def _engine_kernels(dim, elastic, viscous, links, uniform, scheme, thermal):
                                                                         else ())
 
     @cached(specialisation, inline="always")
+    def components(A, i):
+        """Row i of an (N, D) array as three numbers (0 beyond ``dim``)."""
+        return A[i, 0], A[i, 1] if dim > 1 else 0.0, A[i, 2] if dim > 2 else 0.0
+
+    @cached(specialisation, inline="always")
     def separation(xi, yi, zi, X, j, wrap, inv_wrap):
         """X_i − X_j (nearest image), as three components (0 beyond ``dim``), and its square
         length r² (m²)."""
@@ -155,12 +160,8 @@ def _engine_kernels(dim, elastic, viscous, links, uniform, scheme, thermal):
     def gather(i, listed, count, X, S, wrap, inv_wrap, scratch, with_approach):
         """Fill ``scratch`` for the ``count`` pairs (i, listed[:count]): rows 0-2 X12
         (m), row 3 r² (m²), row 4 X12 · (S_i − S_j) (m², if ``with_approach``)."""
-        xi = X[i, 0]
-        yi = X[i, 1] if dim > 1 else 0.0
-        zi = X[i, 2] if dim > 2 else 0.0
-        sx = S[i, 0]
-        sy = S[i, 1] if dim > 1 else 0.0
-        sz = S[i, 2] if dim > 2 else 0.0
+        xi, yi, zi = components(X, i)
+        sx, sy, sz = components(S, i)
         for m in range(count):
             j = listed[m]
             dx, dy, dz, r2 = separation(xi, yi, zi, X, j, wrap, inv_wrap)
@@ -305,12 +306,8 @@ def _engine_kernels(dim, elastic, viscous, links, uniform, scheme, thermal):
                   link_d0, inv_T):
         """Add the forces of mass i's links to F[i] and, for the exponential scheme, their z to
         damping[i]. Link (i, j): F += (−k (r − d0) − z (X12 · (S_i − S_j)) / (T r)) X12 / r."""
-        xi = X[i, 0]
-        yi = X[i, 1] if dim > 1 else 0.0
-        zi = X[i, 2] if dim > 2 else 0.0
-        sx = S[i, 0]
-        sy = S[i, 1] if dim > 1 else 0.0
-        sz = S[i, 2] if dim > 2 else 0.0
+        xi, yi, zi = components(X, i)
+        sx, sy, sz = components(S, i)
         for m in range(link_start[i], link_start[i + 1]):
             j = link_other[m]
             dx, dy, dz, r2 = separation(xi, yi, zi, X, j, wrap, inv_wrap)
