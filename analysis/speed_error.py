@@ -196,20 +196,16 @@ def scene_steps(folder="config/scenes", share=0.9, seconds_simulated=0.5):
     rows = []
     for path in sorted(pathlib.Path(folder).glob("*.yaml")):
         sim = Simulation(load_scene(path), check_stability=False)
-        report = sim.stability()
-        largest = report.largest_stable_step
-        pairs = min([row[5] for row in report.pair_rows] + [np.inf])
-        step = share * min(largest, pairs)
+        limit = sim.stability().stable_limit
+        step = share * limit
         status = "not tried (no limit)"
         if np.isfinite(step):
             status, message, _ = accuracy.run_case(path, [f"time_step={step!r}",
                                                           f"duration={seconds_simulated}",
                                                           f"output_interval={seconds_simulated}"],
                                                    check_stability=False)
-        rows.append({"scene": path.stem, "time_step": sim.T, "largest_stable_step": min(largest,
-                                                                                         pairs),
-                     "safety_factor": min(largest, pairs) / sim.T, "tried_step": step,
-                     "outcome": status})
+        rows.append({"scene": path.stem, "time_step": sim.T, "largest_stable_step": limit,
+                     "safety_factor": limit / sim.T, "tried_step": step, "outcome": status})
     return pd.DataFrame(rows)
 
 
@@ -223,8 +219,7 @@ def medium(factors, particles, flow_duration, budget=0.02):
     E3_driven's initial configuration (cordis theory) and one at 0.9 of it: each observable
     and its relative difference from the run at the smallest factor (the reference)."""
     sim = Simulation(load_scene(MEDIUM_SCENE), check_stability=False)
-    report = sim.stability()
-    limit = min([report.largest_stable_step] + [row[5] for row in report.pair_rows])
+    limit = sim.stability().stable_limit
     steps = sorted({f * T_PAPER for f in factors if f * T_PAPER < 0.9 * limit} | {0.9 * limit})
     rows = []
     for T in steps:

@@ -547,8 +547,7 @@ def _stable_limit(scene):
     """The largest stable step (s) of a scene's initial configuration, per pair of groups
     and for the contacts each mass has at once (CORDIS theory); inf where nothing limits it."""
     trial = Simulation(with_step(scene, scene["output_interval"]), check_stability=False)
-    report = trial.stability()
-    return min([report.largest_stable_step] + [row[5] for row in report.pair_rows])
+    return trial.stability().stable_limit
 
 
 def _probe(scene, step, duration, interval):

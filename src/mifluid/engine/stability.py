@@ -35,6 +35,12 @@ class StabilityReport:
     initial_contacts: int    # most contacts of one free mass at t = 0
     largest_stable_step: float   # for the initial configuration (s)
 
+    @property
+    def stable_limit(self):
+        """The largest stable step (s): the smallest of the initial configuration's and every
+        pair's (inf where nothing limits it)."""
+        return min([self.largest_stable_step] + [row[5] for row in self.pair_rows])
+
     def problems(self):
         """Reasons to refuse the scene, in words (empty if it can run)."""
         out = []
