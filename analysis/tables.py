@@ -85,7 +85,10 @@ def outcome(records, phenomenon):
 
 REGIME_COLUMNS = {"reynolds": "reynolds", "mach": "mach", "resolution": "resolution",
                   "flow_times": "flow_times", "nu_m2_s": "nu_m2_s",
-                  "sound_speed_m_s": "sound_speed_m_s"}
+                  "sound_speed_m_s": "sound_speed_m_s", "nu_flow_m2_s": "nu_flow_m2_s",
+                  "yield_stress_n_m": "yield_stress_n_m",
+                  "yield_stress_stderr_n_m": "yield_stress_stderr_n_m"}
+# (the flow curve's columns are empty where the profile measures none: Re is then the wave's)
 
 
 MEDIUM_COLUMNS = {"medium_state": "state", "bond_order": "bond_order",
@@ -100,7 +103,7 @@ def regime_cells(records, run, phenomenon):
     bound it."""
     regime = records[0].get("regime") if records else None
     medium = records[0].get("medium") if records else None
-    cells = {column: None if regime is None else regime[key]
+    cells = {column: None if regime is None else regime.get(key)
              for column, key in REGIME_COLUMNS.items()}
     cells.update({column: None if medium is None else medium[key]
                   for column, key in MEDIUM_COLUMNS.items()})

@@ -30,6 +30,12 @@ properties:
             and sound speed (mifluid characterize; default 1500)
           type: integer
           minimum: 16
+        flow_curve:
+          description: the shear rates, as multiples of U / L, of the flow curve measured for
+            every case whose regime bounds a phenomenon (mifluid characterize --flow-curve;
+            four or more give the yield stress; default none, the shear wave's nu gives Re)
+          type: array
+          items: {type: number, exclusiveMinimum: 0}
   experiments:
     type: object
     minProperties: 1

@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 from synthetic import velocity_mode
 
+from mifluid.analysis.criteria import Verdict
 from mifluid.analysis.viscosity import sound_wave_speed
 from mifluid.apps.cli import main
 from mifluid.scene import load_scene
@@ -95,6 +96,38 @@ def test_characterize_measures_a_scene_s_fluid(scenes, tmp_path, capsys):
     assert "Re = " in capsys.readouterr().out
 
 
+def test_characterize_takes_re_from_the_flow_curve(scenes, tmp_path, capsys, monkeypatch):
+    """With --flow-curve, ν at U / L comes from the Herschel-Bulkley fit of the flow curve
+    (here a Bingham law with a known yield stress in place of the forced shears, and fake wave
+    runs) and gives Re;
+    the wave's Re stays beside it, and the resolved yield stress puts the regime outside."""
+    calls = []
+    waves = {"measure_viscosity": Verdict("viscosity", True, 1.5e-3, "m²/s", "a fake wave"),
+             "measure_sound_speed": Verdict("sound_speed", True, 0.19, "m/s", "a fake wave")}
+    for name, verdict in waves.items():
+        monkeypatch.setattr(f"mifluid.study.regime.{name}",
+                            lambda *args, verdict=verdict, **options: (verdict, None))
+
+    def bingham(scene, group, rates, **options):
+        calls.append(rates)
+        return [{"nominal_rate_1_s": r, "shear_rate_1_s": r, "stress_n_m": 2e-3 + 0.01 * r,
+                 "stress_stderr_n_m": 1e-5, "nu_m2_s": (2e-3 + 0.01 * r) / (31.25 * r),
+                 "profile_r2": 0.99} for r in rates]
+    monkeypatch.setattr("mifluid.study.regime.measure_flow_curve", bingham)
+    assert main(["characterize", str(scenes / "e3_pressure.yaml"), "--group", "fluid",
+                 "--length", "0.4 m", "--speed", "0.05 m/s", "--particles", "400",
+                 "--flow-curve", "0.5", "1", "2", "4", "-o", str(tmp_path / "e3")]) == 0
+    assert calls == [pytest.approx([0.0625, 0.125, 0.25, 0.5])]       # × U / L = 0.125 /s
+    regime = json.loads((tmp_path / "e3.json").read_text())
+    assert regime["yield_stress_n_m"] == pytest.approx(2e-3, rel=1e-3) and regime["has_yield_stress"]
+    assert regime["nu_flow_m2_s"] == pytest.approx((2e-3 + 0.01 * 0.125) / (31.25 * 0.125), rel=1e-3)
+    assert regime["reynolds"] == pytest.approx(0.05 * 0.4 / regime["nu_flow_m2_s"])
+    assert regime["reynolds_wave"] == pytest.approx(0.05 * 0.4 / 1.5e-3)
+    assert any("yield stress" in r for r in outside(regime, {"reynolds": [1, None]}))
+    out = capsys.readouterr().out
+    assert "yield stress 0.002" in out and "(resolved)" in out and "nu at U / L" in out
+
+
 def test_characterize_names_a_missing_group(scenes, capsys):
     assert main(["characterize", str(scenes / "e3_pressure.yaml"), "--group", "air",
                  "--length", "0.4 m", "--speed", "0.05 m/s"]) == 2
@@ -104,7 +137,8 @@ def test_characterize_names_a_missing_group(scenes, capsys):
 @pytest.mark.parametrize("option, value, message", [
     ("--length", "0 m", "argument --length: must be positive, got '0 m'"),
     ("--speed", "-1 m/s", "argument --speed: must be positive, got '-1 m/s'"),
-    ("--particles", "3", "argument --particles: must be at least 16, got 3")])
+    ("--particles", "3", "argument --particles: must be at least 16, got 3"),
+    ("--flow-curve", "0", "argument --flow-curve: must be positive, got '0'")])
 def test_characterize_names_a_bad_option(scenes, capsys, option, value, message):
     words = {"--length": "0.4 m", "--speed": "0.05 m/s", "--particles": "400", option: value}
     argv = ["characterize", str(scenes / "e3_pressure.yaml"), "--group", "fluid"]

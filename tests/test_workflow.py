@@ -133,7 +133,8 @@ def test_one_small_case_end_to_end(tmp_path):
     models = pd.read_csv(tmp_path / "results" / "minimal_models.csv")
     assert list(models.columns) == ["experiment", "variant", "phenomenon", "measured", "passed",
                                     "seeds_passed", "paper_claim", "reynolds", "mach", "resolution",
-                                    "flow_times", "nu_m2_s", "sound_speed_m_s", "medium_state",
+                                    "flow_times", "nu_m2_s", "sound_speed_m_s", "nu_flow_m2_s",
+                                    "yield_stress_n_m", "yield_stress_stderr_n_m", "medium_state",
                                     "bond_order", "crystalline_fraction", "lindemann",
                                     "granular_temperature_m2_s2", "judged", "agrees"]
     assert len(models) == 3

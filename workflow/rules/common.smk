@@ -117,14 +117,17 @@ def characterize_inputs(wildcards):
 def characterize_command(wildcards, input, output, threads):
     """The ``mifluid characterize`` command line of a case: its scene and overrides, the first
     seed, and the group, length and speed of its target regime; a simplification re-chooses
-    its z and k to keep its parent's regime (``--match``)."""
+    its z and k to keep its parent's regime (``--match``); a regime that bounds a phenomenon
+    gets the profile's flow curve."""
     run = RUNS[wildcards.experiment, wildcards.case]
     regime = run["regime"]
     match = ["--match", input.parent] if "parent" in input.keys() else []
+    rates = PROFILE.get("flow_curve", []) if regime.get("phenomena") else []
     return (["characterize", run["scene"], "--group", regime["group"],
              "--length", regime["length"], "--speed", regime["speed"],
              "-o", output[0].removesuffix(".json"), "--threads", threads,
              "--particles", PROFILE.get("wave_particles", 1500)] + match
+            + (["--flow-curve", *rates] if rates else [])
             + [word for override in run["overrides"] + [f"seed={run['seeds'][0]}"]
                for word in ("--set", override)])
 

@@ -221,6 +221,13 @@ def _parser():
                               "factor each) until nu and c are those of PARENT.json, the "
                               "characterize output of the model this one simplifies (at most "
                               "3 more wave runs); the output then says what was kept and how")
+    characterize.add_argument("--flow-curve", type=_quantity("number", positive=True), nargs="+",
+                              default=(), metavar="FACTOR",
+                              help="also measure the flow curve: a steady forced shear of the "
+                              "fluid (80 s each, about 400 masses) at each FACTOR x U / L; nu at "
+                              "U / L then gives Re, the wave's stays as a cross-check; four "
+                              "factors or more fit sigma = sigma_y + K rate^n, the yield stress "
+                              "sigma_y with its error (e.g. 0.25 0.5 1 2 4)")
     characterize.add_argument("-o", "--output", type=pathlib.Path, default=None, metavar="PREFIX",
                               help="write the regime to PREFIX.json")
 
@@ -558,7 +565,8 @@ def _characterize(args):
     from ..io.atomic import write_text
     from ..study.regime import characterize, match_regime
     scene = _scene_with_group(args)
-    options = {"particles": args.particles, "threads": args.threads, "progress": None}
+    options = {"particles": args.particles, "threads": args.threads, "progress": None,
+               "flow_curve": args.flow_curve}
     if args.match is None:
         regime = characterize(scene, args.group, args.length, args.speed, **options)
     else:
@@ -567,6 +575,20 @@ def _characterize(args):
     print(f"{args.scene}, group {args.group}, L = {args.length:g} m, U = {args.speed:g} m/s:")
     print(f"  viscosity    {regime['nu_m2_s']:.3g} m²/s   {regime['nu_reason']}")
     print(f"  sound speed  {regime['sound_speed_m_s']:.3g} m/s    {regime['sound_reason']}")
+    for point in regime.get("flow_curve", []):
+        print(f"  flow curve   {point['nominal_rate_1_s']:.3g} 1/s: " + (
+            f"failed: {point['failed']}" if "failed" in point else
+            f"rate {point['shear_rate_1_s']:.3g} 1/s, stress {point['stress_n_m']:.3g} ± "
+            f"{point['stress_stderr_n_m']:.2g} N/m, nu {point['nu_m2_s']:.3g} m²/s, "
+            f"profile r² {point['profile_r2']:.3f}"))
+    if regime.get("flow_curve"):
+        if regime.get("has_yield_stress") is not None:
+            print(f"  yield stress {regime['yield_stress_n_m']:.3g} ± "
+                  f"{regime['yield_stress_stderr_n_m']:.2g} N/m, flow index n "
+                  f"{regime['flow_index']:.3g} ± {regime['flow_index_stderr']:.2g} "
+                  f"({'resolved' if regime['has_yield_stress'] else 'none within error'})")
+        print(f"  nu at U / L  {regime['nu_flow_m2_s']:.3g} m²/s   {regime['nu_flow_method']} "
+              f"(the wave's Re: {regime['reynolds_wave']:.3g})")
     print(f"  Re = {regime['reynolds']:.3g}   Ma = {regime['mach']:.3g}   "
           f"{regime['resolution']:.3g} particles across L   {regime['flow_times']:.3g} flow times")
     if args.match is not None:

@@ -13,7 +13,11 @@ the velocity difference ΔU), in the fluid of one group of the scene:
   ν ≲ 1 / (k² t), so Re ≳ U L k² t: ``reynolds_lower_bound``), Ma = U / c (none
   for a fluid without sound), resolution L / a
   (a = ρ^(−1/2), the mean spacing of the particles, ρ their number density),
-  and the run's length in flow times, duration · U / L.
+  and the run's length in flow times, duration · U / L;
+- optionally the flow curve (:mod:`.rheology`: stress against shear rate in a steady forced
+  shear, its yield stress), whose ν at the flow's own shear rate U / L then gives Re: the
+  medium is shear-thinning, so the wave's ν (a fresh lattice at rest, sheared by a small
+  wave) is a cross-check, not the flow's viscosity.
 
 :func:`outside` compares them with an experiment's target regime. :func:`match_regime`
 re-chooses a simplified model's z and k so that its ν and c are its parent's (the minimal-model
@@ -28,6 +32,7 @@ import numpy as np
 from ..analysis.criteria import Verdict
 from ..engine import BlowUp, UnstableScene
 from ..scene import load_scene
+from .rheology import apparent_viscosity, fit_flow_curve, measure_flow_curve
 from .waves import fluid_sample, group_density, measure_sound_speed, measure_viscosity
 
 SOUND_AMPLITUDE = 0.05     # m/s, the largest sound-wave amplitude (a linear wave)
@@ -38,11 +43,55 @@ SCALE_RANGE = (0.01, 100.0)  # the factors a parameter may be scaled by
 # What each knob scales, the value it sets and the power law it is first assumed to follow
 # (ν ∝ z for a damping viscosity; c ∝ √k for an elastic pressure).
 KNOBS = {"z": ("nu_m2_s", 1.0, "ν"), "k": ("sound_speed_m_s", 0.5, "c")}
+FIT_POINTS = 4             # flow-curve points for a Herschel-Bulkley fit (three parameters)
 
-def characterize(scene, group, length, speed, particles=1500, threads=None, progress=False):
+def characterize(scene, group, length, speed, particles=1500, threads=None, progress=False,
+                 flow_curve=()):
     """The regime of ``group``'s fluid in ``scene`` (a path, dict or Scene) for a phenomenon of
-    key ``length`` (m) and ``speed`` (m/s): a flat dict of measured values (SI) and methods."""
+    key ``length`` (m) and ``speed`` (m/s): a flat dict of measured values (SI) and methods;
+    with ``flow_curve`` (factors of U / L), also its flow curve (:func:`with_flow_curve`)."""
     scene = load_scene(scene)
+    regime = _wave_regime(scene, group, length, speed, particles, threads, progress)
+    if flow_curve:
+        regime = with_flow_curve(regime, scene, flow_curve, threads=threads, progress=progress)
+    return regime
+
+
+def with_flow_curve(regime, scene, factors, threads=None, progress=False):
+    """``regime`` with the flow curve of its fluid (:mod:`.rheology`) at the shear rates
+    ``factors`` × U / L: the points, the Herschel-Bulkley fit (with four points or more; its
+    yield stress and whether it is resolved) and ν at U / L, the flow's own shear rate (from
+    the fit, else from the point nearest U / L), which then gives Re; the shear wave's ν and
+    Re stay as ``nu_m2_s`` and ``reynolds_wave``, a cross-check."""
+    group, length, speed = regime["group"], regime["length_m"], regime["speed_m_s"]
+    scene = load_scene(scene)
+    rate = speed / length
+    measured = measure_flow_curve(scene, group, [f * rate for f in sorted(factors)],
+                                  threads=threads, progress=progress)
+    points = [p for p in measured if "failed" not in p]
+    mass_density = group_density(scene, group) * scene["groups"][group]["mass"]
+    fit = {}
+    if not points:
+        return {**regime, "flow_curve": measured, "has_yield_stress": None,
+                "nu_flow_m2_s": float("nan"), "nu_flow_method": "none: every shear run failed",
+                "reynolds_wave": regime["reynolds"]}
+    if len(points) >= FIT_POINTS:
+        fit = fit_flow_curve([p["shear_rate_1_s"] for p in points],
+                             [p["stress_n_m"] for p in points],
+                             [p["stress_stderr_n_m"] for p in points])
+        nu = apparent_viscosity(fit, rate, mass_density)
+        method = "Herschel-Bulkley fit of the flow curve at U / L"
+    else:
+        nearest = min(points, key=lambda p: abs(math.log(p["shear_rate_1_s"] / rate)))
+        nu = nearest["nu_m2_s"]
+        method = f"flow curve's point at {nearest['shear_rate_1_s']:.3g} 1/s (U / L {rate:.3g})"
+    return {**regime, "flow_curve": measured, **fit, "has_yield_stress": fit.get("has_yield_stress"),
+            "nu_flow_m2_s": nu, "nu_flow_method": method,
+            "reynolds_wave": regime["reynolds"], "reynolds": speed * length / nu}
+
+
+def _wave_regime(scene, group, length, speed, particles, threads, progress):
+    """The regime from the shear and sound waves alone (see :func:`characterize`)."""
     side = fluid_sample(scene, group, particles)["box"]["upper"][0]
     amplitude = speed * side / (2 * np.pi * length)
     viscosity = _measured(measure_viscosity, scene, group, particles, amplitude,
@@ -102,6 +151,9 @@ def outside(regime, target):
         reasons.append(f"Re = {re:.3g} below {low:g}")
     elif high is not None and re > high:
         reasons.append(f"Re = {re:.3g} above {high:g}")
+    if regime.get("has_yield_stress"):
+        reasons.append(f"a yield stress {regime['yield_stress_n_m']:.3g} ± "
+                       f"{regime['yield_stress_stderr_n_m']:.2g} N/m (a soft solid, not a fluid)")
     if target.get("mach") is not None:
         mach = regime["mach"]
         if math.isnan(mach):
@@ -166,6 +218,7 @@ def match_regime(scene, group, length, speed, target, measure=None, **options):
     factors, each quantity's status and every try. ``measure(scene)``: the regime of a scene
     (default :func:`characterize` with ``options``).
     """
+    flow_curve = options.pop("flow_curve", ())
     if measure is None:
         def measure(candidate):
             return characterize(candidate, group, length, speed, **options)
@@ -214,6 +267,9 @@ def match_regime(scene, group, length, speed, target, measure=None, **options):
         "tries": [{"scales": t["scales"], "nu_m2_s": t["regime"]["nu_m2_s"],
                    "sound_speed_m_s": t["regime"]["sound_speed_m_s"]} for t in tries],
     }
+    if flow_curve:         # only for the kept try: the waves are what is matched
+        regime = with_flow_curve(regime, scaled(scene, names, best["scales"])[0], flow_curve,
+                                 threads=options.get("threads"), progress=options.get("progress"))
     return regime
 
 

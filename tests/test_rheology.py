@@ -1,0 +1,102 @@
+"""The flow curve: the profile, rate and stress read from a forced shear, validated on a
+synthetic Newtonian cell with a known answer; the Herschel-Bulkley fit on known curves; and
+the measurement itself on E3's fluid."""
+
+import numpy as np
+import pytest
+import xarray as xr
+
+from mifluid.study import rheology
+from mifluid.study.regime import characterize, outside
+
+SIDE = 0.8
+
+
+def newtonian_cell(rate, mu, n=4000, frames=40, seed=0):
+    """A fake result of :func:`rheology.shear_cell` for a Newtonian fluid of dynamic viscosity
+    ``mu`` (kg/s in 2D): u' = ∓rate in the gaps, linear through each band (a uniform body force
+    there), and the work put in at the power that shear dissipates, L ∫ mu u'² dy."""
+    y = np.linspace(0, SIDE, 80_001)
+    half = rheology.BAND_SHARE * SIDE / 2
+    slope = np.where(np.abs(y - SIDE / 4) < half, -rate * (y - SIDE / 4) / half,
+                     np.where(np.abs(y - 3 * SIDE / 4) < half, rate * (y - 3 * SIDE / 4) / half,
+                              np.where((y > SIDE / 4) & (y < 3 * SIDE / 4), -rate, rate)))
+    u = np.concatenate([[0.0], np.cumsum((slope[1:] + slope[:-1]) / 2 * np.diff(y))])
+    u -= u.mean()
+    power = SIDE * np.trapezoid(mu * slope ** 2, y)
+    rng = np.random.default_rng(seed)
+    py = rng.uniform(0, SIDE, (n, frames))
+    times = np.linspace(0, 80, frames)
+    return xr.Dataset({"y": (("particle", "time"), py),
+                       "vx": (("particle", "time"), np.interp(py, y, u)),
+                       "work_in": (("time",), power * times)}, coords={"time": times})
+
+
+def test_a_newtonian_cells_rate_and_stress_are_recovered():
+    rate, mu, density = 0.3, 0.02, 31.25
+    point = rheology.shear_point(newtonian_cell(rate, mu), SIDE, density, 0.04)
+    assert point["shear_rate_1_s"] == pytest.approx(rate, rel=0.01)
+    assert point["stress_n_m"] == pytest.approx(mu * rate, rel=0.02)
+    assert point["nu_m2_s"] == pytest.approx(mu / density, rel=0.03)
+    assert point["profile_r2"] > 0.999 and point["stress_stderr_n_m"] < 1e-3 * mu * rate
+
+
+def test_a_plug_is_not_a_simple_shear():
+    """Masses that do not shear in the gaps (a plug moving with a band) give a poor fit."""
+    ds = newtonian_cell(0.3, 0.02)
+    y = ds["y"].values
+    ds["vx"] = (("particle", "time"), np.where(np.abs(y - 0.45) < 0.1, 0.05, ds["vx"].values))
+    assert rheology.shear_point(ds, SIDE, 31.25, 0.04)["profile_r2"] < 0.95
+
+
+def test_the_stress_weight_is_one_in_the_gaps_and_zero_at_the_bands_middles():
+    phi = rheology.stress_weight(np.array([SIDE / 4, 3 * SIDE / 4, SIDE / 2, 0.0, SIDE / 4 + 0.02]),
+                                 SIDE)
+    assert phi.tolist() == pytest.approx([0, 0, 1, 1, 0.5])
+
+
+def test_the_fit_finds_a_yield_stress_only_where_there_is_one():
+    rates = np.geomspace(0.03, 1.0, 6)
+    rng = np.random.default_rng(1)
+    errors = np.full(6, 1e-4)
+    newtonian = rheology.fit_flow_curve(rates, 0.02 * rates + rng.normal(0, 1e-4, 6), errors)
+    assert not newtonian["has_yield_stress"]
+    assert newtonian["flow_index"] == pytest.approx(1.0, abs=0.1)
+    bingham = rheology.fit_flow_curve(rates, 3e-3 + 0.006 * rates + rng.normal(0, 1e-4, 6), errors)
+    assert bingham["has_yield_stress"]
+    assert abs(bingham["yield_stress_n_m"] - 3e-3) < 3 * bingham["yield_stress_stderr_n_m"]
+    nu = rheology.apparent_viscosity(bingham, 0.5, 31.25)
+    assert nu == pytest.approx((3e-3 + 0.006 * 0.5) / (31.25 * 0.5), rel=0.05)
+
+
+def test_a_resolved_yield_stress_puts_a_regime_outside():
+    regime = {"reynolds": 100.0, "mach": 0.2, "resolution": 20, "flow_times": 40,
+              "has_yield_stress": True, "yield_stress_n_m": 3e-3, "yield_stress_stderr_n_m": 1e-4}
+    target = {"reynolds": [47, None], "mach": 0.3}
+    assert any("yield stress" in reason for reason in outside(regime, target))
+    assert outside({**regime, "has_yield_stress": False}, target) == []
+
+
+def test_the_forced_shear_of_e3s_fluid_shears_it():
+    """A short forced shear of E3's fluid: the bands drive a linear profile in the gaps, the
+    forcing puts energy in, and the measured rate is near the nominal one (slip at the bands
+    only lowers it)."""
+    points = rheology.measure_flow_curve("config/scenes/e3_driven.yaml", "fluid", [0.5],
+                                         particles=200, duration=8.0, threads=1)
+    point = points[0]
+    assert 0.3 * 0.5 < point["shear_rate_1_s"] <= 1.05 * 0.5
+    assert point["stress_n_m"] > 3 * point["stress_stderr_n_m"] > 0
+    assert point["profile_r2"] > 0.8
+
+
+@pytest.mark.slow
+def test_the_flow_curves_viscosity_is_the_shear_waves_at_the_same_shear_rate():
+    """E3's fluid at U / L = 0.125 /s (E3_driven's flow, L 0.4 m, U 0.05 m/s): the steady shear
+    at that rate and the shear wave whose largest shear rate it is agree within 30 %, and the
+    fluid thins: ν at four times the rate is lower by a third or more."""
+    scene = "config/scenes/e3_driven.yaml"
+    regime = characterize(scene, "fluid", 0.4, 0.05, particles=600, threads=1, flow_curve=[1, 4])
+    slow, fast = regime["flow_curve"]
+    assert slow["nu_m2_s"] == pytest.approx(regime["nu_m2_s"], rel=0.3)
+    assert fast["nu_m2_s"] < 0.67 * slow["nu_m2_s"]
+    assert regime["reynolds"] == pytest.approx(0.05 * 0.4 / regime["nu_flow_m2_s"])
