@@ -65,16 +65,17 @@ def test_a_users_scene_passes_and_a_changed_verdict_says_what_was_measured():
 
 
 def test_a_phenomenon_outside_its_regime_is_not_judged():
-    """Supersonic and short (a regime as mifluid characterize gives it): outside, with the
-    reasons; the phenomena the regime does not bound are judged."""
+    """Supersonic and short (a regime as mifluid characterize gives it) in a medium that is a
+    solid: outside, with the reasons; the phenomena the regime does not bound are judged."""
     regime = {"phenomena": ["curls"], "group": "upper", "length": 0.5, "speed": 0.4,
               "mach": 0.3, "flow_times": 10}
     measured = {"reynolds": 40.0, "reynolds_lower_bound": float("nan"), "mach": 2.1,
                 "resolution": 20.0, "flow_times": 0.24, "nu_m2_s": 5e-3, "sound_speed_m_s": 0.19}
     found = check(EXAMPLE, {"curls": "outside regime", "dissipation": "present"},
                   overrides=SHORT, regime=regime, measured=measured)
-    assert found["curls"].outside == ["Ma = 2.1 above 0.3",
-                                      "0.24 flow times L / U, fewer than 10"]
+    ma, short, solid = found["curls"].outside          # the example's medium at rest: a glass
+    assert (ma, short) == ("Ma = 2.1 above 0.3", "0.24 flow times L / U, fewer than 10")
+    assert solid.startswith("the medium is a glass (Lindemann") and "not a fluid" in solid
     assert found["dissipation"].outside == []
     assert "Re 40, Ma 2.1" in found["curls"].describe()
 

@@ -4,7 +4,10 @@ The verdict of one phenomenon in one run is one of :data:`VERDICTS`:
 
 - ``outside regime``: the case states a target regime that bounds the phenomenon
   (``phenomena`` of ``regime`` in config/config.yaml) and the fluid's measured regime
-  (:func:`~mifluid.study.regime.characterize`) misses it (:func:`~mifluid.study.regime.outside`);
+  (:func:`~mifluid.study.regime.characterize`) misses it (:func:`~mifluid.study.regime.outside`:
+  Re, Ma, resolution, length, a yield stress), or the run's own medium is a solid (a crystal
+  or a glass, :func:`~mifluid.analysis.state.result_state`): every bounded phenomenon is one
+  of a fluid;
 - ``present`` / ``absent``: otherwise, whether its criterion passes;
 - ``run failed``: the run blew up, was refused, or could not be analysed.
 
@@ -30,6 +33,7 @@ import yaml
 
 from ..analysis.criteria import analyze, feedback, judged_field
 from ..analysis.state import result_state
+from ..analysis.thresholds import LINDEMANN
 from ..engine.runs import run_to_file
 from ..errors import InputError, MifluidError
 from ..io import trajectory
@@ -38,6 +42,9 @@ from .regime import characterize, outside
 from .search import plan
 
 VERDICTS = ("present", "absent", "outside regime", "run failed")
+# The states of a medium that bound every phenomenon of a fluid (a street, a roll-up, curls):
+# a solid's particles keep their neighbours (mifluid.analysis.state).
+SOLID_STATES = ("crystal", "glass")
 WAVE_PARTICLES = 1500        # masses in the wave boxes of characterize, as its default
 
 
@@ -124,6 +131,10 @@ def judge_run(ds, analysis=None, regime=None, target=None, reference=None, objec
         group = (regime or {}).get("group")
         if trajectory.dimension(ds) == 2 and (group is None or group in trajectory.group_names(ds)):
             medium = result_state(ds, None if group is None else [group])
+            if regime is not None and medium["state"] in SOLID_STATES:
+                regime["outside"].append(
+                    f"the medium is a {medium['state']} (Lindemann γ_L {medium['lindemann']:.2g}"
+                    f" ≤ {LINDEMANN:g} from {medium['start']:.3g} s): a solid, not a fluid")
     return {"status": status, "analysis": options, "regime": regime, "medium": medium,
             "links_made": trajectory.links_made(ds), "verdicts": verdicts}, field_
 
