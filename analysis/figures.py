@@ -241,43 +241,81 @@ PHENOMENON_TITLES = {"von_karman": "Kármán street", "kelvin_helmholtz": "Kelvi
 NO_SOUND = 0.03         # where a fluid without sound (Ma undefined) is drawn on the Ma axis
 
 
+LABEL_MERGE = 0.04      # decades: points nearer than this on both axes share one label
+STATE_MARKERS = {"liquid": "o", "gas": "^", "glass": "s", "crystal": "D", "unknown": "X"}
+
+
 def regime_map(table):
-    """Re against Ma of every case whose regime bounds a phenomenon, one panel per phenomenon:
-    colour the fluid's model, filled where the phenomenon appeared, circles inside the case's
-    regime and squares outside ("Re at least" where the fluid did not damp its shear wave:
-    a lower bound); a fluid without sound below the axis."""
+    """Re against Ma of every case whose regime bounds a phenomenon, one panel per phenomenon,
+    its target regime shaded (Re above its least, Ma below its largest): colour the fluid's
+    model, the marker the state of its medium, filled where the phenomenon appeared, ringed
+    inside the case's regime; each point numbered, its case in the key beneath ("Re ≥" where
+    the fluid did not damp its shear wave: a lower bound); a fluid without sound below the
+    axis."""
     phenomena = [p for p in PHENOMENON_TITLES if p in set(table.phenomenon)] or ["von_karman"]
-    fig, axes = plt.subplots(1, len(phenomena), figsize=(4.6 * len(phenomena), 4.2),
-                             constrained_layout=True, squeeze=False, sharey=True)
+    rows_of = {p: table[(table.phenomenon == p) & table.reynolds.notna()] for p in phenomena}
+    lines = max([len(rows) for rows in rows_of.values()] + [1])
+    fig, axes = plt.subplots(2, len(phenomena), figsize=(4.8 * len(phenomena), 4.4 + 0.13 * lines),
+                             constrained_layout=True, squeeze=False, sharey="row",
+                             height_ratios=[4.2, 0.2 + 0.13 * lines])
     models = sorted(set(table.model))
     colours = {m: plt.cm.tab10(i % 10) for i, m in enumerate(models)}
-    for ax, phenomenon in zip(axes[0], phenomena):
-        rows = table[(table.phenomenon == phenomenon) & table.reynolds.notna()]
-        for _, row in rows.iterrows():
+    states = set(table.get("medium_state", []))
+    for ax, key, phenomenon in zip(axes[0], axes[1], phenomena):
+        rows = rows_of[phenomenon]
+        targets = rows[["target_reynolds_min", "target_mach_max"]].drop_duplicates() if \
+            "target_reynolds_min" in rows else []
+        lows = [t for t in getattr(targets, "target_reynolds_min", []) if np.isfinite(t)]
+        span = list(rows.reynolds) + lows or [1.0]
+        right = 10 * max(span)
+        for _, target in getattr(targets, "iterrows", lambda: [])():
+            low = target.target_reynolds_min if np.isfinite(target.target_reynolds_min) else 1e-3
+            high = target.target_mach_max if np.isfinite(target.target_mach_max) else 20
+            ax.fill_between([low, right], 0.045, high, color="tab:green", alpha=0.08, lw=0)
+            ax.plot([low, low, right], [0.045, high, high], color="tab:green", lw=0.8, ls="--")
+        entries, labels = [], []          # labels: [log Re, log Ma, numbers] of nearby points
+        for number, (_, row) in enumerate(rows.iterrows(), start=1):
             colour = colours[row.model]
             mach = row.mach if np.isfinite(row.mach) else NO_SOUND
-            ax.plot(row.reynolds, mach, "o" if row.inside_regime else "s", ms=7, color=colour,
+            state = row.get("medium_state", "unknown")
+            state = state if state in STATE_MARKERS else "unknown"
+            if row.inside_regime:
+                ax.plot(row.reynolds, mach, "o", ms=13, mfc="none", mec="k", mew=1.0)
+            ax.plot(row.reynolds, mach, STATE_MARKERS[state], ms=7, color=colour,
                     mfc=colour if row.shown else "white", mew=1.5)
-            at_least = " (Re at least)" if row.reynolds_is_lower_bound else ""
-            ax.annotate(f"{row.experiment} {row.case}{at_least}", (row.reynolds, mach),
-                        fontsize=5, xytext=(4, 2), textcoords="offset points")
+            here = (np.log10(row.reynolds), np.log10(mach))
+            near = [label for label in labels if abs(label[0] - here[0]) < LABEL_MERGE
+                    and abs(label[1] - here[1]) < LABEL_MERGE]
+            if near:
+                near[0][2].append(number)
+            else:
+                labels.append([*here, [number]])
+            at_least = ", Re ≥" if row.reynolds_is_lower_bound else ""
+            entries.append(f"{number}  {row.experiment} {row.case} ({state}{at_least})")
+        for re, ma, numbers in labels:
+            ax.annotate(",".join(map(str, numbers)), (10 ** re, 10 ** ma), fontsize=6,
+                        xytext=(6, 3), textcoords="offset points")
         ax.axhspan(0.02, 0.045, color="0.9", zorder=0)
         ax.text(0.98, NO_SOUND, "no sound", transform=ax.get_yaxis_transform(), fontsize=6,
                 va="center", ha="right")
-        ax.set(xscale="log", yscale="log", ylim=(0.02, 20),
+        ax.set(xscale="log", yscale="log", ylim=(0.02, 20), xlim=(min(span) / 3, right),
                xlabel="Reynolds number (its key length and speed)",
                title=PHENOMENON_TITLES[phenomenon])
         ax.grid(alpha=0.3, which="both")
         if rows.empty:
             ax.text(0.5, 0.5, "no case measured", ha="center", transform=ax.transAxes)
+        key.axis("off")
+        key.text(0, 1, "\n".join(entries), fontsize=6, va="top", ha="left", family="monospace",
+                 transform=key.transAxes)
     axes[0][0].set_ylabel("Mach number U / c")
-    for model in models:
-        axes[0][-1].plot([], [], "o", color=colours[model], label=model)
-    axes[0][-1].plot([], [], "o", color="k", label="filled: appeared")
-    axes[0][-1].plot([], [], "o", color="k", mfc="white", label="open: not seen")
-    axes[0][-1].plot([], [], "s", color="k", mfc="white", label="square: outside its regime")
-    fig.legend(*axes[0][-1].get_legend_handles_labels(), fontsize=7, loc="outside lower center",
-               ncols=5)
+    handles = [plt.Line2D([], [], ls="", marker="o", color=colours[m], label=m) for m in models]
+    handles += [plt.Line2D([], [], ls="", marker=STATE_MARKERS[s], color="k", mfc="white", label=s)
+                for s in STATE_MARKERS if s in states or s in ("liquid", "glass")]
+    handles += [plt.Line2D([], [], ls="", marker="o", color="k", label="filled: appeared"),
+                plt.Line2D([], [], ls="", marker="o", ms=11, mfc="none", mec="k",
+                           label="ringed: inside its regime"),
+                plt.Rectangle((0, 0), 1, 1, color="tab:green", alpha=0.2, label="target regime")]
+    fig.legend(handles=handles, fontsize=7, loc="outside upper center", ncols=6)
     return fig
 
 

@@ -30,8 +30,9 @@ core's life against its viscous time r² / ν.
 
 results/regime_map.csv: the regime map, for every case (variants and
 simplifications) whose regime bounds a street, a roll-up or curls: the fluid's
-model (its interaction kinds), Re (a lower bound where the shear wave did not
-decay), Ma and whether the phenomenon appeared (figure:
+model (its interaction kinds, and temperature where it agitates the medium) and
+kT, Re (a lower bound where the shear wave did not decay), Ma, the state of the
+medium, the case's target and whether the phenomenon appeared (figure:
 results/figures/regime_map.png).
 """
 
@@ -48,7 +49,7 @@ from mifluid.apps import workflow
 from mifluid.io import conventions
 from mifluid.io.atomic import write_netcdf, write_text
 from mifluid.scene import load_scene
-from mifluid.study.regime import fluid_model
+from mifluid.study.regime import fluid_interactions, fluid_model
 from mifluid.study.search import plan, searched
 
 # laminar is the absence of vortices (a control before a perturbation), not a phenomenon to keep
@@ -299,7 +300,9 @@ def fidelity_table(config, runs, results):
 
 
 def regime_map_table(runs, results):
-    """One row per case and phenomenon its regime bounds: model, Re, Ma, shown, judged."""
+    """One row per case and phenomenon its regime bounds: the fluid's model (the kinds of its
+    interactions, "+ temperature" where they agitate it), its temperature kT (J), Re, Ma, the
+    state of its medium, the case's target (the least Re and the largest Ma), shown, judged."""
     rows = []
     for (experiment, case), run in runs.items():
         bounded = [p for p in (run["regime"] or {}).get("phenomena", [])
@@ -308,21 +311,31 @@ def regime_map_table(runs, results):
         if not records or records[0]["status"] != "complete" or not records[0].get("regime"):
             continue
         scene = load_scene(run["scene"], run["overrides"])
-        model = fluid_model(scene, run["regime"]["group"])
+        group = run["regime"]["group"]
+        temperature = max([entry.get("temperature", 0.0)
+                           for entry in fluid_interactions(scene, group).values()] + [0.0])
+        model = fluid_model(scene, group) + (" + temperature" if temperature > 0 else "")
         regime = records[0]["regime"]
+        medium = records[0].get("medium") or {}
         floor = regime.get("reynolds_lower_bound", float("nan"))
         bound = not regime["reynolds"] == regime["reynolds"] and floor == floor   # only Re ≳
+        low = (run["regime"].get("reynolds") or [None])[0]
         for phenomenon in bounded:
             _, passed, count = outcome(records, phenomenon)
             rows.append({"experiment": experiment, "case": case, "model": model,
-                         "phenomenon": phenomenon,
+                         "phenomenon": phenomenon, "temperature_j": temperature,
                          "reynolds": floor if bound else regime["reynolds"],
                          "reynolds_is_lower_bound": bound, "mach": regime["mach"],
+                         "medium_state": medium.get("state", "unknown"),
+                         "target_reynolds_min": low, "target_mach_max": run["regime"].get("mach"),
                          "shown": bool(passed), "seeds_shown": count,
                          "inside_regime": not regime["outside"]})
-    return pd.DataFrame(rows, columns=["experiment", "case", "model", "phenomenon", "reynolds",
-                                       "reynolds_is_lower_bound", "mach", "shown", "seeds_shown",
-                                       "inside_regime"])
+    return pd.DataFrame(rows, columns=REGIME_MAP_COLUMNS)
+
+
+REGIME_MAP_COLUMNS = ["experiment", "case", "model", "phenomenon", "temperature_j", "reynolds",
+                      "reynolds_is_lower_bound", "mach", "medium_state", "target_reynolds_min",
+                      "target_mach_max", "shown", "seeds_shown", "inside_regime"]
 
 
 def main(argv=None):

@@ -88,11 +88,14 @@ class _Named(list):
 def test_the_regime_map_draws_every_kind_of_row(tmp_path):
     table = tmp_path / "regime_map.csv"
     table.write_text(
-        "experiment,case,model,phenomenon,reynolds,reynolds_is_lower_bound,mach,shown,"
-        "seeds_shown,inside_regime\n"
-        "E3_driven,subsonic,buffer + viscous,von_karman,60.0,False,0.26,True,1/1,True\n"
-        "E3,viscous_only,viscous,von_karman,115.0,False,,False,0/1,False\n"
-        "E2,shock~no_viscous,no interaction,kelvin_helmholtz,190.0,True,9.1,False,0/1,True\n")
+        "experiment,case,model,phenomenon,temperature_j,reynolds,reynolds_is_lower_bound,mach,"
+        "medium_state,target_reynolds_min,target_mach_max,shown,seeds_shown,inside_regime\n"
+        "E3_driven,subsonic,buffer + viscous,von_karman,0,60.0,False,0.26,liquid,47,0.3,True,1/1,True\n"
+        "E3,viscous_only,viscous,von_karman,0,115.0,False,,glass,47,0.3,False,0/1,False\n"
+        "E3,thermal,buffer + viscous + temperature,von_karman,1e-5,80.0,False,0.2,,47,0.3,False,0/1,"
+        "False\n"
+        "E2,shock~no_viscous,no interaction,kelvin_helmholtz,0,190.0,True,9.1,crystal,30,,False,0/1,"
+        "True\n")
     out = tmp_path / "regime_map.png"
     assert script("figures").main(["regime_map", str(out), str(table)]) == 0
     assert out.stat().st_size > 20_000
