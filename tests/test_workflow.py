@@ -68,6 +68,16 @@ def test_simplifications_of_a_scene():
     assert linearised("v", {"type": "viscous", "z": 5.0, "dv0": 0.035})[-2] == "interactions.v.d0=auto"
 
 
+def test_a_thermal_viscous_pair_linearised_loses_its_temperature():
+    """Linear links carry no random force: the linearised thermal pair is a valid scene."""
+    hot = ["interactions.viscous.temperature=1e-5 J"]
+    scene = load_scene(ROOT / "config" / "scenes" / "e2_layer.yaml", hot)
+    found = simplifications(scene)["linear_viscous"]
+    assert found[-1] == "interactions.viscous.temperature=null"
+    linear = load_scene(ROOT / "config" / "scenes" / "e2_layer.yaml", hot + found)
+    assert linear["interactions"]["viscous"]["type"] == "linear"
+
+
 @pytest.mark.parametrize("profile", ["quick", "full"])
 def test_the_dag_builds(profile):
     done = subprocess.run(SNAKEMAKE + ["-n", "--forceall", "--cores", "2", "--config", f"profile={profile}"],

@@ -29,11 +29,13 @@ SEPARATOR = "~"          # case name of a simplification: VARIANT~SIMPLIFICATION
 
 
 def linearised(name, entry):
-    """Overrides turning the thresholded interaction ``name`` into linear links."""
+    """Overrides turning the thresholded interaction ``name`` into linear links (which carry
+    no temperature: a thermal viscous pair loses its random force with its threshold)."""
     prefix = f"interactions.{name}"
     within = max(entry.get("de0", 0.0), entry.get("dv0", 0.0))
     rest = repr(entry["de0"]) if "de0" in entry else "auto"
     removed = [f"{prefix}.{key}=null" for key in ("de0", "dv0") if key in entry]
+    removed += [f"{prefix}.temperature=null"] if entry.get("temperature") else []
     return [f"{prefix}.type=linear", f"{prefix}.within={within!r}",
             f"{prefix}.k={entry.get('k', 0.0)!r}", f"{prefix}.z={entry.get('z', 0.0)!r}",
             f"{prefix}.d0={rest}"] + removed
