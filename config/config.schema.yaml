@@ -30,6 +30,11 @@ properties:
             and sound speed (mifluid characterize; default 1500)
           type: integer
           minimum: 16
+        shear_duration:
+          description: seconds of the shear wave that measures a fluid's viscosity (mifluid
+            characterize --shear-duration; default 60)
+          type: number
+          exclusiveMinimum: 0
         flow_curve:
           description: the shear rates, as multiples of U / L, of the flow curve measured for
             every case whose regime bounds a phenomenon (mifluid characterize --flow-curve;

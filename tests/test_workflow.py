@@ -109,7 +109,8 @@ def test_a_config_mistake_stops_the_workflow_before_anything_runs():
 
 SMALL = {
     "profile": "quick",
-    "profiles": {"quick": {"seeds": [1], "threads": 1, "wave_particles": 200}},
+    "profiles": {"quick": {"seeds": [1], "threads": 1, "wave_particles": 200,
+                           "shear_duration": 5}},
     "experiments": {"X": {
         "title": "the example scene, briefly",
         "scene": "config/scenes/example.yaml",
@@ -167,7 +168,8 @@ def test_one_small_case_end_to_end(tmp_path):
     assert search[search.phenomenon == "curls"].lost.isna().all()
     kept = search[search.phenomenon == "dissipation"].set_index("simplification").regime_kept
     assert all(k.endswith("the parent has no c: nothing to keep") for k in kept)  # no sound
-    assert "no interaction of the fluid has a z" in kept["no_viscous"]
+    # without the viscous pairs the 5 s shear wave does not decay: no ν, so none to keep
+    assert kept["no_viscous"].startswith("no ν in this model") and "cannot be kept" in kept["no_viscous"]
     assert kept["linear_viscous"].startswith("kept: ν")
     for name in search.simplification:
         regime = json.loads((tmp_path / "results" / "regime" / "X" / f"both~{name}.json").read_text())

@@ -127,6 +127,7 @@ def characterize_command(wildcards, input, output, threads):
              "--length", regime["length"], "--speed", regime["speed"],
              "-o", output[0].removesuffix(".json"), "--threads", threads,
              "--particles", PROFILE.get("wave_particles", 1500)] + match
+            + (["--shear-duration", PROFILE["shear_duration"]] if "shear_duration" in PROFILE else [])
             + (["--flow-curve", *rates] if rates else [])
             + [word for override in run["overrides"] + [f"seed={run['seeds'][0]}"]
                for word in ("--set", override)])

@@ -221,6 +221,10 @@ def _parser():
                               "factor each) until nu and c are those of PARENT.json, the "
                               "characterize output of the model this one simplifies (at most "
                               "3 more wave runs); the output then says what was kept and how")
+    characterize.add_argument("--shear-duration", type=_quantity("time", positive=True),
+                              default=None, metavar="SECONDS",
+                              help="the shear wave's run (default 60 s: E3's fluid decays by e² "
+                              "in about 20 s; shorter for a quick look)")
     characterize.add_argument("--flow-curve", type=_quantity("number", positive=True), nargs="+",
                               default=(), metavar="FACTOR",
                               help="also measure the flow curve: a steady forced shear of the "
@@ -567,6 +571,8 @@ def _characterize(args):
     scene = _scene_with_group(args)
     options = {"particles": args.particles, "threads": args.threads, "progress": None,
                "flow_curve": args.flow_curve}
+    if args.shear_duration is not None:
+        options["shear_duration"] = args.shear_duration
     if args.match is None:
         regime = characterize(scene, args.group, args.length, args.speed, **options)
     else:

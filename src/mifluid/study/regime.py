@@ -46,12 +46,14 @@ KNOBS = {"z": ("nu_m2_s", 1.0, "ν"), "k": ("sound_speed_m_s", 0.5, "c")}
 FIT_POINTS = 4             # flow-curve points for a Herschel-Bulkley fit (three parameters)
 
 def characterize(scene, group, length, speed, particles=1500, threads=None, progress=False,
-                 flow_curve=()):
+                 flow_curve=(), shear_duration=SHEAR_DURATION):
     """The regime of ``group``'s fluid in ``scene`` (a path, dict or Scene) for a phenomenon of
     key ``length`` (m) and ``speed`` (m/s): a flat dict of measured values (SI) and methods;
-    with ``flow_curve`` (factors of U / L), also its flow curve (:func:`with_flow_curve`)."""
+    the shear wave runs ``shear_duration`` s; with ``flow_curve`` (factors of U / L), also its
+    flow curve (:func:`with_flow_curve`)."""
     scene = load_scene(scene)
-    regime = _wave_regime(scene, group, length, speed, particles, threads, progress)
+    regime = _wave_regime(scene, group, length, speed, particles, threads, progress,
+                          shear_duration)
     if flow_curve:
         regime = with_flow_curve(regime, scene, flow_curve, threads=threads, progress=progress)
     return regime
@@ -90,12 +92,12 @@ def with_flow_curve(regime, scene, factors, threads=None, progress=False):
             "reynolds_wave": regime["reynolds"], "reynolds": speed * length / nu}
 
 
-def _wave_regime(scene, group, length, speed, particles, threads, progress):
+def _wave_regime(scene, group, length, speed, particles, threads, progress, shear_duration):
     """The regime from the shear and sound waves alone (see :func:`characterize`)."""
     side = fluid_sample(scene, group, particles)["box"]["upper"][0]
     amplitude = speed * side / (2 * np.pi * length)
     viscosity = _measured(measure_viscosity, scene, group, particles, amplitude,
-                          threads=threads, progress=progress, duration=SHEAR_DURATION)
+                          threads=threads, progress=progress, duration=shear_duration)
     sound = _measured(measure_sound_speed, scene, group, particles,
                       min(amplitude, SOUND_AMPLITUDE), threads=threads, progress=progress)
     nu = viscosity.value if viscosity.passed else float("nan")
