@@ -15,11 +15,16 @@
   summary.md     the Pareto fronts and the conclusions; figures error_cost.png, stability.png,
                  scaling.png
 
+The workflow runs it as three jobs (--part): the accuracy studies on one thread beside the
+simulations, the timings alone on the machine, then the summary (tables with their cost,
+figures); the first two leave their tables in parts/.
+
 Cost of a choice (scheme, T): seconds of wall time per simulated second for the paper fluid at
 N = 20,000 on this machine, (time per step of the scheme, measured here) / T.
 """
 
 import argparse
+import json
 import pathlib
 import sys
 import time
@@ -28,6 +33,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+import numba  # noqa: E402
 import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 
@@ -45,14 +51,14 @@ PROFILES = {
               "shear_factors": [0.25, 0.5, 1, 2, 4], "grid": 12, "crowds": [3, 4, 6, 8, 12],
               "sizes_2d": [100, 1000, 10_000, 100_000, 1_000_000],
               "sizes_3d": [100, 1000, 10_000, 100_000], "seconds": 0.5,
-              "medium_factors": [0.25, 1, 2, 4, 8], "medium_particles": 400,
+              "medium_factors": [0.25, 1, 2, 2.1, 4, 8], "medium_particles": 400,
               "medium_flow": 3.0},
     "full": {"collision_steps": list(np.geomspace(5e-5, 6.5e-2, 16)),
              "shear_factors": [0.125, 0.25, 0.5, 1, 2, 4, 8], "grid": 24,
              "crowds": [3, 4, 5, 6, 8, 10, 12, 16], "sizes_2d": [100, 1000, 10_000, 100_000,
                                                                  1_000_000],
              "sizes_3d": [100, 1000, 10_000, 100_000, 1_000_000], "seconds": 2.0,
-             "medium_factors": [0.25, 1, 1.5, 2, 3, 4, 6, 8], "medium_particles": 1500,
+             "medium_factors": [0.25, 1, 1.5, 2, 2.1, 3, 4, 6, 8], "medium_particles": 1500,
              "medium_flow": 10.0},
 }
 
@@ -83,7 +89,16 @@ def pareto(frame, cost="cost", error="error"):
     return front
 
 
-def collisions(steps, per_step):
+def with_cost(frame, per_step):
+    """``frame`` (rows of a scheme and a time step) with its cost (wall s per simulated s:
+    the scheme's time per step / T) and its Pareto front."""
+    frame = frame.assign(cost=[per_step[scheme] / T
+                               for scheme, T in zip(frame.scheme, frame.time_step)])
+    frame["pareto"] = pareto(frame)
+    return frame
+
+
+def collisions(steps):
     exact = accuracy.restitution()
     rows = []
     for scheme in SCHEMES:
@@ -93,14 +108,11 @@ def collisions(steps, per_step):
             except BlowUp:
                 e = np.nan
             rows.append({"scheme": scheme, "time_step": T, "restitution": e, "exact": exact,
-                         "error": abs(e - exact) / exact if np.isfinite(e) else np.inf,
-                         "cost": per_step[scheme] / T})
-    frame = pd.DataFrame(rows)
-    frame["pareto"] = pareto(frame)
-    return frame
+                         "error": abs(e - exact) / exact if np.isfinite(e) else np.inf})
+    return pd.DataFrame(rows)
 
 
-def shears(factors, per_step):
+def shears(factors):
     rows = []
     for scheme in SCHEMES:
         for factor in factors:
@@ -109,8 +121,7 @@ def shears(factors, per_step):
                 nu = accuracy.shear_viscosity("config/scenes/example.yaml", "upper", scheme, T)
             except BlowUp:
                 nu = np.nan
-            rows.append({"scheme": scheme, "time_step": T, "viscosity": nu,
-                         "cost": per_step[scheme] / T})
+            rows.append({"scheme": scheme, "time_step": T, "viscosity": nu})
     frame = pd.DataFrame(rows)
     chosen = frame[frame.scheme == "cordis"].time_step.idxmin()     # the reference run itself
     reference = frame.viscosity[chosen]
@@ -118,7 +129,6 @@ def shears(factors, per_step):
     frame["error"] = np.where(np.isfinite(frame.viscosity),
                               np.abs(frame.viscosity - reference) / reference, np.inf)
     frame.loc[chosen, "error"] = np.nan          # not a measurement of its own error
-    frame["pareto"] = pareto(frame)
     return frame
 
 
@@ -400,49 +410,92 @@ def medium_summary(frame):
     return "\n".join(lines)
 
 
+ACCURACY_TABLES = ("collision", "shear", "stability", "crowd", "hard", "scenes", "medium")
+TIMING_TABLES = ("scaling", "needs")
+
+
+def accuracy_part(parts, settings):
+    """The studies that time nothing (one thread, beside other work): their tables in
+    ``parts``, and the medium figure."""
+    frames = {"collision": collisions(settings["collision_steps"]),
+              "shear": shears(settings["shear_factors"]),
+              "stability": stability_map(settings["grid"]), "crowd": crowds(settings["crowds"]),
+              "hard": hard(), "scenes": scene_steps(),
+              "medium": medium(settings["medium_factors"], settings["medium_particles"],
+                               settings["medium_flow"])}
+    for name, frame in frames.items():
+        write_text(frame.to_csv(index=False), parts / f"{name}.csv")
+
+
+def timing_part(parts, settings):
+    """The timed studies (alone on the machine): each scheme's time per step, the cost
+    against size and what a scene's needs cost, in ``parts``."""
+    # twice each, interleaved, the faster kept: a first pass also loads the compiled kernels
+    timings = [(scheme, step_seconds(scheme, seconds=settings["seconds"]))
+               for _ in range(2) for scheme in SCHEMES]
+    per_step = {scheme: min(t for s, t in timings if s == scheme) for scheme in SCHEMES}
+    write_text(json.dumps(per_step) + "\n", parts / "per_step.json")
+    scaling = pd.DataFrame(accuracy.scaling(settings["sizes_2d"], 2, settings["seconds"]) +
+                           accuracy.scaling(settings["sizes_3d"], 3, settings["seconds"]))
+    write_text(scaling.to_csv(index=False), parts / "scaling.csv")
+    write_text(needs(settings["seconds"]).to_csv(index=False), parts / "needs.csv")
+
+
+def summary_part(out, parts):
+    """The tables of ``parts`` with the cost of each choice, the figures and summary.md."""
+    per_step = json.loads((parts / "per_step.json").read_text())
+    frames = {name: pd.read_csv(parts / f"{name}.csv") for name in ACCURACY_TABLES + TIMING_TABLES}
+    for name in ("collision", "shear"):
+        frames[name] = with_cost(frames[name], per_step)
+    frames["hard"] = frames["hard"].assign(message=frames["hard"].message.fillna(""))
+    medium_figure(out, frames["medium"])
+    for name, frame in frames.items():
+        write_text(frame.to_csv(index=False), out / f"{name}.csv")
+    f = frames
+    figures(out, f["collision"], f["shear"], f["stability"], f["crowd"], f["scaling"])
+    text = summary(f["collision"], f["shear"], f["stability"], f["crowd"], f["hard"],
+                   f["scaling"], f["needs"], per_step)
+    text += ("\n## The largest stable step of each scene (cordis, its initial configuration)\n\n"
+             "| scene | T (s) | largest stable T (s) | factor | 0.5 s at 0.9 of it |\n"
+             "|---|---|---|---|---|\n" + "".join(
+                 f"| {r.scene} | {r.time_step:.3g} | {r.largest_stable_step:.3g} | "
+                 f"{r.safety_factor:.3g} | {r.outcome} |\n" for r in f["scenes"].itertuples()))
+    text += medium_summary(f["medium"])
+    write_text(text, out / "summary.md")
+    print(text)
+
+
+PARTS = ("all", "accuracy", "timing", "summary")
+
+
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__,
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("output", type=pathlib.Path, help="folder (results/speed_error)")
     parser.add_argument("--profile", choices=list(PROFILES), default="quick")
+    parser.add_argument("--part", choices=PARTS, default="all",
+                        help="all (default), or one of the workflow's three jobs: the "
+                        "accuracy studies, the timings (alone on the machine), the summary; "
+                        "the parts' tables are in OUTPUT/parts")
+    parser.add_argument("--threads", type=int, default=None, help="numba threads (default all)")
     args = parser.parse_args(argv)
-    settings = PROFILES[args.profile]
-    # twice each, interleaved, the faster kept: a first pass also loads the compiled kernels
-    timings = [(scheme, step_seconds(scheme, seconds=settings["seconds"]))
-               for _ in range(2) for scheme in SCHEMES]
-    per_step = {scheme: min(t for s, t in timings if s == scheme) for scheme in SCHEMES}
-    collision = collisions(settings["collision_steps"], per_step)
-    shear = shears(settings["shear_factors"], per_step)
-    stability = stability_map(settings["grid"])
-    crowd = crowds(settings["crowds"])
-    hard_frame = hard()
-    scaling = pd.DataFrame(accuracy.scaling(settings["sizes_2d"], 2, settings["seconds"]) +
-                           accuracy.scaling(settings["sizes_3d"], 3, settings["seconds"]))
-    needs_frame = needs(settings["seconds"])
-    scenes = scene_steps()
-    medium_frame = medium(settings["medium_factors"], settings["medium_particles"],
-                          settings["medium_flow"])
-    medium_figure(args.output, medium_frame)
-    for name, frame in (("medium", medium_frame), ("collision", collision), ("shear", shear), ("stability", stability),
-                        ("crowd", crowd), ("hard", hard_frame), ("scaling", scaling),
-                        ("needs", needs_frame), ("scenes", scenes)):
-        write_text(frame.to_csv(index=False), args.output / f"{name}.csv")
-    figures(args.output, collision, shear, stability, crowd, scaling)
-    text = summary(collision, shear, stability, crowd, hard_frame, scaling, needs_frame, per_step)
-    text += ("\n## The largest stable step of each scene (cordis, its initial configuration)\n\n"
-             "| scene | T (s) | largest stable T (s) | factor | 0.5 s at 0.9 of it |\n"
-             "|---|---|---|---|---|\n" + "".join(
-                 f"| {r.scene} | {r.time_step:.3g} | {r.largest_stable_step:.3g} | "
-                 f"{r.safety_factor:.3g} | {r.outcome} |\n" for r in scenes.itertuples()))
-    text += medium_summary(medium_frame)
-    write_text(text, args.output / "summary.md")
-    print(text)
+    if args.threads is not None:
+        numba.set_num_threads(args.threads)
+    settings, parts = PROFILES[args.profile], args.output / "parts"
+    parts.mkdir(parents=True, exist_ok=True)
+    if args.part in ("all", "accuracy"):
+        accuracy_part(parts, settings)
+    if args.part in ("all", "timing"):
+        timing_part(parts, settings)
+    if args.part in ("all", "summary"):
+        summary_part(args.output, parts)
     return 0
 
 
 def rule_arguments(snakemake):
-    """The command line of the ``speed_error`` job."""
-    return [snakemake.params.folder, "--profile", snakemake.config["profile"]]
+    """The command line of a ``speed_error`` job: its part and threads."""
+    return [snakemake.params.folder, "--profile", snakemake.config["profile"],
+            "--part", snakemake.params.part, "--threads", str(snakemake.threads)]
 
 
 if __name__ == "__main__":      # by hand, or by Snakemake's script: directive

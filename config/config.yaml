@@ -25,6 +25,7 @@ profiles:
     seeds: [1, 2, 3]
     threads: 2
     wave_particles: 600    # the same wave boxes as quick: the same regime numbers
+    flow_curve: [0.25, 0.5, 1, 2, 4]   # shear rates x U / L of the flow curve (Re from nu at U / L)
 
 experiments:
   E1:
@@ -162,13 +163,17 @@ experiments:
     # the jet's edges: its width 0.8 m, its speed 0.11 m/s into the medium at rest
     regime: {phenomena: [kelvin_helmholtz, curls], group: jet, length: 0.8, speed: 0.11,
              reynolds: [30, null], mach: 0.6, resolution: 10, flow_times: 26}
-    profiles:
-      quick: []
-      full: []
+    profiles:              # the paper's step: at 2.1 T (1/500 s) the jet flapped at the box's
+      quick: []            # length and its K-H criterion failed (curls kept): a verdict that
+      full: []             # moves with the step is not one to take at a larger step
     variants:
       held:                # 9,940 masses for 190 s, 2.0e9 particle-steps: the quick profile's
         claims: {kelvin_helmholtz: true, curls: true}     # one roll-up inside its regime
         search: [full]
+      thermal:             # with a temperature that melts the medium at rest (see E2_layer)
+        overrides: ["interactions.viscous.temperature=1e-5 J"]
+        claims: {kelvin_helmholtz: null, curls: null}
+        only: [full]
 
   E3_driven:
     title: "E3's fluid driven past a cylinder, subsonic and without walls (E3/E4 in the regime of a street)"
@@ -177,9 +182,9 @@ experiments:
     analysis: {obstacle: obstacle}
     regime: {phenomena: [von_karman], group: fluid, length: 0.4, speed: 0.05,
              reynolds: [47, null], mach: 0.3, resolution: 10, flow_times: 35}
-    profiles:
-      quick: []
-      full: ["box.upper=[4.8, 2.4]", "groups.fluid.place.upper=[4.8, 2.4]",
+    profiles:              # 2.1 times the paper's step (results/speed_error/medium.csv)
+      quick: ["time_step=1/500 s"]
+      full: ["time_step=1/500 s", "box.upper=[4.8, 2.4]", "groups.fluid.place.upper=[4.8, 2.4]",
              "groups.fluid.place.holes=[{type: disc, center: [1.2, 1.2], radius: 0.21},
                                         {type: box, lower: [0, 0.81], upper: [0.4, 1.59]}]",
              "groups.dye.place.lower=[0.02, 0.82]", "groups.dye.place.upper=[0.4, 1.59]",
@@ -201,6 +206,10 @@ experiments:
         claims: {von_karman: true}
         regime: {length: 1.6, speed: 0.055}
         only: [full]
+      thermal:             # with a temperature that melts the medium at rest (see E2_layer)
+        overrides: ["interactions.viscous.temperature=1e-5 J"]
+        claims: {von_karman: null, dissipation: null}
+        only: [full]
       transonic:           # U = 0.15 m/s, Ma ~ 0.8: the speed at which a street was first seen
         overrides: ["forcing.flow.velocity=0.15", "groups.fluid.velocity=[0.15, 0]",
                     "duration=94 s"]
@@ -217,13 +226,24 @@ experiments:
     analysis: {layers: [inner, outer]}
     regime: {phenomena: [kelvin_helmholtz, curls], group: inner, length: 0.4, speed: 0.11,
              reynolds: [30, null], mach: 0.6, resolution: 10, flow_times: 26}
-    profiles:
-      quick: []
-      full: ["duration=200 s"]
+    profiles:              # 2.1 times the paper's step (results/speed_error/medium.csv)
+      quick: ["time_step=1/500 s"]
+      full: ["time_step=1/500 s", "duration=200 s"]
     variants:
       pressure_and_viscosity:
         claims: {kelvin_helmholtz: true, curls: true}
-        search: true       # inside its regime: each simplification at the same ν and c
+        search: [full]     # inside its regime: each simplification at the same ν and c
+      pressure_only:       # the buffers alone: the search's roll-up (no_viscous), in quick,
+        # k raised 5 % to keep the variant's c (0.187 m/s; with k 0.15 N/m the buffers alone
+        # give 0.182, Ma 0.603 against the bound 0.6), as the search's --match does
+        overrides: ["interactions.viscous=null", "interactions.pressure.k=0.158 N/m"]
+        claims: {kelvin_helmholtz: null, curls: null}
+      thermal:             # the paper's interactions and a temperature (DPD): kT = 1e-5 J melts
+        # E3's fluid at rest (Lindemann 0.40 against 0.025, a glass, without; T_g 2e-4 m²/s²)
+        overrides: ["interactions.viscous.temperature=1e-5 J"]
+        claims: {kelvin_helmholtz: null, curls: null}
+        search: [full]
+        only: [full]
       viscous_only:        # the paper's E2 fluid: no pressure, so no sound and no Mach number
         overrides: ["interactions.pressure=null"]
         claims: {kelvin_helmholtz: true}

@@ -3,7 +3,7 @@
 # phyxel refinement and its study; the speed-against-error study. A figure's kind is its rule's
 # name (analysis/figures.py). Figures are quick: local jobs on a cluster.
 
-localrules: chronogram, vorticity, spectra, objects, drag, refined_figure, strouhal, regime_map
+localrules: chronogram, vorticity, spectra, objects, drag, refined_figure, strouhal, regime_map, speed_error
 
 
 rule chronogram:
@@ -184,7 +184,49 @@ rule phyxel_study:
         "../../analysis/phyxel_study.py"
 
 
+rule speed_error_accuracy:
+    output:
+        expand("results/speed_error/parts/{table}.csv",
+               table=["collision", "shear", "stability", "crowd", "hard", "scenes", "medium"]),
+    log:
+        "results/logs/speed_error_accuracy.log",
+    benchmark:
+        "results/benchmarks/speed_error_accuracy.tsv"
+    params:
+        folder=lambda w, output: pathlib.Path(output[0]).parent.parent,
+        part="accuracy",
+        code=STUDY_CODE,
+    threads: 1             # times nothing: runs beside the simulations
+    conda:
+        ENV
+    script:
+        "../../analysis/speed_error.py"
+
+
+rule speed_error_timing:
+    output:
+        "results/speed_error/parts/per_step.json",
+        "results/speed_error/parts/scaling.csv",
+        "results/speed_error/parts/needs.csv",
+    log:
+        "results/logs/speed_error_timing.log",
+    benchmark:
+        "results/benchmarks/speed_error_timing.tsv"
+    params:
+        folder=lambda w, output: pathlib.Path(output[0]).parent.parent,
+        part="timing",
+        code=STUDY_CODE,
+    threads: workflow.cores    # alone on the machine: its timings are the costs
+    conda:
+        ENV
+    script:
+        "../../analysis/speed_error.py"
+
+
 rule speed_error:
+    input:
+        rules.speed_error_accuracy.output,
+        rules.speed_error_timing.output,
     output:
         report("results/speed_error/summary.md", caption="../report/speed_error.rst",
                category="Speed and accuracy"),
@@ -201,12 +243,9 @@ rule speed_error:
                       "scenes", "medium"]),
     log:
         "results/logs/speed_error.log",
-    benchmark:
-        "results/benchmarks/speed_error.tsv"
     params:
         folder=lambda w, output: pathlib.Path(output[0]).parent,
-        code=STUDY_CODE,
-    threads: workflow.cores
+        part="summary",
     conda:
         ENV
     script:
