@@ -69,6 +69,21 @@ interactions:
     with xr.open_dataset(out.with_suffix(".failed.nc")) as ds:
         assert ds.attrs["run_status"].startswith("FAILED")
         assert bool(ds.x.notnull().all())
+    assert main(["info", str(out.with_suffix(".failed.nc"))]) == 0
+    assert "run status: FAILED: blow-up at step" in capsys.readouterr().out
+    assert main(["analyze", str(out.with_suffix(".failed.nc"))]) == 2    # never judged
+    err = capsys.readouterr().err
+    assert "not judged" in err and "'FAILED: blow-up" in err
+    assert not out.with_suffix(".failed.criteria.csv").exists()
+
+
+def test_a_closed_pipe_ends_the_command_quietly():
+    """`mifluid check SCENE | head -1`: the reader is gone before the output is written."""
+    done = subprocess.Popen([sys.executable, "-m", "mifluid", "check", EXAMPLE],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+    done.stdout.close()
+    err = done.stderr.read().decode()
+    assert done.wait() == 141 and "Traceback" not in err and "BrokenPipe" not in err
 
 
 def test_bad_scene_errors_have_no_traceback(tmp_path):

@@ -18,11 +18,21 @@ _PUBLIC = {
     "write_netcdf": "mifluid.io.atomic", "MifluidError": "mifluid.errors",
 }
 
+# the layers, importable as attributes too (``mifluid.io.trajectory``)
+_SUBPACKAGES = ("scene", "engine", "io", "analysis", "refine", "study", "apps")
+
 __all__ = list(_PUBLIC)
 
 
 def __getattr__(name):
+    import importlib
+    if name in _SUBPACKAGES:
+        return importlib.import_module(f"mifluid.{name}")
     if name not in _PUBLIC:
         raise AttributeError(f"module 'mifluid' has no attribute {name!r}")
-    import importlib
     return getattr(importlib.import_module(_PUBLIC[name]), name)
+
+
+def __dir__():
+    """The public names and the layers (tab completion)."""
+    return sorted({*globals(), *__all__, *_SUBPACKAGES})

@@ -7,6 +7,7 @@ one-paragraph message and exit status 2; a blow-up during a run with status 1.
 
 import argparse
 import json
+import os
 import pathlib
 import sys
 import time
@@ -523,6 +524,11 @@ def _analyze(args):
     from ..analysis.criteria import analyze, write_verdicts
     from ..analysis.state import result_state
     frames = _frames_of(args.result)
+    run_status, count = trajectory.status(frames), frames.sizes["time"]
+    if run_status != "complete" or count < 2:
+        raise ResultError(f"{args.result}: not judged: the criteria need a complete run of two "
+                          f"frames or more; this one is {run_status!r} with {count} frame(s) "
+                          "(mifluid info, fields and render still show what it holds)")
     verdicts = analyze(frames, layers=args.layers, obstacle=args.obstacle,
                        until=args.until, direction=args.direction, diameter=args.diameter)
     prefix = args.output or args.result.with_suffix("").with_name(args.result.stem + ".criteria")
@@ -646,7 +652,12 @@ def main(argv=None):
     from ..io.atomic import Terminated, terminate_like_ctrl_c
     try:
         with terminate_like_ctrl_c():
-            return command(args)
+            code = command(args)
+            sys.stdout.flush()          # a closed pipe shows here, not at the exit
+            return code
+    except BrokenPipeError:             # `mifluid info RESULT | head`: the reader has gone
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 141                      # as a program ended by SIGPIPE
     except SceneError as error:
         print(f"error: the scene has {len(error.problems)} problem(s):\n{error}", file=sys.stderr)
     except (MifluidError, FileNotFoundError) as error:

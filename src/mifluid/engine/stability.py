@@ -35,6 +35,10 @@ class StabilityReport:
     initial_contacts: int    # most contacts of one free mass at t = 0
     largest_stable_step: float   # for the initial configuration (s)
 
+    def __str__(self):
+        """The report as ``mifluid check`` prints it (:meth:`text`)."""
+        return self.text()
+
     @property
     def stable_limit(self):
         """The largest stable step (s): the smallest of the initial configuration's and every

@@ -357,6 +357,7 @@ def describe(path):
              f"t = {float(ds.time[0]):.4g} .. {float(ds.time[-1]):.4g} s, "
              f"T = {ds.attrs.get('time_step', float('nan')):.6g} s, "
              f"dimension {ds.attrs.get('dimension')}",
+             f"  run status: {status(ds)}",
              f"  groups: {ds['group'].attrs.get('flag_meanings', '?')}",
              f"  kinetic energy: {float(ds.kinetic_energy[0]):.4g} -> "
              f"{float(ds.kinetic_energy[-1]):.4g} J",
