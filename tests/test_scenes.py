@@ -92,8 +92,14 @@ def test_overrides_are_applied_and_checked(tmp_path):
     assert scene["interactions"]["viscous"]["z"] == 2.5 and scene["duration"] == 3.0
     with pytest.raises(SceneError, match="'interactions.visc' is not in the scene"):
         load_scene(path, ["interactions.visc.z=2.5"])
-    with pytest.raises(SceneError, match="z: must be >= 0"):
+    with pytest.raises(SceneError, match="z: must be >= 0") as refused:
         load_scene(path, ["interactions.viscous.z=-1"])
+    # blamed on the option, not on the scene's line that the option replaced
+    assert str(refused.value).startswith("--set interactions.viscous.z=-1: interactions.viscous.z")
+    with pytest.raises(SceneError) as refused:
+        load_scene(path, ["interactions.viscous={type: viscous, between: [[fluid, fluid]], z: 1}"])
+    assert str(refused.value).startswith("--set interactions.viscous={type: viscous")
+    assert "interactions.viscous.dv0: missing" in str(refused.value)
     with pytest.raises(SceneError, match="not KEY=VALUE"):
         load_scene(path, ["duration"])
 

@@ -305,11 +305,13 @@ def _document_problems(node, label):
 
 
 def _place(path, marks, source):
-    """The nearest enclosing path that has a line number."""
+    """Where the nearest enclosing path was set: its line in the file, or the ``--set``
+    option that set it."""
     probe = path
     while probe:
         if probe in marks:
-            return f"{source}:{marks[probe]}"
+            mark = marks[probe]
+            return mark if isinstance(mark, str) else f"{source}:{mark}"
         probe = probe.rsplit(".", 1)[0] if "." in probe else (probe.split("[")[0] if "[" in probe else "")
     return source
 
@@ -375,7 +377,10 @@ def load_scene(source: "str | os.PathLike | dict", overrides: "typing.Sequence[s
         raise SceneError([(label, "a scene must be a YAML mapping")])
     for assignment in overrides:
         apply_override(raw, assignment)
-        marks.pop(assignment.split("=", 1)[0].strip(), None)
+        key = assignment.split("=", 1)[0].strip()
+        for path in [p for p in marks if p.startswith(key + ".") or p.startswith(key + "[")]:
+            del marks[path]                     # replaced with the option's value
+        marks[key] = f"--set {assignment.strip()}"
     base = pathlib.Path(source).parent if not isinstance(source, dict) else pathlib.Path.cwd()
     scene = validate_scene(raw, label, marks, base)
     if scene["name"] is None:
