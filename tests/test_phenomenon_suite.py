@@ -57,6 +57,13 @@ def test_a_wrong_verdict_word_is_named_with_its_place(tmp_path):
         read_expected(path, "full")
 
 
+def test_an_unknown_phenomenon_is_named_before_anything_runs(monkeypatch):
+    monkeypatch.setattr("mifluid.study.phenomena.simulate",
+                        lambda *args, **options: pytest.fail("the scene was run"))
+    with pytest.raises(InputError, match=r"unknown phenomenon 'curl'; the criteria judge curls"):
+        check(EXAMPLE, {"curl": "present"})
+
+
 def test_a_users_scene_passes_and_a_changed_verdict_says_what_was_measured():
     check(EXAMPLE, {"dissipation": "present"}, overrides=SHORT)
     with pytest.raises(VerdictChanged, match=r"example\.yaml: dissipation: expected absent, found "

@@ -17,9 +17,9 @@ ones :func:`observe` finds. For one's own scene::
 
     from mifluid.study.phenomena import check
 
-    def test_my_cylinder_sheds_a_street():
-        check("scenes/cylinder.yaml", {"von_karman": "present"},
-              analysis={"obstacle": "cylinder"},
+    def test_my_cylinder_sheds_no_street_below_onset():
+        check("config/scenes/e3_driven.yaml", {"von_karman": "outside regime"},
+              analysis={"obstacle": "obstacle"},
               regime={"phenomena": ["von_karman"], "group": "fluid", "length": 0.4,
                       "speed": 0.05, "reynolds": [47, None], "mach": 0.3})
 """
@@ -31,7 +31,7 @@ from dataclasses import dataclass, field
 
 import yaml
 
-from ..analysis.criteria import analyze, feedback, judged_field
+from ..analysis.criteria import PHENOMENA, analyze, feedback, judged_field
 from ..analysis.state import result_state
 from ..analysis.thresholds import LINDEMANN
 from ..engine.runs import run_to_file
@@ -171,6 +171,10 @@ def observe(scene, phenomena, overrides=(), analysis=None, regime=None, seed=Non
     ``particles`` masses unless ``measured`` gives the fluid's regime already (a ``mifluid
     characterize`` output); ``reference`` (a result) and ``object_group`` give the feedback
     criterion."""
+    unknown = [p for p in phenomena if p not in PHENOMENA]
+    if unknown:                 # named before anything runs
+        raise InputError(f"unknown phenomenon {', '.join(map(repr, unknown))}; the criteria "
+                         f"judge {', '.join(PHENOMENA)}")
     ds = simulate(scene, overrides, seed, threads)
     if measured is None:
         measured = measure_regime(scene, regime, overrides, seed, threads, particles)

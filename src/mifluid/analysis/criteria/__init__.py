@@ -35,7 +35,11 @@ from .wake import (
     wake_formed,
 )
 
-__all__ = ["analyze", "bulk_speed", "centre_track", "curls", "dissipation", "feedback", "formation_time",
+# Every phenomenon a criterion judges (config/config.schema.yaml's claims name the same)
+PHENOMENA = ("curls", "laminar", "kelvin_helmholtz", "von_karman", "shock", "dissipation",
+             "two_way_force", "momentum_balance", "feedback")
+
+__all__ = ["PHENOMENA", "analyze", "bulk_speed", "centre_track", "curls", "dissipation", "feedback", "formation_time",
            "free_kinetic_energy", "interface_crossings", "judged_field", "kelvin_helmholtz",
            "laminar", "layers_of", "lift_signal", "longest_run", "momentum_balance",
            "probe_signal", "shock", "two_way_force", "Verdict", "von_karman", "wake", "Wake",
