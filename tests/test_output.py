@@ -132,3 +132,24 @@ def test_a_callback_sees_the_run_as_it_goes_and_changes_nothing():
     plain = Simulation(scene).run(progress=False)
     for name in ("x", "y", "vx", "vy", "kinetic_energy"):
         assert np.array_equal(with_callback[name].values, plain[name].values), name
+
+
+def test_a_frame_writer_block_leaves_a_complete_file_or_none(tmp_path):
+    """``with FrameWriter(path)`` around a run: a complete result at the end of the block that
+    ``continue`` accepts, nothing (no hidden temporary either) when the block raises; a writer
+    handed to ``run`` outside a block is finished by the run."""
+    from mifluid.io import trajectory
+    from mifluid.io.trajectory import FrameWriter
+    scene = load_scene(SCENES / "example.yaml", ["duration=50/1050 s", "output_interval=10/1050 s"])
+    with FrameWriter(tmp_path / "block.nc") as writer:
+        Simulation(scene).run(progress=False, writer=writer)
+    done = trajectory.read_result(tmp_path / "block.nc")
+    assert trajectory.status(done) == "complete" and done.sizes["time"] == 6
+    Simulation.continued(done)                       # a complete result of a run
+    assert Simulation(scene).run(progress=False, writer=FrameWriter(tmp_path / "plain.nc")) is None
+    assert trajectory.status(trajectory.read_result(tmp_path / "plain.nc")) == "complete"
+    with pytest.raises(RuntimeError, match="stop"):
+        with FrameWriter(tmp_path / "raised.nc") as writer:
+            Simulation(scene).run(progress=False, writer=writer)
+            raise RuntimeError("stop")
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["block.nc", "plain.nc"]

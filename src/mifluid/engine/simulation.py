@@ -508,7 +508,8 @@ class Simulation:
 
         Returns the recorded frames as an xarray Dataset (:meth:`to_dataset`), or, with a
         ``writer`` (:class:`~mifluid.io.trajectory.FrameWriter`), hands each frame to it as it
-        is recorded, keeps only the last in memory and returns None.
+        is recorded, keeps only the last in memory and returns None; a writer not used as a
+        context manager is then finished (its file complete, "complete").
         ``progress``: show a progress bar (default: when stderr is a terminal).
         ``callback(sim)`` is called every ``callback_every`` steps (default: at every frame),
         e.g. to plot a notebook's figure as the run goes.
@@ -536,6 +537,8 @@ class Simulation:
                     self.record()
                 if callback is not None and done % call_every == 0:
                     callback(self)
+        if writer is not None and not writer.entered:
+            writer.finish(self, "complete", writer.path)
         return self.to_dataset() if writer is None else None
 
     def to_dataset(self) -> xr.Dataset:

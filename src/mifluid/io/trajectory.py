@@ -172,16 +172,25 @@ class FrameWriter:
     ``time`` unlimited, and every later frame is appended to it. The file has a temporary
     name until :meth:`finish` writes what only the end knows (the run status, the step count,
     when masses were created and removed) and renames it into place; :meth:`discard` (or an
-    exception inside ``with``) removes it, so an interrupted run leaves no file."""
+    exception inside ``with``) removes it, so an interrupted run leaves no file. Used as::
+
+        with FrameWriter("out.nc") as writer:     # out.nc complete at the end of the block,
+            sim.run(writer=writer)                # absent if anything in it raised
+
+    (``sim.run(writer=FrameWriter("out.nc"))`` outside a ``with`` finishes the file itself.)"""
 
     def __init__(self, path):
         self.path = pathlib.Path(path)
         self.temporary = atomic.temporary_for(path)
         self.frames = 0
+        self.entered = False       # inside ``with``: the block's end finishes the file
         self._file = None
+        self._sim = None           # the simulation whose frames these are
+        self._finish_tried = False
 
     def append(self, sim, frame):
         """Write ``frame`` (a dict of :meth:`Simulation.record`) after the others."""
+        self._sim = sim
         try:
             with atomic.signals_deferred():
                 self._append(sim, frame)
@@ -206,6 +215,7 @@ class FrameWriter:
 
     def finish(self, sim, run_status, path):
         """Complete the file (``run_status``, see :func:`status`) and rename it to ``path``."""
+        self._finish_tried = True
         with atomic.signals_deferred():
             return self._finish(sim, run_status, path)
 
@@ -227,9 +237,14 @@ class FrameWriter:
             self.temporary.unlink(missing_ok=True)
 
     def __enter__(self):
+        self.entered = True
         return self
 
     def __exit__(self, kind, error, trace):
+        """A block that ended cleanly leaves a complete file (unless it was finished or tried
+        to be); one that raised leaves none."""
+        if kind is None and self._file is not None and not self._finish_tried:
+            self.finish(self._sim, "complete", self.path)
         self.discard()
 
 
