@@ -16,3 +16,20 @@ def test_a_stability_report_prints_as_mifluid_check_prints_it():
     report = Simulation.from_yaml(EXAMPLE, check_stability=False).stability()
     assert str(report) == report.text() and "np.float64" not in str(report)
     assert "stable" in str(report)
+
+
+def test_an_in_memory_result_is_a_complete_result(tmp_path, capsys):
+    """``sim.run()``'s Dataset, written with write_netcdf, is what `mifluid run` writes: `info`
+    and `analyze` read it, and `continued` goes on from it as from the file."""
+    from mifluid.apps.cli import main
+    from mifluid.io import trajectory
+    overrides = ["duration=50/1050 s", "output_interval=10/1050 s"]
+    ds = Simulation(mifluid.load_scene(EXAMPLE, overrides)).run(progress=False)
+    assert trajectory.status(ds) == "complete"
+    path = mifluid.write_netcdf(ds, tmp_path / "out.nc")
+    assert main(["info", str(path)]) == 0 and "run status: complete" in capsys.readouterr().out
+    assert main(["analyze", str(path)]) == 0
+    from_memory = Simulation.continued(ds).run(duration=20 / 1050, progress=False)
+    from_file = Simulation.continued(trajectory.read_result(path)).run(duration=20 / 1050,
+                                                                        progress=False)
+    assert (from_memory.x.values == from_file.x.values).all()

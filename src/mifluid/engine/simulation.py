@@ -21,7 +21,7 @@ from tqdm import tqdm
 from ..constants import DORMANT, EXCHANGES, FREE
 from ..errors import MifluidError, UsageError
 from ..geometry import wrap_positions
-from ..io.trajectory import to_dataset
+from ..io.trajectory import mark, to_dataset
 from ..jit import numba
 from ..scene import Scene, load_scene
 from . import kernels
@@ -506,7 +506,9 @@ class Simulation:
             callback_every: int | None = None) -> xr.Dataset | None:
         """Simulate ``duration`` s (default: the scene's), recording every ``output_interval``.
 
-        Returns the recorded frames as an xarray Dataset (:meth:`to_dataset`), or, with a
+        Returns the recorded frames as an xarray Dataset (:meth:`to_dataset`), a complete
+        result (``run_status``) that ``write_netcdf``, the command line and :meth:`continued`
+        take as they take a file of ``mifluid run``, or, with a
         ``writer`` (:class:`~mifluid.io.trajectory.FrameWriter`), hands each frame to it as it
         is recorded, keeps only the last in memory and returns None; a writer not used as a
         context manager is then finished (its file complete, "complete").
@@ -539,7 +541,7 @@ class Simulation:
                     callback(self)
         if writer is not None and not writer.entered:
             writer.finish(self, "complete", writer.path)
-        return self.to_dataset() if writer is None else None
+        return mark(self.to_dataset(), "complete") if writer is None else None
 
     def to_dataset(self) -> xr.Dataset:
         """The recorded frames as a CF trajectory Dataset."""
