@@ -392,9 +392,17 @@ def test_a_run_without_viscosity_loses_less_than_one_percent(example_scene):
 
 
 def test_a_run_with_viscosity_dissipates(example_scene):
+    """A closed box with no driven masses: nothing is put in, and the words say what the
+    budget books (the energy it had, and none put in)."""
     from mifluid import Simulation
     sim = Simulation.from_yaml(example_scene, ["duration=0.5 s"])
-    assert criteria.dissipation(sim.run(progress=False)).passed
+    ds = sim.run(progress=False)
+    verdict = criteria.dissipation(ds)
+    assert verdict.passed and verdict.details["energy_put_in_J"] == 0.0
+    initial = float(ds.kinetic_energy[0] + ds.potential_energy[0])
+    assert verdict.details["energy_initial_J"] == pytest.approx(initial, rel=1e-12)
+    assert verdict.details["energy_supplied_J"] == pytest.approx(initial, rel=1e-12)
+    assert f"initial {initial:.3g} J + put in 0 J" in verdict.reason
 
 
 def test_the_kinetic_energy_of_driven_masses_is_not_counted(scenes):

@@ -16,7 +16,7 @@ def free_kinetic_energy(ds):
 
 
 def dissipation(ds):
-    """Dissipation: the share of the energy put in that the run lost.
+    """Dissipation: the share of the energy the run had and was given that it lost.
 
     Lost energy E(0) + W(t) − E(t) − E_out(t), E the kinetic energy of the
     free masses plus the elastic energy, W the energy put in (work of driven
@@ -31,18 +31,21 @@ def dissipation(ds):
     work = ds["work_in"].values
     carried_out = ds["energy_out"].values if "energy_out" in ds else 0.0
     lost = energy[0] + work - energy - carried_out
-    supplied = energy[0] + max(float(work.max()), 0.0)
+    put_in = max(float(work.max()), 0.0)
+    supplied = energy[0] + put_in
     fraction = float(lost[-1] / supplied) if supplied > 0 else np.nan
     positive = kinetic > 0
     rate = (-stats.linregress(times[positive], np.log(kinetic[positive])).slope
             if positive.sum() >= 3 else np.nan)
     duration = float(times[-1] - times[0])
     details = {"energy_lost_J": float(lost[-1]), "energy_supplied_J": supplied,
+               "energy_initial_J": float(energy[0]), "energy_put_in_J": put_in,
                "mean_power_W": float(lost[-1]) / duration if duration > 0 else np.nan,
                "kinetic_decay_rate_s-1": rate}
     passed = bool(fraction >= DISSIPATION_FRACTION)
-    reason = (f"{100 * fraction:.1f} % of the energy put in is dissipated "
-              f"({'at least' if passed else 'less than'} {100 * DISSIPATION_FRACTION:g} %)"
+    reason = (f"{100 * fraction:.1f} % of the energy it had and was given is dissipated "
+              f"(initial {energy[0]:.3g} J + put in {put_in:.3g} J; "
+              f"{'at least' if passed else 'less than'} {100 * DISSIPATION_FRACTION:g} %)"
               if np.isfinite(fraction) else "no energy in the system")
     return Verdict("dissipation", passed, fraction, "1", reason, details)
 
