@@ -80,3 +80,22 @@ def test_play_command_records_until_the_duration(screen, scenes, tmp_path, capsy
     scene = load_scene(tmp_path / "g.yaml")
     assert scene["groups"]["pivot"]["path"]["type"] == "gesture"
     assert scene["duration"] == pytest.approx(0.2, abs=1e-3)
+
+
+def test_a_stopped_session_keeps_what_was_played(screen, scenes, tmp_path, capsys, monkeypatch):
+    """SIGTERM (a closing terminal) in the middle of a session: the gesture so far, its replay
+    scene and exit 143, not "nothing was written"."""
+    from mifluid.io.atomic import Terminated
+
+    def stopped_after_three(self, duration=None, realtime=True):
+        for _ in range(3):
+            self.frame()
+        raise Terminated()
+    monkeypatch.setattr(Player, "play", stopped_after_three)
+    code = cli.main(["play", str(scenes / "e5_thurible.yaml"), "--record",
+                     str(tmp_path / "g.csv"), "--size", "200"])
+    assert code == 143
+    assert "3 frames" in capsys.readouterr().out
+    scene = load_scene(tmp_path / "g.yaml")
+    assert scene["groups"]["pivot"]["path"]["type"] == "gesture" and scene["duration"] > 0
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["g.csv", "g.yaml"]

@@ -348,12 +348,16 @@ def _render(args):
 
 
 def _play(args):
+    from ..io.atomic import Terminated
     from ..scene import load_scene
     from .play import Player
     player = Player(load_scene(args.scene, args.overrides), group=args.group, fps=args.fps,
                     size=args.size, max_speed=args.max_speed, threads=args.threads)
+    stopped = None
     try:
         player.play(duration=args.duration)
+    except KeyboardInterrupt as stop:        # Ctrl-C or a signal: a live session cannot be
+        stopped = stop                       # played again, so what was played is kept
     finally:
         player.close()
     replay = player.save(args.record, result=args.output)
@@ -361,6 +365,11 @@ def _play(args):
           f"machine managed {player.rate():.1f} frames/s ({player.rate() / args.fps:.2g} x real "
           f"time at {args.fps:g} frames/s)")
     print(f"written: {args.record}, {replay}" + (f", {args.output}" if args.output else ""))
+    if stopped is not None:
+        terminated = isinstance(stopped, Terminated)
+        print(f"{'terminated' if terminated else 'interrupted'}: the session until then is kept",
+              file=sys.stderr)
+        return 143 if terminated else 130
     return 0
 
 
