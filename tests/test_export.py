@@ -10,6 +10,7 @@ from conftest import SCENES
 from mifluid import Simulation
 from mifluid.apps import cli
 from mifluid.io import trajectory
+from mifluid.io import export as export_module
 from mifluid.io.export import export
 
 
@@ -45,6 +46,10 @@ def test_gsd_opens_in_hoomd_s_reader(result):
         box = trajectory.box(ds)
         assert np.allclose(last.configuration.box[:2], box.upper - box.lower)
         assert np.array_equal(last.particles.typeid, ds.group.values[index])
+        # drawn at their contact size: the air's viscous dv0, the nozzle's contact threshold
+        diameters = export_module.group_diameters(ds)
+        assert np.allclose(last.particles.diameter, diameters[ds.group.values[index]])
+        assert 0.01 < diameters.min() and diameters.max() < 0.2
         assert frames[0].particles.N == len(present(ds, 0)[0]) < len(index)   # masses emitted
 
 
@@ -54,26 +59,41 @@ def test_text_formats_open_in_ase(result, fmt, reader):
     ase_io = pytest.importorskip("ase.io")
     ds, folder = result
     path = export(ds, folder / f"r.{fmt}", fmt)
-    frames = ase_io.read(path, index=":", format=reader)
+    from ase.calculators.lammps import convert
+    frames = ase_io.read(path, index=":", format=reader, **({"units": "si"} if fmt != "extxyz"
+                                                            else {}))
     assert len(frames) == ds.sizes["time"]
     index, x, v = present(ds, -1)
     last = frames[-1]
     assert len(last) == len(index)
+    names = trajectory.group_names(ds)
+    species = [export_module.SPECIES[g] for g in ds.group.values[index]]
     if fmt == "extxyz":
+        # ASE's defaults: the masses, velocities and a species per group as they are
         assert np.array_equal(last.arrays["id"], index)
         assert np.array_equal(last.positions[:, :2], x)                 # text at full precision
-        assert np.array_equal(last.arrays["velo"][:, :2], v)
-        assert list(last.arrays["group"]) == [trajectory.group_names(ds)[g]
-                                                for g in ds.group.values[index]]
+        assert np.array_equal(last.get_masses(), ds.mass.values[index])
+        assert np.allclose(last.get_velocities()[:, :2], v, rtol=1e-14, atol=0)
+        assert np.array_equal(last.arrays["velo"][:, :2], v)            # OVITO's column
+        assert last.get_chemical_symbols() == species
+        assert list(last.arrays["group"]) == [names[g] for g in ds.group.values[index]]
         assert last.info["Time"] == float(ds.time[-1])
+        assert last.info["groups"] == " ".join(f"{export_module.SPECIES[g]}={name}"
+                                               for g, name in enumerate(names))
+        scale = 1.0
     else:
+        # a LAMMPS dump in SI units, as ASE reads one: units="si" (then ASE's own units, Å)
+        last = ase_io.read(path, index=-1, format=reader, units="si")
+        scale = 1e10
         order = np.argsort(last.arrays["id"]) if "id" in last.arrays else np.arange(len(last))
-        assert np.allclose(last.positions[order, :2], x, rtol=0, atol=1e-12)
-        # ase reads a LAMMPS dump's velocities in its own units: compare their directions
-        assert np.allclose(last.get_velocities()[order, :2] / np.linalg.norm(
-            last.get_velocities()[order, :2]), v / np.linalg.norm(v), atol=1e-9)
+        assert np.allclose(last.positions[order, :2] / scale, x, rtol=1e-12, atol=1e-14)
+        assert np.allclose(last.get_velocities()[order, :2] / convert(1.0, "velocity", "si",
+                                                                      "ASE"), v, rtol=1e-12)
+        header, rows = path.read_text().rsplit("ITEM: ATOMS ", 1)[1].split("\n", 1)
+        radius = np.loadtxt(rows.splitlines(), usecols=header.split().index("radius"))
+        assert np.array_equal(radius, export_module.group_diameters(ds)[ds.group.values[index]] / 2)
     box = trajectory.box(ds)
-    assert np.allclose(np.diag(last.cell)[:2], box.upper - box.lower)
+    assert np.allclose(np.diag(last.cell)[:2] / scale, box.upper - box.lower)
 
 
 def test_vtk_opens_in_vtk_s_reader(result):
@@ -98,6 +118,43 @@ def test_vtk_opens_in_vtk_s_reader(result):
     assert np.array_equal(vtk_to_numpy(data.GetArray("group")), ds.group.values[index])
     export(ds, out, "vtk")                            # written again over itself, atomically
     assert sorted(p.name for p in folder.iterdir() if p.name.startswith(".")) == []
+
+
+def test_vtu_frames_open_in_vtk_s_xml_reader_with_their_times(result):
+    vtk = pytest.importorskip("vtkmodules.vtkIOXML")
+    import xml.etree.ElementTree as ElementTree
+
+    from vtkmodules.util.numpy_support import vtk_to_numpy
+    ds, folder = result
+    out = export(ds, folder / "r_vtu", "vtu")
+    collection = ElementTree.parse(out / "frames.pvd").getroot().find("Collection")
+    listed = [(float(d.get("timestep")), d.get("file")) for d in collection]
+    assert [t for t, _ in listed] == list(ds.time.values)
+    reader = vtk.vtkXMLUnstructuredGridReader()
+    reader.SetFileName(str(out / listed[-1][1]))
+    reader.Update()
+    grid = reader.GetOutput()
+    index, x, v = present(ds, -1)
+    assert grid.GetNumberOfPoints() == len(index) == grid.GetNumberOfCells()
+    assert np.array_equal(vtk_to_numpy(grid.GetPoints().GetData())[:, :2], x)
+    data = grid.GetPointData()
+    assert np.array_equal(vtk_to_numpy(data.GetArray("velocity"))[:, :2], v)
+    assert np.array_equal(vtk_to_numpy(data.GetArray("id")), index)
+    assert np.array_equal(vtk_to_numpy(data.GetArray("mass")), ds.mass.values[index])
+
+
+@pytest.mark.parametrize("fmt", ["gsd", "extxyz", "vtu"])
+def test_exports_take_the_users_umask(result, tmp_path, fmt):
+    """A library may create its file 0600 or 0640; the export has the mode of a new file."""
+    import os
+    pytest.importorskip("gsd.hoomd")
+    ds, _ = result
+    old = os.umask(0o022)
+    try:
+        out = export(ds, tmp_path / f"r{export_module.FORMATS[fmt]}", fmt)
+    finally:
+        os.umask(old)
+    assert out.stat().st_mode & 0o777 == (0o755 if out.is_dir() else 0o644)
 
 
 def test_export_command(result, tmp_path, capsys):

@@ -102,21 +102,24 @@ def _parser():
     info.add_argument("result", type=pathlib.Path, help="NetCDF file written by mifluid run")
 
     export = sub.add_parser(
-        "export", help="write a result for other particle tools: gsd, lammps-dump, extxyz, vtk",
+        "export", help="write a result for other particle tools: gsd, lammps-dump, extxyz, "
+        "vtu, vtk",
         description="Write RESULT's frames (the masses that exist in each, with index, group, "
-        "mass, position and velocity, SI units) as GSD (HOOMD-blue, OVITO; types are the group "
-        "names), a LAMMPS text dump (OVITO, VMD, ASE; type = group number + 1), extended XYZ "
-        "(ASE, OVITO; a group column with the names) or a folder of legacy VTK files with a "
-        "frames.vtk.series index (ParaView), atomically. gsd needs the export extra: pip "
-        "install 'mifluid[export]'.",
+        "mass, position, velocity and the group's contact size as diameter or radius, SI "
+        "units) as GSD (HOOMD-blue, OVITO; types are the group names), a LAMMPS text dump "
+        "(OVITO, VMD; ASE reads it with units='si'; type = group number + 1), extended XYZ "
+        "(ASE, OVITO: a species per group, masses and momenta as ASE names them, a group "
+        "column with the names), a folder of VTK XML frames with a frames.pvd collection "
+        "(ParaView) or of legacy VTK files with a frames.vtk.series index, atomically. gsd "
+        "needs the export extra: pip install 'mifluid[export]'.",
         epilog="examples:\n  mifluid export results/example.nc --format gsd\n"
-               "  mifluid export results/example.nc --format vtk -o example_vtk",
+               "  mifluid export results/example.nc --format vtu -o example_vtu",
         formatter_class=argparse.RawDescriptionHelpFormatter)
     export.add_argument("result", type=pathlib.Path, help="NetCDF file written by mifluid run")
     export.add_argument("--format", required=True, choices=list(EXPORT_FORMATS))
     export.add_argument("-o", "--output", type=pathlib.Path, default=None,
-                        help="file (a folder for vtk) to write (default: RESULT with the "
-                             "format's suffix: .gsd, .dump, .extxyz, _vtk)")
+                        help="file (a folder for vtu and vtk) to write (default: RESULT with "
+                             "the format's suffix: .gsd, .dump, .extxyz, _vtu, _vtk)")
 
     deck = sub.add_parser(
         "lammps", help="write a scene as a LAMMPS data file and input deck (to run with MPI)",

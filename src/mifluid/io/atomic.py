@@ -106,7 +106,11 @@ def temporary_for(path):
 
 
 def move_into_place(temporary, path):
-    """Rename a complete ``temporary`` to ``path`` (atomic on one file system)."""
+    """Rename a complete ``temporary`` to ``path`` (atomic on one file system), with the mode
+    a new file (folder) of the user's umask has, whatever the library that wrote it chose."""
+    mask = os.umask(0)
+    os.umask(mask)
+    os.chmod(temporary, (0o777 if os.path.isdir(temporary) else 0o666) & ~mask)
     os.replace(temporary, path)
     return pathlib.Path(path)
 
