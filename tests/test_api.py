@@ -33,3 +33,21 @@ def test_an_in_memory_result_is_a_complete_result(tmp_path, capsys):
     from_file = Simulation.continued(trajectory.read_result(path)).run(duration=20 / 1050,
                                                                         progress=False)
     assert (from_memory.x.values == from_file.x.values).all()
+
+
+def test_open_result_gives_names_a_user_can_select_and_compare(tmp_path):
+    """Seconds of simulated time as floats (no 1970 dates), group names per mass and as the
+    index of the per-group variables."""
+    import numpy as np
+    ds = Simulation.from_yaml(EXAMPLE, ["duration=50/1050 s", "output_interval=10/1050 s"],
+                              check_stability=False).run(progress=False)
+    path = mifluid.write_netcdf(ds, tmp_path / "r.nc")
+    opened = mifluid.open_result(path)
+    assert opened.time.dtype.kind == "f" and float(opened.time[-1]) == float(ds.time[-1])
+    upper = int((ds.group == 0).sum())
+    assert 0 < upper < ds.sizes["trajectory"] and int((opened.group == "upper").sum()) == upper
+    assert opened.group.dtype.kind == "U" and set(np.unique(opened.group)) == {"upper", "lower"}
+    assert np.array_equal(opened.group_number.values, ds.group.values)
+    force = opened.group_force_x.sel(groups="lower")
+    assert np.array_equal(force.values, ds.group_force_x.values[1])
+    assert opened.momentum_exchange_x.sel(exchange="held").sizes == {"time": ds.sizes["time"]}

@@ -1,7 +1,8 @@
 """mifluid: mass-interaction (CORDIS-ANIMA) particle fluids.
 
 The simulator of masses and interactions (:class:`Simulation`), scene files
-(:func:`load_scene`), NetCDF output (:func:`write_netcdf`). The layers, each a
+(:func:`load_scene`), NetCDF output (:func:`write_netcdf`) and its reader for xarray users
+(:func:`open_result`). The layers, each a
 subpackage: ``scene`` (input), ``engine`` (the simulation; the only one that
 loads numba's kernels), ``io`` (the file format), ``analysis`` (fields, vortices,
 criteria), ``refine`` (phyxels, rendering), ``study`` (search, accuracy, benchmarks)
@@ -15,7 +16,8 @@ __version__ = "0.1.0"
 _PUBLIC = {
     "Simulation": "mifluid.engine", "BlowUp": "mifluid.engine", "UnstableScene": "mifluid.engine",
     "load_scene": "mifluid.scene", "SceneError": "mifluid.scene",
-    "write_netcdf": "mifluid.io.atomic", "MifluidError": "mifluid.errors",
+    "write_netcdf": "mifluid.io.atomic", "open_result": "mifluid.io.trajectory",
+    "MifluidError": "mifluid.errors",
 }
 
 # the layers, importable as attributes too (``mifluid.io.trajectory``)

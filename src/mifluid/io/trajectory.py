@@ -292,6 +292,32 @@ def read_result(path):
     return ds
 
 
+def open_result(path):
+    """A ``mifluid run`` result as xarray users work with it (:func:`read_result`, whose
+    ``time`` is seconds of simulated time as floats), with names in place of codes:
+
+    - ``group`` the name of each mass's group, a coordinate along ``trajectory``
+      (``ds.where(ds.group == "upper")``, a discrete ``hue="group"``); the stored number is
+      ``group_number``;
+    - the ``groups``, ``exchange`` and ``sources`` dimensions indexed by their names
+      (``ds.group_force_x.sel(groups="obstacle")``).
+
+    The file keeps the layout CF asks for (flag-coded integers, label variables);
+    :func:`read_result` gives it as stored."""
+    ds = read_result(path)
+    if not has_frames(ds):
+        return ds
+    names = np.array(group_names(ds))
+    ds = ds.rename({"group": "group_number"})
+    ds = ds.assign_coords(group=("trajectory", names[ds["group_number"].values],
+                                 {"long_name": "group of the mass"}))
+    for dimension, label in (("groups", "group_name"), ("exchange", "exchange_name"),
+                             ("sources", "source_name")):
+        if label in ds.variables:
+            ds = ds.assign_coords({dimension: ds[label].values.astype(str)})
+    return ds
+
+
 def has_frames(ds):
     """Whether a result holds frames (a refused run's result has none)."""
     return "time" in ds.variables
