@@ -140,19 +140,26 @@ def test_a_refused_run_s_result_says_how_it_ended(results, capsys):
     assert "no frames to work on (REFUSED: " in err
 
 
-def test_sigterm_while_writing_leaves_no_temporary(tmp_path):
+@pytest.mark.parametrize("name", ["SIGTERM", "SIGHUP", "SIGQUIT", "SIGUSR1", "SIGUSR2",
+                                  "SIGALRM"])
+def test_a_terminating_signal_while_writing_leaves_no_temporary(tmp_path, name):
+    """Each signal whose default ends the process (a closing terminal's SIGHUP among them)
+    stops the write and leaves nothing, then its handler is restored."""
     import os
     import signal
 
     from mifluid.io.atomic import Terminated, terminate_like_ctrl_c, write_atomically
+    number = getattr(signal, name)
+    before = signal.getsignal(number)
 
     def write(temporary):
         temporary.write_text("half")
-        os.kill(os.getpid(), signal.SIGTERM)
-    with pytest.raises(Terminated), terminate_like_ctrl_c():
+        os.kill(os.getpid(), number)
+    with pytest.raises(Terminated) as stopped, terminate_like_ctrl_c():
         write_atomically(tmp_path / "out.nc", write)
+    assert stopped.value.signum == number and str(stopped.value) == name
     assert list(tmp_path.iterdir()) == []
-    assert signal.getsignal(signal.SIGTERM) is signal.SIG_DFL      # restored
+    assert signal.getsignal(number) is before                     # restored
 
 
 def test_sigterm_stops_a_run_with_nothing_written(tmp_path, scenes):
@@ -165,7 +172,7 @@ def test_sigterm_stops_a_run_with_nothing_written(tmp_path, scenes):
     time.sleep(15)                   # compiled and stepping
     child.send_signal(signal.SIGTERM)
     _, err = child.communicate(timeout=120)
-    assert child.returncode == 143 and "terminated: nothing was written" in err
+    assert child.returncode == 143 and "terminated (SIGTERM): nothing was written" in err
     assert list(tmp_path.iterdir()) == []
 
 

@@ -370,9 +370,9 @@ def _play(args):
     print(f"written: {args.record}, {replay}" + (f", {args.output}" if args.output else ""))
     if stopped is not None:
         terminated = isinstance(stopped, Terminated)
-        print(f"{'terminated' if terminated else 'interrupted'}: the session until then is kept",
-              file=sys.stderr)
-        return 143 if terminated else 130
+        print(f"{f'terminated ({stopped})' if terminated else 'interrupted'}: the session "
+              "until then is kept", file=sys.stderr)
+        return 128 + stopped.signum if terminated else 130
     return 0
 
 
@@ -676,9 +676,9 @@ def main(argv=None):
         print(f"error: {error}", file=sys.stderr)
     except KeyboardInterrupt as stop:
         terminated = isinstance(stop, Terminated)
-        print(f"{'terminated' if terminated else 'interrupted'}: nothing was written",
+        print(f"{f'terminated ({stop})' if terminated else 'interrupted'}: nothing was written",
               file=sys.stderr)
-        return 143 if terminated else 130
+        return 128 + stop.signum if terminated else 130
     return 2
 
 

@@ -32,32 +32,46 @@ def check_output(path, inputs=()):
         raise OutputError(f"{path}: cannot write in {folder} (not a writable folder)")
 
 
+# The signals whose default action ends the process (Python turns SIGINT into Ctrl-C's
+# KeyboardInterrupt and ignores SIGPIPE): SIGTERM (``timeout``, ``kill``, a batch scheduler),
+# SIGHUP (a closing terminal), SIGQUIT, SIGUSR1/2, SIGALRM.
+TERMINATING = tuple(getattr(signal, name) for name in
+                    ("SIGTERM", "SIGHUP", "SIGQUIT", "SIGUSR1", "SIGUSR2", "SIGALRM")
+                    if hasattr(signal, name))
+
+
 class Terminated(KeyboardInterrupt):
-    """SIGTERM (``timeout``, ``kill``, a batch scheduler), raised like Ctrl-C so that every
-    ``finally`` runs and no temporary file is left behind (see :func:`terminate_like_ctrl_c`)."""
+    """One of :data:`TERMINATING`, raised like Ctrl-C so that every ``finally`` runs and no
+    temporary file is left behind (see :func:`terminate_like_ctrl_c`); ``signum`` says which
+    (the exit status is 128 + it, as for a process the signal ended)."""
+
+    def __init__(self, signum=signal.SIGTERM):
+        super().__init__(signal.Signals(signum).name)
+        self.signum = int(signum)
 
 
 def _raise_terminated(signum, frame):
-    raise Terminated()
+    raise Terminated(signum)
 
 
 @contextlib.contextmanager
 def terminate_like_ctrl_c():
-    """Within: SIGTERM raises :class:`Terminated` instead of killing the process outright
-    (from the main thread only, where Python handles signals)."""
+    """Within: each of :data:`TERMINATING` raises :class:`Terminated` instead of ending the
+    process outright (from the main thread only, where Python handles signals)."""
     if threading.current_thread() is not threading.main_thread():
         yield
         return
-    previous = signal.signal(signal.SIGTERM, _raise_terminated)
+    previous = {number: signal.signal(number, _raise_terminated) for number in TERMINATING}
     try:
         yield
     finally:
-        signal.signal(signal.SIGTERM, previous)
+        for number, handler in previous.items():
+            signal.signal(number, handler)
 
 
 @contextlib.contextmanager
 def signals_deferred():
-    """Within: Ctrl-C and SIGTERM are held and act when the block ends (from the main thread
+    """Within: Ctrl-C and the :data:`TERMINATING` signals are held and act when the block ends (from the main thread
     only, where Python runs its handlers). A write into an HDF5 file stopped halfway can
     leave the library's lock held and the process hanging at exit. The handlers are replaced,
     not the signal mask: a signal the main thread blocks is taken by another thread (numba's
@@ -67,7 +81,7 @@ def signals_deferred():
         return
     held = []
     previous = {number: signal.signal(number, lambda caught, frame: held.append(caught))
-                for number in (signal.SIGINT, signal.SIGTERM)}
+                for number in (signal.SIGINT, *TERMINATING)}
     try:
         yield
     finally:
