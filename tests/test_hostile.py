@@ -88,6 +88,26 @@ def test_an_option_out_of_range_is_named_before_anything_runs(argv, message, cap
     assert message in err and "Traceback" not in err
 
 
+@pytest.mark.parametrize("argv", [
+    ["run", "config/scenes/example.yaml", "-o", "{out}", "--threads", "{many}"],
+    ["continue", "{result}", "-o", "{out}", "--for", "0.1 s", "--threads", "{many}"],
+    ["characterize", "config/scenes/example.yaml", "--group", "upper", "--length", "0.1 m",
+     "--speed", "0.1 m/s", "--threads", "{many}"],
+    ["bench", "--sizes", "1000", "--threads", "1", "{many}", "--seconds", "0.1"]])
+def test_more_threads_than_the_machine_has_are_refused_by_name(argv, tmp_path, results,
+                                                               capsys):
+    """Beyond the cores numba may use: a named refusal before any work, not numba's
+    traceback."""
+    from mifluid.jit import numba
+    many = str(numba.config.NUMBA_NUM_THREADS + 1)
+    words = [w.format(out=tmp_path / "out.nc", result=results / "good.nc", many=many)
+             for w in argv]
+    assert main(words) == 2
+    err = capsys.readouterr().err
+    assert f"threads: {many} asked; this machine lets numba use 1 to" in err
+    assert "Traceback" not in err and not (tmp_path / "out.nc").exists()
+
+
 @pytest.mark.parametrize("value, message", [
     ("[1, ", "'[1, ' is not a YAML value: expected the node content"),
     ("!!python/object:os.system x", "could not determine a constructor for the tag")])

@@ -23,7 +23,24 @@ _prefer_wide_vectors()
 
 import numba  # noqa: E402
 
-__all__ = ["numba", "cached"]
+from .errors import UsageError  # noqa: E402
+
+__all__ = ["numba", "cached", "checked_threads", "use_threads"]
+
+
+def checked_threads(count):
+    """``count`` threads, refused with the limit beyond those numba may use on this machine
+    (its cores, or ``NUMBA_NUM_THREADS``)."""
+    most = numba.config.NUMBA_NUM_THREADS
+    if not 1 <= count <= most:
+        raise UsageError(f"threads: {count} asked; this machine lets numba use 1 to {most} "
+                         "(its cores, or NUMBA_NUM_THREADS set before the start)")
+    return count
+
+
+def use_threads(count):
+    """Run the parallel kernels on ``count`` threads (:func:`checked_threads`)."""
+    numba.set_num_threads(checked_threads(count))
 
 
 def cached(key=(), **options):

@@ -22,7 +22,7 @@ from ..constants import DORMANT, EXCHANGES, FREE
 from ..errors import MifluidError, UsageError
 from ..geometry import wrap_positions
 from ..io.trajectory import mark, to_dataset
-from ..jit import numba
+from ..jit import use_threads
 from ..scene import Scene, load_scene
 from . import kernels
 from .kernels import BLOW_UP, LIST_STALE, engine_kernels
@@ -88,7 +88,7 @@ class Simulation:
         self.scene = scene
         self.system = system = build_system(self.scene)
         if threads is not None:
-            numba.set_num_threads(threads)
+            use_threads(threads)
         self.T = system.time_step
         self.dim = system.dimension
         n = system.n

@@ -17,7 +17,7 @@ import time
 
 import numpy as np
 
-from ..jit import numba
+from ..jit import checked_threads, numba
 
 PAPER = dict(m=0.05, k=0.15, de0=0.09, z=5.0, dv0=0.035, T=1 / 1050)
 NEIGHBOURS = 30
@@ -159,6 +159,8 @@ def run_benchmark(sizes, thread_counts, seconds, with_lammps, output, rounds=5):
     table with the CPU, the ratio to LAMMPS at the same thread count and each code's gain
     over its one-thread rate, and write CSV."""
     from .lammps_ref import available
+    for count in thread_counts:                       # refused before anything is timed
+        checked_threads(count)
     rows = []
     lammps_ok = with_lammps and available()
     if with_lammps and not lammps_ok:
@@ -237,6 +239,8 @@ def run_phyxel_benchmark(grids, particles=400, threads=(1, 2), seconds=2.0, outp
     """Surface steps per second at the paper's scale (400 particles) for square grids of the
     given sides, numba (per thread count) beside numpy; prints a table, writes CSV."""
     from ..refine.phyxels import surface_for
+    for count in threads:
+        checked_threads(count)
     rng = np.random.default_rng(0)
     rows = []
     for side in grids:
