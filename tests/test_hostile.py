@@ -108,6 +108,30 @@ def test_more_threads_than_the_machine_has_are_refused_by_name(argv, tmp_path, r
     assert "Traceback" not in err and not (tmp_path / "out.nc").exists()
 
 
+@pytest.mark.parametrize("argv", [
+    ["export", "{result}", "--format", "vtu", "-o", "{bad}/frames"],
+    ["export", "{result}", "--format", "extxyz", "-o", "{bad}/r.extxyz"],
+    ["fields", "{result}", "-o", "{bad}/f.nc"],
+    ["analyze", "{result}", "-o", "{bad}/criteria"],
+    ["characterize", "config/scenes/example.yaml", "--group", "upper", "--length", "0.1 m",
+     "--speed", "0.1 m/s", "-o", "{bad}/regime"],
+    ["viscosity", "config/scenes/example.yaml", "--group", "upper", "-o", "{bad}/nu"],
+    ["bench", "--sizes", "1000", "--no-lammps", "-o", "{bad}/bench.csv"],
+    ["lammps", "config/scenes/example.yaml", "-o", "{bad}"]])
+def test_every_command_checks_where_it_writes_before_working(argv, tmp_path, results, capsys,
+                                                              monkeypatch):
+    """An output under a file (a folder that cannot be made): named before any work (the
+    command itself is never called), whatever the command."""
+    from mifluid.apps import cli
+    bad = tmp_path / "a_file"
+    bad.write_text("not a folder")
+    monkeypatch.setattr(cli, f"_{argv[0]}", lambda args: pytest.fail("the command ran"))
+    assert main([w.format(result=results / "good.nc", bad=bad) for w in argv]) == 2
+    err = capsys.readouterr().err
+    assert f"cannot write in {bad}" in err or f"{bad}: is a file" in err
+    assert "Traceback" not in err
+
+
 @pytest.mark.parametrize("value, message", [
     ("[1, ", "'[1, ' is not a YAML value: expected the node content"),
     ("!!python/object:os.system x", "could not determine a constructor for the tag")])
@@ -286,6 +310,7 @@ def test_a_result_the_disk_refuses_is_named_and_leaves_nothing(tmp_path, scenes)
                           preexec_fn=_with_file_size_limit(50_000))
     assert done.returncode == 2, done.stderr
     assert done.stderr.startswith(f"error: {out}: could not be written (")
+    assert "a file-size limit of 50,000 bytes (ulimit -f)" in done.stderr     # the reason
     assert "Traceback" not in done.stderr and list(tmp_path.iterdir()) == []
 
 
@@ -307,6 +332,7 @@ def test_frames_that_cannot_be_written_stop_the_run_before_its_blow_up(tmp_path)
                           text=True, timeout=300, preexec_fn=_with_file_size_limit(2_000))
     assert done.returncode == 2, done.stderr
     assert done.stderr.startswith(f"error: {tmp_path / 'out.nc'}: could not be written (frame ")
+    assert "file-size limit" in done.stderr or "File too large" in done.stderr
     assert "Traceback" not in done.stderr
     assert sorted(p.name for p in tmp_path.iterdir()) == ["cluster.yaml"]
 

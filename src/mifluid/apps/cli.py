@@ -471,9 +471,45 @@ def _import(args):
     return 0
 
 
+def _export_path(args):
+    from ..io.export import FORMATS
+    return args.output or args.result.with_name(args.result.stem + FORMATS[args.format])
+
+
+def _prefixed(prefix, suffixes):
+    return [] if prefix is None else [prefix.with_name(prefix.name + s) for s in suffixes]
+
+
+def _output_places(args):
+    """What a command will write, as (path, its inputs, whether it is a folder): checked
+    before any work (:func:`~mifluid.io.atomic.check_output`)."""
+    command = args.command
+    if command == "export":
+        return [(_export_path(args), [args.result], args.format in ("vtu", "vtk"))]
+    if command == "lammps":
+        return [(args.output, [args.scene], True)]
+    if command in ("fields", "refine"):
+        return [(args.output, [args.result], False)]
+    if command == "render":
+        return [(args.output, [args.presence], False)]
+    if command == "analyze":
+        prefix = args.output or args.result.with_suffix("").with_name(args.result.stem + ".criteria")
+        return [(p, [args.result], False) for p in _prefixed(prefix, (".csv", ".json"))]
+    if command == "viscosity":
+        return [(p, [args.scene], False) for p in _prefixed(args.output, (".csv", ".json", ".nc"))]
+    if command == "characterize":
+        return [(p, [args.scene], False) for p in _prefixed(args.output, (".json",))]
+    if command == "bench":
+        return [(args.output, [], False)]
+    if command == "play":
+        scene_out = args.record.with_suffix(".yaml")
+        return [(p, [args.scene], False) for p in (args.record, scene_out, args.output) if p]
+    return []          # run, continue and import check theirs with their inputs; the rest write nothing
+
+
 def _export(args):
     from ..io import export
-    output = args.output or args.result.with_name(args.result.stem + export.FORMATS[args.format])
+    output = _export_path(args)
     if args.format == "gsd":
         try:
             import gsd  # noqa: F401
@@ -661,9 +697,11 @@ def main(argv=None):
                "analyze": _analyze,
                "viscosity": _viscosity, "characterize": _characterize, "bench": _bench, "play": _play, "refine": _refine,
                "render": _render}[args.command]
-    from ..io.atomic import Terminated, terminate_like_ctrl_c
+    from ..io.atomic import Terminated, check_output, terminate_like_ctrl_c
     try:
         with terminate_like_ctrl_c():
+            for path, inputs, folder in _output_places(args):
+                check_output(path, inputs, folder=folder)
             code = command(args)
             sys.stdout.flush()          # a closed pipe shows here, not at the exit
             return code

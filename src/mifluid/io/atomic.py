@@ -4,6 +4,7 @@ import contextlib
 import glob
 import os
 import pathlib
+import shutil
 import signal
 import threading
 from typing import TYPE_CHECKING
@@ -15,13 +16,16 @@ if TYPE_CHECKING:
     import xarray as xr
 
 
-def check_output(path, inputs=()):
-    """Refuse, before any work is done, an output ``path`` that is a folder, that is one of
-    the ``inputs`` (writing it would destroy it), or whose folder cannot be written (the
-    nearest existing one: :func:`write_atomically` makes the missing ones)."""
+def check_output(path, inputs=(), folder=False):
+    """Refuse, before any work is done, an output ``path`` that is a folder (a file, for an
+    output that is a ``folder``), that is one of the ``inputs`` (writing it would destroy it),
+    or whose folder cannot be written (the nearest existing one: :func:`write_atomically`
+    makes the missing ones)."""
     path = pathlib.Path(path)
-    if path.is_dir():
+    if path.is_dir() and not folder:
         raise OutputError(f"{path}: is a folder; give a file name to write the result to")
+    if folder and path.exists() and not path.is_dir():
+        raise OutputError(f"{path}: is a file; give a folder name to write to")
     for source in inputs:
         if path.exists() and pathlib.Path(source).exists() and os.path.samefile(path, source):
             raise OutputError(f"{path}: is the input {source}; writing there would destroy it")
@@ -141,12 +145,34 @@ def write_atomically(path, write):
         write(temporary)
         move_into_place(temporary, path)
     except (OSError, RuntimeError) as error:
-        raise OutputError(f"{path}: could not be written ({error}); nothing was left "
-                          f"there") from None
+        raise OutputError(f"{path}: could not be written ({system_reason(path, error)}); "
+                          "nothing was left there") from None
     finally:
         if temporary is not None:
             temporary.unlink(missing_ok=True)
     return path
+
+
+def system_reason(path, error):
+    """Why the system refused a write to ``path``, in words: the error's own (an OSError's
+    strerror) or, for a library that reports only its own failure (netCDF/HDF5: "HDF error"),
+    what the system says now: a full disk, a file-size limit."""
+    if isinstance(error, OSError) and error.strerror:
+        return f"{error.strerror} [errno {error.errno}]: {error.filename or path}"
+    reasons = []
+    try:
+        import resource
+        limit = resource.getrlimit(resource.RLIMIT_FSIZE)[0]
+        if limit != resource.RLIM_INFINITY:
+            reasons.append(f"a file-size limit of {limit:,} bytes (ulimit -f)")
+    except (ImportError, ValueError, OSError):
+        pass
+    folder = pathlib.Path(path).absolute().parent
+    while not folder.exists():
+        folder = folder.parent
+    if shutil.disk_usage(folder).free < 2 ** 20:
+        reasons.append(f"the disk of {folder} is full")
+    return f"{error}: " + " and ".join(reasons) if reasons else str(error)
 
 
 def write_netcdf(dataset: "xr.Dataset", path: "str | os.PathLike",

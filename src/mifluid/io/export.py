@@ -34,7 +34,7 @@ import shutil
 import numpy as np
 
 from ..constants import AXES
-from ..errors import UsageError
+from ..errors import OutputError, UsageError
 from . import atomic, trajectory
 
 
@@ -262,8 +262,9 @@ def write_frames(ds, folder, kind):
     """A folder of one file per frame and its index (see :func:`_frame_files`), built beside
     ``folder`` and renamed into place (replacing one already there)."""
     folder = pathlib.Path(folder)
-    building = atomic.temporary_for(folder)
+    building = None
     try:
+        building = atomic.temporary_for(folder)
         building.mkdir()
         for name, content in _frame_files(ds, kind):
             (building / name).write_bytes(content)
@@ -274,8 +275,11 @@ def write_frames(ds, folder, kind):
             shutil.rmtree(replaced)
         else:
             atomic.move_into_place(building, folder)
+    except OSError as error:
+        raise OutputError(f"{folder}: could not be written ({atomic.system_reason(folder, error)})"
+                          "; nothing was left there") from None
     finally:
-        if building.exists():
+        if building is not None and building.exists():
             shutil.rmtree(building)
     return folder
 

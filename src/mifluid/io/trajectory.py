@@ -196,7 +196,8 @@ class FrameWriter:
                 self._append(sim, frame)
         except (OSError, RuntimeError) as error:      # a full disk, a file-size limit
             raise OutputError(f"{self.path}: could not be written (frame {self.frames}: "
-                              f"{error}); nothing was left there") from None
+                              f"{atomic.system_reason(self.path, error)}); nothing was left "
+                              "there") from None
 
     def _append(self, sim, frame):
         if self._file is None:
