@@ -50,13 +50,13 @@ rule all:
         expand("results/figures/{experiment}/vorticity.png", experiment=EXPERIMENTS),
         expand("results/figures/{experiment}/spectra.png",
                experiment=experiments_with(lambda spec: "obstacle" in spec.get("analysis", {}))),
-        expand("results/figures/{experiment}/animation.gif",
+        expand("results/figures/{experiment}/animation.mp4",
                experiment=experiments_with(lambda spec: spec.get("animation"))),
         expand("results/figures/{experiment}/objects.png",
                experiment=experiments_with(lambda spec: "object" in spec)),
         [f"results/figures/{e}/refined_{preset}.{suffix}"
          for e in experiments_with(lambda spec: "refine" in spec)
-         for preset in config["experiments"][e]["refine"]["presets"] for suffix in ("png", "gif")],
+         for preset in config["experiments"][e]["refine"]["presets"] for suffix in ("png", "mp4")],
         expand("results/figures/{experiment}/drag.png",
                experiment=experiments_with(lambda spec: "object" in spec
                                            and "obstacle" in spec.get("analysis", {}))),

@@ -5,7 +5,7 @@
                           and the fixed or driven masses (grey)
   spectra OUT RUN... --obstacle G   spectrum of the wake probe and of the lift once the wake has
                                     formed (t >= 5 D / U), shedding frequency
-  animation OUT.gif RUN...          the particles of every variant side by side, one frame per
+  animation OUT.mp4 RUN...          the particles of every variant side by side, one frame per
                                     output time (at most 150, evenly spaced), 15 frames per second
   objects OUT RUN... --object G     the object's path (centre of mass) and the force of the rest on
                                     it against time; with sources, their recoil impulse
@@ -27,7 +27,6 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
-from matplotlib.animation import FuncAnimation, PillowWriter  # noqa: E402
 from matplotlib.patches import Circle  # noqa: E402
 
 from mifluid.analysis import criteria, signals  # noqa: E402
@@ -37,6 +36,7 @@ from mifluid.apps import workflow  # noqa: E402
 from mifluid.constants import FREE  # noqa: E402
 from mifluid.io import trajectory  # noqa: E402
 from mifluid.io.atomic import write_atomically  # noqa: E402
+from mifluid.refine.render import write_movie  # noqa: E402
 
 
 def open_runs(paths):
@@ -106,7 +106,7 @@ def chronogram(runs, columns=6):
 
 
 def animation(runs, output, most=150, fps=15):
-    """A GIF of every completed variant side by side (written atomically to ``output``)."""
+    """A movie (.mp4; .gif) of every completed variant side by side, written atomically."""
     completed = [(name, ds) for name, ds, _ in runs if ds is not None]
     if not completed:
         raise SystemExit("no run completed: nothing to animate")
@@ -126,9 +126,14 @@ def animation(runs, output, most=150, fps=15):
             ax.set_title(f"{name}  t = {float(ds.time[t]):.2f} s", fontsize=7)
         return [a for artists in scatters for a in artists]
 
-    movie = FuncAnimation(fig, draw, frames=count, blit=False)
-    write_atomically(output, lambda temporary: movie.save(temporary, writer=PillowWriter(fps=fps),
-                                                          dpi=80))
+    fig.set_dpi(80)
+
+    def pictures():
+        for k in range(count):
+            draw(k)
+            fig.canvas.draw()
+            yield np.asarray(fig.canvas.buffer_rgba())[..., :3].copy()
+    write_movie(pictures(), output, fps)
     plt.close(fig)
 
 
@@ -394,7 +399,7 @@ def main(argv=None):
                         help="the judge's field files of the runs, in the same order (vorticity, "
                              "spectra)")
     parser.add_argument("--movie", type=pathlib.Path,
-                        help="also the presence field's animation, a GIF (refined)")
+                        help="also the presence field's animation, a movie: .mp4 (refined)")
     args = parser.parse_args(argv)
     if args.kind == "drag":
         fig = drag([json.loads(path.read_text()) for path in args.runs])

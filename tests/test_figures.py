@@ -37,7 +37,7 @@ def obstacle_run(tmp_path_factory):
 @pytest.mark.parametrize("kind", ["chronogram", "vorticity", "spectra", "objects", "animation"])
 def test_every_figure_of_a_run_is_drawn(kind, obstacle_run, tmp_path):
     folder, result, fields = obstacle_run
-    out = tmp_path / f"{kind}.{'gif' if kind == 'animation' else 'png'}"
+    out = tmp_path / f"{kind}.{'mp4' if kind == 'animation' else 'png'}"
     extra = {"vorticity": ["--fields", str(fields)],
              "spectra": ["--obstacle", "obstacle", "--fields", str(fields)],
              "objects": ["--object", "obstacle"]}.get(kind, [])
@@ -57,7 +57,7 @@ def test_the_refined_figure_and_its_movie(obstacle_run, tmp_path):
     presence = tmp_path / "presence.nc"
     assert mifluid(["refine", str(result), "-o", str(presence), "--resolution", "40",
                     "--rate", "200 Hz"]) == 0
-    strip, movie = tmp_path / "refined.png", tmp_path / "refined.gif"
+    strip, movie = tmp_path / "refined.png", tmp_path / "refined.mp4"
     figures = script("figures")
     rule = types.SimpleNamespace(rule="refined_figure")
     rule.output = _Named([str(strip), str(movie)], movie=str(movie))
@@ -66,7 +66,21 @@ def test_the_refined_figure_and_its_movie(obstacle_run, tmp_path):
     words = figures.rule_arguments(rule)
     assert words == ["refined", str(strip), str(presence), "--movie", str(movie)]
     assert figures.main(words) == 0
-    assert strip.stat().st_size > 5_000 and movie.stat().st_size > 5_000
+    assert strip.stat().st_size > 5_000 and movie_frames(movie) == _frames(presence)
+
+
+def movie_frames(path):
+    """The frames an MP4 holds, as ffmpeg reads them back."""
+    import imageio_ffmpeg
+    reader = imageio_ffmpeg.read_frames(str(path))
+    next(reader)                                   # the metadata
+    return sum(1 for _ in reader)
+
+
+def _frames(presence):
+    import xarray as xr
+    with xr.open_dataset(presence, decode_times=False) as field:
+        return field.sizes["time"]
 
 
 class _Named(list):

@@ -149,7 +149,7 @@ def test_refine_and_render_commands(tmp_path, capsys):
     presence = tmp_path / "blob.presence.nc"
     assert cli.main(["refine", str(result), "-o", str(presence), "--preset", "smoke",
                      "--resolution", "50"]) == 0
-    for name in ("frame.png", "movie.gif"):
+    for name in ("frame.png", "movie.mp4", "movie.gif"):
         assert cli.main(["render", str(presence), "-o", str(tmp_path / name)]) == 0
         assert (tmp_path / name).stat().st_size > 1000
     capsys.readouterr()

@@ -60,7 +60,7 @@ rule animation:
         runs=experiment_runs,
 
     output:
-        report("results/figures/{experiment}/animation.gif", caption="../report/animation.rst",
+        report("results/figures/{experiment}/animation.mp4", caption="../report/animation.rst",
                category="Figures", subcategory="{experiment}"),
     log:
         "results/logs/figures/{experiment}_animation.log",
@@ -153,7 +153,7 @@ rule refined_figure:
     output:
         report("results/figures/{experiment}/refined_{preset}.png",
                caption="../report/refined.rst", category="Figures", subcategory="{experiment}"),
-        movie=report("results/figures/{experiment}/refined_{preset}.gif",
+        movie=report("results/figures/{experiment}/refined_{preset}.mp4",
                      caption="../report/refined.rst", category="Figures",
                      subcategory="{experiment}"),
     log:

@@ -44,7 +44,7 @@ examples:
   mifluid play config/scenes/e5_moved_obstacle.yaml --record results/my_gesture.csv
   mifluid run results/my_gesture.yaml -o results/replay.nc
   mifluid refine results/example.nc -o results/example.presence.nc --preset rain
-  mifluid render results/example.presence.nc -o results/example.gif
+  mifluid render results/example.presence.nc -o results/example.mp4
 """
 
 
@@ -302,14 +302,14 @@ def _parser():
                         help="groups that press the surface (default: the free ones)")
 
     render = sub.add_parser(
-        "render", help="images of a presence field: PNG of one frame or an animated GIF",
+        "render", help="images of a presence field: PNG of one frame, or a movie (MP4, GIF)",
         description="Light proportional to the deformation (black where there is none), "
         "oversampled by cubic interpolation, scaled so that the 99.5th percentile of the "
-        "record is full light. OUT.png: the frame nearest --time (default the last); OUT.gif: "
-        "every frame.")
+        "record is full light. OUT.png: the frame nearest --time (default the last); OUT.mp4 "
+        "(H.264, small) or OUT.gif (large): every frame.")
     render.add_argument("presence", type=pathlib.Path, help="NetCDF file written by refine")
     render.add_argument("-o", "--output", type=pathlib.Path, required=True,
-                        metavar="OUT.png|OUT.gif")
+                        metavar="OUT.png|OUT.mp4|OUT.gif")
     render.add_argument("--time", type=_quantity("time"), default=None,
                         help="frame time for a PNG (default: the last frame)")
     render.add_argument("--colormap", default="gray", help="matplotlib colormap (default gray)")
@@ -339,13 +339,13 @@ def _render(args):
         raise ResultError(f"{args.presence}: no presence field (write one with mifluid refine)")
     frames = field["presence"].values
     scale = record_scale(frames)
-    if args.output.suffix == ".gif":
+    if args.output.suffix in (".mp4", ".gif"):
         write_animation(frames, args.output, scale, args.oversample, args.colormap)
     elif args.output.suffix == ".png":
         index = -1 if args.time is None else int(np.argmin(np.abs(field.time.values - args.time)))
         write_image(frames[index], args.output, scale, args.oversample, args.colormap)
     else:
-        raise UsageError(f"{args.output}: write .png (one frame) or .gif (all frames)")
+        raise UsageError(f"{args.output}: write .png (one frame), .mp4 or .gif (all frames)")
     print(f"written: {args.output}")
     return 0
 

@@ -7,6 +7,8 @@ mapped through a matplotlib colormap (``gray``: black where nothing is, as
 in the paper's figures 6 to 8). Rows run from the top of the box down.
 """
 
+import pathlib
+
 import numpy as np
 from scipy import ndimage
 
@@ -40,10 +42,41 @@ def write_image(frame, path, scale, oversample=3, colormap="gray"):
     return write_atomically(path, lambda temporary: picture.save(temporary, format="PNG"))
 
 
+MOVIES = (".mp4", ".gif")
+
+
+def write_movie(pictures, path, fps=20):
+    """Write RGB pictures (an iterable of equal (rows, columns, 3) uint8 arrays) as a movie,
+    atomically: MP4 for ``.mp4`` (H.264, yuv420p, through the ffmpeg of imageio-ffmpeg; a
+    record of hundreds of frames in a megabyte or two), else an animated GIF (one palette per
+    frame: tens of megabytes for the same)."""
+    path = pathlib.Path(path)
+    if path.suffix not in MOVIES:
+        raise UsageError(f"{path}: a movie is {' or '.join(MOVIES)}")
+    if path.suffix == ".gif":
+        from PIL import Image
+        frames = [Image.fromarray(p) for p in pictures]
+        return write_atomically(path, lambda temporary: frames[0].save(
+            temporary, format="GIF", save_all=True, append_images=frames[1:],
+            duration=int(round(1000 / fps)), loop=0))
+    import imageio_ffmpeg
+
+    def write(temporary):
+        writer = None
+        for picture in pictures:
+            rows, columns = picture.shape[:2]
+            even = np.pad(picture, ((0, rows % 2), (0, columns % 2), (0, 0)), mode="edge")
+            if writer is None:
+                writer = imageio_ffmpeg.write_frames(
+                    str(temporary), (even.shape[1], even.shape[0]), fps=fps, codec="libx264",
+                    macro_block_size=1, ffmpeg_log_level="error")
+                writer.send(None)                             # start ffmpeg
+            writer.send(np.ascontiguousarray(even))
+        if writer is not None:
+            writer.close()
+    return write_atomically(path, write)
+
+
 def write_animation(frames, path, scale, oversample=2, colormap="gray", fps=20):
-    """Write frames (time, y, x) as an animated GIF, atomically."""
-    from PIL import Image
-    pictures = [Image.fromarray(image(f, scale, oversample, colormap)) for f in frames]
-    return write_atomically(path, lambda temporary: pictures[0].save(
-        temporary, format="GIF", save_all=True, append_images=pictures[1:],
-        duration=int(round(1000 / fps)), loop=0))
+    """Write frames (time, y, x) as a movie (:func:`write_movie`: .mp4 or .gif), atomically."""
+    return write_movie((image(f, scale, oversample, colormap) for f in frames), path, fps)
