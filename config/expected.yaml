@@ -61,6 +61,9 @@ quick:
     pressure_and_viscosity:
       kelvin_helmholtz: absent
       curls: absent
+    pressure_only:
+      kelvin_helmholtz: present
+      curls: absent
   E5_obstacle:
     slow:
       two_way_force: present
