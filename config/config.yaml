@@ -182,7 +182,7 @@ experiments:
     analysis: {obstacle: obstacle}
     regime: {phenomena: [von_karman], group: fluid, length: 0.4, speed: 0.05,
              reynolds: [47, null], mach: 0.3, resolution: 10, flow_times: 35}
-    profiles:              # 2.1 times the paper's step (results/speed_error/medium.csv)
+    profiles:              # 2.1 T (results/speed_error/medium.csv: c, T_g within 0.5 %, nu 3.3 %)
       quick: ["time_step=1/500 s"]
       full: ["time_step=1/500 s", "box.upper=[4.8, 2.4]", "groups.fluid.place.upper=[4.8, 2.4]",
              "groups.fluid.place.holes=[{type: disc, center: [1.2, 1.2], radius: 0.21},
@@ -226,7 +226,7 @@ experiments:
     analysis: {layers: [inner, outer]}
     regime: {phenomena: [kelvin_helmholtz, curls], group: inner, length: 0.4, speed: 0.11,
              reynolds: [30, null], mach: 0.6, resolution: 10, flow_times: 26}
-    profiles:              # 2.1 times the paper's step (results/speed_error/medium.csv)
+    profiles:              # 2.1 T (results/speed_error/medium.csv: c, T_g within 0.5 %, nu 3.3 %)
       quick: ["time_step=1/500 s"]
       full: ["time_step=1/500 s", "duration=200 s"]
     variants:
