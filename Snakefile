@@ -11,7 +11,14 @@
 # Layout (the Snakemake workflow catalog's): helpers in workflow/rules/common.smk, rules in
 # workflow/rules/*.smk, each calling a script of analysis/ through `script:` (Snakemake's own
 # Python runs it), one environment for every rule (workflow/envs/mifluid.yaml).
+import os
+
 from snakemake.utils import min_version, validate
+
+# One BLAS thread per job (a job's numba threads are its `threads`, set by
+# mifluid.apps.workflow): jobs side by side would otherwise each take every core.
+for _variable in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ.setdefault(_variable, "1")
 
 min_version("9.0")
 

@@ -39,6 +39,11 @@ from mifluid.io.atomic import write_atomically  # noqa: E402
 from mifluid.refine.render import write_movie  # noqa: E402
 
 
+# Pixels per inch of the figures: 1,100 px across a 10-inch figure, enough for a screen, and
+# the quick profile's report (every figure inline) under 20 MB.
+DPI = 110
+
+
 def open_runs(paths):
     """(variant name, Dataset or None if the run did not complete) per path."""
     runs = []
@@ -424,7 +429,7 @@ def main(argv=None):
         fig = objects(runs, args.object)
     elif args.kind not in ("drag", "refined", "strouhal", "regime_map"):
         fig = chronogram(runs) if args.kind == "chronogram" else vorticity(runs, args.fields)
-    write_atomically(args.output, lambda temporary: fig.savefig(temporary, dpi=150, format="png"))
+    write_atomically(args.output, lambda temporary: fig.savefig(temporary, dpi=DPI, format="png"))
     print(f"{args.output}: {len(args.runs)} inputs")
     return 0
 

@@ -47,8 +47,8 @@ from mifluid.study.bench import benchmark_scene, timed  # noqa: E402
 
 T_PAPER = 1 / 1050
 PROFILES = {
-    "quick": {"collision_steps": [1e-4, 3e-4, 1e-3, 3e-3, 1e-2, 2e-2, 4e-2, 6e-2],
-              "shear_factors": [0.25, 0.5, 1, 2, 4], "grid": 12, "crowds": [3, 4, 6, 8, 12],
+    "quick": {"collision_steps": [3e-4, 1e-3, 3e-3, 1e-2, 2e-2, 4e-2, 6e-2],
+              "shear_factors": [0.25, 0.5, 1, 2, 4], "grid": 9, "crowds": [3, 4, 6, 8, 12],
               "sizes_2d": [100, 1000, 10_000, 100_000, 1_000_000],
               "sizes_3d": [100, 1000, 10_000, 100_000], "seconds": 0.5,
               "medium_factors": [0.25, 1, 2, 2.1, 4, 8], "medium_particles": 400,

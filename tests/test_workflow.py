@@ -252,3 +252,27 @@ def test_the_search_lists_a_phenomenon_only_a_simplification_shows(tmp_path):
     assert tables.search_summary(search) == (
         "- **X v, kelvin_helmholtz: not shown by the variant.** Shown by its simplifications "
         "inside the regime: no_viscous; outside it (not judged): linear_viscous.\n")
+
+
+def test_a_job_runs_numba_on_its_own_threads(tmp_path, monkeypatch):
+    """A script started by Snakemake gets the rule's threads for numba, not every core, and
+    its output goes to the rule's log."""
+    import types
+
+    from mifluid.apps import workflow
+    from mifluid.jit import numba
+    fake = types.SimpleNamespace(threads=1, log=[str(tmp_path / "job.log")])
+    monkeypatch.setitem(sys.modules["__main__"].__dict__, "snakemake", fake)
+    seen = []
+
+    def main(argv):
+        seen.append(numba.get_num_threads())
+        print("ran with", argv)
+        return 0
+    numba.set_num_threads(numba.config.NUMBA_NUM_THREADS)
+    try:
+        assert workflow.run(main, lambda snakemake: ["a", 2]) == 0
+    finally:
+        numba.set_num_threads(numba.config.NUMBA_NUM_THREADS)
+    assert seen == [1]
+    assert "ran with ['a', '2']" in (tmp_path / "job.log").read_text()

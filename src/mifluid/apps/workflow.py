@@ -2,8 +2,8 @@
 
 Every script has its own command line, ``main(argv)``, so it can be run and tested by hand.
 Run by Snakemake (which defines the ``snakemake`` object in the script), :func:`run` builds that
-command line from the rule (inputs, outputs, params, wildcards, threads), sends the script's
-output to the rule's log and returns its exit status. Snakemake runs ``script:`` with its own
+command line from the rule (inputs, outputs, params, wildcards, threads), runs numba on the
+job's threads, sends the script's output to the rule's log and returns its exit status. Snakemake runs ``script:`` with its own
 interpreter, so the rules need no path to Python.
 """
 
@@ -21,6 +21,7 @@ def run(main, arguments):
     if snakemake is None:
         return main()
     argv = [str(a) for a in arguments(snakemake)]
+    _use_the_jobs_threads(snakemake.threads)
     with open(snakemake.log[0], "w", encoding="utf-8") as log, \
             contextlib.redirect_stdout(log), contextlib.redirect_stderr(log):
         print("arguments:", " ".join(argv), flush=True)
@@ -32,3 +33,10 @@ def run(main, arguments):
         except BaseException:
             traceback.print_exc()
             return 1
+
+
+def _use_the_jobs_threads(threads):
+    """numba's parallel kernels on the threads Snakemake gave the job, not on every core: two
+    jobs of two threads on two cores lose a time slice at each barrier (tests/conftest.py)."""
+    from ..jit import numba
+    numba.set_num_threads(max(1, min(int(threads), numba.config.NUMBA_NUM_THREADS)))
