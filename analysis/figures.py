@@ -39,9 +39,9 @@ from mifluid.io.atomic import write_atomically  # noqa: E402
 from mifluid.refine.render import write_movie  # noqa: E402
 
 
-# Pixels per inch of the figures: 1,100 px across a 10-inch figure, enough for a screen, and
+# Pixels per inch of the figures: 1,000 px across a 10-inch figure, enough for a screen, and
 # the quick profile's report (every figure inline) under 20 MB.
-DPI = 110
+DPI = 100
 
 
 def open_runs(paths):

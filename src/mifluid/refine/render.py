@@ -43,12 +43,15 @@ def write_image(frame, path, scale, oversample=3, colormap="gray"):
 
 
 MOVIES = (".mp4", ".gif")
+# imageio-ffmpeg's quality scale (0-10) for MP4: 4 keeps the smoke's gradients and halves the
+# file of its default 5 (E3's 401 frames: 0.46 MB against 0.90)
+MOVIE_QUALITY = 4
 
 
 def write_movie(pictures, path, fps=20):
     """Write RGB pictures (an iterable of equal (rows, columns, 3) uint8 arrays) as a movie,
     atomically: MP4 for ``.mp4`` (H.264, yuv420p, through the ffmpeg of imageio-ffmpeg; a
-    record of hundreds of frames in a megabyte or two), else an animated GIF (one palette per
+    record of hundreds of frames in half a megabyte), else an animated GIF (one palette per
     frame: tens of megabytes for the same)."""
     path = pathlib.Path(path)
     if path.suffix not in MOVIES:
@@ -69,7 +72,7 @@ def write_movie(pictures, path, fps=20):
             if writer is None:
                 writer = imageio_ffmpeg.write_frames(
                     str(temporary), (even.shape[1], even.shape[0]), fps=fps, codec="libx264",
-                    macro_block_size=1, ffmpeg_log_level="error")
+                    quality=MOVIE_QUALITY, macro_block_size=1, ffmpeg_log_level="error")
                 writer.send(None)                             # start ffmpeg
             writer.send(np.ascontiguousarray(even))
         if writer is not None:
