@@ -476,6 +476,11 @@ def _export_path(args):
     return args.output or args.result.with_name(args.result.stem + FORMATS[args.format])
 
 
+def _analyze_prefix(args):
+    """Where ``analyze`` writes its CSV and JSON: ``-o PREFIX``, else RESULT.criteria."""
+    return args.output or args.result.with_suffix("").with_name(args.result.stem + ".criteria")
+
+
 def _prefixed(prefix, suffixes):
     return [] if prefix is None else [prefix.with_name(prefix.name + s) for s in suffixes]
 
@@ -493,8 +498,8 @@ def _output_places(args):
     if command == "render":
         return [(args.output, [args.presence], False)]
     if command == "analyze":
-        prefix = args.output or args.result.with_suffix("").with_name(args.result.stem + ".criteria")
-        return [(p, [args.result], False) for p in _prefixed(prefix, (".csv", ".json"))]
+        return [(p, [args.result], False) for p in _prefixed(_analyze_prefix(args),
+                                                              (".csv", ".json"))]
     if command == "viscosity":
         return [(p, [args.scene], False) for p in _prefixed(args.output, (".csv", ".json", ".nc"))]
     if command == "characterize":
@@ -579,8 +584,7 @@ def _analyze(args):
                           "(mifluid info, fields and render still show what it holds)")
     verdicts = analyze(frames, layers=args.layers, obstacle=args.obstacle,
                        until=args.until, direction=args.direction, diameter=args.diameter)
-    prefix = args.output or args.result.with_suffix("").with_name(args.result.stem + ".criteria")
-    csv_path, json_path = write_verdicts(verdicts, prefix)
+    csv_path, json_path = write_verdicts(verdicts, _analyze_prefix(args))
     print(f"{args.result}:")
     _print_verdicts(verdicts)
     if trajectory.dimension(frames) == 2:

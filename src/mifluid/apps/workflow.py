@@ -8,6 +8,7 @@ interpreter, so the rules need no path to Python.
 """
 
 import contextlib
+import os
 import sys
 import traceback
 
@@ -37,6 +38,11 @@ def run(main, arguments):
 
 def _use_the_jobs_threads(threads):
     """numba's parallel kernels on the threads Snakemake gave the job, not on every core: two
-    jobs of two threads on two cores lose a time slice at each barrier (tests/conftest.py)."""
+    jobs of two threads on two cores lose a time slice at each barrier (tests/conftest.py).
+    A script that has not loaded numba gets it through the environment (no import for the
+    jobs that never compile)."""
+    if "numba" not in sys.modules:
+        os.environ["NUMBA_NUM_THREADS"] = str(max(1, int(threads)))
+        return
     from ..jit import numba
     numba.set_num_threads(max(1, min(int(threads), numba.config.NUMBA_NUM_THREADS)))

@@ -86,8 +86,9 @@ def gap_rates(centres, profile, side):
 
 
 def shear_point(ds, side, mass_density, spacing):
-    """One point of the flow curve from a :func:`shear_cell` run: a dict of γ̇ (1/s), σ and its
-    error (N/m), ν (m²/s), the profile's r² and the nominal rate."""
+    """One point of the flow curve from a :func:`shear_cell` run (``mass_density`` in kg/m²,
+    ``spacing`` the mean spacing in m): a dict of γ̇ (1/s), σ and its error (N/m), ν (m²/s)
+    and the profile's r² (the poorer gap's)."""
     times = ds["time"].values
     late = times >= times[-1] / 2
     bins = max(16, int(round(2 * side / spacing)))
@@ -110,7 +111,8 @@ def shear_point(ds, side, mass_density, spacing):
 def measure_flow_curve(scene, group, rates, particles=400, duration=FLOW_CURVE_DURATION,
                        threads=None, progress=False):
     """The flow curve of ``group``'s fluid in ``scene``: one :func:`shear_point` per nominal
-    rate (1/s) in ``rates``, each with its ``nominal_rate_1_s``."""
+    rate (1/s) in ``rates``, each with its ``nominal_rate_1_s`` (a run refused or blown up:
+    its ``failed`` reason instead)."""
     scene = load_scene(scene)
     density = group_density(scene, group)
     points = []
