@@ -17,6 +17,9 @@ from mifluid.engine.runs import run_to_file
 from mifluid.scene import SceneError, load_scene
 
 
+THERMO_STEPS = 5000      # a line every 5 to 10 s of the paper's flows: tens of lines a log
+
+
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__,
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -26,6 +29,8 @@ def main(argv=None):
     parser.add_argument("--threads", type=int, default=1, help="numba threads")
     parser.add_argument("--set", dest="overrides", action="append", default=[],
                         metavar="KEY=VALUE", help="scene override (repeatable)")
+    parser.add_argument("--thermo", type=int, default=THERMO_STEPS, metavar="STEPS",
+                        help=f"a thermo line in the log every STEPS steps (default {THERMO_STEPS})")
     parser.add_argument("--matched", type=pathlib.Path, default=None, metavar="REGIME.json",
                         help="a mifluid characterize --match output: its re-chosen z and k "
                         "are applied after the overrides")
@@ -37,7 +42,7 @@ def main(argv=None):
         print(f"error: the scene has {len(error.problems)} problem(s):\n{error}", file=sys.stderr)
         return 2
     outcome = run_to_file(scene, args.output, threads=args.threads, progress=False,
-                          keep_failures=True)
+                          keep_failures=True, thermo=args.thermo)
     sim = outcome.simulation
     done = f"; {sim.n} masses, {sim.step_index} steps" if sim is not None else ""
     print(f"{args.output}: {outcome.status}{done}")

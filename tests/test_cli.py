@@ -6,6 +6,7 @@ import subprocess
 import sys
 
 import pytest
+import numpy as np
 import xarray as xr
 
 from mifluid.apps.cli import main
@@ -188,3 +189,21 @@ def test_bench_names_the_cpu_and_writes_every_rate(tmp_path, capsys):
                                                          ("numpy-all-pairs", "1")]
     assert all(float(r["steps_per_s"]) > 0 and r["vector_instructions"] for r in rows)
     assert float(rows[0]["ratio_to_one_thread"]) == 1.0
+
+
+def test_run_prints_a_thermo_line_and_changes_nothing(tmp_path, capsys):
+    """`run --thermo 10`: a header and a line every 10 steps (step, time, energies, work,
+    particle-steps/s), and the same result, bit for bit, as without it."""
+    plain, thermo = tmp_path / "plain.nc", tmp_path / "thermo.nc"
+    assert main(["run", EXAMPLE, "-o", str(plain), "--threads", "1", *QUICK]) == 0
+    capsys.readouterr()
+    assert main(["run", EXAMPLE, "-o", str(thermo), "--threads", "1", *QUICK,
+                 "--thermo", "10"]) == 0
+    lines = capsys.readouterr().out.splitlines()
+    assert lines[0].split() == ["step", "time_s", "kinetic_J", "potential_J", "total_J",
+                                "work_in_J", "particle_steps_per_s"]
+    rows = [line.split() for line in lines[1:] if line.split()[0].isdigit()]
+    assert [int(r[0]) for r in rows] == [0, 10, 20, 30, 40, 50]
+    assert all(float(r[4]) == pytest.approx(float(r[2]) + float(r[3]), rel=1e-5) for r in rows)
+    with xr.open_dataset(plain) as a, xr.open_dataset(thermo) as b:
+        assert np.array_equal(a.x.values, b.x.values) and np.array_equal(a.vx.values, b.vx.values)

@@ -70,6 +70,9 @@ def _parser():
     run.add_argument("-o", "--output", type=pathlib.Path, required=True, metavar="OUT.nc",
                      help="result file to write")
     run.add_argument("--threads", type=_count(1), default=None, help="numba threads (default: all cores)")
+    run.add_argument("--thermo", type=_count(1), default=None, metavar="STEPS",
+                     help="print a LAMMPS-like thermo line every STEPS steps: step, time, "
+                     "kinetic, potential and total energy, work put in, particle-steps/s")
     run.add_argument("--force", action="store_true",
                      help="run even if the stability analysis predicts an unstable time step "
                           "(for studying blow-ups; the run still stops at one)")
@@ -386,7 +389,7 @@ def _run(args):
     check_output(args.output, [args.scene, *gestures])
     outcome = run_to_file(scene, args.output,
                           threads=args.threads, check_stability=not args.force,
-                          progress=args.progress)
+                          progress=args.progress, thermo=args.thermo)
     if outcome.error is not None:
         written = (f"\n(frames before the blow-up: {outcome.path})" if outcome.path else
                    f"\n(frames before the blow-up lost: {outcome.lost})" if outcome.lost else "")

@@ -33,11 +33,40 @@ class RunOutcome:
     frames: int = 0
 
 
+class Thermo:
+    """A LAMMPS-like thermo line every ``every`` steps, to ``out`` (default stdout): the step,
+    the time (s), the kinetic, potential and total energy and the work put in (J), and the
+    particle-steps per second since the line before (a run's own speed, as it goes)."""
+
+    COLUMNS = ("step", "time_s", "kinetic_J", "potential_J", "total_J", "work_in_J",
+               "particle_steps_per_s")
+
+    def __init__(self, every, out=None):
+        self.every, self.out = int(every), out
+        self._last = None
+
+    def header(self):
+        print(" ".join(f"{name:>14}" for name in self.COLUMNS), file=self.out, flush=True)
+
+    def __call__(self, sim):
+        now = time.perf_counter()
+        step = sim.step_index
+        rate = (sim.n * (step - self._last[0]) / (now - self._last[1])
+                if self._last is not None and now > self._last[1] else float("nan"))
+        self._last = (step, now)
+        kinetic, potential = sim.kinetic_energy(), sim.potential_energy()
+        values = (kinetic, potential, kinetic + potential, sim.work_in, rate)
+        print(f"{step:>14d} {sim.time:>14.6g} " + " ".join(f"{v:>14.6g}" for v in values),
+              file=self.out, flush=True)
+
+
 def run_to_file(scene, output, threads=None, check_stability=True, progress=None,
-                keep_failures=False):
+                keep_failures=False, thermo=None):
     """Simulate ``scene`` (a validated :class:`~mifluid.scene.Scene`) and write the result to
     ``output`` atomically; see the module docstring for failures. Returns a :class:`RunOutcome`.
-    An output that cannot be written is refused before the run (:func:`check_output`)."""
+    An output that cannot be written is refused before the run (:func:`check_output`).
+    ``thermo``: print a :class:`Thermo` line every that many steps (the numbers of the run do
+    not change: a callback between steps)."""
     check_output(output)
     try:
         sim = Simulation(scene, threads=threads, check_stability=check_stability)
@@ -50,7 +79,12 @@ def run_to_file(scene, output, threads=None, check_stability=True, progress=None
     started = time.perf_counter()
     with trajectory.FrameWriter(output) as writer:       # frames go to disk as they come
         try:
-            sim.run(progress=progress, writer=writer)
+            if thermo:
+                line = Thermo(thermo)
+                line.header()
+                line(sim)
+            sim.run(progress=progress, writer=writer, callback=line if thermo else None,
+                    callback_every=thermo)
             return RunOutcome("complete", writer.finish(sim, "complete", output), sim,
                               time.perf_counter() - started, frames=writer.frames)
         except BlowUp as error:
