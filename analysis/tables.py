@@ -22,7 +22,8 @@ a phenomenon the variant does not show but a simplification does is listed
 with the simplifications that show it.
 
 results/fidelity.{csv,md}: every case's (variants and simplifications) Von Kármán,
-Kelvin-Helmholtz and curls verdicts that it claims or its regime bounds, beside classical fluid dynamics, with the regime they were measured in:
+Kelvin-Helmholtz and curls verdicts that it claims or its regime bounds, beside classical fluid dynamics, with the regime they were measured in
+(Re, Ma, flow times, the state of the medium and, where measured, its yield stress):
 the Strouhal number against Roshko (1954) and Williamson (1988) at the measured Re
 (blockage D / H beside: confinement raises St), the K-H growth rate against the
 inviscid tanh layer 0.190 ΔU / δω (Michalke 1964) with Re_δ and M_c, a tracked
@@ -254,7 +255,9 @@ def fidelity_row(experiment, variant, record, verdict):
            "regime": "" if outside is None else "inside" if not outside else
            "outside: " + "; ".join(outside),
            "reynolds": regime.get("reynolds"), "mach": regime.get("mach"),
-           "flow_times": regime.get("flow_times"), "quantity": "", "measured": None,
+           "flow_times": regime.get("flow_times"),
+           "medium_state": (record.get("medium") or {}).get("state", "unknown"),
+           "yield_stress_n_m": regime.get("yield_stress_n_m"), "quantity": "", "measured": None,
            "stderr": None, "classical": None, "classical_source": "", "blockage": None}
     re = regime.get("reynolds", float("nan"))
     if verdict["phenomenon"] == "von_karman":
@@ -295,8 +298,9 @@ def fidelity_table(config, runs, results):
         rows += [fidelity_row(experiment, case, record, verdict) for verdict in record["verdicts"]
                  if verdict["phenomenon"] in wanted]
     return pd.DataFrame(rows, columns=["experiment", "variant", "phenomenon", "passed", "regime",
-                                       "reynolds", "mach", "flow_times", "quantity", "measured",
-                                       "stderr", "classical", "classical_source", "blockage"])
+                                       "reynolds", "mach", "flow_times", "medium_state",
+                                       "yield_stress_n_m", "quantity", "measured", "stderr",
+                                       "classical", "classical_source", "blockage"])
 
 
 def regime_map_table(runs, results):

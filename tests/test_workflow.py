@@ -187,7 +187,7 @@ def test_one_small_case_end_to_end(tmp_path):
     fidelity = pd.read_csv(tmp_path / "results" / "fidelity.csv")
     curl = fidelity[(fidelity.variant == "both") & (fidelity.phenomenon == "curls")].iloc[0]
     assert curl.regime.startswith("outside") and curl.reynolds == curls.reynolds
-    assert curl.quantity == "tracked core's life (s)"
+    assert curl.quantity == "tracked core's life (s)" and curl.medium_state == curls.medium_state
     for figure in ("chronogram", "vorticity"):
         assert (tmp_path / "results" / "figures" / "X" / f"{figure}.png").stat().st_size > 10_000
     assert (tmp_path / "results" / "benchmarks" / "X" / "both" / "seed1.tsv").exists()
