@@ -510,8 +510,9 @@ def _output_places(args):
     if command == "bench":
         return [(args.output, [], False)]
     if command == "play":
-        scene_out = args.record.with_suffix(".yaml")
-        return [(p, [args.scene], False) for p in (args.record, scene_out, args.output) if p]
+        from .play import replay_scene_path
+        return [(p, [args.scene], False)
+                for p in (args.record, replay_scene_path(args.record), args.output) if p]
     return []          # run, continue and import check theirs with their inputs; the rest write nothing
 
 

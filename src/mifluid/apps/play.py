@@ -171,7 +171,7 @@ class Player:
         """Write the gesture CSV, the replay scene (default: GESTURE with .yaml) and, if asked,
         the recorded frames as a NetCDF result. Returns the replay scene's path."""
         gesture = pathlib.Path(gesture)
-        scene_out = pathlib.Path(scene_out) if scene_out else gesture.with_suffix(".yaml")
+        scene_out = pathlib.Path(scene_out) if scene_out else replay_scene_path(gesture)
         gesture.parent.mkdir(parents=True, exist_ok=True)
         temporary = gesture.with_name(f".{gesture.stem}.tmp-{os.getpid()}{gesture.suffix}")
         write_gesture(temporary, self.samples["t"], self.samples["x"], self.samples["y"])
@@ -187,3 +187,9 @@ class Player:
         if result is not None:
             write_netcdf(trajectory.mark(self.sim.to_dataset(), "complete"), result)
         return scene_out
+
+
+def replay_scene_path(gesture):
+    """Where :meth:`Player.save` writes the replay scene of a recorded ``gesture``: beside
+    it, with .yaml."""
+    return pathlib.Path(gesture).with_suffix(".yaml")

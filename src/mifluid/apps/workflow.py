@@ -3,8 +3,8 @@
 Every script has its own command line, ``main(argv)``, so it can be run and tested by hand.
 Run by Snakemake (which defines the ``snakemake`` object in the script), :func:`run` builds that
 command line from the rule (inputs, outputs, params, wildcards, threads), runs numba on the
-job's threads, sends the script's output to the rule's log and returns its exit status. Snakemake runs ``script:`` with its own
-interpreter, so the rules need no path to Python.
+job's threads, sends the script's output to the rule's log and returns its exit status.
+Snakemake runs ``script:`` with its own interpreter, so the rules need no path to Python.
 """
 
 import contextlib

@@ -34,15 +34,15 @@ class RunOutcome:
 
 
 class Thermo:
-    """A LAMMPS-like thermo line every ``every`` steps, to ``out`` (default stdout): the step,
-    the time (s), the kinetic, potential and total energy and the work put in (J), and the
-    particle-steps per second since the line before (a run's own speed, as it goes)."""
+    """A LAMMPS-like thermo line each time it is called (a run's callback), to ``out``
+    (default stdout): the step, the time (s), the kinetic, potential and total energy and the
+    work put in (J), and the particle-steps per second since the line before."""
 
     COLUMNS = ("step", "time_s", "kinetic_J", "potential_J", "total_J", "work_in_J",
                "particle_steps_per_s")
 
-    def __init__(self, every, out=None):
-        self.every, self.out = int(every), out
+    def __init__(self, out=None):
+        self.out = out
         self._last = None
 
     def header(self):
@@ -79,12 +79,11 @@ def run_to_file(scene, output, threads=None, check_stability=True, progress=None
     started = time.perf_counter()
     with trajectory.FrameWriter(output) as writer:       # frames go to disk as they come
         try:
-            if thermo:
-                line = Thermo(thermo)
+            line = Thermo() if thermo else None
+            if line is not None:
                 line.header()
                 line(sim)
-            sim.run(progress=progress, writer=writer, callback=line if thermo else None,
-                    callback_every=thermo)
+            sim.run(progress=progress, writer=writer, callback=line, callback_every=thermo)
             return RunOutcome("complete", writer.finish(sim, "complete", output), sim,
                               time.perf_counter() - started, frames=writer.frames)
         except BlowUp as error:

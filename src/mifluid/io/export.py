@@ -37,7 +37,6 @@ from ..constants import AXES
 from ..errors import OutputError, UsageError
 from . import atomic, trajectory
 
-
 FORMATS = {"gsd": ".gsd", "lammps-dump": ".dump", "extxyz": ".extxyz", "vtk": "_vtk",
            "vtu": "_vtu"}
 

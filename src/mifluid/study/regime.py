@@ -32,7 +32,7 @@ import numpy as np
 from ..analysis.criteria import Verdict
 from ..engine import BlowUp, UnstableScene
 from ..scene import load_scene
-from .rheology import apparent_viscosity, fit_flow_curve, measure_flow_curve
+from .rheology import apparent_viscosity, fit_flow_curve, mass_density, measure_flow_curve
 from .waves import fluid_sample, group_density, measure_sound_speed, measure_viscosity
 
 SOUND_AMPLITUDE = 0.05     # m/s, the largest sound-wave amplitude (a linear wave)
@@ -71,7 +71,7 @@ def with_flow_curve(regime, scene, factors, threads=None, progress=False):
     measured = measure_flow_curve(scene, group, [f * rate for f in sorted(factors)],
                                   threads=threads, progress=progress)
     points = [p for p in measured if "failed" not in p]
-    mass_density = group_density(scene, group) * scene["groups"][group]["mass"]
+    density = mass_density(scene, group)
     fit = {}
     if not points:
         return {**regime, "flow_curve": measured, "has_yield_stress": None,
@@ -81,7 +81,7 @@ def with_flow_curve(regime, scene, factors, threads=None, progress=False):
         fit = fit_flow_curve([p["shear_rate_1_s"] for p in points],
                              [p["stress_n_m"] for p in points],
                              [p["stress_stderr_n_m"] for p in points])
-        nu = apparent_viscosity(fit, rate, mass_density)
+        nu = apparent_viscosity(fit, rate, density)
         method = "Herschel-Bulkley fit of the flow curve at U / L"
     else:
         nearest = min(points, key=lambda p: abs(math.log(p["shear_rate_1_s"] / rate)))

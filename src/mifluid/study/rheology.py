@@ -114,7 +114,7 @@ def measure_flow_curve(scene, group, rates, particles=400, duration=FLOW_CURVE_D
     rate (1/s) in ``rates``, each with its ``nominal_rate_1_s`` (a run refused or blown up:
     its ``failed`` reason instead)."""
     scene = load_scene(scene)
-    density = group_density(scene, group)
+    density, spacing = mass_density(scene, group), group_density(scene, group) ** -0.5
     points = []
     for rate in rates:
         cell = shear_cell(scene, group, rate, particles, duration)
@@ -124,9 +124,14 @@ def measure_flow_curve(scene, group, rates, particles=400, duration=FLOW_CURVE_D
             points.append({"nominal_rate_1_s": float(rate), "failed": str(error)})
             continue
         side = cell["box"]["upper"][0]
-        point = shear_point(ds, side, density * cell["groups"]["fluid"]["mass"], density ** -0.5)
+        point = shear_point(ds, side, density, spacing)
         points.append({"nominal_rate_1_s": float(rate), **point})
     return points
+
+
+def mass_density(scene, group):
+    """The mass per area (kg/m²) of ``group``'s fluid as placed (a validated scene)."""
+    return group_density(scene, group) * scene["groups"][group]["mass"]
 
 
 def herschel_bulkley(rate, yield_stress, consistency, index):
