@@ -35,8 +35,11 @@ def test_golden_run_is_unchanged(name, recorded):
     assert not changed, f"{name}: these stored variables changed: {changed}"
     assert found["variables"].keys() == expected["variables"].keys()
     assert (found["steps"], found["rebuilds"]) == (expected["steps"], expected["rebuilds"])
-    assert [recorded_part(f, e) for f, e in zip(found["verdicts"], expected["verdicts"])] == \
-        expected["verdicts"] and len(found["verdicts"]) == len(expected["verdicts"])
+    assert len(found["verdicts"]) == len(expected["verdicts"])
+    differ = [(e["phenomenon"], recorded_part(f, e), e) for f, e in
+              zip(found["verdicts"], expected["verdicts"])
+              if not within_round_off(recorded_part(f, e), e)]
+    assert not differ, f"{name}: these verdicts changed (found, recorded): {differ}"
 
 
 def recorded_part(found, expected):
@@ -46,6 +49,28 @@ def recorded_part(found, expected):
     part["reason"] = expected["reason"]
     part["details"] = {key: found["details"].get(key) for key in expected.get("details", {})}
     return {key: part[key] for key in expected}
+
+
+# A verdict's numbers are the analysis of the stored (bit-for-bit) variables: sums over
+# particles and grid nodes, in an order that numpy, scipy and the analysis kernels choose
+# (numpy's changes with its version and the CPU's vectors), so they hold to round-off.
+ROUND_OFF = 1e-9
+
+
+def within_round_off(found, expected):
+    """Whether two records are the same, numbers within ``ROUND_OFF`` relative (1e-12 absolute
+    near zero), everything else exactly."""
+    if isinstance(expected, dict):
+        return isinstance(found, dict) and found.keys() == expected.keys() and all(
+            within_round_off(found[key], expected[key]) for key in expected)
+    if isinstance(expected, list):
+        return isinstance(found, list) and len(found) == len(expected) and all(
+            within_round_off(f, e) for f, e in zip(found, expected))
+    if isinstance(expected, float) and isinstance(found, (int, float)) and \
+            not isinstance(found, bool):
+        return abs(found - expected) <= ROUND_OFF * max(abs(found), abs(expected)) + 1e-12 \
+            or found == expected
+    return found == expected
 
 
 @pytest.mark.parametrize("name", sorted(CASES))
@@ -63,6 +88,16 @@ def test_golden_physics_within_round_off(name):
         if not abs(found["statistics"][key] - value) <= tolerance:
             moved[key] = (found["statistics"][key], value, tolerance)
     assert not moved, f"{name}: moved beyond round-off (found, recorded, tolerance): {moved}"
+
+
+def test_round_off_comparison_sees_a_change():
+    recorded = {"value": 0.25, "details": {"cores": 3, "rate": [1.0, -2.5e-3]}}
+    assert within_round_off({"value": 0.25 * (1 + 1e-12), "details": {
+        "cores": 3, "rate": [1.0, -2.5e-3 * (1 - 1e-12)]}}, recorded)
+    assert not within_round_off({"value": 0.25 * (1 + 1e-6), "details": recorded["details"]},
+                                recorded)
+    assert not within_round_off({"value": 0.25, "details": {"cores": 4, "rate": [1.0, -2.5e-3]}},
+                                recorded)
 
 
 def test_checksum_sees_one_bit():

@@ -216,3 +216,40 @@ def test_the_smoothing_length_comes_from_the_area_the_particles_occupy():
     half = full * [1.0, 0.5]                          # the same count in the lower half
     assert default_smoothing(half, (0, 0), (1, 1)) == pytest.approx(
         SMOOTHING_PER_SPACING * np.sqrt(0.5 / 4000), rel=0.05)
+
+
+def brute_force_average(px, py, values, gx, gy, period, h):
+    """The kernel average of :func:`kernel_average` over every particle-node pair, numpy."""
+    dx = px[None, None, :] - gx[None, :, None]
+    dy = py[None, None, :] - gy[:, None, None]
+    for d, p in ((dx, period[0]), (dy, period[1])):
+        if p:
+            d -= p * np.rint(d / p)
+    q = np.sqrt(dx * dx + dy * dy) / h
+    weight = np.where(q < 2.0, (1.0 - 0.5 * q) ** 4 * (1.0 + 2.0 * q), 0.0)
+    total = weight.sum(axis=-1)
+    with np.errstate(invalid="ignore"):
+        return np.where(total[..., None] > 0, weight @ values / total[..., None], np.nan)
+
+
+@pytest.mark.parametrize("period", [(0.0, 0.0), (1.0, 0.0), (1.0, 0.6), (0.25, 0.6)],
+                         ids=["open", "periodic_x", "periodic", "kernel_wider_than_box"])
+def test_kernel_average_is_the_sum_over_every_particle(period):
+    """Against every pair: open axes (particles beyond the grid count within 2h), periodic
+    ones (the nearest image; a kernel wider than half the box takes each node once)."""
+    from mifluid.analysis.grid_kernels import kernel_average
+    rng = np.random.default_rng(3)
+    lx, ly = period[0] or 1.0, period[1] or 0.6
+    px = rng.uniform(-0.1, lx + 0.1 if period[0] else 0.7, 400)    # none near x = 1 if open
+    py = rng.uniform(-0.1, ly + 0.1, 400)
+    values = rng.normal(size=(400, 3))
+    px[7], values[11, 2] = np.nan, np.inf                 # skipped
+    gx = (np.arange(25) + 0.5) * lx / 25
+    gy = (np.arange(15) + 0.5) * ly / 15
+    h = 0.07
+    found = kernel_average(px, py, values, gx, gy, np.array(period), h)
+    usable = np.isfinite(px) & np.all(np.isfinite(values), axis=1)
+    expected = brute_force_average(px[usable], py[usable], values[usable], gx, gy, period, h)
+    assert np.array_equal(np.isnan(found), np.isnan(expected))
+    assert np.nanmax(np.abs(found - expected)) < 1e-12
+    assert np.isnan(found).any() == (period[0] == 0.0)      # the open grid's empty end

@@ -16,7 +16,6 @@ the box wrap. Vorticity ω = ∂v/∂x − ∂u/∂y by second-order central dif
 import numpy as np
 import xarray as xr
 from scipy import ndimage
-from scipy.spatial import cKDTree
 
 from ..errors import ResultError
 from ..io import conventions, trajectory
@@ -24,12 +23,6 @@ from ..memory import check_fits
 
 SMOOTHING_PER_SPACING = 1.3
 OCCUPANCY_CELL = 3.0
-
-
-def wendland(q):
-    """Unnormalised 2D Wendland C2 kernel of q = r/h (zero beyond q = 2)."""
-    q = np.clip(q, 0.0, 2.0)
-    return (1.0 - 0.5 * q) ** 4 * (1.0 + 2.0 * q)
 
 
 def occupied_area(positions, lower, upper):
@@ -54,50 +47,6 @@ def default_smoothing(positions, lower, upper):
     parts of the box (walls' far side, holes, a vacuum) do not widen the kernel."""
     count = np.count_nonzero(np.all(np.isfinite(positions), axis=1))
     return SMOOTHING_PER_SPACING * np.sqrt(occupied_area(positions, lower, upper) / max(count, 1))
-
-
-def interpolate(positions, values, node_tree, h):
-    """Kernel average of ``values`` (N, C) at the nodes (a ``cKDTree``); NaN where none is near.
-
-    ``positions`` must lie in the node tree's box ``[0, boxsize)`` (see
-    :func:`node_frame`); rows with a non-finite position or value are ignored.
-    """
-    valid = np.all(np.isfinite(positions), axis=1) & np.all(np.isfinite(values), axis=1)
-    points, values = positions[valid], values[valid]
-    out = np.full((node_tree.n, values.shape[1]), np.nan)
-    if len(points) == 0:
-        return out
-    particle_tree = cKDTree(points, boxsize=node_tree.boxsize)
-    count = node_tree.n
-    distances = node_tree.sparse_distance_matrix(particle_tree, 2.0 * h, output_type="coo_matrix")
-    weights = wendland(distances.data / h)
-    total = np.bincount(distances.row, weights, minlength=count)
-    near = total > 0
-    for c in range(values.shape[1]):
-        summed = np.bincount(distances.row, weights * values[distances.col, c], minlength=count)
-        out[near, c] = summed[near] / total[near]
-    return out
-
-
-def node_frame(lower, upper, periodic, h):
-    """Origin and box size (m) of the frame the kernel search runs in.
-
-    Periodic axes: the box itself (the search wraps). Open axes: the box with
-    its own length plus 2h added on each side, so that nothing wraps onto the
-    grid; positions beyond that are too far from every node to matter.
-    """
-    length = upper - lower
-    margin = np.where(periodic, 0.0, length + 2.0 * h)
-    return lower - margin, length + 2.0 * margin
-
-
-def to_frame(points, origin, size, periodic):
-    """``points`` (N, 2) in the frame of :func:`node_frame`: wrapped, or NaN if outside."""
-    shifted = points - origin
-    shifted[:, periodic] = np.mod(shifted[:, periodic], size[periodic])
-    outside = np.any((shifted < 0) | (shifted >= size), axis=1)
-    shifted[outside] = np.nan
-    return shifted
 
 
 def derivative(values, spacing, axis, periodic=False):
@@ -171,15 +120,13 @@ def velocity_field(dataset, spacing=None, smoothing=None, groups=None, colour=No
     counts = np.maximum(2, np.round(cells).astype(int))
     gx = lower[0] + (np.arange(counts[0]) + 0.5) * (upper[0] - lower[0]) / counts[0]
     gy = lower[1] + (np.arange(counts[1]) + 0.5) * (upper[1] - lower[1]) / counts[1]
-    nodes = np.stack(np.meshgrid(gx, gy, indexing="xy"), axis=-1).reshape(-1, 2)
-    origin, size = node_frame(lower, upper, periodic, smoothing)
-    node_tree = cKDTree(to_frame(nodes, origin, size, periodic), boxsize=size)
+    from .grid_kernels import kernel_average     # numba loads here, not with the criteria
+    period = np.where(periodic, upper - lower, 0.0)
     frames = []
     for t in range(dataset.sizes["time"]):
-        positions = to_frame(np.stack([x[:, t], y[:, t]], axis=1), origin, size, periodic)
         values = [vx[:, t], vy[:, t]] + ([indicator] if colour is not None else [])
-        frames.append(interpolate(positions, np.stack(values, axis=1),
-                                  node_tree, smoothing).reshape(len(gy), len(gx), channels))
+        frames.append(kernel_average(np.ascontiguousarray(x[:, t]), np.ascontiguousarray(y[:, t]),
+                                     np.stack(values, axis=1), gx, gy, period, smoothing))
     grid = np.array(frames)
     u, v = grid[..., 0], grid[..., 1]
     omega = vorticity(u, v, gx[1] - gx[0], gy[1] - gy[0], periodic)

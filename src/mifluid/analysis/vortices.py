@@ -48,31 +48,9 @@ ROTATION_DOMINANCE = 2.0
 
 def gamma_functions(u, v, dx, dy, window=WINDOW, periodic=(False, False)):
     """Γ1 and Γ2 on a (y, x) grid; NaN where the window leaves an open axis or data is missing."""
-    ny, nx = u.shape
-
-    def pad(a):
-        a = np.pad(a, ((0, 0), (window, window)), mode="wrap") if periodic[0] else \
-            np.pad(a, ((0, 0), (window, window)), constant_values=np.nan)
-        return np.pad(a, ((window, window), (0, 0)), mode="wrap") if periodic[1] else \
-            np.pad(a, ((window, window), (0, 0)), constant_values=np.nan)
-
-    up, vp = pad(u), pad(v)
-    offsets = [(a, b) for a in range(-window, window + 1) for b in range(-window, window + 1)
-               if (a, b) != (0, 0)]
-    shifted = [(a, b, up[window + b:window + b + ny, window + a:window + a + nx],
-                vp[window + b:window + b + ny, window + a:window + a + nx]) for a, b in offsets]
-    mean_u = np.mean([s[2] for s in shifted] + [u], axis=0)
-    mean_v = np.mean([s[3] for s in shifted] + [v], axis=0)
-    g1 = np.zeros_like(u)
-    g2 = np.zeros_like(u)
-    for a, b, us, vs in shifted:
-        px, py = a * dx, b * dy
-        distance = np.hypot(px, py)
-        with np.errstate(invalid="ignore", divide="ignore"):
-            g1 += (px * vs - py * us) / (distance * np.hypot(us, vs))
-            ru, rv = us - mean_u, vs - mean_v
-            g2 += (px * rv - py * ru) / (distance * np.hypot(ru, rv))
-    return g1 / len(offsets), g2 / len(offsets)
+    from .grid_kernels import gamma_kernel       # numba loads here, not with the criteria
+    return gamma_kernel(np.ascontiguousarray(u, float), np.ascontiguousarray(v, float),
+                         float(dx), float(dy), int(window), bool(periodic[0]), bool(periodic[1]))
 
 
 def periodic_labels(mask, periodic):
@@ -160,11 +138,12 @@ def find_cores(u, v, x, y, min_radius=None, window=WINDOW, periodic=(False, Fals
     cores = []
     for sign in (1, -1):
         labels, count = periodic_labels(np.nan_to_num(sign * g2) > CORE_THRESHOLD, periodic)
+        areas = np.bincount(labels.ravel(), minlength=count + 1)
         for label in range(1, count + 1):
-            region = labels == label
-            radius = float(np.sqrt(region.sum() * dx * dy / np.pi))
+            radius = float(np.sqrt(areas[label] * dx * dy / np.pi))
             if radius < min_radius:
                 continue
+            region = labels == label
             with np.errstate(invalid="ignore", divide="ignore"):
                 dominance = float(np.nanmean(rotation[region]) / np.nanmean(strain[region]))
             if not dominance >= ROTATION_DOMINANCE:
