@@ -449,3 +449,19 @@ def test_the_fluid_pushes_back_harder_on_a_faster_obstacle(scenes):
         assert verdict.passed
         drags.append(verdict.value)
     assert drags[1] > 2 * drags[0]          # faster than linear in the speed
+
+
+@pytest.mark.parametrize("n", [2, 3, 40])
+def test_the_least_squares_line_is_scipy_s(n):
+    """signals.line_fit gives what scipy.stats.linregress gives, to round-off (1 − r² loses
+    digits where the points lie near a line); the criteria no longer load scipy.stats."""
+    from scipy import signal, special, stats
+    rng = np.random.default_rng(n)
+    x = np.sort(rng.uniform(0.0, 5.0, n))
+    y = 0.3 - 1.7 * x + rng.normal(0.0, 0.2, n)
+    found, expected = signals.line_fit(x, y), stats.linregress(x, y)
+    for key in ("slope", "intercept", "stderr", "rvalue"):
+        assert getattr(found, key) == pytest.approx(getattr(expected, key), rel=1e-9, abs=1e-15)
+    assert signals.line_fit(x, np.full(n, 2.0)).rvalue == 0.0
+    assert np.allclose(signals.detrended(y), signal.detrend(y), rtol=0, atol=1e-12)
+    assert special.chdtri(n + 2, 0.05) == pytest.approx(stats.chi2.ppf(0.95, n + 2), rel=1e-12)

@@ -1,5 +1,6 @@
-"""Signals shared by the criteria and the figures: means that ignore NaN, the periodogram, the
-dominant frequency of a record and the growth rate of an exponential stretch.
+"""Signals shared by the criteria and the figures: means that ignore NaN, the least-squares
+line, the periodogram, the dominant frequency of a record and the growth rate of an
+exponential stretch.
 
 A figure and a table row that show the same record call the same function here, so they show
 the same frequency.
@@ -9,7 +10,7 @@ import warnings
 from dataclasses import dataclass
 
 import numpy as np
-from scipy import optimize, signal, stats
+from scipy import optimize, special
 
 from .thresholds import GROWTH_WINDOW, MIN_CYCLES, PEAK_SIGNIFICANCE
 
@@ -23,6 +24,37 @@ def nanmean(values, axis=None, keepdims=False):
         return total / finite.sum(axis, keepdims=keepdims)
 
 
+@dataclass
+class Line:
+    """A least-squares line y = ``intercept`` + ``slope`` x, the slope's standard error
+    ``stderr`` and Pearson's ``rvalue``."""
+    slope: float
+    intercept: float
+    stderr: float
+    rvalue: float
+
+
+def line_fit(x, y):
+    """The ordinary least-squares line of y on x (at least two distinct x): slope
+    b = Σ(x − x̄)(y − ȳ) / Σ(x − x̄)², r = Σ(x − x̄)(y − ȳ) / √(Σ(x − x̄)² Σ(y − ȳ)²) (0 if y is
+    constant), standard error √((1 − r²) Σ(y − ȳ)² / Σ(x − x̄)² / (n − 2)) (0 for two points),
+    as scipy.stats.linregress gives them."""
+    x, y = np.asarray(x, float), np.asarray(y, float)
+    dx, dy = x - x.mean(), y - y.mean()
+    sxx, syy, sxy = float(dx @ dx), float(dy @ dy), float(dx @ dy)
+    slope = sxy / sxx
+    r = min(1.0, max(-1.0, sxy / np.sqrt(sxx * syy))) if syy > 0 else 0.0
+    stderr = float(np.sqrt((1.0 - r * r) * syy / sxx / (len(x) - 2))) if len(x) > 2 else 0.0
+    return Line(slope, float(y.mean() - slope * x.mean()), stderr, r)
+
+
+def detrended(values):
+    """``values`` less their least-squares line over the sample index."""
+    index = np.arange(len(values), dtype=float)
+    line = line_fit(index, values)
+    return values - (line.intercept + line.slope * index)
+
+
 def periodogram(times, values):
     """(frequencies in Hz, power) of a uniformly sampled signal ``values`` at ``times`` (s):
     NaN samples interpolated, the linear trend removed, a Hann window; None if fewer than 8
@@ -32,7 +64,7 @@ def periodogram(times, values):
     if finite.sum() < 8:
         return None
     values = np.interp(times, times[finite], values[finite])
-    power = np.abs(np.fft.rfft(signal.detrend(values) * np.hanning(len(values)))) ** 2
+    power = np.abs(np.fft.rfft(detrended(values) * np.hanning(len(values)))) ** 2
     return np.fft.rfftfreq(len(values), float(np.median(np.diff(times)))), power
 
 
@@ -63,7 +95,7 @@ def dominant_frequency(times, values):
     if finite.sum() < 8:
         return None
     values = np.interp(times, times[finite], values[finite])
-    if np.ptp(signal.detrend(values)) <= 1e-12 * max(np.abs(values).max(), 1e-300):
+    if np.ptp(detrended(values)) <= 1e-12 * max(np.abs(values).max(), 1e-300):
         return Frequency(np.nan, np.nan, 0.0, 0.0)       # no variation: no frequency
     freqs, power = periodogram(times, values)
     peak = 1 + int(np.argmax(power[1:]))
@@ -123,7 +155,7 @@ def exponential_stretch(times, amplitude, noise, window=GROWTH_WINDOW):
             spread = np.sum(w * (t - t_mean) ** 2)
             slope = np.sum(w * (t - t_mean) * (y - y_mean)) / spread
             chi2 = np.sum(w * (y - y_mean - slope * (t - t_mean)) ** 2)
-            if chi2 > stats.chi2.ppf(0.95, len(t) - 2):
+            if chi2 > special.chdtri(len(t) - 2, 0.05):
                 continue
             key = (len(t), -1.0 / np.sqrt(spread))
             if best_key is None or key > best_key:

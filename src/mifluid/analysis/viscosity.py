@@ -18,10 +18,11 @@ decays about half as fast (tests/test_viscosity.py): measure, don't trust it.
 """
 
 import numpy as np
-from scipy import optimize, stats
+from scipy import optimize
 
 from ..io import trajectory
 from .criteria import Verdict
+from .signals import line_fit
 
 VISCOUS_TYPES = ("viscous", "visco_elastic_buffer")
 # A mode whose amplitude goes below −0.2 a0 oscillates (an elastic fluid); one that decays
@@ -87,7 +88,7 @@ def shear_wave_viscosity(ds, groups=None):
     cut = int(below[0]) if len(below) else len(amplitude)      # decayed by e², or the record
     oscillates = np.min(amplitude) < -OSCILLATION * a0
     if not oscillates and cut >= DECAY_FRAMES and np.all(amplitude[:cut] > 0):
-        fit = stats.linregress(times[:cut], np.log(amplitude[:cut]))
+        fit = line_fit(times[:cut], np.log(amplitude[:cut]))
         gamma, nu, stderr = -fit.slope, -fit.slope / k ** 2, fit.stderr / k ** 2
         decayed = amplitude[cut - 1] <= a0 / np.e or cut < len(amplitude)
         details.update(model="viscous decay", r_squared=fit.rvalue ** 2,

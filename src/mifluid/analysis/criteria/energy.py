@@ -1,9 +1,9 @@
 """Energy and momentum: dissipation, and the momentum balance of the free masses."""
 
 import numpy as np
-from scipy import stats
 
 from ...constants import FREE
+from ..signals import line_fit
 from ..thresholds import DISSIPATION_FRACTION, MOMENTUM_TOLERANCE
 from .verdict import Verdict
 
@@ -35,7 +35,7 @@ def dissipation(ds):
     supplied = energy[0] + put_in
     fraction = float(lost[-1] / supplied) if supplied > 0 else np.nan
     positive = kinetic > 0
-    rate = (-stats.linregress(times[positive], np.log(kinetic[positive])).slope
+    rate = (-line_fit(times[positive], np.log(kinetic[positive])).slope
             if positive.sum() >= 3 else np.nan)
     duration = float(times[-1] - times[0])
     details = {"energy_lost_J": float(lost[-1]), "energy_supplied_J": supplied,

@@ -1,13 +1,12 @@
 """Kelvin-Helmholtz roll-up of a shear layer between two labelled layers."""
 
 import numpy as np
-from scipy import stats
 
 from ...errors import AnalysisError
 from ...geometry import nearest_image
 from ...io import trajectory
 from ..fields import velocity_field
-from ..signals import exponential_stretch, nanmean
+from ..signals import exponential_stretch, line_fit, nanmean
 from ..thresholds import CROSSING_BAND, KH_BOX_FRACTION, KH_OVERTURN_FRACTION, ROW_CORES
 from .verdict import Verdict
 from .vortex import frame_cores, kernel_support
@@ -95,7 +94,7 @@ def kelvin_helmholtz(ds, layers=None, field=None, cores=None, viscosity=None, so
     mode = _dominant_mode(v, colour[0], times, nx=len(x), periodic=periodic_x)
     wavelength = len(x) * dx / mode["index"] if mode["index"] else np.nan
     half = slice(len(times) // 2, None)
-    spreading = (stats.linregress(times[half], thickness[half]).slope / delta_u
+    spreading = (line_fit(times[half], thickness[half]).slope / delta_u
                  if len(times[half]) >= 3 and delta_u > 0 else np.nan)
     d0 = float(thickness[0])
     details = {

@@ -1,10 +1,10 @@
 """Shocks: a density front that travels."""
 
 import numpy as np
-from scipy import stats
 
 from ...io import trajectory
 from ..fields import default_smoothing
+from ..signals import line_fit
 from ..thresholds import FRONT_SIGMAS
 from .verdict import Verdict
 
@@ -50,7 +50,7 @@ def shock(ds, direction=(1.0, 0.0), groups=None, smoothing=None):
     if found.sum() < 3:
         reason = f"no travelling density front (a front in {found.sum()} frames, needs 3)"
         return Verdict("shock", False, np.nan, "m s-1", reason, details)
-    fit = stats.linregress(times[found], front[found])
+    fit = line_fit(times[found], front[found])
     travelled = abs(fit.slope) * float(np.ptp(times[found]))
     details.update(speed_stderr_m_s=fit.stderr, travelled_m=travelled,
                    front_start_m=float(front[found][0]), front_end_m=float(front[found][-1]))

@@ -3,12 +3,11 @@
 from dataclasses import dataclass
 
 import numpy as np
-from scipy import stats
 
 from ...errors import AnalysisError, ResultError
 from ...io import trajectory
 from ..fields import sample, velocity_field
-from ..signals import dominant_frequency, nanmean
+from ..signals import dominant_frequency, line_fit, nanmean
 from ..thresholds import (
     CONVECTION_RANGE,
     FLOW_STEADINESS,
@@ -277,7 +276,7 @@ def _convection(cores_per_frame, times, geometry, periods):
             continue
         frames = np.array([frame for frame, _ in track])
         s = [(np.array([c.x, c.y]) - geometry.centre[f]) @ geometry.along for f, c in track]
-        speeds.append(stats.linregress(times[frames], s).slope / geometry.speed)
+        speeds.append(line_fit(times[frames], s).slope / geometry.speed)
     return float(np.median(speeds)) if speeds else np.nan
 
 
