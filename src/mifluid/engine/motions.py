@@ -26,7 +26,6 @@ import functools
 import pathlib
 
 import numpy as np
-from scipy.interpolate import CubicSpline
 
 from ..scene.gestures import read_gesture
 
@@ -40,6 +39,7 @@ def _samples(path, modified):
 @functools.lru_cache(maxsize=32)
 def _splines(path, modified):
     """The gesture's splines, cached per file and modification time (``modified``, ns)."""
+    from scipy.interpolate import CubicSpline    # loaded by gesture scenes only (0.3 s)
     samples = _samples(path, modified)
     t = samples["t"]
     return t[0], t[-1], {name: CubicSpline(t, samples[name], bc_type="natural")
