@@ -38,8 +38,12 @@ def run_in_lammps(scene_file, folder, extra=()):
 
 
 @needs_lammps
-def test_an_exported_scene_on_two_ranks_is_mifluid_s_run_to_round_off(tmp_path):
-    theirs, ours = run_in_lammps(SCENES / "example.yaml", tmp_path)
+@pytest.mark.parametrize("extra", [[], ["--set", "output_interval=0.05 s"]],
+                         ids=["ends_on_a_frame", "ends_between_frames"])
+def test_an_exported_scene_on_two_ranks_is_mifluid_s_run_to_round_off(tmp_path, extra):
+    """Frames every 21 steps (the run's 105 steps end on one) or every 52 (they end between
+    frames): LAMMPS dumps at mifluid's frames, the last one included."""
+    theirs, ours = run_in_lammps(SCENES / "example.yaml", tmp_path, extra)
     assert theirs.sizes == ours.sizes
     assert np.array_equal(theirs.time.values, ours.time.values)
     for name, scale in (("x", 1.0), ("y", 1.0), ("vx", 0.2), ("vy", 0.2),

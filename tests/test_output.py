@@ -153,3 +153,23 @@ def test_a_frame_writer_block_leaves_a_complete_file_or_none(tmp_path):
             Simulation(scene).run(progress=False, writer=writer)
             raise RuntimeError("stop")
     assert sorted(p.name for p in tmp_path.iterdir()) == ["block.nc", "plain.nc"]
+
+
+def test_frames_are_evenly_spaced_with_the_interval_they_make_stated(capsys):
+    """0.05 s is 52.5 steps of 1/1050 s: a frame every 52 steps from the start, none at the
+    run's last step (525) unless asked; the interval the frames make is in the result, and
+    `mifluid check` says how the one asked was rounded."""
+    from mifluid.apps import cli
+    scene = load_scene(SCENES / "example.yaml", ["duration=0.5 s"])
+    T = scene["time_step"]
+    ds = Simulation(scene).run(progress=False)
+    assert np.round(ds.time.values / T).astype(int).tolist() == list(range(0, 521, 52))
+    assert ds.attrs["output_interval"] == 52 * T and ds.attrs["output_interval_steps"] == 52
+    assert ds.attrs["steps"] == 525
+    assert not np.array_equal(ds.restart_position_x.values, ds.x.isel(time=-1).values)
+    asked = Simulation(scene).run(progress=False, final_frame=True)
+    assert np.round(asked.time.values / T).astype(int).tolist() == [*range(0, 521, 52), 525]
+    assert np.array_equal(asked.x.isel(time=-1).values, ds.restart_position_x.values)
+    assert cli.main(["check", str(SCENES / "example.yaml")]) == 0
+    assert "output_interval 0.05 s is 52.5 steps of 0.000952381 s: frames every 52 steps, " \
+           "0.0495238 s (53 steps would be 0.0504762 s)" in capsys.readouterr().out

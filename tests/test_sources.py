@@ -144,7 +144,8 @@ def test_results_do_not_depend_on_recording_with_sources_and_outflow():
                "duration=0.4"]
     a = Simulation(scene(changes + ["output_interval=0.007"])).run()
     b = Simulation(scene(changes + ["output_interval=0.1"])).run()
-    assert np.array_equal(a.x.values[:, -1], b.x.values[:, -1], equal_nan=True)
+    assert np.array_equal(a.restart_position_x.values, b.restart_position_x.values,
+                          equal_nan=True)         # the last step's state (not a frame of b's)
     assert np.array_equal(a.time_removed.values, b.time_removed.values, equal_nan=True)
 
 

@@ -97,6 +97,7 @@ def test_a_result_s_state_is_measured_over_the_second_half_of_its_record():
                                                          "output_interval=0.05 s"]).run(
         progress=False)
     state = result_state(ds)
-    assert state["state"] in STATES and state["end"] == pytest.approx(0.4, abs=1e-9)
+    assert state["state"] in STATES and state["end"] == float(ds.time[-1])
+    assert 0.4 - 0.05 < state["end"] <= 0.4                        # frames every 52 steps
     assert state["start"] == pytest.approx(0.2, abs=0.026)         # the frame nearest 0.2 s
     assert 0 <= state["crystalline_fraction"] <= 1 and state["granular_temperature"] > 0

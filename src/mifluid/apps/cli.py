@@ -21,6 +21,9 @@ from ..io.export import FORMATS as EXPORT_FORMATS
 from ..scene import SceneError
 
 BENCH_CSV = pathlib.Path("results/benchmark.csv")
+FINAL_FRAME_HELP = ("record the last step as a frame too when it falls between frames (frames "
+                    "are otherwise evenly spaced: every output_interval in whole steps, from "
+                    "the scene's start)")
 
 DESCRIPTION = """\
 mifluid simulates mass-interaction (CORDIS-ANIMA) particle fluids: masses in
@@ -78,18 +81,20 @@ def _parser():
                           "(for studying blow-ups; the run still stops at one)")
     run.add_argument("--progress", action=argparse.BooleanOptionalAction, default=None,
                      help="progress bar (default: only on a terminal)")
+    run.add_argument("--final-frame", action="store_true", help=FINAL_FRAME_HELP)
 
     going_on = sub.add_parser(
-        "continue", help="continue a complete run from its last frame, exactly",
-        description="Go on simulating RESULT's scene from its last frame for DURATION and write "
-        "the new frames (the first is RESULT's last) to OUT: the numbers are those the run would "
-        "have given had it been longer, bit for bit. Not for scenes with sources or the verlet "
-        "integrator.")
+        "continue", help="continue a complete run from its last step, exactly",
+        description="Go on simulating RESULT's scene from its last step for DURATION and write "
+        "the new frames to OUT: the numbers and the frames' times are those the run would "
+        "have given had it been longer, bit for bit (the first frame is RESULT's last where "
+        "that was its last step). Not for scenes with sources or the verlet integrator.")
     going_on.add_argument("result", type=pathlib.Path, help="complete result of mifluid run")
     going_on.add_argument("--for", dest="duration", type=_quantity("time", positive=True),
                           required=True, help="how much longer to simulate, e.g. '2 s'")
     going_on.add_argument("-o", "--output", type=pathlib.Path, required=True, metavar="OUT.nc")
     going_on.add_argument("--threads", type=_count(1), default=None, help="numba threads")
+    going_on.add_argument("--final-frame", action="store_true", help=FINAL_FRAME_HELP)
 
     check = sub.add_parser("check", help="validate a scene and print its stability report",
                            description="Validate SCENE (every mistake with its line) and print "
@@ -389,7 +394,8 @@ def _run(args):
     check_output(args.output, [args.scene, *gestures])
     outcome = run_to_file(scene, args.output,
                           threads=args.threads, check_stability=not args.force,
-                          progress=args.progress, thermo=args.thermo)
+                          progress=args.progress, thermo=args.thermo,
+                          final_frame=args.final_frame)
     if outcome.error is not None:
         written = (f"\n(frames before the blow-up: {outcome.path})" if outcome.path else
                    f"\n(frames before the blow-up lost: {outcome.lost})" if outcome.lost else "")
@@ -403,6 +409,7 @@ def _run(args):
 
 def _check(args):
     from ..engine import Simulation
+    from ..scene.format import frame_schedule
     sim = Simulation.from_yaml(args.scene, args.overrides, check_stability=False)
     scene, system = sim.scene, sim.system
     print(f"{args.scene}: scene {scene['name']!r} is valid ({scene['dimension']}D, "
@@ -416,6 +423,8 @@ def _check(args):
         print(f"  interaction {name}: {interaction['type']} between "
               f"{', '.join('–'.join(p) for p in interaction['between'])}{made}")
     print(f"  {len(system.links.i)} linear links")
+    every, actual, note = frame_schedule(scene)
+    print(f"  frames: {note}" if note else f"  frames every {every} steps ({actual:.6g} s)")
     report = sim.stability()
     print(report.text())
     problems = report.problems()
@@ -445,7 +454,7 @@ def _continue(args):
     sim = Simulation.continued(trajectory.read_result(args.result), threads=args.threads)
     started = time.perf_counter()
     with trajectory.FrameWriter(args.output) as writer:
-        sim.run(duration=args.duration, writer=writer)
+        sim.run(duration=args.duration, writer=writer, final_frame=args.final_frame)
         writer.finish(sim, "complete", args.output)
     print(f"{args.output}: {sim.n} masses, t = {sim.time:.6g} s, {writer.frames} frames in "
           f"{time.perf_counter() - started:.2f} s")

@@ -25,6 +25,7 @@ from ..engine import Simulation
 from ..errors import UsageError
 from ..io import trajectory
 from ..io.atomic import write_netcdf, write_text
+from ..scene.format import frame_steps
 from ..scene.gestures import write_gesture
 
 BACKGROUND = (255, 255, 255)
@@ -63,7 +64,7 @@ class Player:
         self.path = {"type": "gesture", "interpolation": "linear", "samples": self.samples}
         sim.set_path(group, self.path)
         self.steps_per_frame = max(1, int(round(1.0 / (fps * sim.T))))
-        self.every = max(1, int(round(sim.scene["output_interval"] / sim.T)))
+        self.every = frame_steps(sim.scene["output_interval"], sim.T)
         self.max_step = max_speed * self.steps_per_frame * sim.T       # m per frame
         self.target = start.copy()
         self.dragging = False

@@ -61,12 +61,12 @@ class Thermo:
 
 
 def run_to_file(scene, output, threads=None, check_stability=True, progress=None,
-                keep_failures=False, thermo=None):
+                keep_failures=False, thermo=None, final_frame=False):
     """Simulate ``scene`` (a validated :class:`~mifluid.scene.Scene`) and write the result to
     ``output`` atomically; see the module docstring for failures. Returns a :class:`RunOutcome`.
     An output that cannot be written is refused before the run (:func:`check_output`).
     ``thermo``: print a :class:`Thermo` line every that many steps (the numbers of the run do
-    not change: a callback between steps)."""
+    not change: a callback between steps); ``final_frame``: see :meth:`Simulation.run`."""
     check_output(output)
     try:
         sim = Simulation(scene, threads=threads, check_stability=check_stability)
@@ -83,7 +83,8 @@ def run_to_file(scene, output, threads=None, check_stability=True, progress=None
             if line is not None:
                 line.header()
                 line(sim)
-            sim.run(progress=progress, writer=writer, callback=line, callback_every=thermo)
+            sim.run(progress=progress, writer=writer, callback=line, callback_every=thermo,
+                    final_frame=final_frame)
             return RunOutcome("complete", writer.finish(sim, "complete", output), sim,
                               time.perf_counter() - started, frames=writer.frames)
         except BlowUp as error:

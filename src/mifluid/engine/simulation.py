@@ -24,6 +24,7 @@ from ..geometry import wrap_positions
 from ..io.trajectory import mark, to_dataset
 from ..jit import use_threads
 from ..scene import Scene, load_scene
+from ..scene.format import frame_steps
 from . import kernels
 from .kernels import BLOW_UP, LIST_STALE, engine_kernels
 from .model import build_system, group_loads
@@ -140,6 +141,7 @@ class Simulation:
         self._list_valid = False
         self.rebuilds = 0
         self.step_index = 0
+        self.frame_every = frame_steps(self.scene["output_interval"], self.T)   # steps per frame
         self.work_in = 0.0
         self.frames: list[dict] = []
         self.writer: FrameWriter | None = None   # where record() sends frames (None: memory)
@@ -454,23 +456,28 @@ class Simulation:
 
     # ---- continuing a run ---------------------------------------------------------------
     def restart_state(self) -> dict:
-        """The state beyond positions that :meth:`continued` needs to go on bit for bit:
-        ``step`` S = X(n) − X(n−1) (N, D) m, ``list`` the positions the neighbour list was
-        built at (N, D) m (NaN: none built), ``energy_bound`` and ``most_supplied`` (J) of the
-        blow-up watch."""
+        """The state at the last step (which need not be a frame) that :meth:`continued` goes
+        on from bit for bit: ``position`` X(n) and ``step`` S = X(n) − X(n−1) (N, D) m (NaN
+        where a mass does not exist), ``list`` the positions the neighbour list was built at
+        (N, D) m (NaN: none built), ``exchange`` (exchanges, D) N s, ``work_in`` and
+        ``energy_out`` (J), ``energy_bound`` and ``most_supplied`` (J) of the blow-up watch."""
         built = self._X_built if self._list_valid else np.full_like(self._X, np.nan)
-        return {"step": np.where(self._active[:, None], self._S, np.nan), "list": built.copy(),
+        return {"position": np.where(self._active[:, None], self._X, np.nan),
+                "step": np.where(self._active[:, None], self._S, np.nan), "list": built.copy(),
+                "exchange": self.exchange.copy(), "work_in": self.work_in,
+                "energy_out": self.energy_out,
                 "energy_bound": np.nan if self._energy_bound is None else self._energy_bound,
                 "most_supplied": self._most_supplied}
 
     @classmethod
     def continued(cls, result: xr.Dataset, threads: int | None = None) -> Simulation:
-        """A simulation at the last frame of ``result`` (a complete run of mifluid), which
-        goes on exactly as the run would have: the same numbers, bit for bit. Refused for
-        scenes with sources (their random draws are not stored) and the verlet integrator
-        (its last accelerations are not)."""
+        """A simulation at the last step of ``result`` (a complete run of mifluid; its
+        restart state, :meth:`restart_state`), which goes on exactly as the run would have:
+        the same numbers, bit for bit, and frames on the same schedule. Refused for scenes
+        with sources (their random draws are not stored) and the verlet integrator (its last
+        accelerations are not)."""
         from ..io import trajectory
-        if trajectory.status(result) != "complete" or "restart_step_x" not in result:
+        if trajectory.status(result) != "complete" or "restart_position_x" not in result:
             raise UsageError("only a complete result of mifluid run (this version) can be "
                              f"continued; this one is {trajectory.status(result)!r}")
         scene = load_scene(trajectory.scene(result))
@@ -479,8 +486,7 @@ class Simulation:
                              "exactly (their random draws or last accelerations are not stored)")
         sim = cls(scene, threads=threads, check_stability=False)
         axes = "xyz"[:sim.dim]
-        last = result.isel(time=-1)
-        X = np.stack([last[a].values for a in axes], axis=1)
+        X = np.stack([result[f"restart_position_{a}"].values for a in axes], axis=1)
         sim._active = np.all(np.isfinite(X), axis=1)
         sim._motion = np.where(sim._active, sim.system.motion, DORMANT).astype(np.int8)
         sim._X[sim._active] = X[sim._active]
@@ -490,8 +496,9 @@ class Simulation:
             sim._build_list(np.where(np.isfinite(built), built, sim._X))
         sim.rebuilds = int(result.attrs["neighbour_list_rebuilds"])
         sim.step_index = int(result.attrs["steps"])
-        sim.work_in, sim.energy_out = float(last["work_in"]), float(last["energy_out"])
-        sim.exchange[:] = np.stack([last[f"momentum_exchange_{a}"].values for a in axes], 1)
+        sim.work_in = float(result.attrs["restart_work_in"])
+        sim.energy_out = float(result.attrs["restart_energy_out"])
+        sim.exchange[:] = np.stack([result[f"restart_exchange_{a}"].values for a in axes], 1)
         sim.time_created[:] = result["time_created"].values
         sim.time_removed[:] = result["time_removed"].values
         bound = float(result.attrs["restart_energy_bound"])
@@ -503,8 +510,14 @@ class Simulation:
     def run(self, duration: float | None = None, output_interval: float | None = None,
             progress: bool | None = None, writer: FrameWriter | None = None,
             callback: Callable[[Simulation], object] | None = None,
-            callback_every: int | None = None) -> xr.Dataset | None:
-        """Simulate ``duration`` s (default: the scene's), recording every ``output_interval``.
+            callback_every: int | None = None, final_frame: bool = False) -> xr.Dataset | None:
+        """Simulate ``duration`` s (default: the scene's), recording a frame at every step that
+        is a multiple of the ``output_interval`` in whole steps (default: the scene's;
+        :func:`~mifluid.scene.format.frame_steps`), steps counted from the scene's start: the
+        frames are evenly spaced, and a continued run keeps the uninterrupted run's schedule.
+        The last step is recorded as well where it falls between frames only if
+        ``final_frame`` is asked, or if the run would record no frame at all; the result's
+        restart state is the last step's either way (:meth:`continued`).
 
         Returns the recorded frames as an xarray Dataset (:meth:`to_dataset`), a complete
         result (``run_status``) that ``write_netcdf``, the command line and :meth:`continued`
@@ -513,31 +526,34 @@ class Simulation:
         is recorded, keeps only the last in memory and returns None; a writer not used as a
         context manager is then finished (its file complete, "complete").
         ``progress``: show a progress bar (default: when stderr is a terminal).
-        ``callback(sim)`` is called every ``callback_every`` steps (default: at every frame),
-        e.g. to plot a notebook's figure as the run goes.
+        ``callback(sim)`` is called at every step that is a multiple of ``callback_every``
+        (default: at every frame), e.g. to plot a notebook's figure as the run goes.
         """
         duration = self.scene["duration"] if duration is None else duration
         interval = self.scene["output_interval"] if output_interval is None else output_interval
-        every = max(1, int(round(interval / self.T)))
+        every = self.frame_every = frame_steps(interval, self.T)
         call_every = every if callback_every is None else max(1, int(callback_every))
-        total = int(round(duration / self.T))
+        end = self.step_index + int(round(duration / self.T))
         self.writer = writer
-        if not self.frames or self.frames[-1]["time"] != self.time:
+        recorded = 0
+        if self.step_index % every == 0 and (not self.frames or
+                                             self.frames[-1]["time"] != self.time):
             self.record()
+            recorded += 1
         show = sys.stderr.isatty() if progress is None else progress
-        with tqdm(total=total, disable=not show, unit="step", desc=self.scene["name"],
-                  file=sys.stderr) as bar:
-            done = 0
-            while done < total:
-                chunk = min(every - done % every, total - done)
+        with tqdm(total=end - self.step_index, disable=not show, unit="step",
+                  desc=self.scene["name"], file=sys.stderr) as bar:
+            while self.step_index < end:
+                chunk = min(every - self.step_index % every, end - self.step_index)
                 if callback is not None:
-                    chunk = min(chunk, call_every - done % call_every)
+                    chunk = min(chunk, call_every - self.step_index % call_every)
                 self.step(chunk)
-                done += chunk
                 bar.update(chunk)
-                if done % every == 0 or done == total:
+                if self.step_index % every == 0 or (self.step_index == end and
+                                                    (final_frame or not recorded)):
                     self.record()
-                if callback is not None and done % call_every == 0:
+                    recorded += 1
+                if callback is not None and self.step_index % call_every == 0:
                     callback(self)
         if writer is not None and not writer.entered:
             writer.finish(self, "complete", writer.path)

@@ -88,25 +88,31 @@ def _per_frame(sim, frames):
 
 
 def _restart_state(sim):
-    """What a run continued from the last frame needs beyond positions, bit for bit: the
-    last step X(n) − X(n−1) (the stored velocity is it divided by T, rounded) and where the
-    neighbour list in use was built (its order is the order forces are summed in)."""
+    """What a run continued from the last step needs, bit for bit (the last step need not be a
+    frame): the positions X(n) and the step X(n) − X(n−1) (a frame's velocity is it divided
+    by T, rounded), where the neighbour list in use was built (its order is the order forces
+    are summed in), and the momentum given so far; its scalars are :func:`_end_attributes`."""
     state = sim.restart_state()
     data = {}
     for a in range(sim.system.dimension):
+        data[f"restart_position_{AXES[a]}"] = (("trajectory",), state["position"][:, a], {
+            "units": "m", "long_name": f"position at the last step, {AXES[a]} component (the "
+                                       "state a continued run starts from)"})
         data[f"restart_step_{AXES[a]}"] = (("trajectory",), state["step"][:, a], {
-            "units": "m", "long_name": f"X(n) - X(n-1) at the last frame, {AXES[a]} component "
-                                       "(with the positions: the state a continued run starts "
-                                       "from)"})
+            "units": "m", "long_name": f"X(n) - X(n-1) at the last step, {AXES[a]} component"})
         data[f"restart_list_{AXES[a]}"] = (("trajectory",), state["list"][:, a], {
-            "units": "m", "long_name": f"positions at which the neighbour list of the last frame "
+            "units": "m", "long_name": f"positions at which the neighbour list of the last step "
                                        f"was built, {AXES[a]} component"})
+        data[f"restart_exchange_{AXES[a]}"] = (("exchange",), state["exchange"][:, a], {
+            "units": "N s", "long_name": f"cumulative momentum given to the free masses at the "
+                                         f"last step, {AXES[a]} component"})
     return data
 
 
 def _end_attributes(sim):
-    """What only the end of the run knows: the step count, the list rebuilds and the blow-up
-    watch's bounds (``restart_energy_bound``, ``restart_most_supplied``, J)."""
+    """What only the end of the run knows: the step count, the list rebuilds, the energy put
+    in and taken out until the last step (``restart_work_in``, ``restart_energy_out``, J) and
+    the blow-up watch's bounds (``restart_energy_bound``, ``restart_most_supplied``, J)."""
     return {"steps": sim.step_index, "neighbour_list_rebuilds": sim.rebuilds,
             **{f"restart_{key}": value for key, value in sim.restart_state().items()
                if np.ndim(value) == 0}}
@@ -156,7 +162,9 @@ def to_dataset(sim, frames=None):
             f"mifluid {code_version()} (CORDIS-ANIMA mass-interaction model)"),
         "featureType": "trajectory", "mifluid_version": code_version(), "scene": yaml.safe_dump(scene, sort_keys=False),
         "scene_name": scene["name"], "dimension": dim, "time_step": sim.T,
-        "time_step_units": "s", **system.box.attributes(),
+        "time_step_units": "s", "output_interval": sim.frame_every * sim.T,
+        "output_interval_units": "s", "output_interval_steps": sim.frame_every,
+        **system.box.attributes(),
         **(sim.step_choice.attributes() if sim.step_choice else {}),
         **_end_attributes(sim),
     }
@@ -399,7 +407,9 @@ def describe(path):
              f"t = {float(ds.time[0]):.4g} .. {float(ds.time[-1]):.4g} s, "
              f"T = {ds.attrs.get('time_step', float('nan')):.6g} s, "
              f"dimension {ds.attrs.get('dimension')}",
-             f"  run status: {status(ds)}",
+             f"  run status: {status(ds)}" + (
+                 f"; {ds.attrs['steps']} steps, a frame every {ds.attrs['output_interval_steps']}"
+                 if "output_interval_steps" in ds.attrs and "steps" in ds.attrs else ""),
              f"  groups: {ds['group'].attrs.get('flag_meanings', '?')}",
              f"  kinetic energy: {float(ds.kinetic_energy[0]):.4g} -> "
              f"{float(ds.kinetic_energy[-1]):.4g} J",

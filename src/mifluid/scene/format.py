@@ -604,6 +604,28 @@ def placed_count(place, dimension):
                      for lo, hi, step in zip(place["lower"], place["upper"], steps))
 
 
+def frame_steps(interval, time_step):
+    """The steps between stored frames: the output interval (s) in whole time steps (s), at
+    least one; a run's frames are at the steps that are multiples of it."""
+    return max(1, int(round(interval / time_step)))
+
+
+def frame_schedule(scene):
+    """How a scene's frames fall: (steps between frames, the interval they make in s, a note
+    when that is not the interval asked, else None)."""
+    every = frame_steps(scene["output_interval"], scene["time_step"])
+    actual = every * scene["time_step"]
+    asked = scene["output_interval"]
+    note = None
+    if abs(actual - asked) > 1e-9 * asked:
+        other = every + 1 if asked > actual else every - 1
+        note = (f"output_interval {asked:.6g} s is {asked / scene['time_step']:.6g} steps of "
+                f"{scene['time_step']:.6g} s: frames every {every} steps, {actual:.6g} s"
+                + (f" ({other} steps would be {other * scene['time_step']:.6g} s)" if other
+                   else ""))
+    return every, actual, note
+
+
 def _check_size(scene, ctx):
     """Refuse a scene whose masses and frames would not fit in this machine's memory: every
     mass's state (:data:`BYTES_PER_MASS`) and its positions and velocities in every frame."""

@@ -25,6 +25,7 @@ from ..constants import FREE
 from ..errors import UsageError
 from ..io import trajectory
 from ..io.atomic import write_text
+from ..scene.format import frame_steps
 
 DUMP = "trajectory.dump"
 
@@ -154,7 +155,7 @@ def write_deck(scene, folder, threads=None):
     if problems:
         raise UsageError("the scene cannot run exactly in LAMMPS:\n  " + "\n  ".join(problems))
     sim = Simulation(scene, threads=threads, check_stability=False)
-    every = max(1, int(round(scene["output_interval"] / sim.T)))
+    every = frame_steps(scene["output_interval"], sim.T)
     steps = int(round(scene["duration"] / sim.T))
     folder = pathlib.Path(folder)
     write_text(data_file(sim), folder / "scene.data")
