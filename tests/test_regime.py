@@ -1,7 +1,14 @@
 """The flow regime: the sound-wave fit on synthetic waves, the targets, and the command."""
 
+import fcntl
 import json
 import math
+import os
+import pty
+import struct
+import subprocess
+import sys
+import termios
 
 import numpy as np
 import pytest
@@ -234,3 +241,36 @@ def test_characterize_bounds_the_reynolds_number_of_a_fluid_that_does_not_damp(s
     assert math.isnan(regime["nu_m2_s"]) and math.isnan(regime["reynolds"])
     assert regime["reynolds_lower_bound"] == pytest.approx(
         0.4 * 0.075 / regime["nu_upper_bound_m2_s"])
+
+
+def stderr_on_a_terminal(words, columns=100):
+    """What ``python -m mifluid WORDS`` writes to stderr when stderr is a terminal (a
+    pseudo-terminal of ``columns`` columns: tqdm draws nothing on one of width 0)."""
+    terminal, stderr = pty.openpty()
+    fcntl.ioctl(stderr, termios.TIOCSWINSZ, struct.pack("HHHH", 24, columns, 0, 0))
+    process = subprocess.Popen([sys.executable, "-m", "mifluid", *words],
+                               stdout=subprocess.DEVNULL, stderr=stderr)
+    os.close(stderr)
+    written = b""
+    while True:
+        try:
+            chunk = os.read(terminal, 4096)
+        except OSError:                       # the other end closed
+            break
+        if not chunk:
+            break
+        written += chunk
+    os.close(terminal)
+    assert process.wait(timeout=300) == 0
+    return written.decode()
+
+
+def test_characterize_shows_its_progress_on_a_terminal(scenes, tmp_path):
+    """A bar for each of its runs (the shear wave and the sound wave), none in a pipe."""
+    words = ["characterize", str(scenes / "e3_pressure.yaml"), "--group", "fluid", "--length",
+             "0.4 m", "--speed", "0.05 m/s", "--particles", "300", "--shear-duration", "2 s"]
+    shown = stderr_on_a_terminal([*words, "-o", str(tmp_path / "shown")])
+    assert shown.count("100%|") >= 2 and "step/s" in shown
+    piped = subprocess.run([sys.executable, "-m", "mifluid", *words, "-o", str(tmp_path / "p")],
+                           capture_output=True, text=True, timeout=300, check=True)
+    assert "step/s" not in piped.stderr
