@@ -138,3 +138,21 @@ def test_each_linear_interaction_says_how_many_links_it_made(tmp_path):
     run_to_file(wide, tmp_path / "wide.nc", progress=False)
     with xr.open_dataset(tmp_path / "wide.nc") as ds:
         assert trajectory.links_made(ds) == {"viscous": made}
+
+
+def test_groups_that_interact_alike_are_one_class_to_the_kernels():
+    """A dye and the fluid it marks are one class; an obstacle with its own contact is another;
+    every pair keeps its parameters (that a run keeps its bits: the golden cases, whose two
+    groups are alike)."""
+    from mifluid.engine.model import PairTable
+    k = np.array([[1.0, 1.0, 2.0], [1.0, 1.0, 2.0], [2.0, 2.0, 0.0]])       # fluid, dye, wall
+    table = PairTable(3, k.ravel(), (k > 0).ravel() * 0.09, np.zeros(9), np.zeros(9),
+                      np.zeros(9))
+    classes, merged = table.merged()
+    assert classes.tolist() == [0, 0, 1] and merged.ngroups == 2 and not merged.uniform
+    for g in range(3):
+        for h in range(3):
+            assert merged.k[classes[g] * 2 + classes[h]] == k[g, h]
+    classes, merged = PairTable(2, np.ones(4), np.full(4, 0.09), np.zeros(4), np.zeros(4),
+                                np.zeros(4)).merged()
+    assert classes.tolist() == [0, 0] and merged.uniform

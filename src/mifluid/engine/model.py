@@ -65,6 +65,27 @@ class PairTable:
         """Every pair of groups has the same parameters (a kernel then needs no groups)."""
         return all(np.all(a == a[0]) for a in (self.k, self.de0, self.z, self.dv0, self.kT))
 
+    def merged(self):
+        """(each group's class, the table over the classes): groups with the same parameters
+        with every group (a dye, the two sides of a layer: the same fluid under two names) are
+        one class, so that the kernels of a fluid that differs only by its groups' names read
+        no groups (:attr:`uniform`). Each pair keeps its parameters: table[g, h] =
+        table[class g, class h]."""
+        size = self.ngroups
+        rows = np.stack([getattr(self, key).reshape(size, size)
+                         for key in ("k", "de0", "z", "dv0", "kT")], axis=-1)
+        first = []                     # the first group of each class
+        classes = np.zeros(size, np.int64)
+        for g in range(size):
+            alike = [c for c, f in enumerate(first) if np.array_equal(rows[g], rows[f])]
+            classes[g] = alike[0] if alike else len(first)
+            if not alike:
+                first.append(g)
+        chosen = np.ix_(first, first)
+        return classes, PairTable(len(first), **{
+            key: getattr(self, key).reshape(size, size)[chosen].ravel()
+            for key in ("k", "de0", "z", "dv0", "kT")})
+
 
 @dataclass
 class Links:

@@ -106,7 +106,7 @@ class Simulation:
         self._Xn, self._Sn = np.empty_like(self._X), np.empty_like(self._S)
         self._F = np.zeros_like(self._X)
         self._forces_valid = False
-        pairs = system.pairs
+        classes, pairs = system.pairs.merged()     # groups alike are one class to the kernels
         self.cutoff = pairs.cutoff
         self.skin = (SKIN_FRACTION * self.cutoff if skin is None else float(skin)) if self.cutoff > 0 else 0.0
         self.scheme = self.scene["integrator"]
@@ -119,7 +119,7 @@ class Simulation:
         thresholds = [v for v in np.concatenate([pairs.de0, pairs.dv0]) if v > 0]
         # a move of more than half the smallest threshold in one step cannot resolve a contact
         self.max_move = 0.5 * min(thresholds) if thresholds else float(np.min(system.box.length))
-        self._pairs = kernels.Pairs(system.group, pairs.ngroups, pairs.k, pairs.de0, pairs.z,
+        self._pairs = kernels.Pairs(classes[system.group], pairs.ngroups, pairs.k, pairs.de0, pairs.z,
                                     pairs.dv0, pairs.sigma, int(self.scene["seed"]))
         self._box = kernels.Periodic(system.box.wrap, system.box.inv_wrap, system.box.lower,
                                      system.box.upper)
