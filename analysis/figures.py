@@ -30,7 +30,12 @@ import numpy as np  # noqa: E402
 from matplotlib.patches import Circle  # noqa: E402
 
 from mifluid.analysis import criteria, signals  # noqa: E402
-from mifluid.analysis.criteria.wake import strouhal_roshko, strouhal_williamson  # noqa: E402
+from mifluid.analysis.criteria.wake import (  # noqa: E402
+    drag_dennis_chang,
+    strouhal_roshko,
+    strouhal_williamson,
+    wake_length_dennis_chang,
+)
 from mifluid.analysis.vortices import field_cores  # noqa: E402
 from mifluid.apps import workflow  # noqa: E402
 from mifluid.constants import FREE  # noqa: E402
@@ -217,13 +222,16 @@ def drag(records):
 
 def strouhal(table):
     """St (± standard error) against Re with the classical cylinder curves; filled markers
-    inside the experiment's regime, open outside; grey where no street was confirmed."""
-    fig, ax = plt.subplots(figsize=(6.4, 4.2), constrained_layout=True)
+    inside the experiment's regime, open outside; grey where no street was confirmed. Beside
+    it, below onset, the closed wake's length and C_d against Dennis & Chang's (1970) steady
+    solutions (unconfined; each point's blockage D / H in the St panel's labels)."""
+    fig, (ax, wake_ax, drag_ax) = plt.subplots(1, 3, figsize=(13.5, 4.2),
+                                               constrained_layout=True)
     re = np.geomspace(45, 200, 300)
     ax.plot(re, strouhal_williamson(re), "k-", label="Williamson (1988)")
     ax.plot(re, strouhal_roshko(re), "k--", label="Roshko (1954)")
-    wakes = table[(table.phenomenon == "von_karman") & table.measured.notna()
-                  & table.reynolds.notna()]
+    obstacles = table[(table.phenomenon == "von_karman") & table.reynolds.notna()]
+    wakes = obstacles[obstacles.measured.notna()]
     for _, wake in wakes.iterrows():
         colour = "tab:blue" if wake.passed else "0.55"
         inside = wake.regime == "inside"
@@ -242,7 +250,24 @@ def strouhal(table):
         ax.text(0.5, 0.5, "no obstacle flow with a measured Re and St", ha="center",
                 transform=ax.transAxes)
     ax.legend(fontsize=7, loc="best")
-    ax.grid(alpha=0.3, which="both")
+    steady = np.linspace(10, 40, 100)
+    for panel, column, curve, label, title in (
+            (wake_ax, "wake_length_d", wake_length_dennis_chang, "closed wake length L / D",
+             "below onset: the closed wake"),
+            (drag_ax, "drag_coefficient", drag_dennis_chang, "drag coefficient C_d",
+             "below onset: the drag")):
+        panel.plot(steady, curve(steady), "k-", label="Dennis & Chang (1970), unconfined")
+        points = obstacles[obstacles[column].notna()] if column in obstacles else obstacles[:0]
+        for _, wake in points.iterrows():
+            inside = wake.regime == "inside"
+            panel.plot(wake.reynolds, wake[column], "o", color="tab:red",
+                       mfc="tab:red" if inside else "white")
+            panel.annotate(f"{wake.experiment} {wake.variant}", (wake.reynolds, wake[column]),
+                           fontsize=6, xytext=(4, 3), textcoords="offset points")
+        panel.set(xscale="log", xlabel="Reynolds number U D / ν", ylabel=label, title=title)
+        panel.legend(fontsize=7, loc="best")
+    for panel in (ax, wake_ax, drag_ax):
+        panel.grid(alpha=0.3, which="both")
     return fig
 
 

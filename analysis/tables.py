@@ -25,7 +25,8 @@ results/fidelity.{csv,md}: every case's (variants and simplifications) Von Kárm
 Kelvin-Helmholtz and curls verdicts that it claims or its regime bounds, beside classical fluid dynamics, with the regime they were measured in
 (Re, Ma, flow times, the state of the medium and, where measured, its yield stress):
 the Strouhal number against Roshko (1954) and Williamson (1988) at the measured Re
-(blockage D / H beside: confinement raises St), the K-H growth rate against the
+(blockage D / H beside: confinement raises St) and, below onset, the closed wake's length
+and C_d against Dennis & Chang's (1970) steady solutions (Re 10-40), the K-H growth rate against the
 inviscid tanh layer 0.190 ΔU / δω (Michalke 1964) with Re_δ and M_c, a tracked
 core's life against its viscous time r² / ν.
 
@@ -45,7 +46,12 @@ import sys
 import pandas as pd
 import yaml
 
-from mifluid.analysis.criteria.wake import strouhal_roshko, strouhal_williamson
+from mifluid.analysis.criteria.wake import (
+    drag_dennis_chang,
+    strouhal_roshko,
+    strouhal_williamson,
+    wake_length_dennis_chang,
+)
 from mifluid.apps import workflow
 from mifluid.io import conventions
 from mifluid.io.atomic import write_netcdf, write_text
@@ -258,7 +264,9 @@ def fidelity_row(experiment, variant, record, verdict):
            "flow_times": regime.get("flow_times"),
            "medium_state": (record.get("medium") or {}).get("state", "unknown"),
            "yield_stress_n_m": regime.get("yield_stress_n_m"), "quantity": "", "measured": None,
-           "stderr": None, "classical": None, "classical_source": "", "blockage": None}
+           "stderr": None, "classical": None, "classical_source": "", "blockage": None,
+           "wake_length_d": None, "wake_length_classical_d": None, "drag_coefficient": None,
+           "drag_coefficient_classical": None}
     re = regime.get("reynolds", float("nan"))
     if verdict["phenomenon"] == "von_karman":
         row.update(quantity="Strouhal number f D / U (wake probe)",
@@ -267,7 +275,13 @@ def fidelity_row(experiment, variant, record, verdict):
                    classical=float(strouhal_williamson(re)),
                    classical_source=f"Williamson (1988); Roshko (1954) "
                                     f"{float(strouhal_roshko(re)):.3g}",
-                   blockage=details.get("blockage"))
+                   blockage=details.get("blockage"),
+                   wake_length_d=details.get("recirculation_length_D"),
+                   wake_length_classical_d=float(wake_length_dennis_chang(re)),
+                   drag_coefficient=next((v["details"].get("drag_coefficient")
+                                          for v in record["verdicts"]
+                                          if v["phenomenon"] == "two_way_force"), None),
+                   drag_coefficient_classical=float(drag_dennis_chang(re)))
     elif verdict["phenomenon"] == "kelvin_helmholtz":
         row.update(quantity="growth rate of the dominant mode (1/s)",
                    measured=details.get("growth_rate_s-1"),
@@ -300,7 +314,9 @@ def fidelity_table(config, runs, results):
     return pd.DataFrame(rows, columns=["experiment", "variant", "phenomenon", "passed", "regime",
                                        "reynolds", "mach", "flow_times", "medium_state",
                                        "yield_stress_n_m", "quantity", "measured", "stderr",
-                                       "classical", "classical_source", "blockage"])
+                                       "classical", "classical_source", "blockage",
+                                       "wake_length_d", "wake_length_classical_d",
+                                       "drag_coefficient", "drag_coefficient_classical"])
 
 
 def regime_map_table(runs, results):

@@ -113,3 +113,21 @@ def test_the_regime_map_draws_every_kind_of_row(tmp_path):
     out = tmp_path / "regime_map.png"
     assert script("figures").main(["regime_map", str(out), str(table)]) == 0
     assert out.stat().st_size > 20_000
+
+
+def test_the_strouhal_figure_draws_streets_and_steady_wakes(tmp_path):
+    """A shedding row beside the St curves, a steady one beside the wake length and the drag,
+    and an older table without the steady wake's columns."""
+    columns = ("experiment,variant,phenomenon,passed,regime,reynolds,mach,measured,stderr,"
+               "blockage,wake_length_d,drag_coefficient\n")
+    table = tmp_path / "fidelity.csv"
+    table.write_text(columns +
+                     "E3_driven,onset,von_karman,False,inside,51,0.28,0.44,0.02,0.25,0.0,1.3\n"
+                     "E3_driven,subsonic,von_karman,False,outside: Re,11.4,0.26,,,0.25,0.0,2.12\n")
+    out = tmp_path / "strouhal.png"
+    assert script("figures").main(["strouhal", str(out), str(table)]) == 0
+    assert out.stat().st_size > 20_000
+    older = tmp_path / "older.csv"
+    older.write_text("experiment,variant,phenomenon,passed,regime,reynolds,mach,measured,stderr,"
+                     "blockage\nE4,small_slow,von_karman,False,inside,60,0.2,0.2,0.01,0.1\n")
+    assert script("figures").main(["strouhal", str(tmp_path / "o.png"), str(older)]) == 0

@@ -315,6 +315,42 @@ def test_uniform_flow_past_an_obstacle_has_no_street():
     assert verdict.details["diameter_m"] == pytest.approx(D)   # no scene: no contact band
 
 
+def closed_wake(length):
+    """A steady wake whose axis velocity U (1 − 2 e^(−s'/λ)) turns positive ``length`` D
+    behind the cylinder's rear (s' the distance from it, λ = length D / ln 2), fading across
+    the axis over D / 2; the uniform stream U elsewhere."""
+    decay = length * D / np.log(2.0)
+
+    def velocity(x, y, t):
+        rear = x - (CYLINDER[0] + D / 2)
+        deficit = np.where(rear > 0, 2 * np.exp(-np.maximum(rear, 0) / decay), 0.0)
+        u = U * (1 - deficit * np.exp(-((y - CYLINDER[1]) / (0.5 * D)) ** 2))
+        return u + 0 * t, np.zeros(np.broadcast(x, t).shape)
+    return velocity
+
+
+@pytest.mark.parametrize("length", [0.4, 0.8, 2.0, 3.0])
+def test_the_closed_wake_s_length_is_measured(length):
+    """Within 10 %: the kernel average (support 0.4 D here) smooths the deficit across the
+    axis and so shortens the wake, by 3-7 % on these."""
+    verdict = criteria.von_karman(wake_dataset(closed_wake(length), 0.0, frames=21), "cylinder",
+                                  diameter=D, flow_speed=U)
+    assert not verdict.passed
+    assert verdict.details["recirculation_length_D"] == pytest.approx(length, rel=0.1)
+
+
+def test_no_closed_wake_behind_an_obstacle_in_a_uniform_stream_and_the_classical_values():
+    from mifluid.analysis.criteria.wake import drag_dennis_chang, wake_length_dennis_chang
+    uniform = lambda x, y, t: (np.full(np.broadcast(x, t).shape, U), np.zeros(np.broadcast(x, t).shape))
+    verdict = criteria.von_karman(wake_dataset(uniform, 0.0, frames=21), "cylinder", diameter=D,
+                                  flow_speed=U)
+    assert verdict.details["recirculation_length_D"] == 0.0
+    assert wake_length_dennis_chang([20, 40]) == pytest.approx([0.94, 2.345])
+    assert drag_dennis_chang([10, 20, 40]) == pytest.approx([2.846, 2.045, 1.522])
+    assert 2.045 > drag_dennis_chang(30) > 1.522 and np.isnan(drag_dennis_chang(50))
+    assert np.isnan(wake_length_dennis_chang(5))
+
+
 def test_dominant_frequency_of_noise_is_not_significant():
     rng = np.random.default_rng(4)
     times = np.arange(200) * 0.05

@@ -100,6 +100,64 @@ def strouhal_williamson(reynolds):
         return np.where((re > 49) & (re < 178), -3.3265 / re + 0.1816 + 1.6e-4 * re, np.nan)
 
 
+# The steady wake below onset, from the steady Navier-Stokes solutions of Dennis & Chang
+# (1970, J. Fluid Mech. 42, 471) for an unconfined cylinder: the closed wake's length L / D
+# (0.94 at Re 20, 2.345 at Re 40; Coutanceau & Bouard 1977 measure the same, about 0.05-0.06
+# Re) and the drag coefficient (2.846 at Re 10, 2.045 at 20, 1.522 at 40).
+DENNIS_CHANG_WAKE = ((20.0, 0.94), (40.0, 2.345))
+DENNIS_CHANG_DRAG = ((10.0, 2.846), (20.0, 2.045), (40.0, 1.522))
+# How far down the wake axis the closed wake is looked for (D).
+WAKE_REACH = 10.0
+
+
+def wake_length_dennis_chang(reynolds):
+    """L / D of the steady closed wake, the line through Dennis & Chang's solutions at Re 20
+    and 40 (0.0703 Re − 0.465), for 10 ≤ Re ≤ 40 (NaN outside)."""
+    re = np.asarray(reynolds, float)
+    (r0, l0), (r1, l1) = DENNIS_CHANG_WAKE
+    with np.errstate(invalid="ignore"):
+        return np.where((re >= 10) & (re <= 40), l0 + (re - r0) * (l1 - l0) / (r1 - r0), np.nan)
+
+
+def drag_dennis_chang(reynolds):
+    """C_d of a cylinder in steady flow, log-log between Dennis & Chang's solutions, for
+    10 ≤ Re ≤ 40 (NaN outside; unconfined: a blockage D / H raises it)."""
+    re = np.asarray(reynolds, float)
+    known_re, known_cd = np.log(np.array(DENNIS_CHANG_DRAG)).T
+    with np.errstate(invalid="ignore", divide="ignore"):
+        inside = (re >= 10) & (re <= 40)
+        return np.where(inside, np.exp(np.interp(np.log(np.where(inside, re, 10.0)), known_re,
+                                                 known_cd)), np.nan)
+
+
+def recirculation_length(field, geometry, frames):
+    """The closed wake's length in diameters (Coutanceau & Bouard's L / D): from the obstacle's
+    rear, D/2 behind its centre, to where the time mean over ``frames`` of the velocity along
+    the flow (relative to the obstacle) on the wake axis turns positive again, linear between
+    samples a quarter of a grid spacing apart; 0 where it is not negative behind the body (no closed
+    wake); NaN where the axis leaves the field (or has no data) before it turns."""
+    x, y = field["x"].values, field["y"].values
+    periodic = field_periodic(field)
+    behind = np.arange(0.5, 0.5 + WAKE_REACH, 0.25 * (x[1] - x[0]) / geometry.diameter)
+    along = []
+    for t in np.flatnonzero(frames):
+        points = geometry.centre[t] + np.outer(behind * geometry.diameter, geometry.along)
+        u = sample(field.u.values[t], x, y, points[:, 0], points[:, 1], periodic)
+        v = sample(field.v.values[t], x, y, points[:, 0], points[:, 1], periodic)
+        along.append(u * geometry.along[0] + v * geometry.along[1]
+                     - geometry.body_velocity[t] @ geometry.along)
+    mean = nanmean(np.array(along), axis=0) if along else np.full(len(behind), np.nan)
+    known = np.flatnonzero(np.isfinite(mean))
+    if not len(known) or mean[known[0]] >= 0:
+        return 0.0 if len(known) else np.nan
+    after = known[0] + np.flatnonzero(~(mean[known[0]:] < 0))[:1]
+    if not len(after) or not np.isfinite(mean[after[0]]):
+        return np.nan
+    k = after[0]
+    crossing = behind[k - 1] + (behind[k] - behind[k - 1]) * mean[k - 1] / (mean[k - 1] - mean[k])
+    return float(crossing - 0.5)
+
+
 def probe_signal(field, geometry, distance=2.0, offset=0.0):
     """Transverse velocity (m/s) per frame at ``distance`` D behind the obstacle and ``offset``
     D across its centreline (positive: to the left of the flow)."""
@@ -166,7 +224,8 @@ def von_karman(ds, obstacle, diameter=None, flow_speed=None, probe_distance=2.0,
     - St = f D / U lies in ``STROUHAL_RANGE``.
 
     The lift (the obstacle's total force across the flow) gives a frequency
-    reported beside the probe's, with its significance, but not required.
+    reported beside the probe's, with its significance, but not required; the closed wake's
+    length (:func:`recirculation_length`, after the wake has formed) is reported too.
     ``cores``: the field's cores per frame, if known.
     """
     geometry = wake(ds, obstacle, diameter, flow_speed)
@@ -208,7 +267,8 @@ def von_karman(ds, obstacle, diameter=None, flow_speed=None, probe_distance=2.0,
                if reversed_frames else None,
                "core_convection_U": convection, "flow_steadiness": steadiness,
                "probe_distance_D": probe_distance,
-               "spectrum_from_s": float(times[formed][0]) if formed.any() else None}
+               "spectrum_from_s": float(times[formed][0]) if formed.any() else None,
+               "recirculation_length_D": recirculation_length(field, geometry, formed)}
     _frequency_details(details, "probe", shedding, diameter, speed)
     for name, found in zip(("probe_left", "probe_right"), mirrored):
         _frequency_details(details, name, found, diameter, speed)
