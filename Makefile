@@ -7,10 +7,15 @@ BIN := $(VENV)/bin
 
 .PHONY: run test phenomena test-all bench docs install-check clean
 
-# constraints.txt pins every package installed, the dependencies' dependencies too
+# constraints.txt pins every package installed, the dependencies' dependencies too; the run
+# needs the workflow's packages, the tests and the bench theirs as well (LAMMPS, MPI, readers)
 $(VENV)/.installed: pyproject.toml constraints.txt
 	$(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet pip==26.3
+	$(BIN)/python -m pip install --quiet -c constraints.txt -e '.[workflow]'
+	touch $@
+
+$(VENV)/.installed-test: $(VENV)/.installed
 	$(BIN)/python -m pip install --quiet -c constraints.txt -e '.[test]'
 	touch $@
 
@@ -21,19 +26,19 @@ run: $(VENV)/.installed
 	@cat results/minimal_models.md
 
 ## test: the default test suite (long runs are marked slow and excluded)
-test: $(VENV)/.installed
+test: $(VENV)/.installed-test
 	MIFLUID_REQUIRE_LAMMPS=1 $(BIN)/python -m pytest -n auto --dist loadfile --durations=15
 
 ## phenomena: the phenomenon suite: each variant of the quick profile against config/expected.yaml
-phenomena: $(VENV)/.installed
+phenomena: $(VENV)/.installed-test
 	$(BIN)/python -m pytest -m phenomena -n auto
 
 ## test-all: every test, the slow ones and the phenomenon suite too (the whole small workflow, its studies)
-test-all: $(VENV)/.installed
+test-all: $(VENV)/.installed-test
 	MIFLUID_REQUIRE_LAMMPS=1 $(BIN)/python -m pytest -m ''
 
 ## bench: speed against LAMMPS and numpy, written to results/benchmark.csv
-bench: $(VENV)/.installed
+bench: $(VENV)/.installed-test
 	$(BIN)/mifluid bench
 
 ## docs: regenerate the scene reference page from the schema
