@@ -82,11 +82,18 @@ def kernel_average(px, py, values, gx, gy, period, h):
 
 
 @cached(inline="always")
-def _window_node(k, count, periodic):
-    """Index k of an axis of ``count`` nodes, wrapped if ``periodic``; −1 outside an open one."""
-    if periodic:
-        return k % count
-    return k if 0 <= k < count else -1
+def _window_value(grid, row, column, periodic_x, periodic_y):
+    """grid[row, column] of a (y, x) grid, wrapped on a periodic axis; NaN off an open one."""
+    ny, nx = grid.shape
+    if periodic_y:
+        row %= ny
+    elif not 0 <= row < ny:
+        return np.nan
+    if periodic_x:
+        column %= nx
+    elif not 0 <= column < nx:
+        return np.nan
+    return grid[row, column]
 
 
 @cached()
@@ -102,29 +109,20 @@ def gamma_kernel(u, v, dx, dy, window, periodic_x, periodic_y):
             mean_u = 0.0
             mean_v = 0.0
             for a in range(-window, window + 1):
-                column = _window_node(i + a, nx, periodic_x)
                 for b in range(-window, window + 1):
-                    if a == 0 and b == 0:
-                        continue
-                    row = _window_node(j + b, ny, periodic_y)
-                    if row < 0 or column < 0:
-                        mean_u += np.nan
-                        mean_v += np.nan
-                    else:
-                        mean_u += u[row, column]
-                        mean_v += v[row, column]
+                    if a != 0 or b != 0:
+                        mean_u += _window_value(u, j + b, i + a, periodic_x, periodic_y)
+                        mean_v += _window_value(v, j + b, i + a, periodic_x, periodic_y)
             mean_u = (mean_u + u[j, i]) / (offsets + 1)
             mean_v = (mean_v + v[j, i]) / (offsets + 1)
             sum1 = 0.0
             sum2 = 0.0
             for a in range(-window, window + 1):
-                column = _window_node(i + a, nx, periodic_x)
                 for b in range(-window, window + 1):
                     if a == 0 and b == 0:
                         continue
-                    row = _window_node(j + b, ny, periodic_y)
-                    us = u[row, column] if row >= 0 and column >= 0 else np.nan
-                    vs = v[row, column] if row >= 0 and column >= 0 else np.nan
+                    us = _window_value(u, j + b, i + a, periodic_x, periodic_y)
+                    vs = _window_value(v, j + b, i + a, periodic_x, periodic_y)
                     px, py = a * dx, b * dy
                     distance = math.sqrt(px * px + py * py)
                     sum1 += (px * vs - py * us) / (distance * math.sqrt(us * us + vs * vs))
