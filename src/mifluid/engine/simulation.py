@@ -119,8 +119,8 @@ class Simulation:
         thresholds = [v for v in np.concatenate([pairs.de0, pairs.dv0]) if v > 0]
         # a move of more than half the smallest threshold in one step cannot resolve a contact
         self.max_move = 0.5 * min(thresholds) if thresholds else float(np.min(system.box.length))
-        self._pairs = kernels.Pairs(classes[system.group], pairs.ngroups, pairs.k, pairs.de0, pairs.z,
-                                    pairs.dv0, pairs.sigma, int(self.scene["seed"]))
+        self._pairs = kernels.Pairs(classes[system.group], pairs.ngroups, pairs.k, pairs.de0,
+                                    pairs.z, pairs.dv0, pairs.sigma, int(self.scene["seed"]))
         self._box = kernels.Periodic(system.box.wrap, system.box.inv_wrap, system.box.lower,
                                      system.box.upper)
         self._masses = kernels.Masses(self._motion, self._t2_over_m)
@@ -535,11 +535,11 @@ class Simulation:
         call_every = every if callback_every is None else max(1, int(callback_every))
         end = self.step_index + int(round(duration / self.T))
         self.writer = writer
-        recorded = 0
+        recorded = False                     # by this run
         if self.step_index % every == 0 and (not self.frames or
                                              self.frames[-1]["time"] != self.time):
             self.record()
-            recorded += 1
+            recorded = True
         show = sys.stderr.isatty() if progress is None else progress
         with tqdm(total=end - self.step_index, disable=not show, unit="step",
                   desc=self.scene["name"], file=sys.stderr) as bar:
@@ -552,7 +552,7 @@ class Simulation:
                 if self.step_index % every == 0 or (self.step_index == end and
                                                     (final_frame or not recorded)):
                     self.record()
-                    recorded += 1
+                    recorded = True
                 if callback is not None and self.step_index % call_every == 0:
                     callback(self)
         if writer is not None and not writer.entered:
