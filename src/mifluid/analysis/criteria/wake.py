@@ -134,11 +134,18 @@ def recirculation_length(field, geometry, frames):
     """The closed wake's length in diameters (Coutanceau & Bouard's L / D): from the obstacle's
     rear, D/2 behind its centre, to where the time mean over ``frames`` of the velocity along
     the flow (relative to the obstacle) on the wake axis turns positive again, linear between
-    samples a quarter of a grid spacing apart; 0 where it is not negative behind the body (no closed
-    wake); NaN where the axis leaves the field (or has no data) before it turns."""
+    samples a quarter of a grid spacing apart, at most ``WAKE_REACH`` D (or half the period
+    along the flow: further on is the body's front); 0 where it is not negative behind the
+    body (no closed wake); NaN where the axis leaves the field (or has no data) before it
+    turns."""
     x, y = field["x"].values, field["y"].values
     periodic = field_periodic(field)
-    behind = np.arange(0.5, 0.5 + WAKE_REACH, 0.25 * (x[1] - x[0]) / geometry.diameter)
+    axis = int(np.argmax(np.abs(geometry.along)))
+    reach = WAKE_REACH
+    if periodic[axis]:
+        period = len((x, y)[axis]) * abs((x, y)[axis][1] - (x, y)[axis][0])
+        reach = min(reach, 0.5 * period / geometry.diameter)
+    behind = np.arange(0.5, 0.5 + reach, 0.25 * (x[1] - x[0]) / geometry.diameter)
     along = []
     for t in np.flatnonzero(frames):
         points = geometry.centre[t] + np.outer(behind * geometry.diameter, geometry.along)
