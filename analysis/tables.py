@@ -26,7 +26,9 @@ Kelvin-Helmholtz and curls verdicts that it claims or its regime bounds, beside 
 (Re, Ma, flow times, the state of the medium and, where measured, its yield stress):
 the Strouhal number against Roshko (1954) and Williamson (1988) at the measured Re
 (blockage D / H beside: confinement raises St) and, below onset, the closed wake's length
-and C_d against Dennis & Chang's (1970) steady solutions (Re 10-40), the K-H growth rate against the
+and C_d against Dennis & Chang's (1970) steady solutions (Re 10-40) and, where the regime
+names a wall, the fluid's slip at a wall made like the obstacle (slip length b / D and the
+share of the speed it slides at, mifluid.study.slip), the K-H growth rate against the
 inviscid tanh layer 0.190 ΔU / δω (Michalke 1964) with Re_δ and M_c, a tracked
 core's life against its viscous time r² / ν.
 
@@ -266,7 +268,7 @@ def fidelity_row(experiment, variant, record, verdict):
            "yield_stress_n_m": regime.get("yield_stress_n_m"), "quantity": "", "measured": None,
            "stderr": None, "classical": None, "classical_source": "", "blockage": None,
            "wake_length_d": None, "wake_length_classical_d": None, "drag_coefficient": None,
-           "drag_coefficient_classical": None}
+           "drag_coefficient_classical": None, "slip_length_d": None, "slip_fraction": None}
     re = regime.get("reynolds", float("nan"))
     if verdict["phenomenon"] == "von_karman":
         row.update(quantity="Strouhal number f D / U (wake probe)",
@@ -281,7 +283,9 @@ def fidelity_row(experiment, variant, record, verdict):
                    drag_coefficient=next((v["details"].get("drag_coefficient")
                                           for v in record["verdicts"]
                                           if v["phenomenon"] == "two_way_force"), None),
-                   drag_coefficient_classical=float(drag_dennis_chang(re)))
+                   drag_coefficient_classical=float(drag_dennis_chang(re)),
+                   slip_length_d=regime.get("slip_length_l"),
+                   slip_fraction=regime.get("slip_fraction"))
     elif verdict["phenomenon"] == "kelvin_helmholtz":
         row.update(quantity="growth rate of the dominant mode (1/s)",
                    measured=details.get("growth_rate_s-1"),
@@ -316,7 +320,8 @@ def fidelity_table(config, runs, results):
                                        "yield_stress_n_m", "quantity", "measured", "stderr",
                                        "classical", "classical_source", "blockage",
                                        "wake_length_d", "wake_length_classical_d",
-                                       "drag_coefficient", "drag_coefficient_classical"])
+                                       "drag_coefficient", "drag_coefficient_classical",
+                                       "slip_length_d", "slip_fraction"])
 
 
 def regime_map_table(runs, results):

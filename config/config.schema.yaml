@@ -161,3 +161,5 @@ $defs:
       mach: {type: [number, "null"], description: "largest Ma = U / c (null: no bound, say why)"}
       resolution: {type: number, description: "fewest particles across L"}
       flow_times: {type: number, description: "fewest flow times L / U in the run"}
+      wall: {type: string, description: "a fixed group (the obstacle): the regime also measures
+        the fluid's slip at a wall made like it (mifluid characterize --slip)"}

@@ -181,7 +181,8 @@ experiments:
     refine: {variant: transonic, groups: [dye], presets: [smoke]}      # the dye, as fig. 7
     analysis: {obstacle: obstacle}
     regime: {phenomena: [von_karman], group: fluid, length: 0.4, speed: 0.05,
-             reynolds: [47, null], mach: 0.3, resolution: 10, flow_times: 35}
+             reynolds: [47, null], mach: 0.3, resolution: 10, flow_times: 35,
+             wall: obstacle}     # the slip at a wall made like the cylinder (its b / D)
     profiles:              # 2.1 T (results/speed_error/medium.csv: c, T_g within 0.5 %, nu 3.3 %)
       quick: ["time_step=1/500 s"]
       full: ["time_step=1/500 s", "box.upper=[4.8, 2.4]", "groups.fluid.place.upper=[4.8, 2.4]",

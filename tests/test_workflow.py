@@ -276,3 +276,18 @@ def test_a_job_runs_numba_on_its_own_threads(tmp_path, monkeypatch):
         numba.set_num_threads(numba.config.NUMBA_NUM_THREADS)
     assert seen == [1]
     assert "ran with ['a', '2']" in (tmp_path / "job.log").read_text()
+
+
+def test_a_streets_fidelity_row_carries_the_slip_at_the_body():
+    """The slip measured with the regime (characterize --slip) is in the street's row, in D."""
+    tables = _tables_module()
+    record = {"regime": {"reynolds": 11.4, "mach": 0.26, "outside": ["Re = 11.4 below 47"],
+                         "slip_length_l": 1.34, "slip_fraction": 0.62},
+              "verdicts": [{"phenomenon": "two_way_force", "details": {"drag_coefficient": 2.1}}]}
+    verdict = {"phenomenon": "von_karman", "passed": False,
+               "details": {"recirculation_length_D": 0.0, "blockage": 0.25}}
+    row = tables.fidelity_row("E3_driven", "subsonic", record, verdict)
+    assert (row["slip_length_d"], row["slip_fraction"]) == (1.34, 0.62)
+    assert row["drag_coefficient"] == 2.1 and row["regime"].startswith("outside")
+    no_wall = tables.fidelity_row("E3", "v", {**record, "regime": {"reynolds": 50.0}}, verdict)
+    assert no_wall["slip_length_d"] is None

@@ -118,7 +118,7 @@ def characterize_command(wildcards, input, output, threads):
     """The ``mifluid characterize`` command line of a case: its scene and overrides, the first
     seed, and the group, length and speed of its target regime; a simplification re-chooses
     its z and k to keep its parent's regime (``--match``); a regime that bounds a phenomenon
-    gets the profile's flow curve."""
+    gets the profile's flow curve, and the slip at its ``wall``."""
     run = RUNS[wildcards.experiment, wildcards.case]
     regime = run["regime"]
     match = ["--match", input.parent] if "parent" in input.keys() else []
@@ -129,6 +129,7 @@ def characterize_command(wildcards, input, output, threads):
              "--particles", PROFILE.get("wave_particles", 1500)] + match
             + (["--shear-duration", PROFILE["shear_duration"]] if "shear_duration" in PROFILE else [])
             + (["--flow-curve", *rates] if rates else [])
+            + (["--slip", regime["wall"]] if "wall" in regime and regime.get("phenomena") else [])
             + [word for override in run["overrides"] + [f"seed={run['seeds'][0]}"]
                for word in ("--set", override)])
 

@@ -244,6 +244,13 @@ def _parser():
                               "U / L then gives Re, the wave's stays as a cross-check; four "
                               "factors or more fit sigma = sigma_y + K rate^n, the yield stress "
                               "sigma_y with its error (e.g. 0.25 0.5 1 2 4)")
+    characterize.add_argument("--slip", default=None, metavar="GROUP",
+                              help="also measure the slip at a wall made like the fixed GROUP "
+                              "(its masses' spacing and its interactions with the fluid): a plane "
+                              "Couette flow at U / L, 120 s, about 400 masses; the slip length b "
+                              "(where the profile's line reaches 0 behind the wall's surface) in "
+                              "m and in L, and the share of the driving speed the fluid slides "
+                              "at (e.g. obstacle)")
     characterize.add_argument("-o", "--output", type=pathlib.Path, default=None, metavar="PREFIX",
                               help="write the regime to PREFIX.json")
 
@@ -641,7 +648,7 @@ def _characterize(args):
     from ..study.regime import characterize, match_regime
     scene = _scene_with_group(args)
     options = {"particles": args.particles, "threads": args.threads, "progress": None,
-               "flow_curve": args.flow_curve}
+               "flow_curve": args.flow_curve, "slip": args.slip}
     if args.shear_duration is not None:
         options["shear_duration"] = args.shear_duration
     if args.match is None:
@@ -666,6 +673,15 @@ def _characterize(args):
                   f"({'resolved' if regime['has_yield_stress'] else 'none within error'})")
         print(f"  nu at U / L  {regime['nu_flow_m2_s']:.3g} m²/s   {regime['nu_flow_method']} "
               f"(the wave's Re: {regime['reynolds_wave']:.3g})")
+    if "slip_failed" in regime:
+        print(f"  slip         failed: {regime['slip_failed']}")
+    elif args.slip is not None:
+        print(f"  slip         at a wall like {args.slip} ({regime['slip_wall_spacing_m']:.3g} m "
+              f"apart, surface {regime['slip_contact_m']:.3g} m out), shear "
+              f"{regime['wall_shear_rate_1_s']:.3g} 1/s: slip length "
+              f"{regime['slip_length_m']:.3g} ± {regime['slip_length_stderr_m']:.2g} m "
+              f"({regime['slip_length_l']:.3g} L), sliding at {regime['slip_fraction']:.0%} of "
+              f"the wall's relative speed, profile r² {regime['slip_profile_r2']:.3f}")
     print(f"  Re = {regime['reynolds']:.3g}   Ma = {regime['mach']:.3g}   "
           f"{regime['resolution']:.3g} particles across L   {regime['flow_times']:.3g} flow times")
     if args.match is not None:

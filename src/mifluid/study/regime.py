@@ -17,7 +17,10 @@ the velocity difference ΔU), in the fluid of one group of the scene:
 - optionally the flow curve (:mod:`.rheology`: stress against shear rate in a steady forced
   shear, its yield stress), whose ν at the flow's own shear rate U / L then gives Re: the
   medium is shear-thinning, so the wave's ν (a fresh lattice at rest, sheared by a small
-  wave) is a cross-check, not the flow's viscosity.
+  wave) is a cross-check, not the flow's viscosity;
+- optionally the slip at a wall made like the scene's obstacle (:mod:`.slip`: a plane Couette
+  flow at the flow's shear rate U / L), its slip length b also in units of L (a cylinder's
+  D): b ≪ D a no-slip body, b ≳ D one the fluid slides past.
 
 :func:`outside` compares them with an experiment's target regime. :func:`match_regime`
 re-chooses a simplified model's z and k so that its ν and c are its parent's (the minimal-model
@@ -33,6 +36,7 @@ from ..analysis.criteria import Verdict
 from ..engine import BlowUp, UnstableScene
 from ..scene import load_scene
 from .rheology import apparent_viscosity, fit_flow_curve, mass_density, measure_flow_curve
+from .slip import check_wall, measure_slip
 from .waves import fluid_sample, group_density, measure_sound_speed, measure_viscosity
 
 SOUND_AMPLITUDE = 0.05     # m/s, the largest sound-wave amplitude (a linear wave)
@@ -46,17 +50,33 @@ KNOBS = {"z": ("nu_m2_s", 1.0, "ν"), "k": ("sound_speed_m_s", 0.5, "c")}
 FIT_POINTS = 4             # flow-curve points for a Herschel-Bulkley fit (three parameters)
 
 def characterize(scene, group, length, speed, particles=1500, threads=None, progress=False,
-                 flow_curve=(), shear_duration=SHEAR_DURATION):
+                 flow_curve=(), shear_duration=SHEAR_DURATION, slip=None):
     """The regime of ``group``'s fluid in ``scene`` (a path, dict or Scene) for a phenomenon of
     key ``length`` (m) and ``speed`` (m/s): a flat dict of measured values (SI) and methods;
     the shear wave runs ``shear_duration`` s; with ``flow_curve`` (factors of U / L), also its
-    flow curve (:func:`with_flow_curve`)."""
+    flow curve (:func:`with_flow_curve`); with ``slip`` (a fixed group), the slip at a wall
+    made like it (:func:`with_slip`)."""
     scene = load_scene(scene)
+    if slip is not None:
+        check_wall(scene, group, slip)      # before the waves run
     regime = _wave_regime(scene, group, length, speed, particles, threads, progress,
                           shear_duration)
     if flow_curve:
         regime = with_flow_curve(regime, scene, flow_curve, threads=threads, progress=progress)
+    if slip is not None:
+        regime = with_slip(regime, scene, slip, threads=threads, progress=progress)
     return regime
+
+
+def with_slip(regime, scene, wall, threads=None, progress=False):
+    """``regime`` with the slip of its fluid at a wall made like group ``wall``
+    (:func:`.slip.measure_slip` at the flow's shear rate U / L) and the slip length in units
+    of L, ``slip_length_l``."""
+    rate = regime["speed_m_s"] / regime["length_m"]
+    measured = measure_slip(scene, regime["group"], wall, rate, threads=threads,
+                            progress=progress)
+    return {**regime, **measured,
+            "slip_length_l": measured.get("slip_length_m", float("nan")) / regime["length_m"]}
 
 
 def with_flow_curve(regime, scene, factors, threads=None, progress=False):
@@ -221,10 +241,13 @@ def match_regime(scene, group, length, speed, target, measure=None, **options):
     (default :func:`characterize` with ``options``).
     """
     flow_curve = options.pop("flow_curve", ())
+    slip = options.pop("slip", None)
     if measure is None:
         def measure(candidate):
             return characterize(candidate, group, length, speed, **options)
     scene = load_scene(scene)
+    if slip is not None:
+        check_wall(scene, group, slip)
     names = knob_interactions(scene, group)
     scales = {knob: 1.0 for knob in KNOBS}
     tries = []
@@ -272,6 +295,9 @@ def match_regime(scene, group, length, speed, target, measure=None, **options):
     if flow_curve:         # only for the kept try: the waves are what is matched
         regime = with_flow_curve(regime, scaled(scene, names, best["scales"])[0], flow_curve,
                                  threads=options.get("threads"), progress=options.get("progress"))
+    if slip is not None:
+        regime = with_slip(regime, scaled(scene, names, best["scales"])[0], slip,
+                           threads=options.get("threads"), progress=options.get("progress"))
     return regime
 
 

@@ -57,7 +57,7 @@ def wake(ds, obstacle, diameter=None, flow_speed=None):
     across = np.array([-along[1], along[0]])
     if diameter is None:
         span = (bx[:, 0] - centre[0, 0]) * across[0] + (by[:, 0] - centre[0, 1]) * across[1]
-        diameter = float(np.ptp(span) + 2 * _contact_distance(trajectory.scene(ds), obstacle, fluid))
+        diameter = float(np.ptp(span) + 2 * contact_distance(trajectory.scene(ds), obstacle, fluid))
     if flow_speed is not None:
         speed = float(flow_speed)
     elif trajectory.periods(ds)[int(np.argmax(np.abs(along)))] > 0:
@@ -402,7 +402,7 @@ def _frequency_details(details, name, frequency, diameter, speed):
                     f"{name}_strouhal_stderr": frequency.stderr * diameter / speed})
 
 
-def _contact_distance(scene, obstacle, fluid):
+def contact_distance(scene, obstacle, fluid):
     """Largest proximity threshold between ``obstacle`` and any group of ``fluid`` (m)."""
     distance = 0.0
     for interaction in scene.get("interactions", {}).values():

@@ -1,0 +1,192 @@
+"""The slip of a scene's fluid at a wall made like its obstacle: a plane Couette flow.
+
+An obstacle's masses push the fluid only along the line between the two centres, so the flow
+tangent to its surface is resisted by the surface's roughness alone (and the obstacle pairs'
+damping): a body that slips sheds later and weaker than a no-slip one. The cell measures it.
+
+The fluid of one group (as :func:`.waves.fluid_sample` places it) fills a periodic square box
+of side L but for a wall: one row of fixed masses along x at y = 0 (≡ L), as far apart as the
+obstacle's (a ring's 2πR / count, a lattice's spacing), with the scene's interactions between
+the fluid and the obstacle, and no fluid within the contact distance d of the row (the largest
+proximity threshold between the two: the obstacle's surface as the wake criterion takes it,
+D = extent + 2d). A band of width b = L / 10 at y = L/2 is held at U along x (scene
+``forcing`` with a region), so that each side of it shears across a gap g = L/2 − b/2 − d at
+the nominal rate U / g. In a steady plane Couette flow the shear stress is uniform across the
+gap whatever the fluid's rheology, so the profile is linear where the fluid is uniform; from
+the second half of the run (momentum diffuses across the gap in g² / ν):
+
+- the profile u(s), the mean vx against the distance s from the wall's surface (both gaps
+  folded onto one), in bins half a spacing wide;
+- its line fitted over the middle 70 % of the gap: u(s) = u_s + γ̇ s, with u_s the slip
+  velocity at the surface and γ̇ the shear rate;
+- the slip length b = u_s / γ̇ (m; the distance behind the surface at which the line reaches
+  0, Navier's slip length: 0 for no slip, ∞ for a plug sliding over the wall) and the slip
+  fraction u_s / U; their errors from the scatter over four blocks of the second half.
+"""
+
+import math
+
+import numpy as np
+
+from ..analysis.criteria.wake import contact_distance
+from ..engine import BlowUp, Simulation, UnstableScene
+from ..errors import UsageError
+from ..io import trajectory
+from ..scene import load_scene
+from .rheology import BLOCKS, GAP_MIDDLE, mass_density, velocity_profile
+from .waves import fluid_sample, group_density
+
+BAND_SHARE = 0.1          # the driven band's width b as a share of the box side L
+SLIP_DURATION = 120.0     # s of sheared flow (E3's fluid across a 0.3 m gap: g²/ν ~ 50 s)
+
+
+def wall_spacing(scene, wall):
+    """The distance (m) between neighbouring masses on the surface of group ``wall``: a ring's
+    chord 2R sin(π / count), a lattice's spacing."""
+    place = scene["groups"][wall]["place"]
+    if place["type"] == "ring":
+        return 2 * place["radius"] * math.sin(math.pi / place["count"])
+    if place["type"] == "lattice":
+        return place["spacing"]
+    raise UsageError(f"--slip {wall}: a slip wall is made like a ring or a lattice obstacle; "
+                     f"groups.{wall}.place is a {place['type']} placement")
+
+
+def check_wall(scene, group, wall):
+    """Raise a UsageError unless group ``wall`` of ``scene`` (validated) can make a slip wall
+    for ``group``'s fluid: fixed, placed as a ring or a lattice, and joined to the fluid by an
+    interaction with a proximity threshold; return that contact distance (m)."""
+    fixed = [name for name, entry in scene["groups"].items() if entry["motion"] == "fixed"]
+    if wall not in fixed:
+        raise UsageError(f"--slip {wall}: a slip wall is made like a fixed group; the scene's "
+                         f"fixed groups: {', '.join(fixed) or 'none'}")
+    wall_spacing(scene, wall)
+    contact = contact_distance(scene, wall, [group])
+    if contact <= 0:
+        raise UsageError(f"--slip {wall}: no interaction with a proximity threshold joins "
+                         f"groups {group!r} and {wall!r}")
+    return contact
+
+
+def couette_cell(scene, group, wall, rate, particles=400, duration=SLIP_DURATION):
+    """The scene dict of a plane Couette flow of ``group``'s fluid at the nominal shear
+    ``rate`` (1/s) past a wall made like group ``wall`` (see the module docstring)."""
+    scene = load_scene(scene)
+    contact = check_wall(scene, group, wall)
+    sample = fluid_sample(scene, group, particles, duration=duration, kind="slip")
+    side = sample["box"]["upper"][0]
+    count = max(1, round(side / wall_spacing(scene, wall)))
+    band, gap = BAND_SHARE * side, side / 2 - BAND_SHARE * side / 2 - contact
+    if gap <= 0:
+        raise UsageError(f"a box of {particles} masses ({side:.3g} m) leaves no gap beside "
+                         f"the wall; ask for more particles")
+    speed = rate * gap
+    place = sample["groups"]["fluid"]["place"]
+    if place["type"] == "lattice":
+        place["holes"] = [{"type": "box", "lower": [0.0, 0.0], "upper": [side, contact]},
+                          {"type": "box", "lower": [0.0, side - contact], "upper": [side, side]}]
+    else:                              # random: the same density in the strip left
+        place.update(lower=[0.0, contact], upper=[side, side - contact],
+                     count=int(round(place["count"] * (side - 2 * contact) / side)))
+    sample["groups"]["wall"] = {
+        "mass": scene["groups"][wall]["mass"], "motion": "fixed",
+        "place": {"type": "points",
+                  "positions": [[(i + 0.5) * side / count, 0.0] for i in range(count)]}}
+    sample["interactions"].update({
+        f"wall_{name}": {**entry, "between": [["fluid", "wall"]]}
+        for name, entry in scene["interactions"].items()
+        if any(set(pair) == {group, wall} for pair in entry["between"])})
+    sample["forcing"] = {"band": {"groups": ["fluid"], "axis": "x", "velocity": speed,
+                                  "region": {"lower": [0.0, (side - band) / 2],
+                                             "upper": [side, (side + band) / 2]}}}
+    sample["description"] = (f"plane Couette flow of group {group} at {rate:.3g} 1/s past a "
+                             f"wall made like group {wall} ({count} masses {side / count:.3g} m "
+                             f"apart, surface {contact:.3g} m from them; band at {speed:.3g} m/s)")
+    return sample
+
+
+def wall_profile(y, vx, side, contact, bins):
+    """The mean vx (m/s) against the distance s (m) from the wall's surface, both gaps folded
+    onto one: (s at the centres of ``bins`` bins over the half box, u; NaN in an empty bin),
+    from positions y (m) and velocities of any shape."""
+    y = np.asarray(y) % side
+    centres, profile = velocity_profile(np.minimum(y, side - y), vx, side / 2, bins)
+    return centres - contact, profile
+
+
+def slip_fit(distance, profile, gap):
+    """The line u = u_s + γ̇ s over the middle ``GAP_MIDDLE`` of the gap (s in [0, gap], m):
+    (u_s in m/s, γ̇ in 1/s, the fit's r²)."""
+    chosen = ((distance >= gap * (1 - GAP_MIDDLE) / 2) & (distance <= gap * (1 + GAP_MIDDLE) / 2)
+              & np.isfinite(profile))
+    rate, velocity = np.polyfit(distance[chosen], profile[chosen], 1)
+    residual = profile[chosen] - (velocity + rate * distance[chosen])
+    r2 = 1.0 - np.sum(residual ** 2) / np.sum((profile[chosen] - profile[chosen].mean()) ** 2)
+    return float(velocity), float(rate), float(r2)
+
+
+def slip_point(ds, side, contact, spacing, speed, mass_density):
+    """The slip of a :func:`couette_cell` run (box ``side``, wall ``contact`` distance and the
+    fluid's mean ``spacing`` in m, the band's ``speed`` in m/s, the fluid's ``mass_density`` in
+    kg/m²): a dict of the slip velocity u_s (m/s), the shear rate γ̇ (1/s), the slip length
+    b = u_s / γ̇ (m; inf where the fluid does not shear: a plug) and the slip fraction u_s / U,
+    each with its standard error over ``BLOCKS`` blocks of the second half, the profile's r²,
+    and the wall's shear stress τ = F_x / 2L (N/m: the fluid's pull on the wall's masses along
+    x, over its two faces) with the viscosity it gives, ν = τ / (ρ γ̇) (m²/s: a cross-check of
+    the flow curve's at that rate)."""
+    times = ds["time"].values
+    late = np.flatnonzero(times >= times[-1] / 2)
+    bins = max(8, int(round(side / spacing)))
+    gap = side / 2 - BAND_SHARE * side / 2 - contact
+    fluid = trajectory.group_mask(ds, ["fluid"])
+    y, vx = ds["y"].values[fluid], ds["vx"].values[fluid]
+
+    def fit(frames):
+        distance, profile = wall_profile(y[:, frames], vx[:, frames], side, contact, bins)
+        return slip_fit(distance, profile, gap)
+
+    pull = ds["group_force_x"].values[trajectory.group_index(ds, "wall")]
+    stress = float(np.mean(pull[late])) / (2 * side)
+    velocity, rate, r2 = fit(late)
+    blocks = [fit(block) for block in np.array_split(late, BLOCKS)]
+
+    def length(u, g):
+        return u / g if g > 0 else math.inf
+
+    def stderr(values):
+        values = np.asarray(values, float)
+        return float(np.std(values, ddof=1) / np.sqrt(len(values))) \
+            if np.all(np.isfinite(values)) else math.inf
+
+    return {"slip_velocity_m_s": velocity, "slip_velocity_stderr_m_s": stderr([b[0] for b in blocks]),
+            "wall_shear_rate_1_s": rate, "slip_length_m": length(velocity, rate),
+            "slip_length_stderr_m": stderr([length(u, g) for u, g, _ in blocks]),
+            "slip_fraction": velocity / speed,
+            "slip_fraction_stderr": stderr([b[0] / speed for b in blocks]),
+            "slip_profile_r2": r2, "wall_stress_n_m": stress,
+            "wall_stress_stderr_n_m": stderr([np.mean(pull[b]) / (2 * side)
+                                              for b in np.array_split(late, BLOCKS)]),
+            "wall_nu_m2_s": stress / (mass_density * rate) if rate > 0 else math.inf}
+
+
+def measure_slip(scene, group, wall, rate, particles=400, duration=SLIP_DURATION, threads=None,
+                 progress=False):
+    """The slip of ``group``'s fluid in ``scene`` past a wall made like group ``wall`` at the
+    nominal shear ``rate`` (1/s): :func:`slip_point` with the cell's geometry (``wall_*``), or
+    its ``slip_failed`` reason where the run was refused or blew up."""
+    scene = load_scene(scene)
+    cell = couette_cell(scene, group, wall, rate, particles, duration)
+    side = cell["box"]["upper"][0]
+    contact = contact_distance(scene, wall, [group])
+    speed = cell["forcing"]["band"]["velocity"]
+    geometry = {"slip_wall": wall, "slip_nominal_rate_1_s": float(rate),
+                "slip_wall_spacing_m": side / len(cell["groups"]["wall"]["place"]["positions"]),
+                "slip_contact_m": contact, "slip_gap_m": side / 2 - BAND_SHARE * side / 2 - contact,
+                "slip_band_speed_m_s": speed, "slip_duration_s": duration}
+    try:
+        ds = Simulation.from_dict(cell, threads=threads).run(progress=progress)
+    except (UnstableScene, BlowUp) as error:
+        return {**geometry, "slip_failed": str(error)}
+    spacing = group_density(scene, group) ** -0.5
+    return {**geometry, **slip_point(ds, side, contact, spacing, speed,
+                                     mass_density(scene, group))}
