@@ -179,7 +179,8 @@ def objects(runs, group):
 
 
 def refined(path, columns=4):
-    """The presence field at ``columns`` regular times, light proportional to deformation."""
+    """The presence field at ``columns`` regular times, light proportional to deformation (a
+    smoke wire drawn in orange where the smoke was released by one)."""
     from mifluid.refine.render import image, record_scale
     field = trajectory.read(path)
     frames = field["presence"].values
@@ -191,6 +192,9 @@ def refined(path, columns=4):
     y0, y1 = float(field.y[0]), float(field.y[-1])
     for ax, t in zip(axes[0], np.linspace(0, len(frames) - 1, columns + 1).round().astype(int)[1:]):
         ax.imshow(image(frames[t], scale, oversample=2), extent=(x0, x1, y0, y1))
+        if "smoke_wire_x" in field.attrs:          # where the smoke is released
+            ax.plot([field.attrs["smoke_wire_x"]] * 2, field.attrs["smoke_wire_y"],
+                    color="tab:orange", lw=0.8)
         ax.set(xticks=[], yticks=[], title=f"{field.attrs['preset']}  t = {float(field.time[t]):.2f} s")
         ax.title.set_fontsize(7)
     return fig

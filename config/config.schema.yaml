@@ -90,6 +90,14 @@ properties:
                       items: {enum: [smoke, sand, rain, liquid]}}
             resolution: {type: integer, minimum: 2, description: "phyxels along the longer side"}
             rate: {type: number, exclusiveMinimum: 0, description: "surface steps per second (Hz)"}
+            smoke_wire:
+              description: "[x, y0, y1] (m): only the masses that crossed a smoke wire at x
+                from y0 to y1 press the surface, until they leave the box along x (a
+                streakline: mifluid refine --smoke-wire)"
+              type: array
+              items: {type: number}
+              minItems: 3
+              maxItems: 3
         perturbation:
           description: overrides that remove the experiment's perturbation
           type: array

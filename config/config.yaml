@@ -178,7 +178,9 @@ experiments:
   E3_driven:
     title: "E3's fluid driven past a cylinder, subsonic and without walls (E3/E4 in the regime of a street)"
     scene: config/scenes/e3_driven.yaml
-    refine: {variant: transonic, groups: [dye], presets: [smoke]}      # the dye, as fig. 7
+    # the smoke of fig. 7 as a smoke wire makes it: the masses that crossed x = 0.4 m (half a
+    # diameter ahead of the cylinder's front) within 0.95 D of its axis, until they wrap
+    refine: {variant: transonic, smoke_wire: [0.4, 0.41, 1.19], presets: [smoke]}
     analysis: {obstacle: obstacle}
     regime: {phenomena: [von_karman], group: fluid, length: 0.4, speed: 0.05,
              reynolds: [47, null], mach: 0.3, resolution: 10, flow_times: 35,

@@ -158,3 +158,65 @@ def test_refine_and_render_commands(tmp_path, capsys):
     errors = capsys.readouterr().err
     assert "write .png" in errors and "unknown surface preset 'fog'" in errors
     assert "Traceback" not in errors and not (tmp_path / "x.nc").exists()
+
+
+def _carried(x0, y, frames, speed=0.1):
+    """Tracks (mass, frame, 2) of masses carried along x at ``speed`` per frame across the
+    periodic unit box."""
+    t = np.arange(frames)
+    x = (np.asarray(x0)[:, None] + speed * t[None, :]) % 1.0
+    return np.stack([x, np.broadcast_to(np.asarray(y)[:, None], x.shape)], axis=-1)
+
+
+def test_a_smoke_wire_marks_a_mass_from_the_wire_until_it_wraps():
+    from mifluid.geometry import Box
+    from mifluid.refine.phyxels import smoke_wire
+    box = Box(np.array([0.0, 0.0]), np.array([1.0, 1.0]), np.array([True, False]))
+    xy = _carried([0.05, 0.05], [0.3, 0.8], 20)           # the second passes above the wire
+    smoke = smoke_wire(xy, box, 0.5, (0.2, 0.6))
+    marked = np.flatnonzero(np.isfinite(smoke[0, :, 0]))
+    assert marked.tolist() == [5, 6, 7, 8, 9, 15, 16, 17, 18, 19]     # crossed at 0.5, wrapped
+    assert np.array_equal(smoke[0, marked], xy[0, marked])
+    assert np.all(np.isnan(smoke[1]))
+
+
+def test_a_smoke_wire_makes_a_continuous_streak():
+    """In a uniform flow, once every mass has been carried round, the smoke is exactly the
+    strip from the wire to the box's end within the wire's span: no gaps, nothing upstream."""
+    from mifluid.geometry import Box
+    from mifluid.refine.phyxels import smoke_wire
+    box = Box(np.array([0.0, 0.0]), np.array([1.0, 1.0]), np.array([True, True]))
+    x0, y0 = np.meshgrid(np.linspace(0, 1, 40, endpoint=False) + 0.0123,
+                         np.linspace(0, 1, 40, endpoint=False))
+    xy = _carried(x0.ravel(), y0.ravel(), 25, speed=0.07)
+    smoke = smoke_wire(xy, box, 0.3, (0.25, 0.55))
+    for frame in (16, 24):
+        x, y = xy[:, frame, 0], xy[:, frame, 1]
+        expected = (x > 0.3) & (y >= 0.25) & (y <= 0.55)
+        assert np.array_equal(np.isfinite(smoke[:, frame, 0]), expected)
+
+
+def test_refining_with_a_smoke_wire_renders_only_what_crossed_it(tmp_path, capsys):
+    """The blob (x 0.1-0.4 m) moves 9 cm across a wire at x = 0.35 m: the surface is pressed
+    downstream of the wire, not where the rest of the blob still is (beyond the surface's own
+    spread through its neighbour links, 5 phyxels); a wire outside the box is named."""
+    from mifluid.apps import cli
+    ds = Simulation.from_dict(BLOB).run(progress=False)
+    presence = refine(ds, preset="smoke", resolution=60, rate=100.0, wire=(0.35, (0.0, 1.0)))
+    last = presence.presence.values[-1]
+    x = np.broadcast_to(presence.x.values[None, :], last.shape)
+    band = (presence.y.values[:, None] > 0.15) & (presence.y.values[:, None] < 0.35)
+    upstream, downstream = band & (x > 0.12) & (x < 0.27), band & (x > 0.38) & (x < 0.45)
+    assert last[downstream].mean() > 0.3 * PRESETS["smoke"].d_b
+    assert np.abs(last[upstream]).max() < 0.05 * last[downstream].mean()
+    assert presence.attrs["smoke_wire_x"] == 0.35
+    result = tmp_path / "blob.nc"
+    from mifluid import write_netcdf
+    dataset = ds.copy()
+    dataset.attrs["run_status"] = "complete"
+    write_netcdf(dataset, result)
+    assert cli.main(["refine", str(result), "-o", str(tmp_path / "w.nc"), "--smoke-wire",
+                     "2 m", "0 m", "1 m"]) == 2
+    err = capsys.readouterr().err
+    assert "the smoke wire x = 2 m" in err and "must lie in the box (0 to 1 m)" in err
+    assert not (tmp_path / "w.nc").exists()

@@ -148,4 +148,5 @@ def refine_command(wildcards, input, output):
     spec = refinement(wildcards)
     return (["refine", input[0], "-o", output[0], "--preset", wildcards.preset,
              "--resolution", spec.get("resolution", 240), "--rate", spec.get("rate", 100)]
-            + (["--groups", *spec["groups"]] if "groups" in spec else []))
+            + (["--groups", *spec["groups"]] if "groups" in spec else [])
+            + (["--smoke-wire", *spec["smoke_wire"]] if "smoke_wire" in spec else []))

@@ -315,6 +315,12 @@ def _parser():
                         help="time between stored frames (default: the result's)")
     refine.add_argument("--groups", nargs="+", default=None,
                         help="groups that press the surface (default: the free ones)")
+    refine.add_argument("--smoke-wire", type=_quantity("length"), nargs=3, default=None,
+                        metavar=("X", "Y0", "Y1"),
+                        help="render smoke released by a wire across the flow at x = X from "
+                        "y = Y0 to Y1: a mass presses the surface from the frame after it crosses "
+                        "the wire until it leaves the box along x (wraps), so the smoke is a "
+                        "continuous streakline (e.g. '0.4 m' '0.41 m' '1.19 m')")
 
     render = sub.add_parser(
         "render", help="images of a presence field: PNG of one frame, or a movie (MP4, GIF)",
@@ -339,7 +345,9 @@ def _refine(args):
     started = time.perf_counter()
     presence = refine(_frames_of(args.result), preset=args.preset, resolution=args.resolution,
                       rate=args.rate, output_interval=args.interval, groups=args.groups,
-                      progress=sys.stderr.isatty())
+                      progress=sys.stderr.isatty(),
+                      wire=None if args.smoke_wire is None else
+                      (args.smoke_wire[0], tuple(args.smoke_wire[1:])))
     write_netcdf(presence, args.output, compress=True)
     ny, nx = presence.presence.shape[1:]
     print(f"{args.output}: {ny} x {nx} phyxels, {presence.sizes['time']} frames in "

@@ -226,6 +226,32 @@ def particle_track(ds, groups=None):
     return xy, ds["time"].values, trajectory.box(ds).plane
 
 
+def smoke_wire(xy, box, x, y_range):
+    """The track ``xy`` (trajectory, time, 2) as a smoke wire marks it: a mass is smoke (its
+    positions kept, else NaN) from the first frame after it crosses the wire, the segment
+    x = ``x`` (m) with y in ``y_range`` (m), until it leaves the box across an edge along x
+    (a periodic one: it wraps; the smoke leaves the tunnel), so that the smoke is a streakline
+    released at the wire at every recorded frame. Crossing and leaving are read between
+    consecutive frames along the shorter way across a periodic edge of the plane ``box``;
+    no mass is smoke at the first frame."""
+    low, high = y_range
+    marked = np.zeros(xy.shape[0], dtype=bool)
+    smoke = np.full_like(xy, np.nan)
+    for k in range(xy.shape[1] - 1):
+        start = xy[:, k]
+        end = start + minimum_image(xy[:, k + 1] - start, box.wrap, box.inv_wrap)
+        before, after = start[:, 0] - x, end[:, 0] - x
+        with np.errstate(invalid="ignore", divide="ignore"):
+            share = np.where(after != before, before / (before - after), 0.0)
+            at = start[:, 1] + share * (end[:, 1] - start[:, 1])
+            crossed = (np.sign(before) != np.sign(after)) & (at >= low) & (at <= high)
+            left = (end[:, 0] < box.lower[0]) | (end[:, 0] >= box.upper[0])
+        gone = ~np.all(np.isfinite(xy[:, k + 1]), axis=1)
+        marked = ((marked & ~left) | crossed) & ~gone
+        smoke[marked, k + 1] = xy[marked, k + 1]
+    return smoke
+
+
 def interpolated(xy, times, t, box):
     """Positions (n, 2) at time ``t`` (s), linear between the output frames, the shorter way
     across a periodic edge of the plane ``box`` (NaN where a mass is missing at either end)."""
@@ -237,17 +263,24 @@ def interpolated(xy, times, t, box):
 
 
 def refine(ds, preset="smoke", resolution=240, rate=100.0, output_interval=None, groups=None,
-           progress=None, **changes):
+           progress=None, wire=None, **changes):
     """The presence field of a stored result: a surface run under its particles.
 
     The surface steps at ``rate`` (Hz) with the particles interpolated between
     output frames; its deformation is stored every ``output_interval`` s
-    (default: the result's own) as a CF (time, y, x) Dataset.
+    (default: the result's own) as a CF (time, y, x) Dataset. ``wire`` (x, (y0, y1)) in m:
+    only the masses a smoke wire there has marked press it (:func:`smoke_wire`).
     """
     from tqdm import tqdm
     if trajectory.dimension(ds) != 2:
         raise ResultError("the phyxel refinement renders 2D results")
     xy, times, box = particle_track(ds, groups)
+    if wire is not None:
+        x, (low, high) = wire
+        if not (box.lower[0] <= x < box.upper[0] and low < high):
+            raise UsageError(f"the smoke wire x = {x:g} m, y {low:g} to {high:g} m: x must lie "
+                             f"in the box ({box.lower[0]:g} to {box.upper[0]:g} m) and y0 < y1")
+        xy = smoke_wire(xy, box, x, (low, high))
     interval = float(np.median(np.diff(times))) if output_interval is None else output_interval
     longest = float(np.max(box.upper - box.lower))
     phyxels = resolution * resolution * float(np.min(box.upper - box.lower)) / longest
@@ -272,7 +305,11 @@ def refine(ds, preset="smoke", resolution=240, rate=100.0, output_interval=None,
                 frames.append(surface.u.astype(np.float32))
                 stamps.append(times[0] + n * T)
             bar.update(1)
-    return presence_dataset(surface, np.array(stamps), np.stack(frames), preset, ds)
+    field = presence_dataset(surface, np.array(stamps), np.stack(frames), preset, ds)
+    if wire is not None:
+        field.attrs.update(smoke_wire_x=wire[0], smoke_wire_y=list(wire[1]),
+                           smoke_wire_units="m")
+    return field
 
 
 def refine_alongside(sim, surface, duration, groups=None, every=1):
