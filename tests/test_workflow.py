@@ -69,11 +69,18 @@ def test_simplifications_of_a_scene():
 
 
 def test_a_thermal_viscous_pair_linearised_loses_its_temperature():
-    """Linear links carry no random force: the linearised thermal pair is a valid scene."""
+    """Linear links carry no random force: the linearised thermal pair is a valid scene; the
+    temperature alone is a simplification of its own (athermal_NAME) where there is one."""
     hot = ["interactions.viscous.temperature=1e-5 J"]
     scene = load_scene(ROOT / "config" / "scenes" / "e2_layer.yaml", hot)
     found = simplifications(scene)["linear_viscous"]
     assert found[-1] == "interactions.viscous.temperature=null"
+    athermal = simplifications(scene)["athermal_viscous"]       # temperature searched alone
+    assert athermal == ["interactions.viscous.temperature=null"]
+    cold = load_scene(ROOT / "config" / "scenes" / "e2_layer.yaml", hot + athermal)
+    assert cold["interactions"]["viscous"]["temperature"] == 0.0     # the default: none
+    assert "athermal_viscous" not in simplifications(load_scene(
+        ROOT / "config" / "scenes" / "e2_layer.yaml"))
     linear = load_scene(ROOT / "config" / "scenes" / "e2_layer.yaml", hot + found)
     assert linear["interactions"]["viscous"]["type"] == "linear"
 

@@ -9,6 +9,9 @@ simplifications of a scene are enumerated up front, each as a list of
   buffer) made linear: links, made at t = 0 between the masses closer than
   its largest threshold, with the same k and z (rest length de0 for an
   elastic part, else the initial distance);
+- ``athermal_NAME``: the temperature of the viscous interaction NAME removed (its random
+  force: the medium at zero temperature again), so that temperature is an addition searched
+  like pressure;
 - ``half_particles``: every free group with half as many masses (lattice
   spacing × 2^(1/D), random count / 2), the same region;
 - ``no_perturbation``: the experiment's own overrides that remove its
@@ -63,6 +66,8 @@ def simplifications(scene, perturbation=()):
         out[f"no_{name}"] = [f"interactions.{name}=null"]
         if entry["type"] in THRESHOLDED:
             out[f"linear_{name}"] = linearised(name, entry)
+        if entry.get("temperature"):
+            out[f"athermal_{name}"] = [f"interactions.{name}.temperature=null"]
     halved = half_particles(scene)
     if halved:
         out["half_particles"] = halved
