@@ -41,6 +41,27 @@ def test_a_newtonian_cells_rate_and_stress_are_recovered():
     assert point["profile_r2"] > 0.999 and point["stress_stderr_n_m"] < 1e-3 * mu * rate
 
 
+def test_the_power_a_thermal_cell_loses_at_rest_is_taken_out():
+    """Holding a band's mean velocity in a thermal fluid also takes out the thermostat's random
+    momentum: a power independent of U, measured with the bands at rest and subtracted."""
+    rate, mu, density, loss = 0.3, 0.02, 31.25, -1e-3
+    ds = newtonian_cell(rate, mu)
+    ds["work_in"] = ds["work_in"] + loss * ds["time"]
+    biased = rheology.shear_point(ds, SIDE, density, 0.04)
+    point = rheology.shear_point(ds, SIDE, density, 0.04, rest_power=loss, rest_power_stderr=1e-6)
+    assert point["stress_n_m"] == pytest.approx(mu * rate, rel=0.02)
+    assert biased["stress_n_m"] < 0.5 * mu * rate
+    assert point["stress_stderr_n_m"] > biased["stress_stderr_n_m"]
+
+
+def test_only_a_fluid_with_a_temperature_is_thermal():
+    from mifluid.scene import load_scene
+    scene = "config/scenes/e3_driven.yaml"
+    assert not rheology.thermal(load_scene(scene), "fluid")
+    assert rheology.thermal(load_scene(scene, ["interactions.viscous.temperature=1e-5 J"]),
+                            "fluid")
+
+
 def test_a_plug_is_not_a_simple_shear():
     """Masses that do not shear in the gaps (a plug moving with a band) give a poor fit."""
     ds = newtonian_cell(0.3, 0.02)

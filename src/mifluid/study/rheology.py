@@ -16,6 +16,11 @@ second half of the run (the shear formed: momentum diffuses across a gap in g² 
   so σ = P / (L ∫ φ |u'| dy), φ that shape; its error from the scatter of P over four blocks;
 - the apparent kinematic viscosity ν = σ / (ρ γ̇), ρ the fluid's mass density (kg/m²).
 
+In a thermal fluid (a viscous interaction with a temperature) holding a band's mean velocity
+also takes out the random momentum the thermostat puts into it, a power that does not depend
+on U and is never positive: it is measured once in the same cell with the bands held at rest
+and subtracted from P at every rate (``rest_power_w``).
+
 :func:`fit_flow_curve` fits σ = σ_y + K γ̇ⁿ (Herschel-Bulkley; σ_y the yield stress, n < 1
 shear-thinning, n = 1 and σ_y = 0 Newtonian) with each parameter's error, and gives ν at a
 chosen shear rate (the flow's U / D) from the fit.
@@ -85,10 +90,22 @@ def gap_rates(centres, profile, side):
     return out
 
 
-def shear_point(ds, side, mass_density, spacing):
+def forcing_powers(ds):
+    """The power the forcing puts in over the second half of a run (W: the slope of the work
+    put in) and the slopes over its ``BLOCKS`` blocks."""
+    times = ds["time"].values
+    late = times >= times[-1] / 2
+    work, t = ds["work_in"].values[late], times[late]
+    blocks = [np.polyfit(tb, wb, 1)[0] for tb, wb in zip(np.array_split(t, BLOCKS),
+                                                         np.array_split(work, BLOCKS))]
+    return float(np.polyfit(t, work, 1)[0]), blocks
+
+
+def shear_point(ds, side, mass_density, spacing, rest_power=0.0, rest_power_stderr=0.0):
     """One point of the flow curve from a :func:`shear_cell` run (``mass_density`` in kg/m²,
-    ``spacing`` the mean spacing in m): a dict of γ̇ (1/s), σ and its error (N/m), ν (m²/s)
-    and the profile's r² (the poorer gap's)."""
+    ``spacing`` the mean spacing in m, ``rest_power`` and its error the forcing's power with
+    the bands held at rest, W): a dict of γ̇ (1/s), σ and its error (N/m), ν (m²/s) and the
+    profile's r² (the poorer gap's)."""
     times = ds["time"].values
     late = times >= times[-1] / 2
     bins = max(16, int(round(2 * side / spacing)))
@@ -99,11 +116,10 @@ def shear_point(ds, side, mass_density, spacing):
     slope = np.gradient(np.concatenate([profile[-1:], profile, profile[:1]]),
                         side / bins)[1:-1]
     dissipating = side * np.sum(stress_weight(centres, side) * np.abs(slope)) * side / bins
-    work, t = ds["work_in"].values[late], times[late]
-    powers = [np.polyfit(tb, wb, 1)[0] for tb, wb in zip(np.array_split(t, BLOCKS),
-                                                          np.array_split(work, BLOCKS))]
-    stress = float(np.polyfit(t, work, 1)[0] / dissipating)
-    stress_error = float(np.std(powers, ddof=1) / np.sqrt(BLOCKS) / dissipating)
+    power, powers = forcing_powers(ds)
+    stress = float((power - rest_power) / dissipating)
+    stress_error = float(np.hypot(np.std(powers, ddof=1) / np.sqrt(BLOCKS), rest_power_stderr)
+                         / dissipating)
     return {"shear_rate_1_s": rate, "stress_n_m": stress, "stress_stderr_n_m": stress_error,
             "nu_m2_s": stress / (mass_density * rate), "profile_r2": float(min(r for _, r in fits))}
 
@@ -111,10 +127,17 @@ def shear_point(ds, side, mass_density, spacing):
 def measure_flow_curve(scene, group, rates, particles=400, duration=FLOW_CURVE_DURATION,
                        threads=None, progress=False):
     """The flow curve of ``group``'s fluid in ``scene``: one :func:`shear_point` per nominal
-    rate (1/s) in ``rates``, each with its ``nominal_rate_1_s`` (a run refused or blown up:
-    its ``failed`` reason instead)."""
+    rate (1/s) in ``rates``, each with its ``nominal_rate_1_s`` and the ``rest_power_w``
+    subtracted (a thermal fluid's, from one more run with the bands at rest; else 0; a run
+    refused or blown up: its ``failed`` reason instead)."""
     scene = load_scene(scene)
     density, spacing = mass_density(scene, group), group_density(scene, group) ** -0.5
+    rest_power = rest_stderr = 0.0
+    if thermal(scene, group):
+        rest = Simulation.from_dict(shear_cell(scene, group, 0.0, particles, duration),
+                                    threads=threads).run(progress=progress)
+        rest_power, blocks = forcing_powers(rest)
+        rest_stderr = float(np.std(blocks, ddof=1) / np.sqrt(BLOCKS))
     points = []
     for rate in rates:
         cell = shear_cell(scene, group, rate, particles, duration)
@@ -124,9 +147,15 @@ def measure_flow_curve(scene, group, rates, particles=400, duration=FLOW_CURVE_D
             points.append({"nominal_rate_1_s": float(rate), "failed": str(error)})
             continue
         side = cell["box"]["upper"][0]
-        point = shear_point(ds, side, density, spacing)
-        points.append({"nominal_rate_1_s": float(rate), **point})
+        point = shear_point(ds, side, density, spacing, rest_power, rest_stderr)
+        points.append({"nominal_rate_1_s": float(rate), **point, "rest_power_w": rest_power})
     return points
+
+
+def thermal(scene, group):
+    """Whether an interaction of ``group`` with itself has a temperature (a validated scene)."""
+    return any(entry.get("temperature", 0.0) > 0 for entry in scene["interactions"].values()
+               if [group, group] in [list(pair) for pair in entry["between"]])
 
 
 def mass_density(scene, group):
