@@ -223,6 +223,35 @@ experiments:
         claims: {von_karman: false}
         only: [full]       # without pressure the particles crowd: 111 s for 3,100 masses
 
+  E3_street:
+    title: "a street inside its regime: E3's fluid with a temperature past a rough cylinder of 20 particles"
+    scene: config/scenes/e3_street.yaml
+    analysis: {obstacle: obstacle}
+    # a street needs Re above onset (47), Ma up to 0.5 against the compressible values of
+    # DESIGN §7, 20 particles across D, blockage D/H <= 1/6 (here 1/6), 10 cycles after the
+    # wake forms (850 s: 80 D / U), a liquid without a yield stress; measured at the scene's
+    # step, 1/100 s. 28,500 masses for 850 s, 2.4e9 particle-steps: 12 min on two threads of
+    # the 2-core AMD EPYC, beyond the quick profile's budget
+    regime: {phenomena: [von_karman], group: fluid, length: 0.8, speed: 0.075,
+             reynolds: [47, null], mach: 0.5, resolution: 20, flow_times: 35, wall: obstacle}
+    profiles:
+      quick: []
+      full: []
+    variants:
+      re80:                # U = 0.075 m/s: Re 79, Ma 0.41
+        claims: {von_karman: true}
+        only: [full]
+      re60:                # U = 0.057 m/s: Ma 0.31
+        overrides: ["groups.fluid.velocity=[0.057, 0]", "forcing.flow.velocity=0.057"]
+        claims: {von_karman: true}
+        regime: {speed: 0.057}
+        only: [full]
+      re95:                # U = 0.09 m/s: Ma 0.49
+        overrides: ["groups.fluid.velocity=[0.09, 0]", "forcing.flow.velocity=0.09"]
+        claims: {von_karman: true}
+        regime: {speed: 0.09}
+        only: [full]
+
   E2_layer:
     title: "a seeded subsonic double shear layer in E3's fluid (E2 in the regime of a roll-up)"
     scene: config/scenes/e2_layer.yaml

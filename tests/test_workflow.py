@@ -33,11 +33,16 @@ def test_config_follows_its_schema_and_mistakes_are_caught():
         jsonschema.validate(partial, SCHEMA)
 
 
+FULL_ONLY = {"E3_street"}
+
+
 @pytest.mark.parametrize("profile", ["quick", "full"])
 def test_every_planned_run_is_a_valid_scene(profile):
     runs = plan({**CONFIG, "profile": profile}, root=ROOT)
     left_out = set(CONFIG["experiments"]) - {e for e, _ in runs}
-    assert left_out == set()            # every experiment has a variant in both profiles
+    # every experiment has a variant in both profiles but the street runs beyond the quick
+    # budget (E3_street: 12 min on two threads), whose variants all say only: [full]
+    assert left_out == (set() if profile == "full" else FULL_ONLY)
     for (experiment, case), run in runs.items():
         load_scene(ROOT / run["scene"], run["overrides"])     # raises on a bad override
     assert all(len(run["seeds"]) == len(CONFIG["profiles"][profile]["seeds"]) for run in runs.values())
