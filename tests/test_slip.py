@@ -13,7 +13,7 @@ from mifluid.scene import load_scene
 from mifluid.study import slip
 
 SIDE, CONTACT, SPACING, DENSITY = 0.8, 0.05, 0.04, 31.25
-GAP = SIDE / 2 - slip.BAND_SHARE * SIDE / 2 - CONTACT
+GAP = SIDE / 2 - 0.1 * SIDE / 2 - CONTACT          # the band: a tenth of the side
 
 
 def couette_result(slip_velocity, rate, pull=0.004, n=4000, frames=40, seed=0):
@@ -72,7 +72,7 @@ def test_the_cell_is_a_wall_made_like_the_obstacle():
     assert [entry["type"] for entry in joined] == ["visco_elastic_buffer"]
     assert joined[0]["de0"] == scene["interactions"]["obstacle"]["de0"]
     band = cell["forcing"]["band"]
-    gap = side / 2 - slip.BAND_SHARE * side / 2 - 0.05
+    gap = side / 2 - 0.1 * side / 2 - 0.05
     assert band["velocity"] == pytest.approx(0.5 * gap)
     assert band["region"]["lower"][1] + band["region"]["upper"][1] == pytest.approx(side)
     holes = cell["groups"]["fluid"]["place"]["holes"]

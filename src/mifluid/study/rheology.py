@@ -83,11 +83,16 @@ def gap_rates(centres, profile, side):
         y = np.concatenate([centres, centres + side])
         u = np.concatenate([profile, profile])
         chosen = (y >= lo) & (y <= hi) & np.isfinite(u)
-        slope, intercept = np.polyfit(y[chosen], u[chosen], 1)
-        residual = u[chosen] - (slope * y[chosen] + intercept)
-        r2 = 1.0 - np.sum(residual ** 2) / np.sum((u[chosen] - u[chosen].mean()) ** 2)
+        slope, _, r2 = fitted_line(y[chosen], u[chosen])
         out.append((abs(slope), r2))
     return out
+
+
+def fitted_line(x, y):
+    """The least-squares line y = a x + b: (a, b, r²)."""
+    slope, intercept = np.polyfit(x, y, 1)
+    residual = y - (slope * x + intercept)
+    return slope, intercept, 1.0 - np.sum(residual ** 2) / np.sum((y - y.mean()) ** 2)
 
 
 def forcing_powers(ds):

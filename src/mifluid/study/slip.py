@@ -33,10 +33,16 @@ from ..engine import BlowUp, Simulation, UnstableScene
 from ..errors import UsageError
 from ..io import trajectory
 from ..scene import load_scene
-from .rheology import BLOCKS, GAP_MIDDLE, mass_density, velocity_profile
+from .rheology import (
+    BAND_SHARE,
+    BLOCKS,
+    GAP_MIDDLE,
+    fitted_line,
+    mass_density,
+    velocity_profile,
+)
 from .waves import fluid_sample, group_density
 
-BAND_SHARE = 0.1          # the driven band's width b as a share of the box side L
 SLIP_DURATION = 120.0     # s of sheared flow (E3's fluid across a 0.3 m gap: g²/ν ~ 50 s)
 
 
@@ -50,6 +56,12 @@ def wall_spacing(scene, wall):
         return place["spacing"]
     raise UsageError(f"--slip {wall}: a slip wall is made like a ring or a lattice obstacle; "
                      f"groups.{wall}.place is a {place['type']} placement")
+
+
+def gap_width(side, contact):
+    """The gap g = L/2 − b/2 − d (m) between the wall's surface and the driven band's edge, in
+    a cell of side L with the wall's contact distance d (b = ``BAND_SHARE`` L)."""
+    return side / 2 - BAND_SHARE * side / 2 - contact
 
 
 def check_wall(scene, group, wall):
@@ -76,7 +88,7 @@ def couette_cell(scene, group, wall, rate, particles=400, duration=SLIP_DURATION
     sample = fluid_sample(scene, group, particles, duration=duration, kind="slip")
     side = sample["box"]["upper"][0]
     count = max(1, round(side / wall_spacing(scene, wall)))
-    band, gap = BAND_SHARE * side, side / 2 - BAND_SHARE * side / 2 - contact
+    band, gap = BAND_SHARE * side, gap_width(side, contact)
     if gap <= 0:
         raise UsageError(f"a box of {particles} masses ({side:.3g} m) leaves no gap beside "
                          f"the wall; ask for more particles")
@@ -119,9 +131,7 @@ def slip_fit(distance, profile, gap):
     (u_s in m/s, γ̇ in 1/s, the fit's r²)."""
     chosen = ((distance >= gap * (1 - GAP_MIDDLE) / 2) & (distance <= gap * (1 + GAP_MIDDLE) / 2)
               & np.isfinite(profile))
-    rate, velocity = np.polyfit(distance[chosen], profile[chosen], 1)
-    residual = profile[chosen] - (velocity + rate * distance[chosen])
-    r2 = 1.0 - np.sum(residual ** 2) / np.sum((profile[chosen] - profile[chosen].mean()) ** 2)
+    rate, velocity, r2 = fitted_line(distance[chosen], profile[chosen])
     return float(velocity), float(rate), float(r2)
 
 
@@ -137,7 +147,7 @@ def slip_point(ds, side, contact, spacing, speed, mass_density):
     times = ds["time"].values
     late = np.flatnonzero(times >= times[-1] / 2)
     bins = max(8, int(round(side / spacing)))
-    gap = side / 2 - BAND_SHARE * side / 2 - contact
+    gap = gap_width(side, contact)
     fluid = trajectory.group_mask(ds, ["fluid"])
     y, vx = ds["y"].values[fluid], ds["vx"].values[fluid]
 
@@ -181,7 +191,7 @@ def measure_slip(scene, group, wall, rate, particles=400, duration=SLIP_DURATION
     speed = cell["forcing"]["band"]["velocity"]
     geometry = {"slip_wall": wall, "slip_nominal_rate_1_s": float(rate),
                 "slip_wall_spacing_m": side / len(cell["groups"]["wall"]["place"]["positions"]),
-                "slip_contact_m": contact, "slip_gap_m": side / 2 - BAND_SHARE * side / 2 - contact,
+                "slip_contact_m": contact, "slip_gap_m": gap_width(side, contact),
                 "slip_band_speed_m_s": speed, "slip_duration_s": duration}
     try:
         ds = Simulation.from_dict(cell, threads=threads).run(progress=progress)
