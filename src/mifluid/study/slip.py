@@ -158,7 +158,8 @@ def slip_point(ds, side, contact, spacing, speed, mass_density):
     pull = ds["group_force_x"].values[trajectory.group_index(ds, "wall")]
     stress = float(np.mean(pull[late])) / (2 * side)
     velocity, rate, r2 = fit(late)
-    blocks = [fit(block) for block in np.array_split(late, BLOCKS)]
+    block_frames = np.array_split(late, BLOCKS)
+    blocks = [fit(frames) for frames in block_frames]
 
     def length(u, g):
         return u / g if g > 0 else math.inf
@@ -174,8 +175,8 @@ def slip_point(ds, side, contact, spacing, speed, mass_density):
             "slip_fraction": velocity / speed,
             "slip_fraction_stderr": stderr([b[0] / speed for b in blocks]),
             "slip_profile_r2": r2, "wall_stress_n_m": stress,
-            "wall_stress_stderr_n_m": stderr([np.mean(pull[b]) / (2 * side)
-                                              for b in np.array_split(late, BLOCKS)]),
+            "wall_stress_stderr_n_m": stderr([np.mean(pull[frames]) / (2 * side)
+                                              for frames in block_frames]),
             "wall_nu_m2_s": stress / (mass_density * rate) if rate > 0 else math.inf}
 
 
