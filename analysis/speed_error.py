@@ -12,12 +12,17 @@
   medium.csv     E3's fluid at T from T/4 of the paper's up to the stable limit: shear-wave
                  viscosity, sound speed and the granular temperature of E3_driven's own flow,
                  each against the run at a quarter of the paper's step (figure medium.png)
+  street.csv     a Kármán wake (E3_street at Re 79) at steps from near its stable limit down:
+                 the shedding's Strouhal number, C_d and the medium's granular temperature,
+                 each against the smallest step (figure street.png; full profile only: four
+                 runs of 28,500 masses for 850 s, about 45 min on two threads)
   summary.md     the Pareto fronts and the conclusions; figures error_cost.png, stability.png,
                  scaling.png
 
 The workflow runs it as three jobs (--part): the accuracy studies on one thread beside the
 simulations, the timings alone on the machine, then the summary (tables with their cost,
-figures); the first two leave their tables in parts/.
+figures); the first two leave their tables in parts/. The full profile adds a fourth, the
+wake (--part street, on every core).
 
 Cost of a choice (scheme, T): seconds of wall time per simulated second for the paper fluid at
 N = 20,000 on this machine, (time per step of the scheme, measured here) / T.
@@ -52,14 +57,14 @@ PROFILES = {
               "sizes_2d": [100, 1000, 10_000, 100_000, 1_000_000],
               "sizes_3d": [100, 1000, 10_000, 100_000], "seconds": 0.5,
               "medium_factors": [0.25, 1, 2, 2.1, 4, 8], "medium_particles": 400,
-              "medium_flow": 3.0},
+              "medium_flow": 3.0, "street_steps": []},
     "full": {"collision_steps": list(np.geomspace(5e-5, 6.5e-2, 16)),
              "shear_factors": [0.125, 0.25, 0.5, 1, 2, 4, 8], "grid": 24,
              "crowds": [3, 4, 5, 6, 8, 10, 12, 16], "sizes_2d": [100, 1000, 10_000, 100_000,
                                                                  1_000_000],
              "sizes_3d": [100, 1000, 10_000, 100_000, 1_000_000], "seconds": 2.0,
              "medium_factors": [0.25, 1, 1.5, 2, 2.1, 3, 4, 6, 8], "medium_particles": 1500,
-             "medium_flow": 10.0},
+             "medium_flow": 10.0, "street_steps": [1 / 25, 1 / 50, 1 / 100, 1 / 200]},
 }
 
 
@@ -274,6 +279,85 @@ def medium_figure(out, frame):
     write_atomically(out / "medium.png", lambda t: fig.savefig(t, dpi=150, format="png"))
 
 
+# The wake: E3_street's scene (Re 79, Ma 0.41 at its own step, 1/100 s), the cylinder and fluid.
+STREET_SCENE, STREET_OBSTACLE, STREET_GROUP = "config/scenes/e3_street.yaml", "obstacle", "fluid"
+STREET_OBSERVABLES = {"strouhal": "St (probe)", "lift_strouhal": "St (lift)",
+                      "drag_coefficient": "C_d", "granular_temperature": "granular temperature"}
+
+
+def street(steps, budget=0.02):
+    """E3_street's wake at each step (s; ``accuracy.wake_at_step``): its observables and their
+    relative differences from the run at the smallest step (the reference), beside the
+    scene's stable limit (cordis theory, its initial configuration)."""
+    limit = Simulation(load_scene(STREET_SCENE), check_stability=False).stability().stable_limit
+    rows = []
+    for T in sorted(steps):
+        try:
+            values = accuracy.wake_at_step(STREET_SCENE, T, STREET_OBSTACLE, STREET_GROUP)
+            outcome = "ran"
+        except BlowUp:
+            values = {name: np.nan for name in STREET_OBSERVABLES}
+            outcome = "blew up"
+        rows.append({"time_step": T, "factor_of_paper_step": T / T_PAPER, "stable_limit": limit,
+                     "outcome": outcome, **values})
+    frame = pd.DataFrame(rows)
+    reference = frame.iloc[0]
+    for name in STREET_OBSERVABLES:
+        frame[f"{name}_error"] = (frame[name] - reference[name]).abs() / abs(reference[name])
+    frame.loc[0, [f"{name}_error" for name in STREET_OBSERVABLES]] = np.nan   # the reference
+    frame["within_budget"] = (frame[[f"{n}_error" for n in STREET_OBSERVABLES]].max(axis=1)
+                              <= budget)
+    frame.loc[0, "within_budget"] = True
+    frame["budget"] = budget
+    return frame
+
+
+def street_figure(out, frame):
+    """St (probe and lift, with the probe's standard error) and C_d against T."""
+    fig, axes = plt.subplots(1, 2, figsize=(9, 3.6), constrained_layout=True)
+    ran = frame[frame.outcome == "ran"]
+    axes[0].errorbar(ran.time_step, ran.strouhal, yerr=ran.strouhal_stderr, fmt="o-",
+                     label="St, wake probe 2 D behind")
+    axes[0].plot(ran.time_step, ran.lift_strouhal, "s--", label="St, lift")
+    axes[0].set(ylabel="Strouhal number f D / U")
+    axes[1].plot(ran.time_step, ran.drag_coefficient, "o-", color="C2")
+    axes[1].set(ylabel="drag coefficient C_d")
+    for ax in axes:
+        ax.set_xscale("log")
+        ax.axvline(frame.stable_limit.iloc[0], color="tab:red", lw=1,
+                   label="stable limit (theory)")
+        ax.set(xlabel="time step T (s)")
+        ax.legend(fontsize=7)
+    fig.suptitle("E3_street (Re 79, D/H 1/6): what the time step does to the wake")
+    write_atomically(out / "street.png", lambda t: fig.savefig(t, dpi=150, format="png"))
+
+
+def street_summary(frame):
+    """The wake table as markdown, with the largest step within the budget."""
+    names = list(STREET_OBSERVABLES)
+    good = frame[frame.within_budget]
+    lines = ["", "## A Kármán wake against the time step (street.csv, street.png)", "",
+             f"E3_street (Re 79, Ma 0.41, D/H 1/6). Reference: T = {frame.time_step.iloc[0]:.4g}"
+             f" s; the scene's stable limit (theory): {frame.stable_limit.iloc[0]:.4g} s.", "",
+             "| T (s) | " + " | ".join(STREET_OBSERVABLES.values()) +
+             " | cycles | street | state | largest error |",
+             "|---|" + "---|" * (len(names) + 4)]
+    for index, r in enumerate(frame.itertuples()):
+        if r.outcome != "ran":
+            lines.append(f"| {r.time_step:.4g} | " + " | ".join("–" for _ in names) +
+                         f" | – | – | – | {r.outcome} |")
+            continue
+        errors = [getattr(r, f"{n}_error") for n in names]
+        lines.append(f"| {r.time_step:.4g} | " + " | ".join(
+            f"{getattr(r, n):.3g} ({e:.1%})" if np.isfinite(e) else f"{getattr(r, n):.3g}"
+            for n, e in zip(names, errors)) + f" | {r.cycles:.3g} | "
+            f"{'yes' if r.street else 'no'} | {r.state} | " +
+            ("reference" if index == 0 else f"{np.nanmax(errors):.1%}") + " |")
+    lines += ["", f"Largest T with every observable within {frame.budget.iloc[0]:.0%} of the "
+              f"reference: {good.time_step.max():.4g} s.", ""]
+    return "\n".join(lines)
+
+
 def figures(out, collision, shear, stability, crowd, scaling):
     fig, axes = plt.subplots(1, 2, figsize=(10, 3.8), constrained_layout=True)
     for ax, frame, title in ((axes[0], collision, "two-body collision (restitution)"),
@@ -405,8 +489,8 @@ def medium_summary(frame):
             "reference" if index == 0 else f"{np.nanmax(errors):.1%}") + " |")
     lines += ["", f"Largest T with every observable within {frame.budget.iloc[0]:.0%}: "
               f"{good.time_step.max():.4g} s ({good.factor_of_paper_step.max():.3g} × the "
-              "paper's step). A street's Strouhal number is not in the table: no run sheds "
-              "a street (the regime map), so there is none to measure.", ""]
+              "paper's step). A wake's Strouhal number is in street.csv (the full profile).",
+              ""]
     return "\n".join(lines)
 
 
@@ -441,14 +525,18 @@ def timing_part(parts, settings):
     write_text(needs(settings["seconds"]).to_csv(index=False), parts / "needs.csv")
 
 
-def summary_part(out, parts):
-    """The tables of ``parts`` with the cost of each choice, the figures and summary.md."""
+def summary_part(out, parts, settings):
+    """The tables of ``parts`` with the cost of each choice, the figures and summary.md (with
+    the wake if the profile has street steps)."""
     per_step = json.loads((parts / "per_step.json").read_text())
     frames = {name: pd.read_csv(parts / f"{name}.csv") for name in ACCURACY_TABLES + TIMING_TABLES}
     for name in ("collision", "shear"):
         frames[name] = with_cost(frames[name], per_step)
     frames["hard"] = frames["hard"].assign(message=frames["hard"].message.fillna(""))
     medium_figure(out, frames["medium"])
+    if settings["street_steps"]:                # the full profile's wake
+        frames["street"] = pd.read_csv(parts / "street.csv")
+        street_figure(out, frames["street"])
     for name, frame in frames.items():
         write_text(frame.to_csv(index=False), out / f"{name}.csv")
     f = frames
@@ -461,11 +549,13 @@ def summary_part(out, parts):
                  f"| {r.scene} | {r.time_step:.3g} | {r.largest_stable_step:.3g} | "
                  f"{r.safety_factor:.3g} | {r.outcome} |\n" for r in f["scenes"].itertuples()))
     text += medium_summary(f["medium"])
+    if "street" in f:
+        text += street_summary(f["street"])
     write_text(text, out / "summary.md")
     print(text)
 
 
-PARTS = ("all", "accuracy", "timing", "summary")
+PARTS = ("all", "accuracy", "timing", "street", "summary")
 
 
 def main(argv=None):
@@ -474,9 +564,10 @@ def main(argv=None):
     parser.add_argument("output", type=pathlib.Path, help="folder (results/speed_error)")
     parser.add_argument("--profile", choices=list(PROFILES), default="quick")
     parser.add_argument("--part", choices=PARTS, default="all",
-                        help="all (default), or one of the workflow's three jobs: the "
-                        "accuracy studies, the timings (alone on the machine), the summary; "
-                        "the parts' tables are in OUTPUT/parts")
+                        help="all (default), or one of the workflow's jobs: the "
+                        "accuracy studies, the timings (alone on the machine), the wake (the "
+                        "profile's street_steps; none in quick), the summary; the parts' "
+                        "tables are in OUTPUT/parts")
     parser.add_argument("--threads", type=int, default=None, help="numba threads (default all)")
     args = parser.parse_args(argv)
     if args.threads is not None:
@@ -487,8 +578,10 @@ def main(argv=None):
         accuracy_part(parts, settings)
     if args.part in ("all", "timing"):
         timing_part(parts, settings)
+    if args.part in ("all", "street") and settings["street_steps"]:
+        write_text(street(settings["street_steps"]).to_csv(index=False), parts / "street.csv")
     if args.part in ("all", "summary"):
-        summary_part(args.output, parts)
+        summary_part(args.output, parts, settings)
     return 0
 
 

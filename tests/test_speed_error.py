@@ -83,3 +83,23 @@ def test_granular_temperature_is_the_variance_about_the_local_mean():
     frames = granular_temperature(np.stack([x, x]), np.stack([noisy, np.full_like(x, np.nan)]),
                                   [0, 0], [2, 1], cell)
     assert frames[0] == pytest.approx(sigma ** 2, rel=0.03) and np.isnan(frames[1])
+
+
+def test_the_wake_at_a_step_is_what_the_criteria_read_from_that_run():
+    """``wake_at_step`` runs the scene at the step asked and reports the wake criterion's St, the
+    drag's C_d and the medium's temperature of that run: here a small box of E3_street's
+    thermal fluid, too short to shed (no St), whose temperature the thermostat keeps."""
+    from mifluid.analysis.criteria.wake import two_way_force
+    from mifluid.scene import load_scene
+    small = load_scene("config/scenes/e3_street.yaml", [
+        "box.upper=[2.4, 1.2]", "groups.fluid.place.upper=[2.4, 1.2]",
+        "groups.fluid.place.holes=[{type: disc, center: [0.6, 0.6], radius: 0.41}]",
+        "groups.obstacle.place.center=[0.6, 0.6]", "duration=6", "output_interval=0.5"])
+    wake = accuracy.wake_at_step(small, 1 / 50, "obstacle", "fluid")
+    ds = Simulation(load_scene(small, ["time_step=1/50"])).run(progress=False)
+    assert wake["drag_coefficient"] == two_way_force(ds, "obstacle").details["drag_coefficient"]
+    assert not wake["street"] and not wake["probe_valid"]
+    # equipartition: kT / m = 2e-4 m²/s² per axis, less the share 1/9 that the means over
+    # cells of three spacings (about 9 masses) take out, within the 20 % of a short run
+    assert wake["granular_temperature"] == pytest.approx(2 * 1e-5 / 0.05 * (1 - 1 / 9), rel=0.2)
+    assert wake["state"] == "liquid"

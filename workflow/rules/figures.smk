@@ -223,10 +223,34 @@ rule speed_error_timing:
         "../../analysis/speed_error.py"
 
 
+# the full profile's wake against the time step (analysis/speed_error.py, STREET_SCENE): four
+# runs of 28,500 masses for 850 s, about 45 min on two threads
+STREET_STUDY = config["profile"] == "full"
+
+
+rule speed_error_street:
+    output:
+        "results/speed_error/parts/street.csv",
+    log:
+        "results/logs/speed_error_street.log",
+    benchmark:
+        "results/benchmarks/speed_error_street.tsv"
+    params:
+        folder=lambda w, output: pathlib.Path(output[0]).parent.parent,
+        part="street",
+        code=STUDY_CODE,
+    threads: workflow.cores
+    conda:
+        ENV
+    script:
+        "../../analysis/speed_error.py"
+
+
 rule speed_error:
     input:
         rules.speed_error_accuracy.output,
         rules.speed_error_timing.output,
+        rules.speed_error_street.output if STREET_STUDY else [],
     output:
         report("results/speed_error/summary.md", caption="../report/speed_error.rst",
                category="Speed and accuracy"),
@@ -238,9 +262,11 @@ rule speed_error:
                category="Speed and accuracy"),
         report("results/speed_error/medium.png", caption="../report/speed_error.rst",
                category="Speed and accuracy"),
+        *([report("results/speed_error/street.png", caption="../report/speed_error.rst",
+                  category="Speed and accuracy")] if STREET_STUDY else []),
         expand("results/speed_error/{table}.csv",
                table=["collision", "shear", "stability", "crowd", "hard", "scaling", "needs",
-                      "scenes", "medium"]),
+                      "scenes", "medium"] + (["street"] if STREET_STUDY else [])),
     log:
         "results/logs/speed_error.log",
     params:

@@ -18,7 +18,9 @@ Reference cases, each a function of the integrator and the time step T:
 - :func:`scaling`: time per step and memory per mass against N, 2D and 3D;
 - :func:`medium_at_step`: what the time step does to the medium of a scene: its
   shear-wave viscosity, its sound speed and the granular temperature the scene's own flow
-  gives it.
+  gives it;
+- :func:`wake_at_step`: what it does to a cylinder's wake: the shedding's Strouhal number
+  in the probes and the lift, the drag coefficient and the medium's temperature.
 """
 
 import time
@@ -92,6 +94,31 @@ def medium_at_step(scene, group, T, flow_duration, particles=800, wave_duration=
     half = len(temperature) // 2
     return {"viscosity": float(viscosity.value), "sound_speed": float(sound.value),
             "granular_temperature": float(np.nanmean(temperature[half:]))}
+
+
+def wake_at_step(scene, T, obstacle, group):
+    """The wake behind ``obstacle`` of ``scene`` run at step ``T`` (cordis), in memory: a
+    dict of the shedding's Strouhal number St = f D / U in the wake's probe (and its
+    standard error, its cycles, whether the probes found a frequency) and in the lift, the
+    cores' convection speed (/ U), whether the street criterion passes, the drag coefficient
+    C_d, and the granular temperature T_g (m²/s²) and state of ``group`` over the run's second
+    half (:func:`~mifluid.analysis.state.result_state`)."""
+    from ..analysis.criteria.wake import two_way_force, von_karman
+    from ..analysis.state import result_state
+    changed = load_scene(scene, [f"time_step={T!r}", "integrator=cordis"])
+    ds = Simulation(changed, check_stability=False).run(progress=False)
+    street, drag = von_karman(ds, obstacle), two_way_force(ds, obstacle)
+    state = result_state(ds, [group])
+    found = street.details
+    return {"strouhal": found.get("probe_strouhal", np.nan),
+            "strouhal_stderr": found.get("probe_strouhal_stderr", np.nan),
+            "cycles": found.get("probe_cycles", np.nan),
+            "probe_valid": bool(found.get("probe_valid", False)),
+            "lift_strouhal": found.get("lift_strouhal", np.nan),
+            "core_convection_U": found.get("core_convection_U", np.nan),
+            "street": street.passed,
+            "drag_coefficient": drag.details["drag_coefficient"],
+            "granular_temperature": state["granular_temperature"], "state": state["state"]}
 
 
 def oscillator_stable(scheme, k_prime, z_prime, steps=1200, window=200, kick=1e-4):
