@@ -24,6 +24,31 @@ def test_largest_stable_step_is_on_the_boundary():
     assert not scheme_stable(k_m * (1.001 * t) ** 2, z_m * 1.001 * t)
 
 
+def test_the_contact_product_is_the_mass_weighted_stiffness_matrix():
+    """contact_product applies M^(-1/2) K M^(-1/2), K = sum c (e_i - e_j)(e_i - e_j)^T (x) u u^T,
+    to a vector as the matrix assembled term by term does (held masses weigh 0), and the
+    largest eigenvalue, dense or by Lanczos, is that of the matrix."""
+    from mifluid.engine.stability import _largest_eigenvalue, contact_product
+    rng = np.random.default_rng(4)
+    for n, dim in ((7, 2), (6, 3), (150, 3)):
+        i = rng.integers(0, n, 4 * n)
+        j = (i + rng.integers(1, n, i.size)) % n
+        u = rng.normal(size=(i.size, dim))
+        u /= np.linalg.norm(u, axis=1)[:, None]
+        c = rng.uniform(0.1, 2.0, i.size)
+        w = np.where(rng.random(n) < 0.8, 1 / np.sqrt(rng.uniform(0.5, 2, n)), 0.0)
+        matrix = np.zeros((n * dim, n * dim))
+        for a, b, cab, e in zip(i, j, c, u):
+            block = cab * np.outer(e, e)
+            for p, q, sign in ((a, a, 1), (b, b, 1), (a, b, -1), (b, a, -1)):
+                matrix[p * dim:(p + 1) * dim, q * dim:(q + 1) * dim] += sign * w[p] * w[q] * block
+        z, out = rng.normal(size=(n, dim)), np.empty((n, dim))
+        contact_product(z, i, j, c, u, w, out)
+        assert np.allclose(out.ravel(), matrix @ z.ravel(), rtol=1e-12, atol=1e-12)
+        assert _largest_eigenvalue(i, j, c, u, w) == pytest.approx(
+            np.linalg.eigvalsh(matrix)[-1], rel=1e-6)
+
+
 def test_a_single_contact_that_cannot_be_stable_is_refused_with_the_largest_step():
     scene = points_scene([[0.0, 0.0], [0.5, 0.0]], interactions={"v": proximity("viscous", z=80.0)})
     with pytest.raises(UnstableScene, match=r"largest stable time step 0\.000625"):

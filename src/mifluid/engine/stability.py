@@ -12,16 +12,16 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
 from ..constants import FREE
 from ..geometry import minimum_image
+from ..jit import cached
 from ..memory import check_fits
 
-# peak memory of the sparse contact matrices and their eigenvalue, per contact (measured:
-# 1.36 kB at 40,401 masses with 808,000 contacts)
-BYTES_PER_CONTACT = 1500
+# peak memory of the contacts' list and the largest eigenvalues, per contact (measured with
+# tracemalloc: 220 B at 40,401 masses with 614,667 contacts; no matrix is stored)
+BYTES_PER_CONTACT = 250
 
 
 @dataclass
@@ -91,51 +91,52 @@ def largest_stable_step(k_per_mass, z_per_mass):
     return float(min(limits)) * (1 - 1e-12)
 
 
-def _largest_eigenvalue(matrix):
-    """Largest eigenvalue of a symmetric sparse matrix (restricted to its non-empty rows)."""
-    matrix = matrix.tocsr()
-    matrix.eliminate_zeros()
-    used = np.flatnonzero(np.diff(matrix.indptr) > 0)
-    matrix = matrix[used][:, used]
-    if matrix.shape[0] == 0:
+@cached()
+def contact_product(z, i, j, c, u, w, out):
+    """out := M^(−1/2) C M^(−1/2) z, C = Σ c (e_i − e_j)(e_i − e_j)ᵀ ⊗ u uᵀ over the contacts
+    (i, j) of stiffness or damping c along the unit vectors u (rows), w = 1/√m for the free
+    masses and 0 for the others; z and out (N, D). Per contact, s = c u · (w_i z_i − w_j z_j)
+    adds w_i s u to out_i and −w_j s u to out_j, in contact order (the same sums every time)."""
+    dim = u.shape[1]
+    out[:] = 0.0
+    for m in range(i.size):
+        a, b = i[m], j[m]
+        s = 0.0
+        for d in range(dim):
+            s += u[m, d] * (w[a] * z[a, d] - w[b] * z[b, d])
+        s *= c[m]
+        for d in range(dim):
+            out[a, d] += w[a] * s * u[m, d]
+            out[b, d] -= w[b] * s * u[m, d]
+
+
+def _largest_eigenvalue(i, j, c, u, w):
+    """Largest eigenvalue of M^(−1/2) C M^(−1/2) (:func:`contact_product`, 1/s² for stiffness,
+    1/s for damping): dense below 400 unknowns, else Lanczos (ARPACK) on the product itself,
+    no matrix stored."""
+    keep = c != 0
+    i, j, c, u = i[keep], j[keep], c[keep], u[keep]
+    n, dim = w.size, u.shape[1]
+    if i.size == 0 or not np.any((w[i] > 0) | (w[j] > 0)):
         return 0.0
-    largest = abs(matrix).max()
+    largest = float(np.max(np.abs(c) * np.maximum(w[i], w[j]) ** 2))
     if not np.isfinite(largest):
         return math.inf
     if largest > 1e100:       # LAPACK and ARPACK overflow near the largest float: scale first
-        return largest * _largest_eigenvalue(matrix / largest)
-    if matrix.shape[0] < 400:
-        return float(np.linalg.eigvalsh(matrix.toarray())[-1])
-    start = np.random.default_rng(0).random(matrix.shape[0])
-    return float(spla.eigsh(matrix, k=1, which="LA", v0=start, return_eigenvectors=False,
+        return largest * _largest_eigenvalue(i, j, c / largest, u, w)
+    out = np.empty((n, dim))
+
+    def product(z):
+        contact_product(np.ascontiguousarray(z, float).reshape(n, dim), i, j, c, u, w, out)
+        return out.ravel().copy()
+    size = n * dim
+    if size < 400:
+        matrix = np.column_stack([product(column) for column in np.eye(size)])
+        return float(np.linalg.eigvalsh(0.5 * (matrix + matrix.T))[-1])
+    operator = spla.LinearOperator((size, size), matvec=product, dtype=float)
+    start = np.random.default_rng(0).random(size)
+    return float(spla.eigsh(operator, k=1, which="LA", v0=start, return_eigenvectors=False,
                             tol=1e-6)[0])
-
-
-def contact_matrices(system, positions, i, j, k, z):
-    """M^(−1/2) K M^(−1/2) and M^(−1/2) Z M^(−1/2) over free masses for contacts (i, j).
-
-    Units: 1/s² and 1/s. Non-free masses act as infinitely heavy walls.
-    """
-    n, dim = system.n, system.dimension
-    d = minimum_image(positions[i] - positions[j], system.box.wrap, system.box.inv_wrap)
-    r = np.linalg.norm(d, axis=1)
-    u = np.divide(d, r[:, None], out=np.zeros_like(d), where=r[:, None] > 0)
-    w = np.where(system.motion == FREE, 1.0 / np.sqrt(system.mass), 0.0)
-    rows, cols, blocks_k, blocks_z = [], [], [], []
-    outer = u[:, :, None] * u[:, None, :]
-    for (a, b), sign in (((i, i), 1.0), ((j, j), 1.0), ((i, j), -1.0), ((j, i), -1.0)):
-        scale = sign * w[a] * w[b]
-        rows.append(a)
-        cols.append(b)
-        blocks_k.append((scale * k)[:, None, None] * outer)
-        blocks_z.append((scale * z)[:, None, None] * outer)
-    rows, cols = np.concatenate(rows), np.concatenate(cols)
-    index_r = (rows[:, None, None] * dim + np.arange(dim)[None, :, None]).repeat(dim, 2)
-    index_c = (cols[:, None, None] * dim + np.arange(dim)[None, None, :]).repeat(dim, 1)
-    shape = (n * dim, n * dim)
-    build = lambda blocks: sp.csr_matrix((np.concatenate(blocks).ravel(), (index_r.ravel(),
-                                                                          index_c.ravel())), shape)
-    return build(blocks_k), build(blocks_z)
 
 
 def analyse(system, positions, contacts):
@@ -177,8 +178,11 @@ def analyse(system, positions, contacts):
                "stops at a blow-up")
     degree = np.bincount(np.concatenate([i[active], j[active]]), minlength=system.n)
     degree = degree[system.motion == FREE]
-    K_matrix, Z_matrix = contact_matrices(system, positions, i[active], j[active], k[active],
-                                          z[active])
-    lam_k, lam_z = _largest_eigenvalue(K_matrix), _largest_eigenvalue(Z_matrix)
+    i, j, k, z = i[active], j[active], k[active], z[active]
+    d = minimum_image(positions[i] - positions[j], system.box.wrap, system.box.inv_wrap)
+    r = np.linalg.norm(d, axis=1)
+    u = np.ascontiguousarray(np.divide(d, r[:, None], out=np.zeros_like(d), where=r[:, None] > 0))
+    w = np.where(system.motion == FREE, 1.0 / np.sqrt(system.mass), 0.0)
+    lam_k, lam_z = (_largest_eigenvalue(i, j, c, u, w) for c in (k, z))
     return StabilityReport(T, rows, crowd, lam_k * T * T, lam_z * T,
                            int(degree.max(initial=0)), largest_stable_step(lam_k, lam_z))
