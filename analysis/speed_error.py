@@ -175,22 +175,20 @@ def hard():
 
 def needs(seconds):
     """What an unused interaction kind costs: force evaluations per second on one state of the
-    paper fluid (N = 20,000) by the kernel specialised for it, beside kernels that also carry a
-    viscous part with z = 0 or an (empty) links part; and what denser output frames cost."""
+    paper fluid (N = 20,000) by the kernel specialised for it, beside a kernel that also
+    carries a viscous part with z = 0; and what denser output frames cost."""
     _, sim = paper_fluid_rate(seconds=0.1)
     sim._forces_at_state()
     pairs = sim.system.pairs
     arguments = lambda z: (sim._X, sim._S, sim._F, sim._pairs._replace(z=z), sim._box,
                            sim._lists, sim._links, 1.0 / sim.T, 0)
-    kernels = {"the scene's kernel (elastic and viscous parts)": ((True, True, False), pairs.z),
-               "elastic part only (a scene without viscosity)": ((True, False, False), pairs.z),
-               "elastic part, and a viscous part with z = 0 compiled in": ((True, True, False),
-                                                                            0.0 * pairs.z),
-               "the scene's kernel, and an empty links part compiled in": ((True, True, True),
-                                                                            pairs.z)}
+    kernels = {"the scene's kernel (elastic and viscous parts)": ((True, True), pairs.z),
+               "elastic part only (a scene without viscosity)": ((True, False), pairs.z),
+               "elastic part, and a viscous part with z = 0 compiled in": ((True, True),
+                                                                            0.0 * pairs.z)}
     rows = []
     for name, (flags, z) in kernels.items():
-        kernel = engine_kernels(2, *flags, True, "cordis")[0]
+        kernel = engine_kernels(2, *flags, "cordis")[0]
         rate = timed(lambda batch: [kernel(*arguments(z)) for _ in range(batch)], seconds, 5)
         rows.append({"case": name, "force_evaluations_per_s": rate, "frames": None})
     for interval in (1, 21, 210):               # every step, 50 Hz, 5 Hz

@@ -149,10 +149,10 @@ def test_groups_that_interact_alike_are_one_class_to_the_kernels():
     table = PairTable(3, k.ravel(), (k > 0).ravel() * 0.09, np.zeros(9), np.zeros(9),
                       np.zeros(9))
     classes, merged = table.merged()
-    assert classes.tolist() == [0, 0, 1] and merged.ngroups == 2 and not merged.uniform
+    assert classes.tolist() == [0, 0, 1] and merged.ngroups == 2
     for g in range(3):
         for h in range(3):
             assert merged.k[classes[g] * 2 + classes[h]] == k[g, h]
     classes, merged = PairTable(2, np.ones(4), np.full(4, 0.09), np.zeros(4), np.zeros(4),
                                 np.zeros(4)).merged()
-    assert classes.tolist() == [0, 0] and merged.uniform
+    assert classes.tolist() == [0, 0] and merged.ngroups == 1

@@ -60,16 +60,11 @@ class PairTable:
     def has_viscous(self):
         return bool(np.any(self.dv0 > 0))
 
-    @property
-    def uniform(self):
-        """Every pair of groups has the same parameters (a kernel then needs no groups)."""
-        return all(np.all(a == a[0]) for a in (self.k, self.de0, self.z, self.dv0, self.kT))
-
     def merged(self):
         """(each group's class, the table over the classes): groups with the same parameters
         with every group (a dye, the two sides of a layer: the same fluid under two names) are
         one class, so that the kernels of a fluid that differs only by its groups' names read
-        no groups (:attr:`uniform`). Each pair keeps its parameters: table[g, h] =
+        no groups (a table of one class: every pair alike). Each pair keeps its parameters: table[g, h] =
         table[class g, class h]."""
         size = self.ngroups
         rows = np.stack([getattr(self, key).reshape(size, size)
