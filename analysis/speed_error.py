@@ -188,7 +188,7 @@ def needs(seconds):
                                                                             0.0 * pairs.z)}
     rows = []
     for name, (flags, z) in kernels.items():
-        kernel = engine_kernels(2, *flags, "cordis")[0]
+        kernel = engine_kernels(2, *flags, True, "cordis")[0]
         rate = timed(lambda batch: [kernel(*arguments(z)) for _ in range(batch)], seconds, 5)
         rows.append({"case": name, "force_evaluations_per_s": rate, "frames": None})
     for interval in (1, 21, 210):               # every step, 50 Hz, 5 Hz

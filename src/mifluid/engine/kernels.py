@@ -96,23 +96,23 @@ def pair_gaussian(seed, step, a, b):
 SCHEMES = ("cordis", "verlet", "exponential_viscous")
 
 
-def engine_kernels(dim, elastic, viscous, scheme="cordis", thermal=False):
+def engine_kernels(dim, elastic, viscous, uniform, scheme="cordis", thermal=False):
     """The (forces, run_steps) kernels of a specialisation (:func:`_engine_kernels`), made once
     per process however the arguments are passed."""
-    return _engine_kernels(dim, elastic, viscous, scheme, thermal)
+    return _engine_kernels(dim, elastic, viscous, uniform, scheme, thermal)
 
 
 @functools.lru_cache(maxsize=None)
-def _engine_kernels(dim, elastic, viscous, scheme, thermal):
+def _engine_kernels(dim, elastic, viscous, uniform, scheme, thermal):
     """The force and stepping kernels for dimension ``dim``, the interaction kinds in use
     and the integration ``scheme``.
 
-    ``elastic``/``viscous``: whether any proximity pair has that part; ``thermal``: some
-    viscous pairs have a temperature (the random force of DPD). Two choices are made at run
-    time instead, each a test per mass or per list that the loops hoist (compiling them in
-    doubled and quadrupled the kernels a workflow compiles, about 20 s each): links are
-    summed only if the scene has any, and a table of one group of proximity parameters
-    (``ngroups`` 1: every pair alike) is read without the masses' groups.
+    ``elastic``/``viscous``: whether any proximity pair has that part; ``uniform``: every
+    pair of masses has the same proximity parameters (a table of one class, ``ngroups`` 1),
+    so the kernel reads no groups (a test per pair instead made the steps at N = 100,000 a
+    quarter to a third slower); ``thermal``: some viscous pairs have a temperature (the
+    random force of DPD). Whether the scene has links is tested at run time, once per mass
+    (compiling it in doubled the kernels a workflow compiles, about 20 s of CPU each).
 
     Schemes, with S = T v and A = T² F / m:
 
@@ -130,7 +130,8 @@ def _engine_kernels(dim, elastic, viscous, scheme, thermal):
     """
     exponential = scheme == "exponential_viscous"
     verlet = scheme == "verlet"
-    specialisation = (dim, elastic, viscous, scheme) + (("thermal",) if thermal else ())
+    specialisation = (dim, elastic, viscous, uniform, scheme) + (("thermal",) if thermal
+                                                                 else ())
 
     @cached(specialisation, inline="always")
     def components(A, i):
@@ -190,9 +191,8 @@ def _engine_kernels(dim, elastic, viscous, scheme, thermal):
         return fx, fy, fz
 
     @cached(specialisation, inline="always")
-    def owned_pairs(i, X, S, F, damping, uniform, group, ngroups, k_e, d_e, z_v, d_v, sigma,
-                    seed, step_number, order, wrap, inv_wrap, nbr, nnbr, vnbr, nvnbr, inv_T,
-                    scratch):
+    def owned_pairs(i, X, S, F, damping, group, ngroups, k_e, d_e, z_v, d_v, sigma, seed,
+                    step_number, order, wrap, inv_wrap, nbr, nnbr, vnbr, nvnbr, inv_T, scratch):
         """Add the forces of the pairs mass i owns to both masses (N), and, for the
         exponential scheme, their z to both dampings (N s/m).
 
@@ -267,7 +267,6 @@ def _engine_kernels(dim, elastic, viscous, scheme, thermal):
         then the odd ones, each slab's places in order: the same sums for any thread count
         and any numbering; the forces are copied back to the masses."""
         placed = slab_start[slab_start.size - 1]
-        uniform = ngroups == 1            # one table entry: the groups are not read
         X_at = np.empty((placed, dim))
         S_at = np.empty((placed if viscous else 0, dim))
         F_at = np.zeros((placed, dim))
@@ -287,9 +286,9 @@ def _engine_kernels(dim, elastic, viscous, scheme, thermal):
                 slab = parity + 2 * half
                 scratch = np.empty((6, max(nbr.shape[1], vnbr.shape[1])))
                 for q in range(slab_start[slab], slab_start[slab + 1]):
-                    owned_pairs(q, X_at, S_at, F_at, damping_at, uniform, group_at, ngroups, k_e,
-                                d_e, z_v, d_v, sigma, seed, step_number, order, wrap, inv_wrap,
-                                nbr, nnbr, vnbr, nvnbr, inv_T, scratch)
+                    owned_pairs(q, X_at, S_at, F_at, damping_at, group_at, ngroups, k_e, d_e,
+                                z_v, d_v, sigma, seed, step_number, order, wrap, inv_wrap, nbr,
+                                nnbr, vnbr, nvnbr, inv_T, scratch)
         if placed < X.shape[0]:                     # masses in no list: no proximity force
             for i in numba.prange(X.shape[0]):
                 for a in range(dim):
