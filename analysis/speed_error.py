@@ -227,6 +227,31 @@ MEDIUM_OBSERVABLES = {"viscosity": "shear-wave ν", "sound_speed": "sound speed 
                       "granular_temperature": "granular temperature of the flow"}
 
 
+def against_smallest_step(steps, measure, observables, limit, budget):
+    """Each observable of ``measure(T)`` (a dict) at every step T (s): a table of them, smallest
+    step first, with their relative differences from the run at the smallest step (the
+    reference) and whether every one is within ``budget``, beside the stable ``limit`` (s);
+    a run that blows up has NaN observables."""
+    rows = []
+    for T in sorted(steps):
+        try:
+            values, outcome = measure(T), "ran"
+        except BlowUp:
+            values, outcome = {name: np.nan for name in observables}, "blew up"
+        rows.append({"time_step": T, "factor_of_paper_step": T / T_PAPER,
+                     "stable_limit": limit, "outcome": outcome, **values})
+    frame = pd.DataFrame(rows)
+    reference = frame.iloc[0]
+    for name in observables:
+        frame[f"{name}_error"] = (frame[name] - reference[name]).abs() / abs(reference[name])
+    frame.loc[0, [f"{name}_error" for name in observables]] = np.nan   # the reference
+    frame["within_budget"] = (frame[[f"{n}_error" for n in observables]].max(axis=1)
+                              <= budget)
+    frame.loc[0, "within_budget"] = True
+    frame["budget"] = budget
+    return frame
+
+
 def medium(factors, particles, flow_duration, budget=0.02):
     """E3's fluid at T = factor × the paper's step, for the factors below the stable limit of
     E3_driven's initial configuration (cordis theory) and one at 0.9 of it: each observable
@@ -234,27 +259,10 @@ def medium(factors, particles, flow_duration, budget=0.02):
     sim = Simulation(load_scene(MEDIUM_SCENE), check_stability=False)
     limit = sim.stability().stable_limit
     steps = sorted({f * T_PAPER for f in factors if f * T_PAPER < 0.9 * limit} | {0.9 * limit})
-    rows = []
-    for T in steps:
-        try:
-            values = accuracy.medium_at_step(MEDIUM_SCENE, MEDIUM_GROUP, T, flow_duration,
-                                             particles)
-            outcome = "ran"
-        except BlowUp:
-            values = {name: np.nan for name in MEDIUM_OBSERVABLES}
-            outcome = "blew up"
-        rows.append({"time_step": T, "factor_of_paper_step": T / T_PAPER,
-                     "stable_limit": limit, "outcome": outcome, **values})
-    frame = pd.DataFrame(rows)
-    reference = frame.iloc[0]
-    for name in MEDIUM_OBSERVABLES:
-        frame[f"{name}_error"] = (frame[name] - reference[name]).abs() / abs(reference[name])
-    frame.loc[0, [f"{name}_error" for name in MEDIUM_OBSERVABLES]] = np.nan   # the reference
-    frame["within_budget"] = (frame[[f"{n}_error" for n in MEDIUM_OBSERVABLES]].max(axis=1)
-                              <= budget)
-    frame.loc[0, "within_budget"] = True
-    frame["budget"] = budget
-    return frame
+    return against_smallest_step(
+        steps, lambda T: accuracy.medium_at_step(MEDIUM_SCENE, MEDIUM_GROUP, T, flow_duration,
+                                                 particles),
+        MEDIUM_OBSERVABLES, limit, budget)
 
 
 def medium_figure(out, frame):
@@ -288,26 +296,9 @@ def street(steps, budget=0.02):
     relative differences from the run at the smallest step (the reference), beside the
     scene's stable limit (cordis theory, its initial configuration)."""
     limit = Simulation(load_scene(STREET_SCENE), check_stability=False).stability().stable_limit
-    rows = []
-    for T in sorted(steps):
-        try:
-            values = accuracy.wake_at_step(STREET_SCENE, T, STREET_OBSTACLE, STREET_GROUP)
-            outcome = "ran"
-        except BlowUp:
-            values = {name: np.nan for name in STREET_OBSERVABLES}
-            outcome = "blew up"
-        rows.append({"time_step": T, "factor_of_paper_step": T / T_PAPER, "stable_limit": limit,
-                     "outcome": outcome, **values})
-    frame = pd.DataFrame(rows)
-    reference = frame.iloc[0]
-    for name in STREET_OBSERVABLES:
-        frame[f"{name}_error"] = (frame[name] - reference[name]).abs() / abs(reference[name])
-    frame.loc[0, [f"{name}_error" for name in STREET_OBSERVABLES]] = np.nan   # the reference
-    frame["within_budget"] = (frame[[f"{n}_error" for n in STREET_OBSERVABLES]].max(axis=1)
-                              <= budget)
-    frame.loc[0, "within_budget"] = True
-    frame["budget"] = budget
-    return frame
+    return against_smallest_step(
+        steps, lambda T: accuracy.wake_at_step(STREET_SCENE, T, STREET_OBSTACLE, STREET_GROUP),
+        STREET_OBSERVABLES, limit, budget)
 
 
 def street_figure(out, frame):
