@@ -15,7 +15,7 @@
   street.csv     a Kármán wake (E3_street at Re 79) at steps from near its stable limit down:
                  the shedding's Strouhal number, C_d and the medium's granular temperature,
                  each against the smallest step (figure street.png; full profile only: four
-                 runs of 28,500 masses for 850 s, about 45 min on two threads)
+                 runs of 28,500 masses for 850 s, 60 min on two threads here)
   summary.md     the Pareto fronts and the conclusions; figures error_cost.png, stability.png,
                  scaling.png
 

@@ -224,7 +224,7 @@ rule speed_error_timing:
 
 
 # the full profile's wake against the time step (analysis/speed_error.py, STREET_SCENE): four
-# runs of 28,500 masses for 850 s, about 45 min on two threads
+# runs of 28,500 masses for 850 s, 60 min on two threads on the 2-core EPYC
 STREET_STUDY = config["profile"] == "full"
 
 
