@@ -59,11 +59,7 @@
 - ``MOMENTUM_TOLERANCE = 1e-6``: the free masses' momentum balances what was
   given to them when the residual is below a millionth of the momentum
   exchanged (round-off over 10^5 steps is about 10^−10 of it).
-- ``FEEDBACK_SHARE = 0.1
-HEX_ORDER = 0.7
-CRYSTAL_FRACTION = 0.5
-LINDEMANN = 0.033
-GAS_ENERGY_RATIO = 1.0``: an object's motion changed with the fluid when
+- ``FEEDBACK_SHARE = 0.1``: an object's motion changed with the fluid when
   its centre moved at least a tenth of its own size away from where it went
   in the reference fluid (a change a figure shows).
 - ``HEX_ORDER = 0.7``: a particle is locally crystalline when its bond order |ψ6|
