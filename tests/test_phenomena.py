@@ -4,6 +4,8 @@ Every flow is sampled as scattered particles (a few thousand per frame) in the
 engine's trajectory layout; controls without the phenomenon must fail.
 """
 
+import sys
+
 import numpy as np
 import pytest
 from matplotlib.path import Path
@@ -192,13 +194,13 @@ BOX = (3.0, 1.5)
 SHEDDING = CONVECTION / SPACING  # frequency at a fixed probe
 
 
-def street_velocity(x, y, t):
+def street_velocity(x, y, t, circulation=0.9):
     u, v = np.full(np.broadcast(x, t).shape, U), np.zeros(np.broadcast(x, t).shape)
     for side, sign, shift in ((1, -1, 0.0), (-1, 1, 0.5)):
         for n in range(-1, int(BOX[0] / SPACING) + 3):
             xv = CYLINDER[0] + D + np.mod(CONVECTION * t + shift * SPACING, SPACING) + (n - 1) * SPACING
             present = (xv > CYLINDER[0] + D) & (xv < BOX[0] + SPACING)
-            du, dv = lamb_oseen(x, y, xv, CYLINDER[1] + side * ROW_GAP / 2, sign * 0.9, 0.07)
+            du, dv = lamb_oseen(x, y, xv, CYLINDER[1] + side * ROW_GAP / 2, sign * circulation, 0.07)
             u, v = u + np.where(present, du, 0.0), v + np.where(present, dv, 0.0)
     return u, v
 
@@ -313,6 +315,69 @@ def test_uniform_flow_past_an_obstacle_has_no_street():
     assert verdict.details["street_frames"] == 0
     assert verdict.details["flow_speed_m_s"] == pytest.approx(U)
     assert verdict.details["diameter_m"] == pytest.approx(D)   # no scene: no contact band
+
+
+# ---- the street in a thermal fluid: E3_street's resolution and noise --------------------------
+# 20 particles across D as in E3_street (45,000 in the box), and velocities scattered by σ so
+# that the vorticity noise at the particles' smoothing is E3_street's at Re 79: 1.85 U / D
+# (σ = 0.20 U there and here). The street's vortices carry 1.2 U D, the U D / (4 St) a body
+# sheds (analysis.thresholds, WAKE_VORTICITY_NOISE).
+THERMAL_PARTICLES = 45_000
+THERMAL_NOISE = 1.85
+
+
+def thermal(flow, noise=THERMAL_NOISE, n=THERMAL_PARTICLES, seed=0):
+    """``flow`` with each particle's velocity scattered by a Gaussian σ per component, drawn
+    anew in each frame, σ such that the vorticity noise at the default smoothing is ``noise``
+    U / D."""
+    from mifluid.analysis.fields import SMOOTHING_PER_SPACING, VORTICITY_NOISE_CONSTANT
+    density = n / (BOX[0] * BOX[1])
+    smoothing = SMOOTHING_PER_SPACING / np.sqrt(density)
+    sigma = noise * U / D * smoothing ** 2 * np.sqrt(density) / VORTICITY_NOISE_CONSTANT
+    rng = np.random.default_rng(seed + 100)
+
+    def scattered(x, y, t):
+        u, v = flow(x, y, t)
+        return u + rng.normal(0.0, sigma, u.shape), v + rng.normal(0.0, sigma, v.shape)
+    return scattered
+
+
+def thermal_street(x, y, t):
+    return street_velocity(x, y, t, circulation=1.2 * U * D)
+
+
+def test_a_street_in_thermal_noise_is_read_on_a_field_smoothed_to_the_noise(monkeypatch):
+    """At the particles' own smoothing the noise breaks the rows up; smoothed until the noise
+    is U / D, the street passes with the cores' true speed."""
+    wake_module = sys.modules["mifluid.analysis.criteria.wake"]
+    ds = wake_dataset(thermal(thermal_street), 0.3, frames=71, n=THERMAL_PARTICLES)
+    verdict = criteria.von_karman(ds, "cylinder", diameter=D, flow_speed=U)
+    details = verdict.details
+    assert verdict.passed, verdict.reason
+    assert details["vorticity_noise_s-1"] == pytest.approx(U / D, rel=1e-9)
+    assert details["core_convection_U"] == pytest.approx(CONVECTION / U, rel=0.05)
+    monkeypatch.setattr(wake_module, "WAKE_VORTICITY_NOISE", np.inf)
+    kept = criteria.von_karman(ds, "cylinder", diameter=D, flow_speed=U).details
+    assert kept["vorticity_noise_s-1"] == pytest.approx(THERMAL_NOISE * U / D, rel=0.1)
+    assert kept["field_smoothing_m"] < details["field_smoothing_m"]
+    assert kept["street_frames"] < details["street_frames"] / 4
+
+
+def test_thermal_noise_alone_makes_no_street():
+    uniform = lambda x, y, t: (np.full(np.broadcast(x, t).shape, U), np.zeros(np.broadcast(x, t).shape))
+    verdict = criteria.von_karman(wake_dataset(thermal(uniform), 0.0, frames=71,
+                                               n=THERMAL_PARTICLES), "cylinder", diameter=D)
+    assert not verdict.passed and verdict.details["street_frames"] == 0
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("flow", [standing_eddies, reversed_street, poiseuille])
+def test_thermal_noise_makes_no_street_of_flows_that_are_not_one(flow):
+    verdict = criteria.von_karman(wake_dataset(thermal(flow), 0.0, frames=71,
+                                               n=THERMAL_PARTICLES), "cylinder", diameter=D)
+    assert not verdict.passed and verdict.details["street_frames"] == 0
+    if flow is reversed_street:
+        assert verdict.details["reversed_street_frames"] > 0
 
 
 def closed_wake(length):

@@ -218,6 +218,41 @@ def test_the_smoothing_length_comes_from_the_area_the_particles_occupy():
         SMOOTHING_PER_SPACING * np.sqrt(0.5 / 4000), rel=0.05)
 
 
+def test_the_vorticity_noise_constant_is_the_kernels_central_difference():
+    """c² = (∫K_x² + ∫K_y²) / (∫W)² at h = 1, K_x the central difference of W over h/2."""
+    from mifluid.analysis.fields import VORTICITY_NOISE_CONSTANT
+    g = np.linspace(-3.0, 3.0, 1201)
+    x, y = np.meshgrid(g, g)
+    area = (g[1] - g[0]) ** 2
+
+    def kernel(x, y):
+        q = np.hypot(x, y)
+        return np.where(q < 2.0, (1.0 - 0.5 * q) ** 4 * (1.0 + 2.0 * q), 0.0)
+
+    step = 0.5
+    difference = (kernel(x + step, y) - kernel(x - step, y)) / (2 * step)
+    constant = np.sqrt(2 * np.sum(difference ** 2) * area) / (np.sum(kernel(x, y)) * area)
+    assert constant == pytest.approx(VORTICITY_NOISE_CONSTANT, abs=5e-4)
+
+
+@pytest.mark.parametrize("widening", [1.0, 2.0])
+def test_thermal_noise_gives_the_vorticity_noise_the_formula_says(widening):
+    """Velocities scattered by σ about rest, at random places: the gridded vorticity's
+    standard deviation is c σ / (√n h²) within 5 % (the formula leaves out the scatter of the
+    Shepard sum's denominator, 1-2 % here), at the default smoothing and twice it."""
+    from mifluid.analysis.fields import default_smoothing, thermal_vorticity_noise
+    rng = np.random.default_rng(0)
+    n, frames, side, sigma = 20_000, 3, 2.0, 0.1
+    x, y = rng.random((n, frames)) * side, rng.random((n, frames)) * side
+    ds = synthetic.trajectory_dataset(x, y, rng.normal(0, sigma, (n, frames)),
+                                      rng.normal(0, sigma, (n, frames)), np.arange(frames),
+                                      upper=(side, side), periodic=(True, True))
+    h = widening * default_smoothing(np.stack([x[:, 0], y[:, 0]], 1), (0, 0), (side, side))
+    measured = float(velocity_field(ds, smoothing=h).vorticity.std())
+    assert measured == pytest.approx(thermal_vorticity_noise(sigma ** 2, n / side ** 2, h),
+                                     rel=0.05)
+
+
 def brute_force_average(px, py, values, gx, gy, period, h):
     """The kernel average of :func:`kernel_average` over every particle-node pair, numpy."""
     dx = px[None, None, :] - gx[None, :, None]

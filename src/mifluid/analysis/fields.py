@@ -11,6 +11,17 @@ spacing is h/2. Nodes with no particle within
 2h are NaN; particles that do not exist (NaN) are ignored; periodic axes of
 the box wrap. Vorticity ω = ∂v/∂x − ∂u/∂y by second-order central differences
 (s⁻¹).
+
+Thermal noise: particle velocities that scatter independently by a variance T_g per
+component (m²/s², the granular temperature) about the flow, at n particles per m², give the
+vorticity on the default grid a noise of standard deviation
+
+    σ_ω² = T_g (∫K_x² dA + ∫K_y² dA) / (n (∫W dA)²) = c² T_g / (n h⁴),   c = 0.794,
+
+K_x(r) = [W(r + Δ x̂) − W(r − Δ x̂)] / 2Δ the central difference of the kernel at the grid
+spacing Δ = h/2 (the Shepard sum's denominator taken as its mean n ∫W dA; the exact
+derivative would give c = 0.964; tests/test_vortices.py): doubling h divides it by four
+(:func:`thermal_vorticity_noise`).
 """
 
 import numpy as np
@@ -23,6 +34,7 @@ from ..memory import check_fits
 
 SMOOTHING_PER_SPACING = 1.3
 OCCUPANCY_CELL = 3.0
+VORTICITY_NOISE_CONSTANT = 0.794
 
 
 def occupied_area(positions, lower, upper):
@@ -47,6 +59,19 @@ def default_smoothing(positions, lower, upper):
     parts of the box (walls' far side, holes, a vacuum) do not widen the kernel."""
     count = np.count_nonzero(np.all(np.isfinite(positions), axis=1))
     return SMOOTHING_PER_SPACING * np.sqrt(occupied_area(positions, lower, upper) / max(count, 1))
+
+
+def thermal_vorticity_noise(temperature, density, smoothing):
+    """σ_ω = c √(T_g / n) / h² (1/s): the vorticity noise of the field at smoothing length h
+    (m) on its default grid (spacing h/2) of particles whose velocities scatter by T_g (m²/s²
+    per component) at n per m²."""
+    return VORTICITY_NOISE_CONSTANT * np.sqrt(temperature / density) / smoothing ** 2
+
+
+def smoothing_for_noise(temperature, density, vorticity):
+    """The smoothing length h = √(c √(T_g / n) / ω) (m) at which the thermal vorticity noise
+    (:func:`thermal_vorticity_noise`) is ``vorticity`` (1/s)."""
+    return float(np.sqrt(VORTICITY_NOISE_CONSTANT * np.sqrt(temperature / density) / vorticity))
 
 
 def derivative(values, spacing, axis, periodic=False):

@@ -114,13 +114,10 @@ def medium_state(first, last, lower, upper, periodic, kinetic, elastic):
             "state": state_word(crystalline, gamma, kinetic, elastic)}
 
 
-def result_state(ds, groups=None, start=None):
-    """The state of the fluid ``groups`` (default: the free groups) of a result between the
-    frame nearest ``start`` (s; default: halfway through the record, once the flow has formed)
-    and the last frame: :func:`medium_state` of the masses present in both, with the
-    fluctuations' kinetic energy ½ m D T_g per mass (T_g over cells of three mean spacings,
-    the window's mean) and the elastic energy per existing mass (the window's mean of
-    ``potential_energy``), and the window (``start``, ``end``, s)."""
+def _window(ds, groups, start):
+    """The records of the masses of ``groups`` from the frame nearest ``start`` (s; default:
+    halfway through the record) to the last: the times, that frame's index, the window and
+    its positions and velocities (N, time, D) m, m/s."""
     groups = trajectory.fluid_groups(ds) if groups is None else groups
     members = trajectory.group_mask(ds, groups)
     times = ds.time.values.astype(float) if ds.time.dtype.kind == "f" else (
@@ -130,13 +127,40 @@ def result_state(ds, groups=None, start=None):
     window = ds.isel(time=slice(first, None), trajectory=np.flatnonzero(members))
     positions = np.stack([window[a].values for a in axes], axis=-1)        # (N, time, D)
     velocities = np.stack([window[f"v{a}"].values for a in axes], axis=-1)
+    return times, first, window, positions, velocities
+
+
+def _window_temperature(ds, positions, velocities, count):
+    """T_g (m²/s²) of a window: the mean over its frames of :func:`granular_temperature` over
+    cells of three mean spacings (the box's area or volume per mass, ``count`` masses)."""
+    box = trajectory.box(ds)
+    spacing = (np.prod(box.upper - box.lower) / max(count, 1)) ** (1.0 / positions.shape[-1])
+    return float(np.nanmean(granular_temperature(positions.transpose(1, 0, 2),
+                                                 velocities.transpose(1, 0, 2), box.lower,
+                                                 box.upper, 3 * spacing)))
+
+
+def fluid_temperature(ds, groups=None, start=None):
+    """The granular temperature T_g (m²/s²) of the fluid ``groups`` from the frame nearest
+    ``start`` on, as :func:`result_state` measures it."""
+    _, _, _, positions, velocities = _window(ds, groups, start)
+    present = np.all(np.isfinite(positions[:, [0, -1]]), axis=(1, 2))
+    return _window_temperature(ds, positions, velocities, present.sum())
+
+
+def result_state(ds, groups=None, start=None):
+    """The state of the fluid ``groups`` (default: the free groups) of a result between the
+    frame nearest ``start`` (s; default: halfway through the record, once the flow has formed)
+    and the last frame: :func:`medium_state` of the masses present in both, with the
+    fluctuations' kinetic energy ½ m D T_g per mass (:func:`fluid_temperature`) and the
+    elastic energy per existing mass (the window's mean of ``potential_energy``), and the
+    window (``start``, ``end``, s)."""
+    times, first, window, positions, velocities = _window(ds, groups, start)
+    axes = "xyz"[:trajectory.dimension(ds)]
     present = np.all(np.isfinite(positions[:, [0, -1]]), axis=(1, 2))
     box = trajectory.box(ds)
     lower, upper, periodic = box.lower, box.upper, box.periodic
-    spacing = (np.prod(upper - lower) / max(present.sum(), 1)) ** (1.0 / len(axes))
-    temperature = np.nanmean(granular_temperature(positions.transpose(1, 0, 2),
-                                                  velocities.transpose(1, 0, 2), lower, upper,
-                                                  3 * spacing))
+    temperature = _window_temperature(ds, positions, velocities, present.sum())
     mass = float(np.mean(window["mass"].values))
     existing = np.sum(np.all(np.isfinite(ds[axes[0]].isel(time=slice(first, None)).values),
                              axis=1))

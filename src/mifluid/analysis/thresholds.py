@@ -42,6 +42,16 @@
 - ``CONVECTION_RANGE = (0.5, 0.95)``: shed vortices travel downstream at a
   fraction of U (about 0.8-0.9 U behind a cylinder; Williamson 1996); cores
   that stand still or outrun the flow are not a street.
+- ``WAKE_VORTICITY_NOISE = 1``: a wake is judged on a field whose thermal vorticity noise
+  (:func:`mifluid.analysis.fields.thermal_vorticity_noise`, from the fluid's measured
+  granular temperature) is at most the wake's vorticity scale U / D; a noisier field is
+  smoothed to that (h grows as the noise's square root). U / D is the street's own scale:
+  each separating layer sheds vorticity at about U²/2 per unit time, a vortex per half period
+  1 / 2f then carries Γ ≈ U² / 4f = U D / (4 St) ≈ 1.2 U D at St 0.2 (about half survives the
+  cancellation between the layers), over a core of 0.25-0.5 D radius: a mean vorticity
+  Γ / (π a²) of about 1-6 U / D. At the particles' own smoothing the thermal street of
+  E3_street (Re 79) had a noise of 2.3 U / D, and only the near wake's cores were found
+  (docs/criteria.md).
 - ``FLOW_STEADINESS = 0.1``: a shedding frequency is St U / D only in a
   steady flow: the bulk speed may vary by at most ±10 % over the analysis
   window (an undriven channel flow that slows down fails).
@@ -89,6 +99,7 @@ PEAK_SIGNIFICANCE = 10.0
 MIN_CYCLES = 5
 WAKE_HALF_WIDTH = 1.0
 CONVECTION_RANGE = (0.5, 0.95)
+WAKE_VORTICITY_NOISE = 1.0
 FLOW_STEADINESS = 0.1
 PROBE_OFFSET = 0.5
 STROUHAL_RANGE = (0.1, 0.35)

@@ -6,8 +6,15 @@ import numpy as np
 
 from ...errors import AnalysisError, ResultError
 from ...io import trajectory
-from ..fields import sample, velocity_field
+from ..fields import (
+    occupied_area,
+    sample,
+    smoothing_for_noise,
+    thermal_vorticity_noise,
+    velocity_field,
+)
 from ..signals import dominant_frequency, line_fit, nanmean
+from ..state import fluid_temperature
 from ..thresholds import (
     CONVECTION_RANGE,
     FLOW_STEADINESS,
@@ -18,6 +25,7 @@ from ..thresholds import (
     STROUHAL_RANGE,
     WAKE_FORMATION,
     WAKE_HALF_WIDTH,
+    WAKE_VORTICITY_NOISE,
 )
 from ..vortices import track_cores
 from .verdict import Verdict
@@ -195,6 +203,35 @@ def wake_formed(times, geometry):
     return times >= formation_time(times, geometry)
 
 
+def wake_field(ds, geometry, field=None, cores=None):
+    """The field a wake is judged on and its cores, with what chose it (a dict): ``field``
+    (default: the fluid's velocity field) if its thermal vorticity noise, from the fluid's
+    granular temperature T_g once the wake has formed and its number of masses per m², is
+    at most ``WAKE_VORTICITY_NOISE`` U / D; else the fluid's field at the smoothing length
+    where it is (:func:`~mifluid.analysis.fields.smoothing_for_noise`), and its cores."""
+    field = velocity_field(ds, groups=geometry.fluid) if field is None else field
+    times = ds["time"].values
+    liquid = trajectory.group_mask(ds, geometry.fluid)
+    start = formation_time(times, geometry)
+    if not start <= times[-1]:
+        start = times[-1]
+    temperature = fluid_temperature(ds, geometry.fluid, start)
+    box = trajectory.box(ds)
+    first = np.stack([ds["x"].values[liquid, 0], ds["y"].values[liquid, 0]], axis=1)
+    density = np.count_nonzero(np.all(np.isfinite(first), axis=1)) / occupied_area(
+        first, box.lower[:2], box.upper[:2])
+    scale = WAKE_VORTICITY_NOISE * geometry.speed / geometry.diameter
+    smoothing = float(field.attrs["smoothing_length"])
+    if thermal_vorticity_noise(temperature, density, smoothing) > scale:
+        smoothing = smoothing_for_noise(temperature, density, scale)
+        field, cores = velocity_field(ds, groups=geometry.fluid, smoothing=smoothing), None
+    chosen = {"granular_temperature_m2_s2": temperature, "field_smoothing_m": smoothing,
+              "vorticity_noise_s-1": float(thermal_vorticity_noise(temperature, density,
+                                                                    smoothing)),
+              "vorticity_scale_s-1": geometry.speed / geometry.diameter}
+    return field, frame_cores(field, cores), chosen
+
+
 def lift_signal(ds, obstacle, geometry):
     """The obstacle's total force across the flow per frame (N), from ``group_force_*``."""
     index = trajectory.group_index(ds, obstacle)
@@ -233,13 +270,14 @@ def von_karman(ds, obstacle, diameter=None, flow_speed=None, probe_distance=2.0,
     The lift (the obstacle's total force across the flow) gives a frequency
     reported beside the probe's, with its significance, but not required; the closed wake's
     length (:func:`recirculation_length`, after the wake has formed) is reported too.
-    ``cores``: the field's cores per frame, if known.
+    Cores, probes and wake length are read on :func:`wake_field`: ``field`` (and ``cores``,
+    its cores per frame, if known), or a smoother one where the fluid's thermal noise would
+    hide the street's vorticity.
     """
     geometry = wake(ds, obstacle, diameter, flow_speed)
     diameter, speed = geometry.diameter, geometry.speed
     along, across = geometry.along, geometry.across
-    field = velocity_field(ds, groups=geometry.fluid) if field is None else field
-    cores = frame_cores(field, cores)
+    field, cores, chosen = wake_field(ds, geometry, field, cores)
     times = ds["time"].values
 
     in_wake, street_frames, reversed_frames = [], [], []
@@ -275,7 +313,8 @@ def von_karman(ds, obstacle, diameter=None, flow_speed=None, probe_distance=2.0,
                "core_convection_U": convection, "flow_steadiness": steadiness,
                "probe_distance_D": probe_distance,
                "spectrum_from_s": float(times[formed][0]) if formed.any() else None,
-               "recirculation_length_D": recirculation_length(field, geometry, formed)}
+               "recirculation_length_D": recirculation_length(field, geometry, formed),
+               **chosen}
     _frequency_details(details, "probe", shedding, diameter, speed)
     for name, found in zip(("probe_left", "probe_right"), mirrored):
         _frequency_details(details, name, found, diameter, speed)
