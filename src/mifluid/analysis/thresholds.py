@@ -50,7 +50,7 @@
   1 / 2f then carries Γ ≈ U² / 4f = U D / (4 St) ≈ 1.2 U D at St 0.2 (about half survives the
   cancellation between the layers), over a core of 0.25-0.5 D radius: a mean vorticity
   Γ / (π a²) of about 1-6 U / D. At the particles' own smoothing the thermal street of
-  E3_street (Re 79) had a noise of 2.3 U / D, and only the near wake's cores were found
+  E3_street (Re 79) had a noise of 1.85 U / D, and only the near wake's cores were found
   (docs/criteria.md).
 - ``FLOW_STEADINESS = 0.1``: a shedding frequency is St U / D only in a
   steady flow: the bulk speed may vary by at most ±10 % over the analysis
