@@ -349,7 +349,7 @@ def thermal_street(x, y, t):
 def test_a_street_in_thermal_noise_is_read_on_a_field_smoothed_to_the_noise(monkeypatch):
     """At the particles' own smoothing the noise breaks the rows up; smoothed until the noise
     is U / D, the street passes with the cores' true speed."""
-    wake_module = sys.modules["mifluid.analysis.criteria.wake"]
+    wake_module = sys.modules["mifluid.analysis.criteria.wake"]   # criteria.wake: the function
     ds = wake_dataset(thermal(thermal_street), 0.3, frames=71, n=THERMAL_PARTICLES)
     verdict = criteria.von_karman(ds, "cylinder", diameter=D, flow_speed=U)
     details = verdict.details
