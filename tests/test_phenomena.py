@@ -363,6 +363,24 @@ def test_a_street_in_thermal_noise_is_read_on_a_field_smoothed_to_the_noise(monk
     assert kept["street_frames"] < details["street_frames"] / 4
 
 
+def test_the_judge_keeps_the_field_the_wake_was_read_on():
+    """The workflow's judge writes, for the figures, the field the street was read on."""
+    from mifluid.io import trajectory
+    from mifluid.study.phenomena import judge_run
+    ds = trajectory.mark(wake_dataset(thermal(thermal_street, n=5000), 0.3, frames=41), "complete")
+    record, field = judge_run(ds, {"obstacle": "cylinder", "diameter": D})
+    (street,) = [v for v in record["verdicts"] if v["phenomenon"] == "von_karman"]
+    smoothing = street["details"]["field_smoothing_m"]
+    assert field.attrs["smoothing_length"] == smoothing
+    assert smoothing > default_smoothing_of(ds)
+
+
+def default_smoothing_of(ds):
+    from mifluid.analysis.fields import default_smoothing
+    return default_smoothing(np.stack([ds["x"].values[:, 0], ds["y"].values[:, 0]], axis=1),
+                             (0.0, 0.0), BOX)
+
+
 def test_thermal_noise_alone_makes_no_street():
     uniform = lambda x, y, t: (np.full(np.broadcast(x, t).shape, U), np.zeros(np.broadcast(x, t).shape))
     verdict = criteria.von_karman(wake_dataset(thermal(uniform), 0.0, frames=71,

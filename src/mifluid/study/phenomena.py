@@ -110,7 +110,8 @@ def judge_run(ds, analysis=None, regime=None, target=None, reference=None, objec
     the measured ``regime`` with why it is outside ``target``, the state of its medium (2D:
     :func:`~mifluid.analysis.state.result_state` of the regime's group, or the fluid groups)
     and the verdicts (with the feedback criterion against ``reference`` for
-    ``object_group``)."""
+    ``object_group``); and the gridded field judged, or, where the wake was read on a smoother
+    field (:func:`~mifluid.analysis.criteria.wake.wake_field`), that one."""
     options = dict(analysis or {})
     if regime is not None:
         regime = {**regime, "outside": outside(regime, target)}
@@ -123,6 +124,11 @@ def judge_run(ds, analysis=None, regime=None, target=None, reference=None, objec
             if trajectory.dimension(ds) == 2:
                 field_ = judged_field(ds, options.get("layers"))
             found = analyze(ds, field=field_, **options)
+            wake = next((v for v in found if v.phenomenon == "von_karman"), None)
+            if wake is not None and field_ is not None and (
+                    wake.details["field_smoothing_m"] != field_.attrs["smoothing_length"]):
+                # the field the street was read on (smoothed to its thermal noise), for the figures
+                field_ = judged_field(ds, options.get("layers"), wake.details["field_smoothing_m"])
             if reference is not None and trajectory.status(reference) == "complete":
                 found.append(feedback(ds, reference, object_group))
             verdicts = [v.to_json() for v in found]

@@ -55,11 +55,12 @@ def layers_of(ds, layers=None):
     return two_layers(ds, layers) if layers is not None else None
 
 
-def judged_field(ds, layers=None):
+def judged_field(ds, layers=None, smoothing=None):
     """The gridded field :func:`analyze` judges a 2D result on: its fluid's velocity, with the
-    first layer's colour (see :func:`layers_of`)."""
+    first layer's colour (see :func:`layers_of`); ``smoothing``: its length (m), if not the
+    particles' own."""
     layers = layers_of(ds, layers)
-    return fluid_field(ds, colour=layers[0] if layers else None)
+    return fluid_field(ds, smoothing=smoothing, colour=layers[0] if layers else None)
 
 
 def analyze(ds, layers=None, obstacle=None, until=None, direction=(1.0, 0.0), diameter=None,
