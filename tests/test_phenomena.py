@@ -308,9 +308,12 @@ def test_flows_that_are_not_a_shed_street_give_no_street(flow, seed):
         assert verdict.details["street_frames"] == 0
 
 
+def uniform_stream(x, y, t):
+    return np.full(np.broadcast(x, t).shape, U), np.zeros(np.broadcast(x, t).shape)
+
+
 def test_uniform_flow_past_an_obstacle_has_no_street():
-    uniform = lambda x, y, t: (np.full(np.broadcast(x, t).shape, U), np.zeros(np.broadcast(x, t).shape))
-    verdict = criteria.von_karman(wake_dataset(uniform, 0.0, frames=41), "cylinder")
+    verdict = criteria.von_karman(wake_dataset(uniform_stream, 0.0, frames=41), "cylinder")
     assert not verdict.passed and np.isnan(verdict.value)
     assert verdict.details["street_frames"] == 0
     assert verdict.details["flow_speed_m_s"] == pytest.approx(U)
@@ -330,10 +333,10 @@ def thermal(flow, noise=THERMAL_NOISE, n=THERMAL_PARTICLES, seed=0):
     """``flow`` with each particle's velocity scattered by a Gaussian σ per component, drawn
     anew in each frame, σ such that the vorticity noise at the default smoothing is ``noise``
     U / D."""
-    from mifluid.analysis.fields import SMOOTHING_PER_SPACING, VORTICITY_NOISE_CONSTANT
+    from mifluid.analysis.fields import SMOOTHING_PER_SPACING, thermal_vorticity_noise
     density = n / (BOX[0] * BOX[1])
     smoothing = SMOOTHING_PER_SPACING / np.sqrt(density)
-    sigma = noise * U / D * smoothing ** 2 * np.sqrt(density) / VORTICITY_NOISE_CONSTANT
+    sigma = noise * U / D / thermal_vorticity_noise(1.0, density, smoothing)   # σ_ω ∝ σ
     rng = np.random.default_rng(seed + 100)
 
     def scattered(x, y, t):
@@ -365,6 +368,7 @@ def test_a_street_in_thermal_noise_is_read_on_a_field_smoothed_to_the_noise(monk
 
 def test_the_judge_keeps_the_field_the_wake_was_read_on():
     """The workflow's judge writes, for the figures, the field the street was read on."""
+    from mifluid.analysis.fields import default_smoothing
     from mifluid.io import trajectory
     from mifluid.study.phenomena import judge_run
     ds = trajectory.mark(wake_dataset(thermal(thermal_street, n=5000), 0.3, frames=41), "complete")
@@ -372,18 +376,12 @@ def test_the_judge_keeps_the_field_the_wake_was_read_on():
     (street,) = [v for v in record["verdicts"] if v["phenomenon"] == "von_karman"]
     smoothing = street["details"]["field_smoothing_m"]
     assert field.attrs["smoothing_length"] == smoothing
-    assert smoothing > default_smoothing_of(ds)
-
-
-def default_smoothing_of(ds):
-    from mifluid.analysis.fields import default_smoothing
-    return default_smoothing(np.stack([ds["x"].values[:, 0], ds["y"].values[:, 0]], axis=1),
-                             (0.0, 0.0), BOX)
+    assert smoothing > default_smoothing(np.stack([ds["x"].values[:, 0], ds["y"].values[:, 0]],
+                                                  axis=1), (0.0, 0.0), BOX)
 
 
 def test_thermal_noise_alone_makes_no_street():
-    uniform = lambda x, y, t: (np.full(np.broadcast(x, t).shape, U), np.zeros(np.broadcast(x, t).shape))
-    verdict = criteria.von_karman(wake_dataset(thermal(uniform), 0.0, frames=71,
+    verdict = criteria.von_karman(wake_dataset(thermal(uniform_stream), 0.0, frames=71,
                                                n=THERMAL_PARTICLES), "cylinder", diameter=D)
     assert not verdict.passed and verdict.details["street_frames"] == 0
 
@@ -424,8 +422,7 @@ def test_the_closed_wake_s_length_is_measured(length):
 
 def test_no_closed_wake_behind_an_obstacle_in_a_uniform_stream_and_the_classical_values():
     from mifluid.analysis.criteria.wake import drag_dennis_chang, wake_length_dennis_chang
-    uniform = lambda x, y, t: (np.full(np.broadcast(x, t).shape, U), np.zeros(np.broadcast(x, t).shape))
-    verdict = criteria.von_karman(wake_dataset(uniform, 0.0, frames=21), "cylinder", diameter=D,
+    verdict = criteria.von_karman(wake_dataset(uniform_stream, 0.0, frames=21), "cylinder", diameter=D,
                                   flow_speed=U)
     assert verdict.details["recirculation_length_D"] == 0.0
     assert wake_length_dennis_chang([20, 40]) == pytest.approx([0.94, 2.345])
