@@ -41,6 +41,6 @@ def test_each_specialisation_has_its_own_cache_file():
     numbers a file's entries as it read them, and could pair one's entry with the other's
     code: a kernel of the wrong specialisation, silently)."""
     from mifluid.engine.kernels import engine_kernels
-    files = {engine_kernels(2, elastic, viscous, True, "cordis")[1]._cache._cache_file
-             ._index_name for elastic, viscous in ((True, True), (True, False), (False, True))}
+    files = {engine_kernels(2, uniform, scheme)[1]._cache._cache_file._index_name
+             for uniform, scheme in ((True, "cordis"), (False, "cordis"), (True, "verlet"))}
     assert len(files) == 3

@@ -42,10 +42,13 @@ def test_hard_cases_run_stably_or_stop_cleanly_never_storing_garbage():
             assert exists.all(), name                 # finite wherever a mass exists
 
 
-def test_an_interaction_kind_a_scene_does_not_use_is_not_compiled_in():
+def test_an_interaction_kind_a_scene_does_not_use_costs_nothing_and_no_compile():
+    """A fluid without viscous pairs runs the same kernel as one with them (compiling each
+    combination of kinds multiplied the kernels to compile), and its viscous list is empty,
+    so the kernel's viscous loop never runs."""
     scene, _ = benchmark_scene(500)
     full = Simulation.from_dict(scene, check_stability=False)
-    assert full._forces_kernel is engine_kernels(2, True, True, True, "cordis")[0]
+    assert full._forces_kernel is engine_kernels(2, True, "cordis")[0]
     fluid = scene["interactions"]["fluid"]
     scene["interactions"] = {"fluid": {"type": "buffer", "between": fluid["between"],
                                        "k": fluid["k"], "de0": fluid["de0"]},
@@ -53,7 +56,11 @@ def test_an_interaction_kind_a_scene_does_not_use_is_not_compiled_in():
                                         "within": 1e-9, "k": 1.0, "z": 0.0}}
     elastic = Simulation.from_dict(scene, check_stability=False)
     assert len(elastic.system.links.i) == 0
-    assert elastic._forces_kernel is engine_kernels(2, True, False, True, "cordis")[0]
+    assert elastic._forces_kernel is full._forces_kernel
+    elastic.step(3)
+    full.step(3)
+    assert elastic._lists.nnbr.sum() > 0 and elastic._lists.nvnbr.sum() == 0
+    assert full._lists.nvnbr.sum() > 0
 
 
 def test_outputs_are_decimated_as_the_scene_asks():

@@ -11,9 +11,9 @@ kernels work on a copy of the state in the lists' slab order, where a cell's mas
 consecutive in memory.
 Links are gathered by each of their two masses.
 
-Kernels are specialised by :func:`engine_kernels` on the dimension and on the
-interaction kinds a scene uses, so that an unused kind costs nothing; numba
-caches each specialisation on disk (:func:`mifluid.jit.cached`): the arithmetic is strict
+Kernels are specialised by :func:`engine_kernels` on the dimension, the integration scheme
+and whether every pair is alike; an interaction kind a scene does not use costs nothing (its
+list is empty, its loop is skipped at run time); numba caches each specialisation on disk (:func:`mifluid.jit.cached`): the arithmetic is strict
 IEEE (no fastmath), so a kernel loaded from the cache gives the bits of a fresh compile.
 """
 
@@ -96,23 +96,23 @@ def pair_gaussian(seed, step, a, b):
 SCHEMES = ("cordis", "verlet", "exponential_viscous")
 
 
-def engine_kernels(dim, elastic, viscous, uniform, scheme="cordis", thermal=False):
+def engine_kernels(dim, uniform, scheme="cordis"):
     """The (forces, run_steps) kernels of a specialisation (:func:`_engine_kernels`), made once
     per process however the arguments are passed."""
-    return _engine_kernels(dim, elastic, viscous, uniform, scheme, thermal)
+    return _engine_kernels(dim, uniform, scheme)
 
 
 @functools.lru_cache(maxsize=None)
-def _engine_kernels(dim, elastic, viscous, uniform, scheme, thermal):
-    """The force and stepping kernels for dimension ``dim``, the interaction kinds in use
-    and the integration ``scheme``.
+def _engine_kernels(dim, uniform, scheme):
+    """The force and stepping kernels for dimension ``dim`` and the integration ``scheme``.
 
-    ``elastic``/``viscous``: whether any proximity pair has that part; ``uniform``: every
-    pair of masses has the same proximity parameters (a table of one class, ``ngroups`` 1),
-    so the kernel reads no groups (a test per pair instead made the steps at N = 100,000 a
-    quarter to a third slower); ``thermal``: some viscous pairs have a temperature (the
-    random force of DPD). Whether the scene has links is tested at run time, once per mass
-    (compiling it in doubled the kernels a workflow compiles, about 20 s of CPU each).
+    ``uniform``: every pair of masses has the same proximity parameters (a table of one
+    class, ``ngroups`` 1), so the kernel reads no groups (a test per pair instead made the
+    steps at N = 100,000 a quarter to a third slower). Everything else is tested at run
+    time, where it costs nothing measurable: a part no pair has (elastic, viscous) has empty
+    lists, the random force of DPD has a loop of its own that runs only where a viscous pair
+    has a temperature, links are tested once per mass. Each of these compiled in multiplied
+    the kernels a workflow and the tests compile (20 of them, 20-26 s of CPU each).
 
     Schemes, with S = T v and A = T² F / m:
 
@@ -130,8 +130,7 @@ def _engine_kernels(dim, elastic, viscous, uniform, scheme, thermal):
     """
     exponential = scheme == "exponential_viscous"
     verlet = scheme == "verlet"
-    specialisation = (dim, elastic, viscous, uniform, scheme) + (("thermal",) if thermal
-                                                                 else ())
+    specialisation = (dim, uniform, scheme)
 
     @cached(specialisation, inline="always")
     def components(A, i):
@@ -192,7 +191,8 @@ def _engine_kernels(dim, elastic, viscous, uniform, scheme, thermal):
 
     @cached(specialisation, inline="always")
     def owned_pairs(i, X, S, F, damping, group, ngroups, k_e, d_e, z_v, d_v, sigma, seed,
-                    step_number, order, wrap, inv_wrap, nbr, nnbr, vnbr, nvnbr, inv_T, scratch):
+                    step_number, order, wrap, inv_wrap, nbr, nnbr, vnbr, nvnbr, inv_T, scratch,
+                    elastic, viscous, thermal):
         """Add the forces of the pairs mass i owns to both masses (N), and, for the
         exponential scheme, their z to both dampings (N s/m).
 
@@ -201,9 +201,11 @@ def _engine_kernels(dim, elastic, viscous, uniform, scheme, thermal):
             viscous  −z (X12 · (S_i − S_j)) / (T r²) X12    if r < dv0    (list ``vnbr``)
             random   σ ξ / √T X12 / r                        if r < dv0 (``thermal``)
         with ξ the pair's standard normal draw of the step (:func:`pair_gaussian`).
+        ``elastic``, ``viscous``, ``thermal``: whether any pair has that part.
         Branch-free: a listed pair out of range gets a zero factor. Each list in three
         loops: the separations gathered into ``scratch`` (6, width), the scales (contiguous
-        arithmetic, which vectorises), the forces scattered in list order.
+        arithmetic, which vectorises; the random forces added in a loop of their own), the
+        forces scattered in list order.
         """
         row = 0 if uniform else group[i] * ngroups
         fx = 0.0
@@ -229,14 +231,19 @@ def _engine_kernels(dim, elastic, viscous, uniform, scheme, thermal):
                 r2 = scratch[3, m]
                 near = 0.0 < r2 < dv * dv
                 scratch[5, m] = -z_v[p] * inv_T * scratch[4, m] / r2 if near else 0.0
-                if thermal and near and sigma[p] > 0.0:
-                    a = order[i]
-                    b = order[listed[m]]
-                    xi = pair_gaussian(seed, step_number, min(a, b), max(a, b))
-                    scratch[5, m] += sigma[p] * math.sqrt(inv_T) * xi / math.sqrt(r2)
                 if exponential and near:
                     damping[i] += z_v[p]
                     damping[listed[m]] += z_v[p]
+            if thermal:
+                for m in range(count):
+                    p = 0 if uniform else row + group[listed[m]]
+                    dv = d_v[p]
+                    r2 = scratch[3, m]
+                    if 0.0 < r2 < dv * dv and sigma[p] > 0.0:
+                        a = order[i]
+                        b = order[listed[m]]
+                        xi = pair_gaussian(seed, step_number, min(a, b), max(a, b))
+                        scratch[5, m] += sigma[p] * math.sqrt(inv_T) * xi / math.sqrt(r2)
             fx, fy, fz = scatter(listed, count, F, scratch, fx, fy, fz)
         push(F, i, fx, fy, fz)
 
@@ -267,6 +274,9 @@ def _engine_kernels(dim, elastic, viscous, uniform, scheme, thermal):
         then the odd ones, each slab's places in order: the same sums for any thread count
         and any numbering; the forces are copied back to the masses."""
         placed = slab_start[slab_start.size - 1]
+        elastic = d_e.max() > 0.0
+        viscous = d_v.max() > 0.0
+        thermal = sigma.max() > 0.0
         X_at = np.empty((placed, dim))
         S_at = np.empty((placed if viscous else 0, dim))
         F_at = np.zeros((placed, dim))
@@ -288,7 +298,7 @@ def _engine_kernels(dim, elastic, viscous, uniform, scheme, thermal):
                 for q in range(slab_start[slab], slab_start[slab + 1]):
                     owned_pairs(q, X_at, S_at, F_at, damping_at, group_at, ngroups, k_e, d_e,
                                 z_v, d_v, sigma, seed, step_number, order, wrap, inv_wrap, nbr,
-                                nnbr, vnbr, nvnbr, inv_T, scratch)
+                                nnbr, vnbr, nvnbr, inv_T, scratch, elastic, viscous, thermal)
         if placed < X.shape[0]:                     # masses in no list: no proximity force
             for i in numba.prange(X.shape[0]):
                 for a in range(dim):

@@ -45,20 +45,8 @@ class PairTable:
         return np.sqrt(2.0 * self.z * self.kT)
 
     @property
-    def has_temperature(self):
-        return bool(np.any(self.sigma > 0))
-
-    @property
     def cutoff(self):
         return float(np.max(np.maximum(self.de0, self.dv0), initial=0.0))
-
-    @property
-    def has_elastic(self):
-        return bool(np.any(self.de0 > 0))
-
-    @property
-    def has_viscous(self):
-        return bool(np.any(self.dv0 > 0))
 
     def merged(self):
         """(each group's class, the table over the classes): groups with the same parameters

@@ -110,9 +110,8 @@ class Simulation:
         self.cutoff = pairs.cutoff
         self.skin = (SKIN_FRACTION * self.cutoff if skin is None else float(skin)) if self.cutoff > 0 else 0.0
         self.scheme = self.scene["integrator"]
-        self._forces_kernel, self._run_kernel = engine_kernels(
-            self.dim, pairs.has_elastic, pairs.has_viscous, pairs.ngroups == 1, self.scheme,
-            pairs.has_temperature)
+        self._forces_kernel, self._run_kernel = engine_kernels(self.dim, pairs.ngroups == 1,
+                                                               self.scheme)
         self._A = np.zeros_like(self._X)          # T² F / m of the last step (verlet)
         self._accelerations_valid = self.scheme != "verlet"
         self._t2_over_m = self.T * self.T / system.mass
