@@ -12,9 +12,11 @@ consecutive in memory.
 Links are gathered by each of their two masses.
 
 Kernels are specialised by :func:`engine_kernels` on the dimension, the integration scheme
-and whether every pair is alike; an interaction kind a scene does not use costs nothing (its
-list is empty, its loop is skipped at run time); numba caches each specialisation on disk (:func:`mifluid.jit.cached`): the arithmetic is strict
-IEEE (no fastmath), so a kernel loaded from the cache gives the bits of a fresh compile.
+and whether every pair is alike (the pair kernels, :func:`_pair_kernels`, are shared by every
+scheme); an interaction kind a scene does not use costs nothing (its list is empty, its loop
+is skipped at run time); numba caches each specialisation on disk
+(:func:`mifluid.jit.cached`): the arithmetic is strict IEEE (no fastmath), so a kernel
+loaded from the cache gives the bits of a fresh compile.
 """
 
 import functools
@@ -96,6 +98,202 @@ def pair_gaussian(seed, step, a, b):
 SCHEMES = ("cordis", "verlet", "exponential_viscous")
 
 
+@functools.lru_cache(maxsize=None)
+def _pair_kernels(dim, uniform):
+    """The proximity-pair kernels for dimension ``dim`` (``uniform``: see
+    :func:`_engine_kernels`), shared by every integration scheme: (components, separation,
+    approach, push, pair_forces)."""
+    key = ("pairs", dim, uniform)
+
+    @cached(key, inline="always")
+    def components(A, i):
+        """Row i of an (N, D) array as three numbers (0 beyond ``dim``)."""
+        return A[i, 0], A[i, 1] if dim > 1 else 0.0, A[i, 2] if dim > 2 else 0.0
+
+    @cached(key, inline="always")
+    def separation(xi, yi, zi, X, j, wrap, inv_wrap):
+        """X_i − X_j (nearest image), as three components (0 beyond ``dim``), and its square
+        length r² (m²)."""
+        dx = minimum_image(xi - X[j, 0], wrap[0], inv_wrap[0])
+        dy = minimum_image(yi - X[j, 1], wrap[1], inv_wrap[1]) if dim > 1 else 0.0
+        dz = minimum_image(zi - X[j, 2], wrap[2], inv_wrap[2]) if dim > 2 else 0.0
+        return dx, dy, dz, dx * dx + dy * dy + dz * dz
+
+    @cached(key, inline="always")
+    def approach(dx, dy, dz, sx, sy, sz, S, j):
+        """X12 · (S_i − S_j): T r dr/dt in the projected backward difference (m²)."""
+        proj = dx * (sx - S[j, 0])
+        if dim > 1:
+            proj += dy * (sy - S[j, 1])
+        if dim > 2:
+            proj += dz * (sz - S[j, 2])
+        return proj
+
+    @cached(key, inline="always")
+    def gather(i, listed, count, X, S, wrap, inv_wrap, scratch, with_approach):
+        """Fill ``scratch`` for the ``count`` pairs (i, listed[:count]): rows 0-2 X12
+        (m), row 3 r² (m²), row 4 X12 · (S_i − S_j) (m², if ``with_approach``)."""
+        xi, yi, zi = components(X, i)
+        sx, sy, sz = components(S, i)
+        for m in range(count):
+            j = listed[m]
+            dx, dy, dz, r2 = separation(xi, yi, zi, X, j, wrap, inv_wrap)
+            scratch[0, m] = dx
+            if dim > 1:
+                scratch[1, m] = dy
+            if dim > 2:
+                scratch[2, m] = dz
+            scratch[3, m] = r2
+            if with_approach:
+                scratch[4, m] = approach(dx, dy, dz, sx, sy, sz, S, j)
+
+    @cached(key, inline="always")
+    def scatter(listed, count, F, scratch, fx, fy, fz):
+        """F_j −= scale_m X12_m for the listed masses j (N), the scales in ``scratch[5]``;
+        returns (fx, fy, fz) + Σ_m scale_m X12_m, summed in list order (the force on i)."""
+        for m in range(count):
+            scale = scratch[5, m]
+            dx = scratch[0, m]
+            dy = scratch[1, m] if dim > 1 else 0.0
+            dz = scratch[2, m] if dim > 2 else 0.0
+            fx += scale * dx
+            fy += scale * dy
+            fz += scale * dz
+            push(F, listed[m], -scale * dx, -scale * dy, -scale * dz)
+        return fx, fy, fz
+
+    @cached(key, inline="always")
+    def owned_pairs(i, X, S, F, damping, group, ngroups, k_e, d_e, z_v, d_v, sigma, seed,
+                    step_number, order, wrap, inv_wrap, nbr, nnbr, vnbr, nvnbr, inv_T, scratch,
+                    elastic, viscous, thermal, with_damping):
+        """Add the forces of the pairs mass i owns to both masses (N), and, if
+        ``with_damping`` (the exponential scheme), their z to both dampings (N s/m).
+
+        Pair (mass i, neighbour j), X12 = X_i − X_j, r = |X12|, force on i (j: the opposite):
+            elastic  k (de0 − r) X12 / r                    if r < de0    (list ``nbr``)
+            viscous  −z (X12 · (S_i − S_j)) / (T r²) X12    if r < dv0    (list ``vnbr``)
+            random   σ ξ / √T X12 / r                        if r < dv0 (``thermal``)
+        with ξ the pair's standard normal draw of the step (:func:`pair_gaussian`).
+        ``elastic``, ``viscous``, ``thermal``: whether any pair has that part.
+        Branch-free: a listed pair out of range gets a zero factor. Each list in three
+        loops: the separations gathered into ``scratch`` (6, width), the scales (contiguous
+        arithmetic, which vectorises; the random forces and the dampings in loops of their
+        own), the forces scattered in list order.
+        """
+        row = 0 if uniform else group[i] * ngroups
+        fx = 0.0
+        fy = 0.0
+        fz = 0.0
+        if elastic:
+            count = nnbr[i]
+            listed = nbr[i]
+            gather(i, listed, count, X, S, wrap, inv_wrap, scratch, False)
+            for m in range(count):
+                p = 0 if uniform else row + group[listed[m]]
+                de = d_e[p]
+                r2 = scratch[3, m]
+                scratch[5, m] = k_e[p] * (de / math.sqrt(r2) - 1.0) if 0.0 < r2 < de * de else 0.0
+            fx, fy, fz = scatter(listed, count, F, scratch, fx, fy, fz)
+        if viscous:
+            count = nvnbr[i]
+            listed = vnbr[i]
+            gather(i, listed, count, X, S, wrap, inv_wrap, scratch, True)
+            for m in range(count):
+                p = 0 if uniform else row + group[listed[m]]
+                dv = d_v[p]
+                r2 = scratch[3, m]
+                near = 0.0 < r2 < dv * dv
+                scratch[5, m] = -z_v[p] * inv_T * scratch[4, m] / r2 if near else 0.0
+            if with_damping:
+                for m in range(count):
+                    p = 0 if uniform else row + group[listed[m]]
+                    dv = d_v[p]
+                    if 0.0 < scratch[3, m] < dv * dv:
+                        damping[i] += z_v[p]
+                        damping[listed[m]] += z_v[p]
+            if thermal:
+                for m in range(count):
+                    p = 0 if uniform else row + group[listed[m]]
+                    dv = d_v[p]
+                    r2 = scratch[3, m]
+                    if 0.0 < r2 < dv * dv and sigma[p] > 0.0:
+                        a = order[i]
+                        b = order[listed[m]]
+                        xi = pair_gaussian(seed, step_number, min(a, b), max(a, b))
+                        scratch[5, m] += sigma[p] * math.sqrt(inv_T) * xi / math.sqrt(r2)
+            fx, fy, fz = scatter(listed, count, F, scratch, fx, fy, fz)
+        push(F, i, fx, fy, fz)
+
+    @cached(key, inline="always")
+    def push(F, i, fx, fy, fz):
+        """F[i] += (fx, fy, fz), in the scene's dimensions."""
+        F[i, 0] += fx
+        if dim > 1:
+            F[i, 1] += fy
+        if dim > 2:
+            F[i, 2] += fz
+
+    # Strict IEEE arithmetic in every kernel (no fastmath): any compilation then gives the
+    # same bits, so the kernels are cached on disk. With reassociation, numba optimised a
+    # parallel loop loaded from its cache differently from a fresh compile (numba issue
+    # 10617) and trajectories differed in their last bits; the stepping kernels were then
+    # compiled in every process (13 s on a 2 GHz Xeon). The half lists' scattered writes do
+    # not vectorise, and reassociation and contraction gained 5-10 % here (mifluid bench).
+    @cached(key, parallel=True)
+    def pair_forces(X, S, F, damping, group, ngroups, k_e, d_e, z_v, d_v, sigma, seed,
+                    step_number, wrap, inv_wrap, nbr, nnbr, vnbr, nvnbr, order, slab_start,
+                    inv_T):
+        """F (N, D) := the proximity forces at (X, S), N; ``damping`` := Σ z of each mass's
+        viscous contacts (N s/m; for the exponential scheme: other schemes pass it empty).
+
+        The state is copied into the lists' slab order first (neighbours then sit close in
+        memory, however the masses were numbered or have mixed), the even slabs are summed,
+        then the odd ones, each slab's places in order: the same sums for any thread count
+        and any numbering; the forces are copied back to the masses."""
+        placed = slab_start[slab_start.size - 1]
+        with_damping = damping.size > 0
+        elastic = d_e.max() > 0.0
+        viscous = d_v.max() > 0.0
+        thermal = sigma.max() > 0.0
+        X_at = np.empty((placed, dim))
+        S_at = np.empty((placed if viscous else 0, dim))
+        F_at = np.zeros((placed, dim))
+        damping_at = np.zeros(placed if with_damping else 0)
+        group_at = np.empty(placed if not uniform else 0, group.dtype)
+        for q in numba.prange(placed):
+            i = order[q]
+            for a in range(dim):
+                X_at[q, a] = X[i, a]
+                if viscous:
+                    S_at[q, a] = S[i, a]
+            if not uniform:
+                group_at[q] = group[i]
+        slabs = slab_start.size - 1
+        for parity in range(2):
+            for half in numba.prange((slabs - parity + 1) // 2):
+                slab = parity + 2 * half
+                scratch = np.empty((6, max(nbr.shape[1], vnbr.shape[1])))
+                for q in range(slab_start[slab], slab_start[slab + 1]):
+                    owned_pairs(q, X_at, S_at, F_at, damping_at, group_at, ngroups, k_e, d_e,
+                                z_v, d_v, sigma, seed, step_number, order, wrap, inv_wrap, nbr,
+                                nnbr, vnbr, nvnbr, inv_T, scratch, elastic, viscous, thermal,
+                                with_damping)
+        if placed < X.shape[0]:                     # masses in no list: no proximity force
+            for i in numba.prange(X.shape[0]):
+                for a in range(dim):
+                    F[i, a] = 0.0
+                if with_damping:
+                    damping[i] = 0.0
+        for q in numba.prange(placed):
+            i = order[q]
+            for a in range(dim):
+                F[i, a] = F_at[q, a]
+            if with_damping:
+                damping[i] = damping_at[q]
+
+    return components, separation, approach, push, pair_forces
+
+
 def engine_kernels(dim, uniform, scheme="cordis"):
     """The (forces, run_steps) kernels of a specialisation (:func:`_engine_kernels`), made once
     per process however the arguments are passed."""
@@ -132,185 +330,7 @@ def _engine_kernels(dim, uniform, scheme):
     verlet = scheme == "verlet"
     specialisation = (dim, uniform, scheme)
 
-    @cached(specialisation, inline="always")
-    def components(A, i):
-        """Row i of an (N, D) array as three numbers (0 beyond ``dim``)."""
-        return A[i, 0], A[i, 1] if dim > 1 else 0.0, A[i, 2] if dim > 2 else 0.0
-
-    @cached(specialisation, inline="always")
-    def separation(xi, yi, zi, X, j, wrap, inv_wrap):
-        """X_i − X_j (nearest image), as three components (0 beyond ``dim``), and its square
-        length r² (m²)."""
-        dx = minimum_image(xi - X[j, 0], wrap[0], inv_wrap[0])
-        dy = minimum_image(yi - X[j, 1], wrap[1], inv_wrap[1]) if dim > 1 else 0.0
-        dz = minimum_image(zi - X[j, 2], wrap[2], inv_wrap[2]) if dim > 2 else 0.0
-        return dx, dy, dz, dx * dx + dy * dy + dz * dz
-
-    @cached(specialisation, inline="always")
-    def approach(dx, dy, dz, sx, sy, sz, S, j):
-        """X12 · (S_i − S_j): T r dr/dt in the projected backward difference (m²)."""
-        proj = dx * (sx - S[j, 0])
-        if dim > 1:
-            proj += dy * (sy - S[j, 1])
-        if dim > 2:
-            proj += dz * (sz - S[j, 2])
-        return proj
-
-    @cached(specialisation, inline="always")
-    def gather(i, listed, count, X, S, wrap, inv_wrap, scratch, with_approach):
-        """Fill ``scratch`` for the ``count`` pairs (i, listed[:count]): rows 0-2 X12
-        (m), row 3 r² (m²), row 4 X12 · (S_i − S_j) (m², if ``with_approach``)."""
-        xi, yi, zi = components(X, i)
-        sx, sy, sz = components(S, i)
-        for m in range(count):
-            j = listed[m]
-            dx, dy, dz, r2 = separation(xi, yi, zi, X, j, wrap, inv_wrap)
-            scratch[0, m] = dx
-            if dim > 1:
-                scratch[1, m] = dy
-            if dim > 2:
-                scratch[2, m] = dz
-            scratch[3, m] = r2
-            if with_approach:
-                scratch[4, m] = approach(dx, dy, dz, sx, sy, sz, S, j)
-
-    @cached(specialisation, inline="always")
-    def scatter(listed, count, F, scratch, fx, fy, fz):
-        """F_j −= scale_m X12_m for the listed masses j (N), the scales in ``scratch[5]``;
-        returns (fx, fy, fz) + Σ_m scale_m X12_m, summed in list order (the force on i)."""
-        for m in range(count):
-            scale = scratch[5, m]
-            dx = scratch[0, m]
-            dy = scratch[1, m] if dim > 1 else 0.0
-            dz = scratch[2, m] if dim > 2 else 0.0
-            fx += scale * dx
-            fy += scale * dy
-            fz += scale * dz
-            push(F, listed[m], -scale * dx, -scale * dy, -scale * dz)
-        return fx, fy, fz
-
-    @cached(specialisation, inline="always")
-    def owned_pairs(i, X, S, F, damping, group, ngroups, k_e, d_e, z_v, d_v, sigma, seed,
-                    step_number, order, wrap, inv_wrap, nbr, nnbr, vnbr, nvnbr, inv_T, scratch,
-                    elastic, viscous, thermal):
-        """Add the forces of the pairs mass i owns to both masses (N), and, for the
-        exponential scheme, their z to both dampings (N s/m).
-
-        Pair (mass i, neighbour j), X12 = X_i − X_j, r = |X12|, force on i (j: the opposite):
-            elastic  k (de0 − r) X12 / r                    if r < de0    (list ``nbr``)
-            viscous  −z (X12 · (S_i − S_j)) / (T r²) X12    if r < dv0    (list ``vnbr``)
-            random   σ ξ / √T X12 / r                        if r < dv0 (``thermal``)
-        with ξ the pair's standard normal draw of the step (:func:`pair_gaussian`).
-        ``elastic``, ``viscous``, ``thermal``: whether any pair has that part.
-        Branch-free: a listed pair out of range gets a zero factor. Each list in three
-        loops: the separations gathered into ``scratch`` (6, width), the scales (contiguous
-        arithmetic, which vectorises; the random forces added in a loop of their own), the
-        forces scattered in list order.
-        """
-        row = 0 if uniform else group[i] * ngroups
-        fx = 0.0
-        fy = 0.0
-        fz = 0.0
-        if elastic:
-            count = nnbr[i]
-            listed = nbr[i]
-            gather(i, listed, count, X, S, wrap, inv_wrap, scratch, False)
-            for m in range(count):
-                p = 0 if uniform else row + group[listed[m]]
-                de = d_e[p]
-                r2 = scratch[3, m]
-                scratch[5, m] = k_e[p] * (de / math.sqrt(r2) - 1.0) if 0.0 < r2 < de * de else 0.0
-            fx, fy, fz = scatter(listed, count, F, scratch, fx, fy, fz)
-        if viscous:
-            count = nvnbr[i]
-            listed = vnbr[i]
-            gather(i, listed, count, X, S, wrap, inv_wrap, scratch, True)
-            for m in range(count):
-                p = 0 if uniform else row + group[listed[m]]
-                dv = d_v[p]
-                r2 = scratch[3, m]
-                near = 0.0 < r2 < dv * dv
-                scratch[5, m] = -z_v[p] * inv_T * scratch[4, m] / r2 if near else 0.0
-                if exponential and near:
-                    damping[i] += z_v[p]
-                    damping[listed[m]] += z_v[p]
-            if thermal:
-                for m in range(count):
-                    p = 0 if uniform else row + group[listed[m]]
-                    dv = d_v[p]
-                    r2 = scratch[3, m]
-                    if 0.0 < r2 < dv * dv and sigma[p] > 0.0:
-                        a = order[i]
-                        b = order[listed[m]]
-                        xi = pair_gaussian(seed, step_number, min(a, b), max(a, b))
-                        scratch[5, m] += sigma[p] * math.sqrt(inv_T) * xi / math.sqrt(r2)
-            fx, fy, fz = scatter(listed, count, F, scratch, fx, fy, fz)
-        push(F, i, fx, fy, fz)
-
-    @cached(specialisation, inline="always")
-    def push(F, i, fx, fy, fz):
-        """F[i] += (fx, fy, fz), in the scene's dimensions."""
-        F[i, 0] += fx
-        if dim > 1:
-            F[i, 1] += fy
-        if dim > 2:
-            F[i, 2] += fz
-
-    # Strict IEEE arithmetic in every kernel (no fastmath): any compilation then gives the
-    # same bits, so the kernels are cached on disk. With reassociation, numba optimised a
-    # parallel loop loaded from its cache differently from a fresh compile (numba issue
-    # 10617) and trajectories differed in their last bits; the stepping kernels were then
-    # compiled in every process (13 s on a 2 GHz Xeon). The half lists' scattered writes do
-    # not vectorise, and reassociation and contraction gained 5-10 % here (mifluid bench).
-    @cached(specialisation, parallel=True)
-    def pair_forces(X, S, F, damping, group, ngroups, k_e, d_e, z_v, d_v, sigma, seed,
-                    step_number, wrap, inv_wrap, nbr, nnbr, vnbr, nvnbr, order, slab_start,
-                    inv_T):
-        """F (N, D) := the proximity forces at (X, S), N; ``damping`` := Σ z of each mass's
-        viscous contacts (N s/m; the exponential scheme only: other schemes leave it).
-
-        The state is copied into the lists' slab order first (neighbours then sit close in
-        memory, however the masses were numbered or have mixed), the even slabs are summed,
-        then the odd ones, each slab's places in order: the same sums for any thread count
-        and any numbering; the forces are copied back to the masses."""
-        placed = slab_start[slab_start.size - 1]
-        elastic = d_e.max() > 0.0
-        viscous = d_v.max() > 0.0
-        thermal = sigma.max() > 0.0
-        X_at = np.empty((placed, dim))
-        S_at = np.empty((placed if viscous else 0, dim))
-        F_at = np.zeros((placed, dim))
-        damping_at = np.zeros(placed if exponential else 0)
-        group_at = np.empty(placed if not uniform else 0, group.dtype)
-        for q in numba.prange(placed):
-            i = order[q]
-            for a in range(dim):
-                X_at[q, a] = X[i, a]
-                if viscous:
-                    S_at[q, a] = S[i, a]
-            if not uniform:
-                group_at[q] = group[i]
-        slabs = slab_start.size - 1
-        for parity in range(2):
-            for half in numba.prange((slabs - parity + 1) // 2):
-                slab = parity + 2 * half
-                scratch = np.empty((6, max(nbr.shape[1], vnbr.shape[1])))
-                for q in range(slab_start[slab], slab_start[slab + 1]):
-                    owned_pairs(q, X_at, S_at, F_at, damping_at, group_at, ngroups, k_e, d_e,
-                                z_v, d_v, sigma, seed, step_number, order, wrap, inv_wrap, nbr,
-                                nnbr, vnbr, nvnbr, inv_T, scratch, elastic, viscous, thermal)
-        if placed < X.shape[0]:                     # masses in no list: no proximity force
-            for i in numba.prange(X.shape[0]):
-                for a in range(dim):
-                    F[i, a] = 0.0
-                if exponential:
-                    damping[i] = 0.0
-        for q in numba.prange(placed):
-            i = order[q]
-            for a in range(dim):
-                F[i, a] = F_at[q, a]
-            if exponential:
-                damping[i] = damping_at[q]
+    components, separation, approach, push, pair_forces = _pair_kernels(dim, uniform)
 
     @cached(specialisation, inline="always")
     def add_links(i, X, S, F, damping, wrap, inv_wrap, link_start, link_other, link_k, link_z,
@@ -339,7 +359,7 @@ def _engine_kernels(dim, uniform, scheme):
         wrap, inv_wrap = box.wrap, box.inv_wrap
         nbr, nnbr, vnbr, nvnbr, order, slab_start = neighbours
         link_start, link_other, link_k, link_z, link_d0 = links_of
-        damping = np.empty(X.shape[0])
+        damping = np.empty(X.shape[0] if exponential else 0)   # Σ z per mass (N s/m)
         pair_forces(X, S, F, damping, group, ngroups, k_e, d_e, z_v, d_v, sigma, seed,
                     step_number, wrap, inv_wrap, nbr, nnbr, vnbr, nvnbr, order, slab_start, inv_T)
         if link_other.size > 0:
@@ -505,7 +525,7 @@ def _engine_kernels(dim, uniform, scheme):
         link_start, link_other, link_k, link_z, link_d0 = links_of
         max_move, X_built, half_skin = limits
         driven, driven_path, falling, fall, held, exchange, forcing = driving
-        damping = np.empty(X.shape[0])
+        damping = np.empty(X.shape[0] if exponential else 0)   # Σ z per mass (N s/m)
         work = 0.0
         far = 0
         for s in range(nsteps):
