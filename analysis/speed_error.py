@@ -7,7 +7,7 @@
   hard.csv       the hard cases: ran stably, refused, or stopped with the engine's message;
                  whether a stored frame holds a non-finite value where a mass exists
   scaling.csv    time per step and bytes per mass against N, 2D and 3D, beside n(n-1)/2 pairs
-  needs.csv      what an unused interaction kind (compiled out) or a denser output costs
+  needs.csv      what an unused interaction kind (an empty list) or a denser output costs
   scenes.csv     per scene, the largest stable step (theory) and a run at 0.9 of it
   medium.csv     E3's fluid at T from T/4 of the paper's up to the stable limit: shear-wave
                  viscosity, sound speed and the granular temperature of E3_driven's own flow,
@@ -43,7 +43,7 @@ import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 
 from mifluid.apps import workflow  # noqa: E402
-from mifluid.engine.kernels import SCHEMES, engine_kernels  # noqa: E402
+from mifluid.engine.kernels import SCHEMES  # noqa: E402
 from mifluid.engine.simulation import BlowUp, Simulation  # noqa: E402
 from mifluid.io.atomic import write_atomically, write_text  # noqa: E402
 from mifluid.scene import load_scene  # noqa: E402
@@ -175,21 +175,26 @@ def hard():
 
 def needs(seconds):
     """What an unused interaction kind costs: force evaluations per second on one state of the
-    paper fluid (N = 20,000) by the kernel specialised for it, beside a kernel that also
-    carries a viscous part with z = 0; and what denser output frames cost."""
-    _, sim = paper_fluid_rate(seconds=0.1)
-    sim._forces_at_state()
-    pairs = sim.system.pairs
-    arguments = lambda z: (sim._X, sim._S, sim._F, sim._pairs._replace(z=z), sim._box,
-                           sim._lists, sim._links, 1.0 / sim.T, 0)
-    kernels = {"the scene's kernel (elastic and viscous parts)": ((True, True), pairs.z),
-               "elastic part only (a scene without viscosity)": ((True, False), pairs.z),
-               "elastic part, and a viscous part with z = 0 compiled in": ((True, True),
-                                                                            0.0 * pairs.z)}
+    paper fluid (N = 20,000) with both its parts, with its elastic part only (a scene without
+    viscosity: an empty viscous list, whose loop is skipped) and with a viscous part of z = 0
+    (its pairs listed and evaluated for nothing); and what denser output frames cost."""
+    def elastic_only(scene):
+        fluid = scene["interactions"]["fluid"]
+        return {**scene, "interactions": {"fluid": {"type": "buffer", "between": fluid["between"],
+                                                    "k": fluid["k"], "de0": fluid["de0"]}}}
+    _, full = paper_fluid_rate(seconds=0.1)
+    _, elastic = paper_fluid_rate(elastic_only, seconds=0.1)
+    cases = {"the scene's parts (elastic and viscous)": (full, full._pairs),
+             "elastic part only (a scene without viscosity)": (elastic, elastic._pairs),
+             "elastic part, and a viscous part with z = 0": (full, full._pairs._replace(
+                 z=0.0 * full._pairs.z))}
     rows = []
-    for name, (flags, z) in kernels.items():
-        kernel = engine_kernels(2, *flags, True, "cordis")[0]
-        rate = timed(lambda batch: [kernel(*arguments(z)) for _ in range(batch)], seconds, 5)
+    for name, (sim, pairs) in cases.items():
+        sim._forces_at_state()
+        arguments = (sim._X, sim._S, sim._F, pairs, sim._box, sim._lists, sim._links,
+                     1.0 / sim.T, 0)
+        rate = timed(lambda batch: [sim._forces_kernel(*arguments) for _ in range(batch)],
+                     seconds, 5)
         rows.append({"case": name, "force_evaluations_per_s": rate, "frames": None})
     for interval in (1, 21, 210):               # every step, 50 Hz, 5 Hz
         scene, velocities = benchmark_scene(5000)
