@@ -70,8 +70,9 @@ def thermal_vorticity_noise(temperature, density, smoothing):
 
 def smoothing_for_noise(temperature, density, vorticity):
     """The smoothing length h = √(c √(T_g / n) / ω) (m) at which the thermal vorticity noise
-    (:func:`thermal_vorticity_noise`) is ``vorticity`` (1/s)."""
-    return float(np.sqrt(VORTICITY_NOISE_CONSTANT * np.sqrt(temperature / density) / vorticity))
+    (:func:`thermal_vorticity_noise`) is ``vorticity`` (1/s): the noise at h = 1 m scales as
+    1 / h²."""
+    return float(np.sqrt(thermal_vorticity_noise(temperature, density, 1.0) / vorticity))
 
 
 def derivative(values, spacing, axis, periodic=False):
