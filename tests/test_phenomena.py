@@ -205,7 +205,8 @@ def street_velocity(x, y, t, circulation=0.9):
     return u, v
 
 
-def wake_dataset(velocity, lift_amplitude, frames=101, dt=0.1, n=5000, seed=0):
+def wake_dataset(velocity, lift_amplitude, frames=101, dt=0.1, n=5000, seed=0,
+                 lift_frequency=SHEDDING):
     rng = np.random.default_rng(seed)
     times = np.arange(frames) * dt
     x, y = rng.random((n, frames)) * BOX[0], rng.random((n, frames)) * BOX[1]
@@ -216,7 +217,7 @@ def wake_dataset(velocity, lift_amplitude, frames=101, dt=0.1, n=5000, seed=0):
     ox = np.repeat((CYLINDER[0] + D / 2 * np.cos(angle))[:, None], frames, axis=1)
     oy = np.repeat((CYLINDER[1] + D / 2 * np.sin(angle))[:, None], frames, axis=1)
     force = np.zeros((frames, 2, 2))
-    force[:, 1, 1] = lift_amplitude * np.sin(2 * np.pi * SHEDDING * times)
+    force[:, 1, 1] = lift_amplitude * np.sin(2 * np.pi * lift_frequency * times)
     group = np.r_[np.zeros(n), np.ones(12)]
     return trajectory_dataset(np.r_[x, ox], np.r_[y, oy], np.r_[u, 0 * ox], np.r_[v, 0 * oy],
                               times, upper=BOX, group=group, motion=group,
@@ -258,11 +259,31 @@ def test_a_street_passes_every_check_of_one_shed_by_the_body():
                                    diameter=D, flow_speed=U)
     details = verdict.details
     assert all(details[f"check_{name}"] for name in
-               ("rows", "convection", "steady", "frequency", "mirrored", "strouhal"))
+               ("rows", "convection", "steady", "frequency", "mirrored", "lift", "strouhal"))
     assert details["core_convection_U"] == pytest.approx(CONVECTION / U, rel=0.05)
     assert details["flow_steadiness"] < 0.02
     for side in ("left", "right"):
         assert details[f"probe_{side}_frequency_hz"] == pytest.approx(SHEDDING, rel=0.02)
+
+
+def test_a_street_whose_lift_oscillates_at_another_frequency_is_not_the_bodys():
+    """The probes see a street the obstacle does not feel (E3_street's second seed at Re 84:
+    probes at St 0.165, lift at 0.215): only the lift check fails. A lift without a frequency
+    (no variation, or a small obstacle's noise) contradicts nothing."""
+    verdict = criteria.von_karman(wake_dataset(street_velocity, 0.3, lift_frequency=1.3 * SHEDDING),
+                                  "cylinder", diameter=D, flow_speed=U)
+    failed = [key for key, value in verdict.details.items() if key.startswith("check_") and not value]
+    assert failed == ["check_lift"] and not verdict.passed
+    assert verdict.details["lift_frequency_hz"] == pytest.approx(1.3 * SHEDDING, rel=0.02)
+    assert "lift does not oscillate at it" in verdict.reason
+    quiet = wake_dataset(street_velocity, 0.0)
+    noisy = wake_dataset(street_velocity, 0.0)
+    noisy["group_force_y"] = noisy["group_force_y"] + np.random.default_rng(1).normal(
+        0, 0.1, noisy["group_force_y"].shape)
+    for ds in (quiet, noisy):
+        verdict = criteria.von_karman(ds, "cylinder", diameter=D, flow_speed=U)
+        assert verdict.passed and verdict.details["check_lift"]
+        assert not verdict.details["lift_valid"]
 
 
 def standing_eddies(x, y, t):

@@ -57,7 +57,13 @@
   window (an undriven channel flow that slows down fails).
 - ``PROBE_OFFSET = 0.5``: two probes half a diameter to either side of the
   axis must find the frequency of the axis probe (within three combined
-  standard errors or one periodogram bin): a street passes all three.
+  standard errors or one periodogram bin): a street passes all three. Where
+  the obstacle's lift has a dominant frequency it must be the probes' by the
+  same test: a body that sheds alternately feels an alternating lift at f (and
+  its drag at 2 f; Williamson 1996); a lift without one (a small obstacle's
+  collision noise) contradicts nothing. E3_street's second seed at Re 84 had
+  probes at St 0.165 and a lift at 0.215: its first half shed at 0.213 (probes
+  and lift), its second at 0.161 (probes only), a wake that changed its mode.
 - ``STROUHAL_RANGE = (0.1, 0.35)``: bluff bodies shed at St 0.12-0.21 from
   onset to Re 10⁵ (Roshko 1954; Williamson 1988), confinement raises it; a
   value outside 0.1-0.35 is not a street's and is flagged as a failure.

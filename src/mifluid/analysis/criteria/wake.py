@@ -265,11 +265,13 @@ def von_karman(ds, obstacle, diameter=None, flow_speed=None, probe_distance=2.0,
       behind the obstacle on the axis has a dominant frequency f over at least
       ``MIN_CYCLES`` cycles, which two probes mirrored ``PROBE_OFFSET`` D to
       either side of the axis confirm (within their errors or a periodogram bin);
+    - the body's lift (its total force across the flow, where recorded) does not contradict
+      the probes: if it has a dominant frequency after formation, that agrees with the
+      probe's in the same way (a lift without one, in a small obstacle's noise, is reported);
     - St = f D / U lies in ``STROUHAL_RANGE``.
 
-    The lift (the obstacle's total force across the flow) gives a frequency
-    reported beside the probe's, with its significance, but not required; the closed wake's
-    length (:func:`recirculation_length`, after the wake has formed) is reported too.
+    The lift's frequency is reported beside the probe's, with its significance; the closed
+    wake's length (:func:`recirculation_length`, after the wake has formed) is reported too.
     Cores, probes and wake length are read on :func:`wake_field`: ``field`` (and ``cores``,
     its cores per frame, if known), or a smoother one where the fluid's thermal noise would
     hide the street's vorticity.
@@ -318,20 +320,20 @@ def von_karman(ds, obstacle, diameter=None, flow_speed=None, probe_distance=2.0,
     _frequency_details(details, "probe", shedding, diameter, speed)
     for name, found in zip(("probe_left", "probe_right"), mirrored):
         _frequency_details(details, name, found, diameter, speed)
-    if "group_force_x" in ds:
-        lift = lift_signal(ds, obstacle, geometry)
-        _frequency_details(details, "lift", dominant_frequency(times[formed], lift[formed]),
-                           diameter, speed)
+    lift = (dominant_frequency(times[formed], lift_signal(ds, obstacle, geometry)[formed])
+            if "group_force_x" in ds else None)
+    _frequency_details(details, "lift", lift, diameter, speed)
 
     found = shedding is not None and shedding.valid
     confirmed = found and all(m is not None and m.valid and _agree(m, shedding, times[formed])
                               for m in mirrored)
+    felt = lift is None or not lift.valid or (found and _agree(lift, shedding, times[formed]))
     strouhal = details.get("probe_strouhal", np.nan)
     checks = {
         "rows": bool(street_frames),
         "convection": bool(CONVECTION_RANGE[0] <= convection <= CONVECTION_RANGE[1]),
         "steady": bool(steadiness <= FLOW_STEADINESS),
-        "frequency": bool(found), "mirrored": bool(confirmed),
+        "frequency": bool(found), "mirrored": bool(confirmed), "lift": bool(felt),
         "strouhal": bool(STROUHAL_RANGE[0] <= strouhal <= STROUHAL_RANGE[1])}
     details.update({f"check_{name}": value for name, value in checks.items()})
     passed = all(checks.values())
@@ -355,7 +357,8 @@ def von_karman(ds, obstacle, diameter=None, flow_speed=None, probe_distance=2.0,
                      f"St = {strouhal:.3g} ± {details['probe_strouhal_stderr']:.2g}"
                      + ("" if checks["strouhal"] else
                         f", outside {STROUHAL_RANGE[0]:g}-{STROUHAL_RANGE[1]:g}: flagged")
-                     + ("" if confirmed else "; the mirrored probes do not confirm it"))
+                     + ("" if confirmed else "; the mirrored probes do not confirm it")
+                     + ("" if felt else "; the obstacle's lift does not oscillate at it"))
     elif shedding is None:
         parts.append("too few probe samples after the wake formed (t >= 5 D/U): no frequency")
     elif shedding.significance == 0:
