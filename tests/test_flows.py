@@ -176,3 +176,73 @@ def test_the_initial_flow_is_checked_where_it_is_written():
         load_scene(layered(upper=0.2))
     with pytest.raises(SceneError, match=r"initial_flow\.wavelength: a seed needs its wavelength"):
         load_scene(layered(wavelength=None))
+
+
+def refreshed(refresh, region=None, n=2000, duration=0.5, seed=3):
+    """A periodic 2D ideal gas of ``n`` masses of 0.05 kg at rest but for 0.2 m/s of noise,
+    refreshed toward U along x (no interactions: only the band changes a velocity)."""
+    rng = np.random.default_rng(seed)
+    scene = points_scene(rng.uniform(0.0, 1.0, (n, 2)), box=([0.0, 0.0], [1.0, 1.0]),
+                         periodic=(True, True), mass=0.05, duration=duration)
+    scene["groups"]["fluid"]["velocity_noise"] = 0.2
+    scene["forcing"] = {"band": {"groups": ["fluid"], "axis": "x", "velocity": U,
+                                 "refresh": refresh, "region": region}}
+    return scene
+
+
+def test_a_refreshing_band_leaves_the_held_velocity_at_the_set_temperature():
+    """The exact Ornstein-Uhlenbeck step: after 10 τ the gas has mean (U, 0) and kT / m per axis
+    (equipartition at the band's temperature, not the 0.2 m/s it started with), and its
+    energy and momentum changes are the work and the exchange booked, to round-off."""
+    kT = 1e-4                                            # J: σ_v = √(kT / m) = 0.0447 m/s
+    ds = Simulation.from_dict(refreshed({"time": 0.02, "temperature": kT})).run(progress=False)
+    late = ds.sizes["time"] // 2
+    vx, vy = ds["vx"].values[:, late:], ds["vy"].values[:, late:]
+    samples = vx.size                                    # frames 0.05 s = 2.5 τ apart
+    assert vx.mean() == pytest.approx(U, abs=4 * np.sqrt(kT / 0.05 / samples))
+    assert vy.mean() == pytest.approx(0.0, abs=4 * np.sqrt(kT / 0.05 / samples))
+    for v in (vx, vy):
+        assert v.var() == pytest.approx(kT / 0.05, rel=4 * np.sqrt(2 / samples))
+    gained = ds.kinetic_energy.values - ds.kinetic_energy.values[0]
+    assert gained == pytest.approx(ds.work_in.values, rel=1e-9, abs=1e-12)
+    change = ds.free_momentum_x.values - ds.free_momentum_x.values[0]
+    assert change == pytest.approx(ds.momentum_exchange_x.sum("exchange").values, rel=1e-12,
+                                   abs=1e-12)
+    again = Simulation.from_dict(refreshed({"time": 0.02, "temperature": kT})).run(progress=False)
+    assert np.array_equal(again["vx"].values, ds["vx"].values)      # counter-based draws
+    other = refreshed({"time": 0.02, "temperature": kT})
+    other["seed"] = 4
+    assert not np.array_equal(Simulation.from_dict(other).run(progress=False)["vx"].values,
+                              ds["vx"].values)
+
+
+def test_a_refreshing_band_changes_only_the_masses_inside_it():
+    """A cold band of τ ≪ T along x (0.4 ≤ y < 0.6): a mass inside it at the end of a step
+    leaves it at exactly (U, 0) (its last move redone at that velocity, which may leave it just
+    outside), then keeps it; a mass that never came near keeps its own velocity."""
+    scene = refreshed({"time": 1e-5}, region={"lower": [0.0, 0.4], "upper": [1.0, 0.6]},
+                      n=300, duration=0.5)
+    scene["groups"]["fluid"]["velocity_noise"] = 1.0
+    ds = Simulation.from_dict(scene).run(progress=False)
+    y, vx, vy = ds["y"].values, ds["vx"].values, ds["vy"].values
+    inside = (y >= 0.4) & (y < 0.6)
+    assert vx[:, 1:][inside[:, 1:]] == pytest.approx(U, abs=1e-15)
+    assert np.all(vy[:, 1:][inside[:, 1:]] == 0)
+    refreshed_now = (np.abs(vx - U) < 1e-15) & (vy == 0)
+    assert refreshed_now[:, -1].sum() > inside[:, 0].sum() > 0     # masses come in, none leave
+    assert np.all(refreshed_now[refreshed_now[:, 1], 1:])
+    far = np.all((y < 0.39) | (y >= 0.61), axis=1)
+    assert far.sum() > 100 and np.array_equal(vx[far, -1], vx[far, 0])
+    assert np.array_equal(vy[far, -1], vy[far, 0])
+
+
+def test_a_refreshing_band_is_checked_and_may_lie_inside_a_held_region():
+    scene = refreshed({"time": 0.0})
+    with pytest.raises(SceneError, match=r"forcing\.band\.refresh\.time: must be > 0"):
+        load_scene(scene)
+    scene = refreshed({"time": 0.1, "temperature": -1e-5})
+    with pytest.raises(SceneError, match=r"forcing\.band\.refresh\.temperature: must be >= 0"):
+        load_scene(scene)
+    scene = refreshed({"time": 0.1}, region={"lower": [0.0, 0.4], "upper": [1.0, 0.6]})
+    scene["forcing"]["flow"] = {"groups": ["fluid"], "axis": "x", "velocity": U}
+    load_scene(scene)                                   # the whole gas held, a band refreshed

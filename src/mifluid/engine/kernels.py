@@ -60,11 +60,12 @@ Driving.__doc__ = ("What moves the masses besides their forces: the ``driven`` m
                    "``held`` (fixed and driven) ones; ``exchange`` (rows, D) N s, the momentum "
                    "given to the free masses (row 0 by held masses, row 1 by gravity, row "
                    "FORCING_ROW by the forcing); the ``forcing`` (:class:`Forcing`).")
-Forcing = namedtuple("Forcing", "members start axis shift lower upper")
+Forcing = namedtuple("Forcing", "members start axis shift lower upper keep kT")
 Forcing.__doc__ = ("Held mean velocities: forcing f holds those of the masses ``members[start[f]:"
                    "start[f + 1]]`` inside the box ``lower[f]``..``upper[f]`` (m; ±inf: "
                    "everywhere) at a mean displacement per step ``shift[f]`` = U T (m) along "
-                   "``axis[f]``.")
+                   "``axis[f]``; if ``keep[f]`` = e^(−T/τ) < 1 each of them relaxes to it "
+                   "instead, at temperature ``kT[f]`` (J).")
 # The exchange row of the momentum the forcing gives (constants.EXCHANGES).
 FORCING_ROW = 4
 
@@ -386,16 +387,56 @@ def _engine_kernels(dim, uniform, scheme):
         return True
 
     @cached(specialisation, inline="always")
-    def hold(X, S, motion, t2_over_m, forcing, exchange, box, limits, inv_T):
+    def refresh(X, S, motion, t2_over_m, forcing, f, exchange, box, limits, inv_T, seed,
+                step_number):
+        """Forcing f's refreshing band: each free member inside its region takes the exact
+        Ornstein-Uhlenbeck step S' = V + a (S − V) + √((1 − a²) kT T² / m) ξ, V = U T along
+        the axis and 0 across, a = ``keep[f]``, ξ the standard normal of (mass, axis, step)
+        (:func:`pair_gaussian` of the pair (i, i), which no pair of masses is, keyed on
+        ``seed`` + 1 + axis). Δ = S' − S moves X too; m Δ / T goes to
+        ``exchange[FORCING_ROW]``. Returns the work done (J), Σ m Δ (S + Δ / 2) / T², and how
+        many members :func:`drifted`."""
+        members, start, axis, shift, lower, upper, keep, kT = forcing
+        spread2 = (1.0 - keep[f] * keep[f]) * kT[f]
+        work = 0.0
+        far = 0
+        for q in range(start[f], start[f + 1]):
+            i = members[q]
+            if motion[i] != FREE or not inside(X, i, lower[f], upper[f]):
+                continue
+            for a in range(dim):
+                target = shift[f] if a == axis[f] else 0.0
+                kick = 0.0
+                if spread2 > 0.0:
+                    kick = math.sqrt(spread2 * t2_over_m[i]) * pair_gaussian(
+                        seed + 1 + a, step_number, i, i)
+                delta = target + keep[f] * (S[i, a] - target) + kick - S[i, a]
+                work += delta * (S[i, a] + 0.5 * delta) / t2_over_m[i]
+                exchange[FORCING_ROW, a] += delta / (t2_over_m[i] * inv_T)
+                S[i, a] += delta
+                X[i, a] = into_box(X[i, a] + delta, box.wrap[a], box.lower[a], box.upper[a])
+            far += drifted(X, i, box.wrap, box.inv_wrap, limits.X_built, limits.half_skin)
+        return work, far
+
+    @cached(specialisation, inline="always")
+    def hold(X, S, motion, t2_over_m, forcing, exchange, box, limits, inv_T, seed, step_number):
         """Hold each forcing's mass-weighted mean velocity along its axis: every free member
         inside its region (at the end of the step) gets the same Δ = U T − Σ m S / Σ m (a
         uniform body force m Δ / T² for the step, like a pressure gradient adjusted every
-        step). The momentum given, Σ m Δ / T, goes to ``exchange[FORCING_ROW]``. Returns the
-        work done (J), Σ m Δ (S + Δ / 2) / T², and how many members :func:`drifted`."""
-        members, start, axis, shift, lower, upper = forcing
+        step), or, for a refreshing band, its own relaxation (:func:`refresh`, with the random
+        numbers of step ``step_number``). The momentum given, Σ m Δ / T, goes to
+        ``exchange[FORCING_ROW]``. Returns the work done (J), Σ m Δ (S + Δ / 2) / T², and how
+        many members :func:`drifted`."""
+        members, start, axis, shift, lower, upper, keep, kT = forcing
         work = 0.0
         far = 0
         for f in range(axis.size):
+            if keep[f] < 1.0:
+                band_work, band_far = refresh(X, S, motion, t2_over_m, forcing, f, exchange, box,
+                                              limits, inv_T, seed, step_number)
+                work += band_work
+                far += band_far
+                continue
             a = axis[f]
             weight = 0.0                 # Σ m / T² (kg/s²)
             momentum = 0.0               # Σ m S / T²
@@ -564,7 +605,7 @@ def _engine_kernels(dim, uniform, scheme):
                 if bad > 0:
                     return s, BLOW_UP, work
                 held_work, held_far = hold(X, S, motion, t2_over_m, forcing, exchange, box,
-                                           limits, inv_T)
+                                           limits, inv_T, seed, first_step + s + 1)
                 work += held_work
                 far += held_far
                 continue                     # the new state is in (X, S): no swap
@@ -597,7 +638,7 @@ def _engine_kernels(dim, uniform, scheme):
             if bad > 0:
                 return s, BLOW_UP, work
             held_work, held_far = hold(Xn, Sn, motion, t2_over_m, forcing, exchange, box, limits,
-                                       inv_T)
+                                       inv_T, seed, first_step + s)
             work += held_work
             far += held_far
             X, Xn = Xn, X

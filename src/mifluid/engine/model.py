@@ -17,12 +17,16 @@ from .neighbours import pairs_within
 @dataclass
 class Held:
     """A held mean velocity: the free ``members`` inside the box ``lower``..``upper`` (m; ±inf:
-    everywhere) kept at a mass-weighted mean ``velocity`` (m/s) along ``axis``."""
+    everywhere) kept at a mass-weighted mean ``velocity`` (m/s) along ``axis``; with a
+    ``refresh_time`` τ (s; 0: none) each of them relaxes to it instead, at temperature
+    ``refresh_kT`` (J)."""
     members: np.ndarray
     axis: int
     velocity: float
     lower: np.ndarray
     upper: np.ndarray
+    refresh_time: float = 0.0
+    refresh_kT: float = 0.0
 
 
 @dataclass
@@ -215,7 +219,9 @@ def build_system(scene):
         Held(np.flatnonzero(np.isin(group, [names.index(g) for g in f["groups"]])),
              AXES.index(f["axis"]), f["velocity"],
              *(everywhere if f["region"] is None else
-               (np.asarray(f["region"]["lower"], float), np.asarray(f["region"]["upper"], float))))
+               (np.asarray(f["region"]["lower"], float), np.asarray(f["region"]["upper"], float))),
+             *((0.0, 0.0) if f["refresh"] is None else
+               (f["refresh"]["time"], f["refresh"]["temperature"])))
         for f in scene["forcing"].values()]
     return system
 

@@ -590,7 +590,10 @@ def _forcing_arrays(forcing, time_step):
                            np.array([held.axis for held in forcing], np.int64),
                            np.array([held.velocity * time_step for held in forcing], float),
                            np.array([held.lower for held in forcing], float).reshape(-1, dim),
-                           np.array([held.upper for held in forcing], float).reshape(-1, dim))
+                           np.array([held.upper for held in forcing], float).reshape(-1, dim),
+                           np.array([np.exp(-time_step / held.refresh_time) if held.refresh_time
+                                     else 1.0 for held in forcing], float),
+                           np.array([held.refresh_kT for held in forcing], float))
 
 
 def _wrap_path(path, box):

@@ -180,6 +180,18 @@ FORCING = Record({
                      "at the end of the step, and only they are moved (a band of body force: "
                      "a jet held along its strip, a medium held at rest beside it)",
                      default=None),
+    "refresh": Record({
+        "time": Quantity("time", "relaxation time τ of each member's velocity", minimum=0.0,
+                         exclusive=True),
+        "temperature": Quantity("energy", "kT of the velocities it leaves (J): the medium's "
+                                "own temperature, 0 for none", default=0.0, minimum=0.0)},
+        "instead of the uniform change, each free member inside the region forgets its "
+        "velocity: an exact Ornstein-Uhlenbeck step v' = V + e^(−T/τ) (v − V) + "
+        "√(1 − e^(−2T/τ)) √(kT/m) ξ toward V (U along the axis, 0 across), ξ a unit "
+        "Gaussian per mass, axis and step (counter-based): a band where the flow comes back "
+        "uniform at its temperature, so the wake of a periodic box's obstacle does not come "
+        "round to it (Rapaport & Clementi 1986 refreshed their inflow so); it may lie inside "
+        "another forcing's region", default=None),
 }, "holds the mean velocity of groups along a periodic axis: after every step each free mass "
    "of them gets the same velocity change U − Ū (a uniform body force, like a pressure "
    "gradient adjusted every step); its work is energy put in and its momentum the exchange "
@@ -484,7 +496,8 @@ def _check_free_groups(scene, names, where, ctx):
 
 def _check_forcing(scene, ctx):
     """A forcing holds free groups along a periodic axis of the scene, in a region inside the
-    box or everywhere; a group is held along an axis once, or in regions that do not overlap."""
+    box or everywhere; a group is held along an axis once, or in regions that do not overlap
+    (a refreshing band may lie in any)."""
     held = {}                             # (group, axis) → the regions it is held in so far
     box = scene["box"]
     for name, forcing in scene["forcing"].items():
@@ -504,6 +517,8 @@ def _check_forcing(scene, ctx):
                                 f"upper ≤ box.upper ({box['lower'][a]:g} ≤ {lo:g} < {hi:g} ≤ "
                                 f"{box['upper'][a]:g} m)")
         _check_free_groups(scene, forcing["groups"], f"{here}.groups", ctx)
+        if forcing["refresh"] is not None:
+            continue                      # a band that forgets velocities holds no mean
         for index, member in enumerate(forcing["groups"]):
             regions = held.setdefault((member, axis), [])
             if any(_overlap(region, other) for other in regions):
