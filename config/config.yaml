@@ -246,6 +246,15 @@ experiments:
         claims: {von_karman: true}
         regime: {speed: 0.057}
         only: [full]
+      re80_refreshed:      # re80 with its wake erased 7-9 D behind the cylinder, before it comes
+        # round the periodic box to the cylinder (re80's second seed had a transverse velocity of
+        # 0.3 U rms 2 D ahead of it): a band 1.6 m wide where each velocity relaxes to (U, 0) at
+        # the medium's kT in 2 s (the flow crosses it in 21 s)
+        overrides: ["forcing.inflow={groups: [fluid], axis: x, velocity: 0.075 m/s,
+                     region: {lower: [8.0 m, 0 m], upper: [9.6 m, 4.8 m]},
+                     refresh: {time: 2 s, temperature: 1e-5 J}}"]
+        claims: {von_karman: true}
+        only: [full]
       re95:                # U = 0.09 m/s: Ma 0.49
         overrides: ["groups.fluid.velocity=[0.09, 0]", "forcing.flow.velocity=0.09"]
         claims: {von_karman: true}

@@ -286,6 +286,18 @@ def test_a_street_whose_lift_oscillates_at_another_frequency_is_not_the_bodys():
         assert not verdict.details["lift_valid"]
 
 
+def test_the_inflow_disturbance_is_the_transverse_velocity_ahead_of_the_obstacle():
+    """A uniform flow whose transverse velocity swings by A = 0.2 U everywhere (what a wake that
+    came round a periodic box brings): the probe 2 D ahead reads A / √2 / U."""
+    def swinging(x, y, t):
+        shape = np.broadcast(x, t).shape
+        return np.full(shape, U), np.broadcast_to(0.2 * U * np.sin(2 * np.pi * SHEDDING * t), shape)
+    verdict = criteria.von_karman(wake_dataset(swinging, 0.0, frames=161), "cylinder",
+                                  diameter=D, flow_speed=U)
+    assert verdict.details["inflow_transverse_rms_U"] == pytest.approx(0.2 / np.sqrt(2), rel=0.03)
+    assert not verdict.passed                              # no rows: no street
+
+
 def standing_eddies(x, y, t):
     """A uniform flow past the cylinder with a steady pair of attached eddies behind it (a
     low-Reynolds-number wake, no shedding)."""

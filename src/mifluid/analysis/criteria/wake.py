@@ -270,8 +270,11 @@ def von_karman(ds, obstacle, diameter=None, flow_speed=None, probe_distance=2.0,
       probe's in the same way (a lift without one, in a small obstacle's noise, is reported);
     - St = f D / U lies in ``STROUHAL_RANGE``.
 
-    The lift's frequency is reported beside the probe's, with its significance; the closed
-    wake's length (:func:`recirculation_length`, after the wake has formed) is reported too.
+    The lift's frequency is reported beside the probe's, with its significance, and the
+    inflow's disturbance: the rms transverse velocity ``probe_distance`` D ahead of the
+    obstacle after formation, over U (a body that sheds induces C_L U / 8π there, 1-4 % for
+    a lift coefficient of 0.3-1; in a box periodic along the flow, more is the wake that came
+    round); the closed wake's length (:func:`recirculation_length`, after the wake has formed) is reported too.
     Cores, probes and wake length are read on :func:`wake_field`: ``field`` (and ``cores``,
     its cores per frame, if known), or a smoother one where the fluid's thermal noise would
     hide the street's vorticity.
@@ -317,6 +320,9 @@ def von_karman(ds, obstacle, diameter=None, flow_speed=None, probe_distance=2.0,
                "spectrum_from_s": float(times[formed][0]) if formed.any() else None,
                "recirculation_length_D": recirculation_length(field, geometry, formed),
                **chosen}
+    ahead = probe_signal(field, geometry, -probe_distance)[formed]
+    details["inflow_transverse_rms_U"] = (float(np.nanstd(ahead) / speed)
+                                          if np.isfinite(ahead).any() else np.nan)
     _frequency_details(details, "probe", shedding, diameter, speed)
     for name, found in zip(("probe_left", "probe_right"), mirrored):
         _frequency_details(details, name, found, diameter, speed)
