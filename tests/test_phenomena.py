@@ -270,9 +270,11 @@ def test_a_street_whose_lift_oscillates_at_another_frequency_is_not_the_bodys():
     """The probes see a street the obstacle does not feel (E3_street's second seed at Re 84:
     probes at St 0.165, lift at 0.215): only the lift check fails. A lift without a frequency
     (no variation, or a small obstacle's noise) contradicts nothing."""
-    verdict = criteria.von_karman(wake_dataset(street_velocity, 0.3, lift_frequency=1.3 * SHEDDING),
-                                  "cylinder", diameter=D, flow_speed=U)
-    failed = [key for key, value in verdict.details.items() if key.startswith("check_") and not value]
+    verdict = criteria.von_karman(
+        wake_dataset(street_velocity, 0.3, lift_frequency=1.3 * SHEDDING), "cylinder",
+        diameter=D, flow_speed=U)
+    failed = [key for key, passed in verdict.details.items()
+              if key.startswith("check_") and not passed]
     assert failed == ["check_lift"] and not verdict.passed
     assert verdict.details["lift_frequency_hz"] == pytest.approx(1.3 * SHEDDING, rel=0.02)
     assert "lift does not oscillate at it" in verdict.reason

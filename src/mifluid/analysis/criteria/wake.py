@@ -274,7 +274,8 @@ def von_karman(ds, obstacle, diameter=None, flow_speed=None, probe_distance=2.0,
     inflow's disturbance: the rms transverse velocity ``probe_distance`` D ahead of the
     obstacle after formation, over U (a body that sheds induces C_L U / 8π there, 1-4 % for
     a lift coefficient of 0.3-1; in a box periodic along the flow, more is the wake that came
-    round); the closed wake's length (:func:`recirculation_length`, after the wake has formed) is reported too.
+    round); the closed wake's length (:func:`recirculation_length`, after the wake has
+    formed) is reported too.
     Cores, probes and wake length are read on :func:`wake_field`: ``field`` (and ``cores``,
     its cores per frame, if known), or a smoother one where the fluid's thermal noise would
     hide the street's vorticity.
