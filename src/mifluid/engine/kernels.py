@@ -387,6 +387,15 @@ def _engine_kernels(dim, uniform, scheme):
         return True
 
     @cached(specialisation, inline="always")
+    def change_velocity(X, S, i, a, delta, t2_over_m, box):
+        """S[i, a] += Δ, with X[i, a] moved by Δ too (the step's drift redone at the new
+        velocity); returns the work done, m Δ (S + Δ / 2) / T² (J)."""
+        work = delta * (S[i, a] + 0.5 * delta) / t2_over_m[i]
+        S[i, a] += delta
+        X[i, a] = into_box(X[i, a] + delta, box.wrap[a], box.lower[a], box.upper[a])
+        return work
+
+    @cached(specialisation, inline="always")
     def refresh(X, S, motion, t2_over_m, forcing, f, exchange, box, limits, inv_T, seed,
                 step_number):
         """Forcing f's refreshing band: each free member inside its region takes the exact
@@ -411,10 +420,8 @@ def _engine_kernels(dim, uniform, scheme):
                     kick = math.sqrt(spread2 * t2_over_m[i]) * pair_gaussian(
                         seed + 1 + a, step_number, i, i)
                 delta = target + keep[f] * (S[i, a] - target) + kick - S[i, a]
-                work += delta * (S[i, a] + 0.5 * delta) / t2_over_m[i]
                 exchange[FORCING_ROW, a] += delta / (t2_over_m[i] * inv_T)
-                S[i, a] += delta
-                X[i, a] = into_box(X[i, a] + delta, box.wrap[a], box.lower[a], box.upper[a])
+                work += change_velocity(X, S, i, a, delta, t2_over_m, box)
             far += drifted(X, i, box.wrap, box.inv_wrap, limits.X_built, limits.half_skin)
         return work, far
 
@@ -452,9 +459,7 @@ def _engine_kernels(dim, uniform, scheme):
                 i = members[q]
                 if motion[i] != FREE or not inside(X, i, lower[f], upper[f]):
                     continue
-                work += delta * (S[i, a] + 0.5 * delta) / t2_over_m[i]
-                S[i, a] += delta
-                X[i, a] = into_box(X[i, a] + delta, box.wrap[a], box.lower[a], box.upper[a])
+                work += change_velocity(X, S, i, a, delta, t2_over_m, box)
                 far += drifted(X, i, box.wrap, box.inv_wrap, limits.X_built, limits.half_skin)
             exchange[FORCING_ROW, a] += delta * weight / inv_T
         return work, far
