@@ -260,10 +260,64 @@ def test_a_street_passes_every_check_of_one_shed_by_the_body():
     details = verdict.details
     assert all(details[f"check_{name}"] for name in
                ("rows", "convection", "steady", "frequency", "mirrored", "lift", "strouhal"))
-    assert details["core_convection_U"] == pytest.approx(CONVECTION / U, rel=0.05)
+    assert details["convection_U"] == pytest.approx(CONVECTION / U, rel=0.02)
+    assert details["core_track_convection_U"] == pytest.approx(CONVECTION / U, rel=0.02)
     assert details["flow_steadiness"] < 0.02
     for side in ("left", "right"):
         assert details[f"probe_{side}_frequency_hz"] == pytest.approx(SHEDDING, rel=0.02)
+
+
+# A street that forms: each vortex is born at the body's rear at rest and with no circulation,
+# and both grow over τ0 = 1.5 D / U_c (s(τ) = D/2 + U_c (τ − τ0 (1 − e^(−τ/τ0))), Γ(τ) ∝
+# (1 − e^(−τ/τ0)) e^(−τ/τd)) while the vortex decays over τd = 10 D / U_c: its circulation
+# peaks at τ = 2.04 τ0, 2.26 D behind the centre, where it moves at 0.87 U_c, and further on
+# at up to U_c (the formation region of Bloor 1964 and Gerrard 1966).
+FORMATION_TIME, DECAY_TIME = 1.5 * D / CONVECTION, 10 * D / CONVECTION
+
+
+def forming_street(x, y, t, circulation=0.9):
+    u, v = np.full(np.broadcast(x, t).shape, U), np.zeros(np.broadcast(x, t).shape)
+    period = 1 / SHEDDING
+    for side, sign, shift in ((1, -1, 0.0), (-1, 1, 0.5)):
+        for n in range(-int(BOX[0] / SPACING) - 6, int(10 / period) + 2):
+            age = np.maximum(t - (n + shift) * period, 0.0)
+            s = D / 2 + CONVECTION * (age - FORMATION_TIME * (1 - np.exp(-age / FORMATION_TIME)))
+            strength = (circulation * (1 - np.exp(-age / FORMATION_TIME))
+                        * np.exp(-age / DECAY_TIME))
+            present = (age > 0) & (CYLINDER[0] + s < BOX[0] + SPACING)
+            du, dv = lamb_oseen(x, y, CYLINDER[0] + s, CYLINDER[1] + side * ROW_GAP / 2,
+                                sign * strength, 0.07)
+            u, v = u + np.where(present, du, 0.0), v + np.where(present, dv, 0.0)
+    return u, v
+
+
+def test_a_forming_street_travels_at_its_speed_beyond_the_formation_region():
+    """The street's phase speed is read from where the shedding's amplitude on the axis peaks
+    on: between the 0.87 U_c its vortices have there and U_c."""
+    verdict = criteria.von_karman(wake_dataset(forming_street, 0.3), "cylinder", diameter=D,
+                                  flow_speed=U)
+    details = verdict.details
+    assert verdict.passed, verdict.reason
+    assert 0.865 * CONVECTION / U <= details["convection_U"] <= CONVECTION / U
+    assert 1.5 < details["formation_length_D"] < 3.0
+
+
+def test_cores_the_detector_misses_do_not_slow_the_street():
+    """Downstream cores missed in three frames of four (a thermal wake's weak cores flicker):
+    the tracks break, the slow ones near the body make the tracks' median, and the phase
+    speed, read on the field, does not move."""
+    ds = wake_dataset(forming_street, 0.3)
+    wake_module = sys.modules["mifluid.analysis.criteria.wake"]
+    geometry = wake_module.wake(ds, "cylinder", D, U)
+    field, cores, _ = wake_module.wake_field(ds, geometry)
+    rng = np.random.default_rng(0)
+    flickering = [[c for c in frame if c.x - CYLINDER[0] < 3 * D or rng.random() < 0.25]
+                  for frame in cores]
+    whole, missed = (criteria.von_karman(ds, "cylinder", diameter=D, flow_speed=U,
+                                         field=field, cores=found).details
+                     for found in (cores, flickering))
+    assert missed["convection_U"] == whole["convection_U"]
+    assert missed["core_track_convection_U"] < 0.85 * whole["core_track_convection_U"]
 
 
 def test_a_street_whose_lift_oscillates_at_another_frequency_is_not_the_bodys():
@@ -393,7 +447,7 @@ def test_a_street_in_thermal_noise_is_read_on_a_field_smoothed_to_the_noise(monk
     details = verdict.details
     assert verdict.passed, verdict.reason
     assert details["vorticity_noise_s-1"] == pytest.approx(U / D, rel=1e-9)
-    assert details["core_convection_U"] == pytest.approx(CONVECTION / U, rel=0.05)
+    assert details["convection_U"] == pytest.approx(CONVECTION / U, rel=0.05)
     monkeypatch.setattr(wake_module, "WAKE_VORTICITY_NOISE", np.inf)
     kept = criteria.von_karman(ds, "cylinder", diameter=D, flow_speed=U).details
     assert kept["vorticity_noise_s-1"] == pytest.approx(THERMAL_NOISE * U / D, rel=0.1)

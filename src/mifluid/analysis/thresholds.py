@@ -41,7 +41,17 @@
   walls' boundary-layer vorticity sat 1.2 D from the axis).
 - ``CONVECTION_RANGE = (0.5, 0.95)``: shed vortices travel downstream at a
   fraction of U (about 0.8-0.9 U behind a cylinder; Williamson 1996); cores
-  that stand still or outrun the flow are not a street.
+  that stand still or outrun the flow are not a street. The speed is the phase speed of
+  the transverse velocity's shedding component along the wake axis, read from where its
+  amplitude peaks (the end of the formation region, where the vortices leave) down to
+  where it has fallen to ``PHASE_AMPLITUDE = 0.5`` of the peak (the street's own extent,
+  before it decays into the far wake), over at least ``PHASE_SPAN = 1`` D (a fifth of a
+  street's wavelength, about 5 D at St 0.2 and 0.85 U: a slope over less is read from
+  a few grid points). Not the cores' tracks: a thermal wake's cores are missed in many
+  frames downstream (E3_street's Re 84 refreshed run: 79-90 % of the cores 4-9 D behind
+  had no core of their sign within U Δt in the frame before), so fast tracks break under
+  three frames and the slow tracks of the formation region made the median (0.42 U against
+  a phase speed of 0.84 U; docs/criteria.md).
 - ``WAKE_VORTICITY_NOISE = 1``: a wake is judged on a field whose thermal vorticity noise
   (:func:`mifluid.analysis.fields.thermal_vorticity_noise`, from the fluid's measured
   granular temperature) is at most the wake's vorticity scale U / D; a noisier field is
@@ -105,6 +115,8 @@ PEAK_SIGNIFICANCE = 10.0
 MIN_CYCLES = 5
 WAKE_HALF_WIDTH = 1.0
 CONVECTION_RANGE = (0.5, 0.95)
+PHASE_AMPLITUDE = 0.5
+PHASE_SPAN = 1.0
 WAKE_VORTICITY_NOISE = 1.0
 FLOW_STEADINESS = 0.1
 PROBE_OFFSET = 0.5

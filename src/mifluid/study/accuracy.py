@@ -100,7 +100,7 @@ def wake_at_step(scene, T, obstacle, group):
     """The wake behind ``obstacle`` of ``scene`` run at step ``T`` (cordis), in memory: a
     dict of the shedding's Strouhal number St = f D / U in the wake's probe (and its
     standard error, its cycles, whether the probes found a frequency) and in the lift, the
-    cores' convection speed (/ U), whether the street criterion passes, the drag coefficient
+    street's convection speed (/ U), whether the street criterion passes, the drag coefficient
     C_d, and the granular temperature T_g (m²/s²) and state of ``group`` over the run's second
     half (:func:`~mifluid.analysis.state.result_state`)."""
     from ..analysis.criteria.wake import two_way_force, von_karman
@@ -115,7 +115,7 @@ def wake_at_step(scene, T, obstacle, group):
             "cycles": found.get("probe_cycles", np.nan),
             "probe_valid": bool(found.get("probe_valid", False)),
             "lift_strouhal": found.get("lift_strouhal", np.nan),
-            "core_convection_U": found.get("core_convection_U", np.nan),
+            "convection_U": found.get("convection_U", np.nan),
             "street": street.passed,
             "drag_coefficient": drag.details["drag_coefficient"],
             "granular_temperature": state["granular_temperature"], "state": state["state"]}

@@ -20,6 +20,8 @@ from ..thresholds import (
     FLOW_STEADINESS,
     MIN_CYCLES,
     PEAK_SIGNIFICANCE,
+    PHASE_AMPLITUDE,
+    PHASE_SPAN,
     PROBE_OFFSET,
     ROW_CORES,
     STROUHAL_RANGE,
@@ -138,14 +140,12 @@ def drag_dennis_chang(reynolds):
                                                  known_cd)), np.nan)
 
 
-def recirculation_length(field, geometry, frames):
-    """The closed wake's length in diameters (Coutanceau & Bouard's L / D): from the obstacle's
-    rear, D/2 behind its centre, to where the time mean over ``frames`` of the velocity along
-    the flow (relative to the obstacle) on the wake axis turns positive again, linear between
-    samples a quarter of a grid spacing apart, at most ``WAKE_REACH`` D (or half the period
-    along the flow: further on is the body's front); 0 where it is not negative behind the
-    body (no closed wake); NaN where the axis leaves the field (or has no data) before it
-    turns."""
+def axis_velocity(field, geometry, frames, direction):
+    """The velocity relative to the obstacle along the unit vector ``direction`` (m/s) on the
+    wake axis, in each of ``frames``: (distances behind the obstacle's centre in D, from 0.5
+    D, a quarter of a grid spacing apart, for at most ``WAKE_REACH`` D or half the period along
+    the flow (further on is the body's front); the samples (frames, distances), NaN off the
+    field)."""
     x, y = field["x"].values, field["y"].values
     periodic = field_periodic(field)
     axis = int(np.argmax(np.abs(geometry.along)))
@@ -154,14 +154,24 @@ def recirculation_length(field, geometry, frames):
         period = len((x, y)[axis]) * abs((x, y)[axis][1] - (x, y)[axis][0])
         reach = min(reach, 0.5 * period / geometry.diameter)
     behind = np.arange(0.5, 0.5 + reach, 0.25 * (x[1] - x[0]) / geometry.diameter)
-    along = []
+    samples = []
     for t in np.flatnonzero(frames):
         points = geometry.centre[t] + np.outer(behind * geometry.diameter, geometry.along)
         u = sample(field.u.values[t], x, y, points[:, 0], points[:, 1], periodic)
         v = sample(field.v.values[t], x, y, points[:, 0], points[:, 1], periodic)
-        along.append(u * geometry.along[0] + v * geometry.along[1]
-                     - geometry.body_velocity[t] @ geometry.along)
-    mean = nanmean(np.array(along), axis=0) if along else np.full(len(behind), np.nan)
+        samples.append(u * direction[0] + v * direction[1]
+                       - geometry.body_velocity[t] @ direction)
+    return behind, np.array(samples).reshape(len(samples), len(behind))
+
+
+def recirculation_length(field, geometry, frames):
+    """The closed wake's length in diameters (Coutanceau & Bouard's L / D): from the obstacle's
+    rear, D/2 behind its centre, to where the time mean over ``frames`` of the velocity along
+    the flow (relative to the obstacle) on the wake axis (:func:`axis_velocity`) turns
+    positive again, linear between samples; 0 where it is not negative behind the body (no
+    closed wake); NaN where the axis leaves the field (or has no data) before it turns."""
+    behind, along = axis_velocity(field, geometry, frames, geometry.along)
+    mean = nanmean(along, axis=0) if len(along) else np.full(len(behind), np.nan)
     known = np.flatnonzero(np.isfinite(mean))
     if not len(known) or mean[known[0]] >= 0:
         return 0.0 if len(known) else np.nan
@@ -171,6 +181,38 @@ def recirculation_length(field, geometry, frames):
     k = after[0]
     crossing = behind[k - 1] + (behind[k] - behind[k - 1]) * mean[k - 1] / (mean[k - 1] - mean[k])
     return float(crossing - 0.5)
+
+
+def street_phase_speed(field, geometry, times, frames, frequency):
+    """How fast the street's pattern travels down the wake axis (m/s), and where it starts (D
+    behind the obstacle's centre): the transverse velocity's component at the shedding
+    frequency f over ``frames``, A(s) = Σ_t v(s, t) e^(−2πi f t) (:func:`axis_velocity`, its
+    time mean removed); its phase φ(s), unwrapped along the axis, falls by 2π f / c per metre
+    for a pattern travelling downstream at c, so c = −2π f / (dφ/ds), the slope fitted with
+    weights |A|² from where |A| peaks (the end of the vortex formation region: Bloor 1964,
+    Gerrard 1966) down to where it has fallen to ``PHASE_AMPLITUDE`` of its peak. Read on
+    the velocity field, not on the cores, so a core the detector misses in a frame changes
+    nothing. c is NaN without a frequency or where that stretch is shorter than
+    ``PHASE_SPAN`` D."""
+    if not np.isfinite(frequency) or not frames.any():
+        return np.nan, np.nan
+    behind, across = axis_velocity(field, geometry, frames, geometry.across)
+    known = np.isfinite(across)
+    across = np.where(known, across - nanmean(across, axis=0), 0.0)
+    component = across.T @ np.exp(-2j * np.pi * frequency * times[frames])
+    amplitude = np.where(known.any(axis=0), np.abs(component), np.nan)
+    if not np.isfinite(amplitude).any():
+        return np.nan, np.nan
+    peak = int(np.nanargmax(amplitude))
+    weak = np.flatnonzero(~(amplitude[peak:] >= PHASE_AMPLITUDE * amplitude[peak]))
+    stretch = slice(peak, peak + weak[0] if len(weak) else len(amplitude))
+    distance = behind[stretch] * geometry.diameter
+    if len(distance) < 2 or distance[-1] - distance[0] < PHASE_SPAN * geometry.diameter:
+        return np.nan, float(behind[peak])
+    phase = np.unwrap(np.angle(component[stretch]))
+    weight = amplitude[stretch] ** 2
+    slope = np.polyfit(distance, phase, 1, w=np.sqrt(weight))[0]
+    return float(-2 * np.pi * frequency / slope), float(behind[peak])
 
 
 def probe_signal(field, geometry, distance=2.0, offset=0.0):
@@ -258,8 +300,10 @@ def von_karman(ds, obstacle, diameter=None, flow_speed=None, probe_distance=2.0,
       behind the obstacle and within ``WAKE_HALF_WIDTH`` D of the axis, one
       sign per side, in the sense of rotation a body sheds (clockwise on the
       left of the flow: "classical"; the reverse arrangement is reported);
-    - the cores travel downstream at ``CONVECTION_RANGE`` of U (the median
-      speed of the wake's core tracks of at least three frames);
+    - the street travels downstream at ``CONVECTION_RANGE`` of U: the phase speed of the
+      probe's frequency along the wake axis beyond the formation region
+      (:func:`street_phase_speed`; the median speed of the wake's core tracks of at least
+      three frames is reported beside it);
     - after the wake has formed (t ≥ 5 D / U) the bulk flow is steady to
       ``FLOW_STEADINESS`` and a transverse-velocity probe ``probe_distance`` D
       behind the obstacle on the axis has a dominant frequency f over at least
@@ -299,7 +343,7 @@ def von_karman(ds, obstacle, diameter=None, flow_speed=None, probe_distance=2.0,
         if (len(upper) >= ROW_CORES and len(lower) >= ROW_CORES and len(set(upper)) == 1
                 and len(set(lower)) == 1 and upper[0] != lower[0]):
             (street_frames if upper[0] < 0 else reversed_frames).append(t)
-    convection = _convection(in_wake, times, geometry, trajectory.periods(ds))
+    tracked = _convection(in_wake, times, geometry, trajectory.periods(ds))
     formed = wake_formed(times, geometry)
     bulk = bulk_speed(ds, geometry)[formed]
     steadiness = float(np.ptp(bulk) / (2 * abs(np.mean(bulk)))) if len(bulk) else np.nan
@@ -310,13 +354,18 @@ def von_karman(ds, obstacle, diameter=None, flow_speed=None, probe_distance=2.0,
 
     shedding = probe(0.0)
     mirrored = [probe(PROBE_OFFSET), probe(-PROBE_OFFSET)]
+    found = shedding is not None and shedding.valid
+    phase_speed, formation_length = street_phase_speed(
+        field, geometry, times, formed, shedding.frequency if found else np.nan)
+    convection = phase_speed / speed
     details = {"diameter_m": diameter, "flow_speed_m_s": speed, "flow_direction": along,
                "blockage": blockage(ds, geometry),
                "street_frames": len(street_frames), "reversed_street_frames": len(reversed_frames),
                "arrangement": "classical (clockwise row on the left of the flow)" if street_frames
                else "reversed (counter-clockwise row on the left of the flow)"
                if reversed_frames else None,
-               "core_convection_U": convection, "flow_steadiness": steadiness,
+               "convection_U": convection, "formation_length_D": formation_length,
+               "core_track_convection_U": tracked, "flow_steadiness": steadiness,
                "probe_distance_D": probe_distance,
                "spectrum_from_s": float(times[formed][0]) if formed.any() else None,
                "recirculation_length_D": recirculation_length(field, geometry, formed),
@@ -331,7 +380,6 @@ def von_karman(ds, obstacle, diameter=None, flow_speed=None, probe_distance=2.0,
             if "group_force_x" in ds else None)
     _frequency_details(details, "lift", lift, diameter, speed)
 
-    found = shedding is not None and shedding.valid
     confirmed = found and all(m is not None and m.valid and _agree(m, shedding, times[formed])
                               for m in mirrored)
     felt = lift is None or not lift.valid or (found and _agree(lift, shedding, times[formed]))
@@ -354,7 +402,8 @@ def von_karman(ds, obstacle, diameter=None, flow_speed=None, probe_distance=2.0,
         parts.append("no frame with two rows of opposite-sign cores within "
                      f"{WAKE_HALF_WIDTH:g} D of the wake axis")
     if np.isfinite(convection):
-        parts.append(f"cores travel at {convection:.2g} U" + ("" if checks["convection"] else
+        parts.append(f"the wake's pattern travels at {convection:.2g} U beyond "
+                     f"{formation_length:.2g} D" + ("" if checks["convection"] else
                      f" (a street's: {CONVECTION_RANGE[0]:g}-{CONVECTION_RANGE[1]:g} U)"))
     if not checks["steady"] and np.isfinite(steadiness):
         parts.append(f"the flow is not steady after the wake formed: its speed varies by "
