@@ -255,6 +255,40 @@ experiments:
                      refresh: {time: 2 s, temperature: 1e-5 J}}"]
         claims: {von_karman: true}
         only: [full]
+      re60_refreshed:      # re60 with re80_refreshed's band, held at its own U
+        overrides: ["groups.fluid.velocity=[0.057, 0]", "forcing.flow.velocity=0.057",
+                    "forcing.inflow={groups: [fluid], axis: x, velocity: 0.057 m/s,
+                     region: {lower: [8.0 m, 0 m], upper: [9.6 m, 4.8 m]},
+                     refresh: {time: 2 s, temperature: 1e-5 J}}"]
+        claims: {von_karman: true}
+        regime: {speed: 0.057}
+        only: [full]
+      re95_refreshed:      # re95 with re80_refreshed's band, held at its own U
+        overrides: ["groups.fluid.velocity=[0.09, 0]", "forcing.flow.velocity=0.09",
+                    "forcing.inflow={groups: [fluid], axis: x, velocity: 0.09 m/s,
+                     region: {lower: [8.0 m, 0 m], upper: [9.6 m, 4.8 m]},
+                     refresh: {time: 2 s, temperature: 1e-5 J}}"]
+        claims: {von_karman: true}
+        regime: {speed: 0.09}
+        only: [full]
+      re40_steady:         # below onset: the steady wake's length and C_d against Dennis & Chang
+        # (2.35 D and 1.52 at Re 40, unconfined): U = 0.04 m/s, Ma 0.22, the refreshing band of
+        # re80_refreshed at this U; 800 s, 40 flow times D / U
+        overrides: ["groups.fluid.velocity=[0.04, 0]", "forcing.flow.velocity=0.04",
+                    "forcing.inflow={groups: [fluid], axis: x, velocity: 0.04 m/s,
+                     region: {lower: [8.0 m, 0 m], upper: [9.6 m, 4.8 m]},
+                     refresh: {time: 2 s, temperature: 1e-5 J}}", "duration=800 s"]
+        claims: {von_karman: false}
+        regime: {speed: 0.04}
+        only: [full]
+      re20_steady:         # Dennis & Chang: 0.94 D and 2.05 at Re 20; 1,200 s, 30 D / U
+        overrides: ["groups.fluid.velocity=[0.02, 0]", "forcing.flow.velocity=0.02",
+                    "forcing.inflow={groups: [fluid], axis: x, velocity: 0.02 m/s,
+                     region: {lower: [8.0 m, 0 m], upper: [9.6 m, 4.8 m]},
+                     refresh: {time: 2 s, temperature: 1e-5 J}}", "duration=1200 s"]
+        claims: {von_karman: false}
+        regime: {speed: 0.02}
+        only: [full]
       re95:                # U = 0.09 m/s: Ma 0.49
         overrides: ["groups.fluid.velocity=[0.09, 0]", "forcing.flow.velocity=0.09"]
         claims: {von_karman: true}
