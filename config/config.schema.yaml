@@ -8,6 +8,12 @@ properties:
   profile:
     description: the profile to run (quick by default, full for paper-scale runs)
     type: string
+  only_experiments:
+    description: run these experiments of the profile alone (default every one), e.g. the
+      full profile's street sweep with only_experiments [E3_street]
+    type: array
+    minItems: 1
+    items: {type: string}
   profiles:
     type: object
     minProperties: 1

@@ -231,20 +231,17 @@ experiments:
     # DESIGN §7, 20 particles across D, blockage D/H <= 1/6 (here 1/6), 10 cycles after the
     # wake forms (850 s: 80 D / U), a liquid without a yield stress; measured at the scene's
     # step, 1/100 s. 28,500 masses for 850 s, 2.4e9 particle-steps: 12 min on two threads of
-    # the 2-core AMD EPYC, beyond the quick profile's budget
+    # the 2-core AMD EPYC, beyond the quick profile's budget (which runs re95_quick)
     regime: {phenomena: [von_karman], group: fluid, length: 0.8, speed: 0.075,
              reynolds: [47, null], mach: 0.5, resolution: 20, flow_times: 35, wall: obstacle}
     profiles:
       quick: []
       full: []
     variants:
-      re80:                # U = 0.075 m/s: Re 79, Ma 0.41
+      re80:                # U = 0.075 m/s: Re 84, Ma 0.41, without a band: the wake comes round
+        # the periodic box to the cylinder (the control of the _refreshed variants; re60 and re95
+        # without a band, absent, are in CHANGELOG.md)
         claims: {von_karman: true}
-        only: [full]
-      re60:                # U = 0.057 m/s: Ma 0.31
-        overrides: ["groups.fluid.velocity=[0.057, 0]", "forcing.flow.velocity=0.057"]
-        claims: {von_karman: true}
-        regime: {speed: 0.057}
         only: [full]
       re80_refreshed:      # re80 with its wake erased 7-9 D behind the cylinder, before it comes
         # round the periodic box to the cylinder (re80's second seed had a transverse velocity of
@@ -255,7 +252,7 @@ experiments:
                      refresh: {time: 2 s, temperature: 1e-5 J}}"]
         claims: {von_karman: true}
         only: [full]
-      re60_refreshed:      # re60 with re80_refreshed's band, held at its own U
+      re60_refreshed:      # U = 0.057 m/s: Re 62, Ma 0.31; re80_refreshed's band at this U
         overrides: ["groups.fluid.velocity=[0.057, 0]", "forcing.flow.velocity=0.057",
                     "forcing.inflow={groups: [fluid], axis: x, velocity: 0.057 m/s,
                      region: {lower: [8.0 m, 0 m], upper: [9.6 m, 4.8 m]},
@@ -263,7 +260,7 @@ experiments:
         claims: {von_karman: true}
         regime: {speed: 0.057}
         only: [full]
-      re95_refreshed:      # re95 with re80_refreshed's band, held at its own U
+      re95_refreshed:      # U = 0.09 m/s: Re 96, Ma 0.49; re80_refreshed's band at this U
         overrides: ["groups.fluid.velocity=[0.09, 0]", "forcing.flow.velocity=0.09",
                     "forcing.inflow={groups: [fluid], axis: x, velocity: 0.09 m/s,
                      region: {lower: [8.0 m, 0 m], upper: [9.6 m, 4.8 m]},
@@ -289,11 +286,18 @@ experiments:
         claims: {von_karman: false}
         regime: {speed: 0.02}
         only: [full]
-      re95:                # U = 0.09 m/s: Ma 0.49
-        overrides: ["groups.fluid.velocity=[0.09, 0]", "forcing.flow.velocity=0.09"]
+      re95_quick:          # the quick profile's street: re95_refreshed at T = 1/50 s for 450 s
+        # (10 periods of D / (0.23 U) after the 5 D / U of formation; 6.4e8 particle-steps). At
+        # 1/25 to 1/200 s the Re 79 wake's St moved by 20 % (docs/speed_error.md): a cheaper
+        # realisation of the same wake, with its regime measured at its own step
+        overrides: ["groups.fluid.velocity=[0.09, 0]", "forcing.flow.velocity=0.09",
+                    "forcing.inflow={groups: [fluid], axis: x, velocity: 0.09 m/s,
+                     region: {lower: [8.0 m, 0 m], upper: [9.6 m, 4.8 m]},
+                     refresh: {time: 2 s, temperature: 1e-5 J}}",
+                    "time_step=1/50 s", "duration=450 s"]
         claims: {von_karman: true}
         regime: {speed: 0.09}
-        only: [full]
+        only: [quick]
 
   E2_layer:
     title: "a seeded subsonic double shear layer in E3's fluid (E2 in the regime of a roll-up)"

@@ -33,19 +33,25 @@ def test_config_follows_its_schema_and_mistakes_are_caught():
         jsonschema.validate(partial, SCHEMA)
 
 
-FULL_ONLY = {"E3_street"}
-
-
 @pytest.mark.parametrize("profile", ["quick", "full"])
 def test_every_planned_run_is_a_valid_scene(profile):
     runs = plan({**CONFIG, "profile": profile}, root=ROOT)
     left_out = set(CONFIG["experiments"]) - {e for e, _ in runs}
-    # every experiment has a variant in both profiles but the street runs beyond the quick
-    # budget (E3_street: 12 min on two threads), whose variants all say only: [full]
-    assert left_out == (set() if profile == "full" else FULL_ONLY)
+    # every experiment has a variant in both profiles
+    assert left_out == set()
     for (experiment, case), run in runs.items():
         load_scene(ROOT / run["scene"], run["overrides"])     # raises on a bad override
     assert all(len(run["seeds"]) == len(CONFIG["profiles"][profile]["seeds"]) for run in runs.values())
+
+
+def test_a_profile_can_run_some_experiments_alone():
+    from mifluid.errors import InputError
+    street = plan({**CONFIG, "profile": "full", "only_experiments": ["E3_street"]}, root=ROOT)
+    full = plan({**CONFIG, "profile": "full"}, root=ROOT)
+    assert street and set(street) == {key for key in full if key[0] == "E3_street"}
+    jsonschema.validate({**CONFIG, "only_experiments": ["E3_street"]}, SCHEMA)
+    with pytest.raises(InputError, match="only_experiments: E9 not among the experiments"):
+        plan({**CONFIG, "only_experiments": ["E3", "E9"]}, root=ROOT)
 
 
 def test_variants_and_searches_can_be_limited_to_profiles():

@@ -91,11 +91,19 @@ def plan(config, root="."):
     simplification), ``seeds`` and ``regime`` (the experiment's target regime
     updated by the variant's, None without one). Simplifications are enumerated
     for the variants marked ``search: true`` or whose ``search`` lists the profile. A variant
-    with ``only`` runs under the profiles it lists.
+    with ``only`` runs under the profiles it lists. ``only_experiments`` (a list, default
+    every experiment) keeps those experiments alone.
     """
     profile = config["profiles"][config["profile"]]
+    chosen = config.get("only_experiments")
+    unknown = sorted(set(chosen or ()) - set(config["experiments"]))
+    if unknown:
+        raise InputError(f"config: only_experiments: {', '.join(unknown)} not among the "
+                         f"experiments ({', '.join(config['experiments'])})")
     runs = {}
     for experiment, spec in config["experiments"].items():
+        if chosen is not None and experiment not in chosen:
+            continue
         base = list(spec.get("profiles", {}).get(config["profile"], []))
         for variant, entry in spec["variants"].items():
             if config["profile"] not in entry.get("only", [config["profile"]]):
