@@ -28,6 +28,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from matplotlib.patches import Circle  # noqa: E402
+from matplotlib.ticker import LogLocator, NullFormatter, ScalarFormatter  # noqa: E402
 
 from mifluid.analysis import criteria, signals  # noqa: E402
 from mifluid.analysis.criteria.wake import (  # noqa: E402
@@ -227,29 +228,32 @@ def drag(records):
 def strouhal(table):
     """St (± standard error) against Re with the classical cylinder curves; filled markers
     inside the experiment's regime, open outside; grey where no street was confirmed. Beside
-    it, below onset, the closed wake's length and C_d against Dennis & Chang's (1970) steady
-    solutions (unconfined; each point's blockage D / H in the St panel's labels)."""
-    fig, (ax, wake_ax, drag_ax) = plt.subplots(1, 3, figsize=(13.5, 4.2),
-                                               constrained_layout=True)
+    it, the closed wake's length and C_d against Dennis & Chang's (1970) steady solutions
+    below onset (unconfined). Each case is numbered alike in the three panels, its Mach number,
+    blockage D / H and medium in the key beneath."""
+    obstacles = table[(table.phenomenon == "von_karman") & table.reynolds.notna()]
+    cases = list(dict.fromkeys(zip(obstacles.experiment, obstacles.variant)))
+    number = {case: n for n, case in enumerate(cases, start=1)}
+    lines = -(-len(cases) // 3)                  # the key's lines per column
+    fig, axes = plt.subplots(2, 3, figsize=(13.5, 4.6 + 0.13 * lines),
+                             constrained_layout=True, height_ratios=[4.2, 0.2 + 0.13 * lines])
+    (ax, wake_ax, drag_ax), key = axes[0], axes[1]
     re = np.geomspace(45, 200, 300)
     ax.plot(re, strouhal_williamson(re), "k-", label="Williamson (1988)")
     ax.plot(re, strouhal_roshko(re), "k--", label="Roshko (1954)")
-    obstacles = table[(table.phenomenon == "von_karman") & table.reynolds.notna()]
     wakes = obstacles[obstacles.measured.notna()]
     for _, wake in wakes.iterrows():
         colour = "tab:blue" if wake.passed else "0.55"
         inside = wake.regime == "inside"
         ax.errorbar(wake.reynolds, wake.measured, yerr=0 if np.isnan(wake.stderr) else wake.stderr,
                     fmt="o", color=colour, mfc=colour if inside else "white", capsize=2)
-        mach = f"Ma {wake.mach:.2g}" if np.isfinite(wake.mach) else "no sound"
-        ax.annotate(f"{wake.experiment} {wake.variant}\n{mach}, D/H {wake.blockage:.2f}",
-                    (wake.reynolds, wake.measured), fontsize=6, xytext=(4, 3),
-                    textcoords="offset points")
     ax.plot([], [], "o", color="tab:blue", label="street confirmed")
     ax.plot([], [], "o", color="0.55", label="not confirmed (probe frequency only)")
     ax.plot([], [], "o", color="k", mfc="white", label="open: outside its regime")
     ax.set(xscale="log", xlabel="Reynolds number U D / ν", ylabel="Strouhal number f D / U",
-           title="shedding frequency beside the classical cylinder curves")
+           title="Strouhal number against Re")
+    number_points(ax, [(w.reynolds, w.measured, number[w.experiment, w.variant])
+                       for _, w in wakes.iterrows()])
     if wakes.empty:
         ax.text(0.5, 0.5, "no obstacle flow with a measured Re and St", ha="center",
                 transform=ax.transAxes)
@@ -257,22 +261,61 @@ def strouhal(table):
     steady = np.linspace(10, 40, 100)
     for panel, column, curve, label, title in (
             (wake_ax, "wake_length_d", wake_length_dennis_chang, "closed wake length L / D",
-             "below onset: the closed wake"),
+             "the closed wake (steady below onset)"),
             (drag_ax, "drag_coefficient", drag_dennis_chang, "drag coefficient C_d",
-             "below onset: the drag")):
+             "the drag")):
         panel.plot(steady, curve(steady), "k-", label="Dennis & Chang (1970), unconfined")
         points = obstacles[obstacles[column].notna()] if column in obstacles else obstacles[:0]
         for _, wake in points.iterrows():
             inside = wake.regime == "inside"
             panel.plot(wake.reynolds, wake[column], "o", color="tab:red",
                        mfc="tab:red" if inside else "white")
-            panel.annotate(f"{wake.experiment} {wake.variant}", (wake.reynolds, wake[column]),
-                           fontsize=6, xytext=(4, 3), textcoords="offset points")
         panel.set(xscale="log", xlabel="Reynolds number U D / ν", ylabel=label, title=title)
+        number_points(panel, [(w.reynolds, w[column], number[w.experiment, w.variant])
+                              for _, w in points.iterrows()])
         panel.legend(fontsize=7, loc="best")
     for panel in (ax, wake_ax, drag_ax):
         panel.grid(alpha=0.3, which="both")
+        panel.xaxis.set_major_locator(LogLocator(subs=(1.0, 2.0, 5.0)))
+        panel.xaxis.set_major_formatter(ScalarFormatter())
+        panel.xaxis.set_minor_formatter(NullFormatter())
+    entries = []
+    for (experiment, variant), n in number.items():
+        row = obstacles[(obstacles.experiment == experiment) & (obstacles.variant == variant)].iloc[0]
+        mach = f"Ma {row.mach:.2g}" if np.isfinite(row.mach) else "no sound"
+        state = row.get("medium_state") if isinstance(row.get("medium_state"), str) else "unknown"
+        entries.append(f"{n:>2}  {experiment} {variant}: Re {row.reynolds:.3g}, {mach}, "
+                       f"D/H {row.blockage:.2f}, {state}")
+    for panel, part in zip(key, np.array_split(np.array(entries, dtype=object), 3)):
+        panel.axis("off")
+        panel.text(0, 1, "\n".join(part), fontsize=6, va="top", ha="left", family="monospace",
+                   transform=panel.transAxes)
     return fig
+
+
+# Points nearer than this on screen (pixels at DPI) share one number label.
+LABEL_PIXELS = 9
+
+
+def number_points(ax, points):
+    """Label each (x, y, number) of ``points`` on ``ax`` with its number; points within
+    ``LABEL_PIXELS`` of a labelled one on both axes join its label ("3,4"). Call it once the
+    axes' scales and limits are set."""
+    ax.autoscale_view()
+    labels = []                          # [pixel x, pixel y, x, y, numbers]
+    for x, y, n in points:
+        if not (np.isfinite(x) and np.isfinite(y)):
+            continue
+        px, py = ax.transData.transform((x, y))
+        near = next((label for label in labels if abs(label[0] - px) < LABEL_PIXELS
+                     and abs(label[1] - py) < LABEL_PIXELS), None)
+        if near is None:
+            labels.append([px, py, x, y, [n]])
+        else:
+            near[4].append(n)
+    for _, _, x, y, numbers in labels:
+        ax.annotate(",".join(map(str, numbers)), (x, y), fontsize=6, xytext=(5, 3),
+                    textcoords="offset points")
 
 
 PHENOMENON_TITLES = {"von_karman": "Kármán street", "kelvin_helmholtz": "Kelvin-Helmholtz roll-up",
@@ -280,7 +323,6 @@ PHENOMENON_TITLES = {"von_karman": "Kármán street", "kelvin_helmholtz": "Kelvi
 NO_SOUND = 0.03         # where a fluid without sound (Ma undefined) is drawn on the Ma axis
 
 
-LABEL_MERGE = 0.04      # decades: points nearer than this on both axes share one label
 STATE_MARKERS = {"liquid": "o", "gas": "^", "glass": "s", "crystal": "D", "unknown": "X"}
 
 
@@ -312,7 +354,7 @@ def regime_map(table):
             high = target.target_mach_max if np.isfinite(target.target_mach_max) else 20
             ax.fill_between([low, right], 0.045, high, color="tab:green", alpha=0.08, lw=0)
             ax.plot([low, low, right], [0.045, high, high], color="tab:green", lw=0.8, ls="--")
-        entries, labels = [], []          # labels: [log Re, log Ma, numbers] of nearby points
+        entries, points = [], []
         for number, (_, row) in enumerate(rows.iterrows(), start=1):
             colour = colours[row.model]
             mach = row.mach if np.isfinite(row.mach) else NO_SOUND
@@ -322,24 +364,16 @@ def regime_map(table):
                 ax.plot(row.reynolds, mach, "o", ms=13, mfc="none", mec="k", mew=1.0)
             ax.plot(row.reynolds, mach, STATE_MARKERS[state], ms=7, color=colour,
                     mfc=colour if row.shown else "white", mew=1.5)
-            here = (np.log10(row.reynolds), np.log10(mach))
-            near = [label for label in labels if abs(label[0] - here[0]) < LABEL_MERGE
-                    and abs(label[1] - here[1]) < LABEL_MERGE]
-            if near:
-                near[0][2].append(number)
-            else:
-                labels.append([*here, [number]])
+            points.append((row.reynolds, mach, number))
             at_least = ", Re ≥" if row.reynolds_is_lower_bound else ""
             entries.append(f"{number}  {row.experiment} {row.case} ({state}{at_least})")
-        for re, ma, numbers in labels:
-            ax.annotate(",".join(map(str, numbers)), (10 ** re, 10 ** ma), fontsize=6,
-                        xytext=(6, 3), textcoords="offset points")
         ax.axhspan(0.02, 0.045, color="0.9", zorder=0)
         ax.text(0.98, NO_SOUND, "no sound", transform=ax.get_yaxis_transform(), fontsize=6,
                 va="center", ha="right")
         ax.set(xscale="log", yscale="log", ylim=(0.02, 20), xlim=(min(span) / 3, right),
                xlabel="Reynolds number (its key length and speed)",
                title=PHENOMENON_TITLES[phenomenon])
+        number_points(ax, points)
         ax.grid(alpha=0.3, which="both")
         if rows.empty:
             ax.text(0.5, 0.5, "no case measured", ha="center", transform=ax.transAxes)
