@@ -57,6 +57,9 @@ quick:
       dissipation: present
     transonic:
       von_karman: outside regime
+  E3_street:
+    re95_quick:
+      von_karman: present
   E2_layer:
     pressure_and_viscosity:
       kelvin_helmholtz: absent
