@@ -281,7 +281,8 @@ def strouhal(table):
         panel.xaxis.set_minor_formatter(NullFormatter())
     entries = []
     for (experiment, variant), n in number.items():
-        row = obstacles[(obstacles.experiment == experiment) & (obstacles.variant == variant)].iloc[0]
+        row = obstacles[(obstacles.experiment == experiment)
+                        & (obstacles.variant == variant)].iloc[0]
         mach = f"Ma {row.mach:.2g}" if np.isfinite(row.mach) else "no sound"
         state = row.get("medium_state") if isinstance(row.get("medium_state"), str) else "unknown"
         entries.append(f"{n:>2}  {experiment} {variant}: Re {row.reynolds:.3g}, {mach}, "

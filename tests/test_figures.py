@@ -138,6 +138,7 @@ def test_points_close_on_screen_share_one_number_and_the_others_keep_theirs():
     figures = script("figures")
     fig, ax = plt.subplots(figsize=(4, 3), dpi=figures.DPI)
     ax.set(xscale="log", xlim=(10, 1000), ylim=(0, 1))
-    figures.number_points(ax, [(100, 0.5, 1), (101, 0.501, 2), (20, 0.2, 3), (float("nan"), 0.1, 4)])
+    figures.number_points(ax, [(100, 0.5, 1), (101, 0.501, 2), (20, 0.2, 3),
+                               (float("nan"), 0.1, 4)])
     assert sorted(text.get_text() for text in ax.texts) == ["1,2", "3"]
     plt.close(fig)
