@@ -45,9 +45,9 @@
   the transverse velocity's shedding component along the wake axis, read from where its
   amplitude peaks (the end of the formation region, where the vortices leave) down to
   where it has fallen to ``PHASE_AMPLITUDE = 0.5`` of the peak (the street's own extent,
-  before it decays into the far wake), over at least ``PHASE_SPAN = 1`` D (a fifth of a
-  street's wavelength, about 5 D at St 0.2 and 0.85 U: a slope over less is read from
-  a few grid points). Not the cores' tracks: a thermal wake's cores are missed in many
+  before it decays into the far wake), over at least ``PHASE_SPAN = 1`` D (a quarter of a
+  street's wavelength, 4.3 D at St 0.2 and 0.85 U: a slope over less is read from a few
+  grid points). Not the cores' tracks: a thermal wake's cores are missed in many
   frames downstream (E3_street's Re 84 refreshed run: 79-90 % of the cores 4-9 D behind
   had no core of their sign within U Δt in the frame before), so fast tracks break under
   three frames and the slow tracks of the formation region made the median (0.42 U against
