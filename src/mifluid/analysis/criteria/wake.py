@@ -140,12 +140,12 @@ def drag_dennis_chang(reynolds):
                                                  known_cd)), np.nan)
 
 
-def axis_velocity(field, geometry, frames, direction):
-    """The velocity relative to the obstacle along the unit vector ``direction`` (m/s) on the
-    wake axis, in each of ``frames``: (distances behind the obstacle's centre in D, from 0.5
+def axis_velocity(field, geometry, frames):
+    """The velocity relative to the obstacle on the wake axis in each of ``frames``, sampled
+    once for every reading of the axis: (distances behind the obstacle's centre in D, from 0.5
     D, a quarter of a grid spacing apart, for at most ``WAKE_REACH`` D or half the period along
-    the flow (further on is the body's front); the samples (frames, distances), NaN off the
-    field)."""
+    the flow (further on is the body's front); its components along the flow and across it
+    (m/s), each (frames, distances), NaN off the field)."""
     x, y = field["x"].values, field["y"].values
     periodic = field_periodic(field)
     axis = int(np.argmax(np.abs(geometry.along)))
@@ -154,23 +154,24 @@ def axis_velocity(field, geometry, frames, direction):
         period = len((x, y)[axis]) * abs((x, y)[axis][1] - (x, y)[axis][0])
         reach = min(reach, 0.5 * period / geometry.diameter)
     behind = np.arange(0.5, 0.5 + reach, 0.25 * (x[1] - x[0]) / geometry.diameter)
-    samples = []
+    samples = {"along": [], "across": []}
     for t in np.flatnonzero(frames):
         points = geometry.centre[t] + np.outer(behind * geometry.diameter, geometry.along)
         u = sample(field.u.values[t], x, y, points[:, 0], points[:, 1], periodic)
         v = sample(field.v.values[t], x, y, points[:, 0], points[:, 1], periodic)
-        samples.append(u * direction[0] + v * direction[1]
-                       - geometry.body_velocity[t] @ direction)
-    return behind, np.array(samples).reshape(len(samples), len(behind))
+        for name, direction in (("along", geometry.along), ("across", geometry.across)):
+            samples[name].append(u * direction[0] + v * direction[1]
+                                 - geometry.body_velocity[t] @ direction)
+    return (behind, *(np.array(samples[name]).reshape(len(samples[name]), len(behind))
+                      for name in ("along", "across")))
 
 
-def recirculation_length(field, geometry, frames):
+def recirculation_length(behind, along):
     """The closed wake's length in diameters (Coutanceau & Bouard's L / D): from the obstacle's
-    rear, D/2 behind its centre, to where the time mean over ``frames`` of the velocity along
-    the flow (relative to the obstacle) on the wake axis (:func:`axis_velocity`) turns
-    positive again, linear between samples; 0 where it is not negative behind the body (no
-    closed wake); NaN where the axis leaves the field (or has no data) before it turns."""
-    behind, along = axis_velocity(field, geometry, frames, geometry.along)
+    rear, D/2 behind its centre, to where the time mean of the velocity ``along`` the flow on
+    the wake axis (:func:`axis_velocity`, at the distances ``behind``) turns positive again,
+    linear between samples; 0 where it is not negative behind the body (no closed wake); NaN
+    where the axis leaves the field (or has no data) before it turns."""
     mean = nanmean(along, axis=0) if len(along) else np.full(len(behind), np.nan)
     known = np.flatnonzero(np.isfinite(mean))
     if not len(known) or mean[known[0]] >= 0:
@@ -183,31 +184,30 @@ def recirculation_length(field, geometry, frames):
     return float(crossing - 0.5)
 
 
-def street_phase_speed(field, geometry, times, frames, frequency):
+def street_phase_speed(behind, across, times, frequency, diameter):
     """How fast the street's pattern travels down the wake axis (m/s), and where it starts (D
-    behind the obstacle's centre): the transverse velocity's component at the shedding
-    frequency f over ``frames``, A(s) = Σ_t v(s, t) e^(−2πi f t) (:func:`axis_velocity`, its
-    time mean removed); its phase φ(s), unwrapped along the axis, falls by 2π f / c per metre
+    behind the obstacle's centre): the component at the shedding frequency f of the velocity
+    ``across`` the flow on the wake axis (:func:`axis_velocity`, at the distances ``behind`` D
+    and ``times``), A(s) = Σ_t v(s, t) e^(−2πi f t), its time mean removed; its phase φ(s), unwrapped along the axis, falls by 2π f / c per metre
     for a pattern travelling downstream at c, so c = −2π f / (dφ/ds), the slope fitted with
     weights |A|² from where |A| peaks (the end of the vortex formation region: Bloor 1964,
     Gerrard 1966) down to where it has fallen to ``PHASE_AMPLITUDE`` of its peak. Read on
     the velocity field, not on the cores, so a core the detector misses in a frame changes
     nothing. c is NaN without a frequency or where that stretch is shorter than
     ``PHASE_SPAN`` D."""
-    if not np.isfinite(frequency) or not frames.any():
+    if not np.isfinite(frequency) or not len(times):
         return np.nan, np.nan
-    behind, across = axis_velocity(field, geometry, frames, geometry.across)
     known = np.isfinite(across)
     across = np.where(known, across - nanmean(across, axis=0), 0.0)
-    component = across.T @ np.exp(-2j * np.pi * frequency * times[frames])
+    component = across.T @ np.exp(-2j * np.pi * frequency * times)
     amplitude = np.where(known.any(axis=0), np.abs(component), np.nan)
     if not np.isfinite(amplitude).any():
         return np.nan, np.nan
     peak = int(np.nanargmax(amplitude))
     weak = np.flatnonzero(~(amplitude[peak:] >= PHASE_AMPLITUDE * amplitude[peak]))
     stretch = slice(peak, peak + weak[0] if len(weak) else len(amplitude))
-    distance = behind[stretch] * geometry.diameter
-    if len(distance) < 2 or distance[-1] - distance[0] < PHASE_SPAN * geometry.diameter:
+    distance = behind[stretch] * diameter
+    if len(distance) < 2 or distance[-1] - distance[0] < PHASE_SPAN * diameter:
         return np.nan, float(behind[peak])
     phase = np.unwrap(np.angle(component[stretch]))
     weight = amplitude[stretch] ** 2
@@ -355,8 +355,9 @@ def von_karman(ds, obstacle, diameter=None, flow_speed=None, probe_distance=2.0,
     shedding = probe(0.0)
     mirrored = [probe(PROBE_OFFSET), probe(-PROBE_OFFSET)]
     found = shedding is not None and shedding.valid
+    behind, along_axis, across_axis = axis_velocity(field, geometry, formed)
     phase_speed, formation_length = street_phase_speed(
-        field, geometry, times, formed, shedding.frequency if found else np.nan)
+        behind, across_axis, times[formed], shedding.frequency if found else np.nan, diameter)
     convection = phase_speed / speed
     details = {"diameter_m": diameter, "flow_speed_m_s": speed, "flow_direction": along,
                "blockage": blockage(ds, geometry),
@@ -368,7 +369,7 @@ def von_karman(ds, obstacle, diameter=None, flow_speed=None, probe_distance=2.0,
                "core_track_convection_U": tracked, "flow_steadiness": steadiness,
                "probe_distance_D": probe_distance,
                "spectrum_from_s": float(times[formed][0]) if formed.any() else None,
-               "recirculation_length_D": recirculation_length(field, geometry, formed),
+               "recirculation_length_D": recirculation_length(behind, along_axis),
                **chosen}
     ahead = probe_signal(field, geometry, -probe_distance)[formed]
     details["inflow_transverse_rms_U"] = (float(np.nanstd(ahead) / speed)
