@@ -405,6 +405,7 @@ def test_uniform_flow_past_an_obstacle_has_no_street():
     verdict = criteria.von_karman(wake_dataset(uniform_stream, 0.0, frames=41), "cylinder")
     assert not verdict.passed and np.isnan(verdict.value)
     assert verdict.details["street_frames"] == 0
+    assert not verdict.details["check_frequency"] and "does not vary" in verdict.reason
     assert verdict.details["flow_speed_m_s"] == pytest.approx(U)
     assert verdict.details["diameter_m"] == pytest.approx(D)   # no scene: no contact band
 

@@ -375,8 +375,8 @@ def von_karman(ds, obstacle, diameter=None, flow_speed=None, probe_distance=2.0,
     details["inflow_transverse_rms_U"] = (float(np.nanstd(ahead) / speed)
                                           if np.isfinite(ahead).any() else np.nan)
     _frequency_details(details, "probe", shedding, diameter, speed)
-    for name, found in zip(("probe_left", "probe_right"), mirrored):
-        _frequency_details(details, name, found, diameter, speed)
+    for name, side in zip(("probe_left", "probe_right"), mirrored):
+        _frequency_details(details, name, side, diameter, speed)
     lift = (dominant_frequency(times[formed], lift_signal(ds, obstacle, geometry)[formed])
             if "group_force_x" in ds else None)
     _frequency_details(details, "lift", lift, diameter, speed)
