@@ -1,8 +1,9 @@
 """Neighbour search: cell lists, Verlet lists with a skin, and the all-pairs reference.
 
 Cells are at least the search radius wide, so a mass's neighbours are in the 3^D
-cells around its own; the list build is parallel over masses and writes only the rows
-of the mass it owns (no races). Each pair is listed once, under the mass that owns it
+cells around its own; the list build is parallel over cells: the candidates of a cell's
+masses are gathered once per cell into contiguous scratch, and each mass writes only its
+own rows (no races). Each pair is listed once, under the mass that owns it
 (half lists, for Newton's third law). ``all_pairs_within`` is the O(N²) reference the
 tests compare against.
 """
@@ -98,38 +99,78 @@ def build_half_lists(X, active, grid, radii, lists):
                   grid.inv_wrap, grid.slab_axis, radii[0], radii[1], *lists)
 
 
-# Places per task of the parallel list build (each task has its own scratch).
-BLOCK = 256
+# Cells per task of the parallel list build (each task has its own scratch).
+CELLS_PER_TASK = 64
 
 
 @functools.lru_cache(maxsize=None)
 def _neighbour_kernel(dim):
     @cached((dim,), inline="always")
-    def scan_cell(q, xi, yi, zi, first, end, lowest, along, members, place, wrap, inv_wrap, r2,
-                  r2max, rv2max, nbr, vnbr, found, viscous_found):
-        """Append to row q the candidates ``first:end`` (cell order) closer than the radii
-        whose mass index is above ``lowest``; returns the rows' new lengths. The distances
-        first, over contiguous positions (this loop vectorises), then the appends, branch-free:
-        each slot is written and kept only if the pair is (the last slot is scratch)."""
-        count = end - first
+    def gather_candidates(c, cx, cy, cz, nx, ny, nz, x0, x1, y0, y1, z0, z1, periodic, stride,
+                          nslab, wraps, cell_start, members, place, along, n, near, near_place,
+                          near_rank):
+        """The masses cell c's masses may own pairs with, in the order the rows list them:
+        the cells around it (z, then y, then x offsets), each cell's masses in index order;
+        positions into ``near`` (D, ·), places into ``near_place``, and each one's rank: its
+        mass index in the same slab (owned by a mass of lower index), ``n`` in the next slab
+        (owned by every mass of c); the previous slab's masses own their pairs with c's and
+        are left out. Returns how many."""
+        si = (c // stride) % nslab
+        count = 0
+        for dz in range(z0, z1 + 1):
+            z = _neighbour_cell(cz + dz, nz, periodic[2] if dim > 2 else False)
+            if z < 0:
+                continue
+            for dy in range(y0, y1 + 1):
+                y = _neighbour_cell(cy + dy, ny, periodic[1] if dim > 1 else False)
+                if y < 0:
+                    continue
+                for dx in range(x0, x1 + 1):
+                    x = _neighbour_cell(cx + dx, nx, periodic[0])
+                    if x < 0:
+                        continue
+                    cell = (z * ny + y) * nx + x
+                    sj = (cell // stride) % nslab
+                    if sj == si:
+                        same_slab = True
+                    elif sj == si + 1 or (wraps and si == nslab - 1 and sj == 0):
+                        same_slab = False
+                    else:
+                        continue
+                    for m in range(cell_start[cell], cell_start[cell + 1]):
+                        for a in range(dim):
+                            near[a, count] = along[a, m]
+                        near_place[count] = place[m]
+                        near_rank[count] = members[m] if same_slab else n
+                        count += 1
+        return count
+
+    @cached((dim,), inline="always")
+    def fill_row(q, i, xi, yi, zi, count, near, near_place, near_rank, wrap, inv_wrap, r2,
+                 r2max, rv2max, nbr, vnbr):
+        """Row q (mass i at xi, yi, zi) of both lists from the ``count`` candidates: those closer
+        than the radii whose rank is above i; returns the rows' lengths. The distances first,
+        over contiguous positions (this loop vectorises), then the appends, branch-free: each
+        slot is written and kept only if the pair is (the last slot is scratch)."""
         for k in range(count):
-            d = minimum_image(xi - along[0, first + k], wrap[0], inv_wrap[0])
+            d = minimum_image(xi - near[0, k], wrap[0], inv_wrap[0])
             s2 = d * d
             if dim > 1:
-                d = minimum_image(yi - along[1, first + k], wrap[1], inv_wrap[1])
+                d = minimum_image(yi - near[1, k], wrap[1], inv_wrap[1])
                 s2 += d * d
             if dim > 2:
-                d = minimum_image(zi - along[2, first + k], wrap[2], inv_wrap[2])
+                d = minimum_image(zi - near[2, k], wrap[2], inv_wrap[2])
                 s2 += d * d
             r2[k] = s2
         capacity = nbr.shape[1]
         viscous_capacity = vnbr.shape[1]
+        found = 0
+        viscous_found = 0
         for k in range(count):
-            m = first + k
-            owned = members[m] > lowest
-            nbr[q, min(found, capacity - 1)] = place[m]
+            owned = near_rank[k] > i
+            nbr[q, min(found, capacity - 1)] = near_place[k]
             found += (r2[k] < r2max) & owned
-            vnbr[q, min(viscous_found, viscous_capacity - 1)] = place[m]
+            vnbr[q, min(viscous_found, viscous_capacity - 1)] = near_place[k]
             viscous_found += (r2[k] < rv2max) & owned
         return found, viscous_found
 
@@ -161,8 +202,9 @@ def _neighbour_kernel(dim):
         for m in range(members.size):
             for a in range(dim):
                 along[a, m] = X[members[m], a]
+        ncell = cell_start.size - 1
         widest = 0
-        for c in range(cell_start.size - 1):
+        for c in range(ncell):
             widest = max(widest, cell_start[c + 1] - cell_start[c])
         r2max = radius * radius
         rv2max = viscous_radius * viscous_radius
@@ -170,45 +212,29 @@ def _neighbour_kernel(dim):
         y0, y1 = _offset_range(counts[1], periodic[1]) if dim > 1 else (0, 0)
         z0, z1 = _offset_range(counts[2], periodic[2]) if dim > 2 else (0, 0)
         wraps = periodic[slab_axis] and nslab > 2    # the last slab owns pairs with the first
-        blocks = (members.size + BLOCK - 1) // BLOCK
-        for block in numba.prange(blocks):
-            r2 = np.empty(widest)                  # one cell's candidates' distances²
-            for q in range(block * BLOCK, min(members.size, (block + 1) * BLOCK)):
-                i = order[q]
-                c = cell_of[i]
+        most = widest * 3 ** dim                     # candidates of one cell, at most
+        tasks = (ncell + CELLS_PER_TASK - 1) // CELLS_PER_TASK
+        for task in numba.prange(tasks):
+            near = np.empty((dim, most))
+            near_place = np.empty(most, np.int64)
+            near_rank = np.empty(most, np.int64)
+            r2 = np.empty(most)
+            for c in range(task * CELLS_PER_TASK, min(ncell, (task + 1) * CELLS_PER_TASK)):
+                if cell_start[c + 1] == cell_start[c]:
+                    continue
                 cx, cy, cz = c % nx, (c // nx) % ny, c // (nx * ny)
-                si = (c // stride) % nslab
-                xi = X[i, 0]
-                yi = X[i, 1] if dim > 1 else 0.0
-                zi = X[i, 2] if dim > 2 else 0.0
-                found = 0
-                viscous_found = 0
-                for dz in range(z0, z1 + 1):
-                    z = _neighbour_cell(cz + dz, nz, periodic[2] if dim > 2 else False)
-                    if z < 0:
-                        continue
-                    for dy in range(y0, y1 + 1):
-                        y = _neighbour_cell(cy + dy, ny, periodic[1] if dim > 1 else False)
-                        if y < 0:
-                            continue
-                        for dx in range(x0, x1 + 1):
-                            x = _neighbour_cell(cx + dx, nx, periodic[0])
-                            if x < 0:
-                                continue
-                            cell = (z * ny + y) * nx + x
-                            sj = (cell // stride) % nslab
-                            if sj == si:
-                                lowest = i             # the owner: the lower index
-                            elif sj == si + 1 or (wraps and si == nslab - 1 and sj == 0):
-                                lowest = -1            # i owns every pair with the next slab
-                            else:
-                                continue               # the previous slab's masses own these
-                            found, viscous_found = scan_cell(
-                                q, xi, yi, zi, cell_start[cell], cell_start[cell + 1], lowest,
-                                along, members, place, wrap, inv_wrap, r2, r2max, rv2max, nbr,
-                                vnbr, found, viscous_found)
-                nnbr[q] = found
-                nvnbr[q] = viscous_found
+                count = gather_candidates(c, cx, cy, cz, nx, ny, nz, x0, x1, y0, y1, z0, z1,
+                                          periodic, stride, nslab, wraps, cell_start, members,
+                                          place, along, n, near, near_place, near_rank)
+                for m in range(cell_start[c], cell_start[c + 1]):
+                    i = members[m]
+                    q = place[m]
+                    xi = X[i, 0]
+                    yi = X[i, 1] if dim > 1 else 0.0
+                    zi = X[i, 2] if dim > 2 else 0.0
+                    nnbr[q], nvnbr[q] = fill_row(q, i, xi, yi, zi, count, near, near_place,
+                                                 near_rank, wrap, inv_wrap, r2, r2max, rv2max,
+                                                 nbr, vnbr)
         nnbr[members.size:] = 0
         nvnbr[members.size:] = 0
         if n == 0:
@@ -248,7 +274,7 @@ def pairs_within(X, box, radius, active=None):
     """All pairs i < j of the (active) masses at ``X`` closer than ``radius`` (cell lists);
     returns i, j, r."""
     active = np.ones(len(X), bool) if active is None else active
-    grid = CellGrid(box, X[active], radius)
+    grid = CellGrid(box, X, radius, active)
     lists = grid.half_lists(X, active, (radius, 0.0))
     rows = lists.order[np.repeat(np.arange(len(X)), lists.nnbr)]
     cols = lists.order[lists.nbr[np.arange(lists.nbr.shape[1])[None, :] < lists.nnbr[:, None]]]
@@ -268,14 +294,18 @@ def empty_lists(n):
 
 class CellGrid:
     """Cells of at least ``radius`` per side over the box (open axes: extended to the masses
-    ``X``, the active ones). The axis with the most cells is the slab axis of the half lists;
-    a periodic one gets an even number of cells (or fewer than three), so that the even
-    slabs never write into each other (:func:`build_half_lists`)."""
+    ``X``, the ``active`` ones if given). The axis with the most cells is the slab axis of the
+    half lists; a periodic one gets an even number of cells (or fewer than three), so that
+    the even slabs never write into each other (:func:`build_half_lists`)."""
 
-    def __init__(self, box, X, radius):
+    def __init__(self, box, X, radius, active=None):
         self.box = box
-        lower = np.where(box.periodic, box.lower, np.minimum(box.lower, X.min(axis=0, initial=0)))
-        upper = np.where(box.periodic, box.upper, np.maximum(box.upper, X.max(axis=0, initial=0)))
+        lower = np.array(box.lower, float)
+        upper = np.array(box.upper, float)
+        for a in np.flatnonzero(~np.asarray(box.periodic, bool)):  # column by column: fast
+            along = X[:, a] if active is None else X[active, a]
+            lower[a] = min(lower[a], along.min(initial=0))
+            upper[a] = max(upper[a], along.max(initial=0))
         length = upper - lower
         self.lower = lower
         self.counts = np.clip(np.floor(length / max(radius, 1e-300)), 1, 2 ** 40).astype(np.int64)

@@ -288,7 +288,7 @@ class Simulation:
         pairs = self.system.pairs
         radii = tuple(float(np.max(d, initial=0.0)) + self.skin if np.any(d > 0) else 0.0
                       for d in (pairs.de0, pairs.dv0))
-        grid = CellGrid(self.system.box, at[self._active], max(radii))
+        grid = CellGrid(self.system.box, at, max(radii), self._active)
         self._lists = grid.half_lists(at, self._active, radii, self._lists)
         self._X_built[:] = at
         self._list_valid = True
