@@ -42,7 +42,8 @@ Periodic = namedtuple("Periodic", "wrap inv_wrap lower upper")
 Periodic.__doc__ = "The box per axis: period L (m, 0 if open), 1/L, lower and upper corners (m)."
 NeighbourList = namedtuple("NeighbourList", "nbr nnbr vnbr nvnbr order slab_start")
 NeighbourList.__doc__ = ("Half Verlet lists (:func:`~mifluid.engine.neighbours.build_half_lists`) "
-                         "over places in the slab order: place q is mass ``order[q]``, the "
+                         "over places in the slab order (unsigned: an index then needs no "
+                         "wraparound test): place q is mass ``order[q]``, the "
                          "places of slab s are ``slab_start[s]:slab_start[s + 1]``; "
                          "``nbr[q, :nnbr[q]]`` the places within the elastic radius whose pair "
                          "place q owns, ``vnbr[q, :nvnbr[q]]`` those within the viscous radius.")
