@@ -192,7 +192,7 @@ def needs(seconds):
     for name, (sim, pairs) in cases.items():
         sim._forces_at_state()
         arguments = (sim._X, sim._S, sim._F, pairs, sim._box, sim._lists, sim._links,
-                     1.0 / sim.T, 0)
+                     1.0 / sim.T, 0, sim._scheme_code)
         rate = timed(lambda batch: [sim._forces_kernel(*arguments) for _ in range(batch)],
                      seconds, 5)
         rows.append({"case": name, "force_evaluations_per_s": rate, "frames": None})

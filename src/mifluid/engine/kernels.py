@@ -11,10 +11,10 @@ kernels work on a copy of the state in the lists' slab order, where a cell's mas
 consecutive in memory.
 Links are gathered by each of their two masses.
 
-Kernels are specialised by :func:`engine_kernels` on the dimension, the integration scheme
-and whether every pair is alike (the pair kernels, :func:`_pair_kernels`, are shared by every
-scheme); an interaction kind a scene does not use costs nothing (its list is empty, its loop
-is skipped at run time); numba caches each specialisation on disk
+Kernels are specialised by :func:`engine_kernels` on the dimension and whether every pair is
+alike; the integration scheme is an argument (its code in :data:`SCHEMES`), and an interaction
+kind a scene does not use costs nothing (its list is empty, its loop is skipped at run time);
+numba caches each specialisation on disk
 (:func:`mifluid.jit.cached`): the arithmetic is strict IEEE (no fastmath), so a kernel
 loaded from the cache gives the bits of a fresh compile.
 """
@@ -96,8 +96,9 @@ def pair_gaussian(seed, step, a, b):
     return math.sqrt(-2.0 * math.log(u)) * math.cos(2.0 * math.pi * v)
 
 
-# Integration schemes (see engine_kernels).
+# Integration schemes (see engine_kernels): a scheme's code is its index here.
 SCHEMES = ("cordis", "verlet", "exponential_viscous")
+CORDIS, VERLET, EXPONENTIAL = range(3)
 
 
 @functools.lru_cache(maxsize=None)
@@ -296,23 +297,25 @@ def _pair_kernels(dim, uniform):
     return components, separation, approach, push, pair_forces
 
 
-def engine_kernels(dim, uniform, scheme="cordis"):
+def engine_kernels(dim, uniform):
     """The (forces, run_steps) kernels of a specialisation (:func:`_engine_kernels`), made once
     per process however the arguments are passed."""
-    return _engine_kernels(dim, uniform, scheme)
+    return _engine_kernels(int(dim), bool(uniform))
 
 
 @functools.lru_cache(maxsize=None)
-def _engine_kernels(dim, uniform, scheme):
-    """The force and stepping kernels for dimension ``dim`` and the integration ``scheme``.
+def _engine_kernels(dim, uniform):
+    """The force and stepping kernels for dimension ``dim``; both take the integration scheme's
+    code (``scheme``, an index of :data:`SCHEMES`) as their last argument.
 
     ``uniform``: every pair of masses has the same proximity parameters (a table of one
     class, ``ngroups`` 1), so the kernel reads no groups (a test per pair instead made the
     steps at N = 100,000 a quarter to a third slower). Everything else is tested at run
     time, where it costs nothing measurable: a part no pair has (elastic, viscous) has empty
     lists, the random force of DPD has a loop of its own that runs only where a viscous pair
-    has a temperature, links are tested once per mass. Each of these compiled in multiplied
-    the kernels a workflow and the tests compile (20 of them, 20-26 s of CPU each).
+    has a temperature, links are tested once per mass, the scheme once per mass and step.
+    Each of these compiled in multiplied the kernels a workflow and the tests compile (20 of
+    them, 20-26 s of CPU each; each scheme compiled apart added about 11 s).
 
     Schemes, with S = T v and A = T² F / m:
 
@@ -328,9 +331,7 @@ def _engine_kernels(dim, uniform, scheme):
       X(n+1) = X(n) + S(n) + ½ A(n), F(n+1) at (X(n+1), S(n) + ½ A(n)),
       S(n+1) = S(n) + ½ (A(n) + A(n+1)).
     """
-    exponential = scheme == "exponential_viscous"
-    verlet = scheme == "verlet"
-    specialisation = (dim, uniform, scheme)
+    specialisation = (dim, uniform)
 
     components, separation, approach, push, pair_forces = _pair_kernels(dim, uniform)
 
@@ -350,18 +351,18 @@ def _engine_kernels(dim, uniform, scheme):
             proj = approach(dx, dy, dz, sx, sy, sz, S, j)
             scale = (-link_k[m] * (r - link_d0[m]) - link_z[m] * inv_T * proj / r) / r
             push(F, i, scale * dx, scale * dy, scale * dz)
-            if exponential:
+            if damping.size > 0:
                 damping[i] += link_z[m]
 
     @cached(specialisation)
-    def forces(X, S, F, pairs, box, neighbours, links_of, inv_T, step_number):
+    def forces(X, S, F, pairs, box, neighbours, links_of, inv_T, step_number, scheme):
         """F (N, D) of every mass at the state (X, S), N: the forces step ``step_number``
-        uses."""
+        of ``scheme`` uses."""
         group, ngroups, k_e, d_e, z_v, d_v, sigma, seed = pairs
         wrap, inv_wrap = box.wrap, box.inv_wrap
         nbr, nnbr, vnbr, nvnbr, order, slab_start = neighbours
         link_start, link_other, link_k, link_z, link_d0 = links_of
-        damping = np.empty(X.shape[0] if exponential else 0)   # Σ z per mass (N s/m)
+        damping = np.empty(X.shape[0] if scheme == EXPONENTIAL else 0)   # Σ z per mass (N s/m)
         pair_forces(X, S, F, damping, group, ngroups, k_e, d_e, z_v, d_v, sigma, seed,
                     step_number, wrap, inv_wrap, nbr, nnbr, vnbr, nvnbr, order, slab_start, inv_T)
         if link_other.size > 0:
@@ -470,8 +471,9 @@ def _engine_kernels(dim, uniform, scheme):
     def step(X, S, Xn, Sn, F, A, damping, motion, t2_over_m, group, ngroups, k_e, d_e, z_v, d_v,
              sigma, seed, step_number, wrap, inv_wrap, lower, upper, nbr, nnbr, vnbr, nvnbr, order, slab_start,
              link_start, link_other, link_k, link_z, link_d0, inv_T, max_move, X_built,
-             half_skin):
-        """One step of the scheme; F receives the forces it used (at (X, S)).
+             half_skin, verlet):
+        """One step of the scheme (``verlet``, else cordis or, with a ``damping`` per mass,
+        exponential_viscous); F receives the forces it used (at (X, S)).
 
         cordis, exponential_viscous: from (X(n), S(n)) into (Xn, Sn). verlet: (X, S)
         are the predicted X(n+1) and T ṽ(n+1) (:func:`predict`), (Xn, Sn) hold
@@ -487,6 +489,7 @@ def _engine_kernels(dim, uniform, scheme):
         bad = 0
         far = 0
         links = link_other.size > 0
+        exponential = damping.size > 0
         for i in numba.prange(n):
             if links:
                 add_links(i, X, S, F, damping, wrap, inv_wrap, link_start, link_other, link_k,
@@ -547,9 +550,9 @@ def _engine_kernels(dim, uniform, scheme):
 
     @cached(specialisation)
     def run_steps(nsteps, first_step, X, S, Xn, Sn, F, A, masses, pairs, box, neighbours,
-                  links_of, inv_T, limits, driving):
-        """Up to ``nsteps`` steps, numbered from ``first_step`` (the key of the random forces),
-        of the state (X, S), with (Xn, Sn) as the other buffer, F the
+                  links_of, inv_T, limits, driving, scheme):
+        """Up to ``nsteps`` steps of ``scheme``, numbered from ``first_step`` (the key of the
+        random forces), of the state (X, S), with (Xn, Sn) as the other buffer, F the
         forces and A = T² F / m (verlet); driven masses follow ``driving.path[s]`` (positions at
         n+1); the free masses among ``driving.falling`` get the body force m g as S += T² g
         (cordis and exponential_viscous only).
@@ -572,7 +575,8 @@ def _engine_kernels(dim, uniform, scheme):
         link_start, link_other, link_k, link_z, link_d0 = links_of
         max_move, X_built, half_skin = limits
         driven, driven_path, falling, fall, held, exchange, forcing = driving
-        damping = np.empty(X.shape[0] if exponential else 0)   # Σ z per mass (N s/m)
+        verlet = scheme == VERLET
+        damping = np.empty(X.shape[0] if scheme == EXPONENTIAL else 0)   # Σ z per mass (N s/m)
         work = 0.0
         far = 0
         for s in range(nsteps):
@@ -602,7 +606,7 @@ def _engine_kernels(dim, uniform, scheme):
                                 k_e, d_e, z_v, d_v, sigma, seed, first_step + s + 1, wrap,
                                 inv_wrap, lower, upper, nbr, nnbr,
                                 vnbr, nvnbr, order, slab_start, link_start, link_other, link_k,
-                                link_z, link_d0, inv_T, max_move, X_built, half_skin)
+                                link_z, link_d0, inv_T, max_move, X_built, half_skin, True)
                 for q in held:               # and the second, with F(n+1)
                     for a in range(dim):
                         exchange[0, a] -= 0.5 * F[q, a] / inv_T
@@ -618,7 +622,7 @@ def _engine_kernels(dim, uniform, scheme):
             bad, far = step(X, S, Xn, Sn, F, A, damping, motion, t2_over_m, group, ngroups, k_e,
                             d_e, z_v, d_v, sigma, seed, first_step + s, wrap, inv_wrap, lower, upper, nbr, nnbr, vnbr, nvnbr,
                             order, slab_start, link_start, link_other, link_k, link_z, link_d0,
-                            inv_T, max_move, X_built, half_skin)
+                            inv_T, max_move, X_built, half_skin, False)
             for q in held:
                 for a in range(dim):
                     exchange[0, a] -= F[q, a] / inv_T

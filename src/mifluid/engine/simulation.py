@@ -26,7 +26,7 @@ from ..jit import use_threads
 from ..scene import Scene, load_scene
 from ..scene.format import frame_steps
 from . import kernels
-from .kernels import BLOW_UP, LIST_STALE, engine_kernels
+from .kernels import BLOW_UP, LIST_STALE, SCHEMES, engine_kernels
 from .model import build_system, group_loads
 from .motions import centre_of_rotation, motion, rigid, unmoved
 from .neighbours import CellGrid, empty_lists, pairs_within
@@ -110,8 +110,8 @@ class Simulation:
         self.cutoff = pairs.cutoff
         self.skin = (SKIN_FRACTION * self.cutoff if skin is None else float(skin)) if self.cutoff > 0 else 0.0
         self.scheme = self.scene["integrator"]
-        self._forces_kernel, self._run_kernel = engine_kernels(self.dim, pairs.ngroups == 1,
-                                                               self.scheme)
+        self._scheme_code = SCHEMES.index(self.scheme)     # the kernels' argument
+        self._forces_kernel, self._run_kernel = engine_kernels(self.dim, pairs.ngroups == 1)
         self._A = np.zeros_like(self._X)          # T² F / m of the last step (verlet)
         self._accelerations_valid = self.scheme != "verlet"
         self._t2_over_m = self.T * self.T / system.mass
@@ -304,7 +304,7 @@ class Simulation:
         else:
             self._ensure_list()
         self._forces_kernel(self._X, self._S, self._F, self._pairs, self._box, self._lists,
-                            self._links, 1.0 / self.T, self.step_index)
+                            self._links, 1.0 / self.T, self.step_index, self._scheme_code)
 
     def _predicted(self):
         """Where velocity Verlet evaluates the next forces: X + S + ½ A for the free masses, the
@@ -363,7 +363,7 @@ class Simulation:
                 self._pairs, self._box, self._lists, self._links, 1.0 / self.T,
                 kernels.Limits(self.max_move, self._X_built, half_skin),
                 kernels.Driving(self._driven, path, self._falling, self._fall, self._held,
-                                self.exchange, self._forcing))
+                                self.exchange, self._forcing), self._scheme_code)
             if done % 2 == 1 and self.scheme != "verlet":
                 self._X, self._Xn = self._Xn, self._X
                 self._S, self._Sn = self._Sn, self._S
