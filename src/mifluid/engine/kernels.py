@@ -439,6 +439,7 @@ def _engine_kernels(dim, uniform):
         members, start, axis, shift, lower, upper, keep, kT = forcing
         work = 0.0
         far = 0
+        held_now = np.empty(members.size, members.dtype)   # a forcing's free members inside
         for f in range(axis.size):
             if keep[f] < 1.0:
                 band_work, band_far = refresh(X, S, motion, t2_over_m, forcing, f, exchange, box,
@@ -449,18 +450,19 @@ def _engine_kernels(dim, uniform):
             a = axis[f]
             weight = 0.0                 # Σ m / T² (kg/s²)
             momentum = 0.0               # Σ m S / T²
+            count = 0
             for q in range(start[f], start[f + 1]):
                 i = members[q]
                 if motion[i] == FREE and inside(X, i, lower[f], upper[f]):
                     weight += 1.0 / t2_over_m[i]
                     momentum += S[i, a] / t2_over_m[i]
+                    held_now[count] = i
+                    count += 1
             if weight == 0.0:
                 continue
             delta = shift[f] - momentum / weight
-            for q in range(start[f], start[f + 1]):
-                i = members[q]
-                if motion[i] != FREE or not inside(X, i, lower[f], upper[f]):
-                    continue
+            for q in range(count):       # (a member's move does not move the others)
+                i = held_now[q]
                 work += change_velocity(X, S, i, a, delta, t2_over_m, box)
                 far += drifted(X, i, box.wrap, box.inv_wrap, limits.X_built, limits.half_skin)
             exchange[FORCING_ROW, a] += delta * weight / inv_T
