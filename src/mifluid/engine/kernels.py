@@ -110,26 +110,30 @@ def _pair_kernels(dim, uniform):
 
     @cached(key, inline="always")
     def components(A, i):
-        """Row i of an (N, D) array as three numbers (0 beyond ``dim``)."""
-        return A[i, 0], A[i, 1] if dim > 1 else 0.0, A[i, 2] if dim > 2 else 0.0
+        """Row i of an (N, D) array, flattened (``A.reshape(-1)``: its stride ``dim`` is then
+        a constant of the compiled code), as three numbers (0 beyond ``dim``)."""
+        return (A[i * dim], A[i * dim + 1] if dim > 1 else 0.0,
+                A[i * dim + 2] if dim > 2 else 0.0)
 
     @cached(key, inline="always")
     def separation(xi, yi, zi, X, j, wrap, inv_wrap):
         """X_i − X_j (nearest image), as three components (0 beyond ``dim``), and its square
         length r² (m²)."""
-        dx = minimum_image(xi - X[j, 0], wrap[0], inv_wrap[0])
-        dy = minimum_image(yi - X[j, 1], wrap[1], inv_wrap[1]) if dim > 1 else 0.0
-        dz = minimum_image(zi - X[j, 2], wrap[2], inv_wrap[2]) if dim > 2 else 0.0
+        xj, yj, zj = components(X, j)
+        dx = minimum_image(xi - xj, wrap[0], inv_wrap[0])
+        dy = minimum_image(yi - yj, wrap[1], inv_wrap[1]) if dim > 1 else 0.0
+        dz = minimum_image(zi - zj, wrap[2], inv_wrap[2]) if dim > 2 else 0.0
         return dx, dy, dz, dx * dx + dy * dy + dz * dz
 
     @cached(key, inline="always")
     def approach(dx, dy, dz, sx, sy, sz, S, j):
         """X12 · (S_i − S_j): T r dr/dt in the projected backward difference (m²)."""
-        proj = dx * (sx - S[j, 0])
+        sjx, sjy, sjz = components(S, j)
+        proj = dx * (sx - sjx)
         if dim > 1:
-            proj += dy * (sy - S[j, 1])
+            proj += dy * (sy - sjy)
         if dim > 2:
-            proj += dz * (sz - S[j, 2])
+            proj += dz * (sz - sjz)
         return proj
 
     @cached(key, inline="always")
@@ -229,12 +233,13 @@ def _pair_kernels(dim, uniform):
 
     @cached(key, inline="always")
     def push(F, i, fx, fy, fz):
-        """F[i] += (fx, fy, fz), in the scene's dimensions."""
-        F[i, 0] += fx
+        """F[i] += (fx, fy, fz), in the scene's dimensions (F flattened, as for
+        :func:`components`)."""
+        F[i * dim] += fx
         if dim > 1:
-            F[i, 1] += fy
+            F[i * dim + 1] += fy
         if dim > 2:
-            F[i, 2] += fz
+            F[i * dim + 2] += fz
 
     # Strict IEEE arithmetic in every kernel (no fastmath): any compilation then gives the
     # same bits, so the kernels are cached on disk. With reassociation, numba optimised a
@@ -258,17 +263,17 @@ def _pair_kernels(dim, uniform):
         elastic = d_e.max() > 0.0
         viscous = d_v.max() > 0.0
         thermal = sigma.max() > 0.0
-        X_at = np.empty((placed, dim))
-        S_at = np.empty((placed if viscous else 0, dim))
-        F_at = np.zeros((placed, dim))
+        X_at = np.empty(placed * dim)                       # (place, axis), flattened
+        S_at = np.empty(placed * dim if viscous else 0)
+        F_at = np.zeros(placed * dim)
         damping_at = np.zeros(placed if with_damping else 0)
         group_at = np.empty(placed if not uniform else 0, group.dtype)
         for q in numba.prange(placed):
             i = order[q]
             for a in range(dim):
-                X_at[q, a] = X[i, a]
+                X_at[q * dim + a] = X[i, a]
                 if viscous:
-                    S_at[q, a] = S[i, a]
+                    S_at[q * dim + a] = S[i, a]
             if not uniform:
                 group_at[q] = group[i]
         slabs = slab_start.size - 1
@@ -290,7 +295,7 @@ def _pair_kernels(dim, uniform):
         for q in numba.prange(placed):
             i = order[q]
             for a in range(dim):
-                F[i, a] = F_at[q, a]
+                F[i, a] = F_at[q * dim + a]
             if with_damping:
                 damping[i] = damping_at[q]
 
@@ -340,6 +345,9 @@ def _engine_kernels(dim, uniform):
                   link_d0, inv_T):
         """Add the forces of mass i's links to F[i] and, for the exponential scheme, their z to
         damping[i]. Link (i, j): F += (−k (r − d0) − z (X12 · (S_i − S_j)) / (T r)) X12 / r."""
+        X = X.reshape(X.size)                  # flat views (the pair kernels' helpers)
+        S = S.reshape(S.size)
+        F = F.reshape(F.size)
         xi, yi, zi = components(X, i)
         sx, sy, sz = components(S, i)
         for m in range(link_start[i], link_start[i + 1]):
