@@ -9,14 +9,23 @@ BIN := $(VENV)/bin
 
 # constraints.txt pins every package installed, the dependencies' dependencies too; the run
 # needs the workflow's packages, the tests and the bench theirs as well (LAMMPS, MPI, readers)
+PIP_INSTALL := $(BIN)/python -m pip install --quiet --no-compile -c constraints.txt
+# pip byte-compiles on one core (20 s of the setup's 44 s here); compileall uses every core,
+# and compiles mifluid's own modules too (an editable install's are not: with
+# PYTHONDONTWRITEBYTECODE set, each job compiled them again, 0.2 s)
+COMPILE := $(BIN)/python -m compileall -q -j 0 src \
+	$$($(BIN)/python -c 'import sysconfig as s; print(*{s.get_path("purelib"), s.get_path("platlib")})')
+
 $(VENV)/.installed: pyproject.toml constraints.txt
 	$(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet pip==26.3
-	$(BIN)/python -m pip install --quiet -c constraints.txt -e '.[workflow]'
+	$(PIP_INSTALL) -e '.[workflow]'
+	$(COMPILE)
 	touch $@
 
 $(VENV)/.installed-test: $(VENV)/.installed
-	$(BIN)/python -m pip install --quiet -c constraints.txt -e '.[test]'
+	$(PIP_INSTALL) -e '.[test]'
+	$(COMPILE)
 	touch $@
 
 ## run: the main job: the minimal-model workflow on the quick profile (tables, figures, report)
