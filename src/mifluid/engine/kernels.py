@@ -98,7 +98,7 @@ def pair_gaussian(seed, step, a, b):
 
 # Integration schemes (see engine_kernels): a scheme's code is its index here.
 SCHEMES = ("cordis", "verlet", "exponential_viscous")
-CORDIS, VERLET, EXPONENTIAL = range(3)
+VERLET, EXPONENTIAL = SCHEMES.index("verlet"), SCHEMES.index("exponential_viscous")
 
 
 @functools.lru_cache(maxsize=None)
