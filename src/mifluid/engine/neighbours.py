@@ -99,6 +99,10 @@ def build_half_lists(X, active, grid, radii, lists):
                   grid.inv_wrap, grid.slab_axis, radii[0], radii[1], *lists)
 
 
+# The lists' entries (places): unsigned, so numba indexes with them without its
+# negative-index test.
+PLACE = np.uint32
+
 # Cells per task of the parallel list build (each task has its own scratch).
 CELLS_PER_TASK = 64
 
@@ -287,8 +291,8 @@ def pairs_within(X, box, radius, active=None):
 
 def empty_lists(n):
     """Half lists of ``n`` masses with no pairs and no slabs."""
-    return NeighbourList(np.zeros((n, 1), np.uint32), np.zeros(n, np.int64),
-                         np.zeros((n, 1), np.uint32), np.zeros(n, np.int64),
+    return NeighbourList(np.zeros((n, 1), PLACE), np.zeros(n, np.int64),
+                         np.zeros((n, 1), PLACE), np.zeros(n, np.int64),
                          np.zeros(n, np.int64), np.zeros(1, np.int64))
 
 
@@ -332,7 +336,7 @@ class CellGrid:
             if longest < lists.nbr.shape[1] and viscous_longest < lists.vnbr.shape[1]:
                 return lists              # one spare slot in each (see build_half_lists)
             if longest >= lists.nbr.shape[1]:
-                lists = lists._replace(nbr=np.zeros((n, int(longest * 1.2) + 4), np.uint32))
+                lists = lists._replace(nbr=np.zeros((n, int(longest * 1.2) + 4), PLACE))
             if viscous_longest >= lists.vnbr.shape[1]:
                 lists = lists._replace(vnbr=np.zeros((n, int(viscous_longest * 1.2) + 4),
-                                                     np.uint32))
+                                                     PLACE))
