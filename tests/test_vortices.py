@@ -288,3 +288,58 @@ def test_kernel_average_is_the_sum_over_every_particle(period):
     assert np.array_equal(np.isnan(found), np.isnan(expected))
     assert np.nanmax(np.abs(found - expected)) < 1e-12
     assert np.isnan(found).any() == (period[0] == 0.0)      # the open grid's empty end
+
+
+def gamma_by_definition(u, v, dx, dy, window, periodic):
+    """Γ1 and Γ2 node by node, as Graftieaux et al. define them: over the window's n offsets M
+    of P (x, then y), Γ1 = Σ (X_PM × U_M) / (|X_PM| |U_M|) / n and Γ2 the same with U_M − Ũ_P,
+    Ũ_P the window's mean (its offsets, then P); wrapped on a periodic axis, NaN off an open
+    one."""
+    ny, nx = u.shape
+    offsets = [(a, b) for a in range(-window, window + 1) for b in range(-window, window + 1)
+               if (a, b) != (0, 0)]
+
+    def value(grid, row, column):
+        if not (periodic[1] or 0 <= row < ny) or not (periodic[0] or 0 <= column < nx):
+            return np.nan
+        return grid[row % ny, column % nx]
+
+    g1, g2 = np.empty((ny, nx)), np.empty((ny, nx))
+    for j in range(ny):
+        for i in range(nx):
+            window_u = [value(u, j + b, i + a) for a, b in offsets]
+            window_v = [value(v, j + b, i + a) for a, b in offsets]
+            mean_u, mean_v = 0.0, 0.0
+            for us, vs in zip(window_u, window_v):
+                mean_u, mean_v = mean_u + us, mean_v + vs
+            count = len(offsets) + 1
+            mean_u, mean_v = (mean_u + u[j, i]) / count, (mean_v + v[j, i]) / count
+            sum1, sum2 = 0.0, 0.0
+            for (a, b), us, vs in zip(offsets, window_u, window_v):
+                px, py = a * dx, b * dy
+                distance = np.sqrt(px * px + py * py)
+                with np.errstate(invalid="ignore", divide="ignore"):
+                    sum1 += (px * vs - py * us) / (distance * np.sqrt(us * us + vs * vs))
+                    ru, rv = us - mean_u, vs - mean_v
+                    sum2 += (px * rv - py * ru) / (distance * np.sqrt(ru * ru + rv * rv))
+            g1[j, i], g2[j, i] = sum1 / len(offsets), sum2 / len(offsets)
+    return g1, g2
+
+
+@pytest.mark.parametrize("periodic", [(False, False), (True, False), (False, True), (True, True)])
+@pytest.mark.parametrize("shape, window", [((9, 12), 2), ((4, 3), 2), ((6, 7), 1)],
+                         ids=["grid", "window_wider_than_grid", "window_1"])
+def test_gamma_functions_are_their_definition_bit_for_bit(periodic, shape, window):
+    """The vectorised Γ kernel gives the definition's numbers exactly (the same operations in
+    the same order at every node), missing data, still nodes and periodic edges included."""
+    from mifluid.analysis.grid_kernels import gamma_kernel
+    rng = np.random.default_rng(5)
+    u, v = rng.normal(size=shape), rng.normal(size=shape)
+    u[rng.random(shape) < 0.1] = np.nan
+    u[0, 0] = v[0, 0] = 0.0                            # a still node: 0 / 0 where it is M
+    found = gamma_kernel(u, v, 0.04, 0.05, window, *periodic)
+    expected = gamma_by_definition(u, v, 0.04, 0.05, window, periodic)
+    for got, wanted in zip(found, expected):
+        assert np.array_equal(got, wanted, equal_nan=True)
+        assert np.array_equal(np.nan_to_num(got).view(np.uint64),
+                              np.nan_to_num(wanted).view(np.uint64))

@@ -81,53 +81,60 @@ def kernel_average(px, py, values, gx, gy, period, h):
     return summed
 
 
-@cached(inline="always")
-def _window_value(grid, row, column, periodic_x, periodic_y):
-    """grid[row, column] of a (y, x) grid, wrapped on a periodic axis; NaN off an open one."""
+@cached()
+def _padded(grid, width, periodic_x, periodic_y):
+    """A (y, x) grid with ``width`` nodes more on each side: wrapped on a periodic axis, NaN
+    off an open one (a node off both is NaN if either is open)."""
     ny, nx = grid.shape
-    if periodic_y:
-        row %= ny
-    elif not 0 <= row < ny:
-        return np.nan
-    if periodic_x:
-        column %= nx
-    elif not 0 <= column < nx:
-        return np.nan
-    return grid[row, column]
+    out = np.empty((ny + 2 * width, nx + 2 * width))
+    for row in range(-width, ny + width):
+        for column in range(-width, nx + width):
+            inside_y = periodic_y or 0 <= row < ny
+            inside_x = periodic_x or 0 <= column < nx
+            out[row + width, column + width] = (grid[row % ny, column % nx]
+                                                if inside_y and inside_x else np.nan)
+    return out
 
 
 @cached()
 def gamma_kernel(u, v, dx, dy, window, periodic_x, periodic_y):
-    """Γ1, Γ2 (:func:`~mifluid.analysis.vortices.gamma_functions`) node by node: the window's
-    offsets in the order x, then y; the window mean Ũ_P summed over them, then P itself."""
+    """Γ1, Γ2 (:func:`~mifluid.analysis.vortices.gamma_functions`) of every node at once, one
+    window offset after the other (the offsets in the order x, then y; the window mean Ũ_P
+    summed over them, then P itself), so that the loops over a row's nodes vectorise:
+    Γ1 = Σ (X_PM × U_M) / (|X_PM| |U_M|) / n, Γ2 the same with U_M − Ũ_P."""
     ny, nx = u.shape
     offsets = (2 * window + 1) ** 2 - 1
-    g1 = np.empty((ny, nx))
-    g2 = np.empty((ny, nx))
+    up = _padded(u, window, periodic_x, periodic_y)
+    vp = _padded(v, window, periodic_x, periodic_y)
+    speed = np.sqrt(up * up + vp * vp)
+    mean_u = np.zeros((ny, nx))
+    mean_v = np.zeros((ny, nx))
+    for a in range(-window, window + 1):
+        for b in range(-window, window + 1):
+            if a != 0 or b != 0:
+                for j in range(ny):
+                    row = j + window + b
+                    for i in range(nx):
+                        mean_u[j, i] += up[row, i + window + a]
+                        mean_v[j, i] += vp[row, i + window + a]
     for j in range(ny):
         for i in range(nx):
-            mean_u = 0.0
-            mean_v = 0.0
-            for a in range(-window, window + 1):
-                for b in range(-window, window + 1):
-                    if a != 0 or b != 0:
-                        mean_u += _window_value(u, j + b, i + a, periodic_x, periodic_y)
-                        mean_v += _window_value(v, j + b, i + a, periodic_x, periodic_y)
-            mean_u = (mean_u + u[j, i]) / (offsets + 1)
-            mean_v = (mean_v + v[j, i]) / (offsets + 1)
-            sum1 = 0.0
-            sum2 = 0.0
-            for a in range(-window, window + 1):
-                for b in range(-window, window + 1):
-                    if a == 0 and b == 0:
-                        continue
-                    us = _window_value(u, j + b, i + a, periodic_x, periodic_y)
-                    vs = _window_value(v, j + b, i + a, periodic_x, periodic_y)
-                    px, py = a * dx, b * dy
-                    distance = math.sqrt(px * px + py * py)
-                    sum1 += (px * vs - py * us) / (distance * math.sqrt(us * us + vs * vs))
-                    ru, rv = us - mean_u, vs - mean_v
-                    sum2 += (px * rv - py * ru) / (distance * math.sqrt(ru * ru + rv * rv))
-            g1[j, i] = sum1 / offsets
-            g2[j, i] = sum2 / offsets
-    return g1, g2
+            mean_u[j, i] = (mean_u[j, i] + u[j, i]) / (offsets + 1)
+            mean_v[j, i] = (mean_v[j, i] + v[j, i]) / (offsets + 1)
+    sum1 = np.zeros((ny, nx))
+    sum2 = np.zeros((ny, nx))
+    for a in range(-window, window + 1):
+        for b in range(-window, window + 1):
+            if a == 0 and b == 0:
+                continue
+            px, py = a * dx, b * dy
+            distance = math.sqrt(px * px + py * py)
+            for j in range(ny):
+                row = j + window + b
+                for i in range(nx):
+                    us = up[row, i + window + a]
+                    vs = vp[row, i + window + a]
+                    sum1[j, i] += (px * vs - py * us) / (distance * speed[row, i + window + a])
+                    ru, rv = us - mean_u[j, i], vs - mean_v[j, i]
+                    sum2[j, i] += (px * rv - py * ru) / (distance * math.sqrt(ru * ru + rv * rv))
+    return sum1 / offsets, sum2 / offsets
