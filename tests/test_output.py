@@ -79,9 +79,12 @@ def test_group_force_and_torque_about_the_centre_of_mass():
     assert ds.group_torque.attrs["units"] == "N m"
 
 
-def test_a_streamed_result_is_the_in_memory_one(tmp_path):
-    """run_to_file streams frames to disk; the file holds what Simulation.run returns."""
+@pytest.mark.parametrize("most_frames", [64, 3], ids=["one_chunk", "chunks_and_a_rest"])
+def test_a_streamed_result_is_the_in_memory_one(tmp_path, monkeypatch, most_frames):
+    """run_to_file streams frames to disk, a chunk of frames at a time (16 frames: all at the
+    end, or five chunks of 3 and one more); the file holds what Simulation.run returns."""
     from mifluid.engine.runs import run_to_file
+    monkeypatch.setattr(trajectory, "CHUNK_FRAMES", most_frames)
     scene = load_scene(SCENES / "e5_source.yaml", ["duration=0.3 s"])
     memory = Simulation(scene).run(progress=False)
     outcome = run_to_file(scene, tmp_path / "out.nc", progress=False)
@@ -93,14 +96,17 @@ def test_a_streamed_result_is_the_in_memory_one(tmp_path):
                               equal_nan=streamed[name].dtype.kind == "f"), name
         assert streamed[name].dims == memory[name].dims
     assert [p.name for p in tmp_path.iterdir()] == ["out.nc"]
+    assert streamed.sizes["time"] == 16
 
 
 def test_streamed_memory_does_not_grow_with_the_frames(tmp_path):
-    """Peak memory traced during a streamed run of 40 frames is that of 4 frames, within a
-    frame's worth; kept in memory, 40 frames take ten times more."""
+    """Peak memory traced during a streamed run of 40 frames is that of 20 frames, within a
+    frame's worth, and that of 4 frames within the chunk of frames that waits to be written
+    (:func:`~mifluid.io.trajectory.frames_per_chunk`); kept in memory, 40 frames take ten
+    times more."""
     import tracemalloc
 
-    from mifluid.io.trajectory import FrameWriter
+    from mifluid.io.trajectory import FrameWriter, frames_per_chunk
     T = 1 / 1050
     scene = {"dimension": 2, "time_step": T, "duration": 40 * T, "output_interval": T,
              "box": {"lower": [0, 0], "upper": [1, 1], "periodic": [True, True]},
@@ -116,9 +122,13 @@ def test_streamed_memory_does_not_grow_with_the_frames(tmp_path):
         tracemalloc.stop()
         return used, sim.n
 
-    (streamed_4, n), (streamed_40, _) = peak(4, True), peak(40, True)
+    (streamed_4, n), (streamed_20, _), (streamed_40, _) = (peak(4, True), peak(20, True),
+                                                           peak(40, True))
     frame = n * 2 * 2 * 8                # positions and velocities of one frame, bytes
-    assert streamed_40 - streamed_4 < frame
+    chunk = frames_per_chunk(n)
+    assert chunk < 20
+    assert streamed_40 - streamed_20 < frame
+    assert streamed_40 - streamed_4 < chunk * frame
     kept_4, kept_40 = peak(4, False)[0], peak(40, False)[0]
     assert kept_40 - kept_4 > 30 * frame
 

@@ -174,13 +174,25 @@ def to_dataset(sim, frames=None):
     return xr.Dataset(data, coords=coords, attrs=attrs)
 
 
+# A chunk of a (trajectory, time) variable: at most this many bytes, at most CHUNK_FRAMES frames
+# (HDF5 reads and writes whole chunks; a chunk per frame cost each frame a write per variable)
+CHUNK_BYTES, CHUNK_FRAMES = 2 ** 20, 64
+
+
+def frames_per_chunk(masses):
+    """Frames per chunk along ``time`` for ``masses`` trajectories of float64."""
+    return int(np.clip(CHUNK_BYTES // (8 * max(masses, 1)), 1, CHUNK_FRAMES))
+
+
 class FrameWriter:
     """A run's frames written to NetCDF as they are recorded, so that memory does not grow
     with their number: the first frame makes the file in :func:`to_dataset`'s layout, with
-    ``time`` unlimited, and every later frame is appended to it. The file has a temporary
-    name until :meth:`finish` writes what only the end knows (the run status, the step count,
-    when masses were created and removed) and renames it into place; :meth:`discard` (or an
-    exception inside ``with``) removes it, so an interrupted run leaves no file. Used as::
+    ``time`` unlimited and chunks of :func:`frames_per_chunk` frames, and the later frames are
+    appended to it a chunk at a time (at most that many frames wait in memory). The file has
+    a temporary name until :meth:`finish` writes the frames waiting and what only the end
+    knows (the run status, the step count, when masses were created and removed) and renames
+    it into place; :meth:`discard` (or an exception inside ``with``) removes it, so an
+    interrupted run leaves no file. Used as::
 
         with FrameWriter("out.nc") as writer:     # out.nc complete at the end of the block,
             sim.run(writer=writer)                # absent if anything in it raised
@@ -190,19 +202,26 @@ class FrameWriter:
     def __init__(self, path):
         self.path = pathlib.Path(path)
         self.temporary = atomic.temporary_for(path)
-        self.frames = 0
+        self.frames = 0            # frames appended (written, or waiting in ``_pending``)
         self.entered = False       # inside ``with``: the block's end finishes the file
         self._file = None
+        self._pending = []         # frames not yet written: the rest of the current chunk
+        self._chunk = 1            # frames per chunk along time (set by the first frame)
         self._sim = None           # the simulation whose frames these are
         self._finish_tried = False
 
     def append(self, sim, frame):
-        """Write ``frame`` (a dict of :meth:`Simulation.record`) after the others."""
+        """Add ``frame`` (a dict of :meth:`Simulation.record`) after the others: the first
+        makes the file, the others are written a whole chunk at a time."""
         self._sim = sim
+        self._written(lambda: self._append(sim, frame))
+
+    def _written(self, write):
+        """Run ``write``, a full disk or a file-size limit named as an :class:`OutputError`."""
         try:
             with atomic.signals_deferred():
-                self._append(sim, frame)
-        except (OSError, RuntimeError) as error:      # a full disk, a file-size limit
+                write()
+        except (OSError, RuntimeError) as error:
             raise OutputError(f"{self.path}: could not be written (frame {self.frames}: "
                               f"{atomic.system_reason(self.path, error)}); nothing was left "
                               "there") from None
@@ -210,17 +229,34 @@ class FrameWriter:
     def _append(self, sim, frame):
         if self._file is None:
             dataset = to_dataset(sim, [frame])
+            self._chunk = frames_per_chunk(sim.system.n)
+            encoding = conventions.encoding(dataset)
+            for name, variable in dataset.variables.items():
+                if "time" in variable.dims:
+                    encoding.setdefault(name, {})["chunksizes"] = tuple(
+                        self._chunk if d == "time" else dataset.sizes[d] for d in variable.dims)
             dataset.to_netcdf(self.temporary, engine="netcdf4", unlimited_dims=["time"],
-                              encoding=conventions.encoding(dataset))
+                              encoding=encoding)
             import netCDF4
             self._file = netCDF4.Dataset(self.temporary, "a")
             for variable in self._file.variables.values():   # whole chunks are written:
                 variable.set_var_chunk_cache(size=0)          # HDF5 need not cache them
         else:
-            for name, (dims, values, _) in _per_frame(sim, [frame]).items():
-                where = tuple(self.frames if d == "time" else slice(None) for d in dims)
-                self._file[name][where] = np.asarray(values)
+            self._pending.append(frame)
         self.frames += 1
+        if self.frames % self._chunk == 0:
+            self._write_pending(sim)
+
+    def _write_pending(self, sim):
+        """Write the frames waiting, after those in the file."""
+        if not self._pending:
+            return
+        first = self.frames - len(self._pending)
+        for name, (dims, values, _) in _per_frame(sim, self._pending).items():
+            where = tuple(slice(first, self.frames) if d == "time" else slice(None)
+                          for d in dims)
+            self._file[name][where] = np.asarray(values)
+        self._pending = []
 
     def finish(self, sim, run_status, path):
         """Complete the file (``run_status``, see :func:`status`) and rename it to ``path``."""
@@ -229,6 +265,7 @@ class FrameWriter:
             return self._finish(sim, run_status, path)
 
     def _finish(self, sim, run_status, path):
+        self._written(lambda: self._write_pending(sim))
         self._file["time_created"][:] = sim.time_created
         self._file["time_removed"][:] = sim.time_removed
         for name, (_, values, _) in _restart_state(sim).items():
@@ -239,6 +276,7 @@ class FrameWriter:
         return atomic.move_into_place(self.temporary, path)
 
     def discard(self):
+        self._pending = []
         with atomic.signals_deferred():
             if self._file is not None:
                 self._file.close()
