@@ -143,7 +143,8 @@ def animation(runs, output, most=150, fps=15):
         for k in range(count):
             draw(k)
             fig.canvas.draw()
-            yield np.asarray(fig.canvas.buffer_rgba())[..., :3].copy()
+            fig.set_layout_engine("none")    # the first frame's layout for every frame (a third
+            yield np.asarray(fig.canvas.buffer_rgba())[..., :3].copy()     # of a frame's time)
     write_movie(pictures(), output, fps)
     plt.close(fig)
 
