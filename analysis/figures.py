@@ -143,8 +143,9 @@ def animation(runs, output, most=150, fps=15):
         for k in range(count):
             draw(k)
             fig.canvas.draw()
-            fig.set_layout_engine("none")    # the first frame's layout for every frame (a third
-            yield np.asarray(fig.canvas.buffer_rgba())[..., :3].copy()     # of a frame's time)
+            if k == 0:     # its layout for every frame (constrained layout: a third of a frame)
+                fig.set_layout_engine("none")
+            yield np.asarray(fig.canvas.buffer_rgba())[..., :3].copy()
     write_movie(pictures(), output, fps)
     plt.close(fig)
 
