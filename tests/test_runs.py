@@ -38,11 +38,15 @@ def test_a_refused_scene_raises_or_is_a_marked_file(tmp_path):
 
 @pytest.mark.parametrize("keep", [False, True])
 def test_a_blow_up_keeps_the_frames_before_it(tmp_path, keep):
+    """A frame every step: when the run blows up, the frames after the first still wait for
+    their chunk, and they are written too."""
     out = tmp_path / "r.nc"
-    outcome = run_to_file(load_scene(CLUSTER), out, check_stability=False, progress=False,
+    every_step = {**CLUSTER, "output_interval": CLUSTER["time_step"]}
+    outcome = run_to_file(load_scene(every_step), out, check_stability=False, progress=False,
                           keep_failures=keep)
     assert isinstance(outcome.error, BlowUp) and outcome.status.startswith("FAILED")
     assert outcome.path == (out if keep else out.with_suffix(".failed.nc"))
     assert out.exists() == keep
     partial = trajectory.read(outcome.path)
     assert trajectory.status(partial) == outcome.status and partial.sizes["time"] >= 1
+    assert partial.sizes["time"] == outcome.frames > 1
