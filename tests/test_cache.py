@@ -41,6 +41,5 @@ def test_each_specialisation_has_its_own_cache_file():
     numbers a file's entries as it read them, and could pair one's entry with the other's
     code: a kernel of the wrong specialisation, silently)."""
     from mifluid.engine.kernels import engine_kernels
-    files = {engine_kernels(dim, uniform)[1]._cache._cache_file._index_name
-             for dim, uniform in ((2, True), (2, False), (3, True))}
-    assert len(files) == 3
+    files = {engine_kernels(dim)[1]._cache._cache_file._index_name for dim in (2, 3)}
+    assert len(files) == 2

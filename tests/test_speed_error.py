@@ -48,7 +48,7 @@ def test_an_interaction_kind_a_scene_does_not_use_costs_nothing_and_no_compile()
     so the kernel's viscous loop never runs."""
     scene, _ = benchmark_scene(500)
     full = Simulation.from_dict(scene, check_stability=False)
-    assert full._forces_kernel is engine_kernels(2, True)[0]
+    assert full._forces_kernel is engine_kernels(2)[0]
     fluid = scene["interactions"]["fluid"]
     scene["interactions"] = {"fluid": {"type": "buffer", "between": fluid["between"],
                                        "k": fluid["k"], "de0": fluid["de0"]},

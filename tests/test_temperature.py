@@ -4,10 +4,11 @@ the same numbers for any thread count."""
 
 import numpy as np
 import pytest
+from scipy import special
 from conftest import points_scene, proximity, random_fluid
 
 from mifluid import Simulation
-from mifluid.engine.kernels import pair_gaussian
+from mifluid.engine.kernels import band_gaussian, pair_gaussian, step_key
 from mifluid.jit import numba
 
 KT = 2e-5        # J: velocity fluctuations √(kT / m) = 2 cm/s per axis at m = 0.05 kg
@@ -38,12 +39,59 @@ def kinetic_temperature(sim):
     return float(np.mean(sim.system.mass * np.sum((v - v.mean(axis=0)) ** 2, axis=1)) / sim.dim)
 
 
-def test_the_pair_draws_are_standard_normal_and_independent():
-    draws = np.array([pair_gaussian(7, step, a, a + 1 + step % 5)
-                      for step in range(200) for a in range(100)])
-    assert abs(draws.mean()) < 0.03 and draws.std() == pytest.approx(1.0, abs=0.02)
-    assert abs(np.corrcoef(draws[:-1], draws[1:])[0, 1]) < 0.03
-    assert pair_gaussian(7, 3, 1, 2) == pair_gaussian(7, 3, 1, 2) != pair_gaussian(8, 3, 1, 2)
+def pair_draws(seed, steps, pairs):
+    """The random numbers of ``pairs`` (a, b) at steps 0 .. steps - 1 under ``seed``: (steps,
+    pairs)."""
+    keys = [np.uint64(step_key(seed, step)) for step in range(steps)]
+    return np.array([[pair_gaussian(key, a, b) for a, b in pairs] for key in keys])
+
+
+# neighbouring pairs of a lattice's masses: consecutive indices, rows 100 apart
+NEIGHBOURING = [(a, a + d) for a in range(0, 4000, 20) for d in (1, 2, 100, 101)]
+
+
+def test_the_pair_draws_are_standard_normal():
+    draws = pair_draws(7, 100, NEIGHBOURING).ravel()             # 80,000 numbers
+    error = 1 / np.sqrt(draws.size)                             # of the mean, in σ
+    assert abs(draws.mean()) < 4 * error
+    assert draws.var() == pytest.approx(1.0, abs=4 * error * np.sqrt(2))   # var of ξ²: 2
+    assert np.mean(draws ** 4) == pytest.approx(3.0, abs=4 * error * np.sqrt(96))  # of ξ⁴: 96
+    edges = np.linspace(-3, 3, 21)
+    histogram, _ = np.histogram(draws, bins=edges)
+    expected = draws.size * np.diff(special.ndtr(edges))
+    assert np.sum((histogram - expected) ** 2 / expected) < 45  # χ², 19 dof: p ≈ 1e-3
+
+
+def test_the_pair_draws_are_uncorrelated_between_pairs_steps_and_seeds():
+    """No correlation between neighbouring pairs, between consecutive steps of a pair, and
+    between seeds s and s + 1 (each within 4 standard errors of 0)."""
+    draws = pair_draws(7, 100, NEIGHBOURING)
+    bound = 4 / np.sqrt(draws.size)
+
+    def correlation(a, b):
+        return np.corrcoef(a.ravel(), b.ravel())[0, 1]
+    assert abs(correlation(draws[:, :-1], draws[:, 1:])) < bound          # pair to next pair
+    assert abs(correlation(draws[:-1], draws[1:])) < bound                # step to next step
+    assert abs(correlation(draws, pair_draws(8, 100, NEIGHBOURING))) < bound   # seed to seed
+    key, other_seed = np.uint64(step_key(7, 3)), np.uint64(step_key(8, 3))
+    assert pair_gaussian(key, 1, 2) == pair_gaussian(key, 2, 1) != pair_gaussian(other_seed, 1, 2)
+
+
+def test_the_band_draws_are_standard_normal_and_independent_of_seed_and_axis():
+    """A refreshing band's kicks: Gaussian, and no seed's kicks along one axis are another
+    seed's along the other (their keys once made seed s's y-kicks seed s + 1's x-kicks)."""
+    def kicks(seed, axis):
+        return np.array([band_gaussian(np.uint64(step_key(seed, step)), i, axis)
+                         for step in range(50) for i in range(400)])
+    x1, y1, x2 = kicks(1, 0), kicks(1, 1), kicks(2, 0)
+    bound = 4 / np.sqrt(x1.size)
+    assert abs(x1.mean()) < bound and x1.std() == pytest.approx(1.0, abs=3 * bound)
+    assert abs(np.mean(x1 ** 4) - 3.0) < 0.15                    # Gaussian: kurtosis 3
+    for a, b in ((x1, y1), (y1, x2), (x1, x2)):
+        assert abs(np.corrcoef(a, b)[0, 1]) < bound and not np.any(a == b)
+    pair = np.array([pair_gaussian(np.uint64(step_key(1, step)), i, i + 1)
+                     for step in range(50) for i in range(400)])
+    assert abs(np.corrcoef(x1, pair)[0, 1]) < bound
 
 
 def measured_temperature(z, time_step, seconds=1.5):

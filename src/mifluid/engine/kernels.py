@@ -34,19 +34,23 @@ OK, LIST_STALE, BLOW_UP = 0, 1, 2
 
 # The kernels' arguments in named bundles of plain arrays (numba reads named tuples; a field
 # is named where it is used, so two arrays cannot be swapped by position).
-Pairs = namedtuple("Pairs", "group ngroups k de0 z dv0 sigma seed")
+Pairs = namedtuple("Pairs", "group ngroups bulk k de0 z dv0 sigma seed")
 Pairs.__doc__ = ("Proximity parameters: each mass's ``group``, and per ordered pair of groups "
                  "(``g1 * ngroups + g2``) k (N/m), de0 (m), z (N s/m), dv0 (m), the random "
-                 "force's σ (N s^½); 0 where absent; the ``seed`` of the random forces.")
+                 "force's σ (N s^½); 0 where absent; ``bulk`` the entry of the lists' bulk "
+                 "pairs (the most numerous group with itself); the ``seed`` of the random "
+                 "forces.")
 Periodic = namedtuple("Periodic", "wrap inv_wrap lower upper")
 Periodic.__doc__ = "The box per axis: period L (m, 0 if open), 1/L, lower and upper corners (m)."
-NeighbourList = namedtuple("NeighbourList", "nbr nnbr vnbr nvnbr order slab_start")
+NeighbourList = namedtuple("NeighbourList", "nbr nnbr nbulk vnbr nvnbr nvbulk order slab_start")
 NeighbourList.__doc__ = ("Half Verlet lists (:func:`~mifluid.engine.neighbours.build_half_lists`) "
                          "over places in the slab order (unsigned: an index then needs no "
                          "wraparound test): place q is mass ``order[q]``, the "
                          "places of slab s are ``slab_start[s]:slab_start[s + 1]``; "
                          "``nbr[q, :nnbr[q]]`` the places within the elastic radius whose pair "
-                         "place q owns, ``vnbr[q, :nvnbr[q]]`` those within the viscous radius.")
+                         "place q owns, ``vnbr[q, :nvnbr[q]]`` those within the viscous radius; "
+                         "the first ``nbulk[q]`` and ``nvbulk[q]`` of them are bulk pairs "
+                         "(:class:`Pairs`), the rest have a mass of another group.")
 LinkRows = namedtuple("LinkRows", "start other k z d0")
 LinkRows.__doc__ = ("Links per mass (CSR): those of mass i at ``start[i]:start[i + 1]``, to "
                     "``other`` with k (N/m), z (N s/m), d0 (m).")
@@ -74,6 +78,13 @@ minimum_image = cached(inline="always")(geometry.minimum_image)
 into_box = cached(inline="always")(geometry.into_box)
 
 
+# The odd constant of SplitMix64's counter (2^64 / golden ratio).
+GOLDEN = np.uint64(0x9E3779B97F4A7C15)
+# The top bit of a draw's 64-bit word marks a refreshing band's kick (mass and axis), which
+# no pair of masses (a < b < 2^31, the word a 2^32 + b) has.
+BAND_DRAW = np.uint64(1 << 63)
+
+
 @cached(inline="always")
 def mix(x):
     """SplitMix64's finaliser: a bijective scramble of a 64-bit word (uint64)."""
@@ -83,17 +94,50 @@ def mix(x):
 
 
 @cached(inline="always")
-def pair_gaussian(seed, step, a, b):
-    """A standard normal number drawn for the pair of masses a < b at step ``step``: a
-    counter-based draw (a hash of seed, step and the pair, then Box-Muller), the same in
-    any order and on any thread, and again when a run is continued."""
-    key = mix(np.uint64(seed) * np.uint64(0x9E3779B97F4A7C15) + np.uint64(step))
-    key = mix(key ^ (np.uint64(a) * np.uint64(0x100000001B3) + np.uint64(b)))
-    first = mix(key ^ np.uint64(0x5851F42D4C957F2D))
-    second = mix(key ^ np.uint64(0x14057B7EF767814F))
-    u = (float(first >> np.uint64(11)) + 0.5) * (1.0 / 9007199254740992.0)     # (0, 1)
-    v = float(second >> np.uint64(11)) * (1.0 / 9007199254740992.0)            # [0, 1)
+def step_key(seed, step):
+    """The key of step ``step``'s random numbers under ``seed`` (uint64): SplitMix64's
+    sequence from the scrambled seed, at position ``step``; made once per step."""
+    return mix(mix(np.uint64(seed)) + np.uint64(step) * GOLDEN)
+
+
+@cached(inline="always")
+def draw(key, word):
+    """A 64-bit random word for the draw ``word`` of the step whose key is ``key``: one
+    SplitMix64 finaliser over key + word × 0x9E3779B97F4A7C15 (a counter-based generator: the
+    same number in any order, on any thread, and again when a run is continued)."""
+    return mix(key + word * GOLDEN)
+
+
+@cached(inline="always")
+def pair_word(a, b):
+    """The draw word of the pair of masses a ≠ b: min 2^32 + max (masses below 2^31)."""
+    lo = np.uint64(min(a, b))
+    hi = np.uint64(max(a, b))
+    return (lo << np.uint64(32)) | hi
+
+
+@cached(inline="always")
+def gaussian(bits):
+    """A standard normal number from a random 64-bit word: Box-Muller of its two 32-bit
+    halves, u in (0, 1) and v in [0, 1): √(−2 ln u) cos 2πv (|ξ| < 6.7)."""
+    u = (float(bits >> np.uint64(32)) + 0.5) * (1.0 / 4294967296.0)
+    v = float(bits & np.uint64(0xFFFFFFFF)) * (1.0 / 4294967296.0)
     return math.sqrt(-2.0 * math.log(u)) * math.cos(2.0 * math.pi * v)
+
+
+@cached(inline="always")
+def pair_gaussian(key, a, b):
+    """The pair (a, b)'s standard normal number of the step whose key is ``key``
+    (:func:`step_key`), the same for (b, a)."""
+    return gaussian(draw(key, pair_word(a, b)))
+
+
+@cached(inline="always")
+def band_gaussian(key, i, axis):
+    """A standard normal number for mass i's kick along ``axis`` in a refreshing band, at the
+    step whose key is ``key``: the draw of the word BAND_DRAW + axis 2^32 + i (no pair's
+    word)."""
+    return gaussian(draw(key, BAND_DRAW | (np.uint64(axis) << np.uint64(32)) | np.uint64(i)))
 
 
 # Integration schemes (see engine_kernels): a scheme's code is its index here.
@@ -102,11 +146,10 @@ VERLET, EXPONENTIAL = SCHEMES.index("verlet"), SCHEMES.index("exponential_viscou
 
 
 @functools.lru_cache(maxsize=None)
-def _pair_kernels(dim, uniform):
-    """The proximity-pair kernels for dimension ``dim`` (``uniform``: see
-    :func:`_engine_kernels`), shared by every integration scheme: (components, separation,
-    approach, push, pair_forces)."""
-    key = ("pairs", dim, uniform)
+def _pair_kernels(dim):
+    """The proximity-pair kernels for dimension ``dim``, shared by every integration scheme:
+    (components, separation, approach, push, pair_forces)."""
+    key = ("pairs", dim)
 
     @cached(key, inline="always")
     def components(A, i):
@@ -170,9 +213,28 @@ def _pair_kernels(dim, uniform):
         return fx, fy, fz
 
     @cached(key, inline="always")
-    def owned_pairs(i, X, S, F, damping, group, ngroups, k_e, d_e, z_v, d_v, sigma, seed,
-                    step_number, order, wrap, inv_wrap, nbr, nnbr, vnbr, nvnbr, inv_T, scratch,
-                    elastic, viscous, thermal, with_damping):
+    def elastic_scale(k, de, r2):
+        """The elastic pair's force on i over X12 at r² (N/m): k (de0 / r − 1) if r < de0."""
+        return k * (de / math.sqrt(r2) - 1.0) if 0.0 < r2 < de * de else 0.0
+
+    @cached(key, inline="always")
+    def viscous_scale(z, dv, r2, proj, inv_T):
+        """The viscous pair's force on i over X12 (N/m): −z X12 · (S_i − S_j) / (T r²) if
+        r < dv0 (``proj`` = X12 · (S_i − S_j), m²)."""
+        return -z * inv_T * proj / r2 if 0.0 < r2 < dv * dv else 0.0
+
+    @cached(key, inline="always")
+    def random_scale(s, dv, r2, key, a, b, amplitude):
+        """The random pair force over X12 (N/m): σ ξ / (√T r) if r < dv0 and σ > 0, ξ the pair
+        (a, b)'s number (``amplitude`` = 1 / √T)."""
+        if 0.0 < r2 < dv * dv and s > 0.0:
+            return s * amplitude * pair_gaussian(key, a, b) / math.sqrt(r2)
+        return 0.0
+
+    @cached(key, inline="always")
+    def owned_pairs(i, X, S, F, damping, group, ngroups, p_bulk, k_e, d_e, z_v, d_v, sigma,
+                    key, order, wrap, inv_wrap, nbr, nnbr, nbulk, vnbr, nvnbr, nvbulk, inv_T,
+                    scratch, elastic, viscous, thermal, with_damping):
         """Add the forces of the pairs mass i owns to both masses (N), and, if
         ``with_damping`` (the exponential scheme), their z to both dampings (N s/m).
 
@@ -180,54 +242,65 @@ def _pair_kernels(dim, uniform):
             elastic  k (de0 − r) X12 / r                    if r < de0    (list ``nbr``)
             viscous  −z (X12 · (S_i − S_j)) / (T r²) X12    if r < dv0    (list ``vnbr``)
             random   σ ξ / √T X12 / r                        if r < dv0 (``thermal``)
-        with ξ the pair's standard normal draw of the step (:func:`pair_gaussian`).
+        with ξ the pair's standard normal number of the step (:func:`pair_gaussian` under the
+        step's ``key``).
         ``elastic``, ``viscous``, ``thermal``: whether any pair has that part.
         Branch-free: a listed pair out of range gets a zero factor. Each list in three
         loops: the separations gathered into ``scratch`` (6, width), the scales (contiguous
         arithmetic, which vectorises; the random forces and the dampings in loops of their
-        own), the forces scattered in list order.
+        own), the forces scattered in list order. A row's bulk pairs (its first ``nbulk``)
+        have the parameters of the table's entry ``p_bulk``, read once; the rest look theirs
+        up by the groups of their masses.
         """
-        row = 0 if uniform else group[i] * ngroups
         fx = 0.0
         fy = 0.0
         fz = 0.0
         if elastic:
             count = nnbr[i]
+            bulk = nbulk[i]
             listed = nbr[i]
             gather(i, listed, count, X, S, wrap, inv_wrap, scratch, False)
-            for m in range(count):
-                p = 0 if uniform else row + group[listed[m]]
-                de = d_e[p]
-                r2 = scratch[3, m]
-                scratch[5, m] = k_e[p] * (de / math.sqrt(r2) - 1.0) if 0.0 < r2 < de * de else 0.0
+            k = k_e[p_bulk]
+            de = d_e[p_bulk]
+            for m in range(bulk):
+                scratch[5, m] = elastic_scale(k, de, scratch[3, m])
+            if count > bulk:
+                for m in range(bulk, count):
+                    p = group[i] * ngroups + group[listed[m]]
+                    scratch[5, m] = elastic_scale(k_e[p], d_e[p], scratch[3, m])
             fx, fy, fz = scatter(listed, count, F, scratch, fx, fy, fz)
         if viscous:
             count = nvnbr[i]
+            bulk = nvbulk[i]
             listed = vnbr[i]
             gather(i, listed, count, X, S, wrap, inv_wrap, scratch, True)
-            for m in range(count):
-                p = 0 if uniform else row + group[listed[m]]
-                dv = d_v[p]
-                r2 = scratch[3, m]
-                near = 0.0 < r2 < dv * dv
-                scratch[5, m] = -z_v[p] * inv_T * scratch[4, m] / r2 if near else 0.0
+            z = z_v[p_bulk]
+            dv = d_v[p_bulk]
+            for m in range(bulk):
+                scratch[5, m] = viscous_scale(z, dv, scratch[3, m], scratch[4, m], inv_T)
+            if count > bulk:
+                for m in range(bulk, count):
+                    p = group[i] * ngroups + group[listed[m]]
+                    scratch[5, m] = viscous_scale(z_v[p], d_v[p], scratch[3, m], scratch[4, m],
+                                                  inv_T)
             if with_damping:
                 for m in range(count):
-                    p = 0 if uniform else row + group[listed[m]]
-                    dv = d_v[p]
-                    if 0.0 < scratch[3, m] < dv * dv:
+                    p = p_bulk if m < bulk else group[i] * ngroups + group[listed[m]]
+                    if 0.0 < scratch[3, m] < d_v[p] * d_v[p]:
                         damping[i] += z_v[p]
                         damping[listed[m]] += z_v[p]
             if thermal:
-                for m in range(count):
-                    p = 0 if uniform else row + group[listed[m]]
-                    dv = d_v[p]
-                    r2 = scratch[3, m]
-                    if 0.0 < r2 < dv * dv and sigma[p] > 0.0:
-                        a = order[i]
-                        b = order[listed[m]]
-                        xi = pair_gaussian(seed, step_number, min(a, b), max(a, b))
-                        scratch[5, m] += sigma[p] * math.sqrt(inv_T) * xi / math.sqrt(r2)
+                a = order[i]
+                amplitude = math.sqrt(inv_T)
+                s = sigma[p_bulk]
+                for m in range(bulk):
+                    scratch[5, m] += random_scale(s, dv, scratch[3, m], key, a,
+                                                  order[listed[m]], amplitude)
+                if count > bulk:
+                    for m in range(bulk, count):
+                        p = group[i] * ngroups + group[listed[m]]
+                        scratch[5, m] += random_scale(sigma[p], d_v[p], scratch[3, m], key, a,
+                                                      order[listed[m]], amplitude)
             fx, fy, fz = scatter(listed, count, F, scratch, fx, fy, fz)
         push(F, i, fx, fy, fz)
 
@@ -248,9 +321,9 @@ def _pair_kernels(dim, uniform):
     # compiled in every process (13 s on a 2 GHz Xeon). The half lists' scattered writes do
     # not vectorise, and reassociation and contraction gained 5-10 % here (mifluid bench).
     @cached(key, parallel=True)
-    def pair_forces(X, S, F, damping, group, ngroups, k_e, d_e, z_v, d_v, sigma, seed,
-                    step_number, wrap, inv_wrap, nbr, nnbr, vnbr, nvnbr, order, slab_start,
-                    inv_T):
+    def pair_forces(X, S, F, damping, group, ngroups, p_bulk, k_e, d_e, z_v, d_v, sigma, seed,
+                    step_number, wrap, inv_wrap, nbr, nnbr, nbulk, vnbr, nvnbr, nvbulk, order,
+                    slab_start, inv_T):
         """F (N, D) := the proximity forces at (X, S), N; ``damping`` := Σ z of each mass's
         viscous contacts (N s/m; for the exponential scheme: other schemes pass it empty).
 
@@ -263,18 +336,20 @@ def _pair_kernels(dim, uniform):
         elastic = d_e.max() > 0.0
         viscous = d_v.max() > 0.0
         thermal = sigma.max() > 0.0
+        key = step_key(seed, step_number)
         X_at = np.empty(placed * dim)                       # (place, axis), flattened
         S_at = np.empty(placed * dim if viscous else 0)
         F_at = np.zeros(placed * dim)
         damping_at = np.zeros(placed if with_damping else 0)
-        group_at = np.empty(placed if not uniform else 0, group.dtype)
+        classes = ngroups > 1                              # rows may have non-bulk pairs
+        group_at = np.empty(placed if classes else 0, group.dtype)
         for q in numba.prange(placed):
             i = order[q]
             for a in range(dim):
                 X_at[q * dim + a] = X[i, a]
                 if viscous:
                     S_at[q * dim + a] = S[i, a]
-            if not uniform:
+            if classes:
                 group_at[q] = group[i]
         slabs = slab_start.size - 1
         for parity in range(2):
@@ -282,10 +357,10 @@ def _pair_kernels(dim, uniform):
                 slab = parity + 2 * half
                 scratch = np.empty((6, max(nbr.shape[1], vnbr.shape[1])))
                 for q in range(slab_start[slab], slab_start[slab + 1]):
-                    owned_pairs(q, X_at, S_at, F_at, damping_at, group_at, ngroups, k_e, d_e,
-                                z_v, d_v, sigma, seed, step_number, order, wrap, inv_wrap, nbr,
-                                nnbr, vnbr, nvnbr, inv_T, scratch, elastic, viscous, thermal,
-                                with_damping)
+                    owned_pairs(q, X_at, S_at, F_at, damping_at, group_at, ngroups, p_bulk,
+                                k_e, d_e, z_v, d_v, sigma, key, order, wrap, inv_wrap, nbr,
+                                nnbr, nbulk, vnbr, nvnbr, nvbulk, inv_T, scratch, elastic,
+                                viscous, thermal, with_damping)
         if placed < X.shape[0]:                     # masses in no list: no proximity force
             for i in numba.prange(X.shape[0]):
                 for a in range(dim):
@@ -302,25 +377,27 @@ def _pair_kernels(dim, uniform):
     return components, separation, approach, push, pair_forces
 
 
-def engine_kernels(dim, uniform):
-    """The (forces, run_steps) kernels of a specialisation (:func:`_engine_kernels`), made once
-    per process however the arguments are passed."""
-    return _engine_kernels(int(dim), bool(uniform))
+def engine_kernels(dim):
+    """The (forces, run_steps) kernels of dimension ``dim`` (:func:`_engine_kernels`), made
+    once per process however the argument is passed."""
+    return _engine_kernels(int(dim))
 
 
 @functools.lru_cache(maxsize=None)
-def _engine_kernels(dim, uniform):
+def _engine_kernels(dim):
     """The force and stepping kernels for dimension ``dim``; both take the integration scheme's
     code (``scheme``, an index of :data:`SCHEMES`) as their last argument.
 
-    ``uniform``: every pair of masses has the same proximity parameters (a table of one
-    class, ``ngroups`` 1), so the kernel reads no groups (a test per pair instead made the
-    steps at N = 100,000 a quarter to a third slower). Everything else is tested at run
-    time, where it costs nothing measurable: a part no pair has (elastic, viscous) has empty
-    lists, the random force of DPD has a loop of its own that runs only where a viscous pair
-    has a temperature, links are tested once per mass, the scheme once per mass and step.
-    Each of these compiled in multiplied the kernels a workflow and the tests compile (20 of
-    them, 20-26 s of CPU each; each scheme compiled apart added about 11 s).
+    The kernels are specialised on the dimension only. The lists put each row's bulk pairs
+    (the most numerous group with itself) first, whose parameters are read once per row, so
+    that a fluid past a few obstacle masses runs at the speed of a fluid alone (reading the
+    groups of every pair made the street's forces 1.96 ms against 1.27 ms without its 27
+    ring masses). Everything else is tested at run time, where it costs nothing measurable:
+    a part no pair has (elastic, viscous) has empty lists, the random force of DPD has a
+    loop of its own that runs only where a viscous pair has a temperature, links are tested
+    once per mass, the scheme once per mass and step. Each of these compiled in multiplied
+    the kernels a workflow and the tests compile (20 of them, 20-26 s of CPU each; each
+    scheme compiled apart added about 11 s).
 
     Schemes, with S = T v and A = T² F / m:
 
@@ -336,9 +413,9 @@ def _engine_kernels(dim, uniform):
       X(n+1) = X(n) + S(n) + ½ A(n), F(n+1) at (X(n+1), S(n) + ½ A(n)),
       S(n+1) = S(n) + ½ (A(n) + A(n+1)).
     """
-    specialisation = (dim, uniform)
+    specialisation = (dim,)
 
-    components, separation, approach, push, pair_forces = _pair_kernels(dim, uniform)
+    components, separation, approach, push, pair_forces = _pair_kernels(dim)
 
     @cached(specialisation, inline="always")
     def add_links(i, X, S, F, damping, wrap, inv_wrap, link_start, link_other, link_k, link_z,
@@ -366,13 +443,14 @@ def _engine_kernels(dim, uniform):
     def forces(X, S, F, pairs, box, neighbours, links_of, inv_T, step_number, scheme):
         """F (N, D) of every mass at the state (X, S), N: the forces step ``step_number``
         of ``scheme`` uses."""
-        group, ngroups, k_e, d_e, z_v, d_v, sigma, seed = pairs
+        group, ngroups, p_bulk, k_e, d_e, z_v, d_v, sigma, seed = pairs
         wrap, inv_wrap = box.wrap, box.inv_wrap
-        nbr, nnbr, vnbr, nvnbr, order, slab_start = neighbours
+        nbr, nnbr, nbulk, vnbr, nvnbr, nvbulk, order, slab_start = neighbours
         link_start, link_other, link_k, link_z, link_d0 = links_of
         damping = np.empty(X.shape[0] if scheme == EXPONENTIAL else 0)   # Σ z per mass (N s/m)
-        pair_forces(X, S, F, damping, group, ngroups, k_e, d_e, z_v, d_v, sigma, seed,
-                    step_number, wrap, inv_wrap, nbr, nnbr, vnbr, nvnbr, order, slab_start, inv_T)
+        pair_forces(X, S, F, damping, group, ngroups, p_bulk, k_e, d_e, z_v, d_v, sigma, seed,
+                    step_number, wrap, inv_wrap, nbr, nnbr, nbulk, vnbr, nvnbr, nvbulk, order,
+                    slab_start, inv_T)
         if link_other.size > 0:
             for i in range(X.shape[0]):
                 add_links(i, X, S, F, damping, wrap, inv_wrap, link_start, link_other, link_k,
@@ -406,13 +484,11 @@ def _engine_kernels(dim, uniform):
         return work
 
     @cached(specialisation, inline="always")
-    def refresh(X, S, motion, t2_over_m, forcing, f, exchange, box, limits, inv_T, seed,
-                step_number):
+    def refresh(X, S, motion, t2_over_m, forcing, f, exchange, box, limits, inv_T, key):
         """Forcing f's refreshing band: each free member inside its region takes the exact
         Ornstein-Uhlenbeck step S' = V + a (S − V) + √((1 − a²) kT T² / m) ξ, V = U T along
-        the axis and 0 across, a = ``keep[f]``, ξ the standard normal of (mass, axis, step)
-        (:func:`pair_gaussian` of the pair (i, i), which no pair of masses is, keyed on
-        ``seed`` + 1 + axis). Δ = S' − S moves X too; m Δ / T goes to
+        the axis and 0 across, a = ``keep[f]``, ξ the standard normal of (mass, axis) at the
+        step of ``key`` (:func:`band_gaussian`). Δ = S' − S moves X too; m Δ / T goes to
         ``exchange[FORCING_ROW]``. Returns the work done (J), Σ m Δ (S + Δ / 2) / T², and how
         many members :func:`drifted`."""
         members, start, axis, shift, lower, upper, keep, kT = forcing
@@ -427,8 +503,7 @@ def _engine_kernels(dim, uniform):
                 target = shift[f] if a == axis[f] else 0.0
                 kick = 0.0
                 if spread2 > 0.0:
-                    kick = math.sqrt(spread2 * t2_over_m[i]) * pair_gaussian(
-                        seed + 1 + a, step_number, i, i)
+                    kick = math.sqrt(spread2 * t2_over_m[i]) * band_gaussian(key, i, a)
                 delta = target + keep[f] * (S[i, a] - target) + kick - S[i, a]
                 exchange[FORCING_ROW, a] += delta / (t2_over_m[i] * inv_T)
                 work += change_velocity(X, S, i, a, delta, t2_over_m, box)
@@ -451,7 +526,7 @@ def _engine_kernels(dim, uniform):
         for f in range(axis.size):
             if keep[f] < 1.0:
                 band_work, band_far = refresh(X, S, motion, t2_over_m, forcing, f, exchange, box,
-                                              limits, inv_T, seed, step_number)
+                                              limits, inv_T, step_key(seed, step_number))
                 work += band_work
                 far += band_far
                 continue
@@ -478,10 +553,10 @@ def _engine_kernels(dim, uniform):
 
     # the arrays one by one, unpacked from the bundles once in run_steps (only it calls step)
     @cached(specialisation, parallel=True)
-    def step(X, S, Xn, Sn, F, A, damping, motion, t2_over_m, group, ngroups, k_e, d_e, z_v, d_v,
-             sigma, seed, step_number, wrap, inv_wrap, lower, upper, nbr, nnbr, vnbr, nvnbr, order, slab_start,
-             link_start, link_other, link_k, link_z, link_d0, inv_T, max_move, X_built,
-             half_skin, verlet):
+    def step(X, S, Xn, Sn, F, A, damping, motion, t2_over_m, group, ngroups, p_bulk, k_e, d_e,
+             z_v, d_v, sigma, seed, step_number, wrap, inv_wrap, lower, upper, nbr, nnbr, nbulk,
+             vnbr, nvnbr, nvbulk, order, slab_start, link_start, link_other, link_k, link_z,
+             link_d0, inv_T, max_move, X_built, half_skin, verlet):
         """One step of the scheme (``verlet``, else cordis or, with a ``damping`` per mass,
         exponential_viscous); F receives the forces it used (at (X, S)).
 
@@ -494,8 +569,9 @@ def _engine_kernels(dim, uniform):
         the number that :func:`drifted` (the neighbour list must then be rebuilt).
         """
         n = X.shape[0]
-        pair_forces(X, S, F, damping, group, ngroups, k_e, d_e, z_v, d_v, sigma, seed,
-                    step_number, wrap, inv_wrap, nbr, nnbr, vnbr, nvnbr, order, slab_start, inv_T)
+        pair_forces(X, S, F, damping, group, ngroups, p_bulk, k_e, d_e, z_v, d_v, sigma, seed,
+                    step_number, wrap, inv_wrap, nbr, nnbr, nbulk, vnbr, nvnbr, nvbulk, order,
+                    slab_start, inv_T)
         bad = 0
         far = 0
         links = link_other.size > 0
@@ -579,9 +655,9 @@ def _engine_kernels(dim, uniform):
         always in ``X, S``).
         """
         motion, t2_over_m = masses
-        group, ngroups, k_e, d_e, z_v, d_v, sigma, seed = pairs
+        group, ngroups, p_bulk, k_e, d_e, z_v, d_v, sigma, seed = pairs
         wrap, inv_wrap, lower, upper = box
-        nbr, nnbr, vnbr, nvnbr, order, slab_start = neighbours
+        nbr, nnbr, nbulk, vnbr, nvnbr, nvbulk, order, slab_start = neighbours
         link_start, link_other, link_k, link_z, link_d0 = links_of
         max_move, X_built, half_skin = limits
         driven, driven_path, falling, fall, held, exchange, forcing = driving
@@ -613,9 +689,9 @@ def _engine_kernels(dim, uniform):
                         if motion[q] == DRIVEN:
                             work -= 0.5 * f * Sn[q, a]
                 bad, far = step(Xn, Sn, X, S, F, A, damping, motion, t2_over_m, group, ngroups,
-                                k_e, d_e, z_v, d_v, sigma, seed, first_step + s + 1, wrap,
-                                inv_wrap, lower, upper, nbr, nnbr,
-                                vnbr, nvnbr, order, slab_start, link_start, link_other, link_k,
+                                p_bulk, k_e, d_e, z_v, d_v, sigma, seed, first_step + s + 1,
+                                wrap, inv_wrap, lower, upper, nbr, nnbr, nbulk, vnbr, nvnbr,
+                                nvbulk, order, slab_start, link_start, link_other, link_k,
                                 link_z, link_d0, inv_T, max_move, X_built, half_skin, True)
                 for q in held:               # and the second, with F(n+1)
                     for a in range(dim):
@@ -629,10 +705,11 @@ def _engine_kernels(dim, uniform):
                 work += held_work
                 far += held_far
                 continue                     # the new state is in (X, S): no swap
-            bad, far = step(X, S, Xn, Sn, F, A, damping, motion, t2_over_m, group, ngroups, k_e,
-                            d_e, z_v, d_v, sigma, seed, first_step + s, wrap, inv_wrap, lower, upper, nbr, nnbr, vnbr, nvnbr,
-                            order, slab_start, link_start, link_other, link_k, link_z, link_d0,
-                            inv_T, max_move, X_built, half_skin, False)
+            bad, far = step(X, S, Xn, Sn, F, A, damping, motion, t2_over_m, group, ngroups,
+                            p_bulk, k_e, d_e, z_v, d_v, sigma, seed, first_step + s, wrap,
+                            inv_wrap, lower, upper, nbr, nnbr, nbulk, vnbr, nvnbr, nvbulk, order,
+                            slab_start, link_start, link_other, link_k, link_z, link_d0, inv_T,
+                            max_move, X_built, half_skin, False)
             for q in held:
                 for a in range(dim):
                     exchange[0, a] -= F[q, a] / inv_T

@@ -75,14 +75,20 @@ def _offset_range(count, periodic):
     return 0, 0
 
 
-def build_half_lists(X, active, grid, radii, lists):
+def build_half_lists(X, active, grid, radii, lists, minor):
     """Fill the half lists ``lists`` (:class:`~mifluid.engine.kernels.NeighbourList`) of the
     active masses at ``X``: the masses in slab order (``order``, ``slab_start``; within a
     slab, cell by cell), every pair closer than ``radii[0]`` once in ``nbr``/``nnbr``, every
-    pair closer than ``radii[1]`` once in ``vnbr``/``nvnbr`` (a radius of 0: none). Rows and
+    pair closer than ``radii[1]`` once in ``vnbr``/``nvnbr`` (a radius of 0: none), the
+    bulk pairs only within ``radii[2]`` and ``radii[3]`` (their own thresholds). Rows and
     entries are places in the slab order, not mass indices: the q-th row is mass
     ``order[q]``'s, so that the force kernels read neighbouring masses from neighbouring
     memory (a cell's masses are consecutive). An inactive mass has no place.
+
+    Each row lists its bulk pairs first (``nbulk``, ``nvbulk`` of them): those of two masses
+    that are not ``minor`` (the masses of the most numerous class of the pair table), whose
+    parameters the force kernels read once; then the pairs with a minor mass (an obstacle's,
+    a wall's), which look theirs up per pair.
 
     A pair is listed under its *owner*: the mass of lower index within one slab, else the
     mass whose slab comes first along the slab axis (``grid.slab_axis``; across a periodic
@@ -95,8 +101,8 @@ def build_half_lists(X, active, grid, radii, lists):
     row reaches it.
     """
     kernel = _neighbour_kernel(X.shape[1])
-    return kernel(X, active, grid.lower, grid.width, grid.counts, grid.box.periodic, grid.wrap,
-                  grid.inv_wrap, grid.slab_axis, radii[0], radii[1], *lists)
+    return kernel(X, active, minor, grid.lower, grid.width, grid.counts, grid.box.periodic,
+                  grid.wrap, grid.inv_wrap, grid.slab_axis, *radii, *lists)
 
 
 # The lists' entries (places): unsigned, so numba indexes with them without its
@@ -111,14 +117,15 @@ CELLS_PER_TASK = 64
 def _neighbour_kernel(dim):
     @cached((dim,), inline="always")
     def gather_candidates(c, cx, cy, cz, nx, ny, nz, x0, x1, y0, y1, z0, z1, periodic, stride,
-                          nslab, wraps, cell_start, members, place, along, n, near, near_place,
-                          near_rank):
+                          nslab, wraps, cell_start, members, place, along, minor, n, near,
+                          near_place, near_rank, near_minor):
         """The masses cell c's masses may own pairs with, in the order the rows list them:
         the cells around it (z, then y, then x offsets), each cell's masses in index order;
-        positions into ``near`` (D, ·), places into ``near_place``, and each one's rank: its
-        mass index in the same slab (owned by a mass of lower index), ``n`` in the next slab
-        (owned by every mass of c); the previous slab's masses own their pairs with c's and
-        are left out. Returns how many."""
+        positions into ``near`` (D, ·), places into ``near_place``, whether each is minor
+        into ``near_minor``, and each one's rank: its mass index in the same slab (owned by
+        a mass of lower index), ``n`` in the next slab (owned by every mass of c); the
+        previous slab's masses own their pairs with c's and are left out. Returns how
+        many."""
         si = (c // stride) % nslab
         count = 0
         for dz in range(z0, z1 + 1):
@@ -146,16 +153,37 @@ def _neighbour_kernel(dim):
                             near[a, count] = along[a, m]
                         near_place[count] = place[m]
                         near_rank[count] = members[m] if same_slab else n
+                        near_minor[count] = minor[members[m]]
                         count += 1
         return count
 
     @cached((dim,), inline="always")
-    def fill_row(q, i, xi, yi, zi, count, near, near_place, near_rank, wrap, inv_wrap, r2,
-                 r2max, rv2max, nbr, vnbr):
-        """Row q (mass i at xi, yi, zi) of both lists from the ``count`` candidates: those closer
-        than the radii whose rank is above i; returns the rows' lengths. The distances first,
-        over contiguous positions (this loop vectorises), then the appends, branch-free: each
-        slot is written and kept only if the pair is (the last slot is scratch)."""
+    def append(q, i, minor_i, with_minor, count, near_place, near_rank, near_minor, r2, r2max,
+               rv2max, nbr, vnbr, found, viscous_found):
+        """Append to row q (mass i) the candidates it owns within each radius whose pair has a
+        minor mass (``with_minor``) or has none, after the ``found`` and ``viscous_found``
+        already there; returns the new lengths."""
+        capacity = nbr.shape[1]
+        viscous_capacity = vnbr.shape[1]
+        for k in range(count):
+            owned = (near_rank[k] > i) & ((minor_i | near_minor[k]) == with_minor)
+            nbr[q, min(found, capacity - 1)] = near_place[k]
+            found += (r2[k] < r2max) & owned
+            vnbr[q, min(viscous_found, viscous_capacity - 1)] = near_place[k]
+            viscous_found += (r2[k] < rv2max) & owned
+        return found, viscous_found
+
+    @cached((dim,), inline="always")
+    def fill_row(q, i, xi, yi, zi, minor_i, count, near, near_place, near_rank, near_minor,
+                 mixed, wrap, inv_wrap, r2, r2max, rv2max, bulk_r2max, bulk_rv2max, nbr, vnbr):
+        """Row q (mass i at xi, yi, zi; ``minor_i`` whether it is minor) of both lists from the
+        ``count`` candidates: those closer than the radii whose rank is above i, the bulk
+        pairs first (within the bulk radii), then (if the scene has minor masses:
+        ``mixed``) those with a minor mass;
+        returns the rows' lengths and their bulk parts' (elastic, viscous, elastic bulk,
+        viscous bulk). The distances first, over contiguous positions (this loop vectorises),
+        then the appends, branch-free: each slot is written and kept only if the pair is (the
+        last slot is scratch)."""
         for k in range(count):
             d = minimum_image(xi - near[0, k], wrap[0], inv_wrap[0])
             s2 = d * d
@@ -166,22 +194,27 @@ def _neighbour_kernel(dim):
                 d = minimum_image(zi - near[2, k], wrap[2], inv_wrap[2])
                 s2 += d * d
             r2[k] = s2
-        capacity = nbr.shape[1]
-        viscous_capacity = vnbr.shape[1]
         found = 0
         viscous_found = 0
-        for k in range(count):
-            owned = near_rank[k] > i
-            nbr[q, min(found, capacity - 1)] = near_place[k]
-            found += (r2[k] < r2max) & owned
-            vnbr[q, min(viscous_found, viscous_capacity - 1)] = near_place[k]
-            viscous_found += (r2[k] < rv2max) & owned
-        return found, viscous_found
+        if not minor_i:
+            found, viscous_found = append(q, i, False, False, count, near_place, near_rank,
+                                          near_minor, r2, bulk_r2max, bulk_rv2max, nbr, vnbr,
+                                          found, viscous_found)
+        bulk, viscous_bulk = found, viscous_found
+        if mixed:
+            found, viscous_found = append(q, i, minor_i, True, count, near_place, near_rank,
+                                          near_minor, r2, r2max, rv2max, nbr, vnbr, found,
+                                          viscous_found)
+        return found, viscous_found, bulk, viscous_bulk
 
     @cached((dim,), parallel=True)
-    def build(X, active, lower, width, counts, periodic, wrap, inv_wrap, slab_axis, radius,
-              viscous_radius, nbr, nnbr, vnbr, nvnbr, order, slab_start):
+    def build(X, active, minor, lower, width, counts, periodic, wrap, inv_wrap, slab_axis,
+              radius, viscous_radius, bulk_radius, bulk_viscous_radius, nbr, nnbr, nbulk, vnbr,
+              nvnbr, nvbulk, order, slab_start):
         n = X.shape[0]
+        mixed = False                                # whether any active mass is minor
+        for i in range(n):
+            mixed |= active[i] & minor[i]
         cell_of, cell_start, members = bin_into_cells(X, active, lower, width, counts, periodic)
         nx = counts[0]
         ny = counts[1] if dim > 1 else 1
@@ -212,6 +245,8 @@ def _neighbour_kernel(dim):
             widest = max(widest, cell_start[c + 1] - cell_start[c])
         r2max = radius * radius
         rv2max = viscous_radius * viscous_radius
+        bulk_r2max = bulk_radius * bulk_radius
+        bulk_rv2max = bulk_viscous_radius * bulk_viscous_radius
         x0, x1 = _offset_range(counts[0], periodic[0])
         y0, y1 = _offset_range(counts[1], periodic[1]) if dim > 1 else (0, 0)
         z0, z1 = _offset_range(counts[2], periodic[2]) if dim > 2 else (0, 0)
@@ -222,6 +257,7 @@ def _neighbour_kernel(dim):
             near = np.empty((dim, most))
             near_place = np.empty(most, np.int64)
             near_rank = np.empty(most, np.int64)
+            near_minor = np.empty(most, np.bool_)
             r2 = np.empty(most)
             for c in range(task * CELLS_PER_TASK, min(ncell, (task + 1) * CELLS_PER_TASK)):
                 if cell_start[c + 1] == cell_start[c]:
@@ -229,18 +265,22 @@ def _neighbour_kernel(dim):
                 cx, cy, cz = c % nx, (c // nx) % ny, c // (nx * ny)
                 count = gather_candidates(c, cx, cy, cz, nx, ny, nz, x0, x1, y0, y1, z0, z1,
                                           periodic, stride, nslab, wraps, cell_start, members,
-                                          place, along, n, near, near_place, near_rank)
+                                          place, along, minor, n, near, near_place, near_rank,
+                                          near_minor)
                 for m in range(cell_start[c], cell_start[c + 1]):
                     i = members[m]
                     q = place[m]
                     xi = X[i, 0]
                     yi = X[i, 1] if dim > 1 else 0.0
                     zi = X[i, 2] if dim > 2 else 0.0
-                    nnbr[q], nvnbr[q] = fill_row(q, i, xi, yi, zi, count, near, near_place,
-                                                 near_rank, wrap, inv_wrap, r2, r2max, rv2max,
-                                                 nbr, vnbr)
+                    nnbr[q], nvnbr[q], nbulk[q], nvbulk[q] = fill_row(
+                        q, i, xi, yi, zi, minor[i], count, near, near_place, near_rank,
+                        near_minor, mixed, wrap, inv_wrap, r2, r2max, rv2max, bulk_r2max,
+                        bulk_rv2max, nbr, vnbr)
         nnbr[members.size:] = 0
         nvnbr[members.size:] = 0
+        nbulk[members.size:] = 0
+        nvbulk[members.size:] = 0
         if n == 0:
             return 0, 0
         return nnbr.max(), nvnbr.max()
@@ -291,8 +331,8 @@ def pairs_within(X, box, radius, active=None):
 
 def empty_lists(n):
     """Half lists of ``n`` masses with no pairs and no slabs."""
-    return NeighbourList(np.zeros((n, 1), PLACE), np.zeros(n, np.int64),
-                         np.zeros((n, 1), PLACE), np.zeros(n, np.int64),
+    return NeighbourList(np.zeros((n, 1), PLACE), np.zeros(n, np.int64), np.zeros(n, np.int64),
+                         np.zeros((n, 1), PLACE), np.zeros(n, np.int64), np.zeros(n, np.int64),
                          np.zeros(n, np.int64), np.zeros(1, np.int64))
 
 
@@ -322,17 +362,21 @@ class CellGrid:
         self.width = length / self.counts
         self.wrap, self.inv_wrap = box.wrap, box.inv_wrap
 
-    def half_lists(self, X, active, radii, lists=None):
+    def half_lists(self, X, active, radii, lists=None, minor=None):
         """The half lists (:func:`build_half_lists`) of the active masses within ``radii``
-        (elastic, viscous; m), in ``lists`` (a NeighbourList) or new arrays, widened until
-        every row fits; returns them."""
+        (elastic, viscous, then those of the bulk pairs if they differ; m), the pairs of
+        ``minor`` masses (a bool per mass; default none) after the bulk's in each row, in
+        ``lists`` (a NeighbourList) or new arrays, widened until every row fits; returns
+        them."""
         n = len(X)
+        radii = tuple(radii) * 2 if len(radii) == 2 else tuple(radii)
+        minor = np.zeros(n, np.bool_) if minor is None else minor
         if lists is None or len(lists.nnbr) != n:
             lists = empty_lists(n)
         if len(lists.slab_start) != self.counts[self.slab_axis] + 1:
             lists = lists._replace(slab_start=np.zeros(self.counts[self.slab_axis] + 1, np.int64))
         while True:
-            longest, viscous_longest = build_half_lists(X, active, self, radii, lists)
+            longest, viscous_longest = build_half_lists(X, active, self, radii, lists, minor)
             if longest < lists.nbr.shape[1] and viscous_longest < lists.vnbr.shape[1]:
                 return lists              # one spare slot in each (see build_half_lists)
             if longest >= lists.nbr.shape[1]:

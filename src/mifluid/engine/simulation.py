@@ -111,15 +111,19 @@ class Simulation:
         self.skin = (SKIN_FRACTION * self.cutoff if skin is None else float(skin)) if self.cutoff > 0 else 0.0
         self.scheme = self.scene["integrator"]
         self._scheme_code = SCHEMES.index(self.scheme)     # the kernels' argument
-        self._forces_kernel, self._run_kernel = engine_kernels(self.dim, pairs.ngroups == 1)
+        self._forces_kernel, self._run_kernel = engine_kernels(self.dim)
         self._A = np.zeros_like(self._X)          # T² F / m of the last step (verlet)
         self._accelerations_valid = self.scheme != "verlet"
         self._t2_over_m = self.T * self.T / system.mass
         thresholds = [v for v in np.concatenate([pairs.de0, pairs.dv0]) if v > 0]
         # a move of more than half the smallest threshold in one step cannot resolve a contact
         self.max_move = 0.5 * min(thresholds) if thresholds else float(np.min(system.box.length))
-        self._pairs = kernels.Pairs(classes[system.group], pairs.ngroups, pairs.k, pairs.de0,
-                                    pairs.z, pairs.dv0, pairs.sigma, int(self.scene["seed"]))
+        mass_class = classes[system.group]
+        bulk = int(np.argmax(np.bincount(mass_class, minlength=pairs.ngroups)))  # most numerous
+        self._minor = mass_class != bulk          # listed after the bulk pairs in each row
+        self._pairs = kernels.Pairs(mass_class, pairs.ngroups, bulk * pairs.ngroups + bulk,
+                                    pairs.k, pairs.de0, pairs.z, pairs.dv0, pairs.sigma,
+                                    int(self.scene["seed"]))
         self._box = kernels.Periodic(system.box.wrap, system.box.inv_wrap, system.box.lower,
                                      system.box.upper)
         self._masses = kernels.Masses(self._motion, self._t2_over_m)
@@ -284,12 +288,15 @@ class Simulation:
 
     def _build_list(self, at):
         """The half lists at ``at``: the pairs within the largest elastic threshold plus the
-        skin, and those within the largest viscous threshold plus the skin."""
-        pairs = self.system.pairs
+        skin, and those within the largest viscous threshold plus the skin (the bulk pairs:
+        within their own thresholds plus the skin)."""
+        pairs = self._pairs
         radii = tuple(float(np.max(d, initial=0.0)) + self.skin if np.any(d > 0) else 0.0
                       for d in (pairs.de0, pairs.dv0))
+        radii += tuple(d[pairs.bulk] + self.skin if d[pairs.bulk] > 0 else 0.0
+                       for d in (pairs.de0, pairs.dv0))
         grid = CellGrid(self.system.box, at, max(radii), self._active)
-        self._lists = grid.half_lists(at, self._active, radii, self._lists)
+        self._lists = grid.half_lists(at, self._active, radii, self._lists, self._minor)
         self._X_built[:] = at
         self._list_valid = True
         self.rebuilds += 1
