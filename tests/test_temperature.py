@@ -4,11 +4,10 @@ the same numbers for any thread count."""
 
 import numpy as np
 import pytest
-from scipy import special
 from conftest import points_scene, proximity, random_fluid
 
 from mifluid import Simulation
-from mifluid.engine.kernels import band_gaussian, pair_gaussian, step_key
+from mifluid.engine.kernels import band_random, pair_random, step_key
 from mifluid.jit import numba
 
 KT = 2e-5        # J: velocity fluctuations √(kT / m) = 2 cm/s per axis at m = 0.05 kg
@@ -43,23 +42,24 @@ def pair_draws(seed, steps, pairs):
     """The random numbers of ``pairs`` (a, b) at steps 0 .. steps - 1 under ``seed``: (steps,
     pairs)."""
     keys = [np.uint64(step_key(seed, step)) for step in range(steps)]
-    return np.array([[pair_gaussian(key, a, b) for a, b in pairs] for key in keys])
+    return np.array([[pair_random(key, a, b) for a, b in pairs] for key in keys])
 
 
 # neighbouring pairs of a lattice's masses: consecutive indices, rows 100 apart
 NEIGHBOURING = [(a, a + d) for a in range(0, 4000, 20) for d in (1, 2, 100, 101)]
 
 
-def test_the_pair_draws_are_standard_normal():
+def test_the_pair_draws_have_the_moments_of_eight_uniform_bytes():
+    """Mean 0, variance 1, no skew, kurtosis 3 − 1.2 / 8 = 2.85 (a normal number's: 3), each
+    within 4 standard errors, and |ξ| ≤ 1020 / 209.02 (the eight bytes' sum, centred)."""
     draws = pair_draws(7, 100, NEIGHBOURING).ravel()             # 80,000 numbers
     error = 1 / np.sqrt(draws.size)                             # of the mean, in σ
     assert abs(draws.mean()) < 4 * error
-    assert draws.var() == pytest.approx(1.0, abs=4 * error * np.sqrt(2))   # var of ξ²: 2
-    assert np.mean(draws ** 4) == pytest.approx(3.0, abs=4 * error * np.sqrt(96))  # of ξ⁴: 96
-    edges = np.linspace(-3, 3, 21)
-    histogram, _ = np.histogram(draws, bins=edges)
-    expected = draws.size * np.diff(special.ndtr(edges))
-    assert np.sum((histogram - expected) ** 2 / expected) < 45  # χ², 19 dof: p ≈ 1e-3
+    assert draws.var() == pytest.approx(1.0, abs=4 * error * np.sqrt(2))   # var of ξ²: ≈ 2
+    assert abs(np.mean(draws ** 3)) < 4 * error * np.sqrt(15)             # of ξ³: ≈ 15
+    assert np.mean(draws ** 4) == pytest.approx(2.85, abs=4 * error * np.sqrt(90))  # ξ⁴: ≈ 90
+    assert np.max(np.abs(draws)) <= 1020 / np.sqrt(8 * (256 ** 2 - 1) / 12)
+    assert len(np.unique(draws)) > 1000                          # of the 2,041 sums
 
 
 def test_the_pair_draws_are_uncorrelated_between_pairs_steps_and_seeds():
@@ -74,24 +74,23 @@ def test_the_pair_draws_are_uncorrelated_between_pairs_steps_and_seeds():
     assert abs(correlation(draws[:-1], draws[1:])) < bound                # step to next step
     assert abs(correlation(draws, pair_draws(8, 100, NEIGHBOURING))) < bound   # seed to seed
     key, other_seed = np.uint64(step_key(7, 3)), np.uint64(step_key(8, 3))
-    assert pair_gaussian(key, 1, 2) == pair_gaussian(key, 2, 1) != pair_gaussian(other_seed, 1, 2)
+    assert pair_random(key, 1, 2) == pair_random(key, 2, 1) != pair_random(other_seed, 1, 2)
 
 
-def test_the_band_draws_are_standard_normal_and_independent_of_seed_and_axis():
-    """A refreshing band's kicks: Gaussian, and no seed's kicks along one axis are another
-    seed's along the other (their keys once made seed s's y-kicks seed s + 1's x-kicks)."""
-    def kicks(seed, axis):
-        return np.array([band_gaussian(np.uint64(step_key(seed, step)), i, axis)
+def test_the_band_draws_are_independent_of_seed_band_and_axis():
+    """A refreshing band's kicks: mean 0, variance 1, and no seed's, band's or axis's kicks are
+    another's (their keys once made seed s's y-kicks seed s + 1's x-kicks), nor a pair's."""
+    def kicks(seed, band, axis):
+        return np.array([band_random(np.uint64(step_key(seed, step)), band, i, axis)
                          for step in range(50) for i in range(400)])
-    x1, y1, x2 = kicks(1, 0), kicks(1, 1), kicks(2, 0)
+    x1, y1, x2, other = kicks(1, 0, 0), kicks(1, 0, 1), kicks(2, 0, 0), kicks(1, 1, 0)
     bound = 4 / np.sqrt(x1.size)
     assert abs(x1.mean()) < bound and x1.std() == pytest.approx(1.0, abs=3 * bound)
-    assert abs(np.mean(x1 ** 4) - 3.0) < 0.15                    # Gaussian: kurtosis 3
-    for a, b in ((x1, y1), (y1, x2), (x1, x2)):
-        assert abs(np.corrcoef(a, b)[0, 1]) < bound and not np.any(a == b)
-    pair = np.array([pair_gaussian(np.uint64(step_key(1, step)), i, i + 1)
+    pair = np.array([pair_random(np.uint64(step_key(1, step)), i, i + 1)
                      for step in range(50) for i in range(400)])
-    assert abs(np.corrcoef(x1, pair)[0, 1]) < bound
+    for a, b in ((x1, y1), (y1, x2), (x1, x2), (x1, other), (x1, pair)):
+        # independent draws coincide where their sums do (about 1 in 740), the same key always
+        assert abs(np.corrcoef(a, b)[0, 1]) < bound and np.mean(a == b) < 0.01
 
 
 def measured_temperature(z, time_step, seconds=1.5):

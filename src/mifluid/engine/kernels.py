@@ -28,6 +28,7 @@ from ..constants import DRIVEN, FREE
 import numpy as np
 
 from ..jit import cached, numba
+from .neighbours import NeighbourList, minimum_image, watch_kernel  # noqa: F401 (NeighbourList)
 
 # Status codes of ``run_steps``.
 OK, LIST_STALE, BLOW_UP = 0, 1, 2
@@ -42,46 +43,40 @@ Pairs.__doc__ = ("Proximity parameters: each mass's ``group``, and per ordered p
                  "forces.")
 Periodic = namedtuple("Periodic", "wrap inv_wrap lower upper")
 Periodic.__doc__ = "The box per axis: period L (m, 0 if open), 1/L, lower and upper corners (m)."
-NeighbourList = namedtuple("NeighbourList", "nbr nnbr nbulk vnbr nvnbr nvbulk order slab_start")
-NeighbourList.__doc__ = ("Half Verlet lists (:func:`~mifluid.engine.neighbours.build_half_lists`) "
-                         "over places in the slab order (unsigned: an index then needs no "
-                         "wraparound test): place q is mass ``order[q]``, the "
-                         "places of slab s are ``slab_start[s]:slab_start[s + 1]``; "
-                         "``nbr[q, :nnbr[q]]`` the places within the elastic radius whose pair "
-                         "place q owns, ``vnbr[q, :nvnbr[q]]`` those within the viscous radius; "
-                         "the first ``nbulk[q]`` and ``nvbulk[q]`` of them are bulk pairs "
-                         "(:class:`Pairs`), the rest have a mass of another group.")
 LinkRows = namedtuple("LinkRows", "start other k z d0")
 LinkRows.__doc__ = ("Links per mass (CSR): those of mass i at ``start[i]:start[i + 1]``, to "
                     "``other`` with k (N/m), z (N s/m), d0 (m).")
 Masses = namedtuple("Masses", "motion t2_over_m")
 Masses.__doc__ = "Per mass: its motion code and T² / m (s² / kg)."
-Limits = namedtuple("Limits", "max_move X_built half_skin")
+Limits = namedtuple("Limits", "max_move X_built half_skin reach")
 Limits.__doc__ = ("The run's watch: the largest move in one step (m), the positions where the "
-                  "neighbour list was built (N, D) m and half its skin (m).")
+                  "neighbour list was built (N, D) m, half its skin (m) and the farthest a "
+                  "mass may move with it (m; :func:`~mifluid.engine.neighbours.watch_kernel`).")
 Driving = namedtuple("Driving", "driven path falling fall held exchange forcing")
 Driving.__doc__ = ("What moves the masses besides their forces: the ``driven`` masses and their "
                    "``path`` (steps, n_driven, D) m; the ``falling`` ones and their T² g (m); the "
                    "``held`` (fixed and driven) ones; ``exchange`` (rows, D) N s, the momentum "
                    "given to the free masses (row 0 by held masses, row 1 by gravity, row "
                    "FORCING_ROW by the forcing); the ``forcing`` (:class:`Forcing`).")
-Forcing = namedtuple("Forcing", "members start axis shift lower upper keep kT")
-Forcing.__doc__ = ("Held mean velocities: forcing f holds those of the masses ``members[start[f]:"
-                   "start[f + 1]]`` inside the box ``lower[f]``..``upper[f]`` (m; ±inf: "
-                   "everywhere) at a mean displacement per step ``shift[f]`` = U T (m) along "
-                   "``axis[f]``; if ``keep[f]`` = e^(−T/τ) < 1 each of them relaxes to it "
-                   "instead, at temperature ``kT[f]`` (J).")
+Forcing = namedtuple("Forcing", "forced axis shift lower upper keep kT")
+Forcing.__doc__ = ("Held mean velocities: forcing f holds those of its members (the masses i "
+                   "with bit f of ``forced[i]`` set, uint64) inside the box ``lower[f]``.."
+                   "``upper[f]`` (m; ±inf: everywhere) at a mean displacement per step "
+                   "``shift[f]`` = U T (m) along ``axis[f]``; if ``keep[f]`` = e^(−T/τ) < 1 "
+                   "each of them relaxes to it instead, at temperature ``kT[f]`` (J).")
+# Masses per block of the forcing's partial sums (a block's sums are added in order: the same
+# bits for any thread count).
+BLOCK = 512
 # The exchange row of the momentum the forcing gives (constants.EXCHANGES).
 FORCING_ROW = 4
 
-minimum_image = cached(inline="always")(geometry.minimum_image)
 into_box = cached(inline="always")(geometry.into_box)
 
 
 # The odd constant of SplitMix64's counter (2^64 / golden ratio).
 GOLDEN = np.uint64(0x9E3779B97F4A7C15)
-# The top bit of a draw's 64-bit word marks a refreshing band's kick (mass and axis), which
-# no pair of masses (a < b < 2^31, the word a 2^32 + b) has.
+# The top bit of a draw's 64-bit word marks a refreshing band's kick (band, axis and mass),
+# which no pair of masses (a < b < 2^31, the word a 2^32 + b) has.
 BAND_DRAW = np.uint64(1 << 63)
 
 
@@ -116,28 +111,43 @@ def pair_word(a, b):
     return (lo << np.uint64(32)) | hi
 
 
-@cached(inline="always")
-def gaussian(bits):
-    """A standard normal number from a random 64-bit word: Box-Muller of its two 32-bit
-    halves, u in (0, 1) and v in [0, 1): √(−2 ln u) cos 2πv (|ξ| < 6.7)."""
-    u = (float(bits >> np.uint64(32)) + 0.5) * (1.0 / 4294967296.0)
-    v = float(bits & np.uint64(0xFFFFFFFF)) * (1.0 / 4294967296.0)
-    return math.sqrt(-2.0 * math.log(u)) * math.cos(2.0 * math.pi * v)
+# The eight bytes of a word summed (Irwin-Hall): mean 8 × 127.5, variance 8 (256² − 1) / 12.
+BYTES_MEAN = 1020.0
+BYTES_SCALE = 1.0 / math.sqrt(8 * (256 ** 2 - 1) / 12)
+LOW_BYTES = np.uint64(0x00FF00FF00FF00FF)
+LOW_HALVES = np.uint64(0x0000FFFF0000FFFF)
+LOW_WORD = np.uint64(0xFFFFFFFF)
 
 
 @cached(inline="always")
-def pair_gaussian(key, a, b):
-    """The pair (a, b)'s standard normal number of the step whose key is ``key``
-    (:func:`step_key`), the same for (b, a)."""
-    return gaussian(draw(key, pair_word(a, b)))
+def near_normal(bits):
+    """A number of mean 0, variance 1 and kurtosis 2.85 (a normal one: 3) from a random 64-bit
+    word: the sum of its eight bytes (Irwin-Hall of eight uniform numbers, |ξ| ≤ 4.9),
+    centred and scaled. Integer additions only (no logarithm, no cosine: a fifth of the
+    cost of Box-Muller), so the random force's loop vectorises; DPD's temperature needs the
+    variance, and its time-step error the kurtosis too (uniform numbers, kurtosis 1.8, held
+    E3_street's fluid 1.5 % cooler at T = 1/50 s than Gaussian ones)."""
+    pairs = (bits & LOW_BYTES) + ((bits >> np.uint64(8)) & LOW_BYTES)
+    quads = (pairs & LOW_HALVES) + ((pairs >> np.uint64(16)) & LOW_HALVES)
+    total = (quads & LOW_WORD) + (quads >> np.uint64(32))
+    return (float(total) - BYTES_MEAN) * BYTES_SCALE
 
 
 @cached(inline="always")
-def band_gaussian(key, i, axis):
-    """A standard normal number for mass i's kick along ``axis`` in a refreshing band, at the
-    step whose key is ``key``: the draw of the word BAND_DRAW + axis 2^32 + i (no pair's
-    word)."""
-    return gaussian(draw(key, BAND_DRAW | (np.uint64(axis) << np.uint64(32)) | np.uint64(i)))
+def pair_random(key, a, b):
+    """The pair (a, b)'s random number of the step whose key is ``key`` (:func:`step_key`):
+    :func:`near_normal`, the same for (b, a)."""
+    return near_normal(draw(key, pair_word(a, b)))
+
+
+@cached(inline="always")
+def band_random(key, f, i, axis):
+    """The random number of mass i's kick along ``axis`` in refreshing band f, at the step
+    whose key is ``key``: :func:`near_normal` of the draw of the word BAND_DRAW + f 2^34 +
+    axis 2^32 + i (no pair's word; f < 64)."""
+    word = (BAND_DRAW | (np.uint64(f) << np.uint64(34)) | (np.uint64(axis) << np.uint64(32))
+            | np.uint64(i))
+    return near_normal(draw(key, word))
 
 
 # Integration schemes (see engine_kernels): a scheme's code is its index here.
@@ -225,11 +235,10 @@ def _pair_kernels(dim):
 
     @cached(key, inline="always")
     def random_scale(s, dv, r2, key, a, b, amplitude):
-        """The random pair force over X12 (N/m): σ ξ / (√T r) if r < dv0 and σ > 0, ξ the pair
-        (a, b)'s number (``amplitude`` = 1 / √T)."""
-        if 0.0 < r2 < dv * dv and s > 0.0:
-            return s * amplitude * pair_gaussian(key, a, b) / math.sqrt(r2)
-        return 0.0
+        """The random pair force over X12 (N/m): σ ξ / (√T r) if r < dv0, ξ the pair (a, b)'s
+        number (``amplitude`` = 1 / √T); branch-free, so that the loop vectorises."""
+        kick = s * amplitude * pair_random(key, a, b) / math.sqrt(r2)
+        return kick if 0.0 < r2 < dv * dv else 0.0
 
     @cached(key, inline="always")
     def owned_pairs(i, X, S, F, damping, group, ngroups, p_bulk, k_e, d_e, z_v, d_v, sigma,
@@ -242,8 +251,8 @@ def _pair_kernels(dim):
             elastic  k (de0 − r) X12 / r                    if r < de0    (list ``nbr``)
             viscous  −z (X12 · (S_i − S_j)) / (T r²) X12    if r < dv0    (list ``vnbr``)
             random   σ ξ / √T X12 / r                        if r < dv0 (``thermal``)
-        with ξ the pair's standard normal number of the step (:func:`pair_gaussian` under the
-        step's ``key``).
+        with ξ the pair's random number of the step (mean 0, variance 1: :func:`pair_random`
+        under the step's ``key``).
         ``elastic``, ``viscous``, ``thermal``: whether any pair has that part.
         Branch-free: a listed pair out of range gets a zero factor. Each list in three
         loops: the separations gathered into ``scratch`` (6, width), the scales (contiguous
@@ -416,6 +425,7 @@ def _engine_kernels(dim):
     specialisation = (dim,)
 
     components, separation, approach, push, pair_forces = _pair_kernels(dim)
+    watch = watch_kernel(dim)
 
     @cached(specialisation, inline="always")
     def add_links(i, X, S, F, damping, wrap, inv_wrap, link_start, link_other, link_k, link_z,
@@ -445,7 +455,7 @@ def _engine_kernels(dim):
         of ``scheme`` uses."""
         group, ngroups, p_bulk, k_e, d_e, z_v, d_v, sigma, seed = pairs
         wrap, inv_wrap = box.wrap, box.inv_wrap
-        nbr, nnbr, nbulk, vnbr, nvnbr, nvbulk, order, slab_start = neighbours
+        nbr, nnbr, nbulk, vnbr, nvnbr, nvbulk, order, slab_start, _, _ = neighbours
         link_start, link_other, link_k, link_z, link_d0 = links_of
         damping = np.empty(X.shape[0] if scheme == EXPONENTIAL else 0)   # Σ z per mass (N s/m)
         pair_forces(X, S, F, damping, group, ngroups, p_bulk, k_e, d_e, z_v, d_v, sigma, seed,
@@ -467,12 +477,12 @@ def _engine_kernels(dim):
         return drift2 > half_skin * half_skin
 
     @cached(specialisation, inline="always")
-    def inside(X, i, lower, upper):
-        """Whether mass i lies in the box lower ≤ X[i] < upper."""
+    def inside(X, i, lower, upper, f):
+        """Whether mass i lies in the box lower[f] ≤ X[i] < upper[f]."""
+        ok = True
         for a in range(dim):
-            if not lower[a] <= X[i, a] < upper[a]:
-                return False
-        return True
+            ok &= (lower[f, a] <= X[i, a]) & (X[i, a] < upper[f, a])
+        return ok
 
     @cached(specialisation, inline="always")
     def change_velocity(X, S, i, a, delta, t2_over_m, box):
@@ -484,72 +494,92 @@ def _engine_kernels(dim):
         return work
 
     @cached(specialisation, inline="always")
-    def refresh(X, S, motion, t2_over_m, forcing, f, exchange, box, limits, inv_T, key):
-        """Forcing f's refreshing band: each free member inside its region takes the exact
-        Ornstein-Uhlenbeck step S' = V + a (S − V) + √((1 − a²) kT T² / m) ξ, V = U T along
-        the axis and 0 across, a = ``keep[f]``, ξ the standard normal of (mass, axis) at the
-        step of ``key`` (:func:`band_gaussian`). Δ = S' − S moves X too; m Δ / T goes to
-        ``exchange[FORCING_ROW]``. Returns the work done (J), Σ m Δ (S + Δ / 2) / T², and how
-        many members :func:`drifted`."""
-        members, start, axis, shift, lower, upper, keep, kT = forcing
-        spread2 = (1.0 - keep[f] * keep[f]) * kT[f]
+    def relax(X, S, i, f, forcing, key, t2_over_m, box, inv_T, given):
+        """Forcing f's refreshing band on its free member i, inside its region: the exact
+        Ornstein-Uhlenbeck step in mean and variance, S' = V + a (S − V) + √((1 − a²) kT T² / m)
+        ξ, V = U T along the axis and 0 across, a = ``keep[f]``, ξ the number of (band f, axis,
+        mass i) at the step of ``key`` (:func:`band_random`). Δ = S' − S moves X too; adds
+        m Δ / T to ``given`` (D,) and returns the work done, m Δ (S + Δ / 2) / T² (J)."""
+        spread2 = (1.0 - forcing.keep[f] * forcing.keep[f]) * forcing.kT[f]
         work = 0.0
-        far = 0
-        for q in range(start[f], start[f + 1]):
-            i = members[q]
-            if motion[i] != FREE or not inside(X, i, lower[f], upper[f]):
-                continue
-            for a in range(dim):
-                target = shift[f] if a == axis[f] else 0.0
-                kick = 0.0
-                if spread2 > 0.0:
-                    kick = math.sqrt(spread2 * t2_over_m[i]) * band_gaussian(key, i, a)
-                delta = target + keep[f] * (S[i, a] - target) + kick - S[i, a]
-                exchange[FORCING_ROW, a] += delta / (t2_over_m[i] * inv_T)
-                work += change_velocity(X, S, i, a, delta, t2_over_m, box)
-            far += drifted(X, i, box.wrap, box.inv_wrap, limits.X_built, limits.half_skin)
-        return work, far
+        for a in range(dim):
+            target = forcing.shift[f] if a == forcing.axis[f] else 0.0
+            kick = math.sqrt(spread2 * t2_over_m[i]) * band_random(key, f, i, a)
+            delta = target + forcing.keep[f] * (S[i, a] - target) + kick - S[i, a]
+            given[a] += delta / (t2_over_m[i] * inv_T)
+            work += change_velocity(X, S, i, a, delta, t2_over_m, box)
+        return work
 
-    @cached(specialisation, inline="always")
-    def hold(X, S, motion, t2_over_m, forcing, exchange, box, limits, inv_T, seed, step_number):
-        """Hold each forcing's mass-weighted mean velocity along its axis: every free member
-        inside its region (at the end of the step) gets the same Δ = U T − Σ m S / Σ m (a
-        uniform body force m Δ / T² for the step, like a pressure gradient adjusted every
-        step), or, for a refreshing band, its own relaxation (:func:`refresh`, with the random
-        numbers of step ``step_number``). The momentum given, Σ m Δ / T, goes to
-        ``exchange[FORCING_ROW]``. Returns the work done (J), Σ m Δ (S + Δ / 2) / T², and how
-        many members :func:`drifted`."""
-        members, start, axis, shift, lower, upper, keep, kT = forcing
-        work = 0.0
-        far = 0
-        held_now = np.empty(members.size, members.dtype)   # a forcing's free members inside
-        for f in range(axis.size):
-            if keep[f] < 1.0:
-                band_work, band_far = refresh(X, S, motion, t2_over_m, forcing, f, exchange, box,
-                                              limits, inv_T, step_key(seed, step_number))
-                work += band_work
-                far += band_far
-                continue
-            a = axis[f]
-            weight = 0.0                 # Σ m / T² (kg/s²)
-            momentum = 0.0               # Σ m S / T²
-            count = 0
-            for q in range(start[f], start[f + 1]):
-                i = members[q]
-                if motion[i] == FREE and inside(X, i, lower[f], upper[f]):
-                    weight += 1.0 / t2_over_m[i]
-                    momentum += S[i, a] / t2_over_m[i]
-                    held_now[count] = i
-                    count += 1
-            if weight == 0.0:
-                continue
-            delta = shift[f] - momentum / weight
-            for q in range(count):       # (a member's move does not move the others)
-                i = held_now[q]
-                work += change_velocity(X, S, i, a, delta, t2_over_m, box)
-                far += drifted(X, i, box.wrap, box.inv_wrap, limits.X_built, limits.half_skin)
-            exchange[FORCING_ROW, a] += delta * weight / inv_T
-        return work, far
+    @cached(specialisation, parallel=True)
+    def hold(X, S, motion, t2_over_m, forcing, exchange, box, limits, inv_T, key):
+        """The forcings on the state (X, S) at the end of a step, in two parallel passes over
+        blocks of masses (partial sums per block, added in block order: the same bits for any
+        thread count).
+
+        A held mean velocity f (``keep[f]`` = 1): every free member inside its region gets the
+        same Δ_f = U T − Σ m S / Σ m (a uniform body force m Δ / T² for the step, like a
+        pressure gradient adjusted every step), the means measured on the state before any
+        forcing moves a mass; then each refreshing band (``keep[f]`` < 1) relaxes its free
+        members inside its region (:func:`relax`), each mass's forcings in their order. The
+        momentum given, Σ m Δ / T, goes to ``exchange[FORCING_ROW]``. Returns the work done
+        (J), Σ m Δ (S + Δ / 2) / T², and how many moved masses :func:`drifted`."""
+        forced, axis, shift, lower, upper, keep, kT = forcing
+        n = X.shape[0]
+        count = axis.size
+        blocks = (n + BLOCK - 1) // BLOCK
+        weight = np.zeros((blocks, count))        # Σ m / T² of the held members (kg/s²)
+        momentum = np.zeros((blocks, count))      # Σ m S / T²
+        held_in = np.zeros(n, np.uint64)          # the held forcings whose region has mass i
+        for b in numba.prange(blocks):
+            for i in range(b * BLOCK, min(n, (b + 1) * BLOCK)):
+                if forced[i] == 0 or motion[i] != FREE:
+                    continue
+                mass = 1.0 / t2_over_m[i]                 # m / T²
+                for f in range(count):
+                    bit = np.uint64(1) << np.uint64(f)
+                    if keep[f] < 1.0 or forced[i] & bit == 0 or not inside(X, i, lower, upper, f):
+                        continue
+                    held_in[i] |= bit
+                    weight[b, f] += mass
+                    momentum[b, f] += S[i, axis[f]] * mass
+        delta = np.zeros(count)
+        for f in range(count):
+            total = 0.0
+            moment = 0.0
+            for b in range(blocks):
+                total += weight[b, f]
+                moment += momentum[b, f]
+            if total > 0.0:
+                delta[f] = shift[f] - moment / total
+                exchange[FORCING_ROW, axis[f]] += delta[f] * total / inv_T
+        work = np.zeros(blocks)
+        far = np.zeros(blocks, np.int64)
+        given = np.zeros((blocks, dim))           # by the bands (N s)
+        for b in numba.prange(blocks):
+            for i in range(b * BLOCK, min(n, (b + 1) * BLOCK)):
+                if forced[i] == 0 or motion[i] != FREE:
+                    continue
+                moved = False
+                for f in range(count):
+                    bit = np.uint64(1) << np.uint64(f)
+                    if held_in[i] & bit != 0:
+                        work[b] += change_velocity(X, S, i, axis[f], delta[f], t2_over_m, box)
+                        moved = True
+                    elif keep[f] < 1.0 and forced[i] & bit != 0 and inside(X, i, lower, upper, f):
+                        work[b] += relax(X, S, i, f, forcing, key, t2_over_m, box, inv_T,
+                                         given[b])
+                        moved = True
+                if moved:
+                    far[b] += drifted(X, i, box.wrap, box.inv_wrap, limits.X_built,
+                                      limits.half_skin)
+        done = 0.0
+        drifts = 0
+        for b in range(blocks):
+            done += work[b]
+            drifts += far[b]
+            for a in range(dim):
+                exchange[FORCING_ROW, a] += given[b, a]
+        return done, drifts
 
     # the arrays one by one, unpacked from the bundles once in run_steps (only it calls step)
     @cached(specialisation, parallel=True)
@@ -618,7 +648,7 @@ def _engine_kernels(dim):
         ones stay, with Sp = 0). Returns how many would move a non-finite amount or more than
         ``max_move``, and how many :func:`drifted`."""
         wrap, inv_wrap, lower, upper = box
-        max_move, X_built, half_skin = limits
+        max_move, X_built, half_skin, _ = limits
         bad = 0
         far = 0
         for i in numba.prange(X.shape[0]):
@@ -634,6 +664,13 @@ def _engine_kernels(dim):
                 far += 1
         return bad, far
 
+    @cached(specialisation, inline="always")
+    def listed(X, X_built, box, neighbours, half_skin, reach):
+        """Whether the neighbour list built at ``X_built`` still holds every pair at ``X``."""
+        return watch(X, X_built, box.wrap, box.inv_wrap, neighbours.order,
+                     neighbours.slab_start, neighbours.cell_at, neighbours.cells,
+                     2.0 * half_skin, reach)
+
     @cached(specialisation)
     def run_steps(nsteps, first_step, X, S, Xn, Sn, F, A, masses, pairs, box, neighbours,
                   links_of, inv_T, limits, driving, scheme):
@@ -647,9 +684,11 @@ def _engine_kernels(dim):
         by the held (fixed and driven) masses, −T Σ F_held (pair forces are
         opposite; verlet: the mean of F(n) and F(n+1)), row 1 by gravity, T m g.
 
-        Stops early when a mass has :func:`drifted` (``LIST_STALE``; ``half_skin = inf``
-        never stops; verlet: its predicted position, where the list must be built) or on a
-        blow-up. After each step the ``driving.forcing`` groups are held at their mean
+        Stops early when the neighbour list no longer holds every pair (``LIST_STALE``: some
+        mass has :func:`drifted`, and the local rule of
+        :func:`~mifluid.engine.neighbours.watch_kernel` does not keep the list either;
+        ``half_skin = inf`` never stops; verlet: at its predicted positions, where the list
+        must be built) or on a blow-up. After each step the ``driving.forcing`` groups are held at their mean
         velocities (:func:`hold`). Returns (steps done, status, work done by the driven masses
         and the forcing on the rest in J). The state after an odd number of steps is in ``Xn, Sn`` (verlet:
         always in ``X, S``).
@@ -657,16 +696,16 @@ def _engine_kernels(dim):
         motion, t2_over_m = masses
         group, ngroups, p_bulk, k_e, d_e, z_v, d_v, sigma, seed = pairs
         wrap, inv_wrap, lower, upper = box
-        nbr, nnbr, nbulk, vnbr, nvnbr, nvbulk, order, slab_start = neighbours
+        nbr, nnbr, nbulk, vnbr, nvnbr, nvbulk, order, slab_start, _, _ = neighbours
         link_start, link_other, link_k, link_z, link_d0 = links_of
-        max_move, X_built, half_skin = limits
+        max_move, X_built, half_skin, reach = limits
         driven, driven_path, falling, fall, held, exchange, forcing = driving
         verlet = scheme == VERLET
         damping = np.empty(X.shape[0] if scheme == EXPONENTIAL else 0)   # Σ z per mass (N s/m)
         work = 0.0
         far = 0
         for s in range(nsteps):
-            if far > 0:
+            if far > 0 and not listed(X, X_built, box, neighbours, half_skin, reach):
                 return s, LIST_STALE, work
             if verlet:
                 # predicted X(n+1), T ṽ(n+1) into (Xn, Sn); the driven masses at their n+1 place
@@ -680,8 +719,9 @@ def _engine_kernels(dim):
                     far += drifted(Xn, i, wrap, inv_wrap, limits.X_built, limits.half_skin)
                 if bad > 0:                  # the predicted moves are in Sn
                     return s, BLOW_UP, work
-                if far > 0:                  # rebuild the list at the predicted positions first
-                    return s, LIST_STALE, work   # (the state is untouched)
+                if far > 0 and not listed(Xn, X_built, box, neighbours, half_skin, reach):
+                    return s, LIST_STALE, work   # rebuilt at the predicted positions first
+                                                 # (the state is untouched)
                 for q in held:               # the first half of the held masses' impulse
                     for a in range(dim):
                         f = A[q, a] / t2_over_m[q]
@@ -701,7 +741,7 @@ def _engine_kernels(dim):
                 if bad > 0:
                     return s, BLOW_UP, work
                 held_work, held_far = hold(X, S, motion, t2_over_m, forcing, exchange, box,
-                                           limits, inv_T, seed, first_step + s + 1)
+                                           limits, inv_T, step_key(seed, first_step + s + 1))
                 work += held_work
                 far += held_far
                 continue                     # the new state is in (X, S): no swap
@@ -735,12 +775,13 @@ def _engine_kernels(dim):
             if bad > 0:
                 return s, BLOW_UP, work
             held_work, held_far = hold(Xn, Sn, motion, t2_over_m, forcing, exchange, box, limits,
-                                       inv_T, seed, first_step + s)
+                                       inv_T, step_key(seed, first_step + s))
             work += held_work
             far += held_far
             X, Xn = Xn, X
             S, Sn = Sn, S
-        return nsteps, LIST_STALE if far > 0 else OK, work
+        stale = far > 0 and not listed(X, X_built, box, neighbours, half_skin, reach)
+        return nsteps, LIST_STALE if stale else OK, work
 
     return forces, run_steps
 

@@ -10,15 +10,29 @@ tests compare against.
 
 import functools
 import math
+from collections import namedtuple
 
 import numpy as np
 
 from .. import geometry
 from ..jit import cached, numba
-from .kernels import NeighbourList, minimum_image
+
+NeighbourList = namedtuple("NeighbourList",
+                           "nbr nnbr nbulk vnbr nvnbr nvbulk order slab_start cell_at cells")
+NeighbourList.__doc__ = ("Half Verlet lists (:func:`build_half_lists`) "
+                         "over places in the slab order (unsigned: an index then needs no "
+                         "wraparound test): place q is mass ``order[q]``, the "
+                         "places of slab s are ``slab_start[s]:slab_start[s + 1]``; "
+                         "``nbr[q, :nnbr[q]]`` the places within the elastic radius whose pair "
+                         "place q owns, ``vnbr[q, :nvnbr[q]]`` those within the viscous radius; "
+                         "the first ``nbulk[q]`` and ``nvbulk[q]`` of them are bulk pairs "
+                         "(:class:`~mifluid.engine.kernels.Pairs`), the rest have a mass of "
+                         "another group; ``cell_at[q]`` the cell of place q in the grid of "
+                         "``cells`` cells per axis the lists were built on (:func:`still_listed`).")
+minimum_image = cached(inline="always")(geometry.minimum_image)
 
 
-@cached()
+@cached(inline="always")
 def cell_coordinate(x, lower, width, count, periodic):
     """Cell index of a coordinate on one axis; wrapped if periodic, clamped if open."""
     c = int(math.floor((x - lower) / width))
@@ -31,7 +45,7 @@ def cell_coordinate(x, lower, width, count, periodic):
     return c
 
 
-@cached()
+@cached(parallel=True)
 def bin_into_cells(X, active, lower, width, counts, periodic):
     """Counting sort of the active masses into cells: (cell_of, cell_start, members).
 
@@ -44,15 +58,17 @@ def bin_into_cells(X, active, lower, width, counts, periodic):
     for a in range(dim):
         ncell *= counts[a]
     cell_of = np.full(n, -1, np.int64)
+    for i in numba.prange(n):                   # the cells in parallel, the sort in order
+        if active[i]:
+            c = 0
+            for a in range(dim - 1, -1, -1):
+                c = c * counts[a] + cell_coordinate(X[i, a], lower[a], width[a], counts[a],
+                                                    periodic[a])
+            cell_of[i] = c
     cell_start = np.zeros(ncell + 1, np.int64)
     for i in range(n):
-        if not active[i]:
-            continue
-        c = 0
-        for a in range(dim - 1, -1, -1):
-            c = c * counts[a] + cell_coordinate(X[i, a], lower[a], width[a], counts[a], periodic[a])
-        cell_of[i] = c
-        cell_start[c + 1] += 1
+        if cell_of[i] >= 0:
+            cell_start[cell_of[i] + 1] += 1
     for c in range(ncell):
         cell_start[c + 1] += cell_start[c]
     fill = cell_start[:-1].copy()
@@ -125,9 +141,10 @@ def _neighbour_kernel(dim):
         into ``near_minor``, and each one's rank: its mass index in the same slab (owned by
         a mass of lower index), ``n`` in the next slab (owned by every mass of c); the
         previous slab's masses own their pairs with c's and are left out. Returns how
-        many."""
+        many, and whether any is minor."""
         si = (c // stride) % nslab
         count = 0
+        any_minor = False
         for dz in range(z0, z1 + 1):
             z = _neighbour_cell(cz + dz, nz, periodic[2] if dim > 2 else False)
             if z < 0:
@@ -154,8 +171,9 @@ def _neighbour_kernel(dim):
                         near_place[count] = place[m]
                         near_rank[count] = members[m] if same_slab else n
                         near_minor[count] = minor[members[m]]
+                        any_minor |= minor[members[m]]
                         count += 1
-        return count
+        return count, any_minor
 
     @cached((dim,), inline="always")
     def append(q, i, minor_i, with_minor, count, near_place, near_rank, near_minor, r2, r2max,
@@ -178,8 +196,8 @@ def _neighbour_kernel(dim):
                  mixed, wrap, inv_wrap, r2, r2max, rv2max, bulk_r2max, bulk_rv2max, nbr, vnbr):
         """Row q (mass i at xi, yi, zi; ``minor_i`` whether it is minor) of both lists from the
         ``count`` candidates: those closer than the radii whose rank is above i, the bulk
-        pairs first (within the bulk radii), then (if the scene has minor masses:
-        ``mixed``) those with a minor mass;
+        pairs first (within the bulk radii), then (if any candidate is minor: ``mixed``)
+        those with a minor mass;
         returns the rows' lengths and their bulk parts' (elastic, viscous, elastic bulk,
         viscous bulk). The distances first, over contiguous positions (this loop vectorises),
         then the appends, branch-free: each slot is written and kept only if the pair is (the
@@ -210,36 +228,39 @@ def _neighbour_kernel(dim):
     @cached((dim,), parallel=True)
     def build(X, active, minor, lower, width, counts, periodic, wrap, inv_wrap, slab_axis,
               radius, viscous_radius, bulk_radius, bulk_viscous_radius, nbr, nnbr, nbulk, vnbr,
-              nvnbr, nvbulk, order, slab_start):
+              nvnbr, nvbulk, order, slab_start, cell_at, cells):
         n = X.shape[0]
-        mixed = False                                # whether any active mass is minor
-        for i in range(n):
-            mixed |= active[i] & minor[i]
         cell_of, cell_start, members = bin_into_cells(X, active, lower, width, counts, periodic)
         nx = counts[0]
         ny = counts[1] if dim > 1 else 1
         nz = counts[2] if dim > 2 else 1
         nslab = counts[slab_axis]
         stride = 1 if slab_axis == 0 else (nx if slab_axis == 1 else nx * ny)
-        # the masses slab by slab (a stable counting sort of the cell order: a cell's masses
-        # stay together, in index order), and each one's place in that order
+        ncell = cell_start.size - 1
+        # the masses slab by slab, within a slab cell by cell (a cell's masses together, in
+        # index order), and each one's place in that order
         slab_start[:] = 0
-        for m in range(members.size):
-            slab_start[(cell_of[members[m]] // stride) % nslab + 1] += 1
+        for c in range(ncell):
+            slab_start[(c // stride) % nslab + 1] += cell_start[c + 1] - cell_start[c]
         for s in range(nslab):
             slab_start[s + 1] += slab_start[s]
         fill = slab_start[:-1].copy()
+        first = np.empty(ncell, np.int64)            # the place of cell c's first mass
+        for c in range(ncell):
+            s = (c // stride) % nslab
+            first[c] = fill[s]
+            fill[s] += cell_start[c + 1] - cell_start[c]
+        cells[:] = counts
         place = np.empty(members.size, np.int64)     # of the cell order's m-th mass
-        for m in range(members.size):
-            s = (cell_of[members[m]] // stride) % nslab
-            order[fill[s]] = members[m]
-            place[m] = fill[s]
-            fill[s] += 1
-        along = np.empty((dim, members.size))   # positions in cell order, axis by axis
-        for m in range(members.size):
-            for a in range(dim):
-                along[a, m] = X[members[m], a]
-        ncell = cell_start.size - 1
+        along = np.empty((dim, members.size))        # positions in cell order, axis by axis
+        for c in numba.prange(ncell):
+            for m in range(cell_start[c], cell_start[c + 1]):
+                q = first[c] + m - cell_start[c]
+                order[q] = members[m]
+                cell_at[q] = c
+                place[m] = q
+                for a in range(dim):
+                    along[a, m] = X[members[m], a]
         widest = 0
         for c in range(ncell):
             widest = max(widest, cell_start[c + 1] - cell_start[c])
@@ -263,10 +284,10 @@ def _neighbour_kernel(dim):
                 if cell_start[c + 1] == cell_start[c]:
                     continue
                 cx, cy, cz = c % nx, (c // nx) % ny, c // (nx * ny)
-                count = gather_candidates(c, cx, cy, cz, nx, ny, nz, x0, x1, y0, y1, z0, z1,
-                                          periodic, stride, nslab, wraps, cell_start, members,
-                                          place, along, minor, n, near, near_place, near_rank,
-                                          near_minor)
+                count, mixed = gather_candidates(
+                    c, cx, cy, cz, nx, ny, nz, x0, x1, y0, y1, z0, z1, periodic, stride, nslab,
+                    wraps, cell_start, members, place, along, minor, n, near, near_place,
+                    near_rank, near_minor)
                 for m in range(cell_start[c], cell_start[c + 1]):
                     i = members[m]
                     q = place[m]
@@ -286,6 +307,101 @@ def _neighbour_kernel(dim):
         return nnbr.max(), nvnbr.max()
 
     return build
+
+
+def still_listed(X, X_built, wrap, inv_wrap, lists, skin, reach):
+    """Whether the half lists built at ``X_built`` (with ``skin``, m) still hold every pair
+    within its threshold at ``X`` (:func:`watch_kernel`'s rule)."""
+    return watch_kernel(X.shape[1])(X, X_built, wrap, inv_wrap, lists.order, lists.slab_start,
+                                    lists.cell_at, lists.cells, skin, reach)
+
+
+@functools.lru_cache(maxsize=None)
+def watch_kernel(dim):
+    """The kernel of :func:`still_listed` for dimension ``dim``."""
+    @cached((dim,), parallel=True)
+    def watch(X, X_built, wrap, inv_wrap, order, slab_start, cell_at, cells, skin, reach):
+        """Whether lists built at ``X_built`` still hold every pair within its threshold r at
+        ``X``, judged from the masses' displacements Δ since the build (nearest image, m):
+
+        - every |Δ_i| ≤ skin / 2 (the classic rule): then every |Δ_i − Δ_j| ≤ skin; or
+        - every |Δ_i| ≤ ``reach`` = r_max / 2 + skin, and in each cell's neighbourhood (the
+          3^D cells around it in the grid of the build) the box bounding the displacements
+          has a diagonal of at most ``skin``.
+
+        A pair left out was at least r + skin apart (listed radius) at the build. In cells
+        at most two apart both masses lie in one cell's neighbourhood, so they have come
+        closer by at most the skin; cells three or more apart were 2 R ≥ 2 r_max + 2 skin
+        apart and have come closer by at most 2 ``reach``. A flow carried along or sheared
+        gently keeps its lists however far it has moved. Exact: min and max only, the same
+        for any thread count."""
+        ncell = 1
+        for a in range(dim):
+            ncell *= cells[a]
+        low = np.full((ncell, dim), np.inf)
+        high = np.full((ncell, dim), -np.inf)
+        nslab = slab_start.size - 1
+        farthest = np.zeros(max(nslab, 1))
+        for s in numba.prange(nslab):          # a cell's places lie in one slab
+            for q in range(slab_start[s], slab_start[s + 1]):
+                i = order[q]
+                c = cell_at[q]
+                d2 = 0.0
+                for a in range(dim):
+                    d = minimum_image(X[i, a] - X_built[i, a], wrap[a], inv_wrap[a])
+                    low[c, a] = min(low[c, a], d)
+                    high[c, a] = max(high[c, a], d)
+                    d2 += d * d
+                farthest[s] = max(farthest[s], d2)
+        most = farthest.max()
+        if most <= 0.25 * skin * skin:
+            return True
+        if most > reach * reach:
+            return False
+        nx = cells[0]
+        ny = cells[1] if dim > 1 else 1
+        nz = cells[2] if dim > 2 else 1
+        periodic_x = wrap[0] > 0.0
+        periodic_y = wrap[1] > 0.0 if dim > 1 else False
+        periodic_z = wrap[2] > 0.0 if dim > 2 else False
+        x0, x1 = _offset_range(nx, periodic_x)
+        y0, y1 = _offset_range(ny, periodic_y)
+        z0, z1 = _offset_range(nz, periodic_z)
+        spread = np.zeros(ncell)
+        for c in numba.prange(ncell):
+            cx, cy, cz = c % nx, (c // nx) % ny, c // (nx * ny)
+            lo0 = lo1 = lo2 = np.inf
+            hi0 = hi1 = hi2 = -np.inf
+            for dz in range(z0, z1 + 1):
+                z = _neighbour_cell(cz + dz, nz, periodic_z)
+                if z < 0:
+                    continue
+                for dy in range(y0, y1 + 1):
+                    y = _neighbour_cell(cy + dy, ny, periodic_y)
+                    if y < 0:
+                        continue
+                    for dx in range(x0, x1 + 1):
+                        x = _neighbour_cell(cx + dx, nx, periodic_x)
+                        if x < 0:
+                            continue
+                        other = (z * ny + y) * nx + x
+                        lo0 = min(lo0, low[other, 0])
+                        hi0 = max(hi0, high[other, 0])
+                        if dim > 1:
+                            lo1 = min(lo1, low[other, 1])
+                            hi1 = max(hi1, high[other, 1])
+                        if dim > 2:
+                            lo2 = min(lo2, low[other, 2])
+                            hi2 = max(hi2, high[other, 2])
+            if hi0 >= lo0:                       # an empty neighbourhood spreads nothing
+                spread[c] = (hi0 - lo0) ** 2
+                if dim > 1:
+                    spread[c] += (hi1 - lo1) ** 2
+                if dim > 2:
+                    spread[c] += (hi2 - lo2) ** 2
+        return spread.max() <= skin * skin
+
+    return watch
 
 
 @cached(inline="always")
@@ -329,11 +445,12 @@ def pairs_within(X, box, radius, active=None):
     return i, j, np.sqrt(np.sum(d * d, axis=1))
 
 
-def empty_lists(n):
-    """Half lists of ``n`` masses with no pairs and no slabs."""
+def empty_lists(n, dim):
+    """Half lists of ``n`` masses in ``dim`` dimensions with no pairs and no slabs."""
     return NeighbourList(np.zeros((n, 1), PLACE), np.zeros(n, np.int64), np.zeros(n, np.int64),
                          np.zeros((n, 1), PLACE), np.zeros(n, np.int64), np.zeros(n, np.int64),
-                         np.zeros(n, np.int64), np.zeros(1, np.int64))
+                         np.zeros(n, np.int64), np.zeros(1, np.int64), np.zeros(n, np.int64),
+                         np.ones(dim, np.int64))
 
 
 class CellGrid:
@@ -372,7 +489,7 @@ class CellGrid:
         radii = tuple(radii) * 2 if len(radii) == 2 else tuple(radii)
         minor = np.zeros(n, np.bool_) if minor is None else minor
         if lists is None or len(lists.nnbr) != n:
-            lists = empty_lists(n)
+            lists = empty_lists(n, X.shape[1])
         if len(lists.slab_start) != self.counts[self.slab_axis] + 1:
             lists = lists._replace(slab_start=np.zeros(self.counts[self.slab_axis] + 1, np.int64))
         while True:

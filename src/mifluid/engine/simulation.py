@@ -136,10 +136,10 @@ class Simulation:
         self._fall = np.ascontiguousarray(system.gravity[self._falling] * self.T * self.T)
         self._fall_start = self._X[self._falling].copy()
         self._held = np.flatnonzero(system.motion != FREE).astype(np.int64)
-        self._forcing = _forcing_arrays(system.forcing, self.T)
+        self._forcing = _forcing_arrays(system.forcing, self.T, n)
         # momentum (N s) given to the free masses by: held masses, gravity, sources, outflow
         self.exchange = np.zeros((len(EXCHANGES), self.dim))
-        self._lists = empty_lists(n)              # the half lists, until built
+        self._lists = empty_lists(n, self.dim)    # the half lists, until built
         self._X_built = np.empty_like(self._X)
         self._list_valid = False
         self.rebuilds = 0
@@ -365,10 +365,11 @@ class Simulation:
             path = _wrap_path(self._path_positions(self.step_index + 1 + np.arange(chunk)),
                               self.system.box)
             half_skin = 0.5 * self.skin if self.cutoff > 0 else np.inf
+            reach = 0.5 * self.cutoff + self.skin     # (watch_kernel)
             done, status, work = self._run_kernel(
                 chunk, self.step_index, self._X, self._S, self._Xn, self._Sn, self._F, self._A, self._masses,
                 self._pairs, self._box, self._lists, self._links, 1.0 / self.T,
-                kernels.Limits(self.max_move, self._X_built, half_skin),
+                kernels.Limits(self.max_move, self._X_built, half_skin, reach),
                 kernels.Driving(self._driven, path, self._falling, self._fall, self._held,
                                 self.exchange, self._forcing), self._scheme_code)
             if done % 2 == 1 and self.scheme != "verlet":
@@ -588,13 +589,17 @@ def _probe(scene, step, duration, interval):
         return None
 
 
-def _forcing_arrays(forcing, time_step):
-    """The kernels' :class:`~mifluid.engine.kernels.Forcing` of a system's held velocities."""
-    members = [held.members for held in forcing]
-    start = np.cumsum([0] + [len(idx) for idx in members]).astype(np.int64)
+def _forcing_arrays(forcing, time_step, n):
+    """The kernels' :class:`~mifluid.engine.kernels.Forcing` of a system's held velocities
+    (``n`` masses)."""
+    if len(forcing) > 64:
+        raise UsageError(f"forcing: {len(forcing)} entries; at most 64 (one bit of a mass's "
+                         "word each)")
+    forced = np.zeros(n, np.uint64)
+    for f, held in enumerate(forcing):
+        forced[held.members] |= np.uint64(1) << np.uint64(f)
     dim = len(forcing[0].lower) if forcing else 1
-    return kernels.Forcing(np.concatenate(members or [np.zeros(0)]).astype(np.int64), start,
-                           np.array([held.axis for held in forcing], np.int64),
+    return kernels.Forcing(forced, np.array([held.axis for held in forcing], np.int64),
                            np.array([held.velocity * time_step for held in forcing], float),
                            np.array([held.lower for held in forcing], float).reshape(-1, dim),
                            np.array([held.upper for held in forcing], float).reshape(-1, dim),
