@@ -21,6 +21,14 @@ def _prefer_wide_vectors():
 
 _prefer_wide_vectors()
 
+# numba's OpenMP threads spin at the end of each parallel loop, for 300,000 rounds by default:
+# on cores that other programs use, a thread waiting for one that is descheduled holds its
+# core, and each loop can cost a time slice (the example's 0.5 s once took 10 s on two busy
+# cores, 0.5 s on one thread). 3,000 rounds keep the waits inside a step (the street 6.03 ->
+# 6.23 s on two idle cores); a passive wait cost 70 µs a loop (the example 0.46 -> 2.0 s).
+# See mifluid.engine.threads for the thread count chosen by speed.
+os.environ.setdefault("GOMP_SPINCOUNT", "3000")
+
 import numba  # noqa: E402
 
 from .errors import UsageError  # noqa: E402

@@ -419,6 +419,9 @@ def _run(args):
     sim, elapsed = outcome.simulation, outcome.seconds
     print(f"{args.output}: {sim.n} masses, {sim.step_index} steps in {elapsed:.2f} s "
           f"({sim.n * sim.step_index / elapsed:.3g} particle-steps/s), {outcome.frames} frames")
+    every = f" (every {sim.step_index / sim.rebuilds:.3g} steps)" if sim.rebuilds else ""
+    print(f"  {sim.threads.used()}; neighbour lists built {sim.rebuilds} times{every}, skin "
+          f"{sim.skin:.3g} m; the time includes the kernels' compilation on a first run")
     return 0
 
 

@@ -22,7 +22,6 @@ from ..constants import DORMANT, EXCHANGES, FREE
 from ..errors import MifluidError, UsageError
 from ..geometry import wrap_positions
 from ..io.trajectory import mark, to_dataset
-from ..jit import use_threads
 from ..scene import Scene, load_scene
 from ..scene.format import frame_steps
 from . import kernels
@@ -38,6 +37,7 @@ from .sources import (
     steps_to_next_emission,
 )
 from .stability import analyse
+from .threads import Threads, timed
 from .timestep import choose_time_step, observables, with_step
 
 if TYPE_CHECKING:
@@ -71,7 +71,8 @@ class BlowUp(MifluidError, RuntimeError):
 class Simulation:
     """A scene being simulated. Arrays in and out are ``(N, D)`` numpy arrays in SI units.
 
-    ``threads``: numba threads (default: all); ``skin``: Verlet-list skin in m
+    ``threads``: numba threads (default: one or all, whichever runs faster, measured as
+    the run goes: :mod:`mifluid.engine.threads`); ``skin``: Verlet-list skin in m
     (default 0.15 of the largest threshold); ``check_stability``: refuse
     a scene whose time step cannot be stable (:class:`UnstableScene`; the
     theory is the CORDIS scheme's, other integrators are only watched for
@@ -88,8 +89,7 @@ class Simulation:
             scene = with_step(scene, self.step_choice.time_step)
         self.scene = scene
         self.system = system = build_system(self.scene)
-        if threads is not None:
-            use_threads(threads)
+        self.threads = Threads(threads)     # fixed, or chosen piece by piece by speed
         self.T = system.time_step
         self.dim = system.dimension
         n = system.n
@@ -361,17 +361,8 @@ class Simulation:
                 chunk = min(chunk, to_next or chunk)
             if self._outflow:
                 chunk = min(chunk, REMOVAL_EVERY - self.step_index % REMOVAL_EVERY)
-            self._ensure_list()
-            path = _wrap_path(self._path_positions(self.step_index + 1 + np.arange(chunk)),
-                              self.system.box)
-            half_skin = 0.5 * self.skin if self.cutoff > 0 else np.inf
-            reach = 0.5 * self.cutoff + self.skin     # (watch_kernel)
-            done, status, work = self._run_kernel(
-                chunk, self.step_index, self._X, self._S, self._Xn, self._Sn, self._F, self._A, self._masses,
-                self._pairs, self._box, self._lists, self._links, 1.0 / self.T,
-                kernels.Limits(self.max_move, self._X_built, half_skin, reach),
-                kernels.Driving(self._driven, path, self._falling, self._fall, self._held,
-                                self.exchange, self._forcing), self._scheme_code)
+            done, status, work = timed(self.threads, lambda: self._steps(
+                self.threads.limit(chunk)))
             if done % 2 == 1 and self.scheme != "verlet":
                 self._X, self._Xn = self._Xn, self._X
                 self._S, self._Sn = self._Sn, self._S
@@ -388,6 +379,21 @@ class Simulation:
                 self.work_in += self._emit()
             if self._outflow and self.step_index % REMOVAL_EVERY == 0:
                 self._remove_leaving()
+
+    def _steps(self, chunk):
+        """Up to ``chunk`` steps in the compiled loop, the list built first if it must be:
+        (steps done, status, work done)."""
+        self._ensure_list()
+        path = _wrap_path(self._path_positions(self.step_index + 1 + np.arange(chunk)),
+                          self.system.box)
+        half_skin = 0.5 * self.skin if self.cutoff > 0 else np.inf
+        reach = 0.5 * self.cutoff + self.skin     # (watch_kernel)
+        return self._run_kernel(
+            chunk, self.step_index, self._X, self._S, self._Xn, self._Sn, self._F, self._A,
+            self._masses, self._pairs, self._box, self._lists, self._links, 1.0 / self.T,
+            kernels.Limits(self.max_move, self._X_built, half_skin, reach),
+            kernels.Driving(self._driven, path, self._falling, self._fall, self._held,
+                            self.exchange, self._forcing), self._scheme_code)
 
     def _emit(self):
         """Emit the sources' masses due now; returns the energy they bring (J)."""

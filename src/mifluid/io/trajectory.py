@@ -110,10 +110,14 @@ def _restart_state(sim):
 
 
 def _end_attributes(sim):
-    """What only the end of the run knows: the step count, the list rebuilds, the energy put
+    """What only the end of the run knows: the step count, the list rebuilds, the lists' skin
+    (m) and their mean steps between rebuilds, the threads the steps ran on, the energy put
     in and taken out until the last step (``restart_work_in``, ``restart_energy_out``, J) and
     the blow-up watch's bounds (``restart_energy_bound``, ``restart_most_supplied``, J)."""
     return {"steps": sim.step_index, "neighbour_list_rebuilds": sim.rebuilds,
+            "neighbour_list_skin_m": float(sim.skin),
+            "steps_per_rebuild": sim.step_index / sim.rebuilds if sim.rebuilds else np.nan,
+            "threads": sim.threads.used(),
             **{f"restart_{key}": value for key, value in sim.restart_state().items()
                if np.ndim(value) == 0}}
 
