@@ -23,7 +23,8 @@ def at_root(monkeypatch, request):
 def test_run_writes_a_complete_result(tmp_path, capsys):
     out = tmp_path / "r.nc"
     assert main(["run", EXAMPLE, "-o", str(out), *QUICK]) == 0
-    assert capsys.readouterr().out.endswith(" particle-steps/s), 6 frames\n")
+    shown = capsys.readouterr().out.splitlines()
+    assert shown[0].endswith(" particle-steps/s), 6 frames") and "thread" in shown[1]
     with xr.open_dataset(out) as ds:
         assert ds.attrs["run_status"] == "complete" and ds.sizes["time"] == 6
     assert main(["info", str(out)]) == 0

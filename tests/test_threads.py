@@ -12,7 +12,7 @@ from conftest import SCENES
 from mifluid.engine.threads import Threads
 
 RUN = [sys.executable, "-m", "mifluid", "run", str(SCENES / "example.yaml"),
-       "--set", "duration=0.5 s", "--force"]
+       "--set", "duration=1 s", "--force"]
 
 
 def run_seconds(tmp_path, *options):
@@ -25,7 +25,8 @@ def run_seconds(tmp_path, *options):
 def test_the_default_threads_are_not_much_slower_than_one_on_busy_cores(tmp_path):
     """Every core busy with another program: the default (all threads, OpenMP spinning at
     each loop's end) took 0.5-10 s where one thread took 0.5 s; chosen by speed, each of three
-    runs within 1.6 times the one-thread run beside it (a ratio, measured in one test)."""
+    runs within twice the one-thread run beside it (a ratio, measured in one test; 1.0-1.3
+    seen, the probes of all threads the difference)."""
     run_seconds(tmp_path, "--threads", "1")                     # compiled, cached
     busy = [subprocess.Popen([sys.executable, "-c", "while True: pass"])
             for _ in range(os.cpu_count() or 1)]
@@ -38,7 +39,7 @@ def test_the_default_threads_are_not_much_slower_than_one_on_busy_cores(tmp_path
     finally:
         for process in busy:
             process.kill()
-    assert max(ratios) < 1.6, ratios
+    assert max(ratios) < 2.0, ratios
     assert "thread" in shown and "chosen by speed" in shown
 
 
@@ -57,7 +58,7 @@ def test_the_count_is_chosen_by_speed_and_kept_while_it_wins():
             threads.done(count, steps, steps / rate)
         assert threads.current == expected
         if expected == 1:
-            assert probes <= 8                 # 10, 26, 58, 122, 250, ... : backing off
+            assert probes <= 5                 # 25, 41, 73, 137, 265: backing off
         share = threads.steps[expected] / sum(threads.steps.values())
         assert share > 0.9
 

@@ -10,7 +10,7 @@ spin (:mod:`mifluid.jit` sets ``GOMP_SPINCOUNT``) only makes the collapse rarer.
 default the run measures: it runs in pieces of about :data:`PIECE_SECONDS`, on one thread
 first, tries all threads on a quarter piece now and then, and keeps whichever went faster.
 A probe that loses waits twice as many pieces before the next, so a busy machine costs a
-few short probes; an idle one finds its cores after about 0.2 s and checks one thread again
+few short probes; an idle one finds its cores after about 0.5 s and checks one thread again
 now and then (the load changes). The numbers of a run do not depend on the thread count
 (every sum is in an order fixed by the lists), so the choice changes the speed only.
 """
@@ -22,10 +22,10 @@ from ..jit import checked_threads, numba
 # Wall time a piece of a run aims at (s): long against the call's overhead (about 50 µs),
 # short enough that a probe on a busy machine costs little.
 PIECE_SECONDS = 0.02
-# The first probe of all threads (after about 0.2 s: a short run stays on one thread, and on
+# The first probe of all threads (after about 0.5 s: a short run stays on one thread, and on
 # a busy machine a probe costs little), then the pieces between probes of the other count
 # (doubled after each lost probe, up to MOST_BETWEEN).
-FIRST_PROBE = 10
+FIRST_PROBE = 25
 PROBE_EVERY = 8
 MOST_BETWEEN = 512
 
