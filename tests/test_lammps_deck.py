@@ -15,7 +15,7 @@ from mifluid.apps import cli
 from mifluid.errors import UsageError
 from mifluid.io import trajectory
 from mifluid.scene import load_scene
-from mifluid.study.lammps_deck import refusals, write_deck
+from mifluid.study.lammps_deck import approximations, refusals, write_deck
 
 BIN = pathlib.Path(sys.executable).parent
 LMP, MPIRUN = shutil.which("lmp", path=str(BIN)), shutil.which("mpirun", path=str(BIN))
@@ -80,13 +80,69 @@ def test_fixed_masses_and_gravity_map_exactly(tmp_path):
 
 def test_what_lammps_cannot_reproduce_is_refused_by_place(tmp_path):
     for scene, place in (("e5_source.yaml", "sources.blower"), ("e5_thurible.yaml", "groups."),
-                         ("grid_and_paddle.yaml", "interactions."),
-                         ("e4_steady_jet.yaml", "forcing.")):
+                         ("grid_and_paddle.yaml", "interactions.")):
         assert any(line.startswith(place) for line in refusals(load_scene(SCENES / scene))), scene
     with pytest.raises(UsageError, match="cannot run exactly in LAMMPS:\n  sources.blower"):
         write_deck(load_scene(SCENES / "e5_source.yaml"), tmp_path / "deck")
     assert not (tmp_path / "deck").exists()
     assert refusals(load_scene(SCENES / "example.yaml")) == []
+    for scene in ("e3_street.yaml", "e4_steady_jet.yaml"):      # forcing: its nearest equivalent
+        assert refusals(load_scene(SCENES / scene)) == [], scene
+        assert any(line.startswith("forcing.") for line in
+                   approximations(load_scene(SCENES / scene))), scene
+
+
+STREAM = """name: stream
+dimension: 2
+time_step: 1/100 s
+duration: 20 s
+output_interval: 1 s
+box: {lower: [0 m, 0 m], upper: [1.6 m, 0.8 m], periodic: [true, true]}
+groups:
+  fluid: {mass: 0.05 kg, velocity: [0.05 m/s, 0 m/s],
+          place: {type: lattice, lower: [0.02 m, 0.02 m], upper: [1.6 m, 0.8 m],
+                  spacing: 4 cm, jitter: 2 mm, holes: [{type: disc, center: [0.4 m, 0.4 m],
+                                                       radius: 15 cm}]}}
+  post: {mass: 1 kg, motion: fixed, place: {type: ring, center: [0.4 m, 0.4 m], radius: 10 cm,
+                                            count: 12}}
+interactions:
+  pressure: {type: buffer, between: [[fluid, fluid]], k: 0.15 N/m, de0: 9 cm}
+  viscous: {type: viscous, between: [[fluid, fluid]], z: 0.2 N*s/m, dv0: 3.5 cm,
+            temperature: 1e-5 J}
+  wall: {type: visco_elastic_buffer, between: [[fluid, post]], k: 2 N/m, de0: 5 cm,
+         z: 1 N*s/m, dv0: 5 cm}
+forcing:
+  flow: {groups: [fluid], axis: x, velocity: 0.05 m/s}
+  band: {groups: [fluid], axis: x, velocity: 0.05 m/s,
+         region: {lower: [1.2 m, 0 m], upper: [1.6 m, 0.8 m]},
+         refresh: {time: 1 s, temperature: 1e-5 J}}
+"""
+
+
+@needs_lammps
+def test_a_forced_thermal_stream_past_a_post_runs_in_lammps(tmp_path):
+    """E3_street's elements on two ranks: a held mean velocity (fix addforce m (U − V) / T)
+    and a refreshing band (a Langevin force in its region) hold the stream at U, the band's
+    fluid at the medium's temperature, a thermostat per temperature (the post's pairs at
+    none); the result names each approximation and is judged like mifluid's own."""
+    scene = tmp_path / "stream.yaml"
+    scene.write_text(STREAM)
+    theirs, ours = run_in_lammps(scene, tmp_path, ["--set", "duration=20 s",
+                                                   "--set", "output_interval=1 s"])
+    deck = (tmp_path / "deck" / "in.mifluid").read_text()
+    assert "# forcing.flow: fix addforce" in deck and "# forcing.band: fix addforce" in deck
+    assert "dpd/ext/tstat 1 " in deck and "dpd/ext/tstat 2 " in deck
+    assert "forcing.band" in theirs.attrs["lammps_approximations"]
+    fluid = theirs.group.values == trajectory.group_index(theirs, "fluid")
+    for result in (theirs, ours):
+        mean = np.nanmean(result.vx.values[fluid][:, 5:], axis=0)
+        assert np.all(np.abs(mean - 0.05) < 0.002), mean           # held at U
+        late = result.isel(time=slice(10, None))
+        x, vx, vy = (late[name].values[fluid] for name in ("x", "vx", "vy"))
+        band = x > 1.25
+        kinetic = 0.05 * np.mean((vx[band] - 0.05) ** 2 + vy[band] ** 2) / 2
+        assert kinetic == pytest.approx(1e-5, rel=0.15)             # the band's temperature
+    assert cli.main(["analyze", str(tmp_path / "lammps.nc"), "--obstacle", "post"]) == 0
 
 
 @needs_lammps

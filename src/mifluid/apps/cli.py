@@ -132,11 +132,14 @@ def _parser():
     deck = sub.add_parser(
         "lammps", help="write a scene as a LAMMPS data file and input deck (to run with MPI)",
         description="Write DIR/scene.data (the scene's initial masses) and DIR/in.mifluid (the "
-        "same model: harmonic/cut for buffers, dpd/ext/tstat at zero temperature for viscous "
-        "pairs, fix nve, fix gravity) that run the scene in LAMMPS, e.g. on many ranks: cd DIR "
-        "&& mpirun -np 2 lmp -in in.mifluid; read its trajectory.dump back with mifluid "
-        "import. What LAMMPS cannot reproduce exactly (sources, forcing, driven groups, links, "
-        "masses removed at open sides, other integrators) is refused by name.",
+        "same model: harmonic/cut for buffers, dpd/ext/tstat for viscous pairs at their "
+        "temperature (LAMMPS's own random numbers), fix nve, fix gravity) that run the scene "
+        "in LAMMPS, e.g. on many ranks: cd DIR && mpirun -np 2 lmp -in in.mifluid; read its "
+        "trajectory.dump back with mifluid import. A held mean velocity or a refreshing band "
+        "(forcing) runs as fix addforce, its nearest equivalent, named in the deck and in the "
+        "imported result (lammps_approximations). What LAMMPS cannot reproduce (sources, "
+        "driven groups, links, masses removed at open sides, other integrators) is refused by "
+        "name.",
         epilog="example:\n  mifluid lammps config/scenes/example.yaml -o lammps_run\n"
                "  (cd lammps_run && mpirun -np 2 lmp -in in.mifluid)\n"
                "  mifluid import lammps_run/trajectory.dump --scene config/scenes/example.yaml "

@@ -445,11 +445,13 @@ class Simulation:
                          f"put in by driven masses, sources, forcing and gravity ({allowed:.4g} J); fastest masses")
 
     # ---- recording ----------------------------------------------------------------------
-    def record(self):
+    def record(self, watch=True):
         """Store the current state as an output frame (positions, velocities, energies, and
-        the total interaction force and torque on each group)."""
+        the total interaction force and torque on each group); ``watch``: stop if the energy
+        grew beyond what was put in (:meth:`_check_energy`)."""
         elastic, gravitational = self._elastic_energy(), self._gravitational_energy()
-        self._check_energy(elastic, gravitational)
+        if watch:
+            self._check_energy(elastic, gravitational)
         potential = elastic + gravitational
         force, torque = group_loads(self._X, self.forces, self.system.mass, self.system.group,
                                     len(self.system.group_names), self.system.box, self._active)

@@ -11,8 +11,14 @@ computes the viscous forces with v(n − ½) = (x(n) − x(n−1)) / T, as the C
 its first half-kick is given the velocity v(0) + T F(0) / 2m (the deck does this before the
 run). The dump's full-step velocities are turned back into v(n − ½) by the importer.
 
-What LAMMPS cannot reproduce exactly is refused, each named with its place in the scene:
-sources, forcing, driven groups (``fix move`` gives a mass its analytic velocity; mifluid
+What LAMMPS runs by its nearest equivalent is named (:func:`approximations`) in the deck and
+in the imported result (``lammps_approximations``): a held mean velocity is ``fix addforce``
+of m (U − V) / T on each member in its region, V their mean velocity (``vcm``) at the half
+step, so the mean returns to U within a step instead of being set to it after each step; a
+refreshing band is a Langevin force −m (v − V) / τ + √(2 m kT / (τ T)) ξ there (``fix
+addforce`` with LAMMPS's own normal numbers), mifluid's Ornstein-Uhlenbeck step to first
+order in T / τ. What LAMMPS cannot reproduce at all is refused, each named with its place in
+the scene: sources, driven groups (``fix move`` gives a mass its analytic velocity; mifluid
 uses the backward difference), links (linear interactions), masses removed at open sides,
 integrators other than ``cordis``.
 """
@@ -37,8 +43,6 @@ def refusals(scene):
         found.append(f"integrator: {scene['integrator']} (only cordis maps to fix nve exactly)")
     for name in scene["sources"]:
         found.append(f"sources.{name}: LAMMPS has no source of masses")
-    for name in scene["forcing"]:
-        found.append(f"forcing.{name}: a held mean velocity has no exact LAMMPS fix")
     for name, group in scene["groups"].items():
         if group["motion"] == "driven":
             found.append(f"groups.{name}.path: fix move gives the analytic velocity, mifluid "
@@ -46,15 +50,30 @@ def refusals(scene):
     for name, interaction in scene["interactions"].items():
         if interaction["type"] == "linear":
             found.append(f"interactions.{name}: links (linear interactions) are not mapped")
-    temperatures = {interaction.get("temperature", 0.0)
-                    for interaction in scene["interactions"].values()
-                    if interaction["type"] in ("viscous", "visco_elastic_buffer")}
-    if len(temperatures) > 1:
-        found.append("interactions: viscous pairs at different temperatures (dpd/ext/tstat has "
-                     "one for all pairs)")
     if scene["box"]["outflow"] == "remove" and not all(scene["box"]["periodic"]):
         found.append("box.outflow: remove (LAMMPS would keep or lose masses otherwise)")
     return found
+
+
+def approximations(scene):
+    """What of ``scene`` (normalised) LAMMPS runs by its nearest equivalent: 'place: how'."""
+    found = []
+    if any(interaction.get("temperature", 0.0) > 0 for interaction in
+           scene["interactions"].values()):
+        found.append("interactions: the random pair forces are LAMMPS's own numbers "
+                     "(dpd/ext/tstat): the runs agree in distribution, not number for number")
+    return found + [f"forcing.{name}: {_forcing_approximation(forcing['refresh'])}"
+                    for name, forcing in scene["forcing"].items()]
+
+
+def _forcing_approximation(refresh):
+    """How a forcing (with a ``refresh`` or None) runs in LAMMPS, in words."""
+    if refresh is None:
+        return ("fix addforce m (U - V) / T on each member in the region, V their mean "
+                "velocity at the half step (mifluid sets the mean to U after each step)")
+    return ("fix addforce of a Langevin force -m (v - V) / tau + sqrt(2 m kT / (tau T)) xi in "
+            "the region, LAMMPS's normal numbers (mifluid's exact Ornstein-Uhlenbeck step, to "
+            "first order in T / tau)")
 
 
 BOLTZMANN = 1.380649e-23     # J/K: LAMMPS's si units take temperatures in kelvin
@@ -95,35 +114,44 @@ def input_deck(sim, steps, every):
     periodic = list(system.box.wrap[:dim] > 0) + [True] * (3 - dim)
     free_types = sorted({int(g) + 1 for g in system.group[system.motion == FREE]})
     held_types = sorted({int(g) + 1 for g in system.group[system.motion != FREE]})
-    kT = float(np.max(pairs.kT, initial=0.0))     # one temperature (refusals)
-    kelvin = kT / BOLTZMANN
+    viscous = (pairs.dv0 > 0) & (pairs.z > 0)
+    # one dpd/ext/tstat per temperature of the viscous pairs (hybrid numbers them if several)
+    temperatures = sorted({float(kT) for kT in pairs.kT[viscous]}) or [0.0]
+    kT = max(temperatures)
+    seed = int(sim.scene["seed"]) + 1
+    thermostats = " ".join(f"dpd/ext/tstat {_number(t / BOLTZMANN)} {_number(t / BOLTZMANN)} "
+                           f"{_number(cutoff)} {seed + n}" for n, t in enumerate(temperatures))
+    instance = {t: "dpd/ext/tstat" + (f" {n + 1}" if len(temperatures) > 1 else "")
+                for n, t in enumerate(temperatures)}
     lines = [f"# mifluid scene {sim.scene['name']} as a LAMMPS input (SI units); written by "
              "mifluid lammps", "# run: mpirun -np 2 lmp -in in.mifluid", "units si",
              f"dimension {dim}", "atom_style atomic", "atom_modify map array sort 0 0.0",
              "boundary " + " ".join("p" if p else "m" for p in periodic),
              "comm_modify vel yes", "newton on", "read_data scene.data",
-             *([] if kelvin == 0 else [
+             *([] if kT == 0 else [
                  f"# the random forces of kT = {_number(kT)} J: LAMMPS draws its own numbers, "
                  "so this run agrees with mifluid's in distribution only"]),
-             f"pair_style hybrid/overlay harmonic/cut dpd/ext/tstat {_number(kelvin)} "
-             f"{_number(kelvin)} {_number(cutoff)} {int(sim.scene['seed']) + 1}",
+             f"pair_style hybrid/overlay harmonic/cut {thermostats}",
              f"pair_coeff * * harmonic/cut 0.0 {_number(cutoff)}",
-             f"pair_coeff * * dpd/ext/tstat 0.0 0.0 0.0 0.0 {_number(cutoff)}"]
+             *[f"pair_coeff * * {name} 0.0 0.0 0.0 0.0 {_number(cutoff)}"
+               for name in instance.values()]]
     for a in range(pairs.ngroups):
         for b in range(a, pairs.ngroups):
             p = a * pairs.ngroups + b
             if pairs.de0[p] > 0 and pairs.k[p] > 0:
                 lines.append(f"pair_coeff {a + 1} {b + 1} harmonic/cut {_number(pairs.k[p] / 2)} "
                              f"{_number(pairs.de0[p])}  # {names[a]}-{names[b]} buffer")
-            if pairs.dv0[p] > 0 and pairs.z[p] > 0:
-                lines.append(f"pair_coeff {a + 1} {b + 1} dpd/ext/tstat {_number(pairs.z[p])} 0.0 "
-                             f"0.0 0.0 {_number(pairs.dv0[p])}  # {names[a]}-{names[b]} viscous")
+            if viscous[p]:
+                lines.append(f"pair_coeff {a + 1} {b + 1} {instance[float(pairs.kT[p])]} "
+                             f"{_number(pairs.z[p])} 0.0 0.0 0.0 {_number(pairs.dv0[p])}  "
+                             f"# {names[a]}-{names[b]} viscous")
     lines += [f"neighbor {_number(sim.skin or 0.25 * cutoff)} bin",
               "neigh_modify every 1 delay 0 check yes", f"timestep {_number(T)}",
               "group free type " + " ".join(map(str, free_types))]
     if held_types:
         lines += ["group held type " + " ".join(map(str, held_types)), "velocity held set 0 0 0"]
     lines.append("fix integrate free nve")
+    lines += _forcing_lines(sim)
     for g, name in enumerate(names):
         members = system.group == g
         if np.any(members) and np.any(system.gravity[members] != 0):
@@ -147,6 +175,51 @@ def input_deck(sim, steps, every):
     return "\n".join(lines) + "\n"
 
 
+def _bound(value):
+    return "INF" if not np.isfinite(value) else _number(value)
+
+
+def _forcing_lines(sim):
+    """The deck's lines of the scene's forcing (:func:`approximations`): per forcing f, a group
+    of its free members, its region and a ``fix addforce`` whose atom-style variables hold the
+    mean velocity (or relax each velocity, at its temperature)."""
+    system, T = sim.system, sim.T
+    dim = system.dimension
+    lines = []
+    for f, (name, held) in enumerate(zip(sim.scene["forcing"], system.forcing)):
+        members = held.members[system.motion[held.members] == FREE]
+        if members.size == 0:
+            continue
+        types = sorted({int(g) + 1 for g in system.group[members]})
+        axis = "xyz"[held.axis]
+        lower = list(held.lower) + [-np.inf] * (3 - dim)
+        upper = list(held.upper) + [np.inf] * (3 - dim)
+        label = f"forcing_{f}"
+        refresh = sim.scene["forcing"][name]["refresh"]
+        lines += [f"# forcing.{name}: {_forcing_approximation(refresh)}",
+                  f"group {label} type " + " ".join(map(str, types)),
+                  f"region {label} block " + " ".join(f"{_bound(lo)} {_bound(hi)}"
+                                                      for lo, hi in zip(lower, upper))
+                  + " units box"]
+        U = _number(held.velocity)
+        if not held.refresh_time:
+            lines.append(f"variable {label} atom mass*({U}-vcm({label},{axis},{label}))/"
+                         f"{_number(T)}")
+            force = ["0.0"] * 3
+            force[held.axis] = f"v_{label}"
+        else:
+            tau, kT = _number(held.refresh_time), _number(held.refresh_kT)
+            force = ["0.0"] * 3
+            for a in range(dim):
+                target = f"-({U})" if a == held.axis else ""
+                seed = int(sim.scene["seed"]) + 2 + 16 * f + a
+                lines.append(f"variable {label}_{'xyz'[a]} atom -mass*(v{'xyz'[a]}{target})/{tau}"
+                             f"+sqrt(2*{kT}*mass/({tau}*{_number(T)}))*normal(0.0,1.0,{seed})")
+                force[a] = f"v_{label}_{'xyz'[a]}"
+        lines.append(f"fix {label} {label} addforce {' '.join(force)} region {label}")
+    return lines
+
+
 def write_deck(scene, folder, threads=None):
     """Write ``scene.data`` and ``in.mifluid`` for ``scene`` into ``folder``; refuses, naming
     each, the parts LAMMPS cannot reproduce exactly."""
@@ -164,19 +237,23 @@ def write_deck(scene, folder, threads=None):
 
 
 def read_dump(path):
-    """The frames of a LAMMPS text dump: list of (step, {column: array}) sorted by id."""
-    frames, lines = [], pathlib.Path(path).read_text().splitlines()
-    k = 0
-    while k < len(lines):
-        if lines[k] != "ITEM: TIMESTEP":
-            raise UsageError(f"{path}: line {k + 1}: not a LAMMPS text dump ({lines[k][:40]!r})")
-        step, count = int(lines[k + 1]), int(lines[k + 3])
-        columns = lines[k + 8].split()[2:]
-        values = np.loadtxt(lines[k + 9:k + 9 + count], ndmin=2)
-        order = np.argsort(values[:, columns.index("id")])
-        frames.append((step, {c: values[order, j] for j, c in enumerate(columns)}))
-        k += 9 + count
-    return frames
+    """The frames of a LAMMPS text dump, one at a time (a street's dump is gigabytes): (step,
+    {column: array}) sorted by id."""
+    with open(path) as lines:
+        number = 0
+        while True:
+            head = [lines.readline() for _ in range(9)]
+            if not head[0]:
+                return
+            if head[0].rstrip("\n") != "ITEM: TIMESTEP" or not head[8]:
+                raise UsageError(f"{path}: line {number + 1}: not a LAMMPS text dump "
+                                 f"({head[0][:40]!r})")
+            step, count = int(head[1]), int(head[3])
+            columns = head[8].split()[2:]
+            values = np.loadtxt([lines.readline() for _ in range(count)], ndmin=2)
+            order = np.argsort(values[:, columns.index("id")])
+            yield step, {c: values[order, j] for j, c in enumerate(columns)}
+            number += 9 + count
 
 
 def import_dump(scene, dump, threads=None):
@@ -200,8 +277,9 @@ def import_dump(scene, dump, threads=None):
         sim.set_positions(x)
         sim.set_velocities(v if step == 0 else v - T * f / (2 * mass))   # step 0: v(-1/2)
         sim.exchange[:] = np.nan
-        sim.record()
+        sim.record(watch=False)            # the energy LAMMPS's forcing put in is not known
     ds = sim.to_dataset()
     ds.attrs["source"] = f"LAMMPS dump {dump}, imported by mifluid"
     ds.attrs["steps"] = sim.step_index
+    ds.attrs["lammps_approximations"] = "; ".join(approximations(scene)) or "none: exact"
     return trajectory.mark(ds, "complete")
