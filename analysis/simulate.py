@@ -4,7 +4,8 @@ A physics failure does not stop the workflow: a scene whose time step the
 stability analysis refuses, or a run that blows up, still gives OUT, with
 ``run_status`` saying REFUSED or FAILED (and, for a blow-up, the frames before
 it), so that the tables record a failed row. A mistake in the scene or the
-configuration stops with exit status 2.
+configuration stops with exit status 2. With ``--engine lammps`` the scene runs in
+LAMMPS on ``--threads`` MPI ranks (mifluid lammps, then mifluid import).
 """
 
 import argparse
@@ -14,6 +15,7 @@ import sys
 
 from mifluid.apps import workflow
 from mifluid.engine.runs import run_to_file
+from mifluid.errors import UsageError
 from mifluid.scene import SceneError, load_scene
 
 
@@ -26,7 +28,10 @@ def main(argv=None):
     parser.add_argument("scene", help="base scene (YAML)")
     parser.add_argument("output", help="result file (NetCDF)")
     parser.add_argument("--seed", type=int, required=True, help="scene seed")
-    parser.add_argument("--threads", type=int, default=1, help="numba threads")
+    parser.add_argument("--threads", type=int, default=1,
+                        help="numba threads (LAMMPS: MPI ranks)")
+    parser.add_argument("--engine", choices=["mifluid", "lammps"], default="mifluid",
+                        help="what runs the scene (default mifluid)")
     parser.add_argument("--set", dest="overrides", action="append", default=[],
                         metavar="KEY=VALUE", help="scene override (repeatable)")
     parser.add_argument("--thermo", type=int, default=THERMO_STEPS, metavar="STEPS",
@@ -41,6 +46,15 @@ def main(argv=None):
     except SceneError as error:
         print(f"error: the scene has {len(error.problems)} problem(s):\n{error}", file=sys.stderr)
         return 2
+    if args.engine == "lammps":
+        from mifluid.study.lammps_deck import run_in_lammps
+        try:
+            print(f"{run_in_lammps(scene, args.output, ranks=args.threads)}: complete in "
+                  f"LAMMPS on {args.threads} MPI rank(s)")
+        except UsageError as error:
+            print(f"error: {error}", file=sys.stderr)
+            return 2
+        return 0
     outcome = run_to_file(scene, args.output, threads=args.threads, progress=False,
                           keep_failures=True, thermo=args.thermo)
     sim = outcome.simulation
@@ -53,7 +67,7 @@ def rule_arguments(snakemake):
     """The command line of a ``simulate`` job."""
     matched = ["--matched", snakemake.input.regime] if "regime" in snakemake.input.keys() else []
     return ([snakemake.input.scene, snakemake.output[0], "--seed", snakemake.wildcards.seed,
-             "--threads", snakemake.threads] + matched
+             "--threads", snakemake.threads, "--engine", snakemake.params.engine] + matched
             + [word for override in snakemake.params.overrides for word in ("--set", override)])
 
 

@@ -28,9 +28,14 @@ properties:
           minItems: 1
           items: {type: integer, minimum: 0}
         threads:
-          description: numba threads per simulation job
+          description: numba threads per simulation job (with engine lammps, its MPI ranks)
           type: integer
           minimum: 1
+        engine:
+          description: what runs the simulations (default mifluid); lammps runs each scene
+            as mifluid lammps writes it, on threads MPI ranks, and imports its dump (a variant's
+            own engine key chooses for that variant); for the large runs of a cluster
+          enum: [mifluid, lammps]
         wave_particles:
           description: masses in the periodic boxes whose waves measure a fluid's viscosity
             and sound speed (mifluid characterize; default 1500)
@@ -152,6 +157,11 @@ properties:
               regime:
                 description: this variant's changes to the experiment's regime (e.g. its speed)
                 $ref: "#/$defs/regime"
+              engine:
+                description: what runs this variant's simulations (default the profile's);
+                  lammps for a scene LAMMPS can run (mifluid lammps names what it cannot, and
+                  what it runs by its nearest equivalent)
+                enum: [mifluid, lammps]
 $defs:
   regime:
     type: object

@@ -182,7 +182,7 @@ def test_bench_names_the_cpu_and_writes_every_rate(tmp_path, capsys):
     import csv
     out = tmp_path / "bench.csv"
     main(["bench", "--sizes", "200", "--threads", "1", "2", "--seconds", "0.2", "--no-lammps",
-          "-o", str(out)])
+          "--scenes", "-o", str(out)])
     printed = capsys.readouterr().out
     assert "CPU: " in printed and "vector instructions" in printed
     rows = list(csv.DictReader(out.open()))
@@ -190,6 +190,33 @@ def test_bench_names_the_cpu_and_writes_every_rate(tmp_path, capsys):
                                                          ("numpy-all-pairs", "1")]
     assert all(float(r["steps_per_s"]) > 0 and r["vector_instructions"] for r in rows)
     assert float(rows[0]["ratio_to_one_thread"]) == 1.0
+
+
+def test_bench_times_the_workflow_s_scenes_on_both_engines(tmp_path, capsys):
+    """The held jet of E4_steady_jet as the quick profile runs it, on mifluid and on LAMMPS
+    (its deck), against the bench system, and where its step goes."""
+    import csv
+
+    from mifluid.study.lammps_ref import available
+    if not available():
+        pytest.skip("LAMMPS is not installed (the test extras)")
+    out = tmp_path / "bench.csv"
+    assert main(["bench", "--sizes", "6000", "--threads", "1", "--seconds", "0.5",
+                 "--scenes", "jet", "-o", str(out)]) == 0
+    printed = capsys.readouterr().out
+    rows = {(r["code"], r["scene"]): r for r in csv.DictReader(out.open())}
+    assert set(rows) == {("mifluid", "bench"), ("lammps", "bench"), ("mifluid", "jet"),
+                         ("lammps", "jet")}
+    jet = rows["mifluid", "jet"]
+    assert int(jet["n"]) == 9940 and float(jet["ratio_to_lammps"]) > 0
+    assert float(jet["ratio_to_bench"]) == pytest.approx(
+        float(jet["particle_steps_per_s"]) / float(rows["mifluid", "bench"]["particle_steps_per_s"]))
+    costs = list(csv.DictReader((tmp_path / "bench_costs.csv").open()))
+    assert [(c["scene"], c["threads"]) for c in costs] == [("jet", "1")]
+    parts = ("pairs", "random force", "list rebuilds", "held flows", "bands", "output")
+    assert all(float(costs[0][part]) >= 0 for part in parts)
+    assert float(costs[0]["held flows"]) > 0 and float(costs[0]["random force"]) == 0
+    assert "jet on 1 thread(s): a step" in printed and "held flows" in printed
 
 
 def test_run_prints_a_thermo_line_and_changes_nothing(tmp_path, capsys):

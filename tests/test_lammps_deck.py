@@ -170,3 +170,36 @@ def test_a_temperature_maps_to_dpd_tstat_and_agrees_in_distribution(tmp_path):
         v2 = ds.vx.values ** 2 + ds.vy.values ** 2
         measured.append(m * np.mean(v2) / 2)
     assert measured[0] == pytest.approx(kT, rel=0.02) and measured[1] == pytest.approx(kT, rel=0.02)
+
+
+@needs_lammps
+def test_the_workflow_s_simulate_can_run_a_case_in_lammps(tmp_path):
+    """A variant with ``engine: lammps`` (a profile's or its own): the simulate job writes the
+    deck beside its output, runs it on its threads as MPI ranks, imports the dump and leaves
+    nothing else."""
+    scene = tmp_path / "stream.yaml"
+    scene.write_text(STREAM)
+    output = tmp_path / "runs" / "seed1.nc"
+    output.parent.mkdir()
+    done = subprocess.run([sys.executable, str(pathlib.Path(__file__).parents[1] / "analysis" /
+                                               "simulate.py"), str(scene), str(output),
+                           "--seed", "1", "--threads", "2", "--engine", "lammps",
+                           "--set", "duration=2 s"], capture_output=True, text=True, timeout=300)
+    assert done.returncode == 0, done.stderr
+    assert "LAMMPS on 2 MPI rank(s)" in done.stdout
+    result = trajectory.read(output)
+    assert trajectory.status(result) == "complete" and "forcing.flow" in result.attrs[
+        "lammps_approximations"]
+    assert sorted(p.name for p in output.parent.iterdir()) == ["seed1.nc"]
+
+
+def test_a_profile_or_a_variant_chooses_the_engine():
+    from mifluid.study.search import plan
+    config = {"profile": "cluster", "profiles": {"cluster": {"seeds": [1], "threads": 4,
+                                                            "engine": "lammps"}},
+              "experiments": {"E": {"title": "t", "scene": "config/scenes/example.yaml",
+                                    "variants": {"a": {}, "b": {"engine": "mifluid"}}}}}
+    runs = plan(config, root=pathlib.Path(__file__).parents[1])
+    assert runs["E", "a"]["engine"] == "lammps" and runs["E", "b"]["engine"] == "mifluid"
+    del config["profiles"]["cluster"]["engine"]
+    assert plan(config)["E", "a"]["engine"] == "mifluid"

@@ -15,6 +15,7 @@ rule simulate:
         "results/benchmarks/{experiment}/{case}/seed{seed}.tsv"
     params:
         overrides=lambda w: RUNS[w.experiment, w.case]["overrides"],
+        engine=lambda w: RUNS[w.experiment, w.case]["engine"],
         code=ENGINE_CODE,
     threads: PROFILE["threads"]
     conda:

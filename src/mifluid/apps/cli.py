@@ -261,13 +261,25 @@ def _parser():
                            description="Benchmark 2D periodic systems at the paper's parameters "
                            "(about 30 neighbours within de0) for 1 and 2 threads, beside LAMMPS "
                            "(harmonic/cut + dpd/ext/tstat, 1 and 2 OpenMP threads) and a numpy "
-                           "all-pairs version (N <= 5000). Prints a table and writes CSV.")
+                           "all-pairs version (N <= 5000); then the scenes the workflow spends "
+                           "its time on, as its quick profile runs them (street: E3_street "
+                           "re95_quick, its temperature, held flow, refreshing band and fixed "
+                           "ring; jet: E4_steady_jet held, three held bands), on mifluid and on "
+                           "LAMMPS running the same scene (mifluid lammps's deck), each against "
+                           "the bench system's particle-steps/s, and where a step of each goes "
+                           "(pairs, random force, list rebuilds, held flows, bands, output). "
+                           "Names the CPU and its vector instructions; prints a table and "
+                           "writes CSV (the step costs beside it, *_costs.csv).")
     bench.add_argument("--sizes", type=_count(16), nargs="+", default=[1000, 5000, 20000, 100000],
                        help="numbers of masses (default: 1000 5000 20000 100000)")
     bench.add_argument("--threads", type=_count(1), nargs="+", default=[1, 2], help="thread counts")
     bench.add_argument("--seconds", type=float, default=2.0,
                        help="approximate measuring time per code and size (default 2)")
     bench.add_argument("--no-lammps", action="store_true", help="skip LAMMPS")
+    bench.add_argument("--scenes", nargs="*", choices=["street", "jet"],
+                       default=["street", "jet"],
+                       help="the workflow's scenes to time (default: street jet; none: "
+                            "--scenes with no name); read from config/config.yaml here")
     bench.add_argument("--phyxels", type=int, nargs="*", default=None, metavar="SIDE",
                        help="benchmark the phyxel surface instead: square grids of these sides "
                             "(default 240 500 1000) under 400 particles, numba beside numpy, "
@@ -732,7 +744,8 @@ def _bench(args):
         run_phyxel_benchmark(args.phyxels or [240, 500, 1000], threads=args.threads,
                              seconds=args.seconds, output=output)
         return 0
-    run_benchmark(args.sizes, args.threads, args.seconds, not args.no_lammps, args.output)
+    run_benchmark(args.sizes, args.threads, args.seconds, not args.no_lammps, args.output,
+                  scenes=args.scenes)
     return 0
 
 

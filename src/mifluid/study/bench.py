@@ -1,8 +1,13 @@
 """``mifluid bench``: steps/s of the engine beside LAMMPS and a numpy all-pairs version.
 
-The system: N masses at the paper's parameters (m, k, de0, z, dv0, T of
+The bench system: N masses at the paper's parameters (m, k, de0, z, dv0, T of
 section 3) on a jittered triangular lattice in a periodic 2D box, spaced for
-about 30 neighbours within de0, with Gaussian velocities of 0.1 m/s.
+about 30 neighbours within de0, with Gaussian velocities of 0.1 m/s. Then the
+scenes the workflow spends its time on (:data:`WORKLOAD`, as the quick profile
+runs them), on mifluid and on LAMMPS running the same scene
+(:class:`~mifluid.study.lammps_ref.LammpsScene`), each against the bench system's
+particle-steps per second, and where a step of each goes
+(:func:`~mifluid.engine.costs.step_costs`).
 
 Machines differ (the vector width, a shared or virtual core): the table names the CPU
 and its vector instructions, and the codes are timed in alternating rounds, each
@@ -16,7 +21,9 @@ import platform
 import time
 
 import numpy as np
+import yaml
 
+from ..errors import UsageError
 from ..jit import checked_threads, numba
 
 PAPER = dict(m=0.05, k=0.15, de0=0.09, z=5.0, dv0=0.035, T=1 / 1050)
@@ -154,13 +161,65 @@ def lammps_stepper(n, threads):
     return (lmp.run, max(1, 200_000 // n)), lmp.close
 
 
-def run_benchmark(sizes, thread_counts, seconds, with_lammps, output, rounds=5):
-    """Measure every code at every size and thread count in alternating rounds; print a
-    table with the CPU, the ratio to LAMMPS at the same thread count and each code's gain
-    over its one-thread rate, and write CSV."""
+# The workflow's costliest runs, as the quick profile runs them: name -> (experiment, variant).
+WORKLOAD = {"street": ("E3_street", "re95_quick"), "jet": ("E4_steady_jet", "held")}
+# Steps each code runs before a workload scene is timed (the first lists, a flow under way).
+WARM_STEPS = 100
+
+
+def workload_scene(name, root="."):
+    """The scene of workload ``name`` (:data:`WORKLOAD`) with the quick profile's and its
+    variant's overrides and first seed, from ``root``/config/config.yaml."""
+    from ..scene import load_scene
+    from .search import plan
+    root = pathlib.Path(root)
+    config_file = root / "config" / "config.yaml"
+    if not config_file.exists():
+        raise UsageError(f"{config_file}: not found: the workload scenes are the workflow's "
+                         "(run mifluid bench from the project's folder, or --scenes none)")
+    experiment, variant = WORKLOAD[name]
+    config = yaml.safe_load(config_file.read_text())
+    config.update(profile="quick", only_experiments=[experiment])
+    run = plan(config, root)[experiment, variant]
+    return load_scene(root / run["scene"], run["overrides"] + [f"seed={run['seeds'][0]}"])
+
+
+def scene_stepper(scene, threads):
+    """(step, batch) of the engine on ``scene`` with ``threads`` threads, warmed up, and its
+    number of masses."""
+    from ..engine import Simulation
+    sim = Simulation(scene, threads=threads, check_stability=False)
+    sim.step(WARM_STEPS)
+    return (sim.step, max(1, 200_000 // sim.n)), sim.n
+
+
+def lammps_scene_stepper(scene, threads):
+    """(step, batch) of LAMMPS on ``scene`` (its deck) with ``threads`` OpenMP threads, warmed
+    up, and its closer."""
+    from .lammps_ref import LammpsScene
+    lmp = LammpsScene(scene, threads=threads)
+    lmp.run(WARM_STEPS)
+    return (lmp.run, max(1, 50_000 // lmp.n)), lmp.close
+
+
+def _table_row(row):
+    return (f"{row['code']:<10}{row['scene']:>8}{row['threads']:>8}{row['n']:>9}"
+            f"{row['steps_per_s']:>11.1f}{row['particle_steps_per_s']:>19.4g}"
+            f"{row['ratio_to_lammps']:>11.2f}{row['ratio_to_one_thread']:>13.2f}"
+            f"{row['ratio_to_bench']:>10.2f}")
+
+
+def run_benchmark(sizes, thread_counts, seconds, with_lammps, output, rounds=5,
+                  scenes=tuple(WORKLOAD), root="."):
+    """Measure every code at every size and thread count, then on each workload scene, in
+    alternating rounds; print a table with the CPU, the ratio to LAMMPS at the same thread
+    count, each code's gain over its one-thread rate and its particle-steps per second over
+    the bench system's (at N = 20,000 or the nearest size measured, the same threads), and
+    each scene's step costs; write CSV (the costs beside it, ``*_costs.csv``)."""
     from .lammps_ref import available
     for count in thread_counts:                       # refused before anything is timed
         checked_threads(count)
+    workload = {name: workload_scene(name, root) for name in scenes}
     rows = []
     lammps_ok = with_lammps and available()
     if with_lammps and not lammps_ok:
@@ -168,10 +227,31 @@ def run_benchmark(sizes, thread_counts, seconds, with_lammps, output, rounds=5):
     model, target, vector = cpu_description()
     print(f"CPU: {model} (numba target {target}, vector instructions {vector}), "
           f"{rounds} alternating rounds, best kept")
-    header = (f"{'code':<16}{'threads':>8}{'N':>9}{'steps/s':>12}{'particle-steps/s':>19}"
-              f"{'vs LAMMPS':>11}{'vs 1 thread':>13}")
+    header = (f"{'code':<10}{'scene':>8}{'threads':>8}{'N':>9}{'steps/s':>11}"
+              f"{'particle-steps/s':>19}{'vs LAMMPS':>11}{'vs 1 thread':>13}{'vs bench':>10}")
     print(header)
     print("-" * len(header))
+    cpu = {"cpu": model, "cpu_target": target, "vector_instructions": vector}
+
+    def measured(steppers, closers, scene, n):
+        try:
+            rates = best_rates(steppers, seconds, rounds)
+        finally:
+            for close in closers:
+                close()
+        numba.set_num_threads(numba.config.NUMBA_NUM_THREADS)
+        done = []
+        for (code, threads), rate in rates.items():
+            lammps = rates.get(("lammps", threads), float("nan"))
+            one = rates.get((code, 1), float("nan"))
+            bench = _bench_rate(rows, code, threads)
+            done.append({"code": code, "threads": threads, "scene": scene, "n": n,
+                         "steps_per_s": rate, "particle_steps_per_s": rate * n,
+                         "ratio_to_lammps": rate / lammps, "ratio_to_one_thread": rate / one,
+                         "ratio_to_bench": rate * n / bench, **cpu})
+            print(_table_row(done[-1]), flush=True)
+        rows.extend(done)
+
     for n in sizes:
         steppers, closers = {}, []
         for threads in thread_counts:
@@ -182,21 +262,58 @@ def run_benchmark(sizes, thread_counts, seconds, with_lammps, output, rounds=5):
                 closers.append(close)
         if n <= 5000:
             steppers[("numpy-all-pairs", 1)] = numpy_stepper(n)
-        try:
-            rates = best_rates(steppers, seconds, rounds)
-        finally:
-            for close in closers:
-                close()
-        numba.set_num_threads(numba.config.NUMBA_NUM_THREADS)
-        for (code, threads), rate in rates.items():
-            lammps = rates.get(("lammps", threads), float("nan"))
-            one = rates.get((code, 1), float("nan"))
-            rows.append({"code": code, "threads": threads, "n": n, "steps_per_s": rate,
-                         "particle_steps_per_s": rate * n, "ratio_to_lammps": rate / lammps,
-                         "ratio_to_one_thread": rate / one, "cpu": model, "cpu_target": target,
-                         "vector_instructions": vector})
-            print(f"{code:<16}{threads:>8}{n:>9}{rate:>12.1f}{rate * n:>19.4g}"
-                  f"{rate / lammps:>11.2f}{rate / one:>13.2f}", flush=True)
+        measured(steppers, closers, "bench", n)
+    costs = []
+    for name, scene in workload.items():
+        steppers, closers = {}, []
+        for threads in thread_counts:
+            steppers[("mifluid", threads)], n = scene_stepper(scene, threads)
+            if lammps_ok:
+                stepper, close = lammps_scene_stepper(scene, threads)
+                steppers[("lammps", threads)] = stepper
+                closers.append(close)
+        measured(steppers, closers, name, n)
+        for threads in thread_counts:
+            costs.append({"scene": name, "threads": threads,
+                          **step_costs_of(scene, threads), **cpu})
+    for row in costs:
+        parts = ", ".join(f"{key} {value:.3g}" for key, value in row.items()
+                          if key not in ("scene", "threads", "step", "steps per rebuild", *cpu))
+        print(f"{row['scene']} on {row['threads']} thread(s): a step {row['step']:.3g} ms "
+              f"({parts} ms; lists rebuilt every {row['steps per rebuild']:.3g} steps)")
+    _write_csv(rows, output)
+    if costs:
+        _write_csv(costs, pathlib.Path(output).with_name(pathlib.Path(output).stem +
+                                                          "_costs.csv"))
+    return rows
+
+
+def step_costs_of(scene, threads):
+    """Where a step of ``scene`` goes on ``threads`` threads (ms; a fresh run, warmed up)."""
+    from ..engine import Simulation
+    from ..engine.costs import step_costs
+    sim = Simulation(scene, threads=threads, check_stability=False)
+    sim.step(WARM_STEPS)
+    before = numba.get_num_threads()
+    numba.set_num_threads(threads)
+    try:
+        return step_costs(sim)
+    finally:
+        numba.set_num_threads(before)
+
+
+def _bench_rate(rows, code, threads):
+    """The bench system's particle-steps/s on ``code`` at ``threads`` threads: at N = 20,000,
+    else the size measured nearest to it (NaN if none)."""
+    mine = [row for row in rows if row["scene"] == "bench" and row["code"] == code
+            and row["threads"] == threads]
+    if not mine:
+        return float("nan")
+    return min(mine, key=lambda row: abs(np.log(row["n"] / 20_000)))["particle_steps_per_s"]
+
+
+def _write_csv(rows, output):
+    """``rows`` (dicts) to CSV at ``output``, atomically."""
     output = pathlib.Path(output)
     output.parent.mkdir(parents=True, exist_ok=True)
     temporary = output.with_name(f".{output.name}.tmp")
@@ -206,7 +323,6 @@ def run_benchmark(sizes, thread_counts, seconds, with_lammps, output, rounds=5):
         writer.writerows(rows)
     temporary.replace(output)
     print(f"written {output}")
-    return rows
 
 
 # The paper (§5): 400 smoke particles, 57,600 phyxels at 100 Hz, 7.06 s per frame (one surface

@@ -108,6 +108,29 @@ def data_file(sim):
 
 def input_deck(sim, steps, every):
     """The LAMMPS input that runs ``steps`` steps, dumping every ``every`` steps."""
+    lines = setup_lines(sim)
+    lines += ["compute pe all pe/atom pair",
+              f"dump trajectory all custom {every} {DUMP} id type x y z vx vy vz fx fy fz c_pe",
+              "dump_modify trajectory sort id format float %.17g", f"thermo {every}",
+              *start_lines(sim),
+              f"run {steps} pre no     # keeps F(0): a new setup would recompute it with v(0)"]
+    return "\n".join(lines) + "\n"
+
+
+def start_lines(sim):
+    """F(0) with v(−½), then the first half-kick: the lines before a deck's run."""
+    dim, T = sim.system.dimension, sim.T
+    return ["run 0 post no     # F(0) with v(-1/2), the scene's velocities; dumps step 0",
+            "# the first half-kick: v(0) = v(-1/2) + T F(0) / 2m, so that v(1/2) = v(-1/2) + "
+            "T F(0) / m",
+            *[f"variable kick_{a} atom v{a}+f{a}*{_number(T)}/(2*mass)" for a in "xyz"[:dim]],
+            "velocity free set " + " ".join(f"v_kick_{a}" for a in "xyz"[:dim]) +
+            " NULL" * (3 - dim)]
+
+
+def setup_lines(sim, data="scene.data"):
+    """The deck's model: units, box, the masses read from ``data``, pairs, fixes (the forcing
+    included), without output or runs."""
     system, T = sim.system, sim.T
     dim, pairs, names = system.dimension, system.pairs, system.group_names
     cutoff = max(float(np.max(pairs.de0)), float(np.max(pairs.dv0)), 1e-9)
@@ -127,7 +150,7 @@ def input_deck(sim, steps, every):
              "mifluid lammps", "# run: mpirun -np 2 lmp -in in.mifluid", "units si",
              f"dimension {dim}", "atom_style atomic", "atom_modify map array sort 0 0.0",
              "boundary " + " ".join("p" if p else "m" for p in periodic),
-             "comm_modify vel yes", "newton on", "read_data scene.data",
+             "comm_modify vel yes", "newton on", f"read_data {data}",
              *([] if kT == 0 else [
                  f"# the random forces of kT = {_number(kT)} J: LAMMPS draws its own numbers, "
                  "so this run agrees with mifluid's in distribution only"]),
@@ -162,17 +185,7 @@ def input_deck(sim, steps, every):
                       + " ".join(map(_number, g3 / np.linalg.norm(g3)))]
     if dim == 2:
         lines.append("fix flat all enforce2d")
-    lines += ["compute pe all pe/atom pair",
-              f"dump trajectory all custom {every} {DUMP} id type x y z vx vy vz fx fy fz c_pe",
-              "dump_modify trajectory sort id format float %.17g", f"thermo {every}",
-              "run 0 post no     # F(0) with v(-1/2), the scene's velocities; dumps step 0",
-              "# the first half-kick: v(0) = v(-1/2) + T F(0) / 2m, so that v(1/2) = v(-1/2) + "
-              "T F(0) / m",
-              *[f"variable kick_{a} atom v{a}+f{a}*{_number(T)}/(2*mass)" for a in "xyz"[:dim]],
-              "velocity free set " + " ".join(f"v_kick_{a}" for a in "xyz"[:dim]) +
-              " NULL" * (3 - dim),
-              f"run {steps} pre no     # keeps F(0): a new setup would recompute it with v(0)"]
-    return "\n".join(lines) + "\n"
+    return lines
 
 
 def _bound(value):
@@ -283,3 +296,37 @@ def import_dump(scene, dump, threads=None):
     ds.attrs["steps"] = sim.step_index
     ds.attrs["lammps_approximations"] = "; ".join(approximations(scene)) or "none: exact"
     return trajectory.mark(ds, "complete")
+
+
+def run_in_lammps(scene, output, ranks=1):
+    """Run ``scene`` in LAMMPS on ``ranks`` MPI ranks (``mpirun`` and ``lmp`` of this Python's
+    environment: the lammps and mpich wheels) and write its imported result to ``output``
+    atomically: the deck and the dump in a folder beside ``output`` that is removed at the
+    end. Refuses, by name, what LAMMPS cannot run (:func:`refusals`); a failed LAMMPS run is
+    an :class:`~mifluid.errors.UsageError` with the end of its log."""
+    import shutil
+    import subprocess
+    import sys
+
+    from ..io.atomic import check_output, write_netcdf
+    output = pathlib.Path(output)
+    check_output(output)
+    programs = pathlib.Path(sys.executable).parent
+    mpirun, lmp = (shutil.which(name, path=str(programs)) or shutil.which(name)
+                   for name in ("mpirun", "lmp"))
+    if mpirun is None or lmp is None:
+        raise UsageError("LAMMPS is not installed here (the lammps and mpich wheels of the "
+                         "test extras: pip install -e '.[test]')")
+    folder = output.with_name(f".{output.name}.lammps")
+    shutil.rmtree(folder, ignore_errors=True)
+    try:
+        write_deck(scene, folder)
+        done = subprocess.run([mpirun, "-np", str(int(ranks)), lmp, "-in", "in.mifluid",
+                               "-log", "lammps.log", "-screen", "none"], cwd=folder)
+        if done.returncode != 0:
+            log = (folder / "lammps.log").read_text() if (folder / "lammps.log").exists() else ""
+            raise UsageError(f"LAMMPS failed on {ranks} rank(s) (exit {done.returncode}):\n"
+                             + "\n".join(log.splitlines()[-10:]))
+        return write_netcdf(import_dump(scene, folder / DUMP), output)
+    finally:
+        shutil.rmtree(folder, ignore_errors=True)

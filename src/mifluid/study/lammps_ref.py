@@ -129,3 +129,35 @@ class LammpsDPD:
 
     def close(self):
         self.lmp.close()
+
+
+class LammpsScene:
+    """A scene in LAMMPS as ``mifluid lammps`` writes it (:mod:`mifluid.study.lammps_deck`: its
+    forcing by the nearest equivalents), in this process, on ``threads`` OpenMP threads, for
+    timing its steps beside mifluid's."""
+
+    def __init__(self, scene, threads=1):
+        import tempfile
+
+        from ..engine.simulation import Simulation
+        from .lammps_deck import data_file, setup_lines, start_lines
+        lammps = _load_lammps()
+        sim = Simulation(scene, threads=1, check_stability=False)
+        self.n = sim.n
+        self._folder = tempfile.TemporaryDirectory(prefix="mifluid-lammps-")
+        data = pathlib.Path(self._folder.name) / "scene.data"
+        data.write_text(data_file(sim))
+        args = ["-log", "none", "-screen", "none", "-nocite"]
+        if threads > 1:
+            args += ["-sf", "omp", "-pk", "omp", str(threads)]
+        self.lmp = lammps.lammps(cmdargs=args)
+        self.lmp.commands_list([line for line in setup_lines(sim, data) + start_lines(sim)
+                                if not line.startswith("#")])
+
+    def run(self, steps):
+        """Advance ``steps`` steps, continuing (``pre no``: see :meth:`LammpsDPD.run`)."""
+        self.lmp.command(f"run {int(steps)} pre no post no")
+
+    def close(self):
+        self.lmp.close()
+        self._folder.cleanup()

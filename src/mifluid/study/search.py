@@ -88,8 +88,9 @@ def plan(config, root="."):
 
     A run is a dict with ``scene`` (path), ``variant``, ``simplification``
     (None for a variant itself), ``overrides`` (profile, then variant, then
-    simplification), ``seeds`` and ``regime`` (the experiment's target regime
-    updated by the variant's, None without one). Simplifications are enumerated
+    simplification), ``seeds``, ``regime`` (the experiment's target regime
+    updated by the variant's, None without one) and ``engine`` (the variant's, else the
+    profile's, else mifluid). Simplifications are enumerated
     for the variants marked ``search: true`` or whose ``search`` lists the profile. A variant
     with ``only`` runs under the profiles it lists. ``only_experiments`` (a list, default
     every experiment) keeps those experiments alone.
@@ -115,7 +116,8 @@ def plan(config, root="."):
             overrides = base + list(entry.get("overrides", []))
             regime = {**spec.get("regime", {}), **entry.get("regime", {})} or None
             common = {"experiment": experiment, "scene": spec["scene"], "variant": variant,
-                      "seeds": profile["seeds"], "regime": regime}
+                      "seeds": profile["seeds"], "regime": regime,
+                      "engine": entry.get("engine", profile.get("engine", "mifluid"))}
             runs[experiment, variant] = {**common, "simplification": None, "overrides": overrides}
             if not searched(entry, config["profile"]):
                 continue

@@ -9,6 +9,16 @@
 # share, or add `software-deployment-method: conda` to use workflow/envs/mifluid.yaml.
 # Set your account and partition here or on the command line:
 #   --default-resources slurm_account=ACCOUNT slurm_partition=PARTITION
+#
+# A case too large for one node runs in LAMMPS with MPI: `engine: lammps` on its variant in
+# config/config.yaml (or on the profile, for all), e.g. every E3_street variant of the full
+# profile, one SLURM job each on `threads` MPI ranks (raise the profile's threads and
+# cpus_per_task below together):
+#   snakemake --workflow-profile workflow/profiles/slurm \
+#     --config profile=full 'only_experiments=[E3_street]'
+# The job writes the deck beside its result, runs mpirun -np THREADS lmp, imports the dump
+# (mifluid import) and removes the deck; what LAMMPS runs by its nearest equivalent (the
+# forcing) is named in the result's lammps_approximations.
 executor: slurm
 jobs: 100                    # jobs queued at once
 latency-wait: 60             # shared file systems show outputs late
