@@ -215,7 +215,9 @@ def test_bench_times_the_workflow_s_scenes_on_both_engines(tmp_path, capsys):
     assert [(c["scene"], c["threads"]) for c in costs] == [("jet", "1")]
     parts = ("pairs", "random force", "list rebuilds", "held flows", "bands", "output")
     assert all(float(costs[0][part]) >= 0 for part in parts)
-    assert float(costs[0]["held flows"]) > 0 and float(costs[0]["random force"]) == 0
+    assert float(costs[0]["random force"]) == float(costs[0]["bands"]) == 0   # none here
+    total = sum(float(costs[0][part]) for part in (*parts, "integration", "other"))
+    assert total >= float(costs[0]["step"]) * (1 - 1e-9)       # other: what is left, or 0
     assert "jet on 1 thread(s): a step" in printed and "held flows" in printed
 
 
