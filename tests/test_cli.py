@@ -231,9 +231,14 @@ def test_run_prints_a_thermo_line_and_changes_nothing(tmp_path, capsys):
                  "--thermo", "10"]) == 0
     lines = capsys.readouterr().out.splitlines()
     assert lines[0].split() == ["step", "time_s", "kinetic_J", "potential_J", "total_J",
-                                "work_in_J", "particle_steps_per_s"]
+                                "work_in_J", "particle_steps_per_s", "rebuilds",
+                                "steps_per_rebuild"]
     rows = [line.split() for line in lines[1:] if line.split()[0].isdigit()]
     assert [int(r[0]) for r in rows] == [0, 10, 20, 30, 40, 50]
+    builds = [int(r[7]) for r in rows]
+    assert builds == sorted(builds) and builds[-1] >= 1
+    assert all(float(r[8]) == pytest.approx(10 / (b - a) if b > a else float("inf"), rel=1e-3)
+               for r, a, b in zip(rows[1:], builds, builds[1:]))
     assert all(float(r[4]) == pytest.approx(float(r[2]) + float(r[3]), rel=1e-5) for r in rows)
     with xr.open_dataset(plain) as a, xr.open_dataset(thermo) as b:
         assert np.array_equal(a.x.values, b.x.values) and np.array_equal(a.vx.values, b.vx.values)

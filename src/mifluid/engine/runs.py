@@ -36,10 +36,11 @@ class RunOutcome:
 class Thermo:
     """A LAMMPS-like thermo line each time it is called (a run's callback), to ``out``
     (default stdout): the step, the time (s), the kinetic, potential and total energy and the
-    work put in (J), and the particle-steps per second since the line before."""
+    work put in (J), the particle-steps per second since the line before, the neighbour list
+    builds so far and the mean steps between builds since the line before."""
 
     COLUMNS = ("step", "time_s", "kinetic_J", "potential_J", "total_J", "work_in_J",
-               "particle_steps_per_s")
+               "particle_steps_per_s", "rebuilds", "steps_per_rebuild")
 
     def __init__(self, out=None):
         self.out = out
@@ -51,13 +52,16 @@ class Thermo:
     def __call__(self, sim):
         now = time.perf_counter()
         step = sim.step_index
-        rate = (sim.n * (step - self._last[0]) / (now - self._last[1])
-                if self._last is not None and now > self._last[1] else float("nan"))
-        self._last = (step, now)
-        kinetic, potential = sim.kinetic_energy(), sim.potential_energy()
+        kinetic, potential = sim.kinetic_energy(), sim.potential_energy()   # (may build a list)
+        rate = every = float("nan")
+        if self._last is not None:
+            steps, builds = step - self._last[0], sim.rebuilds - self._last[2]
+            rate = sim.n * steps / (now - self._last[1]) if now > self._last[1] else rate
+            every = steps / builds if builds else float("inf")
+        self._last = (step, now, sim.rebuilds)
         values = (kinetic, potential, kinetic + potential, sim.work_in, rate)
-        print(f"{step:>14d} {sim.time:>14.6g} " + " ".join(f"{v:>14.6g}" for v in values),
-              file=self.out, flush=True)
+        print(f"{step:>14d} {sim.time:>14.6g} " + " ".join(f"{v:>14.6g}" for v in values)
+              + f" {sim.rebuilds:>14d} {every:>14.4g}", file=self.out, flush=True)
 
 
 def run_to_file(scene, output, threads=None, check_stability=True, progress=None,
