@@ -511,7 +511,7 @@ def _engine_kernels(dim):
         return work
 
     @cached(specialisation, parallel=True)
-    def hold(X, S, motion, t2_over_m, forcing, exchange, box, limits, inv_T, key):
+    def hold(X, S, motion, t2_over_m, forcing, exchange, box, limits, inv_T, key, watched):
         """The forcings on the state (X, S) at the end of a step, in two parallel passes over
         blocks of masses (partial sums per block, added in block order: the same bits for any
         thread count).
@@ -522,7 +522,8 @@ def _engine_kernels(dim):
         forcing moves a mass; then each refreshing band (``keep[f]`` < 1) relaxes its free
         members inside its region (:func:`relax`), each mass's forcings in their order. The
         momentum given, Σ m Δ / T, goes to ``exchange[FORCING_ROW]``. Returns the work done
-        (J), Σ m Δ (S + Δ / 2) / T², and how many moved masses :func:`drifted`."""
+        (J), Σ m Δ (S + Δ / 2) / T², and how many moved masses :func:`drifted` (not counted if
+        some mass already has, ``watched``: the list's watch then looks at every one)."""
         forced, axis, shift, lower, upper, keep, kT = forcing
         n = X.shape[0]
         count = axis.size
@@ -569,7 +570,7 @@ def _engine_kernels(dim):
                         work[b] += relax(X, S, i, f, forcing, key, t2_over_m, box, inv_T,
                                          given[b])
                         moved = True
-                if moved:
+                if moved and not watched:
                     far[b] += drifted(X, i, box.wrap, box.inv_wrap, limits.X_built,
                                       limits.half_skin)
         done = 0.0
@@ -741,7 +742,8 @@ def _engine_kernels(dim):
                 if bad > 0:
                     return s, BLOW_UP, work
                 held_work, held_far = hold(X, S, motion, t2_over_m, forcing, exchange, box,
-                                           limits, inv_T, step_key(seed, first_step + s + 1))
+                                           limits, inv_T, step_key(seed, first_step + s + 1),
+                                           far > 0)
                 work += held_work
                 far += held_far
                 continue                     # the new state is in (X, S): no swap
@@ -775,7 +777,7 @@ def _engine_kernels(dim):
             if bad > 0:
                 return s, BLOW_UP, work
             held_work, held_far = hold(Xn, Sn, motion, t2_over_m, forcing, exchange, box, limits,
-                                       inv_T, step_key(seed, first_step + s))
+                                       inv_T, step_key(seed, first_step + s), far > 0)
             work += held_work
             far += held_far
             X, Xn = Xn, X
