@@ -213,7 +213,8 @@ def test_bench_times_the_workflow_s_scenes_on_both_engines(tmp_path, capsys):
         float(jet["particle_steps_per_s"]) / float(rows["mifluid", "bench"]["particle_steps_per_s"]))
     costs = list(csv.DictReader((tmp_path / "bench_costs.csv").open()))
     assert [(c["scene"], c["threads"]) for c in costs] == [("jet", "1")]
-    parts = ("pairs", "random force", "list rebuilds", "held flows", "bands", "output")
+    parts = ("pairs", "random force", "list rebuilds", "held flows", "bands", "forcing passes",
+             "output")
     assert all(float(costs[0][part]) >= 0 for part in parts)
     assert float(costs[0]["random force"]) == float(costs[0]["bands"]) == 0   # none here
     total = sum(float(costs[0][part]) for part in (*parts, "integration", "other"))

@@ -6,7 +6,8 @@ the stepping loop with and without a part for those inside it:
 - ``pairs``: the proximity forces without their random part;
 - ``random force``: what the random part adds (DPD's temperature);
 - ``list rebuilds``: one build of the neighbour lists times the builds per step of the run;
-- ``held flows`` and ``bands``: the stepping loop with each kind of forcing against none;
+- ``held flows`` and ``bands``: what each kind of forcing adds to the stepping loop with the
+  other, and ``forcing passes`` what the two passes over the masses cost with either;
 - ``integration``: the stepping loop without forcing, less the forces;
 - ``output``: one recorded frame (energies, group loads) over the steps between frames;
 - ``other``: the measured step less all of these (Python between pieces, the list watch).
@@ -69,6 +70,7 @@ def step_costs(sim, steps=200):
                         sim._masses, sim._pairs, sim._box, sim._lists, sim._links, 1.0 / sim.T,
                         limits, driving, sim._scheme_code)
     none = best_seconds(lambda: loop(np.zeros_like(held))) / 10
+    every = best_seconds(lambda: loop(np.ones_like(held))) / 10 if held.size else none
     only_held = best_seconds(lambda: loop(held)) / 10 if np.any(held) else none
     only_bands = best_seconds(lambda: loop(~held)) / 10 if np.any(~held) else none
     sim._X[:], sim._S[:] = X, S
@@ -79,8 +81,10 @@ def step_costs(sim, steps=200):
     thermal = np.any(pairs.sigma > 0)      # a part the scene lacks costs nothing
     costs = {"pairs": without, "random force": with_random - without if thermal else 0.0,
              "list rebuilds": build * builds,
-             "held flows": only_held - none if np.any(held) else 0.0,
-             "bands": only_bands - none if np.any(~held) else 0.0,
+             "held flows": every - only_bands if np.any(held) else 0.0,
+             "bands": every - only_held if np.any(~held) else 0.0,
+             "forcing passes": ((every - none) - (every - only_bands) - (every - only_held)
+                                if held.size else 0.0),
              "integration": none - with_random, "output": record / sim.frame_every}
     costs = {name: max(0.0, value) * 1e3 for name, value in costs.items()}
     costs["other"] = max(0.0, total * 1e3 - sum(costs.values()))

@@ -348,16 +348,19 @@ def _pair_kernels(dim):
         key = step_key(seed, step_number)
         X_at = np.empty(placed * dim)                       # (place, axis), flattened
         S_at = np.empty(placed * dim if viscous else 0)
-        F_at = np.zeros(placed * dim)
-        damping_at = np.zeros(placed if with_damping else 0)
+        F_at = np.empty(placed * dim)                       # zeroed in parallel below
+        damping_at = np.empty(placed if with_damping else 0)
         classes = ngroups > 1                              # rows may have non-bulk pairs
         group_at = np.empty(placed if classes else 0, group.dtype)
         for q in numba.prange(placed):
             i = order[q]
             for a in range(dim):
                 X_at[q * dim + a] = X[i, a]
+                F_at[q * dim + a] = 0.0
                 if viscous:
                     S_at[q * dim + a] = S[i, a]
+            if with_damping:
+                damping_at[q] = 0.0
             if classes:
                 group_at[q] = group[i]
         slabs = slab_start.size - 1
@@ -522,17 +525,21 @@ def _engine_kernels(dim):
         forcing moves a mass; then each refreshing band (``keep[f]`` < 1) relaxes its free
         members inside its region (:func:`relax`), each mass's forcings in their order. The
         momentum given, Σ m Δ / T, goes to ``exchange[FORCING_ROW]``. Returns the work done
-        (J), Σ m Δ (S + Δ / 2) / T², and how many moved masses :func:`drifted` (not counted if
-        some mass already has, ``watched``: the list's watch then looks at every one)."""
+        (J), Σ m Δ (S + Δ / 2) / T² (for a held flow Δ (P + Δ W / 2) from its sums P = Σ m S /
+        T², W = Σ m / T²), and how many moved masses :func:`drifted` (not counted if some mass
+        already has, ``watched``: the list's watch then looks at every one)."""
         forced, axis, shift, lower, upper, keep, kT = forcing
         n = X.shape[0]
         count = axis.size
+        if count == 0:
+            return 0.0, 0
         blocks = (n + BLOCK - 1) // BLOCK
         weight = np.zeros((blocks, count))        # Σ m / T² of the held members (kg/s²)
         momentum = np.zeros((blocks, count))      # Σ m S / T²
-        held_in = np.zeros(n, np.uint64)          # the held forcings whose region has mass i
+        held_in = np.empty(n, np.uint64)          # the held forcings whose region has mass i
         for b in numba.prange(blocks):
             for i in range(b * BLOCK, min(n, (b + 1) * BLOCK)):
+                held_in[i] = 0
                 if forced[i] == 0 or motion[i] != FREE:
                     continue
                 mass = 1.0 / t2_over_m[i]                 # m / T²
@@ -544,6 +551,7 @@ def _engine_kernels(dim):
                     weight[b, f] += mass
                     momentum[b, f] += S[i, axis[f]] * mass
         delta = np.zeros(count)
+        done = 0.0
         for f in range(count):
             total = 0.0
             moment = 0.0
@@ -553,6 +561,7 @@ def _engine_kernels(dim):
             if total > 0.0:
                 delta[f] = shift[f] - moment / total
                 exchange[FORCING_ROW, axis[f]] += delta[f] * total / inv_T
+                done += delta[f] * (moment + 0.5 * delta[f] * total)
         work = np.zeros(blocks)
         far = np.zeros(blocks, np.int64)
         given = np.zeros((blocks, dim))           # by the bands (N s)
@@ -564,7 +573,10 @@ def _engine_kernels(dim):
                 for f in range(count):
                     bit = np.uint64(1) << np.uint64(f)
                     if held_in[i] & bit != 0:
-                        work[b] += change_velocity(X, S, i, axis[f], delta[f], t2_over_m, box)
+                        a = axis[f]
+                        S[i, a] += delta[f]
+                        X[i, a] = into_box(X[i, a] + delta[f], box.wrap[a], box.lower[a],
+                                           box.upper[a])
                         moved = True
                     elif keep[f] < 1.0 and forced[i] & bit != 0 and inside(X, i, lower, upper, f):
                         work[b] += relax(X, S, i, f, forcing, key, t2_over_m, box, inv_T,
@@ -573,7 +585,6 @@ def _engine_kernels(dim):
                 if moved and not watched:
                     far[b] += drifted(X, i, box.wrap, box.inv_wrap, limits.X_built,
                                       limits.half_skin)
-        done = 0.0
         drifts = 0
         for b in range(blocks):
             done += work[b]
