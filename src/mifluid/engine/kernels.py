@@ -28,6 +28,7 @@ from ..constants import DRIVEN, FREE
 import numpy as np
 
 from ..jit import cached, numba
+from . import serial
 from .neighbours import NeighbourList, minimum_image, watch_kernel  # noqa: F401 (NeighbourList)
 
 # Status codes of ``run_steps``.
@@ -342,9 +343,9 @@ def _pair_kernels(dim):
         and any numbering; the forces are copied back to the masses."""
         placed = slab_start[slab_start.size - 1]
         with_damping = damping.size > 0
-        elastic = d_e.max() > 0.0
-        viscous = d_v.max() > 0.0
-        thermal = sigma.max() > 0.0
+        elastic = serial.largest(d_e) > 0.0       # (serial: see mifluid.engine.serial)
+        viscous = serial.largest(d_v) > 0.0
+        thermal = serial.largest(sigma) > 0.0
         key = step_key(seed, step_number)
         X_at = np.empty(placed * dim)                       # (place, axis), flattened
         S_at = np.empty(placed * dim if viscous else 0)
@@ -534,8 +535,8 @@ def _engine_kernels(dim):
         if count == 0:
             return 0.0, 0
         blocks = (n + BLOCK - 1) // BLOCK
-        weight = np.zeros((blocks, count))        # Σ m / T² of the held members (kg/s²)
-        momentum = np.zeros((blocks, count))      # Σ m S / T²
+        weight = serial.zeros2(blocks, count)     # Σ m / T² of the held members (kg/s²)
+        momentum = serial.zeros2(blocks, count)   # Σ m S / T²
         held_in = np.empty(n, np.uint64)          # the held forcings whose region has mass i
         for b in numba.prange(blocks):
             for i in range(b * BLOCK, min(n, (b + 1) * BLOCK)):
@@ -550,7 +551,7 @@ def _engine_kernels(dim):
                     held_in[i] |= bit
                     weight[b, f] += mass
                     momentum[b, f] += S[i, axis[f]] * mass
-        delta = np.zeros(count)
+        delta = serial.zeros(count)
         done = 0.0
         for f in range(count):
             total = 0.0
@@ -562,9 +563,9 @@ def _engine_kernels(dim):
                 delta[f] = shift[f] - moment / total
                 exchange[FORCING_ROW, axis[f]] += delta[f] * total / inv_T
                 done += delta[f] * (moment + 0.5 * delta[f] * total)
-        work = np.zeros(blocks)
-        far = np.zeros(blocks, np.int64)
-        given = np.zeros((blocks, dim))           # by the bands (N s)
+        work = serial.zeros(blocks)
+        far = serial.int_zeros(blocks)
+        given = serial.zeros2(blocks, dim)        # by the bands (N s)
         for b in numba.prange(blocks):
             for i in range(b * BLOCK, min(n, (b + 1) * BLOCK)):
                 if forced[i] == 0 or motion[i] != FREE:

@@ -16,6 +16,7 @@ import numpy as np
 
 from .. import geometry
 from ..jit import cached, numba
+from . import serial
 
 NeighbourList = namedtuple("NeighbourList",
                            "nbr nnbr nbulk vnbr nvnbr nvbulk order slab_start cell_at cells")
@@ -57,21 +58,22 @@ def bin_into_cells(X, active, lower, width, counts, periodic):
     ncell = 1
     for a in range(dim):
         ncell *= counts[a]
-    cell_of = np.full(n, -1, np.int64)
+    cell_of = np.empty(n, np.int64)
     for i in numba.prange(n):                   # the cells in parallel, the sort in order
+        c = -1
         if active[i]:
             c = 0
             for a in range(dim - 1, -1, -1):
                 c = c * counts[a] + cell_coordinate(X[i, a], lower[a], width[a], counts[a],
                                                     periodic[a])
-            cell_of[i] = c
-    cell_start = np.zeros(ncell + 1, np.int64)
+        cell_of[i] = c
+    cell_start = serial.int_zeros(ncell + 1)   # (serial: see mifluid.engine.serial)
     for i in range(n):
         if cell_of[i] >= 0:
             cell_start[cell_of[i] + 1] += 1
     for c in range(ncell):
         cell_start[c + 1] += cell_start[c]
-    fill = cell_start[:-1].copy()
+    fill = serial.copied(cell_start[:-1])
     members = np.empty(cell_start[ncell], np.int64)
     for i in range(n):
         if cell_of[i] < 0:
@@ -124,10 +126,6 @@ def build_half_lists(X, active, grid, radii, lists, minor):
 # The lists' entries (places): unsigned, so numba indexes with them without its
 # negative-index test.
 PLACE = np.uint32
-
-# Cells per task of the parallel list build (each task has its own scratch).
-CELLS_PER_TASK = 64
-
 
 @functools.lru_cache(maxsize=None)
 def _neighbour_kernel(dim):
@@ -239,18 +237,19 @@ def _neighbour_kernel(dim):
         ncell = cell_start.size - 1
         # the masses slab by slab, within a slab cell by cell (a cell's masses together, in
         # index order), and each one's place in that order
-        slab_start[:] = 0
+        serial.fill(slab_start, 0)
         for c in range(ncell):
             slab_start[(c // stride) % nslab + 1] += cell_start[c + 1] - cell_start[c]
         for s in range(nslab):
             slab_start[s + 1] += slab_start[s]
-        fill = slab_start[:-1].copy()
+        fill = serial.copied(slab_start[:-1])
         first = np.empty(ncell, np.int64)            # the place of cell c's first mass
         for c in range(ncell):
             s = (c // stride) % nslab
             first[c] = fill[s]
             fill[s] += cell_start[c + 1] - cell_start[c]
-        cells[:] = counts
+        for a in range(dim):
+            cells[a] = counts[a]
         place = np.empty(members.size, np.int64)     # of the cell order's m-th mass
         along = np.empty((dim, members.size))        # positions in cell order, axis by axis
         for c in numba.prange(ncell):
@@ -273,14 +272,17 @@ def _neighbour_kernel(dim):
         z0, z1 = _offset_range(counts[2], periodic[2]) if dim > 2 else (0, 0)
         wraps = periodic[slab_axis] and nslab > 2    # the last slab owns pairs with the first
         most = widest * 3 ** dim                     # candidates of one cell, at most
-        tasks = (ncell + CELLS_PER_TASK - 1) // CELLS_PER_TASK
-        for task in numba.prange(tasks):
+        # slab by slab, as the force kernels read the rows (a thread writes the rows it will
+        # read), a slab's cells in order
+        outer = ncell // (stride * nslab)
+        for slab in numba.prange(nslab):
             near = np.empty((dim, most))
             near_place = np.empty(most, np.int64)
             near_rank = np.empty(most, np.int64)
             near_minor = np.empty(most, np.bool_)
             r2 = np.empty(most)
-            for c in range(task * CELLS_PER_TASK, min(ncell, (task + 1) * CELLS_PER_TASK)):
+            for k in range(outer * stride):
+                c = k % stride + stride * (slab + nslab * (k // stride))
                 if cell_start[c + 1] == cell_start[c]:
                     continue
                 cx, cy, cz = c % nx, (c // nx) % ny, c // (nx * ny)
@@ -298,13 +300,13 @@ def _neighbour_kernel(dim):
                         q, i, xi, yi, zi, minor[i], count, near, near_place, near_rank,
                         near_minor, mixed, wrap, inv_wrap, r2, r2max, rv2max, bulk_r2max,
                         bulk_rv2max, nbr, vnbr)
-        nnbr[members.size:] = 0
-        nvnbr[members.size:] = 0
-        nbulk[members.size:] = 0
-        nvbulk[members.size:] = 0
+        serial.fill_from(nnbr, members.size, 0)
+        serial.fill_from(nvnbr, members.size, 0)
+        serial.fill_from(nbulk, members.size, 0)
+        serial.fill_from(nvbulk, members.size, 0)
         if n == 0:
             return 0, 0
-        return nnbr.max(), nvnbr.max()
+        return serial.largest(nnbr), serial.largest(nvnbr)
 
     return build
 
@@ -338,10 +340,10 @@ def watch_kernel(dim):
         ncell = 1
         for a in range(dim):
             ncell *= cells[a]
-        low = np.full((ncell, dim), np.inf)
-        high = np.full((ncell, dim), -np.inf)
+        low = serial.filled2(ncell, dim, np.inf)     # (serial: see mifluid.engine.serial)
+        high = serial.filled2(ncell, dim, -np.inf)
         nslab = slab_start.size - 1
-        farthest = np.zeros(max(nslab, 1))
+        farthest = serial.zeros(max(nslab, 1))
         for s in numba.prange(nslab):          # a cell's places lie in one slab
             for q in range(slab_start[s], slab_start[s + 1]):
                 i = order[q]
@@ -353,7 +355,7 @@ def watch_kernel(dim):
                     high[c, a] = max(high[c, a], d)
                     d2 += d * d
                 farthest[s] = max(farthest[s], d2)
-        most = farthest.max()
+        most = serial.largest(farthest)
         if most <= 0.25 * skin * skin:
             return True
         if most > reach * reach:
@@ -367,7 +369,7 @@ def watch_kernel(dim):
         x0, x1 = _offset_range(nx, periodic_x)
         y0, y1 = _offset_range(ny, periodic_y)
         z0, z1 = _offset_range(nz, periodic_z)
-        spread = np.zeros(ncell)
+        spread = np.empty(ncell)
         for c in numba.prange(ncell):
             cx, cy, cz = c % nx, (c // nx) % ny, c // (nx * ny)
             lo0 = lo1 = lo2 = np.inf
@@ -393,13 +395,14 @@ def watch_kernel(dim):
                         if dim > 2:
                             lo2 = min(lo2, low[other, 2])
                             hi2 = max(hi2, high[other, 2])
+            spread[c] = 0.0
             if hi0 >= lo0:                       # an empty neighbourhood spreads nothing
                 spread[c] = (hi0 - lo0) ** 2
                 if dim > 1:
                     spread[c] += (hi1 - lo1) ** 2
                 if dim > 2:
                     spread[c] += (hi2 - lo2) ** 2
-        return spread.max() <= skin * skin
+        return serial.largest(spread) <= skin * skin
 
     return watch
 
