@@ -135,3 +135,88 @@ def test_a_tiny_radius_finds_nothing_without_overflowing_the_cell_grid(radius):
     X = np.random.default_rng(0).random((50, 2)) * 10
     i, j, r = pairs_within(X, box, radius)
     assert len(i) == 0
+
+
+def listed_pairs(lists):
+    """Every (min, max) mass pair the elastic half lists hold."""
+    return {(min(p), max(p)) for p in half_list_pairs(lists)}
+
+
+@pytest.mark.parametrize("dim", [2, 3])
+@pytest.mark.parametrize("periodic", [True, False])
+def test_a_list_the_watch_keeps_holds_every_pair_within_the_threshold(dim, periodic):
+    """Displacements of every kind and size since the build (a uniform drift, a shear, a
+    local jet, random kicks, all together): whenever the watch keeps the list, every pair now
+    within the threshold r is in it; a drift of three skins is kept, one beyond the reach
+    r / 2 + skin is not, and the classic rule (every move below skin / 2) always is."""
+    from mifluid.engine.neighbours import still_listed
+    rng = np.random.default_rng(dim + 2 * periodic)
+    side, r, skin = 1.2, 0.09, 0.0135
+    X0 = rng.random((600 if dim == 2 else 1500, dim)) * side
+    box = Box(np.zeros(dim), np.full(dim, side), np.full(dim, periodic))
+    grid = CellGrid(box, X0, r + skin)
+    lists = grid.half_lists(X0, np.ones(len(X0), bool), (r + skin, 0.0))
+    listed = listed_pairs(lists)
+    reach = r / 2 + skin
+
+    def kept(X):
+        return still_listed(X, X0, box.wrap, box.inv_wrap, lists, skin, reach)
+
+    kept_some, refused_some = 0, 0
+    for trial in range(60):
+        scale = skin * 10 ** rng.uniform(-1.5, 1)
+        drift = rng.normal(0, 3 * scale, dim) * (trial % 2)
+        shear = np.zeros_like(X0)
+        shear[:, 0] = rng.normal(0, scale) * (X0[:, -1] - side / 2)
+        jet = np.where(np.abs(X0[:, -1] - side / 2) < 0.1, 1.0, 0.0)[:, None] * rng.normal(
+            0, scale, dim)
+        kicks = rng.normal(0, scale / 4, X0.shape) * (rng.random((len(X0), 1)) < 0.1)
+        X = X0 + drift + shear * (trial % 3 == 0) + jet * (trial % 5 == 0) + kicks
+        if periodic:
+            X %= side
+        if kept(X):
+            kept_some += 1
+            near = {tuple(p) for p in all_pairs_within(X, box.wrap, box.inv_wrap, r)}
+            assert near <= listed, (trial, scale, len(near - listed))
+        else:
+            refused_some += 1
+    assert kept_some > 10 and refused_some > 10
+    far = 3 * skin * np.eye(dim)[0]                      # a drift of 3 skins: kept
+    assert kept(X0 + far if not periodic else (X0 + far) % side)
+    assert not kept(X0 + 1.5 * reach * np.eye(dim)[0])   # beyond the reach: rebuilt
+    small = rng.uniform(-0.25, 0.25, X0.shape) * skin    # every move below skin / 2: kept
+    assert kept(X0 + small if not periodic else (X0 + small) % side)
+
+
+def test_the_bulk_pairs_come_first_within_their_own_thresholds():
+    """Rows list the pairs of two bulk masses first, within the bulk's radii, then those with
+    a minor mass (an obstacle's) within the largest: every pair once, each where it belongs."""
+    rng = np.random.default_rng(7)
+    X = rng.random((800, 2)) * 1.5
+    minor = np.zeros(len(X), bool)
+    minor[rng.choice(len(X), 40, replace=False)] = True
+    box = Box(np.zeros(2), np.full(2, 1.5), np.array([True, True]))
+    radii = (0.12, 0.07, 0.10, 0.05)          # elastic, viscous; the bulk's elastic, viscous
+    grid = CellGrid(box, X, radii[0])
+    lists = grid.half_lists(X, np.ones(len(X), bool), radii, minor=minor)
+    order = lists.order
+    for nbr, count, bulk, (radius, bulk_radius) in (
+            (lists.nbr, lists.nnbr, lists.nbulk, radii[0::2]),
+            (lists.vnbr, lists.nvnbr, lists.nvbulk, radii[1::2])):
+        pairs = {"bulk": [], "minor": []}
+        for q in range(len(X)):
+            for m in range(count[q]):
+                i, j = int(order[q]), int(order[nbr[q, m]])
+                pairs["bulk" if m < bulk[q] else "minor"].append((min(i, j), max(i, j)))
+        assert all(not minor[i] and not minor[j] for i, j in pairs["bulk"])
+        assert all(minor[i] or minor[j] for i, j in pairs["minor"])
+        every = pairs["bulk"] + pairs["minor"]
+        assert len(every) == len(set(every))
+        near = {p for p in all_pairs_within(X, box.wrap, box.inv_wrap, radius)}
+        expected = {(i, j) for i, j in near if minor[i] or minor[j] or
+                    np.sum(box_distance(X[i] - X[j], box) ** 2) < bulk_radius ** 2}
+        assert set(every) == expected
+
+
+def box_distance(d, box):
+    return d - box.wrap * np.rint(d * box.inv_wrap)

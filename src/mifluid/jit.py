@@ -33,7 +33,7 @@ import numba  # noqa: E402
 
 from .errors import UsageError  # noqa: E402
 
-__all__ = ["numba", "cached", "checked_threads", "use_threads"]
+__all__ = ["numba", "cached", "checked_threads"]
 
 
 def checked_threads(count):
@@ -44,11 +44,6 @@ def checked_threads(count):
         raise UsageError(f"threads: {count} asked; this machine lets numba use 1 to {most} "
                          "(its cores, or NUMBA_NUM_THREADS set before the start)")
     return count
-
-
-def use_threads(count):
-    """Run the parallel kernels on ``count`` threads (:func:`checked_threads`)."""
-    numba.set_num_threads(checked_threads(count))
 
 
 def cached(key=(), **options):

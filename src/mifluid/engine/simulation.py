@@ -200,7 +200,8 @@ class Simulation:
     def forces(self):
         """Total interaction force on each mass at the current state, (N, D) N."""
         if not self._forces_valid:
-            self._forces_at_state()
+            with self.threads.kept():
+                self._forces_at_state()
             self._forces_valid = True
         return self._F.copy()
 
@@ -260,7 +261,9 @@ class Simulation:
 
     def potential_energy(self):
         """Elastic energy of buffers and links plus the gravitational energy (J)."""
-        return self._elastic_energy() + self._gravitational_energy()
+        with self.threads.kept():
+            elastic = self._elastic_energy()
+        return elastic + self._gravitational_energy()
 
     def _gravitational_energy(self):
         """−Σ m g · (x − x(0)) over the masses with gravity (J; 0 at the start)."""
@@ -445,12 +448,14 @@ class Simulation:
                          f"put in by driven masses, sources, forcing and gravity ({allowed:.4g} J); fastest masses")
 
     # ---- recording ----------------------------------------------------------------------
-    def record(self, watch=True):
+    def record(self, check_energy=True):
         """Store the current state as an output frame (positions, velocities, energies, and
-        the total interaction force and torque on each group); ``watch``: stop if the energy
-        grew beyond what was put in (:meth:`_check_energy`)."""
-        elastic, gravitational = self._elastic_energy(), self._gravitational_energy()
-        if watch:
+        the total interaction force and torque on each group); ``check_energy``: stop if the
+        energy grew beyond what was put in (:meth:`_check_energy`)."""
+        with self.threads.kept():
+            elastic = self._elastic_energy()
+        gravitational = self._gravitational_energy()
+        if check_energy:
             self._check_energy(elastic, gravitational)
         potential = elastic + gravitational
         force, torque = group_loads(self._X, self.forces, self.system.mass, self.system.group,

@@ -15,6 +15,7 @@ now and then (the load changes). The numbers of a run do not depend on the threa
 (every sum is in an order fixed by the lists), so the choice changes the speed only.
 """
 
+import contextlib
 import time
 
 from ..jit import checked_threads, numba
@@ -49,6 +50,17 @@ class Threads:
     @property
     def adaptive(self):
         return self.fixed is None and self.most > 1
+
+    @contextlib.contextmanager
+    def kept(self):
+        """numba's parallel kernels on the run's current count inside (a frame's energies and
+        loads, the forces asked for), its own count restored after."""
+        before = numba.get_num_threads()
+        numba.set_num_threads(self.current)
+        try:
+            yield
+        finally:
+            numba.set_num_threads(before)
 
     def count(self):
         """The thread count for the next piece (and it is set for numba)."""

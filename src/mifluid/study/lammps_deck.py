@@ -290,7 +290,7 @@ def import_dump(scene, dump, threads=None):
         sim.set_positions(x)
         sim.set_velocities(v if step == 0 else v - T * f / (2 * mass))   # step 0: v(-1/2)
         sim.exchange[:] = np.nan
-        sim.record(watch=False)            # the energy LAMMPS's forcing put in is not known
+        sim.record(check_energy=False)     # the energy LAMMPS's forcing put in is unknown
     ds = sim.to_dataset()
     ds.attrs["source"] = f"LAMMPS dump {dump}, imported by mifluid"
     ds.attrs["steps"] = sim.step_index
