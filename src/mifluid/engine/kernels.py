@@ -29,7 +29,7 @@ import numpy as np
 
 from ..jit import cached, numba
 from . import serial
-from .neighbours import NeighbourList, minimum_image, watch_kernel  # noqa: F401 (NeighbourList)
+from .neighbours import minimum_image, watch_kernel
 
 # Status codes of ``run_steps``.
 OK, LIST_STALE, BLOW_UP = 0, 1, 2
@@ -124,10 +124,11 @@ LOW_WORD = np.uint64(0xFFFFFFFF)
 def near_normal(bits):
     """A number of mean 0, variance 1 and kurtosis 2.85 (a normal one: 3) from a random 64-bit
     word: the sum of its eight bytes (Irwin-Hall of eight uniform numbers, |ξ| ≤ 4.9),
-    centred and scaled. Integer additions only (no logarithm, no cosine: a fifth of the
-    cost of Box-Muller), so the random force's loop vectorises; DPD's temperature needs the
-    variance, and its time-step error the kurtosis too (uniform numbers, kurtosis 1.8, held
-    E3_street's fluid 1.5 % cooler at T = 1/50 s than Gaussian ones)."""
+    centred and scaled. Integer additions only (no logarithm, no cosine), so the random
+    force's loop vectorises: the street's random forces 0.43 → 0.19 ms a step against
+    Box-Muller's; DPD's temperature needs the variance, and its time-step error the kurtosis
+    too (uniform numbers, kurtosis 1.8, held E3_street's fluid 1.5 % cooler at T = 1/50 s than
+    Gaussian ones)."""
     pairs = (bits & LOW_BYTES) + ((bits >> np.uint64(8)) & LOW_BYTES)
     quads = (pairs & LOW_HALVES) + ((pairs >> np.uint64(16)) & LOW_HALVES)
     total = (quads & LOW_WORD) + (quads >> np.uint64(32))

@@ -37,12 +37,6 @@ def filled2(rows, columns, value):
 
 
 @cached()
-def int_filled(n, value):
-    """An int64 array of ``n`` times ``value``."""
-    return np.full(n, value, np.int64)
-
-
-@cached()
 def largest(values):
     """``values.max()`` (a non-empty array)."""
     return values.max()
@@ -66,9 +60,3 @@ def fill_from(values, start, value):
 def copied(values):
     """A copy of ``values`` (a 1D array)."""
     return values.copy()
-
-
-@cached()
-def int_zeros2(rows, columns):
-    """A (rows, columns) int64 array of zeros."""
-    return np.zeros((rows, columns), np.int64)
