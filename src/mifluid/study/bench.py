@@ -176,7 +176,8 @@ def workload_scene(name, root="."):
     config_file = root / "config" / "config.yaml"
     if not config_file.exists():
         raise UsageError(f"{config_file}: not found: the workload scenes are the workflow's "
-                         "(run mifluid bench from the project's folder, or --scenes none)")
+                         "(run mifluid bench from the project's folder, or give --scenes no "
+                         "name)")
     experiment, variant = WORKLOAD[name]
     config = yaml.safe_load(config_file.read_text())
     config.update(profile="quick", only_experiments=[experiment])
@@ -384,11 +385,5 @@ def run_phyxel_benchmark(grids, particles=400, threads=(1, 2), seconds=2.0, outp
     print(f"(paper: {PAPER_PHYXEL_SECONDS_PER_STEP} s per step at 57600 phyxels, 400 particles, "
           "on an SGI Indigo 2 Extreme)")
     if output is not None:
-        output = pathlib.Path(output)
-        output.parent.mkdir(parents=True, exist_ok=True)
-        with open(output, "w", newline="") as handle:
-            writer = csv.DictWriter(handle, fieldnames=list(rows[0]))
-            writer.writeheader()
-            writer.writerows(rows)
-        print(f"written {output}")
+        _write_csv(rows, output)
     return rows
