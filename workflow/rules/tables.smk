@@ -29,3 +29,23 @@ rule tables:
         ENV
     script:
         "../../analysis/tables.py"
+
+
+# The Navier-Stokes reference validated on Schäfer & Turek's benchmarks at 20, 40 and 80 cells
+# across D (mifluid.study.lattice_boltzmann): not in `all`, about 25 min on one core:
+#   snakemake --cores 1 results/fidelity/schafer_turek.md
+rule schafer_turek:
+    output:
+        "results/fidelity/schafer_turek.csv",
+        "results/fidelity/schafer_turek.md",
+    log:
+        "results/logs/schafer_turek.log",
+    benchmark:
+        "results/benchmarks/schafer_turek.tsv"
+    params:
+        resolutions=[20, 40, 80],
+        code=STUDY_CODE,
+    conda:
+        ENV
+    script:
+        "../../analysis/schafer_turek.py"
