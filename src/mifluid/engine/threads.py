@@ -89,7 +89,7 @@ class Threads:
         if self.pieces > 1:                   # the first piece compiles and builds the lists
             self.rates[count] = rate
         if not probe:
-            self.piece_steps = max(1, min(4096, int(min(rate * PIECE_SECONDS, 4096))))
+            self.piece_steps = max(1, int(min(rate * PIECE_SECONDS, 4096)))
         else:
             other = self.rates.get(self.current)
             if other is not None and count in self.rates and self.rates[count] > other:
