@@ -253,8 +253,37 @@ def search_summary(search):
 FIDELITY_PHENOMENA = ("von_karman", "kelvin_helmholtz", "curls")
 
 
-def fidelity_row(experiment, variant, record, verdict):
-    """One verdict beside its classical value (see the module docstring)."""
+SAME_BOX_COLUMNS = ["same_box_strouhal", "strouhal_over_same_box", "same_box_drag_coefficient",
+                    "same_box_lift_amplitude", "same_box_wake_length_d", "same_box_reynolds",
+                    "same_box_cells_per_diameter", "same_box_strouhal_coarser"]
+
+
+def same_box_row(answer, strouhal):
+    """The same-box answer's columns of a street's row (analysis/same_box.py's JSON, or None
+    where the workflow made none): St, the particle St over it, C_d, the lift's amplitude, the
+    closed wake L_r / D of the time-mean flow, the Re it ran at, its resolution and the St of
+    the next coarser resolution (its change the resolution error); ``same_box_note`` why none."""
+    if not answer:
+        return {"same_box_note": "not computed"}
+    if answer["status"] != "complete":
+        return {"same_box_note": "none: " + answer["reason"]}
+    best = answer["answer"]
+    coarser = answer["runs"][-2]["strouhal"] if len(answer["runs"]) > 1 else None
+    ratio = strouhal / best["strouhal"] if strouhal is not None and best["strouhal"] else None
+    return {"same_box_strouhal": best["strouhal"], "strouhal_over_same_box": ratio,
+            "same_box_drag_coefficient": best["drag_coefficient"],
+            "same_box_lift_amplitude": best["lift_amplitude"],
+            "same_box_wake_length_d": best["wake_length_d"],
+            "same_box_reynolds": answer["reynolds"],
+            "same_box_cells_per_diameter": best["cells_per_diameter"],
+            "same_box_strouhal_coarser": coarser,
+            "same_box_note": "lattice Boltzmann (lbmpy D2Q9 TRT) of the same box at the "
+                             "particle runs' mean Re"}
+
+
+def fidelity_row(experiment, variant, record, verdict, same_box=None):
+    """One verdict beside its classical value and, for a street, the Navier-Stokes answer of
+    its own box ``same_box`` (see the module docstring)."""
     regime = record.get("regime") or {}
     outside = regime.get("outside")
     details = verdict["details"]
@@ -268,7 +297,8 @@ def fidelity_row(experiment, variant, record, verdict):
            "yield_stress_n_m": regime.get("yield_stress_n_m"), "quantity": "", "measured": None,
            "stderr": None, "classical": None, "classical_source": "", "blockage": None,
            "wake_length_d": None, "wake_length_classical_d": None, "drag_coefficient": None,
-           "drag_coefficient_classical": None, "slip_length_d": None, "slip_fraction": None}
+           "drag_coefficient_classical": None, "slip_length_d": None, "slip_fraction": None,
+           **{column: None for column in SAME_BOX_COLUMNS}, "same_box_note": ""}
     re = regime.get("reynolds", float("nan"))
     if verdict["phenomenon"] == "von_karman":
         row.update(quantity="Strouhal number f D / U (wake probe)",
@@ -286,6 +316,7 @@ def fidelity_row(experiment, variant, record, verdict):
                    drag_coefficient_classical=float(drag_dennis_chang(re)),
                    slip_length_d=regime.get("slip_length_l"),
                    slip_fraction=regime.get("slip_fraction"))
+        row.update(same_box_row(same_box, row["measured"]))
     elif verdict["phenomenon"] == "kelvin_helmholtz":
         row.update(quantity="growth rate of the dominant mode (1/s)",
                    measured=details.get("growth_rate_s-1"),
@@ -313,15 +344,18 @@ def fidelity_table(config, runs, results):
         claims = config["experiments"][experiment]["variants"][run["variant"]].get("claims", {})
         wanted = (set(claims) | set((run["regime"] or {}).get("phenomena", []))) \
             & set(FIDELITY_PHENOMENA)
-        rows += [fidelity_row(experiment, case, record, verdict) for verdict in record["verdicts"]
-                 if verdict["phenomenon"] in wanted]
+        answer = results / "navier_stokes" / experiment / f"{case}.json"
+        same_box = json.loads(answer.read_text()) if answer.exists() else None
+        rows += [fidelity_row(experiment, case, record, verdict, same_box)
+                 for verdict in record["verdicts"] if verdict["phenomenon"] in wanted]
     return pd.DataFrame(rows, columns=["experiment", "variant", "phenomenon", "passed", "regime",
                                        "reynolds", "mach", "flow_times", "medium_state",
                                        "yield_stress_n_m", "quantity", "measured", "stderr",
                                        "classical", "classical_source", "blockage",
                                        "wake_length_d", "wake_length_classical_d",
                                        "drag_coefficient", "drag_coefficient_classical",
-                                       "slip_length_d", "slip_fraction"])
+                                       "slip_length_d", "slip_fraction", *SAME_BOX_COLUMNS,
+                                       "same_box_note"])
 
 
 def regime_map_table(runs, results):

@@ -52,6 +52,21 @@ properties:
             four or more give the yield stress; default none, the shear wave's nu gives Re)
           type: array
           items: {type: number, exclusiveMinimum: 0}
+        navier_stokes:
+          description: the same-box Navier-Stokes answer of every judged wake (analysis/same_box.py,
+            lattice Boltzmann)
+          type: object
+          additionalProperties: false
+          properties:
+            resolutions:
+              description: cells across D of its runs, the finest the answer (default [20])
+              type: array
+              minItems: 1
+              items: {enum: [20, 30, 40, 60, 80]}
+            flow_times:
+              description: each run's length in D / U, the second half sampled (default 150)
+              type: number
+              exclusiveMinimum: 0
   experiments:
     type: object
     minProperties: 1

@@ -21,11 +21,13 @@ profiles:
     threads: 1             # numba threads per simulation (jobs run side by side)
     wave_particles: 600    # masses in the wave boxes of mifluid characterize (E3's fluid:
                            # nu 1.4, 1.8, 2.3e-3 m²/s with 300, 600, 1,500: scale-dependent)
+    navier_stokes: {resolutions: [20], flow_times: 150}   # each wake's same-box answer
   full:                    # the paper's durations (fig. 2 spans 30 s), three seeds
     seeds: [1, 2, 3]
     threads: 2
     wave_particles: 600    # the same wave boxes as quick: the same regime numbers
     flow_curve: [0.25, 0.5, 1, 2, 4]   # shear rates x U / L of the flow curve (Re from nu at U / L)
+    navier_stokes: {resolutions: [20, 40], flow_times: 150}
 
 experiments:
   E1:

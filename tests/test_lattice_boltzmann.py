@@ -72,3 +72,49 @@ def test_the_periodic_benchmark_at_40_cells_across_d():
     for name in ("drag_coefficient_max", "lift_coefficient_max"):
         low, high = ranges[name]
         assert low * 0.99 <= flow.results[name] <= high * 1.01, (name, flow.results[name])
+
+
+def test_a_scene_s_same_box_has_its_body_held_flow_and_band():
+    """re95_quick's scene: the 9.6 m x 4.8 m periodic box, the ring's centre, U = 0.09 m/s
+    held, one band 8.0-9.6 m relaxing to 0.09 m/s in 2 s; walls or an open side refused."""
+    from mifluid.scene import load_scene
+    from mifluid.study.lattice_boltzmann import wake_box
+    band = ("forcing.inflow={groups: [fluid], axis: x, velocity: 0.09 m/s, region: {lower: "
+            "[8.0 m, 0 m], upper: [9.6 m, 4.8 m]}, refresh: {time: 2 s, temperature: 1e-5 J}}")
+    scene = load_scene("config/scenes/e3_street.yaml", ["forcing.flow.velocity=0.09", band])
+    box = wake_box(scene, "obstacle", 0.8)
+    assert (box.length, box.height, box.centre, box.diameter) == (9.6, 4.8, (2.4, 2.4), 0.8)
+    assert box.speed == pytest.approx(0.09) and box.bands == (((8.0, 9.6), 2.0, 0.09),)
+    with pytest.raises(ValueError, match="not periodic both ways"):
+        wake_box(load_scene("config/scenes/e3_pressure.yaml", []), "obstacle", 0.4)
+    with pytest.raises(ValueError, match="no obstacle group"):
+        wake_box(scene, "cylinder", 0.8)
+
+
+def test_the_band_s_filter_removes_the_grid_scale_mode_and_keeps_smooth_flow():
+    """[1, 2, 1] / 4 on each axis: the mode alternating from cell to cell along x or y is
+    removed exactly, a uniform flow kept, a long wave (20 cells) kept to 2.5 %."""
+    from mifluid.study.lattice_boltzmann import _smoothed
+    i, j = np.meshgrid(np.arange(40), np.arange(20), indexing="ij")
+    for alternating in ((-1.0) ** i, (-1.0) ** j, (-1.0) ** (i + j)):
+        field = np.stack([1.0 + alternating, alternating], axis=-1)
+        assert np.allclose(_smoothed(field), [1.0, 0.0], atol=1e-15)
+    wave = np.stack([np.sin(2 * np.pi * j / 20)] * 2, axis=-1)
+    assert np.allclose(_smoothed(wave), wave * np.cos(np.pi / 20) ** 2, atol=1e-12)
+    assert np.abs(_smoothed(wave) - wave).max() < 0.025
+
+
+def test_a_periodic_wake_below_onset_is_steady_and_holds_its_bulk_speed():
+    """Re 20 past a disc in a periodic 8 D x 4 D box whose band 6-8 D behind relaxes the wake
+    to U in 0.5 D / U, 10 cells across D, 40 D / U: the mean velocity held at U to 1e-4 (the
+    wall's lost mass given back at rest does not push it), no lift, no frequency, a closed wake
+    behind the body and a drag above the unconfined 2.0 (blockage 1/4). Without the band the
+    same box sheds (St 0.124, C_l 1.4 at 10 and at 20 cells across D): the body sits in its
+    image's wake."""
+    from mifluid.study.lattice_boltzmann import Box, periodic_wake
+    box = Box(8.0, 4.0, (2.0, 2.0), 1.0, 1.0, bands=(((6.0, 8.0), 0.5, 1.0),))
+    wake = periodic_wake(box, 20, cells_per_diameter=10, flow_times=40)
+    assert wake["held_speed_over_u"] == pytest.approx(1.0, abs=1e-4)
+    assert np.isnan(wake["strouhal"]) and wake["lift_amplitude"] < 1e-3
+    assert 0.3 < wake["wake_length_d"] < 2.0 and wake["drag_coefficient"] > 2.0
+    assert wake["cells"] == [80, 40]

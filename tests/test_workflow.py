@@ -309,3 +309,75 @@ def test_a_streets_fidelity_row_carries_the_slip_at_the_body():
     assert row["drag_coefficient"] == 2.1 and row["regime"].startswith("outside")
     no_wall = tables.fidelity_row("E3", "v", {**record, "regime": {"reynolds": 50.0}}, verdict)
     assert no_wall["slip_length_d"] is None
+
+
+def _same_box_module():
+    import importlib.util
+    spec = importlib.util.spec_from_file_location("same_box", ROOT / "analysis" / "same_box.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def _criteria(tmp_path, seeds_re, diameter=0.4):
+    paths = []
+    for seed, re in enumerate(seeds_re, 1):
+        record = {"status": "complete", "regime": {"reynolds": re},
+                  "verdicts": [{"phenomenon": "von_karman", "passed": False,
+                                "details": {"diameter_m": diameter}}]}
+        paths.append(tmp_path / f"seed{seed}.json")
+        paths[-1].write_text(json.dumps(record))
+    return [str(p) for p in paths]
+
+
+def test_a_wake_s_same_box_answer_runs_at_the_seeds_mean_re_and_is_cached(tmp_path,
+                                                                            monkeypatch):
+    """E3_driven's box (doubly periodic, U held) with a band: the answer at the mean Re of the
+    seeds (18 and 22 -> 20), steady (no St), and a second call reads the cache, not the
+    solver; a channel with walls has no same-box answer and says why."""
+    pytest.importorskip("lbmpy")
+    same_box = _same_box_module()
+    band = ("forcing.wake={groups: [fluid], axis: x, velocity: 0.05 m/s, region: {lower: "
+            "[2.4 m, 0 m], upper: [3.2 m, 1.6 m]}, refresh: {time: 4 s, temperature: 0 J}}")
+    words = [str(tmp_path / "answer.json"), "--scene", "config/scenes/e3_driven.yaml",
+             "--set", band, "--criteria", *_criteria(tmp_path, [18.0, 22.0]),
+             "--resolutions", "20", "--flow-times", "30", "--cache", str(tmp_path / "cache")]
+    assert same_box.main(words) == 0
+    answer = json.loads((tmp_path / "answer.json").read_text())
+    assert answer["status"] == "complete" and answer["reynolds"] == 20.0
+    assert answer["box"]["bands"] == [[[2.4, 3.2], 4.0, 0.05]]
+    assert answer["answer"]["cells"] == [160, 80] and answer["answer"]["strouhal"] != \
+        answer["answer"]["strouhal"]
+    from mifluid.study import lattice_boltzmann
+
+    def refuse(*_, **__):
+        raise AssertionError("the solver ran again")
+    monkeypatch.setattr(lattice_boltzmann, "periodic_wake", refuse)
+    assert same_box.main(words) == 0
+    assert json.loads((tmp_path / "answer.json").read_text()) == answer
+    walls = [str(tmp_path / "walls.json"), "--scene", "config/scenes/e3_pressure.yaml",
+             "--criteria", *_criteria(tmp_path, [50.0])]
+    assert same_box.main(walls) == 0
+    none = json.loads((tmp_path / "walls.json").read_text())
+    assert none == {"status": "none", "reason": "the box is not periodic both ways (walls or "
+                                                "open sides)"}
+
+
+def test_a_streets_fidelity_row_carries_its_same_box_answer():
+    """St over the same-box St in the row, the coarser resolution's St beside; a case with
+    none says why."""
+    tables = _tables_module()
+    record = {"regime": {"reynolds": 82.0},
+              "verdicts": [{"phenomenon": "two_way_force", "details": {"drag_coefficient": 2.1}}]}
+    verdict = {"phenomenon": "von_karman", "passed": True,
+               "details": {"probe_strouhal": 0.227, "blockage": 1 / 6}}
+    runs = [{"strouhal": 0.1814, "drag_coefficient": 1.68, "lift_amplitude": 0.30,
+             "wake_length_d": 1.57, "cells_per_diameter": 20},
+            {"strouhal": 0.1818, "drag_coefficient": 1.67, "lift_amplitude": 0.295,
+             "wake_length_d": 1.5, "cells_per_diameter": 30}]
+    answer = {"status": "complete", "reynolds": 82.0, "runs": runs, "answer": runs[-1]}
+    row = tables.fidelity_row("E3_street", "re95_quick", record, verdict, answer)
+    assert row["strouhal_over_same_box"] == pytest.approx(0.227 / 0.1818)
+    assert (row["same_box_strouhal_coarser"], row["same_box_cells_per_diameter"]) == (0.1814, 30)
+    none = tables.fidelity_row("E3", "v", record, verdict, {"status": "none", "reason": "walls"})
+    assert none["same_box_note"] == "none: walls" and none["same_box_strouhal"] is None

@@ -150,3 +150,22 @@ def refine_command(wildcards, input, output):
              "--resolution", spec.get("resolution", 240), "--rate", spec.get("rate", 100)]
             + (["--groups", *spec["groups"]] if "groups" in spec else [])
             + (["--smoke-wire", *spec["smoke_wire"]] if "smoke_wire" in spec else []))
+
+
+def judged_wakes():
+    """Every case (variants and simplifications) that claims a street or whose regime bounds
+    one: each has a same-box Navier-Stokes answer (or the reason it has none)."""
+    cases = []
+    for (experiment, case), run in RUNS.items():
+        spec = config["experiments"][experiment]
+        claims = spec["variants"][run["variant"]].get("claims", {})
+        if "von_karman" in claims or "von_karman" in (run["regime"] or {}).get("phenomena", []):
+            cases.append((experiment, case))
+    return cases
+
+
+def case_criteria(wildcards):
+    """Input function: the judge's record of every seed of the wildcard's case."""
+    run = RUNS[wildcards.experiment, wildcards.case]
+    return [f"results/criteria/{wildcards.experiment}/{wildcards.case}/seed{s}.json"
+            for s in run["seeds"]]

@@ -9,6 +9,7 @@ rule tables:
     input:
         variants=run_files("results/criteria/{experiment}/{case}/seed{seed}.json", search=False),
         search=run_files("results/criteria/{experiment}/{case}/seed{seed}.json", search=True),
+        same_box=[f"results/navier_stokes/{e}/{c}.json" for e, c in judged_wakes()],
     output:
         report("results/minimal_models.csv", caption="../report/minimal_models.rst",
                category="Tables"),
@@ -29,6 +30,31 @@ rule tables:
         ENV
     script:
         "../../analysis/tables.py"
+
+
+# The Navier-Stokes answer of each judged wake's own box (its geometry, held U, bands) at the
+# particle runs' measured Re: lattice Boltzmann, runs cached by geometry and Re.
+rule same_box_wake:
+    input:
+        scene=scene_file,
+        criteria=case_criteria,
+    output:
+        "results/navier_stokes/{experiment}/{case}.json",
+    log:
+        "results/logs/navier_stokes/{experiment}/{case}.log",
+    benchmark:
+        "results/benchmarks/navier_stokes/{experiment}/{case}.tsv"
+    params:
+        overrides=lambda w: RUNS[w.experiment, w.case]["overrides"],
+        obstacle=lambda w: config["experiments"][w.experiment]["analysis"].get("obstacle", ""),
+        resolutions=PROFILE.get("navier_stokes", {}).get("resolutions", [20]),
+        flow_times=PROFILE.get("navier_stokes", {}).get("flow_times", 150),
+        cache="results/navier_stokes/cache",
+        code=STUDY_CODE,
+    conda:
+        ENV
+    script:
+        "../../analysis/same_box.py"
 
 
 # The Navier-Stokes reference validated on Schäfer & Turek's benchmarks at 20, 40 and 80 cells

@@ -157,7 +157,8 @@ def schafer_turek(case, cells_per_diameter=40, lattice_speed=0.025, seconds=8.0)
     if spec["steady"]:
         flow.results = {"drag_coefficient": float(drag[late].mean()),
                         "lift_coefficient": float(lift[late].mean()),
-                        "recirculation_length_m": _recirculation(step, centre, radius) * dx,
+                        "recirculation_length_m": dx * _axis_recirculation(
+                            np.asarray(step.velocity[:, :])[..., 0], centre, radius),
                         "drag_unsteadiness": float(drag[late].std())}
     else:
         frequency = _zero_crossing_frequency(times[late], lift[late])
@@ -167,19 +168,22 @@ def schafer_turek(case, cells_per_diameter=40, lattice_speed=0.025, seconds=8.0)
     return flow
 
 
-def _recirculation(step, centre, radius):
-    """The closed wake's length behind the disc (lattice units): from its rear point along the
-    axis y = centre to where the streamwise velocity turns positive again (interpolated)."""
-    velocity = np.asarray(step.velocity[:, :])[..., 0]
+def _axis_recirculation(streamwise, centre, radius):
+    """The closed wake's length (lattice units) behind a disc in a streamwise velocity field
+    (cells, cells): along the axis y = centre, from its rear point to where the velocity turns
+    positive again (interpolated); 0 if it never turns back."""
     below = int(np.floor(centre[1] - 0.5))
     weight = centre[1] - 0.5 - below
-    axis = (1 - weight) * velocity[:, below] + weight * velocity[:, below + 1]
+    axis = (1 - weight) * streamwise[:, below] + weight * streamwise[:, below + 1]
     x = np.arange(axis.size) + 0.5
     rear = centre[0] + radius
-    backward = np.flatnonzero((x > rear) & (axis < 0))
+    behind = x > rear
+    backward = np.flatnonzero(behind & (axis < 0))
     if backward.size == 0:
         return 0.0
-    k = backward.max()
+    k = backward.min()
+    while k + 1 < axis.size and axis[k + 1] < 0:
+        k += 1
     return float(x[k] - axis[k] * (x[k + 1] - x[k]) / (axis[k + 1] - axis[k]) - rear)
 
 
@@ -192,3 +196,171 @@ def _zero_crossing_frequency(times, values):
         return float("nan")
     crossing = times[up] - centred[up] * (times[up + 1] - times[up]) / (centred[up + 1] - centred[up])
     return float((up.size - 1) / (crossing[-1] - crossing[0]))
+
+
+@dataclass
+class Box:
+    """A wake's box for :func:`periodic_wake`: ``length`` and ``height`` (m, periodic both
+    ways), the body's ``centre`` (m) and ``diameter`` as the fluid sees it (m), the held bulk
+    velocity ``speed`` U (m/s along x: the fluid's mean velocity, held as the particle run's
+    forcing holds it) and ``bands``: refreshing bands ((x from, x to) in m, relaxation time τ in
+    s, velocity V in m/s), across the whole box, inside which the velocity relaxes to (V, 0)."""
+    length: float
+    height: float
+    centre: tuple
+    diameter: float
+    speed: float
+    bands: tuple = ()
+
+
+def _smoothed(velocity):
+    """``velocity`` (cells, cells, 2) filtered by [1, 2, 1] / 4 along each periodic axis: a
+    band's force read from it cannot feed the grid-scale mode (alternating from cell to cell),
+    which a force from the raw velocity drove to a blow-up in a periodic box with no body."""
+    for axis in (0, 1):
+        velocity = 0.5 * velocity + 0.25 * (np.roll(velocity, 1, axis) + np.roll(velocity, -1, axis))
+    return velocity
+
+
+def periodic_wake(box, reynolds, cells_per_diameter=20, lattice_speed=0.05, flow_times=150.0,
+                  ramp_flow_times=5.0, samples_per_flow_time=8):
+    """The incompressible wake of ``box`` (:class:`Box`) at Re = U D / ν = ``reynolds``.
+
+    D2Q9 TRT, the body an interpolated no-slip wall, periodic sides. The held bulk velocity is a
+    uniform body force ρ [(U(t) − ū) / n + I], renewed every n = 5 steps (ū the fluid's mean
+    velocity; I += 0.2 (U(t) − ū) / n, the integral part, carries the body's drag), U(t) rising
+    linearly from 0 to U over ``ramp_flow_times`` D / U (an impulsive start rang the closed
+    box's sound waves); each band is a force ρ (V − S u) / τ toward (V, 0), V rising with U, S
+    the [1, 2, 1] filter of :func:`_smoothed` (Guo's force model). A small transverse bump behind the body starts the shedding a deterministic solver would otherwise wait for.
+    The run lasts ``flow_times`` D / U; its second half is sampled ``samples_per_flow_time``
+    times per D / U.
+
+    Returns a dict: St = f D / U of the lift (NaN without shedding), C_d = 2 F_x / (ρ U² D)
+    (mean), the lift's amplitude C_l = √2 × its standard deviation, the closed wake L_r / D on
+    the axis behind the body in the time-mean flow (0 if none), the held mean velocity over U,
+    and the run's resolution, lattice speed, cells, steps and wall time (s)."""
+    import time
+
+    import pystencils as ps
+    _lbmpy()
+    from lbmpy.enums import ForceModel, Method
+    from lbmpy.lbstep import LatticeBoltzmannStep
+    from lbmpy.relaxationrates import (relaxation_rate_from_lattice_viscosity,
+                                       relaxation_rate_from_magic_number)
+
+    dx = box.diameter / cells_per_diameter
+    nx, ny = int(round(box.length / dx)), int(round(box.height / dx))
+    dt = lattice_speed * dx / box.speed
+    omega = relaxation_rate_from_lattice_viscosity(lattice_speed * cells_per_diameter / reynolds)
+    data = ps.create_data_handling((nx, ny), periodicity=(True, True), default_ghost_layers=1)
+    data.add_array("force", values_per_cell=2)
+    data.fill("force", 0.0, ghost_layers=True)
+    force = data.fields["force"]
+    step = LatticeBoltzmannStep(
+        data_handling=data, method=Method.TRT, optimization={"openmp": 1},
+        relaxation_rates=[omega, relaxation_rate_from_magic_number(omega, 3 / 16)],
+        force=(force.center(0), force.center(1)), force_model=ForceModel.GUO)
+    centre = (box.centre[0] / dx, box.centre[1] / dx)
+    radius = 0.5 * cells_per_diameter
+    body, inside = cylinder_wall(centre, radius)
+    step.boundary_handling.set_boundary(body, mask_callback=inside)
+    x, y = np.meshgrid(np.arange(nx) + 0.5, np.arange(ny) + 0.5, indexing="ij")
+    fluid = ~inside(x, y)
+    bands = [(fluid & (x * dx >= start) & (x * dx < end), relax / dt, speed / box.speed)
+             for (start, end), relax, speed in box.bands]
+    bump = np.exp(-((x - centre[0] - 3 * radius) ** 2 + (y - centre[1] - radius) ** 2)
+                  / (2 * radius ** 2))
+    for block in data.iterate(ghost_layers=False):
+        block[step.velocity_data_name][..., 1] = np.where(fluid, 0.1 * lattice_speed * bump, 0.0)
+    step.set_pdf_fields_from_macroscopic_values()
+
+    weights = np.array([float(w) for w in step.method.weights])
+    chunk = 5
+    flow_time = cells_per_diameter / lattice_speed            # D / U in steps
+    every = max(chunk, int(round(flow_time / samples_per_flow_time / chunk)) * chunk)
+    steps = int(round(flow_times * flow_time / every)) * every
+    ramp = ramp_flow_times * flow_time
+    scale = 2 / (lattice_speed ** 2 * 2 * radius)
+    started = time.perf_counter()
+    times, drag, lift, mean_flow, held = [], [], [], np.zeros((nx, ny)), []
+    held_force = 0.0
+    for done in range(chunk, steps + 1, chunk):
+        velocity = np.asarray(step.velocity[:, :])
+        mean = velocity[..., 0][fluid].mean()
+        if not np.isfinite(mean):
+            raise FloatingPointError(f"the lattice Boltzmann wake blew up before step {done - chunk}"
+                                     f" of {steps} (Re {reynolds}, {cells_per_diameter} cells "
+                                     f"across D, lattice speed {lattice_speed})")
+        target = lattice_speed * min(1.0, done / ramp)
+        held_force += 0.2 * (target - mean) / chunk
+        push = np.zeros((nx, ny, 2))
+        push[..., 0] = np.where(fluid, (target - mean) / chunk + held_force, 0.0)
+        smooth = _smoothed(velocity) if bands else None
+        for region, relax, ratio in bands:
+            push[..., 0] += np.where(region, (ratio * target - smooth[..., 0]) / relax, 0.0)
+            push[..., 1] -= np.where(region, smooth[..., 1] / relax, 0.0)
+        for block in data.iterate(ghost_layers=False):
+            density = np.asarray(block[step.density_data_name])
+            block["force"][...] = push * density[..., None]
+            # the interpolated wall does not conserve mass (the box's mean density fell by
+            # 0.4 % in 80 D / U at Re 96): what it lost is given back at rest, w_i (1 - ρ̄) to
+            # each population (lbmpy stores f_i - w_i)
+            block[step.pdf_array_name][fluid] += weights * (1.0 - density[fluid].mean())
+        step.run(chunk)
+        if done % every == 0 and done > steps / 2:
+            loads = step.boundary_handling.force_on_boundary(body)
+            times.append(done)
+            drag.append(loads[0] * scale)
+            lift.append(loads[1] * scale)
+            mean_flow += velocity[..., 0]
+            held.append(mean / lattice_speed)
+    times, drag, lift = map(np.asarray, (times, drag, lift))
+    amplitude = float(np.sqrt(2) * lift.std())
+    shedding = amplitude > 1e-3 * max(1.0, abs(float(drag.mean())))
+    frequency = _zero_crossing_frequency(times * dt, lift) if shedding else np.nan
+    return {"strouhal": frequency * box.diameter / box.speed,
+            "drag_coefficient": float(drag.mean()), "lift_amplitude": amplitude,
+            "wake_length_d": _axis_recirculation(mean_flow / len(held), centre, radius)
+            / cells_per_diameter,
+            "held_speed_over_u": float(np.mean(held)), "reynolds": float(reynolds),
+            "cells_per_diameter": cells_per_diameter, "lattice_speed": lattice_speed,
+            "cells": [nx, ny], "steps": int(steps), "seconds": time.perf_counter() - started}
+
+
+def wake_box(scene, obstacle, diameter):
+    """The :class:`Box` of a particle scene's wake past the fixed group ``obstacle``, whose
+    diameter as the fluid sees it is ``diameter`` (m); a ValueError says why a scene has none.
+
+    The same box is a 2D box periodic both ways whose fluid's mean velocity is held along x (a
+    forcing entry without a region), the body at the obstacle's centre, and each forcing entry
+    with a region and a refresh a band across the box, relaxing to its velocity in its time."""
+    if scene["dimension"] != 2:
+        raise ValueError("the scene is 3D; the same-box solver is 2D")
+    box = scene["box"]
+    if not all(box["periodic"]):
+        raise ValueError("the box is not periodic both ways (walls or open sides)")
+    lower, upper = np.asarray(box["lower"], float), np.asarray(box["upper"], float)
+    forcing = scene.get("forcing") or {}
+    held = [entry for entry in forcing.values() if entry["region"] is None]
+    if len(held) != 1 or held[0]["axis"] != "x" or held[0].get("refresh"):
+        raise ValueError("no single held bulk velocity along x (forcing without a region)")
+    bands = []
+    for name, entry in forcing.items():
+        if entry["region"] is None:
+            continue
+        start, end = entry["region"]["lower"], entry["region"]["upper"]
+        if entry["axis"] != "x" or not entry.get("refresh") \
+                or start[1] > lower[1] or end[1] < upper[1]:
+            raise ValueError(f"forcing.{name}: only a band across the box relaxing x "
+                             "velocities (with a refresh) has a same-box counterpart")
+        bands.append(((float(start[0] - lower[0]), float(end[0] - lower[0])),
+                      float(entry["refresh"]["time"]),
+                      float(entry["velocity"])))
+    if obstacle not in scene["groups"]:
+        raise ValueError(f"no obstacle group {obstacle!r}")
+    group = scene["groups"][obstacle]
+    if group.get("motion") != "fixed" or group["place"]["type"] != "ring":
+        raise ValueError(f"groups.{obstacle}: not a fixed ring")
+    centre = np.asarray(group["place"]["center"], float) - lower
+    return Box(float(upper[0] - lower[0]), float(upper[1] - lower[1]), tuple(centre.tolist()),
+               float(diameter), float(held[0]["velocity"]), tuple(bands))
