@@ -253,14 +253,19 @@ def search_summary(search):
 FIDELITY_PHENOMENA = ("von_karman", "kelvin_helmholtz", "curls")
 
 
-SAME_BOX_COLUMNS = ["same_box_strouhal", "strouhal_over_same_box", "same_box_drag_coefficient",
+# a particle street's St matches its own box's Navier-Stokes answer within 5 % (issue 41's
+# goal; SPH reaches it with 50-100 particles across D, DESIGN §8)
+SAME_BOX_TOLERANCE = 0.05
+SAME_BOX_COLUMNS = ["same_box_strouhal", "strouhal_over_same_box", "strouhal_matches_same_box",
+                    "same_box_drag_coefficient",
                     "same_box_lift_amplitude", "same_box_wake_length_d", "same_box_reynolds",
                     "same_box_cells_per_diameter", "same_box_strouhal_coarser"]
 
 
 def same_box_row(answer, strouhal):
     """The same-box answer's columns of a street's row (analysis/same_box.py's JSON, or None
-    where the workflow made none): St, the particle St over it, C_d, the lift's amplitude, the
+    where the workflow made none): St, the particle St over it (and whether within
+    ``SAME_BOX_TOLERANCE``), C_d, the lift's amplitude, the
     closed wake L_r / D of the time-mean flow, the Re it ran at, its resolution and the St of
     the next coarser resolution (its change the resolution error); ``same_box_note`` why none."""
     if not answer:
@@ -271,6 +276,8 @@ def same_box_row(answer, strouhal):
     coarser = answer["runs"][-2]["strouhal"] if len(answer["runs"]) > 1 else None
     ratio = strouhal / best["strouhal"] if strouhal is not None and best["strouhal"] else None
     return {"same_box_strouhal": best["strouhal"], "strouhal_over_same_box": ratio,
+            "strouhal_matches_same_box": None if ratio is None or ratio != ratio
+            else bool(abs(ratio - 1) <= SAME_BOX_TOLERANCE),
             "same_box_drag_coefficient": best["drag_coefficient"],
             "same_box_lift_amplitude": best["lift_amplitude"],
             "same_box_wake_length_d": best["wake_length_d"],

@@ -118,3 +118,59 @@ def test_a_periodic_wake_below_onset_is_steady_and_holds_its_bulk_speed():
     assert np.isnan(wake["strouhal"]) and wake["lift_amplitude"] < 1e-3
     assert 0.3 < wake["wake_length_d"] < 2.0 and wake["drag_coefficient"] > 2.0
     assert wake["cells"] == [80, 40]
+
+
+def _sampled_wake(reynolds, particles=20_000, seed=0):
+    """The Navier-Stokes wake of re95_quick's box (10 cells across D, 120 D / U, the second
+    half sampled twice per D / U) sampled onto particles drawn anew in each frame (velocities
+    bilinear in the periodic lattice), a fixed ring of 27 masses for the body, the solver's
+    drag and lift as its force: what the judge reads of a particle run. Returns (the
+    solver's answer, the dataset)."""
+    import synthetic
+    from scipy.interpolate import RegularGridInterpolator
+
+    from mifluid.study.lattice_boltzmann import Box, periodic_wake
+    box = Box(9.6, 4.8, (2.4, 2.4), 0.8, 0.09, bands=(((8.0, 9.6), 2.0, 0.09),))
+    frames = []
+    answer = periodic_wake(box, reynolds, cells_per_diameter=10, flow_times=120,
+                           samples_per_flow_time=2, on_sample=lambda *f: frames.append(f))
+    spacing = box.diameter / 10
+    nodes = [np.arange(-1, n + 1) * spacing + 0.5 * spacing for n in answer["cells"]]
+    rng = np.random.default_rng(seed)
+    x, y = rng.random((particles, len(frames))) * 9.6, rng.random((particles, len(frames))) * 4.8
+    inside = np.hypot(x - 2.4, y - 2.4) < 0.4
+    x[inside], y[inside] = np.nan, np.nan
+    vx, vy = np.empty_like(x), np.empty_like(x)
+    for k, (_, velocity, _) in enumerate(frames):
+        wrapped = np.pad(velocity, ((1, 1), (1, 1), (0, 0)), mode="wrap")
+        points = np.nan_to_num(np.stack([x[:, k], y[:, k]], axis=1))
+        vx[:, k] = RegularGridInterpolator(nodes, wrapped[..., 0])(points)
+        vy[:, k] = RegularGridInterpolator(nodes, wrapped[..., 1])(points)
+    angle = np.linspace(0, 2 * np.pi, 27, endpoint=False)
+    ring = np.ones((27, len(frames)))
+    ox, oy = (2.4 + 0.35 * np.cos(angle))[:, None] * ring, (2.4 + 0.35 * np.sin(angle))[:, None] * ring
+    force = np.zeros((len(frames), 2, 2))
+    force[:, 1] = [coefficients for _, _, coefficients in frames]
+    group = np.r_[np.zeros(particles), np.ones(27)]
+    times = np.array([t for t, _, _ in frames])
+    ds = synthetic.trajectory_dataset(
+        np.r_[x, ox], np.r_[y, oy], np.r_[vx, 0 * ox], np.r_[vy, 0 * oy], times - times[0],
+        upper=(9.6, 4.8), periodic=(True, True), group=group, motion=group,
+        names=("fluid", "cylinder"), group_force=force)
+    return answer, ds
+
+
+def test_the_judge_finds_the_street_of_the_navier_stokes_solver():
+    """The same-box street at Re 82 (St 0.18) sampled onto 20,000 particles: every check of
+    the street passes, its rows in most frames after formation, the probe's St the solver's
+    to 2 %; below onset (Re 30) the same box is no street."""
+    from mifluid.analysis import criteria
+    answer, ds = _sampled_wake(82)
+    verdict = criteria.von_karman(ds, "cylinder", diameter=0.8, flow_speed=0.09)
+    assert verdict.passed, verdict.reason
+    assert verdict.details["street_frame_fraction"] > 0.75
+    assert verdict.value == pytest.approx(answer["strouhal"], rel=0.02)
+    steady, ds = _sampled_wake(30)
+    verdict = criteria.von_karman(ds, "cylinder", diameter=0.8, flow_speed=0.09)
+    assert np.isnan(steady["strouhal"]) and not verdict.passed
+    assert not verdict.details["check_frequency"] and verdict.details["street_frames"] == 0

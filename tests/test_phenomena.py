@@ -259,7 +259,8 @@ def test_a_street_passes_every_check_of_one_shed_by_the_body():
                                    diameter=D, flow_speed=U)
     details = verdict.details
     assert all(details[f"check_{name}"] for name in
-               ("rows", "convection", "steady", "frequency", "mirrored", "lift", "strouhal"))
+               ("rows", "convection", "steady", "frequency", "mirrored", "lift"))
+    assert "check_strouhal" not in details and details["street_frame_fraction"] > 0.5
     assert details["convection_U"] == pytest.approx(CONVECTION / U, rel=0.02)
     assert details["core_track_convection_U"] == pytest.approx(CONVECTION / U, rel=0.02)
     assert details["flow_steadiness"] < 0.02
@@ -320,10 +321,50 @@ def test_cores_the_detector_misses_do_not_slow_the_street():
     assert missed["core_track_convection_U"] < 0.85 * whole["core_track_convection_U"]
 
 
+def test_rows_seen_in_a_minority_of_the_frames_are_not_a_street():
+    """The street's cores kept in 2 frames of 5 after formation (a pattern seen now and then,
+    as thermal noise makes one): only the rows check fails, and the fraction is reported."""
+    ds = wake_dataset(street_velocity, 0.3)
+    wake_module = sys.modules["mifluid.analysis.criteria.wake"]
+    geometry = wake_module.wake(ds, "cylinder", D, U)
+    field, cores, _ = wake_module.wake_field(ds, geometry)
+    seldom = [frame if k % 5 < 2 else [] for k, frame in enumerate(cores)]
+    verdict = criteria.von_karman(ds, "cylinder", diameter=D, flow_speed=U, field=field,
+                                  cores=seldom)
+    failed = [key for key, passed in verdict.details.items()
+              if key.startswith("check_") and not passed]
+    assert failed == ["check_rows"] and not verdict.passed
+    assert verdict.details["street_frame_fraction"] == pytest.approx(0.4, abs=0.03)
+    assert "at least 50 %" in verdict.reason
+
+
+def test_an_unsteady_incoming_flow_fails_though_the_bulk_speed_is_held():
+    """The flow 1-3 D ahead of the body swings by ±30 % while the rest makes up for it, so
+    that the mean over all the fluid (what a held flow holds) stays put: the steadiness
+    check, read on the incoming flow, fails, and only it."""
+    def swinging_inflow(x, y, t):
+        u, v = street_velocity(x, y, t)
+        ahead = x < CYLINDER[0] - D
+        share = (CYLINDER[0] - D) / BOX[0]
+        swing = 0.3 * U * np.sin(2 * np.pi * t / 2.0)
+        return u + np.where(ahead, swing, -swing * share / (1 - share)), v
+    ds = wake_dataset(swinging_inflow, 0.3)
+    verdict = criteria.von_karman(ds, "cylinder", diameter=D, flow_speed=U)
+    failed = [key for key, passed in verdict.details.items()
+              if key.startswith("check_") and not passed]
+    assert failed == ["check_steady"] and not verdict.passed
+    assert verdict.details["flow_steadiness"] == pytest.approx(0.3, rel=0.15)
+    liquid = ds["group"].values == 0
+    bulk = np.nanmean(np.where(np.isnan(ds["x"].values[liquid]), np.nan,
+                               ds["vx"].values[liquid]), axis=0)
+    assert np.ptp(bulk) / 2 < 0.02 * U                        # the bulk speed is steady
+
+
 def test_a_street_whose_lift_oscillates_at_another_frequency_is_not_the_bodys():
     """The probes see a street the obstacle does not feel (E3_street's second seed at Re 84:
-    probes at St 0.165, lift at 0.215): only the lift check fails. A lift without a frequency
-    (no variation, or a small obstacle's noise) contradicts nothing."""
+    probes at St 0.165, lift at 0.215): only the lift check fails. Behind a fixed body a lift
+    without a frequency (no variation, or noise) fails too; behind a driven one it contradicts
+    nothing."""
     verdict = criteria.von_karman(
         wake_dataset(street_velocity, 0.3, lift_frequency=1.3 * SHEDDING), "cylinder",
         diameter=D, flow_speed=U)
@@ -338,8 +379,12 @@ def test_a_street_whose_lift_oscillates_at_another_frequency_is_not_the_bodys():
         0, 0.1, noisy["group_force_y"].shape)
     for ds in (quiet, noisy):
         verdict = criteria.von_karman(ds, "cylinder", diameter=D, flow_speed=U)
+        assert verdict.details["body_fixed"] and not verdict.details["lift_valid"]
+        assert not verdict.passed and not verdict.details["check_lift"]
+        driven = ds.assign(motion=ds["motion"].where(ds["motion"] != 1, 2))
+        verdict = criteria.von_karman(driven, "cylinder", diameter=D, flow_speed=U)
         assert verdict.passed and verdict.details["check_lift"]
-        assert not verdict.details["lift_valid"]
+        assert not verdict.details["body_fixed"]
 
 
 def test_the_inflow_disturbance_is_the_transverse_velocity_ahead_of_the_obstacle():

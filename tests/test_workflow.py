@@ -378,6 +378,7 @@ def test_a_streets_fidelity_row_carries_its_same_box_answer():
     answer = {"status": "complete", "reynolds": 82.0, "runs": runs, "answer": runs[-1]}
     row = tables.fidelity_row("E3_street", "re95_quick", record, verdict, answer)
     assert row["strouhal_over_same_box"] == pytest.approx(0.227 / 0.1818)
+    assert row["strouhal_matches_same_box"] is False                    # 25 % above
     assert (row["same_box_strouhal_coarser"], row["same_box_cells_per_diameter"]) == (0.1814, 30)
     none = tables.fidelity_row("E3", "v", record, verdict, {"status": "none", "reason": "walls"})
     assert none["same_box_note"] == "none: walls" and none["same_box_strouhal"] is None

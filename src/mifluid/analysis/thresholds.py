@@ -10,6 +10,23 @@
   the kernel support 2h (the same resolution limit as a vortex core,
   :mod:`mifluid.analysis.vortices`).
 - ``ROW_CORES = 2``: a *row* has at least two cores.
+- ``STREET_CORES = 3``: a street's two rows show at least three cores in all behind the
+  body (each side of one sign, the two opposite). A row's vortices are U_c / f apart, 4.6 D
+  for the same-box Navier-Stokes street of E3_street (St 0.18, U_c 0.82 U), so between
+  0.5 D and a band 7 D behind one row holds one or two: the Navier-Stokes street sampled
+  onto particles had three or more in 87-97 % of its frames, two per side in 52-60 %.
+- ``WAKE_CORE_DOMINANCE = 1.3``, ``WAKE_CORE_RADIUS = 0.25``: a shed vortex is a core whose
+  rotation dominates its strain by 1.3 (not the 2 of an isolated vortex,
+  mifluid.analysis.vortices) and at least a quarter of D across. A street's cores are
+  strained by their neighbours: the Navier-Stokes street of E3_street's box at Re 82
+  (lattice Boltzmann, 20 cells across D) sampled onto 20,000 particles measures 1.3-1.8
+  within 3 D of the body and 1.7-2.3 beyond (10-90 % of its cores), radius 0.5-0.9 D; at
+  2 half its cores were lost and no frame had a street. Plain shear measures 0.95-1.15, and
+  the small regions sampling noise makes in a weakly sheared channel up to 1.56, at the
+  kernel support's radius (0.15 D at E3_street's smoothing): the radius keeps them out.
+- ``ROW_FRACTION = 0.5``: a street's rows are a lasting pattern: they are seen in at least
+  half the frames after the wake has formed. One frame is a coincidence (the street of
+  re60 and re80 without a band passed on 2 frames of about 200, issue 41).
 - ``KH_BOX_FRACTION = 0.5``: a roll-up is a row of eddies, so its dominant
   wavelength along the layer is at most half the box (two or more waves fit);
   a dominant mode of the box's own length is the head of a slug or the box's
@@ -63,20 +80,20 @@
   E3_street (Re 79) had a noise of 1.85 U / D, and only the near wake's cores were found
   (docs/criteria.md).
 - ``FLOW_STEADINESS = 0.1``: a shedding frequency is St U / D only in a
-  steady flow: the bulk speed may vary by at most ±10 % over the analysis
-  window (an undriven channel flow that slows down fails).
+  steady flow: the incoming flow's speed (the fluid 1-3 D ahead of the body) may vary by
+  at most ±10 % over the analysis window (an undriven channel flow that slows down fails,
+  and so does a wake that comes round a periodic box to the body; a held bulk speed is
+  steady by construction, so it is not what is read).
 - ``PROBE_OFFSET = 0.5``: two probes half a diameter to either side of the
   axis must find the frequency of the axis probe (within three combined
   standard errors or one periodogram bin): a street passes all three. Where
   the obstacle's lift has a dominant frequency it must be the probes' by the
   same test: a body that sheds alternately feels an alternating lift at f (and
-  its drag at 2 f; Williamson 1996); a lift without one (a small obstacle's
-  collision noise) contradicts nothing. E3_street's second seed at Re 84 had
+  its drag at 2 f; Williamson 1996). Behind a fixed body the lift must have one: no
+  frequency fails; behind a free or driven body a lift without one (the noise of its own
+  motion) contradicts nothing. E3_street's second seed at Re 84 had
   probes at St 0.165 and a lift at 0.215: its first half shed at 0.213 (probes
   and lift), its second at 0.161 (probes only), a wake that changed its mode.
-- ``STROUHAL_RANGE = (0.1, 0.35)``: bluff bodies shed at St 0.12-0.21 from
-  onset to Re 10⁵ (Roshko 1954; Williamson 1988), confinement raises it; a
-  value outside 0.1-0.35 is not a street's and is flagged as a failure.
 - ``WAKE_FORMATION = 5``: shedding frequencies are measured once the fluid
   has travelled five diameters past the obstacle (t ≥ 5 D / U): before, the
   wake is still forming and its start-up transient dominates the spectrum.
@@ -108,6 +125,10 @@
 
 CROSSING_BAND = (0.25, 0.75)
 ROW_CORES = 2
+ROW_FRACTION = 0.5
+STREET_CORES = 3
+WAKE_CORE_DOMINANCE = 1.3
+WAKE_CORE_RADIUS = 0.25
 KH_BOX_FRACTION = 0.5
 KH_OVERTURN_FRACTION = 0.1
 GROWTH_WINDOW = 5
@@ -120,7 +141,6 @@ PHASE_SPAN = 1.0
 WAKE_VORTICITY_NOISE = 1.0
 FLOW_STEADINESS = 0.1
 PROBE_OFFSET = 0.5
-STROUHAL_RANGE = (0.1, 0.35)
 WAKE_FORMATION = 5.0
 FRONT_SIGMAS = 5.0
 DISSIPATION_FRACTION = 0.05

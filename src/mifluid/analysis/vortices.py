@@ -120,15 +120,16 @@ class Core:
     rotation_dominance: float
 
 
-def find_cores(u, v, x, y, min_radius=None, window=WINDOW, periodic=(False, False)):
+def find_cores(u, v, x, y, min_radius=None, window=WINDOW, periodic=(False, False),
+               dominance=ROTATION_DOMINANCE):
     """Vortex cores of one velocity frame on the grid ``x`` (nx,), ``y`` (ny,).
 
     Centre: |Γ2|-weighted centroid of the core region; radius: that of the disc
     of the region's area (for a Lamb-Oseen vortex, the radius of maximum
     tangential velocity, 1.12 r_c); circulation: line integral of the
     velocity around a circle of twice that radius (bilinear interpolation).
-    A region whose rotation does not dominate its strain (``ROTATION_DOMINANCE``) is
-    shear, not a core. ``periodic`` (x, y): axes on which the grid wraps (a core may
+    A region whose rotation does not dominate its strain (``dominance``, by default
+    ``ROTATION_DOMINANCE``) is shear, not a core. ``periodic`` (x, y): axes on which the grid wraps (a core may
     straddle the edge).
     """
     dx, dy = x[1] - x[0], y[1] - y[0]
@@ -145,25 +146,28 @@ def find_cores(u, v, x, y, min_radius=None, window=WINDOW, periodic=(False, Fals
                 continue
             region = labels == label
             with np.errstate(invalid="ignore", divide="ignore"):
-                dominance = float(np.nanmean(rotation[region]) / np.nanmean(strain[region]))
-            if not dominance >= ROTATION_DOMINANCE:
+                ratio = float(np.nanmean(rotation[region]) / np.nanmean(strain[region]))
+            if not ratio >= dominance:
                 continue
             weight = np.where(region, np.abs(g2), 0.0)
             cx = _centroid(weight, 1, x, periodic[0])
             cy = _centroid(weight, 0, y, periodic[1])
             cores.append(Core(cx, cy, sign, radius,
                               circulation(u, v, x, y, cx, cy, 2 * radius, periodic=periodic),
-                              float(np.nanmax(np.abs(g1[region]))), dominance))
+                              float(np.nanmax(np.abs(g1[region]))), ratio))
     return cores
 
 
-def field_cores(field, time_index):
-    """Cores of one frame of a :func:`mifluid.analysis.fields.velocity_field` Dataset (min radius 2h)."""
+def field_cores(field, time_index, dominance=ROTATION_DOMINANCE, min_radius=0.0):
+    """Cores of one frame of a :func:`mifluid.analysis.fields.velocity_field` Dataset (radius
+    at least the kernel support 2h and ``min_radius``, m; ``dominance`` as for
+    :func:`find_cores`)."""
     frame = field.isel(time=time_index)
     support = 2.0 * field.attrs["smoothing_length"]
     periodic = tuple(bool(p) for p in field.attrs.get("periodic", (0, 0)))
     return find_cores(frame.u.values, frame.v.values, field.x.values, field.y.values,
-                      min_radius=SUPPORTS_PER_CORE * support, periodic=periodic)
+                      min_radius=max(SUPPORTS_PER_CORE * support, min_radius),
+                      periodic=periodic, dominance=dominance)
 
 
 def circulation(u, v, x, y, cx, cy, radius, samples=256, periodic=(False, False)):

@@ -223,7 +223,7 @@ def _smoothed(velocity):
 
 
 def periodic_wake(box, reynolds, cells_per_diameter=20, lattice_speed=0.05, flow_times=150.0,
-                  ramp_flow_times=5.0, samples_per_flow_time=8):
+                  ramp_flow_times=5.0, samples_per_flow_time=8, on_sample=None):
     """The incompressible wake of ``box`` (:class:`Box`) at Re = U D / ν = ``reynolds``.
 
     D2Q9 TRT, the body an interpolated no-slip wall, periodic sides. The held bulk velocity is a
@@ -233,9 +233,13 @@ def periodic_wake(box, reynolds, cells_per_diameter=20, lattice_speed=0.05, flow
     box's sound waves); each band is a force ρ (V − S u) / τ toward (V, 0), V rising with U, S
     the [1, 2, 1] filter of :func:`_smoothed` (Guo's force model). A small transverse bump behind the body starts the shedding a deterministic solver would otherwise wait for.
     The run lasts ``flow_times`` D / U; its second half is sampled ``samples_per_flow_time``
-    times per D / U.
+    times per D / U, each sample handed to ``on_sample(t, velocity, coefficients)`` if given:
+    the time (s), the velocity at the cells' centres (nx, ny, 2, m/s; zero in the body) and
+    (C_d, C_l) then.
 
-    Returns a dict: St = f D / U of the lift (NaN without shedding), C_d = 2 F_x / (ρ U² D)
+    Returns a dict: St = f D / U of the lift (NaN without shedding: a lift whose amplitude over
+    the last third of the samples is below 10⁻³ max(1, C_d) or below 0.8 of the first third's,
+    a transient that decays), C_d = 2 F_x / (ρ U² D)
     (mean), the lift's amplitude C_l = √2 × its standard deviation, the closed wake L_r / D on
     the axis behind the body in the time-mean flow (0 if none), the held mean velocity over U,
     and the run's resolution, lattice speed, cells, steps and wall time (s)."""
@@ -314,9 +318,15 @@ def periodic_wake(box, reynolds, cells_per_diameter=20, lattice_speed=0.05, flow
             lift.append(loads[1] * scale)
             mean_flow += velocity[..., 0]
             held.append(mean / lattice_speed)
+            if on_sample is not None:
+                on_sample(done * dt, np.array(step.velocity[:, :]) * (box.speed / lattice_speed),
+                          (drag[-1], lift[-1]))
     times, drag, lift = map(np.asarray, (times, drag, lift))
     amplitude = float(np.sqrt(2) * lift.std())
-    shedding = amplitude > 1e-3 * max(1.0, abs(float(drag.mean())))
+    first, _, last = (np.sqrt(2) * part.std() for part in np.array_split(lift, 3))
+    # shedding: a lift that lasts (a start's transient decays: at Re 11 in E3_driven's box it
+    # fell from 0.005 to 0.0015 over 150 D / U, 3.4 times in all)
+    shedding = last > 1e-3 * max(1.0, abs(float(drag.mean()))) and last >= 0.8 * first
     frequency = _zero_crossing_frequency(times * dt, lift) if shedding else np.nan
     return {"strouhal": frequency * box.diameter / box.speed,
             "drag_coefficient": float(drag.mean()), "lift_amplitude": amplitude,

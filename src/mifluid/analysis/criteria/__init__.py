@@ -25,8 +25,8 @@ from .verdict import Verdict, write_verdicts
 from .vortex import curls, frame_cores, laminar
 from .wake import (
     Wake,
-    bulk_speed,
     formation_time,
+    incoming_speed,
     lift_signal,
     probe_signal,
     two_way_force,
@@ -39,8 +39,8 @@ from .wake import (
 PHENOMENA = ("curls", "laminar", "kelvin_helmholtz", "von_karman", "shock", "dissipation",
              "two_way_force", "momentum_balance", "feedback")
 
-__all__ = ["PHENOMENA", "analyze", "bulk_speed", "centre_track", "curls", "dissipation", "feedback", "formation_time",
-           "free_kinetic_energy", "interface_crossings", "judged_field", "kelvin_helmholtz",
+__all__ = ["PHENOMENA", "analyze", "centre_track", "curls", "dissipation", "feedback", "formation_time",
+           "free_kinetic_energy", "incoming_speed", "interface_crossings", "judged_field", "kelvin_helmholtz",
            "laminar", "layers_of", "lift_signal", "longest_run", "momentum_balance",
            "probe_signal", "shock", "two_way_force", "Verdict", "von_karman", "wake", "Wake",
            "wake_formed", "write_verdicts"]
@@ -100,7 +100,6 @@ def analyze(ds, layers=None, obstacle=None, until=None, direction=(1.0, 0.0), di
                                          cores if same else None, viscosity, sound_speed))
     if obstacle is not None:
         same = obstacle not in free
-        verdicts.append(von_karman(ds, obstacle, diameter=diameter, field=field if same else None,
-                                   cores=cores if same else None))
+        verdicts.append(von_karman(ds, obstacle, diameter=diameter, field=field if same else None))
         verdicts.append(two_way_force(ds, obstacle, diameter))
     return verdicts

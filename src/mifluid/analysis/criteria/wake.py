@@ -4,6 +4,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ...constants import FIXED
 from ...errors import AnalysisError, ResultError
 from ...io import trajectory
 from ..fields import (
@@ -23,15 +24,17 @@ from ..thresholds import (
     PHASE_AMPLITUDE,
     PHASE_SPAN,
     PROBE_OFFSET,
-    ROW_CORES,
-    STROUHAL_RANGE,
+    ROW_FRACTION,
+    STREET_CORES,
+    WAKE_CORE_DOMINANCE,
+    WAKE_CORE_RADIUS,
     WAKE_FORMATION,
     WAKE_HALF_WIDTH,
     WAKE_VORTICITY_NOISE,
 )
-from ..vortices import track_cores
+from ..vortices import field_cores, track_cores
 from .verdict import Verdict
-from .vortex import field_periodic, frame_cores
+from .vortex import field_periodic
 
 
 @dataclass
@@ -227,11 +230,23 @@ def probe_signal(field, geometry, distance=2.0, offset=0.0):
                      for t in range(field.sizes["time"])])
 
 
-def bulk_speed(ds, geometry):
-    """The fluid's mean velocity along the flow relative to the obstacle, per frame (m/s)."""
+def incoming_speed(ds, geometry, nearest=1.0, farthest=3.0):
+    """The mean velocity along the flow, relative to the obstacle, of the fluid between
+    ``nearest`` and ``farthest`` D ahead of it (across the whole box), per frame (m/s): the
+    flow the body meets, which a held bulk speed does not show (a wake that comes round a
+    periodic box, or a flow that slows, changes it)."""
     liquid = trajectory.group_mask(ds, geometry.fluid)
-    mean = np.stack([nanmean(ds[f"v{a}"].values[liquid], axis=0) for a in "xy"], axis=1)
-    return (mean - geometry.body_velocity) @ geometry.along
+    x, y = ds["x"].values[liquid], ds["y"].values[liquid]
+    ahead = -((x - geometry.centre[:, 0]) * geometry.along[0]
+              + (y - geometry.centre[:, 1]) * geometry.along[1])
+    periods = trajectory.periods(ds)
+    period = float(np.abs(np.asarray(periods) @ geometry.along)) if len(periods) else 0.0
+    if period > 0:
+        ahead = np.mod(ahead, period)
+    inside = (ahead >= nearest * geometry.diameter) & (ahead <= farthest * geometry.diameter)
+    relative = ((ds["vx"].values[liquid] - geometry.body_velocity[:, 0]) * geometry.along[0]
+                + (ds["vy"].values[liquid] - geometry.body_velocity[:, 1]) * geometry.along[1])
+    return nanmean(np.where(inside, relative, np.nan), axis=0)
 
 
 def formation_time(times, geometry):
@@ -271,7 +286,16 @@ def wake_field(ds, geometry, field=None, cores=None):
               "vorticity_noise_s-1": float(thermal_vorticity_noise(temperature, density,
                                                                     smoothing)),
               "vorticity_scale_s-1": geometry.speed / geometry.diameter}
-    return field, frame_cores(field, cores), chosen
+    return field, wake_cores(field, geometry) if cores is None else cores, chosen
+
+
+def wake_cores(field, geometry):
+    """The cores of each frame of ``field`` that may be a shed vortex: rotation dominating
+    strain by ``WAKE_CORE_DOMINANCE`` (a street's vortices are strained by their neighbours)
+    and at least ``WAKE_CORE_RADIUS`` D across."""
+    return [field_cores(field, t, dominance=WAKE_CORE_DOMINANCE,
+                        min_radius=WAKE_CORE_RADIUS * geometry.diameter)
+            for t in range(field.sizes["time"])]
 
 
 def lift_signal(ds, obstacle, geometry):
@@ -296,32 +320,35 @@ def von_karman(ds, obstacle, diameter=None, flow_speed=None, probe_distance=2.0,
     A street is what a bluff body sheds, so every one of these must hold
     (thresholds and reasons in :mod:`mifluid.analysis.thresholds`):
 
-    - rows: some frame has at least two cores on each side of the wake axis,
-      behind the obstacle and within ``WAKE_HALF_WIDTH`` D of the axis, one
-      sign per side, in the sense of rotation a body sheds (clockwise on the
-      left of the flow: "classical"; the reverse arrangement is reported);
+    - rows: in at least ``ROW_FRACTION`` of the frames after the wake has formed, at least
+      ``STREET_CORES`` cores behind the obstacle within ``WAKE_HALF_WIDTH`` D of the axis,
+      on both sides of it, one sign per side, in the sense of rotation a body sheds
+      (clockwise on the left of the flow: "classical"; the reverse is reported);
     - the street travels downstream at ``CONVECTION_RANGE`` of U: the phase speed of the
       probe's frequency along the wake axis beyond the formation region
       (:func:`street_phase_speed`; the median speed of the wake's core tracks of at least
       three frames is reported beside it);
-    - after the wake has formed (t ≥ 5 D / U) the bulk flow is steady to
-      ``FLOW_STEADINESS`` and a transverse-velocity probe ``probe_distance`` D
+    - after the wake has formed (t ≥ 5 D / U) the incoming flow (:func:`incoming_speed`,
+      1-3 D ahead) is steady to ``FLOW_STEADINESS`` and a transverse-velocity probe
+      ``probe_distance`` D
       behind the obstacle on the axis has a dominant frequency f over at least
       ``MIN_CYCLES`` cycles, which two probes mirrored ``PROBE_OFFSET`` D to
       either side of the axis confirm (within their errors or a periodogram bin);
-    - the body's lift (its total force across the flow, where recorded) does not contradict
-      the probes: if it has a dominant frequency after formation, that agrees with the
-      probe's in the same way (a lift without one, in a small obstacle's noise, is reported);
-    - St = f D / U lies in ``STROUHAL_RANGE``.
+    - the body's lift (its total force across the flow, where recorded) agrees: behind a
+      fixed body it has a dominant frequency after formation, the probe's in the same way
+      (a fixed body that sheds feels it; no frequency fails); behind a free or driven body
+      a lift without one (in its own motion's noise) contradicts nothing.
 
+    St = f D / U is reported, not judged here: the tables set it beside the Navier-Stokes
+    answer of the same box (analysis/same_box.py) and the classical curves.
     The lift's frequency is reported beside the probe's, with its significance, and the
     inflow's disturbance: the rms transverse velocity ``probe_distance`` D ahead of the
     obstacle after formation, over U (a body that sheds induces C_L U / 8π there, 1-4 % for
     a lift coefficient of 0.3-1; in a box periodic along the flow, more is the wake that came
     round); the closed wake's length (:func:`recirculation_length`, after the wake has
     formed) is reported too.
-    Cores, probes and wake length are read on :func:`wake_field`: ``field`` (and ``cores``,
-    its cores per frame, if known), or a smoother one where the fluid's thermal noise would
+    Cores (:func:`wake_cores`), probes and wake length are read on :func:`wake_field`:
+    ``field`` (and ``cores``, its cores per frame, if given), or a smoother one where the fluid's thermal noise would
     hide the street's vorticity.
     """
     geometry = wake(ds, obstacle, diameter, flow_speed)
@@ -340,13 +367,18 @@ def von_karman(ds, obstacle, diameter=None, flow_speed=None, probe_distance=2.0,
                 (upper if q > 0 else lower).append(core.sign)
                 here.append(core)
         in_wake.append(here)
-        if (len(upper) >= ROW_CORES and len(lower) >= ROW_CORES and len(set(upper)) == 1
-                and len(set(lower)) == 1 and upper[0] != lower[0]):
+        if (len(upper) + len(lower) >= STREET_CORES and upper and lower
+                and len(set(upper)) == 1 and len(set(lower)) == 1 and upper[0] != lower[0]):
             (street_frames if upper[0] < 0 else reversed_frames).append(t)
     tracked = _convection(in_wake, times, geometry, trajectory.periods(ds))
     formed = wake_formed(times, geometry)
-    bulk = bulk_speed(ds, geometry)[formed]
-    steadiness = float(np.ptp(bulk) / (2 * abs(np.mean(bulk)))) if len(bulk) else np.nan
+    incoming = incoming_speed(ds, geometry)[formed]
+    incoming = incoming[np.isfinite(incoming)]
+    steadiness = (float(np.ptp(incoming) / (2 * abs(np.mean(incoming)))) if len(incoming)
+                  else np.nan)
+    formed_frames = int(formed.sum())
+    street_fraction = (float(np.count_nonzero(formed[street_frames]) / formed_frames)
+                       if formed_frames else 0.0)
 
     def probe(offset):
         return dominant_frequency(
@@ -362,6 +394,7 @@ def von_karman(ds, obstacle, diameter=None, flow_speed=None, probe_distance=2.0,
     details = {"diameter_m": diameter, "flow_speed_m_s": speed, "flow_direction": along,
                "blockage": blockage(ds, geometry),
                "street_frames": len(street_frames), "reversed_street_frames": len(reversed_frames),
+               "street_frame_fraction": street_fraction, "formed_frames": formed_frames,
                "arrangement": "classical (clockwise row on the left of the flow)" if street_frames
                else "reversed (counter-clockwise row on the left of the flow)"
                if reversed_frames else None,
@@ -383,37 +416,46 @@ def von_karman(ds, obstacle, diameter=None, flow_speed=None, probe_distance=2.0,
 
     confirmed = found and all(m is not None and m.valid and _agree(m, shedding, times[formed])
                               for m in mirrored)
-    felt = lift is None or not lift.valid or (found and _agree(lift, shedding, times[formed]))
+    fixed = bool(np.all(ds["motion"].values[trajectory.group_mask(ds, [obstacle])] == FIXED)) \
+        if "motion" in ds else False
+    if lift is None:
+        felt = True                                   # no forces recorded: nothing to read
+    elif fixed:                                       # a fixed body that sheds feels it
+        felt = found and lift.valid and _agree(lift, shedding, times[formed])
+    else:
+        felt = not lift.valid or (found and _agree(lift, shedding, times[formed]))
+    details["body_fixed"] = fixed
     strouhal = details.get("probe_strouhal", np.nan)
     checks = {
-        "rows": bool(street_frames),
+        "rows": bool(street_fraction >= ROW_FRACTION),
         "convection": bool(CONVECTION_RANGE[0] <= convection <= CONVECTION_RANGE[1]),
         "steady": bool(steadiness <= FLOW_STEADINESS),
-        "frequency": bool(found), "mirrored": bool(confirmed), "lift": bool(felt),
-        "strouhal": bool(STROUHAL_RANGE[0] <= strouhal <= STROUHAL_RANGE[1])}
+        "frequency": bool(found), "mirrored": bool(confirmed), "lift": bool(felt)}
     details.update({f"check_{name}": value for name, value in checks.items()})
     passed = all(checks.values())
     parts = []
     if street_frames:
-        parts.append(f"two rows of opposite-sign cores in {len(street_frames)} frames, classical")
+        parts.append(f"two rows of opposite-sign cores in {100 * street_fraction:.0f} % of the "
+                     f"{formed_frames} frames after formation, classical"
+                     + ("" if checks["rows"] else f" (a street's: at least "
+                        f"{100 * ROW_FRACTION:g} %)"))
     elif reversed_frames:
         parts.append(f"two rows in {len(reversed_frames)} frames, but reversed (counter-clockwise "
                      "on the left of the flow): not what a body sheds")
     else:
-        parts.append("no frame with two rows of opposite-sign cores within "
-                     f"{WAKE_HALF_WIDTH:g} D of the wake axis")
+        parts.append(f"no frame with {STREET_CORES} or more cores in two rows of opposite "
+                     f"signs within {WAKE_HALF_WIDTH:g} D of the wake axis")
     if np.isfinite(convection):
         parts.append(f"the wake's pattern travels at {convection:.2g} U beyond "
                      f"{formation_length:.2g} D" + ("" if checks["convection"] else
                      f" (a street's: {CONVECTION_RANGE[0]:g}-{CONVECTION_RANGE[1]:g} U)"))
     if not checks["steady"] and np.isfinite(steadiness):
-        parts.append(f"the flow is not steady after the wake formed: its speed varies by "
-                     f"±{100 * steadiness:.0f} % (at most ±{100 * FLOW_STEADINESS:g} %)")
+        parts.append(f"the incoming flow is not steady after the wake formed: its speed 1-3 D "
+                     f"ahead varies by ±{100 * steadiness:.0f} % (at most "
+                     f"±{100 * FLOW_STEADINESS:g} %)")
     if found:
         parts.append(f"shedding at {shedding.frequency:.3g} ± {shedding.stderr:.2g} Hz, "
                      f"St = {strouhal:.3g} ± {details['probe_strouhal_stderr']:.2g}"
-                     + ("" if checks["strouhal"] else
-                        f", outside {STROUHAL_RANGE[0]:g}-{STROUHAL_RANGE[1]:g}: flagged")
                      + ("" if confirmed else "; the mirrored probes do not confirm it")
                      + ("" if felt else "; the obstacle's lift does not oscillate at it"))
     elif shedding is None:
