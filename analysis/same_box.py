@@ -5,9 +5,10 @@ over their seeds) and the body's diameter as the fluid sees it (the judge's D).
 
 Writes OUT.json: ``status`` ("complete", or "none" with the ``reason`` a scene has no same-box
 counterpart), the ``box``, ``reynolds`` (and each seed's), one entry of ``runs`` per resolution
-(St, C_d, C_l amplitude, L_r / D, cells, steps, seconds) and the finest as ``answer``. Each run
-is cached under CACHE by its box, Re, resolution, lattice speed, length and the solver's code,
-so a rerun of the tables or another case with the same geometry and Re costs nothing.
+(St of the probe and of the lift, C_d, C_l amplitude, L_r / D, cells, steps, seconds) and the
+finest as ``answer``. Each run is cached under CACHE by its box, Re, resolution, lattice speed,
+length and the solver's code, so a rerun of the tables or another case with the same geometry
+and Re costs nothing.
 
     python analysis/same_box.py results/navier_stokes/E3_street/re95_quick.json \\
         --scene config/scenes/e3_street.yaml --set "forcing.flow.velocity=0.09" \\
@@ -91,7 +92,8 @@ def main(argv=None):
             runs = []
             for cells in sorted(args.resolutions):
                 runs.append(cached_wake(box, reynolds, cells, args.flow_times, args.cache))
-                print(f"Re {reynolds:.1f}, {cells} cells across D: St {runs[-1]['strouhal']:.4f},"
+                print(f"Re {reynolds:.1f}, {cells} cells across D: St "
+                      f"{runs[-1]['probe_strouhal']:.4f} (lift {runs[-1]['strouhal']:.4f}),"
                       f" C_d {runs[-1]['drag_coefficient']:.3f}, C_l "
                       f"{runs[-1]['lift_amplitude']:.3f}, L_r {runs[-1]['wake_length_d']:.2f} D",
                       flush=True)

@@ -28,7 +28,9 @@ the Strouhal number against Roshko (1954) and Williamson (1988) at the measured 
 (blockage D / H beside: confinement raises St) and, below onset, the closed wake's length
 and C_d against Dennis & Chang's (1970) steady solutions (Re 10-40) and, where the regime
 names a wall, the fluid's slip at a wall made like the obstacle (slip length b / D and the
-share of the speed it slides at, mifluid.study.slip), the K-H growth rate against the
+share of the speed it slides at, mifluid.study.slip), the fluid inside the body (masses, and
+their speed through it over U: a porous ring's bleed) and the Navier-Stokes answer of the same
+box (analysis/same_box.py: St, the particle St over it, C_d, C_l, L_r), the K-H growth rate against the
 inviscid tanh layer 0.190 ΔU / δω (Michalke 1964) with Re_δ and M_c, a tracked
 core's life against its viscous time r² / ν.
 
@@ -256,7 +258,8 @@ FIDELITY_PHENOMENA = ("von_karman", "kelvin_helmholtz", "curls")
 # a particle street's St matches its own box's Navier-Stokes answer within 5 % (issue 41's
 # goal; SPH reaches it with 50-100 particles across D, DESIGN §8)
 SAME_BOX_TOLERANCE = 0.05
-SAME_BOX_COLUMNS = ["same_box_strouhal", "strouhal_over_same_box", "strouhal_matches_same_box",
+SAME_BOX_COLUMNS = ["same_box_strouhal", "same_box_lift_strouhal", "strouhal_over_same_box",
+                    "strouhal_matches_same_box",
                     "same_box_drag_coefficient",
                     "same_box_lift_amplitude", "same_box_wake_length_d", "same_box_reynolds",
                     "same_box_cells_per_diameter", "same_box_strouhal_coarser"]
@@ -264,7 +267,8 @@ SAME_BOX_COLUMNS = ["same_box_strouhal", "strouhal_over_same_box", "strouhal_mat
 
 def same_box_row(answer, strouhal):
     """The same-box answer's columns of a street's row (analysis/same_box.py's JSON, or None
-    where the workflow made none): St, the particle St over it (and whether within
+    where the workflow made none): St of its probe 2 D behind (the particle judge's) and of its
+    lift, the particle St over the probe's (and whether within
     ``SAME_BOX_TOLERANCE``), C_d, the lift's amplitude, the
     closed wake L_r / D of the time-mean flow, the Re it ran at, its resolution and the St of
     the next coarser resolution (its change the resolution error); ``same_box_note`` why none."""
@@ -273,9 +277,11 @@ def same_box_row(answer, strouhal):
     if answer["status"] != "complete":
         return {"same_box_note": "none: " + answer["reason"]}
     best = answer["answer"]
-    coarser = answer["runs"][-2]["strouhal"] if len(answer["runs"]) > 1 else None
-    ratio = strouhal / best["strouhal"] if strouhal is not None and best["strouhal"] else None
-    return {"same_box_strouhal": best["strouhal"], "strouhal_over_same_box": ratio,
+    coarser = answer["runs"][-2]["probe_strouhal"] if len(answer["runs"]) > 1 else None
+    reference = best["probe_strouhal"]
+    ratio = strouhal / reference if strouhal is not None and reference else None
+    return {"same_box_strouhal": reference, "same_box_lift_strouhal": best["strouhal"],
+            "strouhal_over_same_box": ratio,
             "strouhal_matches_same_box": None if ratio is None or ratio != ratio
             else bool(abs(ratio - 1) <= SAME_BOX_TOLERANCE),
             "same_box_drag_coefficient": best["drag_coefficient"],
@@ -305,6 +311,7 @@ def fidelity_row(experiment, variant, record, verdict, same_box=None):
            "stderr": None, "classical": None, "classical_source": "", "blockage": None,
            "wake_length_d": None, "wake_length_classical_d": None, "drag_coefficient": None,
            "drag_coefficient_classical": None, "slip_length_d": None, "slip_fraction": None,
+           "fluid_inside_body": None, "flow_through_body_u": None,
            **{column: None for column in SAME_BOX_COLUMNS}, "same_box_note": ""}
     re = regime.get("reynolds", float("nan"))
     if verdict["phenomenon"] == "von_karman":
@@ -322,7 +329,9 @@ def fidelity_row(experiment, variant, record, verdict, same_box=None):
                                           if v["phenomenon"] == "two_way_force"), None),
                    drag_coefficient_classical=float(drag_dennis_chang(re)),
                    slip_length_d=regime.get("slip_length_l"),
-                   slip_fraction=regime.get("slip_fraction"))
+                   slip_fraction=regime.get("slip_fraction"),
+                   fluid_inside_body=details.get("fluid_inside_body"),
+                   flow_through_body_u=details.get("flow_through_body_U"))
         row.update(same_box_row(same_box, row["measured"]))
     elif verdict["phenomenon"] == "kelvin_helmholtz":
         row.update(quantity="growth rate of the dominant mode (1/s)",
@@ -361,7 +370,8 @@ def fidelity_table(config, runs, results):
                                        "classical", "classical_source", "blockage",
                                        "wake_length_d", "wake_length_classical_d",
                                        "drag_coefficient", "drag_coefficient_classical",
-                                       "slip_length_d", "slip_fraction", *SAME_BOX_COLUMNS,
+                                       "slip_length_d", "slip_fraction", "fluid_inside_body",
+                                       "flow_through_body_u", *SAME_BOX_COLUMNS,
                                        "same_box_note"])
 
 

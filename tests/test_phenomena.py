@@ -716,3 +716,29 @@ def test_the_least_squares_line_is_scipy_s(n):
     assert signals.line_fit(x, np.full(n, 2.0)).rvalue == 0.0
     assert np.allclose(signals.detrended(y), signal.detrend(y), rtol=0, atol=1e-12)
     assert special.chdtri(n + 2, 0.05) == pytest.approx(stats.chi2.ppf(0.95, n + 2), rel=1e-12)
+
+
+def test_the_fluid_inside_a_body_and_its_flow_through_are_reported():
+    """The synthetic wake's fluid is drawn outside the cylinder: none inside. The same wake with
+    its particles also drawn inside the ring (a sieve) counts them, and their mean velocity
+    along the flow is the synthetic street's there, after formation (t >= 5 D / U)."""
+    sealed = criteria.von_karman(wake_dataset(street_velocity, 0.3), "cylinder", diameter=D,
+                                 flow_speed=U).details
+    assert sealed["fluid_inside_body"] == 0 and np.isnan(sealed["flow_through_body_U"])
+    ds = wake_dataset(street_velocity, 0.3)
+    fluid = ds["group"].values == 0
+    rng = np.random.default_rng(3)
+    x, y = ds["x"].values.copy(), ds["y"].values.copy()
+    refill = fluid[:, None] & np.isnan(x)
+    r, angle = 0.5 * D * np.sqrt(rng.random(refill.sum())), 2 * np.pi * rng.random(refill.sum())
+    x[refill], y[refill] = CYLINDER[0] + r * np.cos(angle), CYLINDER[1] + r * np.sin(angle)
+    u, v = street_velocity(x, y, ds["time"].values[None, :])
+    sieve = ds.assign(x=(("trajectory", "time"), x), y=(("trajectory", "time"), y),
+                      vx=(("trajectory", "time"), np.where(fluid[:, None], u, 0.0)),
+                      vy=(("trajectory", "time"), np.where(fluid[:, None], v, 0.0)))
+    leaky = criteria.von_karman(sieve, "cylinder", diameter=D, flow_speed=U).details
+    formed = ds["time"].values >= 5 * D / U
+    assert leaky["fluid_inside_body"] == pytest.approx(refill[:, formed].sum(axis=0).mean())
+    assert leaky["flow_through_body_U"] == pytest.approx(      # along the measured direction
+        u[:, formed][refill[:, formed]].mean() / U, rel=1e-4)
+    assert leaky["fluid_inside_body"] > 30 and leaky["flow_through_body_U"] > 0.5

@@ -371,14 +371,14 @@ def test_a_streets_fidelity_row_carries_its_same_box_answer():
               "verdicts": [{"phenomenon": "two_way_force", "details": {"drag_coefficient": 2.1}}]}
     verdict = {"phenomenon": "von_karman", "passed": True,
                "details": {"probe_strouhal": 0.227, "blockage": 1 / 6}}
-    runs = [{"strouhal": 0.1814, "drag_coefficient": 1.68, "lift_amplitude": 0.30,
-             "wake_length_d": 1.57, "cells_per_diameter": 20},
-            {"strouhal": 0.1818, "drag_coefficient": 1.67, "lift_amplitude": 0.295,
-             "wake_length_d": 1.5, "cells_per_diameter": 30}]
+    runs = [{"strouhal": 0.1814, "probe_strouhal": 0.1813, "drag_coefficient": 1.68,
+             "lift_amplitude": 0.30, "wake_length_d": 1.57, "cells_per_diameter": 20},
+            {"strouhal": 0.1818, "probe_strouhal": 0.1818, "drag_coefficient": 1.67,
+             "lift_amplitude": 0.295, "wake_length_d": 1.5, "cells_per_diameter": 30}]
     answer = {"status": "complete", "reynolds": 82.0, "runs": runs, "answer": runs[-1]}
     row = tables.fidelity_row("E3_street", "re95_quick", record, verdict, answer)
     assert row["strouhal_over_same_box"] == pytest.approx(0.227 / 0.1818)
     assert row["strouhal_matches_same_box"] is False                    # 25 % above
-    assert (row["same_box_strouhal_coarser"], row["same_box_cells_per_diameter"]) == (0.1814, 30)
+    assert (row["same_box_strouhal_coarser"], row["same_box_cells_per_diameter"]) == (0.1813, 30)
     none = tables.fidelity_row("E3", "v", record, verdict, {"status": "none", "reason": "walls"})
     assert none["same_box_note"] == "none: walls" and none["same_box_strouhal"] is None

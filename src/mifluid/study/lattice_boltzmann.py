@@ -237,7 +237,8 @@ def periodic_wake(box, reynolds, cells_per_diameter=20, lattice_speed=0.05, flow
     the time (s), the velocity at the cells' centres (nx, ny, 2, m/s; zero in the body) and
     (C_d, C_l) then.
 
-    Returns a dict: St = f D / U of the lift (NaN without shedding: a lift whose amplitude over
+    Returns a dict: St = f D / U of the lift and of the transverse velocity 2 D behind the body
+    on its axis (``probe_strouhal``, the particle judge's probe; NaN without shedding: a lift whose amplitude over
     the last third of the samples is below 10⁻³ max(1, C_d) or below 0.8 of the first third's,
     a transient that decays), C_d = 2 F_x / (ρ U² D)
     (mean), the lift's amplitude C_l = √2 × its standard deviation, the closed wake L_r / D on
@@ -286,7 +287,9 @@ def periodic_wake(box, reynolds, cells_per_diameter=20, lattice_speed=0.05, flow
     ramp = ramp_flow_times * flow_time
     scale = 2 / (lattice_speed ** 2 * 2 * radius)
     started = time.perf_counter()
-    times, drag, lift, mean_flow, held = [], [], [], np.zeros((nx, ny)), []
+    times, drag, lift, mean_flow, held, probe = [], [], [], np.zeros((nx, ny)), [], []
+    probe_x = int(centre[0] + 2 * cells_per_diameter) % nx      # 2 D behind, on the axis
+    probe_y = [int(np.floor(centre[1] - 0.5)), int(np.floor(centre[1] - 0.5)) + 1]
     held_force = 0.0
     for done in range(chunk, steps + 1, chunk):
         velocity = np.asarray(step.velocity[:, :])
@@ -318,9 +321,10 @@ def periodic_wake(box, reynolds, cells_per_diameter=20, lattice_speed=0.05, flow
             lift.append(loads[1] * scale)
             mean_flow += velocity[..., 0]
             held.append(mean / lattice_speed)
+            current = np.array(step.velocity[:, :])
+            probe.append(current[probe_x, probe_y, 1].mean())
             if on_sample is not None:
-                on_sample(done * dt, np.array(step.velocity[:, :]) * (box.speed / lattice_speed),
-                          (drag[-1], lift[-1]))
+                on_sample(done * dt, current * (box.speed / lattice_speed), (drag[-1], lift[-1]))
     times, drag, lift = map(np.asarray, (times, drag, lift))
     amplitude = float(np.sqrt(2) * lift.std())
     first, _, last = (np.sqrt(2) * part.std() for part in np.array_split(lift, 3))
@@ -328,7 +332,9 @@ def periodic_wake(box, reynolds, cells_per_diameter=20, lattice_speed=0.05, flow
     # fell from 0.005 to 0.0015 over 150 D / U, 3.4 times in all)
     shedding = last > 1e-3 * max(1.0, abs(float(drag.mean()))) and last >= 0.8 * first
     frequency = _zero_crossing_frequency(times * dt, lift) if shedding else np.nan
+    probed = _zero_crossing_frequency(times * dt, np.asarray(probe)) if shedding else np.nan
     return {"strouhal": frequency * box.diameter / box.speed,
+            "probe_strouhal": probed * box.diameter / box.speed,
             "drag_coefficient": float(drag.mean()), "lift_amplitude": amplitude,
             "wake_length_d": _axis_recirculation(mean_flow / len(held), centre, radius)
             / cells_per_diameter,

@@ -289,6 +289,25 @@ def wake_field(ds, geometry, field=None, cores=None):
     return field, wake_cores(field, geometry) if cores is None else cores, chosen
 
 
+def fluid_inside(ds, obstacle, geometry, formed):
+    """The fluid inside the body after the wake has formed: its mean number of masses within
+    the body's masses' mean distance from its centre, and their mean velocity along the flow
+    relative to the body over U (the bleed through a porous body; 0 and NaN for a sealed one)."""
+    body = trajectory.group_mask(ds, [obstacle])
+    liquid = trajectory.group_mask(ds, geometry.fluid)
+    reach = nanmean(np.hypot(ds["x"].values[body] - geometry.centre[:, 0],
+                             ds["y"].values[body] - geometry.centre[:, 1]), axis=0)
+    x, y = ds["x"].values[liquid][:, formed], ds["y"].values[liquid][:, formed]
+    inside = np.hypot(x - geometry.centre[formed, 0], y - geometry.centre[formed, 1]) < \
+        reach[formed]
+    relative = ((ds["vx"].values[liquid][:, formed] - geometry.body_velocity[formed, 0])
+                * geometry.along[0] + (ds["vy"].values[liquid][:, formed]
+                                       - geometry.body_velocity[formed, 1]) * geometry.along[1])
+    count = float(np.mean(np.count_nonzero(inside, axis=0))) if formed.any() else np.nan
+    through = (float(np.mean(relative[inside]) / geometry.speed) if inside.any() else np.nan)
+    return count, through
+
+
 def wake_cores(field, geometry):
     """The cores of each frame of ``field`` that may be a shed vortex: rotation dominating
     strain by ``WAKE_CORE_DOMINANCE`` (a street's vortices are strained by their neighbours)
@@ -346,10 +365,10 @@ def von_karman(ds, obstacle, diameter=None, flow_speed=None, probe_distance=2.0,
     obstacle after formation, over U (a body that sheds induces C_L U / 8π there, 1-4 % for
     a lift coefficient of 0.3-1; in a box periodic along the flow, more is the wake that came
     round); the closed wake's length (:func:`recirculation_length`, after the wake has
-    formed) is reported too.
+    formed) and the fluid inside the body (:func:`fluid_inside`) are reported too.
     Cores (:func:`wake_cores`), probes and wake length are read on :func:`wake_field`:
-    ``field`` (and ``cores``, its cores per frame, if given), or a smoother one where the fluid's thermal noise would
-    hide the street's vorticity.
+    ``field`` (and ``cores``, its cores per frame, if given), or a smoother one where the
+    fluid's thermal noise would hide the street's vorticity.
     """
     geometry = wake(ds, obstacle, diameter, flow_speed)
     diameter, speed = geometry.diameter, geometry.speed
@@ -403,6 +422,8 @@ def von_karman(ds, obstacle, diameter=None, flow_speed=None, probe_distance=2.0,
                "probe_distance_D": probe_distance,
                "spectrum_from_s": float(times[formed][0]) if formed.any() else None,
                "recirculation_length_D": recirculation_length(behind, along_axis),
+               **dict(zip(("fluid_inside_body", "flow_through_body_U"),
+                          fluid_inside(ds, obstacle, geometry, formed))),
                **chosen}
     ahead = probe_signal(field, geometry, -probe_distance)[formed]
     details["inflow_transverse_rms_U"] = (float(np.nanstd(ahead) / speed)
