@@ -243,3 +243,20 @@ def test_run_prints_a_thermo_line_and_changes_nothing(tmp_path, capsys):
     assert all(float(r[4]) == pytest.approx(float(r[2]) + float(r[3]), rel=1e-5) for r in rows)
     with xr.open_dataset(plain) as a, xr.open_dataset(thermo) as b:
         assert np.array_equal(a.x.values, b.x.values) and np.array_equal(a.vx.values, b.vx.values)
+
+
+def test_a_closed_pipe_on_the_thermo_lines_does_not_stop_the_run(tmp_path):
+    """`mifluid run SCENE --thermo 10 | head -2` (issue 43, item 3): the reader goes after two
+    lines; the run goes on to a complete result, exits 0 and says on stderr why the lines
+    stopped (it was killed by SIGPIPE, silently, with no result)."""
+    out = tmp_path / "piped.nc"
+    command = (f"{sys.executable} -m mifluid run {EXAMPLE} -o {out} --threads 1 "
+               f"--set 'duration=200/1050 s' --set 'output_interval=50/1050 s' --thermo 10 "
+               f"| head -2")
+    done = subprocess.run(["bash", "-o", "pipefail", "-c", command], capture_output=True,
+                          text=True, timeout=600)
+    assert done.returncode == 0, done.stderr
+    assert len(done.stdout.splitlines()) == 2 and "Traceback" not in done.stderr
+    assert "reader has gone" in done.stderr
+    with xr.open_dataset(out) as result:
+        assert result.attrs["run_status"] == "complete" and result.sizes["time"] == 5

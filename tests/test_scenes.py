@@ -185,3 +185,18 @@ def test_null_override_removes_an_entry():
     assert load_scene(scene, ["interactions.push=null"])["interactions"] == {}
     with pytest.raises(SceneError, match="nothing to remove"):
         load_scene(scene, ["interactions.pull=null"])
+
+
+def test_a_temperature_under_the_exponential_integrator_is_refused(tmp_path):
+    """exponential_viscous scales each mass's impulse by its damping gain φ(x), the random one
+    too, so the temperature it would hold is off by about 2 tanh(x/2) / x (issue 43, item 8):
+    the combination is named with its line, before anything runs; without a temperature, or
+    with cordis, the scene loads."""
+    thermal = GOOD.replace("    dv0: 3.5 cm\n", "    dv0: 3.5 cm\n    temperature: 1e-5 J\n")
+    assert thermal != GOOD
+    text = problems(tmp_path, "integrator: exponential_viscous\n" + thermal)
+    line = 1 + ("integrator: exponential_viscous\n" + thermal).splitlines().index(
+        "    temperature: 1e-5 J")
+    assert f"scene.yaml:{line}: interactions.viscous.temperature: exponential_viscous" in text
+    load_scene(write(tmp_path, "integrator: exponential_viscous\n" + GOOD))
+    load_scene(write(tmp_path, thermal))

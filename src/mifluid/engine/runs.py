@@ -10,6 +10,8 @@ A complete run writes OUT (``run_status = complete``). A physics failure is a re
   ``keep_failures`` gives OUT without frames, marked ``REFUSED: …``.
 """
 
+import os
+import sys
 import time
 from dataclasses import dataclass
 
@@ -37,7 +39,9 @@ class Thermo:
     """A LAMMPS-like thermo line each time it is called (a run's callback), to ``out``
     (default stdout): the step, the time (s), the kinetic, potential and total energy and the
     work put in (J), the particle-steps per second since the line before, the neighbour list
-    builds so far and the mean steps between builds since the line before."""
+    builds so far and the mean steps between builds since the line before. If its reader goes
+    (``mifluid run … --thermo 10 | head -2``), the lines stop, stderr says so once, and the
+    run goes on to its result."""
 
     COLUMNS = ("step", "time_s", "kinetic_J", "potential_J", "total_J", "work_in_J",
                "particle_steps_per_s", "rebuilds", "steps_per_rebuild")
@@ -45,9 +49,22 @@ class Thermo:
     def __init__(self, out=None):
         self.out = out
         self._last = None
+        self._closed = False
+
+    def _print(self, line):
+        if self._closed:
+            return
+        try:
+            print(line, file=self.out, flush=True)
+        except BrokenPipeError:
+            self._closed = True
+            if self.out is None:               # stdout: later prints (and the exit) go nowhere
+                os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+            print("mifluid: the thermo lines' reader has gone (a closed pipe); the run goes "
+                  "on without them", file=sys.stderr, flush=True)
 
     def header(self):
-        print(" ".join(f"{name:>14}" for name in self.COLUMNS), file=self.out, flush=True)
+        self._print(" ".join(f"{name:>14}" for name in self.COLUMNS))
 
     def __call__(self, sim):
         now = time.perf_counter()
@@ -60,8 +77,8 @@ class Thermo:
             every = steps / builds if builds else float("inf")
         self._last = (step, now, sim.rebuilds)
         values = (kinetic, potential, kinetic + potential, sim.work_in, rate)
-        print(f"{step:>14d} {sim.time:>14.6g} " + " ".join(f"{v:>14.6g}" for v in values)
-              + f" {sim.rebuilds:>14d} {every:>14.4g}", file=self.out, flush=True)
+        self._print(f"{step:>14d} {sim.time:>14.6g} " + " ".join(f"{v:>14.6g}" for v in values)
+                    + f" {sim.rebuilds:>14d} {every:>14.4g}")
 
 
 def run_to_file(scene, output, threads=None, check_stability=True, progress=None,

@@ -235,7 +235,8 @@ SCENE = Record({
                          "backward-difference velocities; verlet: velocity Verlet with a "
                          "predicted velocity (DPD-VV); exponential_viscous: cordis with each "
                          "mass's damping integrated exponentially (no viscous step limit, momentum "
-                         "conserved only as T → 0); verlet supports neither sources nor gravity",
+                         "conserved only as T → 0, no temperature); verlet supports neither "
+                         "sources nor gravity",
                          default="cordis", choices=["cordis", "verlet", "exponential_viscous"]),
     "duration": Quantity("time", "simulated time", minimum=0.0, exclusive=True),
     "output_interval": Quantity("time", "time between stored frames (rounded to whole steps)",
@@ -476,6 +477,14 @@ def _check_meaning(scene, ctx):
         if any(group["gravity"] is not None for group in scene["groups"].values()):
             ctx.problem("integrator", "verlet does not support gravity (use cordis or "
                         "exponential_viscous)")
+    if scene["integrator"] == "exponential_viscous":
+        for name, entry in scene["interactions"].items():
+            if entry.get("temperature"):
+                # its gain φ(x) = (1 − e^−x) / x would scale the random impulse as well as the
+                # damping: the fluid would hold about 2 tanh(x/2) / x of the temperature asked
+                ctx.problem(f"interactions.{name}.temperature", "exponential_viscous does not "
+                            "integrate a random force consistently with its damping (the "
+                            "temperature it holds would be off); use cordis or verlet")
     if not ctx.problems:
         _check_overlaps(scene, ctx)
         _check_periodic_box(scene, ctx)
