@@ -61,6 +61,8 @@ def test_a_good_scene_is_normalised_to_SI(tmp_path):
     ("dimension: 2", "dimension: two", 1, "dimension: must be 2 | 3"),
     ("duration: 0.1 s", "duration: 0.1 kg", 3, "unit 'kg' is a mass, not a time"),
     ("duration: 0.1 s", "duration: 0.1 parsec", 3, "unknown unit 'parsec'"),
+    ("dv0: 3.5 cm", "dv0: 3.5 cm\n    temperature: 300 K", 16,
+     "unknown unit 'K' for an energy; use J"),
     ("duration: 0.1 s", "duration: soon", 3, "cannot read 'soon' as a time"),
     ("upper: [1 m, 100 cm]", "upper: [1 m]", 5, "must be a list of 2 values"),
     ("type: lattice", "type: cloud", 9, "must be one of lattice, random, points, reserve, ring"),

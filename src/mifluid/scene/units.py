@@ -61,10 +61,15 @@ def parse_quantity(value, dimension):
     if unit not in factors:
         for other, units in UNITS.items():
             if unit in units:
-                raise UnitError(
-                    f"unit {unit!r} is a {other}, not a {dimension}; use {', '.join(factors)}")
-        raise UnitError(f"unknown unit {unit!r} for a {dimension}; use {', '.join(factors)}")
+                raise UnitError(f"unit {unit!r} is {_a(other)}, not {_a(dimension)}; use "
+                                f"{', '.join(factors)}")
+        raise UnitError(f"unknown unit {unit!r} for {_a(dimension)}; use {', '.join(factors)}")
     return number * factors[unit]
+
+
+def _a(noun):
+    """The noun with its indefinite article: "a time", "an energy"."""
+    return ("an " if noun[0] in "aeiou" else "a ") + noun
 
 
 def _example(dimension):
