@@ -30,7 +30,8 @@ and C_d against Dennis & Chang's (1970) steady solutions (Re 10-40) and, where t
 names a wall, the fluid's slip at a wall made like the obstacle (slip length b / D and the
 share of the speed it slides at, mifluid.study.slip), the fluid inside the body (masses, and
 their speed through it over U: a porous ring's bleed) and the Navier-Stokes answer of the same
-box (analysis/same_box.py: St, the particle St over it, C_d, C_l, L_r), the K-H growth rate against the
+box (analysis/same_box.py: St, the particle St over it, C_d, C_l, L_r), the D the numbers
+use beside the D the fluid's mean density shows (where it reaches half the bulk's), the K-H growth rate against the
 inviscid tanh layer 0.190 ΔU / δω (Michalke 1964) with Re_δ and M_c, a tracked
 core's life against its viscous time r² / ν.
 
@@ -311,7 +312,8 @@ def fidelity_row(experiment, variant, record, verdict, same_box=None):
            "stderr": None, "classical": None, "classical_source": "", "blockage": None,
            "wake_length_d": None, "wake_length_classical_d": None, "drag_coefficient": None,
            "drag_coefficient_classical": None, "slip_length_d": None, "slip_fraction": None,
-           "fluid_inside_body": None, "flow_through_body_u": None,
+           "diameter_m": None, "seen_diameter_m": None, "fluid_inside_body": None,
+           "flow_through_body_u": None,
            **{column: None for column in SAME_BOX_COLUMNS}, "same_box_note": ""}
     re = regime.get("reynolds", float("nan"))
     if verdict["phenomenon"] == "von_karman":
@@ -330,6 +332,8 @@ def fidelity_row(experiment, variant, record, verdict, same_box=None):
                    drag_coefficient_classical=float(drag_dennis_chang(re)),
                    slip_length_d=regime.get("slip_length_l"),
                    slip_fraction=regime.get("slip_fraction"),
+                   diameter_m=details.get("diameter_m"),
+                   seen_diameter_m=details.get("seen_diameter_m"),
                    fluid_inside_body=details.get("fluid_inside_body"),
                    flow_through_body_u=details.get("flow_through_body_U"))
         row.update(same_box_row(same_box, row["measured"]))
@@ -370,7 +374,8 @@ def fidelity_table(config, runs, results):
                                        "classical", "classical_source", "blockage",
                                        "wake_length_d", "wake_length_classical_d",
                                        "drag_coefficient", "drag_coefficient_classical",
-                                       "slip_length_d", "slip_fraction", "fluid_inside_body",
+                                       "slip_length_d", "slip_fraction", "diameter_m",
+                                       "seen_diameter_m", "fluid_inside_body",
                                        "flow_through_body_u", *SAME_BOX_COLUMNS,
                                        "same_box_note"])
 

@@ -453,6 +453,8 @@ def test_uniform_flow_past_an_obstacle_has_no_street():
     assert not verdict.details["check_frequency"] and "does not vary" in verdict.reason
     assert verdict.details["flow_speed_m_s"] == pytest.approx(U)
     assert verdict.details["diameter_m"] == pytest.approx(D)   # no scene: no contact band
+    # the fluid is drawn outside the disc of diameter D: D as the fluid sees it, to a bin
+    assert verdict.details["seen_diameter_m"] == pytest.approx(D, rel=0.01)
 
 
 # ---- the street in a thermal fluid: E3_street's resolution and noise --------------------------
@@ -742,3 +744,24 @@ def test_the_fluid_inside_a_body_and_its_flow_through_are_reported():
     assert leaky["flow_through_body_U"] == pytest.approx(      # along the measured direction
         u[:, formed][refill[:, formed]].mean() / U, rel=1e-4)
     assert leaky["fluid_inside_body"] > 30 and leaky["flow_through_body_U"] > 0.5
+
+
+def test_the_body_s_diameter_is_where_the_fluid_s_density_reaches_half_the_bulk():
+    """Fluid kept out of a disc of radius 1.2 R about a ring of radius R (a contact band of
+    0.2 R): D = 2.4 R. Fluid inside the ring but for the band 0.8-1.2 R (a sieve): the same
+    D, the outer edge of the depleted annulus. Fluid everywhere: none (NaN)."""
+    from mifluid.analysis.criteria.wake import seen_diameter
+    rng = np.random.default_rng(4)
+    radius, n, frames = 0.5, 40_000, 3
+    angle = np.linspace(0, 2 * np.pi, 30, endpoint=False)
+    bx = np.repeat((radius * np.cos(angle))[:, None], frames, axis=1)
+    by = np.repeat((radius * np.sin(angle))[:, None], frames, axis=1)
+    x, y = rng.uniform(-3, 3, (n, frames)), rng.uniform(-3, 3, (n, frames))
+    r = np.hypot(x, y)
+    centre = np.zeros((frames, 2))
+    solid = np.where(r < 1.2 * radius, np.nan, x), np.where(r < 1.2 * radius, np.nan, y)
+    assert seen_diameter(*solid, bx, by, centre) == pytest.approx(2.4 * radius, rel=0.01)
+    band = (r > 0.8 * radius) & (r < 1.2 * radius)
+    sieve = np.where(band, np.nan, x), np.where(band, np.nan, y)
+    assert seen_diameter(*sieve, bx, by, centre) == pytest.approx(2.4 * radius, rel=0.01)
+    assert np.isnan(seen_diameter(x, y, bx, by, centre))

@@ -126,8 +126,11 @@ class System:
 
 def place_masses(place, dimension, rng):
     """Initial positions (M, D) of one group's masses from its ``place`` entry, without the
-    masses that fall in its ``holes``."""
+    masses that fall in its ``holes`` or outside its ``within`` disc."""
     positions = _place_all(place, dimension, rng)
+    if place.get("within"):
+        centre, radius = np.asarray(place["within"]["center"]), place["within"]["radius"]
+        positions = positions[np.sum((positions - centre) ** 2, axis=1) < radius ** 2]
     for hole in place.get("holes", []):
         if hole["type"] == "disc":
             inside = np.sum((positions - np.asarray(hole["center"])) ** 2, axis=1) < hole["radius"] ** 2

@@ -61,7 +61,11 @@ _HOLES = Sequence(Tagged({
     "a region left empty"), "regions left empty, e.g. where an obstacle stands", default=[])
 _REGION = {"lower": Vector("length", "lower corner of the region"),
            "upper": Vector("length", "upper corner of the region"),
-           "holes": _HOLES}
+           "holes": _HOLES,
+           "within": Record({"center": Vector("length", "centre of the disc"),
+                             "radius": _length("radius of the disc")},
+                            "keep only the masses inside this disc (2D) or ball (3D), e.g. a solid "
+                            "body cut from the fluid's own lattice", default=None)}
 
 PLACEMENT = Tagged({
     "lattice": Record({**_REGION,

@@ -41,7 +41,8 @@ from .vortex import field_periodic
 class Wake:
     """Where an obstacle's wake is: centre (time, 2) m, flow direction ``along`` and its
     normal ``across`` (unit vectors), free-stream speed U (m/s), diameter D (m), the fluid's
-    groups and the obstacle's velocity per frame."""
+    groups, the obstacle's velocity per frame and the diameter the fluid's density shows (m,
+    :func:`seen_diameter`)."""
     centre: np.ndarray
     along: np.ndarray
     across: np.ndarray
@@ -49,6 +50,7 @@ class Wake:
     diameter: float
     fluid: list
     body_velocity: np.ndarray      # (time, 2) m/s
+    seen_diameter: float = np.nan
 
 
 def wake(ds, obstacle, diameter=None, flow_speed=None):
@@ -80,7 +82,32 @@ def wake(ds, obstacle, diameter=None, flow_speed=None):
         ahead = ((fx - centre[:, 0]) * along[0] + (fy - centre[:, 1]) * along[1]) < -diameter
         speed = float(nanmean((rx * along[0] + ry * along[1])[ahead])) if ahead.any() \
             else float(np.hypot(*relative))
-    return Wake(centre, along, across, speed, float(diameter), fluid, body_velocity)
+    return Wake(centre, along, across, speed, float(diameter), fluid, body_velocity,
+                seen_diameter(fx, fy, bx, by, centre))
+
+
+def seen_diameter(fx, fy, bx, by, centre, bins_per_radius=40):
+    """The body's diameter as the fluid sees it (m): twice the radius where the fluid's mean
+    number density about the body's centre, over every frame, last rises through half the
+    bulk's (read between 2 and 3 body radii R, the body's masses' farthest from the centre) on
+    the way out to 2 R, interpolated between bins of R / ``bins_per_radius``; NaN if it never
+    falls below half (a body too small or sparse to keep fluid out)."""
+    reach = float(np.nanmax(np.hypot(bx - centre[:, 0], by - centre[:, 1])))
+    if not reach > 0:
+        return np.nan
+    distance = np.hypot(fx - centre[:, 0], fy - centre[:, 1]).ravel()
+    edges = np.linspace(0.0, 3 * reach, 3 * bins_per_radius + 1)
+    counts = np.histogram(distance[np.isfinite(distance)], edges)[0]
+    density = counts / (np.pi * np.diff(edges ** 2))
+    middle = 0.5 * (edges[1:] + edges[:-1])
+    half = 0.5 * density[middle > 2 * reach].mean()
+    low = np.flatnonzero((density < half) & (middle < 2 * reach))
+    if low.size == 0 or low[-1] + 1 >= len(middle):
+        return np.nan
+    k = low[-1]
+    radius = middle[k] + (half - density[k]) * (middle[k + 1] - middle[k]) / (
+        density[k + 1] - density[k])
+    return float(2 * radius)
 
 
 def blockage(ds, geometry):
@@ -334,7 +361,8 @@ def von_karman(ds, obstacle, diameter=None, flow_speed=None, probe_distance=2.0,
     the flow (ahead is then the wake of the previous pass); ``flow_speed``
     overrides it. D (``diameter``, m): by default the obstacle's extent across
     the flow plus twice the largest threshold between it and the fluid (the
-    band fluid particles are kept out of).
+    band fluid particles are kept out of); the diameter the fluid's mean density
+    shows (:func:`seen_diameter`) is reported beside it.
 
     A street is what a bluff body sheds, so every one of these must hold
     (thresholds and reasons in :mod:`mifluid.analysis.thresholds`):
@@ -410,7 +438,8 @@ def von_karman(ds, obstacle, diameter=None, flow_speed=None, probe_distance=2.0,
     phase_speed, formation_length = street_phase_speed(
         behind, across_axis, times[formed], shedding.frequency if found else np.nan, diameter)
     convection = phase_speed / speed
-    details = {"diameter_m": diameter, "flow_speed_m_s": speed, "flow_direction": along,
+    details = {"diameter_m": diameter, "seen_diameter_m": geometry.seen_diameter,
+               "flow_speed_m_s": speed, "flow_direction": along,
                "blockage": blockage(ds, geometry),
                "street_frames": len(street_frames), "reversed_street_frames": len(reversed_frames),
                "street_frame_fraction": street_fraction, "formed_frames": formed_frames,
