@@ -182,6 +182,22 @@ def test_holes_leave_their_regions_empty():
     assert full - len(x) == pytest.approx(np.pi * 0.1 ** 2 / 0.05 ** 2 + 9 * 11, abs=6)
 
 
+def test_a_lattice_within_a_disc_is_the_complement_of_the_same_hole():
+    """A body cut from the fluid's lattice: the sites within a disc, and the fluid's sites
+    with that disc as a hole, make the whole lattice once."""
+    lattice = {"type": "lattice", "lower": [0, 0], "upper": [1, 1], "spacing": 0.05}
+    disc = {"center": [0.43, 0.5], "radius": 0.21}
+    scene = points_scene([[0.0, 0.0]])
+    scene["groups"]["fluid"]["place"] = {**lattice, "within": disc}
+    body = Simulation.from_dict(scene).positions
+    scene["groups"]["fluid"]["place"] = {**lattice, "holes": [{"type": "disc", **disc}]}
+    fluid = Simulation.from_dict(scene).positions
+    assert np.all(np.hypot(body[:, 0] - 0.43, body[:, 1] - 0.5) < 0.21)
+    assert len(body) + len(fluid) == 21 * 21 and len(body) > 50
+    together = np.unique(np.round(np.concatenate([body, fluid]) / 0.05).astype(int), axis=0)
+    assert len(together) == 21 * 21
+
+
 def test_null_override_removes_an_entry():
     scene = points_scene([[0.0, 0.0], [0.05, 0.0]], interactions={"push": proximity("buffer")})
     assert load_scene(scene, ["interactions.push=null"])["interactions"] == {}
