@@ -80,15 +80,7 @@ properties:
           description: base scene, relative to the repository root
           type: string
         analysis:
-          description: options of mifluid.phenomena.analyze
-          type: object
-          additionalProperties: false
-          properties:
-            layers: {type: array, items: {type: string}, minItems: 2, maxItems: 2}
-            obstacle: {type: string}
-            until: {type: number, description: "time of the perturbation (s)"}
-            direction: {type: array, items: {type: number}, minItems: 2, maxItems: 2}
-            diameter: {type: number, description: "obstacle diameter (m)"}
+          $ref: "#/$defs/analysis"
         regime:
           description: the regime in which the experiment's phenomena can exist (docs/model.md,
             "Regimes"); the workflow measures it (mifluid characterize) and judges the listed
@@ -172,12 +164,30 @@ properties:
               regime:
                 description: this variant's changes to the experiment's regime (e.g. its speed)
                 $ref: "#/$defs/regime"
+              analysis:
+                description: this variant's changes to the experiment's analysis options
+                $ref: "#/$defs/analysis"
               engine:
                 description: what runs this variant's simulations (default the profile's);
                   lammps for a scene LAMMPS can run (mifluid lammps names what it cannot, and
                   what it runs by its nearest equivalent)
                 enum: [mifluid, lammps]
 $defs:
+  analysis:
+    description: options of mifluid.phenomena.analyze
+    type: object
+    additionalProperties: false
+    properties:
+      layers: {type: array, items: {type: string}, minItems: 2, maxItems: 2}
+      obstacle: {type: string}
+      until: {type: number, description: "time of the perturbation (s)"}
+      direction: {type: array, items: {type: number}, minItems: 2, maxItems: 2}
+      diameter:
+        description: the obstacle's diameter D (m), or seen for the diameter the fluid's mean
+          density shows (a solid body's; default its extent plus twice its contact threshold)
+        oneOf:
+          - {type: number, exclusiveMinimum: 0}
+          - {enum: [seen]}
   regime:
     type: object
     additionalProperties: false

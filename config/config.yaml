@@ -300,6 +300,28 @@ experiments:
         claims: {von_karman: true}
         regime: {speed: 0.09}
         only: [quick]
+      re95_solid:          # re95_quick past a solid body instead of the porous ring (issue 41:
+        # 227 of its fluid masses sat inside the ring, crossing it at 0.04 U): the fluid's own
+        # lattice frozen within 39 cm, with the fluid's own pressure and viscous interactions
+        # (a frozen-fluid wall, the DPD practice); D is where the fluid's mean density reaches
+        # half the bulk's (0.79 m; the ring's extent-and-contact rule would say 0.94 m)
+        overrides: ["groups.fluid.velocity=[0.09, 0]", "forcing.flow.velocity=0.09",
+                    "forcing.inflow={groups: [fluid], axis: x, velocity: 0.09 m/s,
+                     region: {lower: [8.0 m, 0 m], upper: [9.6 m, 4.8 m]},
+                     refresh: {time: 2 s, temperature: 1e-5 J}}",
+                    "time_step=1/50 s", "duration=450 s",
+                    "groups.obstacle.place={type: lattice, lower: [0.02 m, 0.02 m],
+                     upper: [9.6 m, 4.8 m], spacing: 4 cm, jitter: 2 mm,
+                     within: {center: [2.4 m, 2.4 m], radius: 39 cm}}",
+                    "groups.fluid.place.holes=[{type: disc, center: [2.4 m, 2.4 m],
+                     radius: 39 cm}]",
+                    "interactions.obstacle=null",
+                    "interactions.pressure.between=[[fluid, fluid], [fluid, obstacle]]",
+                    "interactions.viscous.between=[[fluid, fluid], [fluid, obstacle]]"]
+        claims: {von_karman: true}
+        regime: {speed: 0.09}
+        analysis: {diameter: seen}
+        only: [quick]
 
   E2_layer:
     title: "a seeded subsonic double shear layer in E3's fluid (E2 in the regime of a roll-up)"

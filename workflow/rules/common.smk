@@ -60,7 +60,8 @@ experiment_criteria = experiment_files("criteria", "json")
 
 
 def analysis_options(wildcards):
-    return config["experiments"][wildcards.experiment].get("analysis", {})
+    """The case's analysis options (the experiment's, updated by its variant's)."""
+    return RUNS[wildcards.experiment, wildcards.case]["analysis"]
 
 
 def feedback_spec(wildcards):

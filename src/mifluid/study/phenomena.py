@@ -232,7 +232,7 @@ def config_cases(config, root="."):
         entry = spec["variants"][variant]
         cases[experiment, variant] = {
             "scene": str(pathlib.Path(root) / run["scene"]), "overrides": run["overrides"],
-            "seed": run["seeds"][0], "analysis": spec.get("analysis", {}),
+            "seed": run["seeds"][0], "analysis": run["analysis"],
             "regime": run["regime"], "phenomena": list(entry.get("claims", {})),
             "particles": profile.get("wave_particles", WAVE_PARTICLES),
             "feedback": entry.get("feedback")}

@@ -89,7 +89,8 @@ def plan(config, root="."):
     A run is a dict with ``scene`` (path), ``variant``, ``simplification``
     (None for a variant itself), ``overrides`` (profile, then variant, then
     simplification), ``seeds``, ``regime`` (the experiment's target regime
-    updated by the variant's, None without one) and ``engine`` (the variant's, else the
+    updated by the variant's, None without one), ``analysis`` (the experiment's analysis
+    options updated by the variant's) and ``engine`` (the variant's, else the
     profile's, else mifluid). Simplifications are enumerated
     for the variants marked ``search: true`` or whose ``search`` lists the profile. A variant
     with ``only`` runs under the profiles it lists. ``only_experiments`` (a list, default
@@ -117,6 +118,7 @@ def plan(config, root="."):
             regime = {**spec.get("regime", {}), **entry.get("regime", {})} or None
             common = {"experiment": experiment, "scene": spec["scene"], "variant": variant,
                       "seeds": profile["seeds"], "regime": regime,
+                      "analysis": {**spec.get("analysis", {}), **entry.get("analysis", {})},
                       "engine": entry.get("engine", profile.get("engine", "mifluid"))}
             runs[experiment, variant] = {**common, "simplification": None, "overrides": overrides}
             if not searched(entry, config["profile"]):

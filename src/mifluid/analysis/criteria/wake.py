@@ -70,7 +70,13 @@ def wake(ds, obstacle, diameter=None, flow_speed=None):
         raise AnalysisError("the fluid does not move relative to the obstacle")
     along = relative / np.hypot(*relative)
     across = np.array([-along[1], along[0]])
-    if diameter is None:
+    seen = seen_diameter(fx, fy, bx, by, centre)
+    if diameter == "seen":
+        if not seen > 0:
+            raise AnalysisError(f"diameter: seen: the fluid's density about {obstacle!r} never "
+                                "falls to half the bulk's (no body to measure)")
+        diameter = seen
+    elif diameter is None:
         span = (bx[:, 0] - centre[0, 0]) * across[0] + (by[:, 0] - centre[0, 1]) * across[1]
         diameter = float(np.ptp(span) + 2 * contact_distance(trajectory.scene(ds), obstacle, fluid))
     if flow_speed is not None:
@@ -82,8 +88,7 @@ def wake(ds, obstacle, diameter=None, flow_speed=None):
         ahead = ((fx - centre[:, 0]) * along[0] + (fy - centre[:, 1]) * along[1]) < -diameter
         speed = float(nanmean((rx * along[0] + ry * along[1])[ahead])) if ahead.any() \
             else float(np.hypot(*relative))
-    return Wake(centre, along, across, speed, float(diameter), fluid, body_velocity,
-                seen_diameter(fx, fy, bx, by, centre))
+    return Wake(centre, along, across, speed, float(diameter), fluid, body_velocity, seen)
 
 
 def seen_diameter(fx, fy, bx, by, centre, bins_per_radius=40):
@@ -361,8 +366,8 @@ def von_karman(ds, obstacle, diameter=None, flow_speed=None, probe_distance=2.0,
     the flow (ahead is then the wake of the previous pass); ``flow_speed``
     overrides it. D (``diameter``, m): by default the obstacle's extent across
     the flow plus twice the largest threshold between it and the fluid (the
-    band fluid particles are kept out of); the diameter the fluid's mean density
-    shows (:func:`seen_diameter`) is reported beside it.
+    band fluid particles are kept out of); "seen" for the diameter the fluid's mean density
+    shows (:func:`seen_diameter`, a solid body's), which is reported beside it anyway.
 
     A street is what a bluff body sheds, so every one of these must hold
     (thresholds and reasons in :mod:`mifluid.analysis.thresholds`):
