@@ -374,9 +374,15 @@ def wake_box(scene, obstacle, diameter):
                       float(entry["velocity"])))
     if obstacle not in scene["groups"]:
         raise ValueError(f"no obstacle group {obstacle!r}")
-    group = scene["groups"][obstacle]
-    if group.get("motion") != "fixed" or group["place"]["type"] != "ring":
-        raise ValueError(f"groups.{obstacle}: not a fixed ring")
-    centre = np.asarray(group["place"]["center"], float) - lower
+    group, place = scene["groups"][obstacle], scene["groups"][obstacle]["place"]
+    if place["type"] == "ring":
+        centre = place["center"]
+    elif place["type"] == "lattice" and place.get("within"):
+        centre = place["within"]["center"]
+    else:
+        raise ValueError(f"groups.{obstacle}: not a ring or a lattice within a disc")
+    if group.get("motion") != "fixed":
+        raise ValueError(f"groups.{obstacle}: not fixed")
+    centre = np.asarray(centre, float) - lower
     return Box(float(upper[0] - lower[0]), float(upper[1] - lower[1]), tuple(centre.tolist()),
                float(diameter), float(held[0]["velocity"]), tuple(bands))
