@@ -1,5 +1,7 @@
 """The Python API as a user meets it at the prompt: names to complete, readable reports."""
 
+import xarray as xr
+
 import mifluid
 from mifluid import Simulation
 
@@ -44,6 +46,11 @@ def test_open_result_gives_names_a_user_can_select_and_compare(tmp_path):
     path = mifluid.write_netcdf(ds, tmp_path / "r.nc")
     opened = mifluid.open_result(path)
     assert opened.time.dtype.kind == "f" and float(opened.time[-1]) == float(ds.time[-1])
+    assert opened.time.attrs["units"] == "s"                # a plot's axis: seconds, no date
+    plain = xr.open_dataset(path, decode_times=False)       # the README's recipe, xarray alone
+    assert np.array_equal(plain.set_xindex("group_name").group_force_x.sel(
+        group_name="lower").values, ds.group_force_x.values[1])
+    plain.close()
     upper = int((ds.group == 0).sum())
     assert 0 < upper < ds.sizes["trajectory"] and int((opened.group == "upper").sum()) == upper
     assert opened.group.dtype.kind == "U" and set(np.unique(opened.group)) == {"upper", "lower"}

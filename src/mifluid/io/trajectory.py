@@ -344,8 +344,11 @@ def read_result(path):
 
 
 def open_result(path):
-    """A ``mifluid run`` result as xarray users work with it (:func:`read_result`, whose
-    ``time`` is seconds of simulated time as floats), with names in place of codes:
+    """A ``mifluid run`` result as xarray users work with it, with seconds and names in place
+    of CF's reference date and codes:
+
+    - ``time`` seconds of simulated time as floats, ``units: s`` (the file's CF units,
+      "seconds since 1970-01-01", would label a plot's axis with a date);
 
     - ``group`` the name of each mass's group, a coordinate along ``trajectory``
       (``ds.where(ds.group == "upper")``, a discrete ``hue="group"``); the stored number is
@@ -358,6 +361,7 @@ def open_result(path):
     ds = read_result(path)
     if not has_frames(ds):
         return ds
+    ds["time"].attrs = {"long_name": "simulated time (0 at the start of the run)", "units": "s"}
     names = np.array(group_names(ds))
     ds = ds.rename({"group": "group_number"})
     ds = ds.assign_coords(group=("trajectory", names[ds["group_number"].values],
