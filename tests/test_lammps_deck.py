@@ -44,6 +44,7 @@ def test_an_exported_scene_on_two_ranks_is_mifluid_s_run_to_round_off(tmp_path, 
     """Frames every 21 steps (the run's 105 steps end on one) or every 52 (they end between
     frames): LAMMPS dumps at mifluid's frames, the last one included."""
     theirs, ours = run_in_lammps(SCENES / "example.yaml", tmp_path, extra)
+    assert theirs.attrs["lammps_deck_scene"] == "the scene given is the deck's (scene.yaml)"
     assert theirs.sizes == ours.sizes
     assert np.array_equal(theirs.time.values, ours.time.values)
     for name, scale in (("x", 1.0), ("y", 1.0), ("vx", 0.2), ("vy", 0.2),
@@ -203,3 +204,25 @@ def test_a_profile_or_a_variant_chooses_the_engine():
     assert runs["E", "a"]["engine"] == "lammps" and runs["E", "b"]["engine"] == "mifluid"
     del config["profiles"]["cluster"]["engine"]
     assert plan(config)["E", "a"]["engine"] == "mifluid"
+
+
+def test_an_import_against_another_scene_is_refused_with_what_differs(tmp_path, capsys):
+    """A deck written with --set duration=0.5 s, imported without it, or with another k
+    (issue 43, item 4): refused before the dump is read, each differing key named with its two
+    values and --set named as the way to match; the same scene passes the check."""
+    deck = tmp_path / "deck"
+    written = ["--set", "duration=0.5 s"]
+    assert cli.main(["lammps", str(SCENES / "example.yaml"), *written, "-o", str(deck)]) == 0
+    (deck / "trajectory.dump").write_text("")
+    for given, expected in (([], "duration: 0.5 in the deck, 2.0 given"),
+                            ([*written, "--set", "interactions.pressure.k=0.3 N/m"],
+                             "interactions.pressure.k: 0.15 in the deck, 0.3 given")):
+        capsys.readouterr()
+        assert cli.main(["import", str(deck / "trajectory.dump"), "--scene",
+                         str(SCENES / "example.yaml"), *given,
+                         "-o", str(tmp_path / "out.nc")]) == 2
+        err = capsys.readouterr().err
+        assert expected in err and "--set" in err and "Traceback" not in err
+        assert not (tmp_path / "out.nc").exists()
+    from mifluid.study.lammps_deck import check_deck_scene
+    assert check_deck_scene(load_scene(SCENES / "example.yaml", ["duration=0.5 s"]), deck)

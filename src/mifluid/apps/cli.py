@@ -153,7 +153,8 @@ def _parser():
         "result of SCENE (the same scene and --set overrides): positions, the velocities "
         "(X(n) - X(n-1)) / T, energies and group forces at each frame, so that mifluid analyze "
         "and the workflow read a LAMMPS run. The momentum exchanges, which need every step, "
-        "are missing (NaN).")
+        "are missing (NaN). The deck's scene.yaml records the scene it was written from: a "
+        "scene that differs (another --set) is refused, each difference named.")
     imported.add_argument("dump", type=pathlib.Path, help="LAMMPS text dump (trajectory.dump)")
     imported.add_argument("--scene", type=pathlib.Path, required=True, help="the scene it ran")
     imported.add_argument("--set", dest="overrides", action="append", default=[],

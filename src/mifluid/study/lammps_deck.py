@@ -26,6 +26,7 @@ integrators other than ``cordis``.
 import pathlib
 
 import numpy as np
+import yaml
 
 from ..constants import FREE
 from ..errors import UsageError
@@ -233,9 +234,13 @@ def _forcing_lines(sim):
     return lines
 
 
+DECK_SCENE = "scene.yaml"        # beside the deck: the normalised scene it was written from
+
+
 def write_deck(scene, folder, threads=None):
-    """Write ``scene.data`` and ``in.mifluid`` for ``scene`` into ``folder``; refuses, naming
-    each, the parts LAMMPS cannot reproduce exactly."""
+    """Write ``scene.data``, ``in.mifluid`` and ``scene.yaml`` (the normalised scene, which
+    :func:`import_dump` checks the scene it is given against) for ``scene`` into ``folder``;
+    refuses, naming each, the parts LAMMPS cannot reproduce exactly."""
     from ..engine.simulation import Simulation
     problems = refusals(scene)
     if problems:
@@ -246,7 +251,38 @@ def write_deck(scene, folder, threads=None):
     folder = pathlib.Path(folder)
     write_text(data_file(sim), folder / "scene.data")
     write_text(input_deck(sim, steps, every), folder / "in.mifluid")
+    write_text(yaml.safe_dump(dict(scene), sort_keys=False), folder / DECK_SCENE)
     return folder / "in.mifluid"
+
+
+def _flat(value, prefix=""):
+    """A nested scene as {dotted key: leaf value}."""
+    if not (isinstance(value, dict) and value):
+        return {prefix[:-1]: value}
+    flat = {}
+    for key, item in value.items():
+        flat.update(_flat(item, f"{prefix}{key}."))
+    return flat
+
+
+def check_deck_scene(scene, folder):
+    """Refuse ``scene`` if the deck in ``folder`` was written from another one (its
+    ``scene.yaml``), naming each key that differs and its two values; a folder without one (a
+    deck of an older mifluid) is not checked. Returns whether it was."""
+    path = pathlib.Path(folder) / DECK_SCENE
+    if not path.exists():
+        return False
+    written = _flat(yaml.safe_load(path.read_text()))
+    given = _flat(yaml.safe_load(yaml.safe_dump(dict(scene), sort_keys=False)))
+    differ = [f"{key}: {written.get(key, '(absent)')!r} in the deck, "
+              f"{given.get(key, '(absent)')!r} given"
+              for key in sorted(set(written) | set(given))
+              if key != "name" and written.get(key) != given.get(key)]
+    if differ:
+        raise UsageError(f"{path.parent}: the deck was written from another scene than the one "
+                         "given (pass import the --set options given to mifluid lammps):\n  "
+                         + "\n  ".join(differ))
+    return True
 
 
 def read_dump(path):
@@ -271,11 +307,13 @@ def read_dump(path):
 
 def import_dump(scene, dump, threads=None):
     """The result (a Dataset in mifluid's layout) of a LAMMPS run of ``scene`` from its
-    ``dump``: positions wrapped into the box, velocities v(n − ½) = v(n) − T f(n) / 2m (the
+    ``dump`` (refused if the deck beside it was written from another scene:
+    :func:`check_deck_scene`): positions wrapped into the box, velocities v(n − ½) = v(n) − T f(n) / 2m (the
     dump of step 0 is made before the first half-kick and holds v(−½) itself),
     energies, momentum and group forces recomputed by mifluid at each frame's state; the
     momentum exchanges, which need every step, are NaN."""
     from ..engine.simulation import Simulation
+    checked = check_deck_scene(scene, pathlib.Path(dump).parent)
     sim = Simulation(scene, threads=threads, check_stability=False)
     dim, T = sim.dim, sim.T
     mass = sim.system.mass[:, None]
@@ -295,6 +333,8 @@ def import_dump(scene, dump, threads=None):
     ds.attrs["source"] = f"LAMMPS dump {dump}, imported by mifluid"
     ds.attrs["steps"] = sim.step_index
     ds.attrs["lammps_approximations"] = "; ".join(approximations(scene)) or "none: exact"
+    ds.attrs["lammps_deck_scene"] = ("the scene given is the deck's (scene.yaml)" if checked else
+                                     "not checked: no scene.yaml beside the dump")
     return trajectory.mark(ds, "complete")
 
 
