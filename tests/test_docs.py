@@ -2,9 +2,12 @@
 (one namespace, as a reader types them) in a folder with the project's config, and every
 ``mifluid`` command line of a shell block parses (options renamed or removed would fail)."""
 
+import os
 import pathlib
 import re
 import shlex
+import subprocess
+import sys
 
 import pytest
 
@@ -43,3 +46,19 @@ def command_lines(page):
                          ids=lambda w: " ".join(w)[:60])
 def test_the_command_lines_parse(words):
     _parser().parse_args(words)
+
+
+def test_the_readme_s_phenomenon_test_passes_as_a_user_s_test_file(tmp_path):
+    """The README's phenomenon test saved as a file outside the project and run with pytest
+    from the project's folder (issue 43, item 1): it passes, and its marker is known without
+    the project's pytest configuration (mifluid's plugin registers it)."""
+    code = next(block for block in blocks(ROOT / "README.md", "python")
+                if "@pytest.mark.phenomena" in block)
+    (tmp_path / "test_mine.py").write_text(code)
+    done = subprocess.run(
+        [sys.executable, "-m", "pytest", str(tmp_path / "test_mine.py"), "-q", "-p",
+         "no:cacheprovider", "-c", os.devnull, "--rootdir", str(tmp_path),
+         "-W", "error::pytest.PytestUnknownMarkWarning"],
+        cwd=ROOT, capture_output=True, text=True, timeout=900)
+    assert done.returncode == 0, done.stdout[-3000:] + done.stderr[-2000:]
+    assert "1 passed" in done.stdout
