@@ -59,7 +59,6 @@ def test_text_formats_open_in_ase(result, fmt, reader):
     ase_io = pytest.importorskip("ase.io")
     ds, folder = result
     path = export(ds, folder / f"r.{fmt}", fmt)
-    from ase.calculators.lammps import convert
     frames = ase_io.read(path, index=":", format=reader, **({"units": "si"} if fmt != "extxyz"
                                                             else {}))
     assert len(frames) == ds.sizes["time"]
@@ -82,13 +81,18 @@ def test_text_formats_open_in_ase(result, fmt, reader):
                                                for g, name in enumerate(names))
         scale = 1.0
     else:
-        # a LAMMPS dump in SI units, as ASE reads one: units="si" (then ASE's own units, Å)
+        # a LAMMPS dump in SI units read as the README says (issue 43, item 2): units="si",
+        # then ASE's own units (Å, ...) divided by its metre and second; masses from the result
+        from ase.units import m, s
         last = ase_io.read(path, index=-1, format=reader, units="si")
-        scale = 1e10
-        order = np.argsort(last.arrays["id"]) if "id" in last.arrays else np.arange(len(last))
-        assert np.allclose(last.positions[order, :2] / scale, x, rtol=1e-12, atol=1e-14)
-        assert np.allclose(last.get_velocities()[order, :2] / convert(1.0, "velocity", "si",
-                                                                      "ASE"), v, rtol=1e-12)
+        scale = m
+        x_m, v_m_s = last.positions / m, last.get_velocities() / (m / s)   # sorted by id
+        assert np.allclose(x_m[:, :2], x, rtol=1e-12, atol=1e-14)
+        assert np.allclose(v_m_s[:, :2], v, rtol=1e-12)
+        mass = ds.mass.values[index]
+        kinetic = 0.5 * (mass[:, None] * v_m_s ** 2).sum()
+        assert kinetic == pytest.approx(0.5 * (mass[:, None] * v ** 2).sum(), rel=1e-12)
+        assert not np.allclose(last.get_masses(), mass)   # ASE keeps no masses from a dump
         header, rows = path.read_text().rsplit("ITEM: ATOMS ", 1)[1].split("\n", 1)
         radius = np.loadtxt(rows.splitlines(), usecols=header.split().index("radius"))
         assert np.array_equal(radius, export_module.group_diameters(ds)[ds.group.values[index]] / 2)
