@@ -109,8 +109,7 @@ def test_vtk_opens_in_vtk_s_reader(result):
     assert [f["time"] for f in series] == pytest.approx(list(ds.time.values))
     reader = vtk.vtkPolyDataReader()
     reader.SetFileName(str(out / series[-1]["name"]))
-    reader.ReadAllScalarsOn()                         # (ParaView reads them all)
-    reader.Update()
+    reader.Update()                                   # its defaults (issue 43, item 6)
     polydata = reader.GetOutput()
     index, x, v = present(ds, -1)
     assert polydata.GetNumberOfPoints() == len(index) == polydata.GetNumberOfVerts()
@@ -120,6 +119,9 @@ def test_vtk_opens_in_vtk_s_reader(result):
     assert np.array_equal(vtk_to_numpy(data.GetArray("velocity"))[:, :2], v)
     assert np.array_equal(vtk_to_numpy(data.GetArray("id")), index)
     assert np.array_equal(vtk_to_numpy(data.GetArray("group")), ds.group.values[index])
+    assert np.array_equal(vtk_to_numpy(data.GetArray("mass")), ds.mass.values[index])
+    diameters = export_module.group_diameters(ds)[ds.group.values[index]]
+    assert np.array_equal(vtk_to_numpy(data.GetArray("diameter")), diameters)
     export(ds, out, "vtk")                            # written again over itself, atomically
     assert sorted(p.name for p in folder.iterdir() if p.name.startswith(".")) == []
 

@@ -187,8 +187,11 @@ def _write_text(chunks, path):
     return atomic.write_atomically(path, write)
 
 
-def _vtk_frame(t, present, positions, velocities, group, mass, names):
-    """One legacy binary VTK polydata file (big-endian, as the format requires), bytes."""
+def _vtk_frame(t, present, positions, velocities, group, mass, diameter, names):
+    """One legacy binary VTK polydata file (big-endian, as the format requires), bytes: the
+    velocity as its vectors, the group as its scalars (what a reader takes by default), and
+    id, mass and the group's contact diameter as field arrays, which VTK's reader reads
+    with its defaults too (a second SCALARS block needs ReadAllScalarsOn)."""
     n = len(present)
     header = (f"# vtk DataFile Version 4.2\nmifluid frame t = {t!r} s; groups: "
               f"{', '.join(f'{k} {name}' for k, name in enumerate(names))}\nBINARY\n"
@@ -197,12 +200,13 @@ def _vtk_frame(t, present, positions, velocities, group, mass, names):
     parts = [header, positions.astype(">f8").tobytes(), f"\nVERTICES {n} {2 * n}\n".encode(),
              cells.tobytes(), f"\nPOINT_DATA {n}\nVECTORS velocity double\n".encode(),
              velocities.astype(">f8").tobytes()]
-    for name, values, kind in (("group", group[present], "int"), ("id", present, "int"),
-                               ("mass", mass[present], "double")):
-        dtype = ">i4" if kind == "int" else ">f8"
-        parts += [f"\nSCALARS {name} {kind} 1\nLOOKUP_TABLE default\n".encode(),
-                  np.asarray(values).astype(dtype).tobytes()]
-    return b"".join(parts) + b"\n"
+    parts += [b"\nSCALARS group int 1\nLOOKUP_TABLE default\n",
+              np.asarray(group[present]).astype(">i4").tobytes(), b"\nFIELD FieldData 3\n"]
+    for name, values, kind in (("id", present, "int"), ("mass", mass[present], "double"),
+                               ("diameter", diameter[group[present]], "double")):
+        parts += [f"{name} 1 {n} {kind}\n".encode(),
+                  np.asarray(values).astype(">i4" if kind == "int" else ">f8").tobytes(), b"\n"]
+    return b"".join(parts)
 
 
 def _vtu_array(name, values, components=1):
@@ -244,7 +248,7 @@ def _frame_files(ds, kind):
     for k, t, present, positions, velocities in frames(ds):
         name = f"frame_{k:05d}.{kind}"
         listed.append((name, t))
-        yield name, (_vtk_frame(t, present, positions, velocities, group, mass, names)
+        yield name, (_vtk_frame(t, present, positions, velocities, group, mass, diameter, names)
                      if kind == "vtk" else
                      _vtu_frame(present, positions, velocities, group, mass, diameter))
     if kind == "vtk":
