@@ -58,3 +58,31 @@ def test_open_result_gives_names_a_user_can_select_and_compare(tmp_path):
     force = opened.group_force_x.sel(groups="lower")
     assert np.array_equal(force.values, ds.group_force_x.values[1])
     assert opened.momentum_exchange_x.sel(exchange="held").sizes == {"time": ds.sizes["time"]}
+
+
+def test_a_result_says_whether_its_scene_reproduces_it(tmp_path):
+    """After sim.step(100) or set_velocities, run()'s result cannot be had again from the
+    scene it stores (issue 43, item 5): scene_reproduces says no and what was done, and info
+    prints it; a plain run, a streamed one and a continued one say yes."""
+    import numpy as np
+    from mifluid.io import trajectory
+    quick = ["duration=50/1050 s", "output_interval=10/1050 s"]
+    plain = Simulation.from_yaml(EXAMPLE, quick, check_stability=False)
+    assert plain.run(progress=False).attrs["scene_reproduces"] == "yes"
+    stepped = Simulation.from_yaml(EXAMPLE, quick, check_stability=False)
+    stepped.step(100)
+    said = stepped.run(progress=False).attrs["scene_reproduces"]
+    assert said.startswith("no: 100 steps by step() before run() at step 100")
+    slowed = Simulation.from_yaml(EXAMPLE, quick, check_stability=False)
+    slowed.set_velocities(0.5 * slowed.velocities)
+    path = mifluid.write_netcdf(slowed.run(progress=False), tmp_path / "slowed.nc")
+    assert "no: velocities set at step 0" in trajectory.describe(path)
+    streamed = tmp_path / "streamed.nc"
+    from mifluid.apps.cli import main
+    assert main(["run", EXAMPLE, "-o", str(streamed), "--threads", "1",
+                 *[w for q in quick for w in ("--set", q)]]) == 0
+    with xr.open_dataset(streamed) as ds:
+        assert ds.attrs["scene_reproduces"] == "yes"
+    longer = Simulation.continued(trajectory.read_result(streamed))
+    assert longer.run(duration=50 / 1050, progress=False).attrs["scene_reproduces"] == "yes"
+    assert np.isclose(float(longer.time), 100 / 1050)

@@ -144,6 +144,8 @@ class Simulation:
         self._list_valid = False
         self.rebuilds = 0
         self.step_index = 0
+        self.outside_scene = []      # what was done to the state besides the scene's own run
+        self._run_end = 0            # the step the last run() (or the start) left it at
         self.frame_every = frame_steps(self.scene["output_interval"], self.T)   # steps per frame
         self.work_in = 0.0
         self.frames: list[dict] = []
@@ -207,6 +209,7 @@ class Simulation:
 
     def set_positions(self, positions: np.ndarray) -> None:
         """Move the existing masses to ``positions`` (N, D) m, keeping their velocities."""
+        self.outside_scene.append(f"positions set at step {self.step_index}")
         self._X[self._active] = self._checked(positions, "positions")[self._active]
         self._X[:] = wrap_positions(self._X, self.system.box)
         self._restart_paths()
@@ -216,6 +219,7 @@ class Simulation:
 
     def set_velocities(self, velocities: np.ndarray) -> None:
         """Set the velocities (N, D) m/s of the free masses (others keep theirs)."""
+        self.outside_scene.append(f"velocities set at step {self.step_index}")
         v = self._checked(velocities, "velocities")
         free = self._motion == FREE
         self._S[free] = v[free] * self.T
@@ -515,7 +519,7 @@ class Simulation:
         if np.all(np.isfinite(built[sim._active])):
             sim._build_list(np.where(np.isfinite(built), built, sim._X))
         sim.rebuilds = int(result.attrs["neighbour_list_rebuilds"])
-        sim.step_index = int(result.attrs["steps"])
+        sim.step_index = sim._run_end = int(result.attrs["steps"])
         sim.work_in = float(result.attrs["restart_work_in"])
         sim.energy_out = float(result.attrs["restart_energy_out"])
         sim.exchange[:] = np.stack([result[f"restart_exchange_{a}"].values for a in axes], 1)
@@ -554,6 +558,9 @@ class Simulation:
         every = self.frame_every = frame_steps(interval, self.T)
         call_every = every if callback_every is None else max(1, int(callback_every))
         end = self.step_index + int(round(duration / self.T))
+        if self.step_index != self._run_end:
+            self.outside_scene.append(f"{self.step_index - self._run_end} steps by step() "
+                                      f"before run() at step {self.step_index}")
         self.writer = writer
         recorded = False                     # by this run
         if self.step_index % every == 0 and (not self.frames or
@@ -575,6 +582,7 @@ class Simulation:
                     recorded = True
                 if callback is not None and self.step_index % call_every == 0:
                     callback(self)
+        self._run_end = self.step_index
         if writer is not None and not writer.entered:
             writer.finish(self, "complete", writer.path)
         return mark(self.to_dataset(), "complete") if writer is None else None

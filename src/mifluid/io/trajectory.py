@@ -113,8 +113,13 @@ def _end_attributes(sim):
     """What only the end of the run knows: the step count, the list rebuilds, the lists' skin
     (m) and their mean steps between rebuilds, the threads the steps ran on, the energy put
     in and taken out until the last step (``restart_work_in``, ``restart_energy_out``, J) and
-    the blow-up watch's bounds (``restart_energy_bound``, ``restart_most_supplied``, J)."""
+    the blow-up watch's bounds (``restart_energy_bound``, ``restart_most_supplied``, J), and
+    whether the stored scene reproduces the run (``scene_reproduces``: "yes", or "no:" and
+    what was done besides it: steps taken before run(), positions or velocities set)."""
+    outside = sim.outside_scene
     return {"steps": sim.step_index, "neighbour_list_rebuilds": sim.rebuilds,
+            "scene_reproduces": "no: " + "; ".join(outside) + " (the stored scene is the one "
+            "the run started from)" if outside else "yes",
             "neighbour_list_skin_m": float(sim.skin),
             "steps_per_rebuild": sim.step_index / sim.rebuilds if sim.rebuilds else np.nan,
             "threads": sim.threads.used(),
@@ -457,6 +462,7 @@ def describe(path):
                  f"; {ds.attrs['steps']} steps, a frame every {ds.attrs['output_interval_steps']}"
                  if "output_interval_steps" in ds.attrs and "steps" in ds.attrs else ""),
              f"  groups: {ds['group'].attrs.get('flag_meanings', '?')}",
+             f"  its scene reproduces it: {ds.attrs.get('scene_reproduces', 'not recorded')}",
              f"  kinetic energy: {float(ds.kinetic_energy[0]):.4g} -> "
              f"{float(ds.kinetic_energy[-1]):.4g} J",
              f"  written by {ds.attrs.get('mifluid_version', '?')}; {ds.attrs.get('history', '')}"]

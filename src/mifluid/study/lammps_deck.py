@@ -333,6 +333,8 @@ def import_dump(scene, dump, threads=None):
     ds.attrs["source"] = f"LAMMPS dump {dump}, imported by mifluid"
     ds.attrs["steps"] = sim.step_index
     ds.attrs["lammps_approximations"] = "; ".join(approximations(scene)) or "none: exact"
+    ds.attrs["scene_reproduces"] = ("in LAMMPS: the stored scene's deck (mifluid lammps) made "
+                                    "the dump this result was read from")
     ds.attrs["lammps_deck_scene"] = ("the scene given is the deck's (scene.yaml)" if checked else
                                      "not checked: no scene.yaml beside the dump")
     return trajectory.mark(ds, "complete")
