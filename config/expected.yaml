@@ -60,6 +60,8 @@ quick:
   E3_street:
     re95_quick:
       von_karman: present
+    re95_solid:
+      von_karman: present
   E2_layer:
     pressure_and_viscosity:
       kelvin_helmholtz: absent
