@@ -37,6 +37,16 @@ def test_check_prints_the_stability_report(capsys):
     assert "Z' = 0.19" in text and "largest stable T" in text
 
 
+def test_check_names_a_temperature(capsys):
+    """A thermal scene's check says which interactions carry a temperature (issue 43, item 9);
+    an athermal one mentions none."""
+    assert main(["check", "config/scenes/e3_street.yaml"]) == 0
+    text = capsys.readouterr().out
+    assert "interaction viscous: viscous between fluid–fluid, temperature kT = 1e-05 J" in text
+    assert main(["check", EXAMPLE]) == 0
+    assert "temperature" not in capsys.readouterr().out
+
+
 def test_unstable_scene_is_refused_before_running(tmp_path, capsys):
     out = tmp_path / "r.nc"
     assert main(["run", EXAMPLE, "-o", str(out), "--set", "interactions.viscous.z=80"]) == 2
@@ -260,3 +270,16 @@ def test_a_closed_pipe_on_the_thermo_lines_does_not_stop_the_run(tmp_path):
     assert "reader has gone" in done.stderr
     with xr.open_dataset(out) as result:
         assert result.attrs["run_status"] == "complete" and result.sizes["time"] == 5
+
+
+def test_info_on_a_fields_file_says_what_it_is(tmp_path, capsys):
+    """`mifluid info` on a file of `mifluid fields` (issue 43, item 9): a mifluid file that is
+    not a run's result, named by its title, not "written by another program?"."""
+    result, fields = tmp_path / "r.nc", tmp_path / "f.nc"
+    assert main(["run", EXAMPLE, "-o", str(result), "--threads", "1", *QUICK]) == 0
+    assert main(["fields", str(result), "-o", str(fields)]) == 0
+    capsys.readouterr()
+    assert main(["info", str(fields)]) == 2
+    err = capsys.readouterr().err
+    assert "a mifluid file, but not a run's result: 'velocity field from particles'" in err
+    assert "another program" not in err

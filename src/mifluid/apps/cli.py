@@ -454,8 +454,10 @@ def _check(args):
     for name, interaction in scene["interactions"].items():
         made = (f", {system.links.made[name]} links made at t = 0"
                 if name in system.links.made else "")
+        heat = (f", temperature kT = {interaction['temperature']:.4g} J (its random force)"
+                if interaction.get("temperature") else "")
         print(f"  interaction {name}: {interaction['type']} between "
-              f"{', '.join('–'.join(p) for p in interaction['between'])}{made}")
+              f"{', '.join('–'.join(p) for p in interaction['between'])}{made}{heat}")
     print(f"  {len(system.links.i)} linear links")
     every, actual, note = frame_schedule(scene)
     print(f"  frames: {note}" if note else f"  frames every {every} steps ({actual:.6g} s)")

@@ -340,6 +340,9 @@ def read_result(path):
     (refused, blown up at once) is a result without frames."""
     ds = read(path)
     if "run_status" not in ds.attrs or "scene" not in ds.attrs:
+        if str(ds.attrs.get("source", "")).startswith("mifluid"):
+            raise ResultError(f"{path}: a mifluid file, but not a run's result: "
+                              f"{ds.attrs.get('title', 'untitled')!r} (open it with xarray)")
         raise ResultError(f"{path}: not a mifluid result (no run_status or scene attribute; "
                           f"written by another program?)")
     missing = [name for name in RESULT_VARIABLES if name not in ds.variables]

@@ -660,7 +660,7 @@ def _check_size(scene, ctx):
     counts = {name: placed_count(group["place"], scene["dimension"])
               for name, group in scene["groups"].items()     # a placement with an invalid
               if group["place"] is not None and all(         # value has its own problem
-                  v is not None for v in group["place"].values())}
+                  v is not None for key, v in group["place"].items() if key != "within")}
     if not counts:
         return
     frames = math.floor(scene["duration"] / scene["output_interval"]) + 1
