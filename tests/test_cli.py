@@ -2,6 +2,7 @@
 
 import csv
 import json
+import pathlib
 import subprocess
 import sys
 
@@ -283,3 +284,15 @@ def test_info_on_a_fields_file_says_what_it_is(tmp_path, capsys):
     err = capsys.readouterr().err
     assert "a mifluid file, but not a run's result: 'velocity field from particles'" in err
     assert "another program" not in err
+
+
+def test_the_help_names_the_workflow_one_figure_and_the_cluster_profile(capsys):
+    """`mifluid --help` (issue 43, item 9): how to run the workflow, reproduce one figure and
+    use the cluster profile, each target and profile one that exists."""
+    with pytest.raises(SystemExit):
+        main(["--help"])
+    text = capsys.readouterr().out
+    assert "snakemake --cores 2 " in text and "--workflow-profile workflow/profiles/slurm" in text
+    assert (pathlib.Path("workflow/profiles/slurm")).is_dir()
+    figure = next(line.split()[3] for line in text.splitlines() if "one figure" in line)
+    assert figure.startswith("results/figures/E3_street/") and figure.endswith(".png")

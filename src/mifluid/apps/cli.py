@@ -48,6 +48,12 @@ examples:
   mifluid run results/my_gesture.yaml -o results/replay.nc
   mifluid refine results/example.nc -o results/example.presence.nc --preset rain
   mifluid render results/example.presence.nc -o results/example.mp4
+
+the minimal-model workflow (Snakemake, from the project's folder; README.md):
+  snakemake --cores 2                                  # the quick profile: tables, figures
+  snakemake --cores 2 results/figures/E3_street/vorticity.png   # one figure and what it needs
+  snakemake --cores 2 --config profile=full            # paper-scale runs
+  snakemake --workflow-profile workflow/profiles/slurm --config profile=full   # a cluster
 """
 
 
