@@ -382,3 +382,23 @@ def test_a_streets_fidelity_row_carries_its_same_box_answer():
     assert (row["same_box_strouhal_coarser"], row["same_box_cells_per_diameter"]) == (0.1813, 30)
     none = tables.fidelity_row("E3", "v", record, verdict, {"status": "none", "reason": "walls"})
     assert none["same_box_note"] == "none: walls" and none["same_box_strouhal"] is None
+
+
+def test_a_job_s_log_holds_its_command_as_one_pastes_it(tmp_path, monkeypatch):
+    """The log's first line is the job's command (issue 43, item 9): this Python, the script
+    (not Snakemake's temporary copy) and the arguments quoted, spaces and braces kept."""
+    import shlex
+    import types
+
+    from mifluid.apps import workflow
+    fake = types.SimpleNamespace(threads=1, log=[str(tmp_path / "job.log")])
+    monkeypatch.setitem(sys.modules["__main__"].__dict__, "snakemake", fake)
+    monkeypatch.setattr(sys.modules["__main__"], "__file__",
+                        "/w/.snakemake/scripts/tmp1x_ab9.simulate.py", raising=False)
+    words = ["config/scenes/e3_street.yaml", "out.nc", "--set",
+             "forcing.inflow={groups: [fluid], velocity: 0.09 m/s}", "--set", "duration=450 s"]
+    assert workflow.run(lambda argv: 0, lambda snakemake: words) == 0
+    first = (tmp_path / "job.log").read_text().splitlines()[0]
+    assert first.startswith("command: ")
+    assert shlex.split(first[len("command: "):]) == [sys.executable, "analysis/simulate.py",
+                                                     *words]

@@ -9,6 +9,9 @@ Snakemake runs ``script:`` with its own interpreter, so the rules need no path t
 
 import contextlib
 import os
+import pathlib
+import re
+import shlex
 import sys
 import traceback
 
@@ -25,7 +28,7 @@ def run(main, arguments):
     _use_the_jobs_threads(snakemake.threads)
     with open(snakemake.log[0], "w", encoding="utf-8") as log, \
             contextlib.redirect_stdout(log), contextlib.redirect_stderr(log):
-        print("arguments:", " ".join(argv), flush=True)
+        print("command:", _command(argv), flush=True)
         try:
             with terminate_like_ctrl_c():      # Snakemake stops a job with SIGTERM
                 return main(argv)
@@ -34,6 +37,14 @@ def run(main, arguments):
         except BaseException:
             traceback.print_exc()
             return 1
+
+
+def _command(argv):
+    """The job's command line as one pastes it into a shell in the project's folder: this
+    Python, the script (Snakemake runs a copy of it, ``tmpXXXX.NAME.py``) and its arguments,
+    quoted."""
+    script = re.sub(r"^tmp[^.]*\.", "", pathlib.Path(sys.modules["__main__"].__file__).name)
+    return shlex.join([sys.executable, f"analysis/{script}", *argv])
 
 
 def _use_the_jobs_threads(threads):
