@@ -57,3 +57,16 @@ def test_a_tighter_budget_gives_a_smaller_step_and_the_result_says_so():
 def test_an_impossible_budget_is_refused_with_every_step_tried():
     with pytest.raises(NoStepWithinBudget, match="no step within the error budget 1e-15"):
         Simulation.from_dict(auto_scene(time_step_error=1e-15, time_step_probe=0.05))
+
+
+def test_check_prints_what_auto_measured(tmp_path, capsys):
+    """`mifluid check` on a scene with time_step: auto (issue 43, item 9): the step and the
+    errors it was chosen by, as the result file records them."""
+    import yaml
+
+    from mifluid.apps.cli import main
+    path = tmp_path / "auto.yaml"
+    path.write_text(yaml.safe_dump(auto_scene(time_step_error=0.02)))
+    assert main(["check", str(path)]) == 0
+    text = capsys.readouterr().out
+    assert "time_step: auto chose" in text and "against the same 0.2 s at T/4, within 0.02" in text

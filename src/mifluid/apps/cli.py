@@ -449,11 +449,17 @@ def _run(args):
 
 def _check(args):
     from ..engine import Simulation
+    from ..engine.timestep import REFERENCE
     from ..scene.format import frame_schedule
     sim = Simulation.from_yaml(args.scene, args.overrides, check_stability=False)
     scene, system = sim.scene, sim.system
     print(f"{args.scene}: scene {scene['name']!r} is valid ({scene['dimension']}D, "
           f"T = {scene['time_step']:.6g} s, {round(scene['duration'] / scene['time_step'])} steps)")
+    if sim.step_choice is not None:
+        choice = sim.step_choice
+        print(f"  time_step: auto chose {choice.time_step:.6g} s: its probe's largest error "
+              f"{choice.error:.3g} against the same {choice.probe:.3g} s at T/{REFERENCE}, within "
+              f"{choice.budget:.3g} ({', '.join(f'{k} {v:.2g}' for k, v in choice.errors.items())})")
     for g, name in enumerate(system.group_names):
         print(f"  group {name}: {int((system.group == g).sum())} masses, "
               f"{scene['groups'][name]['motion']}")
