@@ -296,3 +296,16 @@ def test_the_help_names_the_workflow_one_figure_and_the_cluster_profile(capsys):
     assert (pathlib.Path("workflow/profiles/slurm")).is_dir()
     figure = next(line.split()[3] for line in text.splitlines() if "one figure" in line)
     assert figure.startswith("results/figures/E3_street/") and figure.endswith(".png")
+
+
+def test_the_lammps_help_and_the_run_summary_say_what_is_true(tmp_path, capsys):
+    """`mifluid lammps --help` says a viscous pair runs dpd/ext/tstat at its temperature (a
+    thermal scene's deck writes it), and a run's speed line says it includes the kernels'
+    compilation (issue 43, item 9)."""
+    with pytest.raises(SystemExit):
+        main(["lammps", "--help"])
+    text = " ".join(capsys.readouterr().out.split())
+    assert "dpd/ext/tstat for viscous pairs at their temperature" in text
+    assert "zero temperature" not in text
+    assert main(["run", EXAMPLE, "-o", str(tmp_path / "r.nc"), "--threads", "1", *QUICK]) == 0
+    assert "the time includes the kernels' compilation on a first run" in capsys.readouterr().out
