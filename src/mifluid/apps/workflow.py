@@ -43,7 +43,8 @@ def _command(argv):
     """The job's command line as one pastes it into a shell in the project's folder: this
     Python, the script (Snakemake runs a copy of it, ``tmpXXXX.NAME.py``) and its arguments,
     quoted."""
-    script = re.sub(r"^tmp[^.]*\.", "", pathlib.Path(sys.modules["__main__"].__file__).name)
+    started = getattr(sys.modules["__main__"], "__file__", None) or "SCRIPT.py"
+    script = re.sub(r"^tmp[^.]*\.", "", pathlib.Path(started).name)
     return shlex.join([sys.executable, f"analysis/{script}", *argv])
 
 
