@@ -276,9 +276,14 @@ def incoming_speed(ds, geometry, nearest=1.0, farthest=3.0):
     if period > 0:
         ahead = np.mod(ahead, period)
     inside = (ahead >= nearest * geometry.diameter) & (ahead <= farthest * geometry.diameter)
-    relative = ((ds["vx"].values[liquid] - geometry.body_velocity[:, 0]) * geometry.along[0]
-                + (ds["vy"].values[liquid] - geometry.body_velocity[:, 1]) * geometry.along[1])
-    return nanmean(np.where(inside, relative, np.nan), axis=0)
+    return nanmean(np.where(inside, _along_flow(ds, liquid, geometry), np.nan), axis=0)
+
+
+def _along_flow(ds, masses, geometry):
+    """The velocity along the flow relative to the obstacle of ``masses`` (a mask), per mass
+    and frame (m/s)."""
+    return ((ds["vx"].values[masses] - geometry.body_velocity[:, 0]) * geometry.along[0]
+            + (ds["vy"].values[masses] - geometry.body_velocity[:, 1]) * geometry.along[1])
 
 
 def formation_time(times, geometry):
@@ -332,9 +337,7 @@ def fluid_inside(ds, obstacle, geometry, formed):
     x, y = ds["x"].values[liquid][:, formed], ds["y"].values[liquid][:, formed]
     inside = np.hypot(x - geometry.centre[formed, 0], y - geometry.centre[formed, 1]) < \
         reach[formed]
-    relative = ((ds["vx"].values[liquid][:, formed] - geometry.body_velocity[formed, 0])
-                * geometry.along[0] + (ds["vy"].values[liquid][:, formed]
-                                       - geometry.body_velocity[formed, 1]) * geometry.along[1])
+    relative = _along_flow(ds, liquid, geometry)[:, formed]
     count = float(np.mean(np.count_nonzero(inside, axis=0))) if formed.any() else np.nan
     through = (float(np.mean(relative[inside]) / geometry.speed) if inside.any() else np.nan)
     return count, through
