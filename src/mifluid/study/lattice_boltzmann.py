@@ -218,7 +218,8 @@ def _smoothed(velocity):
     band's force read from it cannot feed the grid-scale mode (alternating from cell to cell),
     which a force from the raw velocity drove to a blow-up in a periodic box with no body."""
     for axis in (0, 1):
-        velocity = 0.5 * velocity + 0.25 * (np.roll(velocity, 1, axis) + np.roll(velocity, -1, axis))
+        velocity = 0.5 * velocity + 0.25 * (np.roll(velocity, 1, axis)
+                                             + np.roll(velocity, -1, axis))
     return velocity
 
 
@@ -231,19 +232,20 @@ def periodic_wake(box, reynolds, cells_per_diameter=20, lattice_speed=0.05, flow
     velocity; I += 0.2 (U(t) − ū) / n, the integral part, carries the body's drag), U(t) rising
     linearly from 0 to U over ``ramp_flow_times`` D / U (an impulsive start rang the closed
     box's sound waves); each band is a force ρ (V − S u) / τ toward (V, 0), V rising with U, S
-    the [1, 2, 1] filter of :func:`_smoothed` (Guo's force model). A small transverse bump behind the body starts the shedding a deterministic solver would otherwise wait for.
-    The run lasts ``flow_times`` D / U; its second half is sampled ``samples_per_flow_time``
-    times per D / U, each sample handed to ``on_sample(t, velocity, coefficients)`` if given:
-    the time (s), the velocity at the cells' centres (nx, ny, 2, m/s; zero in the body) and
+    the [1, 2, 1] filter of :func:`_smoothed` (Guo's force model). A small transverse bump
+    behind the body starts the shedding a deterministic solver would otherwise wait for. The
+    run lasts ``flow_times`` D / U; its second half is sampled ``samples_per_flow_time`` times
+    per D / U, each sample handed to ``on_sample(t, velocity, coefficients)`` if given: the
+    time (s), the velocity at the cells' centres (nx, ny, 2, m/s; zero in the body) and
     (C_d, C_l) then.
 
     Returns a dict: St = f D / U of the lift and of the transverse velocity 2 D behind the body
-    on its axis (``probe_strouhal``, the particle judge's probe; NaN without shedding: a lift whose amplitude over
-    the last third of the samples is below 10⁻³ max(1, C_d) or below 0.8 of the first third's,
-    a transient that decays), C_d = 2 F_x / (ρ U² D)
-    (mean), the lift's amplitude C_l = √2 × its standard deviation, the closed wake L_r / D on
-    the axis behind the body in the time-mean flow (0 if none), the held mean velocity over U,
-    and the run's resolution, lattice speed, cells, steps and wall time (s)."""
+    on its axis (``probe_strouhal``, the particle judge's probe); NaN without shedding (a lift
+    whose amplitude over the last third of the samples is below 10⁻³ max(1, C_d) or below 0.8
+    of the first third's: a transient that decays); C_d = 2 F_x / (ρ U² D) (mean), the lift's
+    amplitude C_l = √2 × its standard deviation, the closed wake L_r / D on the axis behind the
+    body in the time-mean flow (0 if none), the held mean velocity over U, and the run's
+    resolution, lattice speed, cells, steps and wall time (s)."""
     import time
 
     import pystencils as ps
@@ -295,9 +297,10 @@ def periodic_wake(box, reynolds, cells_per_diameter=20, lattice_speed=0.05, flow
         velocity = np.asarray(step.velocity[:, :])
         mean = velocity[..., 0][fluid].mean()
         if not np.isfinite(mean):
-            raise FloatingPointError(f"the lattice Boltzmann wake blew up before step {done - chunk}"
-                                     f" of {steps} (Re {reynolds}, {cells_per_diameter} cells "
-                                     f"across D, lattice speed {lattice_speed})")
+            raise FloatingPointError(f"the lattice Boltzmann wake blew up before step "
+                                     f"{done - chunk} of {steps} (Re {reynolds}, "
+                                     f"{cells_per_diameter} cells across D, lattice speed "
+                                     f"{lattice_speed})")
         target = lattice_speed * min(1.0, done / ramp)
         held_force += 0.2 * (target - mean) / chunk
         push = np.zeros((nx, ny, 2))
