@@ -7,7 +7,6 @@ one-paragraph message and exit status 2; a blow-up during a run with status 1.
 
 import argparse
 import json
-import os
 import pathlib
 import sys
 import time
@@ -772,7 +771,7 @@ def main(argv=None):
                "analyze": _analyze,
                "viscosity": _viscosity, "characterize": _characterize, "bench": _bench, "play": _play, "refine": _refine,
                "render": _render}[args.command]
-    from ..io.atomic import Terminated, check_output, terminate_like_ctrl_c
+    from ..io.atomic import Terminated, check_output, drop_stdout, terminate_like_ctrl_c
     try:
         with terminate_like_ctrl_c():
             for path, inputs, folder in _output_places(args):
@@ -781,7 +780,7 @@ def main(argv=None):
             sys.stdout.flush()          # a closed pipe shows here, not at the exit
             return code
     except BrokenPipeError:             # `mifluid info RESULT | head`: the reader has gone
-        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        drop_stdout()
         return 141                      # as a program ended by SIGPIPE
     except SceneError as error:
         print(f"error: the scene has {len(error.problems)} problem(s):\n{error}", file=sys.stderr)

@@ -10,14 +10,13 @@ A complete run writes OUT (``run_status = complete``). A physics failure is a re
   ``keep_failures`` gives OUT without frames, marked ``REFUSED: …``.
 """
 
-import os
 import sys
 import time
 from dataclasses import dataclass
 
 from ..errors import OutputError
 from ..io import trajectory
-from ..io.atomic import check_output, write_netcdf
+from ..io.atomic import check_output, drop_stdout, write_netcdf
 from .simulation import BlowUp, Simulation, UnstableScene
 
 
@@ -59,7 +58,7 @@ class Thermo:
         except BrokenPipeError:
             self._closed = True
             if self.out is None:               # stdout: later prints (and the exit) go nowhere
-                os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+                drop_stdout()
             print("mifluid: the thermo lines' reader has gone (a closed pipe); the run goes "
                   "on without them", file=sys.stderr, flush=True)
 

@@ -6,6 +6,7 @@ import os
 import pathlib
 import shutil
 import signal
+import sys
 import threading
 from typing import TYPE_CHECKING
 
@@ -56,6 +57,13 @@ class Terminated(KeyboardInterrupt):
 
 def _raise_terminated(signum, frame):
     raise Terminated(signum)
+
+
+def drop_stdout():
+    """Send the process's stdout to /dev/null from now on: its reader has gone (a closed pipe,
+    ``mifluid … | head``), and what is still buffered or printed later, the exit's flush
+    included, must not raise again."""
+    os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
 
 
 @contextlib.contextmanager
