@@ -618,7 +618,11 @@ BYTES_PER_MASS = 2048         # state, neighbour list and cells of one mass (abo
 
 
 def placed_count(place, dimension):
-    """How many masses a placement makes (a lattice: its sites, holes not subtracted)."""
+    """How many masses a placement makes (a lattice: its sites, holes and ``within`` not
+    subtracted); None where a value it needs is missing (an invalid value, named elsewhere)."""
+    needed = {"points": ["positions"], "lattice": ["lower", "upper", "spacing", "arrangement"]}
+    if any(place.get(key) is None for key in needed.get(place["type"], ["count"])):
+        return None
     if place["type"] == "points":
         return len(place["positions"])
     if place["type"] != "lattice":
@@ -658,9 +662,8 @@ def _check_size(scene, ctx):
     """Refuse a scene whose masses and frames would not fit in this machine's memory: every
     mass's state (:data:`BYTES_PER_MASS`) and its positions and velocities in every frame."""
     counts = {name: placed_count(group["place"], scene["dimension"])
-              for name, group in scene["groups"].items()     # a placement with an invalid
-              if group["place"] is not None and all(         # value has its own problem
-                  v is not None for key, v in group["place"].items() if key != "within")}
+              for name, group in scene["groups"].items() if group["place"] is not None}
+    counts = {name: count for name, count in counts.items() if count is not None}
     if not counts:
         return
     frames = math.floor(scene["duration"] / scene["output_interval"]) + 1
