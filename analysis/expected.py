@@ -1,9 +1,9 @@
 """Record the verdicts of a workflow run as the phenomenon suite's expectations.
 
-Reads the criteria of every variant of the config's profile (the first seed,
+Reads the criteria of every variant of the config's profile (each of its seeds,
 ``RESULTS/criteria/EXPERIMENT/VARIANT/seedN.json``) and writes, for each claimed
-phenomenon, the verdict the run gave (present, absent, outside regime, run
-failed: mifluid.study.phenomena) to EXPECTED under the profile's name; the
+phenomenon, the verdict the seeds gave together (present, absent, in some seeds, outside
+regime, run failed: mifluid.study.phenomena) to EXPECTED under the profile's name; the
 other profiles recorded there are kept. ``pytest -m phenomena`` then asserts
 them, so a change to a model and its new expectations are one reviewed diff:
 
@@ -22,9 +22,9 @@ from mifluid.study.phenomena import expected_document
 
 HEADER = """\
 # The verdicts the phenomenon suite expects (pytest -m phenomena; make phenomena): per
-# profile, experiment, variant and claimed phenomenon, what the run shows: present, absent,
-# outside regime (its target regime bounds the phenomenon and the measured one misses it) or
-# run failed. Recorded from a workflow run by analysis/expected.py, never by hand: a change
+# profile, experiment, variant and claimed phenomenon, what its seeds show together: present,
+# absent, in some seeds (present in some, absent in the others), outside regime (its target
+# regime bounds the phenomenon and the measured one misses it) or run failed. Recorded from a workflow run by analysis/expected.py, never by hand: a change
 # here is a change of what a model does, to be reviewed with the change that made it.
 """
 

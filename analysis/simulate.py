@@ -5,7 +5,11 @@ stability analysis refuses, or a run that blows up, still gives OUT, with
 ``run_status`` saying REFUSED or FAILED (and, for a blow-up, the frames before
 it), so that the tables record a failed row. A mistake in the scene or the
 configuration stops with exit status 2. With ``--engine lammps`` the scene runs in
-LAMMPS on ``--threads`` MPI ranks (mifluid lammps, then mifluid import).
+LAMMPS on ``--threads`` MPI ranks (mifluid lammps, then mifluid import). With ``--matched``
+and ``--skip-outside TARGET`` (a simplification of the search and its variant's target regime),
+a model whose measured regime is outside the target before it runs (mifluid.study.regime.outside)
+is not simulated: OUT then has no frames and says why (``NOT RUN: outside its regime: …``), and
+the judge records it outside its regime.
 """
 
 import argparse
@@ -16,7 +20,10 @@ import sys
 from mifluid.apps import workflow
 from mifluid.engine.runs import run_to_file
 from mifluid.errors import UsageError
+from mifluid.io import trajectory
+from mifluid.io.atomic import write_netcdf
 from mifluid.scene import SceneError, load_scene
+from mifluid.study.regime import outside
 
 
 THERMO_STEPS = 5000      # a line every 5 to 10 s of the paper's flows: tens of lines a log
@@ -39,13 +46,25 @@ def main(argv=None):
     parser.add_argument("--matched", type=pathlib.Path, default=None, metavar="REGIME.json",
                         help="a mifluid characterize --match output: its re-chosen z and k "
                         "are applied after the overrides")
+    parser.add_argument("--skip-outside", default=None, metavar="TARGET",
+                        help="JSON of the target regime: with --matched, a model whose matched "
+                        "regime is outside it is not run (its result says why)")
     args = parser.parse_args(argv)
-    matched = [] if args.matched is None else json.loads(args.matched.read_text())["match"]["overrides"]
+    if args.skip_outside is not None and args.matched is None:
+        parser.error("--skip-outside needs --matched (the regime it is checked on)")
+    regime = None if args.matched is None else json.loads(args.matched.read_text())
+    matched = [] if regime is None else regime["match"]["overrides"]
     try:
         scene = load_scene(args.scene, args.overrides + matched + [f"seed={args.seed}"])
     except SceneError as error:
         print(f"error: the scene has {len(error.problems)} problem(s):\n{error}", file=sys.stderr)
         return 2
+    reasons = [] if args.skip_outside is None else outside(regime, json.loads(args.skip_outside))
+    if reasons:
+        status = "NOT RUN: outside its regime: " + "; ".join(reasons)
+        write_netcdf(trajectory.without_frames(scene, status), args.output)
+        print(f"{args.output}: {status}")
+        return 0
     if args.engine == "lammps":
         from mifluid.study.lammps_deck import run_in_lammps
         try:
@@ -66,6 +85,8 @@ def main(argv=None):
 def rule_arguments(snakemake):
     """The command line of a ``simulate`` job."""
     matched = ["--matched", snakemake.input.regime] if "regime" in snakemake.input.keys() else []
+    if matched and snakemake.params.skip_outside:
+        matched += ["--skip-outside", json.dumps(snakemake.params.skip_outside)]
     return ([snakemake.input.scene, snakemake.output[0], "--seed", snakemake.wildcards.seed,
              "--threads", snakemake.threads, "--engine", snakemake.params.engine] + matched
             + [word for override in snakemake.params.overrides for word in ("--set", override)])

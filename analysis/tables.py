@@ -61,6 +61,7 @@ from mifluid.apps import workflow
 from mifluid.io import conventions
 from mifluid.io.atomic import write_netcdf, write_text
 from mifluid.scene import load_scene
+from mifluid.study.phenomena import across_seeds, record_observations
 from mifluid.study.regime import fluid_interactions, fluid_model
 from mifluid.study.search import plan, searched
 
@@ -89,11 +90,29 @@ def outcome(records, phenomenon):
         elif found is None:
             texts.append("not analysed")
         else:
-            value = "-" if found["value"] is None else f"{found['value']:.3g} {found['unit']}"
+            unit = "" if found["unit"] in ("", "1") else f" {found['unit']}"   # "1": a ratio
+            value = "-" if found["value"] is None else f"{found['value']:.3g}{unit}"
             texts.append(f"{value} ({found['reason']})")
             passes.append(found["passed"])
     passed = sum(passes) > len(records) / 2 if passes else None
+    texts = list(dict.fromkeys(texts))               # a text every seed gave, once
     return "; ".join(texts), passed, f"{sum(passes)}/{len(records)}"
+
+
+def seeds_verdict(records, run, phenomenon):
+    """The verdict of ``phenomenon`` over the seeds' ``records`` (mifluid.study.phenomena:
+    present, absent, in some seeds, outside regime, run failed), the run's target regime
+    applied."""
+    return across_seeds(record_observations(record, [phenomenon], run["regime"])[phenomenon].verdict
+                        for record in records)
+
+
+def agreement(verdict, claim):
+    """Whether a ``verdict`` agrees with the paper's ``claim`` (True, False, None: no claim):
+    None unless the seeds all showed it or all did not (present, absent)."""
+    if claim is None or verdict not in ("present", "absent"):
+        return None
+    return (verdict == "present") == claim
 
 
 REGIME_COLUMNS = {"reynolds": "reynolds", "mach": "mach", "resolution": "resolution",
@@ -129,6 +148,46 @@ def regime_cells(records, run, phenomenon):
     return cells
 
 
+def significant(value, digits=3):
+    """A number as people read it: ``digits`` significant figures, "–" where there is none."""
+    if value is None or value != value:
+        return "–"
+    return f"{value:.{digits}g}"
+
+
+def readable_models(models):
+    """The minimal-model table as Markdown people read: experiment, variant, phenomenon,
+    verdict (over the seeds), seeds that showed it, Re, Ma, the state of the medium, whether it
+    was judged inside its regime, the paper's claim and the agreement, numbers to 3
+    significant figures; what each row measured and why it was outside its regime in numbered
+    notes below the table."""
+    lines = ["| experiment | variant | phenomenon | verdict | seeds passed | Re | Ma | medium | judged "
+             "| paper | agrees | note |", "|" + "---|" * 12]
+    notes = []
+    for row in models.itertuples():
+        notes.append(f"{len(notes) + 1}. {row.experiment} {row.variant}, {row.phenomenon}: "
+                     + row.measured.replace("|", "/")
+                     + (f". {row.judged}" if row.judged.startswith("outside") else ""))
+        judged = ("outside" if row.judged.startswith("outside") else
+                  "inside" if row.judged == "inside regime" else row.judged or "no regime")
+        claim = {True: "yes", False: "no"}.get(row.paper_claim, "–")
+        medium = row.medium_state if isinstance(row.medium_state, str) else "–"
+        agrees = {True: "yes", False: "**no**"}.get(row.agrees, "–")
+        lines.append(f"| {row.experiment} | {row.variant} | {row.phenomenon} | {row.verdict} | "
+                     f"{row.seeds_passed} | {significant(row.reynolds)} | "
+                     f"{significant(row.mach)} | {medium} | {judged} | {claim} "
+                     f"| {agrees} | {len(notes)} |")
+    return "\n".join(lines) + "\n\nWhat each row measured, per seed:\n\n" + "\n".join(notes) + "\n"
+
+
+def readable_grid(grid, notes):
+    """The ingredient grid as Markdown, with the run behind each cell listed below."""
+    cells = grid.astype(object).where(grid.notna(), "–").astype(str)
+    lines = ["| " + " | ".join(grid.columns) + " |", "|" + "---|" * len(grid.columns)]
+    lines += ["| " + " | ".join(row) + " |" for row in cells.values]
+    return "\n".join(lines) + "\n\n" + "\n".join(f"- {note}" for note in notes) + "\n"
+
+
 def markdown(frame):
     """A DataFrame as a GitHub Markdown table."""
     cells = frame.astype(object).where(frame.notna(), "").astype(str)
@@ -147,16 +206,45 @@ def models_table(config, runs, results):
         for phenomenon, claim in claims.items():
             measured, passed, count = outcome(records, phenomenon)
             regime = regime_cells(records, run, phenomenon)
-            judged = not regime["judged"].startswith("outside")
+            found = seeds_verdict(records, run, phenomenon)
             rows.append({"experiment": experiment, "variant": case, "phenomenon": phenomenon,
                          "measured": measured, "passed": bool(passed), "seeds_passed": count,
-                         "paper_claim": claim, **regime,
-                         "agrees": None if passed is None or claim is None or not judged
-                         else passed == claim})
-    return pd.DataFrame(rows, columns=["experiment", "variant", "phenomenon", "measured", "passed",
-                                       "seeds_passed", "paper_claim", *REGIME_COLUMNS, *MEDIUM_COLUMNS,
-                                       "judged",
-                                       "agrees"])
+                         "verdict": found, "paper_claim": claim, **regime,
+                         "agrees": agreement(found, claim)})
+    return pd.DataFrame(rows, columns=MODELS_COLUMNS)
+
+
+# the long name and units of each column of minimal_models (its NetCDF variables)
+MODELS_VARIABLES = {
+    "experiment": ("experiment of config/config.yaml", None),
+    "variant": ("variant of the experiment", None),
+    "phenomenon": ("phenomenon judged (mifluid.analysis.criteria)", None),
+    "measured": ("what each seed's criterion measured, and why", None),
+    "passed": ("the criterion passed in a majority of the seeds", None),
+    "seeds_passed": ("seeds whose criterion passed, of the seeds run", None),
+    "verdict": ("verdict over the seeds: present, absent, in some seeds, outside regime, "
+                "run failed", None),
+    "paper_claim": ("whether the paper says the variant shows the phenomenon", None),
+    "reynolds": ("Reynolds number U L / nu of the target regime's speed and length", "1"),
+    "mach": ("Mach number U / c of the target regime's speed", "1"),
+    "resolution": ("particles across the key length L", "1"),
+    "flow_times": ("length of the run in flow times L / U", "1"),
+    "nu_m2_s": ("kinematic viscosity of the fluid (shear wave)", "m2 s-1"),
+    "sound_speed_m_s": ("speed of sound of the fluid (sound wave)", "m s-1"),
+    "nu_flow_m2_s": ("kinematic viscosity at the flow's shear rate U / L (flow curve)",
+                     "m2 s-1"),
+    "yield_stress_n_m": ("yield stress of the fluid (flow curve)", "N m-1"),
+    "yield_stress_stderr_n_m": ("standard error of the yield stress", "N m-1"),
+    "medium_state": ("state of the medium: crystal, glass, liquid or gas", None),
+    "bond_order": ("bond-orientational order of the medium", "1"),
+    "crystalline_fraction": ("fraction of the medium's masses in crystalline order", "1"),
+    "lindemann": ("Lindemann parameter of the medium", "1"),
+    "granular_temperature_m2_s2": ("granular temperature of the medium", "m2 s-2"),
+    "judged": ("inside regime, or outside regime and why", None),
+    "agrees": ("whether the verdict agrees with the paper's claim (missing: not judged)",
+               None),
+}
+MODELS_COLUMNS = list(MODELS_VARIABLES)
 
 
 def search_table(config, runs, results):
@@ -170,7 +258,7 @@ def search_table(config, runs, results):
             continue
         base = load(results, experiment, case, run["seeds"])
         analysed = {v["phenomenon"] for record in base for v in record["verdicts"]}
-        shown = {p for p in analysed if outcome(base, p)[1]}
+        shown = {p for p in analysed if seeds_verdict(base, run, p) == "present"}
         asked = ({p for p, claim in variant.get("claims", {}).items() if claim}
                  | set((run["regime"] or {}).get("phenomena", [])))
         simplified = [(c, r) for (e, c), r in runs.items()
@@ -181,18 +269,18 @@ def search_table(config, runs, results):
                 records = load(results, experiment, simple_case, simple["seeds"])
                 measured, passed, count = outcome(records, phenomenon)
                 regime = regime_cells(records, simple, phenomenon)
-                judged = not regime["judged"].startswith("outside")
+                found = seeds_verdict(records, simple, phenomenon)
                 match = (records[0].get("regime") or {}).get("match") or {}
                 changes = simple["overrides"][len(run["overrides"]):] + match.get("overrides", [])
-                lost = (None if phenomenon not in shown or passed is None or not judged
-                        else not passed)
+                lost = ({"absent": True, "present": False}.get(found)
+                        if phenomenon in shown else None)
                 linked = _links_made(records, simple)
                 group.append({"experiment": experiment, "variant": case, "phenomenon": phenomenon,
                               "variant_shows": phenomenon in shown,
                               "simplification": simple["simplification"],
                               "overrides": " ".join(changes),
                               "measured": measured, "shown": passed, "seeds_passed": count,
-                              **regime, "regime_kept": "; ".join(match.get("status", {}).values()),
+                              "verdict": found, **regime, "regime_kept": "; ".join(match.get("status", {}).values()),
                               "links_made": linked, "lost": lost})
             lost = [row["lost"] for row in group]
             # minimal: it shows it and every simplification loses it; not: one keeps it; else
@@ -205,9 +293,70 @@ def search_table(config, runs, results):
             rows += group
     return pd.DataFrame(rows, columns=["experiment", "variant", "phenomenon", "variant_shows",
                                        "simplification", "overrides", "measured", "shown",
-                                       "seeds_passed", *REGIME_COLUMNS, *MEDIUM_COLUMNS, "judged",
+                                       "seeds_passed", "verdict", *REGIME_COLUMNS, *MEDIUM_COLUMNS, "judged",
                                        "regime_kept",
                                        "links_made", "lost", "minimal"])
+
+
+GRID_LEGEND = (
+    "Each searched variant shows a phenomenon inside its regime; each column takes one "
+    "ingredient away (one single simplification of mifluid.study.search, its z and k re-chosen "
+    "to keep the variant's ν and c): **needed** where the simpler model loses the phenomenon, "
+    "**not needed** where it keeps it, **undetermined** where the simpler model leaves the "
+    "regime (it was not run), its run failed, or its seeds disagree. The paper's rows are its "
+    "own words (config/config.yaml, paper_ingredients); – it says nothing.")
+PHENOMENON_NAMES = {"von_karman": "street", "kelvin_helmholtz": "roll-up (K-H)",
+                    "curls": "curls"}
+GRID_WORDS = {True: "needed", False: "not needed"}
+
+
+def ingredient(simplification):
+    """The ingredient a single simplification (mifluid.study.search) takes away, in words."""
+    for prefix, words in (("no_", "{}"), ("linear_", "{}: its threshold"),
+                          ("athermal_", "{}: its temperature")):
+        if simplification.startswith(prefix) and simplification != "no_perturbation":
+            return words.format(simplification.removeprefix(prefix))
+    return {"half_particles": "all the particles", "no_perturbation": "the perturbation"}.get(
+        simplification, simplification)
+
+
+def ingredient_grid(search, claims):
+    """The answer of the search: one row per searched variant and phenomenon, one column per
+    simplification (its ingredient), each cell ``needed`` (the simplification loses the
+    phenomenon in every seed), ``not needed`` (it keeps it), or ``undetermined`` with why
+    (outside its regime, the run failed, in some seeds only, the variant does not show it);
+    beside each phenomenon's rows a ``paper`` row with ``claims`` (config's paper_ingredients:
+    phenomenon -> {simplification: needed / not needed}). Returns (grid, notes): the notes say
+    which run shows each cell."""
+    rows, notes = [], []
+    columns = list(dict.fromkeys(search.simplification))
+    for phenomenon, block in search.groupby("phenomenon", sort=False):
+        for (experiment, variant), group in block.groupby(["experiment", "variant"], sort=False):
+            row = {"phenomenon": PHENOMENON_NAMES.get(phenomenon, phenomenon),
+                   "shown by": f"{experiment} {variant}"}
+            shows = bool(group.variant_shows.iloc[0])
+            for _, simple in group.iterrows():
+                if not shows:
+                    word, why = "undetermined", "the variant does not show it"
+                elif pd.notna(simple.lost):
+                    word = GRID_WORDS[bool(simple.lost)]
+                    why = f"{simple.verdict}, shown in {simple.seeds_passed} seeds"
+                elif simple.verdict == "outside regime":
+                    word, why = "undetermined", simple.judged.removeprefix("outside regime: ")
+                else:
+                    word, why = "undetermined", simple.verdict
+                row[simple.simplification] = word
+                notes.append(f"{row['phenomenon']}, {experiment} {variant}, "
+                             f"{ingredient(simple.simplification)}: {word} "
+                             f"({variant}~{simple.simplification}: {why})")
+            rows.append(row)
+        paper = claims.get(phenomenon)
+        if paper:
+            rows.append({"phenomenon": PHENOMENON_NAMES.get(phenomenon, phenomenon),
+                         "shown by": "the paper", **{k: v for k, v in paper.items()
+                                                     if k in columns}})
+    grid = pd.DataFrame(rows, columns=["phenomenon", "shown by", *columns])
+    return grid.rename(columns={c: ingredient(c) for c in columns}), notes
 
 
 def _links_made(records, run):
@@ -437,15 +586,22 @@ def main(argv=None):
     write_text(models.to_csv(index=False), out / "minimal_models.csv")
     disagree = models[models.agrees == False]                                  # noqa: E712
     outside_regime = int(models.judged.str.startswith("outside").sum())
-    write_text(f"# Minimal models: measured against the paper's claims ({config['profile']} "
-               f"profile)\n\n{markdown(models)}\n{len(disagree)} of {len(models)} rows disagree "
-               f"with the paper; {int(models.agrees.isna().sum())} are not judged (no claim, the "
-               f"run failed, or outside the phenomenon's regime: {outside_regime}).\n",
-               out / "minimal_models.md")
+    grid, grid_notes = (ingredient_grid(search, config.get("paper_ingredients", {}))
+                        if len(search) else (None, []))
+    answer = (readable_grid(grid, grid_notes) if grid is not None else
+              "No variant of this profile is searched.\n")
+    write_text(f"# Minimal models ({config['profile']} profile)\n\n"
+               f"## Which ingredients each phenomenon needs\n\n{GRID_LEGEND}\n\n{answer}\n"
+               f"## Every variant against the paper's claims\n\n{readable_models(models)}\n"
+               f"{len(disagree)} of {len(models)} rows disagree with the paper; "
+               f"{int(models.agrees.isna().sum())} are not judged (no claim, the run failed, a "
+               f"verdict in some seeds only, or outside the phenomenon's regime: "
+               f"{outside_regime}).\n", out / "minimal_models.md")
     table = conventions.table(
-        models.astype({"agrees": "float"}), "minimal-model table: measured phenomena against "
-        "the claims of Habibi, Luciani & Vapillon (1996)", "mifluid minimal-model workflow",
-        descriptions={"agrees": "1 agrees with the paper, 0 disagrees, NaN not judged"})
+        models, "minimal-model table: measured phenomena against the claims of Habibi, "
+        "Luciani & Vapillon (1996)", "mifluid minimal-model workflow",
+        descriptions={name: text for name, (text, _) in MODELS_VARIABLES.items()},
+        units={name: unit for name, (_, unit) in MODELS_VARIABLES.items() if unit})
     table.attrs["profile"] = config["profile"]
     write_netcdf(table, out / "minimal_models.nc")
     write_text(search.to_csv(index=False), out / "minimal_search.csv")

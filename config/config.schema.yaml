@@ -8,6 +8,13 @@ properties:
   profile:
     description: the profile to run (quick by default, full for paper-scale runs)
     type: string
+  paper_ingredients:
+    description: what the paper says each phenomenon needs, by the search's simplifications
+      (phenomenon -> {simplification -> needed or not needed}), set beside the search's answer
+    type: object
+    additionalProperties:
+      type: object
+      additionalProperties: {enum: [needed, not needed]}
   only_experiments:
     description: run these experiments of the profile alone (default every one), e.g. the
       full profile's street sweep with only_experiments [E3_street]
@@ -24,6 +31,13 @@ properties:
       properties:
         seeds:
           description: scene seeds; every case runs once per seed
+          type: array
+          minItems: 1
+          items: {type: integer, minimum: 0}
+        regime_seeds:
+          description: the seeds of a variant whose regime bounds a phenomenon (default the
+            profile's seeds), so that each verdict inside a regime comes from several
+            realisations; its simplifications run the profile's seeds
           type: array
           minItems: 1
           items: {type: integer, minimum: 0}
@@ -52,6 +66,12 @@ properties:
             four or more give the yield stress; default none, the shear wave's nu gives Re)
           type: array
           items: {type: number, exclusiveMinimum: 0}
+        search_outside_regime:
+          description: whether a simplification of the search whose re-chosen model is
+            outside the variant's regime before it runs (Re, Ma, particles across L, flow times,
+            from mifluid characterize --match) is simulated all the same (default true); false
+            writes a result that says why it was not run, judged "outside regime"
+          type: boolean
         navier_stokes:
           description: the same-box Navier-Stokes answer of every judged wake (analysis/same_box.py,
             lattice Boltzmann)

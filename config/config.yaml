@@ -15,13 +15,27 @@
 
 profile: quick
 
+# What the paper says each phenomenon needs (§2), by the search's simplifications
+# (mifluid.study.search): needed or not needed; a simplification it says nothing about is left
+# out. The ingredient grid of results/minimal_models.md sets them beside the search's answer.
+paper_ingredients:
+  curls: {linear_viscous: needed}      # §2.1.3: "If the interaction between the two fluids
+                                       # are only linear viscous interactions, no curls"
+  kelvin_helmholtz: {no_pressure: not needed}   # §2.1.4: "viscosity is sufficient for the
+                                                # achievement of Kelvin-Helmholtz turbulences"
+  von_karman: {no_pressure: needed}    # §2.1.4: "for ... Von Karman vortex streets, the viscous
+                                       # model is not sufficient"; §2.2 adds pressure
+
 profiles:
   quick:                   # every case once, short runs: the whole workflow in minutes
     seeds: [1]
+    regime_seeds: [1, 2]   # a variant whose regime bounds a phenomenon: two realisations
     threads: 1             # numba threads per simulation (jobs run side by side)
     wave_particles: 600    # masses in the wave boxes of mifluid characterize (E3's fluid:
                            # nu 1.4, 1.8, 2.3e-3 m²/s with 300, 600, 1,500: scale-dependent)
     navier_stokes: {resolutions: [20], flow_times: 150}   # each wake's same-box answer
+    search_outside_regime: false   # a simplification outside the regime before it runs is
+                                   # not run (its row says why): the search judges none there
   full:                    # the paper's durations (fig. 2 spans 30 s), three seeds
     seeds: [1, 2, 3]
     threads: 2
@@ -171,7 +185,7 @@ experiments:
     variants:
       held:                # 9,940 masses for 190 s, 2.0e9 particle-steps: the quick profile's
         claims: {kelvin_helmholtz: true, curls: true}     # one roll-up inside its regime
-        search: [full]
+        search: [quick, full]
       thermal:             # with a temperature that melts the medium at rest (see E2_layer)
         overrides: ["interactions.viscous.temperature=1e-5 J"]
         claims: {kelvin_helmholtz: null, curls: null}
@@ -299,6 +313,7 @@ experiments:
                     "time_step=1/50 s", "duration=450 s"]
         claims: {von_karman: true}
         regime: {speed: 0.09}
+        search: [quick]
         only: [quick]
       re95_solid:          # re95_quick past a solid body instead of the porous ring (issue 41:
         # 227 of its fluid masses sat inside the ring, crossing it at 0.04 U): the fluid's own
@@ -364,6 +379,7 @@ experiments:
         # give 0.182, Ma 0.603 against the bound 0.6), as the search's --match does
         overrides: ["interactions.viscous=null", "interactions.pressure.k=0.158 N/m"]
         claims: {kelvin_helmholtz: null, curls: null}
+        search: [quick, full]
       thermal:             # the paper's interactions and a temperature (DPD): kT = 1e-5 J melts
         # E3's fluid at rest (Lindemann 0.40 against 0.025, a glass, without; T_g 2e-4 m²/s²)
         overrides: ["interactions.viscous.temperature=1e-5 J"]

@@ -51,9 +51,10 @@ def outputs(tmp_path_factory):
     files["fields"] = write_netcdf(velocity_field(source), folder / "fields.nc")
     files["presence"] = write_netcdf(refine(source, resolution=120),
                                      folder / "presence.nc", compress=True)
-    table = pd.DataFrame({"experiment": ["E1", "E2"], "agrees": [1.0, np.nan], "Re": [1.2, 52.0]})
-    files["table"] = write_netcdf(conventions.table(table, "a table", "mifluid"),
-                                  folder / "table.nc")
+    table = pd.DataFrame({"experiment": ["E1", "E2"], "agrees": [True, None],
+                          "passed": [True, False], "Re": [1.2, 52.0]})
+    files["table"] = write_netcdf(conventions.table(table, "a table", "mifluid",
+                                                    units={"Re": "1"}), folder / "table.nc")
     return files
 
 
@@ -67,6 +68,14 @@ def test_the_cf_checker_finds_no_error(outputs, kind):
     # what is left are recommendations CF cannot meet for a particle run: the energies are
     # time series beside the trajectories of one file (§9.1)
     assert all(w.startswith("§9.1") for w in warnings), warnings
+
+
+def test_a_table_keeps_its_booleans_and_units(outputs):
+    with xr.open_dataset(outputs["table"]) as table:
+        assert table.passed.dtype == bool and list(table.passed.values) == [True, False]
+        assert table.agrees.attrs["flag_meanings"] == "false true"     # a CF flag, missing -1
+        assert table.agrees.values[0] == 1 and np.isnan(table.agrees.values[1])
+        assert table.Re.attrs["units"] == "1" and "units" not in table.experiment.attrs
 
 
 def test_cf_xarray_finds_the_axes_of_a_result_and_a_field(outputs):

@@ -10,10 +10,13 @@ import yaml
 
 from mifluid.errors import InputError
 from mifluid.study.phenomena import (
+    Observation,
     VerdictChanged,
+    across_seeds,
     check,
     config_cases,
     expected_document,
+    mismatches,
     read_expected,
     verdict_of,
 )
@@ -31,6 +34,24 @@ def test_the_verdict_words():
     assert verdict_of("complete", True, False, ["Ma = 3 above 0.3"]) == "present"  # not bounded
     assert verdict_of("FAILED: blew up", None, False, []) == "run failed"
     assert verdict_of("complete", None, False, []) == "run failed"         # not analysed
+
+
+def test_a_verdict_over_seeds_says_when_only_some_show_it():
+    assert across_seeds(["present", "present"]) == "present"
+    assert across_seeds(["absent", "absent", "absent"]) == "absent"
+    assert across_seeds(["present", "absent"]) == "in some seeds"        # never rounded
+    assert across_seeds(["absent", "present", "present"]) == "in some seeds"
+    assert across_seeds(["present", "outside regime"]) == "outside regime"  # a seed's solid
+    assert across_seeds(["present", "run failed"]) == "run failed"
+
+
+def test_a_changed_verdict_over_seeds_names_each_seed():
+    seeds = [{"curls": Observation("curls", word, 1.0, "turns", "r")}
+             for word in ("present", "absent")]
+    lines = mismatches(seeds, {"curls": "present"}, "X.v")
+    assert lines == ["X.v: curls: expected present, found in some seeds (seed 1 of 2: present "
+                     "(1 turns: r); seed 2 of 2: absent (1 turns: r))"]
+    assert mismatches(seeds, {"curls": "in some seeds"}, "X.v") == []
 
 
 @pytest.mark.parametrize("profile", ["quick", "full"])
@@ -51,7 +72,7 @@ def test_a_wrong_verdict_word_is_named_with_its_place(tmp_path):
     path = tmp_path / "expected.yaml"
     path.write_text("quick:\n  E1:\n    thresholded: {curls: yes please}\n")
     with pytest.raises(InputError, match=r"quick\.E1\.thresholded\.curls: 'yes please' is not "
-                                         r"one of present, absent, outside regime, run failed"):
+                                         r"one of present, absent, in some seeds, outside regime, run failed"):
         read_expected(path, "quick")
     with pytest.raises(InputError, match=r"no verdicts recorded for the profile 'full'"):
         read_expected(path, "full")

@@ -1,7 +1,9 @@
 """The phenomenon suite: every variant of the config's profile shows, in its own regime, what
 config/expected.yaml records (``pytest -m phenomena``, ``make phenomena``; one experiment:
 ``-k E3_driven``). The profile is ``MIFLUID_PROFILE`` (default quick). Each case runs its scene,
-measures its regime and applies the criteria as the workflow does (mifluid.study.phenomena)."""
+measures its regime and applies the criteria as the workflow does (mifluid.study.phenomena),
+once per seed of the variant (two where its regime bounds a phenomenon, in quick), the verdict
+the seeds' together (present in some seeds only: ``in some seeds``)."""
 
 import os
 import pathlib
@@ -42,13 +44,15 @@ def test_the_variant_shows_the_recorded_verdicts(key):
     assert set(expected) == set(case["phenomena"]), (
         f"{experiment}.{variant}: {EXPECTED_FILE.name} records {sorted(expected)}, the config "
         f"claims {sorted(case['phenomena'])}; record them again with analysis/expected.py")
-    reference = None
-    if case["feedback"] is not None:
-        other = CASES[experiment, case["feedback"]["reference"]]
-        reference = simulate(other["scene"], other["overrides"], other["seed"], threads())
-    found = observe(case["scene"], case["phenomena"], case["overrides"], case["analysis"],
-                    case["regime"], case["seed"], threads(), case["particles"], reference,
-                    (case["feedback"] or {}).get("object"))
+    found = []               # every seed of the variant: the verdict is the seeds' together
+    for seed in case["seeds"]:
+        reference = None
+        if case["feedback"] is not None:
+            other = CASES[experiment, case["feedback"]["reference"]]
+            reference = simulate(other["scene"], other["overrides"], seed, threads())
+        found.append(observe(case["scene"], case["phenomena"], case["overrides"],
+                             case["analysis"], case["regime"], seed, threads(),
+                             case["particles"], reference, (case["feedback"] or {}).get("object")))
     lines = mismatches(found, expected, f"{experiment}.{variant}")
     if lines:
         pytest.fail("verdicts changed:\n" + "\n".join(lines), pytrace=False)

@@ -41,7 +41,12 @@ def test_every_planned_run_is_a_valid_scene(profile):
     assert left_out == set()
     for (experiment, case), run in runs.items():
         load_scene(ROOT / run["scene"], run["overrides"])     # raises on a bad override
-    assert all(len(run["seeds"]) == len(CONFIG["profiles"][profile]["seeds"]) for run in runs.values())
+    seeds = CONFIG["profiles"][profile]
+    for run in runs.values():       # a variant whose regime bounds a phenomenon: regime_seeds
+        bounded = run["simplification"] is None and (run["regime"] or {}).get("phenomena")
+        assert run["seeds"] == (seeds.get("regime_seeds", seeds["seeds"]) if bounded
+                                else seeds["seeds"])
+    assert len(seeds.get("regime_seeds", seeds["seeds"])) >= 2   # a verdict from two seeds
 
 
 def test_a_profile_can_run_some_experiments_alone():
@@ -127,8 +132,8 @@ def test_a_config_mistake_stops_the_workflow_before_anything_runs():
 
 SMALL = {
     "profile": "quick",
-    "profiles": {"quick": {"seeds": [1], "threads": 1, "wave_particles": 200,
-                           "shear_duration": 5}},
+    "profiles": {"quick": {"seeds": [1], "regime_seeds": [1, 2], "threads": 1,
+                           "wave_particles": 200, "shear_duration": 5}},
     "experiments": {"X": {
         "title": "the example scene, briefly",
         "scene": "config/scenes/example.yaml",
@@ -161,7 +166,8 @@ def test_one_small_case_end_to_end(tmp_path):
                               "results/figures/X/vorticity.png"])
     models = pd.read_csv(tmp_path / "results" / "minimal_models.csv")
     assert list(models.columns) == ["experiment", "variant", "phenomenon", "measured", "passed",
-                                    "seeds_passed", "paper_claim", "reynolds", "mach", "resolution",
+                                    "seeds_passed", "verdict", "paper_claim", "reynolds", "mach",
+                                    "resolution",
                                     "flow_times", "nu_m2_s", "sound_speed_m_s", "nu_flow_m2_s",
                                     "yield_stress_n_m", "yield_stress_stderr_n_m", "medium_state",
                                     "bond_order", "crystalline_fraction", "lindemann",
@@ -170,6 +176,7 @@ def test_one_small_case_end_to_end(tmp_path):
     curls = models[(models.variant == "both") & (models.phenomenon == "curls")].iloc[0]
     assert curls.judged.startswith("outside regime") and "flow times" in curls.judged
     assert pd.isna(curls.agrees) and curls.flow_times == pytest.approx(0.1 * 0.1 / 0.1)
+    assert curls.verdict == "outside regime" and curls.seeds_passed.endswith("/2")  # two seeds
     assert curls.reynolds > 0 and curls.resolution > 1
     assert curls.medium_state in ("crystal", "glass", "liquid", "gas", "unknown")
     assert 0 <= curls.crystalline_fraction <= 1 and curls.granular_temperature_m2_s2 >= 0
@@ -201,7 +208,11 @@ def test_one_small_case_end_to_end(tmp_path):
     assert set(regime_map.case) == {"both"} | {f"both~{name}" for name in search.simplification}
     assert set(regime_map.phenomenon) == {"curls"}
     assert regime_map.set_index("case").model["both~no_viscous"] == "buffer"
-    assert (tmp_path / "results" / "minimal_models.md").read_text().startswith("# Minimal models")
+    text = (tmp_path / "results" / "minimal_models.md").read_text()
+    assert text.startswith("# Minimal models (quick profile)\n\n## Which ingredients each "
+                           "phenomenon needs")
+    assert "| dissipation | X both | " in text
+    assert max(len(line) for line in text.splitlines() if line.startswith("|")) < 200
     fidelity = pd.read_csv(tmp_path / "results" / "fidelity.csv")
     curl = fidelity[(fidelity.variant == "both") & (fidelity.phenomenon == "curls")].iloc[0]
     assert curl.regime.startswith("outside") and curl.reynolds == curls.reynolds
@@ -235,11 +246,46 @@ def test_a_phenomenon_passes_in_a_majority_of_seeds():
 
 
 def _tables_module():
+    return _analysis_script("tables")
+
+
+def _analysis_script(name):
     import importlib.util
-    spec = importlib.util.spec_from_file_location("tables", ROOT / "analysis" / "tables.py")
-    tables = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(tables)
-    return tables
+    spec = importlib.util.spec_from_file_location(name, ROOT / "analysis" / f"{name}.py")
+    script = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(script)
+    return script
+
+
+def test_a_simplification_outside_its_regime_is_not_run(tmp_path):
+    """With --skip-outside, a model whose matched regime misses the target is not simulated:
+    its result says why and has no frames, and the judge records it outside its regime; one
+    inside runs."""
+    from mifluid.io import trajectory
+    simulate = _analysis_script("simulate")
+    target = {"phenomena": ["curls"], "group": "upper", "length": 0.1, "speed": 0.1,
+              "reynolds": [47, None], "mach": 0.6}
+    for name, reynolds in (("outside", 12.0), ("inside", 80.0)):
+        regime = {"reynolds": reynolds, "reynolds_lower_bound": float("nan"), "mach": 0.4,
+                  "resolution": 20.0, "flow_times": 50.0, "nu_m2_s": 1e-3,
+                  "sound_speed_m_s": 0.25, "match": {"overrides": []}}
+        (tmp_path / f"{name}.json").write_text(json.dumps(regime))
+        assert simulate.main([str(ROOT / "config" / "scenes" / "example.yaml"),
+                              str(tmp_path / f"{name}.nc"), "--seed", "1",
+                              "--matched", str(tmp_path / f"{name}.json"),
+                              "--skip-outside", json.dumps(target),
+                              "--set", "duration=0.02 s"]) == 0
+    skipped = trajectory.read(tmp_path / "outside.nc")
+    assert trajectory.status(skipped) == "NOT RUN: outside its regime: Re = 12 below 47"
+    assert not trajectory.has_frames(skipped)
+    assert trajectory.status(trajectory.read(tmp_path / "inside.nc")) == "complete"
+    judge = _analysis_script("judge")
+    assert judge.main([str(tmp_path / "outside.nc"), str(tmp_path / "outside_criteria.json"),
+                       "--fields", str(tmp_path / "fields.nc"),
+                       "--regime", str(tmp_path / "outside.json"),
+                       "--target", json.dumps(target)]) == 0
+    record = json.loads((tmp_path / "outside_criteria.json").read_text())
+    assert record["regime"]["outside"] == ["Re = 12 below 47"] and record["verdicts"] == []
 
 
 def test_the_search_lists_a_phenomenon_only_a_simplification_shows(tmp_path):
@@ -270,6 +316,30 @@ def test_the_search_lists_a_phenomenon_only_a_simplification_shows(tmp_path):
     assert tables.search_summary(search) == (
         "- **X v, kelvin_helmholtz: not shown by the variant.** Shown by its simplifications "
         "inside the regime: no_viscous; outside it (not judged): linear_viscous.\n")
+
+
+def test_the_ingredient_grid_says_needed_not_needed_and_why_undetermined():
+    tables = _tables_module()
+    row = {"experiment": "E", "variant": "v", "phenomenon": "von_karman", "variant_shows": True,
+           "judged": "inside regime", "seeds_passed": "0/1"}
+    search = pd.DataFrame([
+        {**row, "simplification": "no_viscous", "verdict": "absent", "lost": True},
+        {**row, "simplification": "athermal_viscous", "verdict": "present", "lost": False,
+         "seeds_passed": "1/1"},
+        {**row, "simplification": "no_pressure", "verdict": "outside regime", "lost": None,
+         "judged": "outside regime: no sound speed"},
+        {**row, "simplification": "half_particles", "verdict": "in some seeds", "lost": None}])
+    grid, notes = tables.ingredient_grid(search, {"von_karman": {"no_pressure": "needed"}})
+    assert list(grid.columns) == ["phenomenon", "shown by", "viscous", "viscous: its temperature",
+                                  "pressure", "all the particles"]
+    answer, paper = grid.iloc[0], grid.iloc[1]
+    assert (answer["shown by"], answer["viscous"], answer["viscous: its temperature"]) == (
+        "E v", "needed", "not needed")
+    assert answer["pressure"] == answer["all the particles"] == "undetermined"
+    assert paper["shown by"] == "the paper" and paper["pressure"] == "needed"
+    assert pd.isna(paper["viscous"])                      # the paper says nothing about it
+    assert "street, E v, pressure: undetermined (v~no_pressure: no sound speed)" in notes
+    assert "street, E v, all the particles: undetermined (v~half_particles: in some seeds)" in notes
 
 
 def test_a_job_runs_numba_on_its_own_threads(tmp_path, monkeypatch):

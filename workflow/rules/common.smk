@@ -2,6 +2,8 @@
 import pathlib
 
 import mifluid
+from mifluid.analysis.criteria.wake import contact_distance
+from mifluid.scene import load_scene
 from mifluid.study.search import plan
 
 PROFILE = config["profiles"][config["profile"]]
@@ -108,6 +110,15 @@ def simulate_inputs(wildcards):
     return inputs
 
 
+def skipped_outside_regime(wildcards):
+    """The target regime a simplification is checked on before it runs (not run outside it),
+    where the profile's ``search_outside_regime`` is false; else {} (it runs)."""
+    run = RUNS[wildcards.experiment, wildcards.case]
+    if PROFILE.get("search_outside_regime", True) or not parent_regime(wildcards):
+        return {}
+    return run["regime"]
+
+
 def characterize_inputs(wildcards):
     inputs = {"scene": scene_file(wildcards)}
     if parent_regime(wildcards):
@@ -130,9 +141,20 @@ def characterize_command(wildcards, input, output, threads):
              "--particles", PROFILE.get("wave_particles", 1500)] + match
             + (["--shear-duration", PROFILE["shear_duration"]] if "shear_duration" in PROFILE else [])
             + (["--flow-curve", *rates] if rates else [])
-            + (["--slip", regime["wall"]] if "wall" in regime and regime.get("phenomena") else [])
+            + (["--slip", regime["wall"]] if wall_touched(run) else [])
             + [word for override in run["overrides"] + [f"seed={run['seeds'][0]}"]
                for word in ("--set", override)])
+
+
+def wall_touched(run):
+    """Whether a case's regime names a ``wall`` (for a phenomenon) that an interaction still
+    joins to its fluid: the slip is measured there (a simplification that removed the contact,
+    no_obstacle, has no wall to slip at)."""
+    regime = run["regime"]
+    if "wall" not in regime or not regime.get("phenomena"):
+        return False
+    scene = load_scene(run["scene"], run["overrides"])
+    return contact_distance(scene, regime["wall"], [regime["group"]]) > 0
 
 
 def refinement(wildcards):
@@ -154,10 +176,13 @@ def refine_command(wildcards, input, output):
 
 
 def judged_wakes():
-    """Every case (variants and simplifications) that claims a street or whose regime bounds
-    one: each has a same-box Navier-Stokes answer (or the reason it has none)."""
+    """Every variant that claims a street or whose regime bounds one: each has a same-box
+    Navier-Stokes answer (or the reason it has none); a simplification of the search has none
+    (its fidelity row says so): its street is the question, not its Strouhal number."""
     cases = []
     for (experiment, case), run in RUNS.items():
+        if run["simplification"] is not None:
+            continue
         spec = config["experiments"][experiment]
         claims = spec["variants"][run["variant"]].get("claims", {})
         if "von_karman" in claims or "von_karman" in (run["regime"] or {}).get("phenomena", []):

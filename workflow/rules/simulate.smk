@@ -16,6 +16,7 @@ rule simulate:
     params:
         overrides=lambda w: RUNS[w.experiment, w.case]["overrides"],
         engine=lambda w: RUNS[w.experiment, w.case]["engine"],
+        skip_outside=skipped_outside_regime,
         code=ENGINE_CODE,
     threads: PROFILE["threads"]
     conda:

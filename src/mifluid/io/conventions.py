@@ -58,13 +58,28 @@ def encoding(dataset):
     return {name: {"_FillValue": None} for name in dataset.dims if name in dataset.variables}
 
 
-def table(frame, title, source, row="row", descriptions=None):
+FLAGS = {"flag_values": np.array([0, 1], np.int8), "flag_meanings": "false true"}
+
+
+def table(frame, title, source, row="row", descriptions=None, units=None):
     """A pandas table as a CF Dataset along ``row``: each column a variable whose long name is
-    its entry in ``descriptions`` (or its own name)."""
+    its entry in ``descriptions`` (or its own name) and whose ``units`` are its entry in
+    ``units`` (none: a text or a flag). A column of booleans stays boolean (xarray reads it
+    back as bool); one with missing values too (True, False, None) is a CF flag: int8 0 or 1,
+    -1 where missing (read back as 0., 1., NaN)."""
     import xarray as xr
-    dataset = xr.Dataset.from_dataframe(frame.reset_index(drop=True).rename_axis(row))
+    frame = frame.reset_index(drop=True)
+    dataset = xr.Dataset.from_dataframe(frame.rename_axis(row))
     dataset[row].attrs["long_name"] = f"{row} of the table"
     for name in frame.columns:
+        known = frame[name].dropna()
+        if frame[name].dtype == object and len(known) and all(isinstance(v, (bool, np.bool_))
+                                                                for v in known):
+            flags = frame[name].map({True: 1, False: 0}).fillna(-1).astype(np.int8)
+            dataset[name] = (row, flags.to_numpy(), dict(FLAGS))
+            dataset[name].encoding["_FillValue"] = np.int8(-1)
         dataset[name].attrs["long_name"] = (descriptions or {}).get(name, name.replace("_", " "))
+        if name in (units or {}):
+            dataset[name].attrs["units"] = units[name]
     dataset.attrs.update(global_attributes(title, source))
     return dataset

@@ -11,6 +11,10 @@ The verdict of one phenomenon in one run is one of :data:`VERDICTS`:
 - ``present`` / ``absent``: otherwise, whether its criterion passes;
 - ``run failed``: the run blew up, was refused, or could not be analysed.
 
+Over several seeds (:func:`across_seeds`) a verdict is the one word where every seed gives it,
+and ``in some seeds`` where the phenomenon is present in some and absent in the others: a
+property of a marginal flow, never rounded to present or absent.
+
 The same run, regime and criteria as the workflow's simulate, characterize and judge
 rules, so the verdicts recorded from a workflow run (``analysis/expected.py``) are the
 ones :func:`observe` finds. For one's own scene::
@@ -41,7 +45,7 @@ from ..scene import load_scene
 from .regime import characterize, outside
 from .search import plan
 
-VERDICTS = ("present", "absent", "outside regime", "run failed")
+VERDICTS = ("present", "absent", "in some seeds", "outside regime", "run failed")
 # The states of a medium that bound every phenomenon of a fluid (a street, a roll-up, curls):
 # a solid's particles keep their neighbours (mifluid.analysis.state).
 SOLID_STATES = ("crystal", "glass")
@@ -82,6 +86,18 @@ def verdict_of(status, passed, bounded, reasons):
     if status != "complete" or passed is None:
         return "run failed"
     return "present" if passed else "absent"
+
+
+def across_seeds(words):
+    """One verdict from the verdicts of several seeds (each one of :data:`VERDICTS`): the
+    word every seed gives; ``in some seeds`` where some give present and the others absent;
+    else ``outside regime`` if a seed is outside it (its medium a solid), else ``run failed``."""
+    words = set(words)
+    if len(words) == 1:
+        return words.pop()
+    if words == {"present", "absent"}:
+        return "in some seeds"
+    return "outside regime" if "outside regime" in words else "run failed"
 
 
 def record_observations(record, phenomena, target):
@@ -195,15 +211,24 @@ class VerdictChanged(AssertionError):
 
 def mismatches(observations, expected, name="case"):
     """The message lines of the phenomena whose verdict is not ``expected`` (a dict
-    phenomenon → verdict)."""
+    phenomenon → verdict); ``observations`` is one run's (:func:`observe`) or a list of them,
+    one per seed, judged together (:func:`across_seeds`)."""
+    seeds = observations if isinstance(observations, list) else [observations]
     lines = []
     for phenomenon, wanted in expected.items():
         if wanted not in VERDICTS:
             raise InputError(f"{name}: {phenomenon}: expected verdict {wanted!r} is not one of "
                              f"{', '.join(VERDICTS)}")
-        found = observations[phenomenon]
-        if found.verdict != wanted:
-            lines.append(f"{name}: {phenomenon}: expected {wanted}, found {found.describe()}")
+        found = [seed[phenomenon] for seed in seeds]
+        verdict = across_seeds(o.verdict for o in found)
+        if verdict == wanted:
+            continue
+        if len(found) == 1:
+            lines.append(f"{name}: {phenomenon}: expected {wanted}, found {found[0].describe()}")
+        else:
+            each = "; ".join(f"seed {k + 1} of {len(found)}: {o.describe()}"
+                             for k, o in enumerate(found))
+            lines.append(f"{name}: {phenomenon}: expected {wanted}, found {verdict} ({each})")
     return lines
 
 
@@ -222,7 +247,8 @@ def check(scene, expected, **options):
 def config_cases(config, root="."):
     """The variants of the config's profile (``config["profile"]``) as phenomenon cases: a dict
     ``(experiment, variant) -> case`` with the scene, overrides, first seed, analysis options,
-    target regime, claimed phenomena and the feedback reference variant (or None)."""
+    target regime, claimed phenomena and the feedback reference variant (or None); ``seeds``
+    are the variant's (:func:`~mifluid.study.search.plan`)."""
     profile = config["profiles"][config["profile"]]
     cases = {}
     for (experiment, variant), run in plan(config, root).items():
@@ -232,7 +258,7 @@ def config_cases(config, root="."):
         entry = spec["variants"][variant]
         cases[experiment, variant] = {
             "scene": str(pathlib.Path(root) / run["scene"]), "overrides": run["overrides"],
-            "seed": run["seeds"][0], "analysis": run["analysis"],
+            "seeds": run["seeds"], "analysis": run["analysis"],
             "regime": run["regime"], "phenomena": list(entry.get("claims", {})),
             "particles": profile.get("wave_particles", WAVE_PARTICLES),
             "feedback": entry.get("feedback")}
@@ -267,12 +293,17 @@ def expected_document(config, results, root="."):
     results = pathlib.Path(results)
     recorded = {}
     for (experiment, variant), case in config_cases(config, root).items():
-        path = results / "criteria" / experiment / variant / f"seed{case['seed']}.json"
-        try:
-            record = json.loads(path.read_text())
-        except (OSError, ValueError) as error:
-            raise InputError(f"{path}: cannot read the run's criteria ({error}); run the "
-                             f"workflow's {config['profile']} profile first") from None
-        found = record_observations(record, case["phenomena"], case["regime"])
-        recorded.setdefault(experiment, {})[variant] = {p: o.verdict for p, o in found.items()}
+        words = {p: [] for p in case["phenomena"]}
+        for seed in case["seeds"]:
+            path = results / "criteria" / experiment / variant / f"seed{seed}.json"
+            try:
+                record = json.loads(path.read_text())
+            except (OSError, ValueError) as error:
+                raise InputError(f"{path}: cannot read the run's criteria ({error}); run the "
+                                 f"workflow's {config['profile']} profile first") from None
+            found = record_observations(record, case["phenomena"], case["regime"])
+            for phenomenon, observation in found.items():
+                words[phenomenon].append(observation.verdict)
+        recorded.setdefault(experiment, {})[variant] = {p: across_seeds(w)
+                                                        for p, w in words.items()}
     return {config["profile"]: recorded}

@@ -92,7 +92,10 @@ def plan(config, root="."):
     updated by the variant's, None without one), ``analysis`` (the experiment's analysis
     options updated by the variant's) and ``engine`` (the variant's, else the
     profile's, else mifluid). Simplifications are enumerated
-    for the variants marked ``search: true`` or whose ``search`` lists the profile. A variant
+    for the variants marked ``search: true`` or whose ``search`` lists the profile.
+    ``seeds`` are the profile's; a variant whose regime bounds a phenomenon runs the
+    profile's ``regime_seeds`` where it has them (a verdict inside a regime is a property of
+    the flow, not of one realisation), its simplifications the profile's ``seeds``. A variant
     with ``only`` runs under the profiles it lists. ``only_experiments`` (a list, default
     every experiment) keeps those experiments alone.
     """
@@ -116,11 +119,15 @@ def plan(config, root="."):
                                  f"reference: {reference!r} is not a variant of {experiment}")
             overrides = base + list(entry.get("overrides", []))
             regime = {**spec.get("regime", {}), **entry.get("regime", {})} or None
+            bounded = bool((regime or {}).get("phenomena"))
             common = {"experiment": experiment, "scene": spec["scene"], "variant": variant,
                       "seeds": profile["seeds"], "regime": regime,
                       "analysis": {**spec.get("analysis", {}), **entry.get("analysis", {})},
                       "engine": entry.get("engine", profile.get("engine", "mifluid"))}
-            runs[experiment, variant] = {**common, "simplification": None, "overrides": overrides}
+            runs[experiment, variant] = {
+                **common, "simplification": None, "overrides": overrides,
+                "seeds": profile.get("regime_seeds", profile["seeds"]) if bounded
+                else profile["seeds"]}
             if not searched(entry, config["profile"]):
                 continue
             scene = load_scene(pathlib.Path(root) / spec["scene"], overrides)
