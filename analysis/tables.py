@@ -466,9 +466,10 @@ def fidelity_row(experiment, variant, record, verdict, same_box=None):
            **{column: None for column in SAME_BOX_COLUMNS}, "same_box_note": ""}
     re = regime.get("reynolds", float("nan"))
     if verdict["phenomenon"] == "von_karman":
+        found = bool(details.get("check_frequency"))    # no St where the judge found none
         row.update(quantity="Strouhal number f D / U (wake probe)",
-                   measured=details.get("probe_strouhal"),
-                   stderr=details.get("probe_strouhal_stderr"),
+                   measured=details.get("probe_strouhal") if found else None,
+                   stderr=details.get("probe_strouhal_stderr") if found else None,
                    classical=float(strouhal_williamson(re)),
                    classical_source=f"Williamson (1988); Roshko (1954) "
                                     f"{float(strouhal_roshko(re)):.3g}",

@@ -440,7 +440,7 @@ def test_a_streets_fidelity_row_carries_its_same_box_answer():
     record = {"regime": {"reynolds": 82.0},
               "verdicts": [{"phenomenon": "two_way_force", "details": {"drag_coefficient": 2.1}}]}
     verdict = {"phenomenon": "von_karman", "passed": True,
-               "details": {"probe_strouhal": 0.227, "blockage": 1 / 6}}
+               "details": {"probe_strouhal": 0.227, "blockage": 1 / 6, "check_frequency": True}}
     runs = [{"strouhal": 0.1814, "probe_strouhal": 0.1813, "drag_coefficient": 1.68,
              "lift_amplitude": 0.30, "wake_length_d": 1.57, "cells_per_diameter": 20},
             {"strouhal": 0.1818, "probe_strouhal": 0.1818, "drag_coefficient": 1.67,
@@ -452,6 +452,10 @@ def test_a_streets_fidelity_row_carries_its_same_box_answer():
     assert (row["same_box_strouhal_coarser"], row["same_box_cells_per_diameter"]) == (0.1813, 30)
     none = tables.fidelity_row("E3", "v", record, verdict, {"status": "none", "reason": "walls"})
     assert none["same_box_note"] == "none: walls" and none["same_box_strouhal"] is None
+    # a wake whose probe has no valid frequency has no St, nor a ratio to the same box's
+    unfound = {**verdict, "details": {**verdict["details"], "check_frequency": False}}
+    row = tables.fidelity_row("E3_street", "re95_quick", record, unfound, answer)
+    assert row["measured"] is None and row["strouhal_over_same_box"] is None
 
 
 def test_a_job_s_log_holds_its_command_as_one_pastes_it(tmp_path, monkeypatch):
