@@ -39,7 +39,8 @@ def measured(records):
               for r in complete]
     if not complete or street[0] is None:
         return None, "no complete particle run with a wake verdict"
-    seeds = [(r.get("regime") or {}).get("reynolds") for r in complete]
+    seeds = [((r.get("regime") or {}).get("by_phenomenon", {}).get("von_karman") or {}).get(
+        "reynolds") for r in complete]            # the wake's own Re (its measured U and D)
     finite = [re for re in seeds if isinstance(re, (int, float)) and math.isfinite(re)]
     if not finite:
         return None, "the particle runs measured no Re (the shear wave did not decay)"

@@ -7,8 +7,9 @@ it), so that the tables record a failed row. A mistake in the scene or the
 configuration stops with exit status 2. With ``--engine lammps`` the scene runs in
 LAMMPS on ``--threads`` MPI ranks (mifluid lammps, then mifluid import). With ``--matched``
 and ``--skip-outside TARGET`` (a simplification of the search and its variant's target regime),
-a model whose measured regime is outside the target before it runs (mifluid.study.regime.outside)
-is not simulated: OUT then has no frames and says why (``NOT RUN: outside its regime: …``), and
+a model whose measured regime, before it runs (at the target's speed and length), is outside
+the bounds of every phenomenon the target bounds (mifluid.study.regime.outside_each) is not
+simulated: OUT then has no frames and says why (``NOT RUN: outside its regime: …``), and
 the judge records it outside its regime.
 """
 
@@ -23,7 +24,7 @@ from mifluid.errors import UsageError
 from mifluid.io import trajectory
 from mifluid.io.atomic import write_netcdf
 from mifluid.scene import SceneError, load_scene
-from mifluid.study.regime import outside
+from mifluid.study.regime import outside_each
 
 
 THERMO_STEPS = 5000      # a line every 5 to 10 s of the paper's flows: tens of lines a log
@@ -59,8 +60,10 @@ def main(argv=None):
     except SceneError as error:
         print(f"error: the scene has {len(error.problems)} problem(s):\n{error}", file=sys.stderr)
         return 2
-    reasons = [] if args.skip_outside is None else outside(regime, json.loads(args.skip_outside))
-    if reasons:
+    target = {} if args.skip_outside is None else json.loads(args.skip_outside)
+    judged = outside_each(regime, target.get("phenomena", [])) if target else {}
+    reasons = list(dict.fromkeys(r for numbers in judged.values() for r in numbers["outside"]))
+    if judged and all(numbers["outside"] for numbers in judged.values()):
         status = "NOT RUN: outside its regime: " + "; ".join(reasons)
         write_netcdf(trajectory.without_frames(scene, status), args.output)
         print(f"{args.output}: {status}")

@@ -62,7 +62,7 @@ from mifluid.io import conventions
 from mifluid.io.atomic import write_netcdf, write_text
 from mifluid.scene import load_scene
 from mifluid.study.phenomena import across_seeds, record_observations
-from mifluid.study.regime import fluid_interactions, fluid_model
+from mifluid.study.regime import BOUNDS, fluid_interactions, fluid_model
 from mifluid.study.search import plan, searched
 
 # laminar is the absence of vortices (a control before a perturbation), not a phenomenon to keep
@@ -116,7 +116,8 @@ def agreement(verdict, claim):
 
 
 REGIME_COLUMNS = {"reynolds": "reynolds", "mach": "mach", "resolution": "resolution",
-                  "flow_times": "flow_times", "nu_m2_s": "nu_m2_s",
+                  "flow_times": "flow_times", "speed_m_s": "speed_m_s", "length_m": "length_m",
+                  "nu_m2_s": "nu_m2_s",
                   "sound_speed_m_s": "sound_speed_m_s", "nu_flow_m2_s": "nu_flow_m2_s",
                   "yield_stress_n_m": "yield_stress_n_m",
                   "yield_stress_stderr_n_m": "yield_stress_stderr_n_m"}
@@ -128,12 +129,24 @@ MEDIUM_COLUMNS = {"medium_state": "state", "bond_order": "bond_order",
                   "granular_temperature_m2_s2": "granular_temperature"}
 
 
+def own_regime(record, phenomenon):
+    """A judged run's regime in ``phenomenon``'s own numbers (Re, Ma, resolution, flow times from
+    its one speed and length: mifluid.study.regime.DEFINITIONS, with the reasons it is outside
+    its bounds) over the fluid's measured ones; the fluid's alone where its regime does not
+    bound the phenomenon; None without a regime."""
+    regime = (record or {}).get("regime")
+    if regime is None:
+        return None
+    own = regime.get("by_phenomenon", {}).get(phenomenon)
+    return regime if own is None else {**regime, **own}
+
+
 def regime_cells(records, run, phenomenon):
-    """The measured regime columns of a case, the state of its medium (the first seed's,
-    over the second half of its record: mifluid.analysis.state) and how the phenomenon is
-    judged: "inside regime", "outside regime: REASONS", or "" where the regime does not
-    bound it."""
-    regime = records[0].get("regime") if records else None
+    """The measured regime columns of a case in the phenomenon's own numbers (the first
+    seed's: :func:`own_regime`), the state of its medium (the first seed's, over the second
+    half of its record: mifluid.analysis.state) and how the phenomenon is judged: "inside
+    regime", "outside regime: REASONS", or "" where the regime does not bound it."""
+    regime = own_regime(records[0], phenomenon) if records else None
     medium = records[0].get("medium") if records else None
     cells = {column: None if regime is None else regime.get(key)
              for column, key in REGIME_COLUMNS.items()}
@@ -225,10 +238,16 @@ MODELS_VARIABLES = {
     "verdict": ("verdict over the seeds: present, absent, in some seeds, outside regime, "
                 "run failed", None),
     "paper_claim": ("whether the paper says the variant shows the phenomenon", None),
-    "reynolds": ("Reynolds number U L / nu of the target regime's speed and length", "1"),
-    "mach": ("Mach number U / c of the target regime's speed", "1"),
-    "resolution": ("particles across the key length L", "1"),
+    "reynolds": ("Reynolds number U L / nu, U and L the phenomenon's own (speed_m_s, "
+                 "length_m: mifluid.study.regime.DEFINITIONS)", "1"),
+    "mach": ("Mach number U / c of the phenomenon's own speed U", "1"),
+    "resolution": ("particles across the phenomenon's own length L", "1"),
     "flow_times": ("length of the run in flow times L / U", "1"),
+    "speed_m_s": ("the speed U of Re, Ma and the flow times: a wake's measured free stream, a "
+                  "shear layer's measured velocity difference, else the target's", "m s-1"),
+    "length_m": ("the length L of Re, the resolution and the flow times: a wake's body "
+                 "diameter, a shear layer's measured vorticity thickness, else the target's",
+                 "m"),
     "nu_m2_s": ("kinematic viscosity of the fluid (shear wave)", "m2 s-1"),
     "sound_speed_m_s": ("speed of sound of the fluid (sound wave)", "m s-1"),
     "nu_flow_m2_s": ("kinematic viscosity at the flow's shear rate U / L (flow curve)",
@@ -446,8 +465,9 @@ def same_box_row(answer, strouhal):
 
 def fidelity_row(experiment, variant, record, verdict, same_box=None):
     """One verdict beside its classical value and, for a street, the Navier-Stokes answer of
-    its own box ``same_box`` (see the module docstring)."""
-    regime = record.get("regime") or {}
+    its own box ``same_box`` (see the module docstring); Re, Ma and flow times in the
+    phenomenon's own numbers (:func:`own_regime`)."""
+    regime = own_regime(record, verdict["phenomenon"]) or {}
     outside = regime.get("outside")
     details = verdict["details"]
     row = {"experiment": experiment, "variant": variant, "phenomenon": verdict["phenomenon"],
@@ -480,7 +500,9 @@ def fidelity_row(experiment, variant, record, verdict, same_box=None):
                                           for v in record["verdicts"]
                                           if v["phenomenon"] == "two_way_force"), None),
                    drag_coefficient_classical=float(drag_dennis_chang(re)),
-                   slip_length_d=regime.get("slip_length_l"),
+                   slip_length_d=(regime["slip_length_m"] / regime["length_m"]
+                                  if regime.get("slip_length_m") is not None
+                                  and regime.get("length_m") else regime.get("slip_length_l")),
                    slip_fraction=regime.get("slip_fraction"),
                    diameter_m=details.get("diameter_m"),
                    seen_diameter_m=details.get("seen_diameter_m"),
@@ -546,19 +568,20 @@ def regime_map_table(runs, results):
         temperature = max([entry.get("temperature", 0.0)
                            for entry in fluid_interactions(scene, group).values()] + [0.0])
         model = fluid_model(scene, group) + (" + temperature" if temperature > 0 else "")
-        regime = records[0]["regime"]
         medium = records[0].get("medium") or {}
-        floor = regime.get("reynolds_lower_bound", float("nan"))
-        bound = not regime["reynolds"] == regime["reynolds"] and floor == floor   # only Re ≳
-        low = (run["regime"].get("reynolds") or [None])[0]
         for phenomenon in bounded:
+            regime = own_regime(records[0], phenomenon)
+            floor = regime.get("reynolds_lower_bound", float("nan"))
+            bound = not regime["reynolds"] == regime["reynolds"] and floor == floor  # only Re ≳
+            target = BOUNDS[phenomenon]
             _, passed, count = outcome(records, phenomenon)
             rows.append({"experiment": experiment, "case": case, "model": model,
                          "phenomenon": phenomenon, "temperature_j": temperature,
                          "reynolds": floor if bound else regime["reynolds"],
                          "reynolds_is_lower_bound": bound, "mach": regime["mach"],
                          "medium_state": medium.get("state", "unknown"),
-                         "target_reynolds_min": low, "target_mach_max": run["regime"].get("mach"),
+                         "target_reynolds_min": (target.get("reynolds") or [None])[0],
+                         "target_mach_max": target.get("mach"),
                          "shown": bool(passed), "seeds_shown": count,
                          "inside_regime": not regime["outside"]})
     return pd.DataFrame(rows, columns=REGIME_MAP_COLUMNS)

@@ -213,7 +213,9 @@ $defs:
     additionalProperties: false
     properties:
       phenomena:
-        description: the claims judged only inside the regime
+        description: the claims judged only inside the regime, each on its own bounds (the same
+          in every experiment, mifluid.study.regime.BOUNDS) and its own numbers (Re, Ma from the
+          one speed and length of mifluid.study.regime.DEFINITIONS)
         type: array
         items: {enum: [curls, kelvin_helmholtz, von_karman, shock]}
       group: {type: string, description: "the fluid's group"}
@@ -221,14 +223,5 @@ $defs:
         layer's vorticity thickness, the jet's width"}
       speed: {type: number, exclusiveMinimum: 0, description: "key speed U (m/s): the flow
         speed or the velocity difference"}
-      reynolds:
-        description: "[min, max] of Re = U L / nu (null: unbounded)"
-        type: array
-        minItems: 2
-        maxItems: 2
-        items: {type: [number, "null"]}
-      mach: {type: [number, "null"], description: "largest Ma = U / c (null: no bound, say why)"}
-      resolution: {type: number, description: "fewest particles across L"}
-      flow_times: {type: number, description: "fewest flow times L / U in the run"}
       wall: {type: string, description: "a fixed group (the obstacle): the regime also measures
         the fluid's slip at a wall made like it (mifluid characterize --slip)"}

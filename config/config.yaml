@@ -48,11 +48,9 @@ experiments:
     title: "mixing layer with a constrained fluid (paper 2.1.3)"
     scene: config/scenes/e1_mixing_layer.yaml
     analysis: {layers: [flow, grid]}
-    # curls need circulation over viscosity in the hundreds (docs/model.md, "Regimes"): an
-    # eddy of the size the paper draws (L = 0.11 m) turned by the velocity difference 0.4 m/s;
-    # a fluid without pressure has no sound speed, so no Mach bound (curls do not need one)
-    regime: {phenomena: [curls], group: flow, length: 0.11, speed: 0.4, reynolds: [100, null],
-             mach: null, resolution: 3, flow_times: 10}
+    # curls: an eddy of the size the paper draws (L = 0.11 m) turned by the velocity
+    # difference 0.4 m/s (each phenomenon's bounds: mifluid.study.regime.BOUNDS)
+    regime: {phenomena: [curls], group: flow, length: 0.11, speed: 0.4}
     profiles:
       quick: ["duration=4 s"]
       full: ["duration=30 s"]
@@ -72,8 +70,7 @@ experiments:
     # K-H needs Re_δ = ΔU δω / ν of tens or more, a low convective Mach number ΔU / 2c (here
     # Ma = ΔU / c at most 0.6), 10 particles across δω and 5 growth times δω / (0.19 ΔU):
     # the paper's jets (ΔU 0.4 m/s across a gap of 7.5 cm) in a fluid without pressure
-    regime: {phenomena: [kelvin_helmholtz], group: upper, length: 0.075, speed: 0.4,
-             reynolds: [30, null], mach: 0.6, resolution: 10, flow_times: 26}
+    regime: {phenomena: [kelvin_helmholtz], group: upper, length: 0.075, speed: 0.4}
     perturbation: ["groups.shock.velocity=[0, 0]"]    # the mass stays 0.56 m below the jets
     profiles:
       quick: ["duration=5 s"]
@@ -97,8 +94,7 @@ experiments:
     analysis: {obstacle: obstacle, direction: [-1, 0]}   # a compression travels upstream
     # a street needs Re = U D / ν above onset (47), Ma ≲ 0.3, 10 particles across D and about
     # 35 D / U (formation, then 5 cycles at St ~ 0.2); the paper's set-up, undriven, at 0.6 m/s
-    regime: {phenomena: [von_karman], group: fluid, length: 0.3, speed: 0.6,
-             reynolds: [47, null], mach: 0.3, resolution: 10, flow_times: 35}
+    regime: {phenomena: [von_karman], group: fluid, length: 0.3, speed: 0.6}
     profiles:
       quick: ["duration=20 s"]   # wake formed by 5 D/U (~3 s), then 3 periods at St ~ 0.2 (~15 D/U)
       full: ["duration=30 s"]
@@ -136,8 +132,7 @@ experiments:
     title: "an obstacle in a uniform flow (E3's model), sizes and speeds (paper 3, fig. 8)"
     scene: config/scenes/e3_pressure.yaml
     analysis: {obstacle: obstacle}
-    regime: {phenomena: [von_karman], group: fluid, length: 0.3, speed: 0.4,
-             reynolds: [47, null], mach: 0.3, resolution: 10, flow_times: 35}
+    regime: {phenomena: [von_karman], group: fluid, length: 0.3, speed: 0.4}
     profiles:
       quick: ["duration=20 s"]   # wake formed by 5 D/U (~3 s), then 3 periods at St ~ 0.2 (~15 D/U)
       full: ["duration=30 s"]
@@ -162,8 +157,7 @@ experiments:
     refine: {variant: jet, groups: [jet], presets: [smoke, rain]}       # fig. 8
     analysis: {layers: [jet, medium]}
     # the jet's shear layers: its width 0.2 m, its speed 0.8 m/s into the medium at rest
-    regime: {phenomena: [kelvin_helmholtz, curls], group: jet, length: 0.2, speed: 0.8,
-             reynolds: [30, null], mach: 0.6, resolution: 10, flow_times: 26}
+    regime: {phenomena: [kelvin_helmholtz, curls], group: jet, length: 0.2, speed: 0.8}
     profiles:
       quick: ["duration=5 s"]
       full: ["duration=30 s"]
@@ -177,8 +171,7 @@ experiments:
     scene: config/scenes/e4_steady_jet.yaml
     analysis: {layers: [jet, medium]}
     # the jet's edges: its width 0.8 m, its speed 0.11 m/s into the medium at rest
-    regime: {phenomena: [kelvin_helmholtz, curls], group: jet, length: 0.8, speed: 0.11,
-             reynolds: [30, null], mach: 0.6, resolution: 10, flow_times: 26}
+    regime: {phenomena: [kelvin_helmholtz, curls], group: jet, length: 0.8, speed: 0.11}
     profiles:              # the paper's step: at 2.1 T (1/500 s) the jet flapped at the box's
       quick: []            # length and its K-H criterion failed (curls kept): a verdict that
       full: []             # moves with the step is not one to take at a larger step
@@ -199,7 +192,6 @@ experiments:
     refine: {variant: transonic, smoke_wire: [0.4, 0.41, 1.19], presets: [smoke]}
     analysis: {obstacle: obstacle}
     regime: {phenomena: [von_karman], group: fluid, length: 0.4, speed: 0.05,
-             reynolds: [47, null], mach: 0.3, resolution: 10, flow_times: 35,
              wall: obstacle}     # the slip at a wall made like the cylinder (its b / D)
     profiles:              # 2.1 T (results/speed_error/medium.csv: c, T_g within 0.5 %, nu 3.3 %)
       quick: ["time_step=1/500 s"]
@@ -248,8 +240,7 @@ experiments:
     # wake forms (850 s: 80 D / U), a liquid without a yield stress; measured at the scene's
     # step, 1/100 s. 28,500 masses for 850 s, 2.4e9 particle-steps: 12 min on two threads of
     # the 2-core AMD EPYC, beyond the quick profile's budget (which runs re95_quick)
-    regime: {phenomena: [von_karman], group: fluid, length: 0.8, speed: 0.075,
-             reynolds: [47, null], mach: 0.5, resolution: 20, flow_times: 35, wall: obstacle}
+    regime: {phenomena: [von_karman], group: fluid, length: 0.8, speed: 0.075, wall: obstacle}
     profiles:
       quick: []
       full: []
@@ -365,8 +356,7 @@ experiments:
     title: "a seeded subsonic double shear layer in E3's fluid (E2 in the regime of a roll-up)"
     scene: config/scenes/e2_layer.yaml
     analysis: {layers: [inner, outer]}
-    regime: {phenomena: [kelvin_helmholtz, curls], group: inner, length: 0.4, speed: 0.11,
-             reynolds: [30, null], mach: 0.6, resolution: 10, flow_times: 26}
+    regime: {phenomena: [kelvin_helmholtz, curls], group: inner, length: 0.4, speed: 0.11}
     profiles:              # 2.1 T (results/speed_error/medium.csv: c, T_g within 0.5 %, nu 3.3 %)
       quick: ["time_step=1/500 s"]
       full: ["time_step=1/500 s", "duration=200 s"]

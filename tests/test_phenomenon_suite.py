@@ -95,17 +95,21 @@ def test_a_users_scene_passes_and_a_changed_verdict_says_what_was_measured():
 def test_a_phenomenon_outside_its_regime_is_not_judged():
     """Supersonic and short (a regime as mifluid characterize gives it) in a medium that is a
     solid: outside, with the reasons; the phenomena the regime does not bound are judged."""
-    regime = {"phenomena": ["curls"], "group": "upper", "length": 0.5, "speed": 0.4,
-              "mach": 0.3, "flow_times": 10}
+    regime = {"phenomena": ["curls"], "group": "upper", "length": 0.5, "speed": 0.4}
     measured = {"reynolds": 40.0, "reynolds_lower_bound": float("nan"), "mach": 2.1,
-                "resolution": 20.0, "flow_times": 0.24, "nu_m2_s": 5e-3, "sound_speed_m_s": 0.19}
+                "resolution": 20.0, "flow_times": 0.24, "nu_m2_s": 5e-3, "sound_speed_m_s": 0.19,
+                "speed_m_s": 0.4, "length_m": 0.5}
     found = check(EXAMPLE, {"curls": "outside regime", "dissipation": "present"},
                   overrides=SHORT, regime=regime, measured=measured)
-    ma, short, solid = found["curls"].outside          # the example's medium at rest: a glass
-    assert (ma, short) == ("Ma = 2.1 above 0.3", "0.24 flow times L / U, fewer than 10")
+    low, short, solid = found["curls"].outside         # the example's medium at rest: a glass
+    # curls' bounds (mifluid.study.regime.BOUNDS): Re >= 100, 10 flow times, no Mach bound
+    assert (low, short) == ("Re = 40 below 100", "0.24 flow times L / U, fewer than 10")
     assert solid.startswith("the medium is a glass (Lindemann") and "not a fluid" in solid
     assert found["dissipation"].outside == []
     assert "Re 40, Ma 2.1" in found["curls"].describe()
+    with pytest.raises(InputError, match=r"regime: mach: not a key of a target regime .* the "
+                                         r"same in every experiment"):
+        check(EXAMPLE, {"curls": "absent"}, regime={**regime, "mach": 0.3}, measured=measured)
 
 
 def fake_run(tmp_path, status="complete", outside=()):
@@ -121,7 +125,9 @@ def fake_run(tmp_path, status="complete", outside=()):
                 {"phenomenon": "dissipation", "passed": True, "value": 0.5, "unit": "1",
                  "reason": "r"}]
     regime = {"reynolds": 10.0, "mach": 0.5, "resolution": 20.0, "flow_times": 9.0,
-              "outside": list(outside)}
+              "outside": list(outside), "by_phenomenon": {"curls": {
+                  "reynolds": 10.0, "mach": 0.5, "resolution": 20.0, "flow_times": 9.0,
+                  "outside": list(outside)}}}
     (folder / "seed4.json").write_text(json.dumps({"status": status, "regime": regime,
                                                    "verdicts": verdicts}))
     return config

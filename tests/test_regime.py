@@ -18,7 +18,16 @@ from mifluid.analysis.criteria import Verdict
 from mifluid.analysis.viscosity import sound_wave_speed
 from mifluid.apps.cli import main
 from mifluid.scene import load_scene
-from mifluid.study.regime import MATCH_TOLERANCE, MATCH_TRIES, match_regime, outside
+from mifluid.study.regime import (
+    BOUNDS,
+    DEFINITIONS,
+    MATCH_TOLERANCE,
+    MATCH_TRIES,
+    judged_numbers,
+    match_regime,
+    outside,
+    outside_each,
+)
 
 K = 2 * np.pi          # unit box
 
@@ -49,6 +58,34 @@ def test_less_than_a_period_is_not_a_sound_speed():
 
 
 REGIME = {"reynolds": 80.0, "mach": 0.25, "resolution": 12.0, "flow_times": 30.0}
+
+
+def test_each_phenomenon_s_numbers_come_from_its_own_speed_and_length():
+    """Measured at the target's U 0.1 m/s and L 0.4 m (ν 5e-4 m²/s, c 0.4 m/s, spacing 0.04 m,
+    120 s): a street's Re, Ma, resolution and flow times on the wake's measured free stream
+    and D, a K-H layer's on its measured ΔU and δω (Re_δ), curls' on the target's."""
+    measured = {"reynolds": 80.0, "reynolds_lower_bound": float("nan"), "mach": 0.25,
+                "resolution": 10.0, "flow_times": 30.0, "speed_m_s": 0.1, "length_m": 0.4}
+    street = judged_numbers(measured, "von_karman", {"flow_speed_m_s": 0.08, "diameter_m": 0.5})
+    assert street["reynolds"] == pytest.approx(0.08 * 0.5 / 5e-4)
+    assert (street["mach"], street["resolution"]) == (pytest.approx(0.2), pytest.approx(12.5))
+    assert street["flow_times"] == pytest.approx(120 * 0.08 / 0.5)
+    layer = judged_numbers(measured, "kelvin_helmholtz",
+                           {"delta_u_m_s": 0.1, "vorticity_thickness_m": 0.1})
+    assert layer["reynolds"] == pytest.approx(20.0) and layer["resolution"] == pytest.approx(2.5)
+    assert "δω" in layer["definition"]
+    before = judged_numbers(measured, "von_karman")           # before the run: the target's
+    assert before["reynolds"] == 80.0 and "before the run" in before["definition"]
+    assert judged_numbers(measured, "curls", {"delta_u_m_s": 9.0})["reynolds"] == 80.0
+    judged = outside_each(measured, ["von_karman", "kelvin_helmholtz"],
+                          {"kelvin_helmholtz": {"delta_u_m_s": 0.1, "vorticity_thickness_m": 0.1}})
+    assert judged["von_karman"]["outside"] == ["30 flow times L / U, fewer than 35"]
+    assert judged["kelvin_helmholtz"]["outside"][:2] == ["Re = 20 below 30",
+                                                        "2.5 particles across L, fewer than 10"]
+
+
+def test_every_bounded_phenomenon_has_one_definition_and_bounds():
+    assert set(DEFINITIONS) == set(BOUNDS) >= {"von_karman", "kelvin_helmholtz", "curls"}
 
 
 def test_a_regime_inside_its_target_has_no_reason():

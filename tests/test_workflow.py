@@ -138,8 +138,7 @@ SMALL = {
         "title": "the example scene, briefly",
         "scene": "config/scenes/example.yaml",
         "profiles": {"quick": ["duration=0.1 s", "output_interval=0.02 s"]},
-        "regime": {"phenomena": ["curls"], "group": "upper", "length": 0.1, "speed": 0.1,
-                   "flow_times": 1000},
+        "regime": {"phenomena": ["curls"], "group": "upper", "length": 0.1, "speed": 0.1},
         "variants": {
             "both": {"claims": {"dissipation": True, "curls": True}, "search": True},
             "unstable": {"overrides": ["interactions.viscous.z=80"], "claims": {"dissipation": True}},
@@ -167,8 +166,8 @@ def test_one_small_case_end_to_end(tmp_path):
     models = pd.read_csv(tmp_path / "results" / "minimal_models.csv")
     assert list(models.columns) == ["experiment", "variant", "phenomenon", "measured", "passed",
                                     "seeds_passed", "verdict", "paper_claim", "reynolds", "mach",
-                                    "resolution",
-                                    "flow_times", "nu_m2_s", "sound_speed_m_s", "nu_flow_m2_s",
+                                    "resolution", "flow_times", "speed_m_s", "length_m",
+                                    "nu_m2_s", "sound_speed_m_s", "nu_flow_m2_s",
                                     "yield_stress_n_m", "yield_stress_stderr_n_m", "medium_state",
                                     "bond_order", "crystalline_fraction", "lindemann",
                                     "granular_temperature_m2_s2", "judged", "agrees"]
@@ -263,12 +262,12 @@ def test_a_simplification_outside_its_regime_is_not_run(tmp_path):
     inside runs."""
     from mifluid.io import trajectory
     simulate = _analysis_script("simulate")
-    target = {"phenomena": ["curls"], "group": "upper", "length": 0.1, "speed": 0.1,
-              "reynolds": [47, None], "mach": 0.6}
-    for name, reynolds in (("outside", 12.0), ("inside", 80.0)):
+    target = {"phenomena": ["curls"], "group": "upper", "length": 0.1, "speed": 0.1}
+    for name, reynolds in (("outside", 12.0), ("inside", 150.0)):     # curls: Re >= 100
         regime = {"reynolds": reynolds, "reynolds_lower_bound": float("nan"), "mach": 0.4,
                   "resolution": 20.0, "flow_times": 50.0, "nu_m2_s": 1e-3,
-                  "sound_speed_m_s": 0.25, "match": {"overrides": []}}
+                  "sound_speed_m_s": 0.25, "speed_m_s": 0.1, "length_m": 0.1,
+                  "match": {"overrides": []}}
         (tmp_path / f"{name}.json").write_text(json.dumps(regime))
         assert simulate.main([str(ROOT / "config" / "scenes" / "example.yaml"),
                               str(tmp_path / f"{name}.nc"), "--seed", "1",
@@ -276,7 +275,7 @@ def test_a_simplification_outside_its_regime_is_not_run(tmp_path):
                               "--skip-outside", json.dumps(target),
                               "--set", "duration=0.02 s"]) == 0
     skipped = trajectory.read(tmp_path / "outside.nc")
-    assert trajectory.status(skipped) == "NOT RUN: outside its regime: Re = 12 below 47"
+    assert trajectory.status(skipped) == "NOT RUN: outside its regime: Re = 12 below 100"
     assert not trajectory.has_frames(skipped)
     assert trajectory.status(trajectory.read(tmp_path / "inside.nc")) == "complete"
     judge = _analysis_script("judge")
@@ -285,7 +284,7 @@ def test_a_simplification_outside_its_regime_is_not_run(tmp_path):
                        "--regime", str(tmp_path / "outside.json"),
                        "--target", json.dumps(target)]) == 0
     record = json.loads((tmp_path / "outside_criteria.json").read_text())
-    assert record["regime"]["outside"] == ["Re = 12 below 47"] and record["verdicts"] == []
+    assert record["regime"]["outside"] == ["Re = 12 below 100"] and record["verdicts"] == []
 
 
 def test_the_search_lists_a_phenomenon_only_a_simplification_shows(tmp_path):
@@ -295,16 +294,17 @@ def test_the_search_lists_a_phenomenon_only_a_simplification_shows(tmp_path):
     config = {"profile": "quick", "profiles": {"quick": {"seeds": [1]}}, "experiments": {"X": {
         "scene": "config/scenes/example.yaml",
         "regime": {"phenomena": ["kelvin_helmholtz"], "group": "upper", "length": 0.4,
-                   "speed": 0.1, "mach": 0.6},
+                   "speed": 0.1},
         "variants": {"v": {"claims": {"kelvin_helmholtz": True}, "search": True}}}}}
     runs = tables.plan(config, root=ROOT)
     shown = {"v~no_viscous": (True, 0.5), "v~linear_viscous": (True, 0.9)}
     for (_, case), run in runs.items():
         passed, mach = shown.get(case, (False, 0.5))
+        numbers = {"reynolds": 80.0, "mach": mach, "resolution": 10.0, "flow_times": 30.0,
+                   "outside": [] if mach <= 0.6 else [f"Ma = {mach} above 0.6"]}
         record = {"status": "complete", "regime": {
-            "reynolds": 80.0, "mach": mach, "resolution": 10.0, "flow_times": 30.0,
-            "nu_m2_s": 5e-4, "sound_speed_m_s": 0.2,
-            "outside": [] if mach <= 0.6 else [f"Ma = {mach} above 0.6"]},
+            **numbers, "nu_m2_s": 5e-4, "sound_speed_m_s": 0.2,
+            "by_phenomenon": {"kelvin_helmholtz": numbers}},
             "verdicts": [{"phenomenon": "kelvin_helmholtz", "passed": passed, "value": 1.0,
                           "unit": "m", "reason": "r"}]}
         folder = tmp_path / "criteria" / "X" / case
@@ -392,7 +392,8 @@ def _same_box_module():
 def _criteria(tmp_path, seeds_re, diameter=0.4):
     paths = []
     for seed, re in enumerate(seeds_re, 1):
-        record = {"status": "complete", "regime": {"reynolds": re},
+        record = {"status": "complete",
+                  "regime": {"by_phenomenon": {"von_karman": {"reynolds": re}}},
                   "verdicts": [{"phenomenon": "von_karman", "passed": False,
                                 "details": {"diameter_m": diameter}}]}
         paths.append(tmp_path / f"seed{seed}.json")

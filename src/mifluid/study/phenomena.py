@@ -4,10 +4,12 @@ The verdict of one phenomenon in one run is one of :data:`VERDICTS`:
 
 - ``outside regime``: the case states a target regime that bounds the phenomenon
   (``phenomena`` of ``regime`` in config/config.yaml) and the fluid's measured regime
-  (:func:`~mifluid.study.regime.characterize`) misses it (:func:`~mifluid.study.regime.outside`:
-  Re, Ma, resolution, length, a yield stress), or the run's own medium is a solid (a crystal
-  or a glass, :func:`~mifluid.analysis.state.result_state`): every bounded phenomenon is one
-  of a fluid;
+  (:func:`~mifluid.study.regime.characterize`), in the phenomenon's own numbers (Re, Ma,
+  resolution, flow times from the one speed and length of
+  :data:`~mifluid.study.regime.DEFINITIONS`, measured by its criterion), misses the bounds that
+  phenomenon has in every experiment (:data:`~mifluid.study.regime.BOUNDS`; a yield stress
+  too), or the run's own medium is a solid (a crystal or a glass,
+  :func:`~mifluid.analysis.state.result_state`): every bounded phenomenon is one of a fluid;
 - ``present`` / ``absent``: otherwise, whether its criterion passes;
 - ``run failed``: the run blew up, was refused, or could not be analysed.
 
@@ -25,7 +27,7 @@ ones :func:`observe` finds. For one's own scene::
         check("config/scenes/e3_driven.yaml", {"von_karman": "outside regime"},
               analysis={"obstacle": "obstacle"},
               regime={"phenomena": ["von_karman"], "group": "fluid", "length": 0.4,
-                      "speed": 0.05, "reynolds": [47, None], "mach": 0.3})
+                      "speed": 0.05})
 """
 
 import json
@@ -42,7 +44,7 @@ from ..engine.runs import run_to_file
 from ..errors import InputError, MifluidError
 from ..io import trajectory
 from ..scene import load_scene
-from .regime import characterize, outside
+from .regime import characterize, outside_each
 from .search import plan
 
 VERDICTS = ("present", "absent", "in some seeds", "outside regime", "run failed")
@@ -50,6 +52,8 @@ VERDICTS = ("present", "absent", "in some seeds", "outside regime", "run failed"
 # a solid's particles keep their neighbours (mifluid.analysis.state).
 SOLID_STATES = ("crystal", "glass")
 WAVE_PARTICLES = 1500        # masses in the wave boxes of characterize, as its default
+# what a target regime says: the fluid, its key length and speed, the wall it slips at
+TARGET_KEYS = {"phenomena", "group", "length", "speed", "wall"}
 
 
 @dataclass
@@ -109,7 +113,8 @@ def record_observations(record, phenomena, target):
     observations = {}
     for phenomenon in phenomena:
         found = next((v for v in record["verdicts"] if v["phenomenon"] == phenomenon), None)
-        reasons = regime["outside"] if regime is not None and phenomenon in bounds else []
+        own = (regime or {}).get("by_phenomenon", {}).get(phenomenon)   # its Re, Ma, reasons
+        reasons = own["outside"] if own is not None and phenomenon in bounds else []
         word = verdict_of(record["status"], None if found is None else found["passed"],
                           phenomenon in bounds, reasons)
         observations[phenomenon] = Observation(
@@ -117,7 +122,7 @@ def record_observations(record, phenomena, target):
             "" if found is None else found["unit"],
             found["reason"] if found is not None else
             (record["status"] if record["status"] != "complete" else "not analysed"),
-            regime, reasons)
+            own if own is not None else regime, reasons)
     return observations
 
 
@@ -130,7 +135,6 @@ def judge_run(ds, analysis=None, regime=None, target=None, reference=None, objec
     field (:func:`~mifluid.analysis.criteria.wake.wake_field`), that one."""
     options = dict(analysis or {})
     if regime is not None:
-        regime = {**regime, "outside": outside(regime, target)}
         sound = regime["sound_speed_m_s"]
         options.update(viscosity=regime["nu_m2_s"], sound_speed=sound if sound == sound else None)
     status = trajectory.status(ds)
@@ -153,12 +157,26 @@ def judge_run(ds, analysis=None, regime=None, target=None, reference=None, objec
         group = (regime or {}).get("group")
         if trajectory.dimension(ds) == 2 and (group is None or group in trajectory.group_names(ds)):
             medium = result_state(ds, None if group is None else [group])
-            if regime is not None and medium["state"] in SOLID_STATES:
-                regime["outside"].append(
-                    f"the medium is a {medium['state']} (Lindemann γ_L {medium['lindemann']:.2g}"
-                    f" ≤ {LINDEMANN:g} from {medium['start']:.3g} s): a solid, not a fluid")
+    if regime is not None:
+        regime = judged_regime(regime, target, verdicts, medium)
     return {"status": status, "analysis": options, "regime": regime, "medium": medium,
             "links_made": trajectory.links_made(ds), "verdicts": verdicts}, field_
+
+
+def judged_regime(regime, target, verdicts, medium):
+    """The measured ``regime`` with, for each phenomenon ``target`` bounds, its own numbers and
+    why they miss its bounds (``by_phenomenon``: :func:`~mifluid.study.regime.outside_each` on the
+    speed and length its verdict measured), a solid ``medium`` (every bounded phenomenon is one
+    of a fluid) among the reasons; ``outside`` every reason, once."""
+    details = {v["phenomenon"]: v["details"] for v in verdicts}
+    judged = outside_each(regime, (target or {}).get("phenomena", []), details)
+    if medium is not None and medium["state"] in SOLID_STATES:
+        solid = (f"the medium is a {medium['state']} (Lindemann γ_L {medium['lindemann']:.2g}"
+                 f" ≤ {LINDEMANN:g} from {medium['start']:.3g} s): a solid, not a fluid")
+        for numbers in judged.values():
+            numbers["outside"].append(solid)
+    reasons = [r for numbers in judged.values() for r in numbers["outside"]]
+    return {**regime, "by_phenomenon": judged, "outside": list(dict.fromkeys(reasons))}
 
 
 def simulate(scene, overrides=(), seed=None, threads=None):
@@ -189,14 +207,19 @@ def observe(scene, phenomena, overrides=(), analysis=None, regime=None, seed=Non
             measured=None):
     """Run ``scene`` and return the :class:`Observation` of each of ``phenomena``.
     ``regime``: the target (config/config.yaml's ``regime``: phenomena, group, length,
-    speed, reynolds, mach, resolution, flow_times), measured with wave boxes of about
-    ``particles`` masses unless ``measured`` gives the fluid's regime already (a ``mifluid
-    characterize`` output); ``reference`` (a result) and ``object_group`` give the feedback
-    criterion."""
+    speed, wall; each phenomenon's bounds are :data:`~mifluid.study.regime.BOUNDS`), measured
+    with wave boxes of about ``particles`` masses unless ``measured`` gives the fluid's regime
+    already (a ``mifluid characterize`` output); ``reference`` (a result) and
+    ``object_group`` give the feedback criterion."""
     unknown = [p for p in phenomena if p not in PHENOMENA]
     if unknown:                 # named before anything runs
         raise InputError(f"unknown phenomenon {', '.join(map(repr, unknown))}; the criteria "
                          f"judge {', '.join(PHENOMENA)}")
+    extra = sorted(set(regime or {}) - TARGET_KEYS)
+    if extra:
+        raise InputError(f"regime: {', '.join(extra)}: not a key of a target regime (its keys: "
+                         f"{', '.join(sorted(TARGET_KEYS))}); a phenomenon's bounds are the "
+                         f"same in every experiment (mifluid.study.regime.BOUNDS)")
     ds = simulate(scene, overrides, seed, threads)
     if measured is None:
         measured = measure_regime(scene, regime, overrides, seed, threads, particles)

@@ -152,11 +152,83 @@ def _measured(measure, *args, **options):
     return verdict
 
 
+# The regime each phenomenon needs, defined once for every experiment (DESIGN §6; docs/model.md,
+# "Regimes"), on the numbers of :data:`DEFINITIONS`:
+# - a street: Re = U D / ν above the 2D onset 47 (Provansal et al. 1987); Ma = U / c at most 0.5,
+#   where compressible cylinder wakes still shed (Canuto & Taira 2015 studied M∞ up to 0.5; St
+#   falls a few % with M∞: fidelity.csv states the Ma of each St); 10 particles across D; 35
+#   flow times D / U (5-10 to form, then 10 or more cycles at St 0.2-0.3);
+# - a K-H roll-up: Re_δ = ΔU δω / ν of tens or more (30), a convective Mach ΔU / 2c at most 0.3
+#   (Ma = ΔU / c at most 0.6; Papamoschou & Roshko 1988: the growth falls to 0.7 of the
+#   incompressible by M_c 0.5), 10 particles across δω and 26 times δω / ΔU (5 growth times of
+#   the inviscid tanh layer, 0.19 ΔU / δω, Michalke 1964);
+# - curls: the circulation over viscosity Γ / ν ≈ Re = ΔU L / ν of 10² or more (one turn of a
+#   core before viscosity doubles it); no sound bound (a turn needs no pressure); 3 particles
+#   across the eddy, 10 turns' worth of flow times L / U.
+BOUNDS = {
+    "von_karman": {"reynolds": [47, None], "mach": 0.5, "resolution": 10, "flow_times": 35},
+    "kelvin_helmholtz": {"reynolds": [30, None], "mach": 0.6, "resolution": 10,
+                         "flow_times": 26},
+    "curls": {"reynolds": [100, None], "mach": None, "resolution": 3, "flow_times": 10},
+    "shock": {},
+}
+# The one speed U and one length L each phenomenon's Re, Ma, resolution and flow times use:
+# (criterion detail of U, of L, the definition in words). Before a run, and for curls, the
+# target's (config/config.yaml, regime: speed and length).
+DEFINITIONS = {
+    "von_karman": ("flow_speed_m_s", "diameter_m",
+                   "U the wake's free stream (the mean relative speed along the flow of the fluid "
+                   "more than D from the body, measured), L the body's diameter D"),
+    "kelvin_helmholtz": ("delta_u_m_s", "vorticity_thickness_m",
+                         "U the layer's velocity difference ΔU, L its vorticity thickness δω, "
+                         "both of the first frame (measured): Re is Re_δ, flow times δω / ΔU"),
+    "curls": (None, None, "U and L the target's: the eddy's velocity difference and size"),
+    "shock": (None, None, "U and L the target's"),
+}
+
+
+def judged_numbers(regime, phenomenon, details=None):
+    """Re, Ma, particles across L and flow times of ``phenomenon`` from its one speed U and one
+    length L (:data:`DEFINITIONS`): the measured ``regime`` (:func:`characterize`, at the
+    target's U₀ and L₀) scaled to the U and L its criterion measured (``details``; None: before
+    the run, the target's): Re × U L / (U₀ L₀), Ma × U / U₀, resolution × L / L₀, flow times
+    × U L₀ / (U₀ L), with the fluid's ν and c as measured. Returns a dict of those, ``speed_m_s``,
+    ``length_m`` and ``definition``."""
+    speed_key, length_key, words = DEFINITIONS.get(phenomenon, (None, None, "the target's"))
+    speed0, length0 = regime["speed_m_s"], regime["length_m"]
+    speed = (details or {}).get(speed_key) if speed_key else None
+    length = (details or {}).get(length_key) if length_key else None
+    measured = bool(speed and length and speed > 0 and length > 0)
+    if not measured:
+        speed, length, words = speed0, length0, ("the target's U and L (before the run)"
+                                                  if speed_key else words)
+    fu, fl = speed / speed0, length / length0
+    return {"reynolds": regime["reynolds"] * fu * fl,
+            "reynolds_lower_bound": regime.get("reynolds_lower_bound", float("nan")) * fu * fl,
+            "mach": regime["mach"] * fu, "resolution": regime["resolution"] * fl,
+            "flow_times": regime["flow_times"] * fu / fl, "speed_m_s": speed,
+            "length_m": length, "definition": words,
+            "has_yield_stress": regime.get("has_yield_stress"),
+            "yield_stress_n_m": regime.get("yield_stress_n_m"),
+            "yield_stress_stderr_n_m": regime.get("yield_stress_stderr_n_m")}
+
+
+def outside_each(regime, phenomena, details=None):
+    """{phenomenon: its :func:`judged_numbers` with ``outside``, the reasons it misses its
+    :data:`BOUNDS`} for each of ``phenomena`` (``details``: {phenomenon: criterion details})."""
+    judged = {}
+    for phenomenon in phenomena:
+        numbers = judged_numbers(regime, phenomenon, (details or {}).get(phenomenon))
+        judged[phenomenon] = {**numbers, "outside": outside(numbers, BOUNDS[phenomenon])}
+    return judged
+
+
 def outside(regime, target):
-    """Why a measured ``regime`` (:func:`characterize`) is outside ``target``: a list of
-    reasons, empty when it is inside. Target keys (config/config.yaml, ``regime``):
-    ``reynolds`` [min, max] of Re (None: unbounded), ``mach`` the largest Ma, ``resolution``
-    the fewest particles across L, ``flow_times`` the fewest L / U in the run."""
+    """Why a measured ``regime`` (:func:`characterize`, or a phenomenon's
+    :func:`judged_numbers`) is outside ``target``: a list of reasons, empty when it is inside.
+    Target keys (a phenomenon's :data:`BOUNDS`): ``reynolds`` [min, max] of Re (None:
+    unbounded), ``mach`` the largest Ma, ``resolution`` the fewest particles across L,
+    ``flow_times`` the fewest L / U in the run."""
     reasons = []
     low, high = (target.get("reynolds") or [None, None])
     re, floor = regime["reynolds"], regime.get("reynolds_lower_bound", float("nan"))
