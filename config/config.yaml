@@ -92,8 +92,8 @@ experiments:
     scene: config/scenes/e3_pressure.yaml
     refine: {variant: pressure_and_viscosity, presets: [smoke, rain]}   # fig. 7
     analysis: {obstacle: obstacle, direction: [-1, 0]}   # a compression travels upstream
-    # a street needs Re = U D / ν above onset (47), Ma ≲ 0.3, 10 particles across D and about
-    # 35 D / U (formation, then 5 cycles at St ~ 0.2); the paper's set-up, undriven, at 0.6 m/s
+    # a street's regime (mifluid.study.regime.BOUNDS): Re = U D / ν above onset (47), Ma up to
+    # 0.5, 10 particles across D, 35 D / U; the paper's set-up, undriven, at 0.6 m/s
     regime: {phenomena: [von_karman], group: fluid, length: 0.3, speed: 0.6}
     profiles:
       quick: ["duration=20 s"]   # wake formed by 5 D/U (~3 s), then 3 periods at St ~ 0.2 (~15 D/U)
@@ -203,9 +203,9 @@ experiments:
     variants:
       subsonic:            # U = 0.05 m/s, Ma ~ 0.27
         claims: {von_karman: true, dissipation: true}
-      onset:               # Re above onset at Ma <= 0.3 needs D >= 157 nu / c = 1.5 m in this
-        # fluid (nu 1.8e-3 m²/s, c 0.19 m/s): D = 1.6 m at 0.055 m/s, 51,000 masses for 1,020 s
-        # (35 D / U), about 5.5e10 particle-steps: a run for the cluster profile
+      onset:               # Re above onset at Ma <= 0.3 (an incompressible St) needs D >=
+        # 157 nu / c = 1.5 m in this fluid (nu 1.8e-3 m²/s, c 0.19 m/s): D = 1.6 m at 0.055 m/s,
+        # 51,000 masses for 1,020 s (35 D / U), about 5.5e10 particle-steps: a cluster's run
         overrides: ["box.upper=[12.8, 6.4]", "groups.fluid.place.upper=[12.8, 6.4]",
                     "groups.fluid.place.holes=[{type: disc, center: [3.2, 3.2], radius: 0.81},
                                                {type: box, lower: [0, 2.41], upper: [1.6, 3.99]}]",
@@ -235,8 +235,8 @@ experiments:
     title: "a street inside its regime: E3's fluid with a temperature past a rough cylinder of 20 particles"
     scene: config/scenes/e3_street.yaml
     analysis: {obstacle: obstacle}
-    # a street needs Re above onset (47), Ma up to 0.5 against the compressible values of
-    # DESIGN §7, 20 particles across D, blockage D/H <= 1/6 (here 1/6), 10 cycles after the
+    # a street needs Re above onset (47), Ma up to 0.5 (mifluid.study.regime.BOUNDS), here 20
+    # particles across D, blockage D/H <= 1/6 (here 1/6), 10 cycles after the
     # wake forms (850 s: 80 D / U), a liquid without a yield stress; measured at the scene's
     # step, 1/100 s. 28,500 masses for 850 s, 2.4e9 particle-steps: 12 min on two threads of
     # the 2-core AMD EPYC, beyond the quick profile's budget (which runs re95_quick)
