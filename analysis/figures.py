@@ -92,6 +92,21 @@ def panels(runs, columns, width, height):
     return fig, completed
 
 
+def metres(row, last_row):
+    """Axes in metres: x (m) under the last row's panels, y (m) beside each row's first; the
+    tick labels small and only where a label is."""
+    for k, ax in enumerate(row):
+        ax.tick_params(labelsize=7, length=2)
+        if k:
+            ax.tick_params(labelleft=False)
+        else:
+            ax.set_ylabel("y (m)", fontsize=8)
+        if last_row:
+            ax.set_xlabel("x (m)", fontsize=8)
+        else:
+            ax.tick_params(labelbottom=False)
+
+
 def particles(ax, ds, t, name):
     """The particles of frame ``t`` coloured by group; returns the scatter artists."""
     names = trajectory.group_names(ds)
@@ -101,18 +116,47 @@ def particles(ax, ds, t, name):
         chosen = ds["group"].values == g
         artists.append(ax.scatter(ds.x.values[chosen, t], ds.y.values[chosen, t], s=0.4,
                                   color=f"C{g}", label=group, rasterized=True))
-    ax.set(xlim=(x0, x1), ylim=(y0, y1), aspect="equal", xticks=[], yticks=[],
+    ax.set(xlim=(x0, x1), ylim=(y0, y1), aspect="equal",
            title=f"{name}  t = {float(ds.time[t]):.2f} s")
     ax.title.set_fontsize(7)
     return artists
 
 
+def single_fluid(ds):
+    """The number of the one group that holds every free mass of ``ds``, or None (several
+    fluids, whose colours tell them apart)."""
+    free = ds["motion"].values == FREE
+    groups = np.unique(ds["group"].values[free])
+    return int(groups[0]) if len(groups) == 1 else None
+
+
 def chronogram(runs, columns=6):
+    """Particles at ``columns`` times of each run, coloured by group; where one group is the
+    whole fluid (a uniform block by group), its masses are coloured by their velocity across
+    the box v_y on one symmetric scale for the figure (a street's alternating rows show)."""
     fig, completed = panels(runs, columns, 2.6, 1.7)
-    for row, name, ds in completed:
+    fluids = {name: single_fluid(ds) for _, name, ds in completed}
+    across = [np.abs(ds.vy.values[ds["group"].values == fluids[name]])
+              for _, name, ds in completed if fluids[name] is not None]
+    limit = float(np.nanpercentile(np.concatenate([a.ravel() for a in across]), 99)) \
+        if across else 0.0
+    coloured = None
+    for k, (row, name, ds) in enumerate(completed):
         for ax, t in zip(row, frames(ds, columns)):
-            particles(ax, ds, t, name)
-        row[0].legend(loc="upper left", fontsize=5, markerscale=8, frameon=False)
+            artists = particles(ax, ds, t, name)
+            fluid = fluids[name]
+            if fluid is not None and limit > 0:
+                chosen = ds["group"].values == fluid
+                artists[fluid].remove()
+                coloured = ax.scatter(ds.x.values[chosen, t], ds.y.values[chosen, t], s=0.4,
+                                      c=ds.vy.values[chosen, t], cmap="RdBu_r", vmin=-limit,
+                                      vmax=limit, rasterized=True, zorder=0)
+        metres(row, k == len(completed) - 1)
+        if fluids[name] is None or limit <= 0:
+            row[0].legend(loc="upper left", fontsize=8, markerscale=8, frameon=False)
+    if coloured is not None:
+        fig.colorbar(coloured, ax=[row[-1] for row, _, _ in completed], shrink=0.8,
+                     label="the fluid's v_y (m/s)")
     return fig
 
 
@@ -395,40 +439,63 @@ def regime_map(table):
     return fig
 
 
+# vorticity: red counter-clockwise, blue clockwise, white none; grey where no fluid is
+VORTICITY_MAP = plt.get_cmap("RdBu_r").with_extremes(bad="0.55")
+
+
 def vorticity(runs, fields, columns=3):
-    """Vorticity of each run's judged field (``fields``: the judge's field files, one per run)."""
+    """Vorticity of each run's judged field (``fields``: the judge's field files, one per run),
+    on one symmetric colour scale for every panel (the 99th percentile of |ω| over all the
+    runs), grey where the field has no fluid, axes in metres."""
     fig, completed = panels(runs, columns, 3.4, 1.9)
     by_run = {name: trajectory.read(path) for (name, _, _), path in zip(runs, fields)}
-    for row, name, ds in completed:
+    magnitudes = [np.abs(by_run[name].vorticity.values) for _, name, _ in completed]
+    limit = float(np.nanpercentile(np.concatenate([m.ravel() for m in magnitudes]), 99)) \
+        if magnitudes else 1.0
+    limit = limit if limit > 0 else 1.0
+    image = None
+    for k, (row, name, ds) in enumerate(completed):
         field = by_run[name]
         omega = field.vorticity.values
-        limit = np.nanpercentile(np.abs(omega), 99) or 1.0
         for ax, t in zip(row, frames(ds, columns + 1)[1:]):
-            image = ax.imshow(omega[t], origin="lower", cmap="RdBu_r", vmin=-limit, vmax=limit,
-                              extent=extent(ds), interpolation="nearest")
+            image = ax.imshow(omega[t], origin="lower", cmap=VORTICITY_MAP, vmin=-limit,
+                              vmax=limit, extent=extent(ds), interpolation="nearest")
             solid = ds["motion"].values != FREE              # fixed and driven masses: objects
-            ax.scatter(ds.x.values[solid, t], ds.y.values[solid, t], s=0.5, color="0.3")
+            ax.scatter(ds.x.values[solid, t], ds.y.values[solid, t], s=0.5, color="k")
             cores = field_cores(field, t)
             for core in cores:
                 ax.add_patch(Circle((core.x, core.y), core.radius, fill=False, lw=0.8,
                                     color="darkred" if core.sign > 0 else "navy"))
-            ax.set(xticks=[], yticks=[], title=f"{name}  t = {float(ds.time[t]):.2f} s, "
-                   f"{len(cores)} cores")
+            ax.set(title=f"{name}  t = {float(ds.time[t]):.2f} s, {len(cores)} cores")
             ax.title.set_fontsize(7)
-        fig.colorbar(image, ax=row[-1], label="vorticity (1/s)", shrink=0.8)
+        metres(row, k == len(completed) - 1)
+    if image is not None:
+        fig.colorbar(image, ax=[row[-1] for row, _, _ in completed],
+                     label="vorticity (1/s); grey: no fluid", shrink=0.8)
     return fig
 
 
-def spectra(runs, obstacle, fields):
-    """Periodograms of the wake probe and the lift once the wake has formed, with the shedding
-    frequency the Von Kármán criterion finds in the same record (the same functions)."""
-    fig, axes = plt.subplots(len(runs), 1, figsize=(6, 1.8 * len(runs) + 0.4), squeeze=False,
+# the spectra's band: up to St = f D / U of 1, four to five times a street's (0.2-0.25)
+SPECTRUM_STROUHAL = 1.0
+
+
+def spectra(runs, obstacle, fields, records=None):
+    """Periodograms of the wake probe and the lift once the wake has formed, up to
+    :data:`SPECTRUM_STROUHAL` U / D, marking the shedding frequency the Von Kármán criterion
+    accepted (its verdict in ``records``, the judge's criteria, one per run: the probe's where
+    it found one, the lift's where it also confirmed it) and no other."""
+    fig, axes = plt.subplots(len(runs), 1, figsize=(10, 1.8 * len(runs) + 0.4), squeeze=False,
                              constrained_layout=True)
-    for (ax,), (name, ds, status), path in zip(axes, runs, fields):
+    records = records if records is not None else [None] * len(runs)
+    for (ax,), (name, ds, status), path, record in zip(axes, runs, fields, records):
         if ds is None:
             failed(ax, f"run did not complete: {status}")
             continue
-        geometry = criteria.wake(ds, obstacle)
+        judged = next((v["details"] for v in (record or {}).get("verdicts", [])
+                       if v["phenomenon"] == "von_karman"), {})
+        # the D and U the criterion used (a solid body's D as the fluid sees it), else the wake's
+        geometry = criteria.wake(ds, obstacle, judged.get("diameter_m"),
+                                 judged.get("flow_speed_m_s"))
         field = trajectory.read(path)
         formed = criteria.wake_formed(ds.time.values, geometry)
         if formed.sum() < 8:
@@ -436,22 +503,44 @@ def spectra(runs, obstacle, fields):
             failed(ax, f"{name}: the wake forms at t = {start:.3g} s (5 D/U), after the run")
             continue
         times = ds.time.values[formed]
-        records = {"probe v (2 D behind)": criteria.probe_signal(field, geometry)[formed]}
+        signals_ = {"probe": ("probe v (2 D behind)",
+                              criteria.probe_signal(field, geometry)[formed])}
         if "group_force_x" in ds:
-            records["lift"] = criteria.lift_signal(ds, obstacle, geometry)[formed]
-        for k, (label, values) in enumerate(records.items()):
+            signals_["lift"] = ("lift", criteria.lift_signal(ds, obstacle, geometry)[formed])
+        accepted = accepted_frequencies(record)
+        band = SPECTRUM_STROUHAL * geometry.speed / geometry.diameter
+        for k, (key, (label, values)) in enumerate(signals_.items()):
             freqs, power = signals.periodogram(times, values)
-            ax.semilogy(freqs[1:], power[1:] / power[1:].max(), color=f"C{k}", label=label)
-            found = signals.dominant_frequency(times, values)
-            if found is not None and found.valid:
-                st = found.frequency * geometry.diameter / geometry.speed
-                ax.axvline(found.frequency, color=f"C{k}", ls="--", lw=0.8,
-                           label=f"{label}: f = {found.frequency:.3g} Hz, St = {st:.3g}")
-        ax.set(xlabel="frequency (Hz)", ylabel="power (normalised)",
-               title=f"{name}: D = {geometry.diameter:.3g} m, U = {geometry.speed:.3g} m/s")
+            inside = (freqs > 0) & (freqs <= band)
+            ax.semilogy(freqs[inside], power[inside] / power[inside].max(), color=f"C{k}",
+                        label=label)
+            if key in accepted:
+                st = accepted[key] * geometry.diameter / geometry.speed
+                ax.axvline(accepted[key], color=f"C{k}", ls="--", lw=0.8,
+                           label=f"{label}: f = {accepted[key]:.3g} Hz, St = {st:.3g} "
+                                 "(the criterion's)")
+        ax.set(xlabel="frequency (Hz)", ylabel="power (normalised)", xlim=(0, band),
+               title=f"{name}: D = {geometry.diameter:.3g} m, U = {geometry.speed:.3g} m/s"
+               + ("" if accepted else "; the criterion accepted no shedding frequency"))
         ax.title.set_fontsize(8)
-        ax.legend(fontsize=6)
+        ax.tick_params(labelsize=8)
+        ax.legend(fontsize=8, loc="center left", bbox_to_anchor=(1.01, 0.5), frameon=False)
     return fig
+
+
+def accepted_frequencies(record):
+    """The shedding frequencies (Hz) the Von Kármán criterion accepted in a judged run's
+    ``record``: the probe's where it found one (``check_frequency``), the lift's where it
+    also oscillates at it (``check_lift``, with a lift frequency); {} without a verdict."""
+    verdict = next((v for v in (record or {}).get("verdicts", [])
+                    if v["phenomenon"] == "von_karman"), None)
+    if verdict is None or not verdict["details"].get("check_frequency"):
+        return {}
+    details = verdict["details"]
+    accepted = {"probe": details["probe_frequency_hz"]}
+    if details.get("check_lift") and details.get("lift_valid"):
+        accepted["lift"] = details["lift_frequency_hz"]
+    return accepted
 
 
 def main(argv=None):
@@ -469,6 +558,9 @@ def main(argv=None):
     parser.add_argument("--fields", nargs="+", type=pathlib.Path, default=[],
                         help="the judge's field files of the runs, in the same order (vorticity, "
                              "spectra)")
+    parser.add_argument("--criteria", nargs="+", type=pathlib.Path, default=None,
+                        help="the judge's criteria of the runs, in the same order (spectra: the "
+                             "frequency the criterion accepted)")
     parser.add_argument("--movie", type=pathlib.Path,
                         help="also the presence field's animation, a movie: .mp4 (refined)")
     args = parser.parse_args(argv)
@@ -490,7 +582,9 @@ def main(argv=None):
         print(f"{args.output}: {len(runs)} runs")
         return 0
     if args.kind == "spectra":
-        fig = spectra(runs, args.obstacle, args.fields)
+        fig = spectra(runs, args.obstacle, args.fields,
+                      None if args.criteria is None else
+                      [json.loads(path.read_text()) for path in args.criteria])
     elif args.kind == "objects":
         fig = objects(runs, args.object)
     elif args.kind not in ("drag", "refined", "strouhal", "regime_map"):
@@ -510,6 +604,8 @@ def rule_arguments(snakemake):
             words += [f"--{option}", snakemake.params[option]]
     if "fields" in snakemake.input.keys():
         words += ["--fields", *snakemake.input.fields]
+    if "criteria" in snakemake.input.keys():
+        words += ["--criteria", *snakemake.input.criteria]
     if "movie" in snakemake.output.keys():
         words += ["--movie", snakemake.output.movie]
     return words

@@ -39,7 +39,8 @@ def test_every_figure_of_a_run_is_drawn(kind, obstacle_run, tmp_path):
     folder, result, fields = obstacle_run
     out = tmp_path / f"{kind}.{'mp4' if kind == 'animation' else 'png'}"
     extra = {"vorticity": ["--fields", str(fields)],
-             "spectra": ["--obstacle", "obstacle", "--fields", str(fields)],
+             "spectra": ["--obstacle", "obstacle", "--fields", str(fields),
+                         "--criteria", str(folder / "criteria.json")],
              "objects": ["--object", "obstacle"]}.get(kind, [])
     assert script("figures").main([kind, str(out), str(result), *extra]) == 0
     assert out.stat().st_size > 5_000
@@ -142,3 +143,35 @@ def test_points_close_on_screen_share_one_number_and_the_others_keep_theirs():
                                (float("nan"), 0.1, 4)])
     assert sorted(text.get_text() for text in ax.texts) == ["1,2", "3"]
     plt.close(fig)
+
+
+def test_the_spectra_mark_only_the_frequency_the_criterion_accepted():
+    figures = script("figures")
+    street = {"phenomenon": "von_karman", "details": {
+        "check_frequency": True, "probe_frequency_hz": 0.025, "check_lift": True,
+        "lift_valid": True, "lift_frequency_hz": 0.0249}}
+    assert figures.accepted_frequencies({"verdicts": [street]}) == {"probe": 0.025,
+                                                                    "lift": 0.0249}
+    unfelt = {**street, "details": {**street["details"], "check_lift": False}}
+    assert figures.accepted_frequencies({"verdicts": [unfelt]}) == {"probe": 0.025}
+    rejected = {**street, "details": {**street["details"], "check_frequency": False}}
+    assert figures.accepted_frequencies({"verdicts": [rejected]}) == {}
+    assert figures.accepted_frequencies(None) == {}
+
+
+def test_field_pictures_share_one_symmetric_scale_and_show_no_fluid_apart(obstacle_run,
+                                                                         tmp_path):
+    """Two runs' vorticity on one colour scale, symmetric about 0; a node without fluid is
+    grey, not the white of no vorticity; axes in metres."""
+    import matplotlib.colors
+    figures = script("figures")
+    folder, result, fields = obstacle_run
+    fig = figures.vorticity(figures.open_runs([result, result]), [fields, fields])
+    limits = {image.get_clim() for ax in fig.axes for image in ax.get_images()}
+    assert len(limits) == 1 and sum(next(iter(limits))) == 0
+    bad = figures.VORTICITY_MAP.get_bad()
+    assert not (bad == figures.VORTICITY_MAP(0.5)).all()
+    assert matplotlib.colors.to_hex(bad) != "#ffffff"
+    labelled = [ax for ax in fig.axes if ax.get_images()]
+    assert {ax.get_xlabel() for ax in labelled} >= {"x (m)"}
+    assert {ax.get_ylabel() for ax in labelled} >= {"y (m)"}

@@ -41,6 +41,7 @@ rule spectra:
     input:
         runs=experiment_runs,
         fields=experiment_fields,
+        criteria=experiment_criteria,
 
     output:
         report("results/figures/{experiment}/spectra.png", caption="../report/spectra.rst",
