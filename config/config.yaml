@@ -176,9 +176,11 @@ experiments:
       quick: []            # length and its K-H criterion failed (curls kept): a verdict that
       full: []             # moves with the step is not one to take at a larger step
     variants:
-      held:                # 9,940 masses for 190 s, 2.0e9 particle-steps: the quick profile's
-        claims: {kelvin_helmholtz: true, curls: true}     # one roll-up inside its regime
-        search: [quick, full]
+      held:                # 9,940 masses for 190 s, 2.0e9 particle-steps. Its layers are thin
+        # (Re_δ 14 on the measured ΔU and δω 0.22 m, 5.5 particles across δω) and its curls'
+        # Re 50 below 100: both outside their regimes, so a search in quick would judge nothing
+        claims: {kelvin_helmholtz: true, curls: true}
+        search: [full]
       thermal:             # with a temperature that melts the medium at rest (see E2_layer)
         overrides: ["interactions.viscous.temperature=1e-5 J"]
         claims: {kelvin_helmholtz: null, curls: null}
