@@ -215,6 +215,17 @@ def test_one_small_case_end_to_end(tmp_path):
     fidelity = pd.read_csv(tmp_path / "results" / "fidelity.csv")
     curl = fidelity[(fidelity.variant == "both") & (fidelity.phenomenon == "curls")].iloc[0]
     assert curl.regime.startswith("outside") and curl.reynolds == curls.reynolds
+    # one number, one value: Re and Ma of a case and phenomenon agree in every table
+    mapped = regime_map[(regime_map.case == "both") & (regime_map.phenomenon == "curls")].iloc[0]
+    for column in ("reynolds", "mach"):
+        values = {float(table[column]) for table in (curls, curl, mapped)}
+        assert len(values) == 1 or all(v != v for v in values), (column, values)
+    searched = search[(search.phenomenon == "curls")].set_index("simplification")
+    for name, row in searched.iterrows():
+        mapped = regime_map[(regime_map.case == f"both~{name}")
+                            & (regime_map.phenomenon == "curls")].iloc[0]
+        assert row.reynolds == mapped.reynolds or (row.reynolds != row.reynolds
+                                                   and mapped.reynolds_is_lower_bound), name
     assert curl.quantity == "tracked core's life (s)" and curl.medium_state == curls.medium_state
     for figure in ("chronogram", "vorticity"):
         assert (tmp_path / "results" / "figures" / "X" / f"{figure}.png").stat().st_size > 10_000
