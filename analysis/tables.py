@@ -1,5 +1,8 @@
 """The workflow's tables, from the criteria of every run.
 
+results/ingredients.csv: the answer of the search, the phenomenon x ingredient grid that
+opens results/minimal_models.md (ingredient_grid).
+
 results/minimal_models.{csv,md,nc}: one row per experiment, variant and
 claimed phenomenon: what was measured (per seed), whether the phenomenon was
 found (in a majority of seeds), what the paper claims (empty where it says
@@ -614,6 +617,8 @@ def main(argv=None):
                         if len(search) else (None, []))
     answer = (readable_grid(grid, grid_notes) if grid is not None else
               "No variant of this profile is searched.\n")
+    write_text((grid if grid is not None else pd.DataFrame(columns=["phenomenon", "shown by"]))
+               .to_csv(index=False), out / "ingredients.csv")
     write_text(f"# Minimal models ({config['profile']} profile)\n\n"
                f"## Which ingredients each phenomenon needs\n\n{GRID_LEGEND}\n\n{answer}\n"
                f"## Every variant against the paper's claims\n\n{readable_models(models)}\n"

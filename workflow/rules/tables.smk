@@ -11,6 +11,8 @@ rule tables:
         search=run_files("results/criteria/{experiment}/{case}/seed{seed}.json", search=True),
         same_box=[f"results/navier_stokes/{e}/{c}.json" for e, c in judged_wakes()],
     output:
+        report("results/ingredients.csv", caption="../report/ingredients.rst",
+               category="1. The answer"),
         report("results/minimal_models.csv", caption="../report/minimal_models.rst",
                category="Tables"),
         "results/minimal_models.md",
