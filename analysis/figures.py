@@ -170,7 +170,7 @@ def animation(runs, output, most=150, fps=15):
     count = min(most, min(ds.sizes["time"] for _, ds in completed))
     shown = [frames(ds, count) for _, ds in completed]
     scatters = [particles(ax, ds, 0, name) for ax, (name, ds) in zip(axes[0], completed)]
-    axes[0, 0].legend(loc="upper left", fontsize=5, markerscale=8, frameon=False)
+    axes[0, 0].legend(loc="upper left", fontsize=8, markerscale=8, frameon=False)
 
     def draw(k):
         for ax, (name, ds), artists, picks in zip(axes[0], completed, scatters, shown):
@@ -217,11 +217,11 @@ def objects(runs, group):
     path_ax.set(xlabel="x (m)", ylabel="y (m)", aspect="equal", title=f"centre of {group}")
     force_ax.set(xlabel="time (s)", ylabel="|force| (N)",
                  title=f"force of the other groups on {group}")
-    path_ax.legend(fontsize=6)
-    force_ax.legend(fontsize=6)
+    path_ax.legend(fontsize=8)
+    force_ax.legend(fontsize=8)
     if with_sources:
         axes[2].set(xlabel="time (s)", ylabel="|impulse| (N s)", title="recoil impulse of the sources")
-        axes[2].legend(fontsize=6)
+        axes[2].legend(fontsize=8)
     return fig
 
 
@@ -264,10 +264,10 @@ def drag(records):
     ax.errorbar(speed, force, yerr=error, fmt="o-", capsize=3, label="drag")
     ax.plot(speed, lift, "s--", label="lift (rms)")
     for u, f, c in zip(speed, force, coefficient):
-        ax.annotate(f"C_d = {c:.2f}", (u, f), textcoords="offset points", xytext=(4, -10), fontsize=6)
+        ax.annotate(f"C_d = {c:.2f}", (u, f), textcoords="offset points", xytext=(4, -10), fontsize=8)
     ax.set(xlabel="obstacle speed relative to the fluid (m/s)", ylabel="force (N)",
            title="the fluid pushes back on the moved obstacle")
-    ax.legend(fontsize=7)
+    ax.legend(fontsize=8)
     return fig
 
 
@@ -280,10 +280,11 @@ def strouhal(table):
     obstacles = table[(table.phenomenon == "von_karman") & table.reynolds.notna()]
     cases = list(dict.fromkeys(zip(obstacles.experiment, obstacles.variant)))
     number = {case: n for n, case in enumerate(cases, start=1)}
-    lines = -(-len(cases) // 3)                  # the key's lines per column
-    fig, axes = plt.subplots(2, 3, figsize=(13.5, 4.6 + 0.13 * lines),
-                             constrained_layout=True, height_ratios=[4.2, 0.2 + 0.13 * lines])
-    (ax, wake_ax, drag_ax), key = axes[0], axes[1]
+    lines = -(-len(cases) // 2)                  # the key's lines per column (two columns)
+    fig = plt.figure(figsize=(13.5, 4.6 + 0.17 * lines), constrained_layout=True)
+    grid = fig.add_gridspec(2, 3, height_ratios=[4.2, 0.2 + 0.17 * lines])
+    ax, wake_ax, drag_ax = (fig.add_subplot(grid[0, k]) for k in range(3))
+    key = fig.add_subplot(grid[1, :])            # the key beneath, across the figure
     re = np.geomspace(45, 200, 300)
     ax.plot(re, strouhal_williamson(re), "k-", label="Williamson (1988)")
     ax.plot(re, strouhal_roshko(re), "k--", label="Roshko (1954)")
@@ -303,7 +304,7 @@ def strouhal(table):
     if wakes.empty:
         ax.text(0.5, 0.5, "no obstacle flow with a measured Re and St", ha="center",
                 transform=ax.transAxes)
-    ax.legend(fontsize=7, loc="best")
+    ax.legend(fontsize=8, loc="best")
     steady = np.linspace(10, 40, 100)
     for panel, column, curve, label, title in (
             (wake_ax, "wake_length_d", wake_length_dennis_chang, "closed wake length L / D",
@@ -319,7 +320,7 @@ def strouhal(table):
         panel.set(xscale="log", xlabel="Reynolds number U D / ν", ylabel=label, title=title)
         number_points(panel, [(w.reynolds, w[column], number[w.experiment, w.variant])
                               for _, w in points.iterrows()])
-        panel.legend(fontsize=7, loc="best")
+        panel.legend(fontsize=8, loc="best")
     for panel in (ax, wake_ax, drag_ax):
         panel.grid(alpha=0.3, which="both")
         panel.xaxis.set_major_locator(LogLocator(subs=(1.0, 2.0, 5.0)))
@@ -333,10 +334,10 @@ def strouhal(table):
         state = row.get("medium_state") if isinstance(row.get("medium_state"), str) else "unknown"
         entries.append(f"{n:>2}  {experiment} {variant}: Re {row.reynolds:.3g}, {mach}, "
                        f"D/H {row.blockage:.2f}, {state}")
-    for panel, part in zip(key, np.array_split(np.array(entries, dtype=object), 3)):
-        panel.axis("off")
-        panel.text(0, 1, "\n".join(part), fontsize=6, va="top", ha="left", family="monospace",
-                   transform=panel.transAxes)
+    key.axis("off")
+    for left, part in zip((0, 0.5), np.array_split(np.array(entries, dtype=object), 2)):
+        key.text(left, 1, "\n".join(part), fontsize=8, va="top", ha="left", family="monospace",
+                 transform=key.transAxes)
     return fig
 
 
@@ -361,7 +362,7 @@ def number_points(ax, points):
         else:
             near[4].append(n)
     for _, _, x, y, numbers in labels:
-        ax.annotate(",".join(map(str, numbers)), (x, y), fontsize=6, xytext=(5, 3),
+        ax.annotate(",".join(map(str, numbers)), (x, y), fontsize=8, xytext=(5, 3),
                     textcoords="offset points")
 
 
@@ -383,9 +384,9 @@ def regime_map(table):
     phenomena = [p for p in PHENOMENON_TITLES if p in set(table.phenomenon)] or ["von_karman"]
     rows_of = {p: table[(table.phenomenon == p) & table.reynolds.notna()] for p in phenomena}
     lines = max([len(rows) for rows in rows_of.values()] + [1])
-    fig, axes = plt.subplots(2, len(phenomena), figsize=(4.8 * len(phenomena), 4.4 + 0.13 * lines),
+    fig, axes = plt.subplots(2, len(phenomena), figsize=(4.8 * len(phenomena), 4.4 + 0.17 * lines),
                              constrained_layout=True, squeeze=False, sharey="row",
-                             height_ratios=[4.2, 0.2 + 0.13 * lines])
+                             height_ratios=[4.2, 0.2 + 0.17 * lines])
     models = sorted(set(table.model))
     colours = {m: plt.cm.tab10(i % 10) for i, m in enumerate(models)}
     states = set(table.get("medium_state", []))
@@ -415,17 +416,17 @@ def regime_map(table):
             at_least = ", Re ≥" if row.reynolds_is_lower_bound else ""
             entries.append(f"{number}  {row.experiment} {row.case} ({state}{at_least})")
         ax.axhspan(0.02, 0.045, color="0.9", zorder=0)
-        ax.text(0.98, NO_SOUND, "no sound", transform=ax.get_yaxis_transform(), fontsize=6,
+        ax.text(0.98, NO_SOUND, "no sound", transform=ax.get_yaxis_transform(), fontsize=8,
                 va="center", ha="right")
         ax.set(xscale="log", yscale="log", ylim=(0.02, 20), xlim=(min(span) / 3, right),
-               xlabel="Reynolds number (its key length and speed)",
+               xlabel="Reynolds number (the phenomenon's own U and L)",
                title=PHENOMENON_TITLES[phenomenon])
         number_points(ax, points)
         ax.grid(alpha=0.3, which="both")
         if rows.empty:
             ax.text(0.5, 0.5, "no case measured", ha="center", transform=ax.transAxes)
         key.axis("off")
-        key.text(0, 1, "\n".join(entries), fontsize=6, va="top", ha="left", family="monospace",
+        key.text(0, 1, "\n".join(entries), fontsize=8, va="top", ha="left", family="monospace",
                  transform=key.transAxes)
     axes[0][0].set_ylabel("Mach number U / c")
     handles = [plt.Line2D([], [], ls="", marker="o", color=colours[m], label=m) for m in models]
@@ -435,7 +436,7 @@ def regime_map(table):
                 plt.Line2D([], [], ls="", marker="o", ms=11, mfc="none", mec="k",
                            label="ringed: inside its regime"),
                 plt.Rectangle((0, 0), 1, 1, color="tab:green", alpha=0.2, label="target regime")]
-    fig.legend(handles=handles, fontsize=7, loc="outside upper center", ncols=6)
+    fig.legend(handles=handles, fontsize=8, loc="outside upper center", ncols=6)
     return fig
 
 
