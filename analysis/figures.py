@@ -197,7 +197,7 @@ def animation(runs, output, most=150, fps=15):
 def objects(runs, group):
     """Path of ``group``'s centre of mass per variant, the force on it, and sources' recoil."""
     with_sources = any(ds is not None and "sources" in ds.dims for _, ds, _ in runs)
-    fig, axes = plt.subplots(1, 3 if with_sources else 2, figsize=(11 if with_sources else 8, 3.4),
+    fig, axes = plt.subplots(1, 3 if with_sources else 2, figsize=(12 if with_sources else 8, 3.8),
                              constrained_layout=True)
     path_ax, force_ax = axes[0], axes[1]
     for k, (name, ds, status) in enumerate(runs):
@@ -214,11 +214,14 @@ def objects(runs, group):
             for j, source in enumerate(ds["source_name"].values):
                 impulse = np.hypot(ds.source_impulse_x.values[j], ds.source_impulse_y.values[j])
                 axes[2].plot(ds.time.values, impulse, color=f"C{k}", label=f"{name}: {source}")
-    path_ax.set(xlabel="x (m)", ylabel="y (m)", aspect="equal", title=f"centre of {group}")
+    # equal axes that fill the panel (the data limits widen, not the box narrows)
+    path_ax.set(xlabel="x (m)", ylabel="y (m)", title=f"centre of {group} (dot: start)")
+    path_ax.set_aspect("equal", adjustable="datalim")
     force_ax.set(xlabel="time (s)", ylabel="|force| (N)",
                  title=f"force of the other groups on {group}")
-    path_ax.legend(fontsize=8)
-    force_ax.legend(fontsize=8)
+    handles, labels = path_ax.get_legend_handles_labels()      # one key for every panel
+    fig.legend(handles, labels, fontsize=8, loc="outside upper center", ncols=len(labels),
+               frameon=False)
     if with_sources:
         axes[2].set(xlabel="time (s)", ylabel="|impulse| (N s)", title="recoil impulse of the sources")
         axes[2].legend(fontsize=8)
