@@ -38,6 +38,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+from matplotlib.ticker import NullFormatter  # noqa: E402
 import numba  # noqa: E402
 import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
@@ -359,14 +360,19 @@ def figures(out, collision, shear, stability, crowd, scaling):
         for k, scheme in enumerate(SCHEMES):
             rows = frame[(frame.scheme == scheme) & np.isfinite(frame.error)]
             ax.loglog(rows.cost, np.maximum(rows.error, 1e-16), "o-", color=f"C{k}", label=scheme)
-            blown = frame[(frame.scheme == scheme) & np.isinf(frame.error)]
-            ax.plot(blown.cost, np.full(len(blown), ax.get_ylim()[1] if len(rows) else 1.0),
-                    "x", color=f"C{k}")
         front = frame[frame.pareto].sort_values("cost")
         ax.plot(front.cost, np.maximum(front.error, 1e-16), "k--", lw=0.8, label="Pareto front")
+        top = ax.get_ylim()[1]           # the runs that blew up (no error) along the top edge
+        for k, scheme in enumerate(SCHEMES):
+            blown = frame[(frame.scheme == scheme) & np.isinf(frame.error)
+                          & np.isfinite(frame.cost)]
+            ax.plot(blown.cost, np.full(len(blown), top), "x", color=f"C{k}", ms=8,
+                    label=f"{scheme}: blew up" if len(blown) else None)
+        ax.set_ylim(top=top * 1.5)
+        ax.xaxis.set_minor_formatter(NullFormatter())
         ax.set(xlabel="wall s per simulated s (paper fluid, N = 20,000)", ylabel="relative error",
                title=title)
-        ax.legend(fontsize=7)
+        ax.legend(fontsize=8)
     write_atomically(out / "error_cost.png", lambda t: fig.savefig(t, dpi=150, format="png"))
     fig, axes = plt.subplots(1, len(SCHEMES) + 1, figsize=(4 * (len(SCHEMES) + 1), 3.4),
                              constrained_layout=True)
