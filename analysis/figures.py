@@ -160,6 +160,10 @@ def chronogram(runs, columns=6):
     return fig
 
 
+# a movie's pixels per inch: 480 x 390 pixels a panel, its 8-9 pt text readable
+MOVIE_DPI = 150
+
+
 def animation(runs, output, most=150, fps=15):
     """A movie (.mp4; .gif) of every completed variant side by side, written atomically."""
     completed = [(name, ds) for name, ds, _ in runs if ds is not None]
@@ -170,7 +174,10 @@ def animation(runs, output, most=150, fps=15):
     count = min(most, min(ds.sizes["time"] for _, ds in completed))
     shown = [frames(ds, count) for _, ds in completed]
     scatters = [particles(ax, ds, 0, name) for ax, (name, ds) in zip(axes[0], completed)]
-    axes[0, 0].legend(loc="upper left", fontsize=8, markerscale=8, frameon=False)
+    metres(axes[0], True)
+    handles, labels = axes[0, 0].get_legend_handles_labels()     # the groups, above the panels
+    fig.legend(handles, labels, loc="outside upper center", ncols=len(labels), fontsize=8,
+               markerscale=8, frameon=False)
 
     def draw(k):
         for ax, (name, ds), artists, picks in zip(axes[0], completed, scatters, shown):
@@ -178,10 +185,10 @@ def animation(runs, output, most=150, fps=15):
             for g, artist in enumerate(artists):
                 chosen = ds["group"].values == g
                 artist.set_offsets(np.column_stack([ds.x.values[chosen, t], ds.y.values[chosen, t]]))
-            ax.set_title(f"{name}  t = {float(ds.time[t]):.2f} s", fontsize=7)
+            ax.set_title(f"{name}  t = {float(ds.time[t]):.2f} s", fontsize=9)
         return [a for artists in scatters for a in artists]
 
-    fig.set_dpi(80)
+    fig.set_dpi(MOVIE_DPI)
 
     def pictures():
         for k in range(count):
