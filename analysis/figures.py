@@ -252,8 +252,9 @@ def refined(path, columns=4):
         if "smoke_wire_x" in field.attrs:          # where the smoke is released
             ax.plot([field.attrs["smoke_wire_x"]] * 2, field.attrs["smoke_wire_y"],
                     color="tab:orange", lw=0.8)
-        ax.set(xticks=[], yticks=[], title=f"{field.attrs['preset']}  t = {float(field.time[t]):.2f} s")
-        ax.title.set_fontsize(7)
+        ax.set(title=f"{field.attrs['preset']}  t = {float(field.time[t]):.2f} s")
+        ax.title.set_fontsize(8)
+    metres(axes[0], True)
     return fig
 
 
