@@ -343,7 +343,8 @@ def ingredient(simplification):
 
 
 def ingredient_grid(search, claims):
-    """The answer of the search: one row per searched variant and phenomenon, one column per
+    """The answer of the search: one row per searched variant and phenomenon (a street, a
+    roll-up, curls: :data:`PHENOMENON_NAMES`), one column per
     simplification (its ingredient), each cell ``needed`` (the simplification loses the
     phenomenon in every seed), ``not needed`` (it keeps it), or ``undetermined`` with why
     (outside its regime, the run failed, in some seeds only, the variant does not show it);
@@ -351,6 +352,7 @@ def ingredient_grid(search, claims):
     phenomenon -> {simplification: needed / not needed}). Returns (grid, notes): the notes say
     which run shows each cell."""
     rows, notes = [], []
+    search = search[search.phenomenon.isin(PHENOMENON_NAMES)]    # the paper's question's three
     columns = list(dict.fromkeys(search.simplification))
     for phenomenon, block in search.groupby("phenomenon", sort=False):
         for (experiment, variant), group in block.groupby(["experiment", "variant"], sort=False):

@@ -329,7 +329,7 @@ experiments:
         claims: {von_karman: true}
         regime: {speed: 0.09}
         analysis: {diameter: seen}
-        only: [quick]
+        only: [full]       # in quick it doubled the street's cost (issue 42's budget)
       re95_noslip:         # re95_solid with the body's friction raised until a wall made like
         # it holds the fluid: a viscous contact of z 0.9 N s/m over 9 cm (with the medium's
         # kT) in place of the fluid's own (b / D 0.0114, 0.0045, 0.0154 over three seeds at
