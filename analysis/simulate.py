@@ -24,6 +24,7 @@ from mifluid.errors import UsageError
 from mifluid.io import trajectory
 from mifluid.io.atomic import write_netcdf
 from mifluid.scene import SceneError, load_scene
+from mifluid.study.phenomena import NOT_RUN
 from mifluid.study.regime import outside_each
 
 
@@ -64,7 +65,7 @@ def main(argv=None):
     judged = outside_each(regime, target.get("phenomena", [])) if target else {}
     reasons = list(dict.fromkeys(r for numbers in judged.values() for r in numbers["outside"]))
     if judged and all(numbers["outside"] for numbers in judged.values()):
-        status = "NOT RUN: outside its regime: " + "; ".join(reasons)
+        status = f"{NOT_RUN}: " + "; ".join(reasons)
         write_netcdf(trajectory.without_frames(scene, status), args.output)
         print(f"{args.output}: {status}")
         return 0

@@ -34,6 +34,9 @@ def test_the_verdict_words():
     assert verdict_of("complete", True, False, ["Ma = 3 above 0.3"]) == "present"  # not bounded
     assert verdict_of("FAILED: blew up", None, False, []) == "run failed"
     assert verdict_of("complete", None, False, []) == "run failed"         # not analysed
+    # a model not run because it was outside its regime: outside, whatever the phenomenon
+    assert verdict_of("NOT RUN: outside its regime: Re = 12 below 47", None, False, []) == \
+        "outside regime"
 
 
 def test_a_verdict_over_seeds_says_when_only_some_show_it():

@@ -81,11 +81,16 @@ class Observation:
         return text
 
 
+# The status of a run not made because its model was outside its regime before it ran
+# (analysis/simulate.py --skip-outside): every phenomenon of it is then "outside regime".
+NOT_RUN = "NOT RUN: outside its regime"
+
+
 def verdict_of(status, passed, bounded, reasons):
     """The verdict word of a run's ``status``, a criterion that ``passed`` (None: not
     analysed), whether the target regime ``bounded`` the phenomenon and the ``reasons``
     the measured regime is outside it."""
-    if bounded and reasons:
+    if (bounded and reasons) or status.startswith(NOT_RUN):
         return "outside regime"
     if status != "complete" or passed is None:
         return "run failed"
