@@ -275,7 +275,8 @@ def drag(records):
     ax.errorbar(speed, force, yerr=error, fmt="o-", capsize=3, label="drag")
     ax.plot(speed, lift, "s--", label="lift (rms)")
     for u, f, c in zip(speed, force, coefficient):
-        ax.annotate(f"C_d = {c:.2f}", (u, f), textcoords="offset points", xytext=(4, -10), fontsize=8)
+        ax.annotate(f"C_d = {c:.2f}", (u, f), textcoords="offset points", xytext=(4, -10),
+                    fontsize=8)
     ax.set(xlabel="obstacle speed relative to the fluid (m/s)", ylabel="force (N)",
            title="the fluid pushes back on the moved obstacle")
     ax.legend(fontsize=8)

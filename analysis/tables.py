@@ -177,8 +177,8 @@ def readable_models(models):
     was judged inside its regime, the paper's claim and the agreement, numbers to 3
     significant figures; what each row measured and why it was outside its regime in numbered
     notes below the table."""
-    lines = ["| experiment | variant | phenomenon | verdict | seeds passed | Re | Ma | medium | judged "
-             "| paper | agrees | note |", "|" + "---|" * 12]
+    lines = ["| experiment | variant | phenomenon | verdict | seeds passed | Re | Ma | medium "
+             "| judged | paper | agrees | note |", "|" + "---|" * 12]
     notes = []
     for row in models.itertuples():
         notes.append(f"{len(notes) + 1}. {row.experiment} {row.variant}, {row.phenomenon}: "
@@ -302,7 +302,8 @@ def search_table(config, runs, results):
                               "simplification": simple["simplification"],
                               "overrides": " ".join(changes),
                               "measured": measured, "shown": passed, "seeds_passed": count,
-                              "verdict": found, **regime, "regime_kept": "; ".join(match.get("status", {}).values()),
+                              "verdict": found, **regime,
+                              "regime_kept": "; ".join(match.get("status", {}).values()),
                               "links_made": linked, "lost": lost})
             lost = [row["lost"] for row in group]
             # minimal: it shows it and every simplification loses it; not: one keeps it; else
@@ -315,7 +316,8 @@ def search_table(config, runs, results):
             rows += group
     return pd.DataFrame(rows, columns=["experiment", "variant", "phenomenon", "variant_shows",
                                        "simplification", "overrides", "measured", "shown",
-                                       "seeds_passed", "verdict", *REGIME_COLUMNS, *MEDIUM_COLUMNS, "judged",
+                                       "seeds_passed", "verdict", *REGIME_COLUMNS,
+                                       *MEDIUM_COLUMNS, "judged",
                                        "regime_kept",
                                        "links_made", "lost", "minimal"])
 
