@@ -24,8 +24,9 @@ HEADER = """\
 # The verdicts the phenomenon suite expects (pytest -m phenomena; make phenomena): per
 # profile, experiment, variant and claimed phenomenon, what its seeds show together: present,
 # absent, in some seeds (present in some, absent in the others), outside regime (its target
-# regime bounds the phenomenon and the measured one misses it) or run failed. Recorded from a workflow run by analysis/expected.py, never by hand: a change
-# here is a change of what a model does, to be reviewed with the change that made it.
+# regime bounds the phenomenon and the measured one misses it) or run failed. Recorded from a
+# workflow run by analysis/expected.py, never by hand: a change here is a change of what a
+# model does, to be reviewed with the change that made it.
 """
 
 

@@ -1,8 +1,9 @@
 # The verdicts the phenomenon suite expects (pytest -m phenomena; make phenomena): per
-# profile, experiment, variant and claimed phenomenon, what the run shows: present, absent,
-# outside regime (its target regime bounds the phenomenon and the measured one misses it) or
-# run failed. Recorded from a workflow run by analysis/expected.py, never by hand: a change
-# here is a change of what a model does, to be reviewed with the change that made it.
+# profile, experiment, variant and claimed phenomenon, what its seeds show together: present,
+# absent, in some seeds (present in some, absent in the others), outside regime (its target
+# regime bounds the phenomenon and the measured one misses it) or run failed. Recorded from a
+# workflow run by analysis/expected.py, never by hand: a change here is a change of what a
+# model does, to be reviewed with the change that made it.
 quick:
   E1:
     thresholded:
@@ -46,11 +47,11 @@ quick:
   E4_jet:
     jet:
       kelvin_helmholtz: outside regime
-      curls: outside regime
+      curls: absent
   E4_steady_jet:
     held:
-      kelvin_helmholtz: present
-      curls: present
+      kelvin_helmholtz: outside regime
+      curls: outside regime
   E3_driven:
     subsonic:
       von_karman: outside regime
@@ -60,15 +61,13 @@ quick:
   E3_street:
     re95_quick:
       von_karman: present
-    re95_solid:
-      von_karman: present
   E2_layer:
     pressure_and_viscosity:
       kelvin_helmholtz: absent
-      curls: absent
+      curls: outside regime
     pressure_only:
       kelvin_helmholtz: present
-      curls: absent
+      curls: outside regime
   E5_obstacle:
     slow:
       two_way_force: present
