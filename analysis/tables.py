@@ -364,6 +364,10 @@ def ingredient_grid(search, claims):
             for _, simple in group.iterrows():
                 if not shows:
                     word, why = "undetermined", "the variant does not show it"
+                elif simple.get("links_made") == 0:        # linear_NAME that linked nothing
+                    name = simple.simplification.removeprefix("linear_")
+                    word, why = "undetermined", (f"it made no link at t = 0: the model without "
+                                                 f"{name}, not {name} without its threshold")
                 elif pd.notna(simple.lost):
                     word = GRID_WORDS[bool(simple.lost)]
                     why = f"{simple.verdict}, shown in {simple.seeds_passed} seeds"
@@ -404,7 +408,8 @@ def search_summary(search):
                          f"interaction under another name.")
     for (experiment, variant, phenomenon), group in search.groupby(
             ["experiment", "variant", "phenomenon"], sort=False):
-        outside = group.judged.str.startswith("outside")
+        # outside its regime: judged so, or not run because its model was (every phenomenon)
+        outside = group.judged.str.startswith("outside") | (group.verdict == "outside regime")
         if not group.variant_shows.iloc[0]:
             inside = group.simplification[(group.shown == True) & ~outside].tolist()    # noqa: E712
             beyond = group.simplification[(group.shown == True) & outside].tolist()     # noqa: E712

@@ -339,10 +339,12 @@ def test_the_ingredient_grid_says_needed_not_needed_and_why_undetermined():
          "seeds_passed": "1/1"},
         {**row, "simplification": "no_pressure", "verdict": "outside regime", "lost": None,
          "judged": "outside regime: no sound speed"},
-        {**row, "simplification": "half_particles", "verdict": "in some seeds", "lost": None}])
+        {**row, "simplification": "half_particles", "verdict": "in some seeds", "lost": None},
+        {**row, "simplification": "linear_viscous", "verdict": "absent", "lost": True,
+         "links_made": 0}])
     grid, notes = tables.ingredient_grid(search, {"von_karman": {"no_pressure": "needed"}})
     assert list(grid.columns) == ["phenomenon", "shown by", "viscous", "viscous: its temperature",
-                                  "pressure", "all the particles"]
+                                  "pressure", "all the particles", "viscous: its threshold"]
     answer, paper = grid.iloc[0], grid.iloc[1]
     assert (answer["shown by"], answer["viscous"], answer["viscous: its temperature"]) == (
         "E v", "needed", "not needed")
@@ -351,6 +353,10 @@ def test_the_ingredient_grid_says_needed_not_needed_and_why_undetermined():
     assert pd.isna(paper["viscous"])                      # the paper says nothing about it
     assert "street, E v, pressure: undetermined (v~no_pressure: no sound speed)" in notes
     assert "street, E v, all the particles: undetermined (v~half_particles: in some seeds)" in notes
+    # a linearised interaction that made no link is the interaction removed: not its threshold
+    assert answer["viscous: its threshold"] == "undetermined"
+    assert ("street, E v, viscous: its threshold: undetermined (v~linear_viscous: it made no "
+            "link at t = 0: the model without viscous, not viscous without its threshold)") in notes
 
 
 def test_a_job_runs_numba_on_its_own_threads(tmp_path, monkeypatch):
