@@ -210,7 +210,7 @@ def test_one_small_case_end_to_end(tmp_path):
     text = (tmp_path / "results" / "minimal_models.md").read_text()
     assert text.startswith("# Minimal models (quick profile)\n\n## Which ingredients each "
                            "phenomenon needs")
-    assert "| dissipation | X both | " in text
+    assert "| curls | X both | undetermined |" in text      # the variant does not show them
     assert max(len(line) for line in text.splitlines() if line.startswith("|")) < 200
     fidelity = pd.read_csv(tmp_path / "results" / "fidelity.csv")
     curl = fidelity[(fidelity.variant == "both") & (fidelity.phenomenon == "curls")].iloc[0]
