@@ -185,7 +185,9 @@ def readable_models(models):
                      + row.measured.replace("|", "/")
                      + (f". {row.judged}" if row.judged.startswith("outside") else ""))
         judged = ("outside" if row.judged.startswith("outside") else
-                  "inside" if row.judged == "inside regime" else row.judged or "no regime")
+                  "inside" if row.judged == "inside regime" else
+                  "**inside, one seed**" if row.judged.startswith("inside regime, on one")
+                  else row.judged or "no regime")
         claim = {True: "yes", False: "no"}.get(row.paper_claim, "–")
         medium = row.medium_state if isinstance(row.medium_state, str) else "–"
         agrees = {True: "yes", False: "**no**"}.get(row.agrees, "–")
@@ -219,10 +221,13 @@ def models_table(config, runs, results):
             continue
         records = load(results, experiment, case, run["seeds"])
         claims = config["experiments"][experiment]["variants"][case].get("claims", {})
+        single = config["experiments"][experiment]["variants"][case].get("one_seed")
         for phenomenon, claim in claims.items():
             measured, passed, count = outcome(records, phenomenon)
             regime = regime_cells(records, run, phenomenon)
             found = seeds_verdict(records, run, phenomenon)
+            if single and regime["judged"] == "inside regime":     # the config's reason fails
+                regime["judged"] = f"inside regime, on one seed (one_seed: {single})"
             rows.append({"experiment": experiment, "variant": case, "phenomenon": phenomenon,
                          "measured": measured, "passed": bool(passed), "seeds_passed": count,
                          "verdict": found, "paper_claim": claim, **regime,

@@ -175,6 +175,12 @@ properties:
                 oneOf:
                   - {type: boolean}
                   - {type: array, items: {type: string}, minItems: 1}
+              one_seed:
+                description: why this variant, whose regime bounds a phenomenon, runs the
+                  profile's seeds and not its regime_seeds (measured outside every regime it
+                  is judged in, so no verdict inside a regime rests on it); were it judged
+                  inside one after all, its row says so
+                type: string
               only:
                 description: run this variant only under the listed profiles (a long run the
                   quick profile leaves out)

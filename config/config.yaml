@@ -57,11 +57,13 @@ experiments:
     variants:
       thresholded:
         claims: {curls: true, dissipation: true}
+        one_seed: "Re 4, a glass: outside the curls' regime"
         search: [full]     # outside its regime: a search would judge nothing in quick
       linear:              # the fluids coupled by dampers made at t = 0 (A.1 with k = 0)
         overrides: ["interactions.mixing.type=linear", "interactions.mixing.within=3.5 cm",
                     "interactions.mixing.k=0", "interactions.mixing.dv0=null"]
         claims: {curls: false}
+        one_seed: "Re 4: outside the curls' regime"
 
   E2:
     title: "two free jets in thresholded viscous interaction, then a shock (paper 2.1.4, fig. 2)"
@@ -78,14 +80,17 @@ experiments:
     variants:
       shock:
         claims: {kelvin_helmholtz: true, laminar: true}
+        one_seed: "Re_δ 2, no sound, a glass: outside the roll-up's regime"
         search: [full]
       no_shock:
         overrides: ["groups.shock.velocity=[0, 0]"]
         claims: {kelvin_helmholtz: false, laminar: true}
+        one_seed: "Re_δ 2, no sound, a glass: outside the roll-up's regime"
       linear:              # all viscous pairs replaced by dampers made at t = 0
         overrides: ["interactions.viscous.type=linear", "interactions.viscous.within=3.5 cm",
                     "interactions.viscous.k=0", "interactions.viscous.dv0=null"]
         claims: {kelvin_helmholtz: false}
+        one_seed: "Re_δ 0.6, no sound: outside the roll-up's regime"
 
   E3:
     title: "added pressure: buffers between all particles, loose walls, an obstacle (paper 2.2.2)"
@@ -101,13 +106,16 @@ experiments:
     variants:
       pressure_and_viscosity:
         claims: {von_karman: true, dissipation: true}
+        one_seed: "Ma 1.2 on the measured speed, 7.5 particles across D: outside the street's regime"
         search: [full]
       viscous_only:
         overrides: ["interactions.pressure=null"]
         claims: {von_karman: false}
+        one_seed: "no sound, 7.5 particles across D: outside the street's regime"
       pressure_only:
         overrides: ["interactions.viscous=null"]
         claims: {von_karman: null, dissipation: null}
+        one_seed: "Ma 1.7 on the measured speed, 7.5 particles across D: outside the street's regime"
 
   E3_shock:
     title: "shock propagation in E3's fluid: a piston driven into it (paper 2.2.2)"
@@ -140,15 +148,18 @@ experiments:
       small_slow:
         overrides: ["groups.fluid.velocity=[0.4, 0]"]
         claims: {von_karman: true}
+        one_seed: "Ma 0.95 on the measured speed, 7.5 particles across D: outside the street's regime"
       small_fast:
         overrides: ["groups.fluid.velocity=[1.0, 0]"]
         claims: {von_karman: true}
+        one_seed: "Ma 1.6 on the measured speed, 7.5 particles across D: outside the street's regime"
         regime: {speed: 1.0}
       large_slow:
         overrides: ["groups.obstacle.place.radius=0.2", "groups.obstacle.place.count=32",
                     "groups.fluid.place.holes=[{type: disc, center: [0.6, 0.6], radius: 0.26}]",
                     "groups.fluid.velocity=[0.4, 0]"]
         claims: {von_karman: true}
+        one_seed: "Ma 0.59 on the measured speed, 4 flow times: outside the street's regime"
         regime: {length: 0.5}
 
   E4_jet:
@@ -180,6 +191,7 @@ experiments:
         # (Re_δ 14 on the measured ΔU and δω 0.22 m, 5.5 particles across δω) and its curls'
         # Re 50 below 100: both outside their regimes, so a search in quick would judge nothing
         claims: {kelvin_helmholtz: true, curls: true}
+        one_seed: "Re_δ 14 and 5.5 particles across δω (roll-up), Re 50 (curls): outside both regimes"
         search: [full]
       thermal:             # with a temperature that melts the medium at rest (see E2_layer)
         overrides: ["interactions.viscous.temperature=1e-5 J"]
@@ -205,6 +217,7 @@ experiments:
     variants:
       subsonic:            # U = 0.05 m/s, Ma ~ 0.27
         claims: {von_karman: true, dissipation: true}
+        one_seed: "Re 11, below onset: outside the street's regime"
       onset:               # Re above onset at Ma <= 0.3 (an incompressible St) needs D >=
         # 157 nu / c = 1.5 m in this fluid (nu 1.8e-3 m²/s, c 0.19 m/s): D = 1.6 m at 0.055 m/s,
         # 51,000 masses for 1,020 s (35 D / U), about 5.5e10 particle-steps: a cluster's run
@@ -227,6 +240,7 @@ experiments:
         overrides: ["forcing.flow.velocity=0.15", "groups.fluid.velocity=[0.15, 0]",
                     "duration=94 s"]
         claims: {von_karman: true}
+        one_seed: "Ma 0.81: outside the street's regime"
         regime: {speed: 0.15}
       viscous_only:        # no pressure: no sound, so no Mach number (outside the regime)
         overrides: ["interactions.pressure=null"]

@@ -42,8 +42,10 @@ def test_every_planned_run_is_a_valid_scene(profile):
     for (experiment, case), run in runs.items():
         load_scene(ROOT / run["scene"], run["overrides"])     # raises on a bad override
     seeds = CONFIG["profiles"][profile]
-    for run in runs.values():       # a variant whose regime bounds a phenomenon: regime_seeds
-        bounded = run["simplification"] is None and (run["regime"] or {}).get("phenomena")
+    for (experiment, _), run in runs.items():   # a variant whose regime bounds a phenomenon:
+        variant = CONFIG["experiments"][experiment]["variants"][run["variant"]]  # regime_seeds
+        bounded = (run["simplification"] is None and (run["regime"] or {}).get("phenomena")
+                   and "one_seed" not in variant)
         assert run["seeds"] == (seeds.get("regime_seeds", seeds["seeds"]) if bounded
                                 else seeds["seeds"])
     assert len(seeds.get("regime_seeds", seeds["seeds"])) >= 2   # a verdict from two seeds
@@ -327,6 +329,35 @@ def test_the_search_lists_a_phenomenon_only_a_simplification_shows(tmp_path):
     assert tables.search_summary(search) == (
         "- **X v, kelvin_helmholtz: not shown by the variant.** Shown by its simplifications "
         "inside the regime: no_viscous; outside it (not judged): linear_viscous.\n")
+
+
+def test_a_variant_run_on_one_seed_that_is_judged_inside_its_regime_says_so(tmp_path):
+    """one_seed keeps a variant measured outside its regimes to the profile's seeds; were it
+    inside after all (a model changed), its row says its verdict rests on one seed."""
+    tables = _tables_module()
+    config = {"profile": "quick", "profiles": {"quick": {"seeds": [1], "regime_seeds": [1, 2]}},
+              "experiments": {"X": {
+                  "scene": "config/scenes/example.yaml",
+                  "regime": {"phenomena": ["curls"], "group": "upper", "length": 0.4,
+                             "speed": 0.1},
+                  "variants": {"v": {"claims": {"curls": True}, "one_seed": "Re 4: outside"},
+                               "w": {"claims": {"curls": True}}}}}}
+    runs = tables.plan(config, root=ROOT)
+    assert (runs["X", "v"]["seeds"], runs["X", "w"]["seeds"]) == ([1], [1, 2])
+    numbers = {"reynolds": 150.0, "mach": 0.2, "resolution": 10.0, "flow_times": 30.0,
+               "outside": []}
+    record = {"status": "complete", "regime": {**numbers, "by_phenomenon": {"curls": numbers}},
+              "verdicts": [{"phenomenon": "curls", "passed": True, "value": 1.2,
+                            "unit": "turns", "reason": "r"}]}
+    for case, seeds in (("v", [1]), ("w", [1, 2])):
+        folder = tmp_path / "criteria" / "X" / case
+        folder.mkdir(parents=True)
+        for seed in seeds:
+            (folder / f"seed{seed}.json").write_text(json.dumps(record))
+    models = tables.models_table(config, runs, tmp_path).set_index("variant")
+    assert models.judged["v"] == "inside regime, on one seed (one_seed: Re 4: outside)"
+    assert models.judged["w"] == "inside regime" and models.seeds_passed["w"] == "2/2"
+    assert "**inside, one seed**" in tables.readable_models(models.reset_index())
 
 
 def test_the_ingredient_grid_says_needed_not_needed_and_why_undetermined():

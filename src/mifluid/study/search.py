@@ -95,8 +95,9 @@ def plan(config, root="."):
     for the variants marked ``search: true`` or whose ``search`` lists the profile.
     ``seeds`` are the profile's; a variant whose regime bounds a phenomenon runs the
     profile's ``regime_seeds`` where it has them (a verdict inside a regime is a property of
-    the flow, not of one realisation), its simplifications the profile's ``seeds``. A variant
-    with ``only`` runs under the profiles it lists. ``only_experiments`` (a list, default
+    the flow, not of one realisation) unless its ``one_seed`` says why not, its
+    simplifications the profile's ``seeds``. A variant with ``only`` runs under the profiles
+    it lists. ``only_experiments`` (a list, default
     every experiment) keeps those experiments alone.
     """
     profile = config["profiles"][config["profile"]]
@@ -119,7 +120,7 @@ def plan(config, root="."):
                                  f"reference: {reference!r} is not a variant of {experiment}")
             overrides = base + list(entry.get("overrides", []))
             regime = {**spec.get("regime", {}), **entry.get("regime", {})} or None
-            bounded = bool((regime or {}).get("phenomena"))
+            bounded = bool((regime or {}).get("phenomena")) and "one_seed" not in entry
             common = {"experiment": experiment, "scene": spec["scene"], "variant": variant,
                       "seeds": profile["seeds"], "regime": regime,
                       "analysis": {**spec.get("analysis", {}), **entry.get("analysis", {})},
