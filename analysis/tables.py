@@ -4,9 +4,10 @@ results/ingredients.csv: the answer of the search, the phenomenon x ingredient g
 opens results/minimal_models.md (ingredient_grid).
 
 results/minimal_models.{csv,md,nc}: one row per experiment, variant and
-claimed phenomenon: what was measured (per seed), whether the phenomenon was
-found (in a majority of seeds), what the paper claims (empty where it says
-nothing), and whether the two agree. A run that failed (refused, blown up,
+claimed phenomenon: what was measured (per seed), whether the criterion passed
+in a majority of seeds, the verdict over the seeds (present, absent, in some
+seeds, outside regime, run failed), what the paper claims (empty where it says
+nothing), and whether the two agree (only where every seed agrees). A run that failed (refused, blown up,
 not analysable) is a row with ``passed`` false, ``agrees`` empty and the
 failure in ``measured``. Where the experiment states a regime, every row
 carries the measured one (Re, Ma, particles across L, flow times, ν, c) and a
@@ -106,8 +107,8 @@ def seeds_verdict(records, run, phenomenon):
     """The verdict of ``phenomenon`` over the seeds' ``records`` (mifluid.study.phenomena:
     present, absent, in some seeds, outside regime, run failed), the run's target regime
     applied."""
-    return across_seeds(record_observations(record, [phenomenon], run["regime"])[phenomenon].verdict
-                        for record in records)
+    return across_seeds(record_observations(record, [phenomenon], run["regime"])
+                        [phenomenon].verdict for record in records)
 
 
 def agreement(verdict, claim):
@@ -328,12 +329,14 @@ def search_table(config, runs, results):
 
 
 GRID_LEGEND = (
-    "Each searched variant shows a phenomenon inside its regime; each column takes one "
-    "ingredient away (one single simplification of mifluid.study.search, its z and k re-chosen "
-    "to keep the variant's ν and c): **needed** where the simpler model loses the phenomenon, "
-    "**not needed** where it keeps it, **undetermined** where the simpler model leaves the "
-    "regime (it was not run), its run failed, or its seeds disagree. The paper's rows are its "
-    "own words (config/config.yaml, paper_ingredients); – it says nothing.")
+    "One row per searched variant and phenomenon (a street, a roll-up, curls); each column "
+    "takes one ingredient away (one single simplification of mifluid.study.search, its z and k "
+    "re-chosen to keep the variant's ν and c): **needed** where the simpler model loses the "
+    "phenomenon the variant shows inside its regime, **not needed** where it keeps it, "
+    "**undetermined** where the variant does not show it, the simpler model leaves the regime "
+    "(it was not run), its run failed, its seeds disagree, or a linearised interaction made no "
+    "link. The paper's rows are its own words (config/config.yaml, paper_ingredients); – it "
+    "says nothing.")
 PHENOMENON_NAMES = {"von_karman": "street", "kelvin_helmholtz": "roll-up (K-H)",
                     "curls": "curls"}
 GRID_WORDS = {True: "needed", False: "not needed"}
