@@ -10,7 +10,9 @@ and ``--skip-outside TARGET`` (a simplification of the search and its variant's 
 a model whose measured regime, before it runs (at the target's speed and length), is outside
 the bounds of every phenomenon the target bounds (mifluid.study.regime.outside_each) is not
 simulated: OUT then has no frames and says why (``NOT RUN: outside its regime: …``), and
-the judge records it outside its regime.
+the judge records it outside its regime; nor is one whose linearised interaction makes no
+link at t = 0 (the model without that interaction, which the search runs as no_NAME: ``NOT
+RUN: a linearised interaction made no link: …``, judged "not run").
 """
 
 import argparse
@@ -19,12 +21,13 @@ import pathlib
 import sys
 
 from mifluid.apps import workflow
+from mifluid.engine.model import build_system
 from mifluid.engine.runs import run_to_file
 from mifluid.errors import UsageError
 from mifluid.io import trajectory
 from mifluid.io.atomic import write_netcdf
 from mifluid.scene import SceneError, load_scene
-from mifluid.study.phenomena import NOT_RUN
+from mifluid.study.phenomena import NOT_LINKED, NOT_RUN
 from mifluid.study.regime import outside_each
 
 
@@ -67,6 +70,14 @@ def main(argv=None):
     if judged and all(numbers["outside"] for numbers in judged.values()):
         status = f"{NOT_RUN}: " + "; ".join(reasons)
         write_netcdf(trajectory.without_frames(scene, status), args.output)
+        print(f"{args.output}: {status}")
+        return 0
+    made = build_system(scene).links.made if target else {}
+    unlinked = [name for name, count in made.items() if count == 0]
+    if unlinked:           # the search's model without that interaction, run as no_NAME
+        status = (f"{NOT_LINKED}: {', '.join(unlinked)} made no link at t = 0 (no pair closer "
+                  f"than its threshold): the model without {', '.join(unlinked)}")
+        write_netcdf(trajectory.without_frames(scene, status, made), args.output)
         print(f"{args.output}: {status}")
         return 0
     if args.engine == "lammps":

@@ -429,14 +429,17 @@ def search_summary(search):
             continue
         needed = group.simplification[group.lost == True].tolist()         # noqa: E712
         kept = group.simplification[group.lost == False].tolist()          # noqa: E712
-        failed = group.simplification[group.lost.isna() & ~outside].tolist()
+        unrun = group.verdict == "not run"             # another simplification's model
+        failed = group.simplification[group.lost.isna() & ~outside & ~unrun].tolist()
         left = group.simplification[outside].tolist()
+        same = group.simplification[unrun].tolist()
         verdict = {True: "minimal", False: "not minimal"}.get(group.minimal.iloc[0],
                                                               "undetermined")
         lines.append(f"- **{experiment} {variant}, {phenomenon}: {verdict}.** Lost by: "
                      f"{', '.join(needed) or 'none'}; kept by: {', '.join(kept) or 'none'}"
                      + (f"; runs failed: {', '.join(failed)}" if failed else "")
                      + (f"; left the regime (not judged): {', '.join(left)}" if left else "")
+                     + (f"; not run (the model of another): {', '.join(same)}" if same else "")
                      + ".")
     return "\n".join(lines) + "\n"
 

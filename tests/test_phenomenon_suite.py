@@ -37,6 +37,8 @@ def test_the_verdict_words():
     # a model not run because it was outside its regime: outside, whatever the phenomenon
     assert verdict_of("NOT RUN: outside its regime: Re = 12 below 47", None, False, []) == \
         "outside regime"
+    assert verdict_of("NOT RUN: a linearised interaction made no link: glue ...", None, True,
+                      []) == "not run"
 
 
 def test_a_verdict_over_seeds_says_when_only_some_show_it():
@@ -75,7 +77,7 @@ def test_a_wrong_verdict_word_is_named_with_its_place(tmp_path):
     path = tmp_path / "expected.yaml"
     path.write_text("quick:\n  E1:\n    thresholded: {curls: yes please}\n")
     with pytest.raises(InputError, match=r"quick\.E1\.thresholded\.curls: 'yes please' is not "
-                                         r"one of present, absent, in some seeds, outside regime, run failed"):
+                                         r"one of present, absent, in some seeds, outside regime, run failed, not run"):
         read_expected(path, "quick")
     with pytest.raises(InputError, match=r"no verdicts recorded for the profile 'full'"):
         read_expected(path, "full")

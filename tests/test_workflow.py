@@ -298,6 +298,18 @@ def test_a_simplification_outside_its_regime_is_not_run(tmp_path):
                        "--target", json.dumps(target)]) == 0
     record = json.loads((tmp_path / "outside_criteria.json").read_text())
     assert record["regime"]["outside"] == ["Re = 12 below 100"] and record["verdicts"] == []
+    # inside, but a linearised interaction that links nothing: the model without it, not run
+    glue = ("interactions.glue={type: linear, between: [[upper, upper]], within: 1 mm, k: 1 N/m, "
+            "z: 0 N*s/m}")
+    assert simulate.main([str(ROOT / "config" / "scenes" / "example.yaml"),
+                          str(tmp_path / "unlinked.nc"), "--seed", "1",
+                          "--matched", str(tmp_path / "inside.json"),
+                          "--skip-outside", json.dumps(target), "--set", glue]) == 0
+    unlinked = trajectory.read(tmp_path / "unlinked.nc")
+    assert trajectory.status(unlinked).startswith("NOT RUN: a linearised interaction made no "
+                                                  "link: glue made no link at t = 0")
+    assert trajectory.links_made(unlinked) == {"glue": 0}
+    assert not trajectory.has_frames(unlinked)
 
 
 def test_the_search_lists_a_phenomenon_only_a_simplification_shows(tmp_path):

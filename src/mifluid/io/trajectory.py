@@ -177,10 +177,15 @@ def to_dataset(sim, frames=None):
         **(sim.step_choice.attributes() if sim.step_choice else {}),
         **_end_attributes(sim),
     }
-    if system.links.made:
-        attrs["linear_links_made"] = ", ".join(f"{name}: {count}"
-                                               for name, count in system.links.made.items())
+    attrs.update(links_attribute(system.links.made))
     return xr.Dataset(data, coords=coords, attrs=attrs)
+
+
+def links_attribute(made):
+    """The attribute saying how many links each linear interaction made at t = 0 (``made``:
+    {name: count}; read back by :func:`links_made`), or none."""
+    return {"linear_links_made": ", ".join(f"{name}: {count}" for name, count in made.items())
+            } if made else {}
 
 
 # A chunk of a (trajectory, time) variable: at most this many bytes, at most CHUNK_FRAMES frames
@@ -304,15 +309,17 @@ class FrameWriter:
         self.discard()
 
 
-def without_frames(scene, run_status):
+def without_frames(scene, run_status, links_made=None):
     """A result that only says how a run of ``scene`` ended (a refused scene, a blow-up before
-    the first frame), so that a workflow still has its file."""
+    the first frame, a run not made), so that a workflow still has its file; ``links_made``
+    ({name: count}) the links its linear interactions made at t = 0, where they were made."""
     ended = run_status.split(":")[0].lower()
     return xr.Dataset(attrs={
         **conventions.global_attributes(f"mifluid run of scene {scene['name']} ({ended})",
                                         f"mifluid {code_version()}"),
         "run_status": run_status, "scene": yaml.safe_dump(dict(scene), sort_keys=False),
-        "scene_name": scene["name"], "mifluid_version": code_version()})
+        "scene_name": scene["name"], "mifluid_version": code_version(),
+        **links_attribute(links_made or {})})
 
 
 # ---- the reader -----------------------------------------------------------------------------

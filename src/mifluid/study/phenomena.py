@@ -11,7 +11,9 @@ The verdict of one phenomenon in one run is one of :data:`VERDICTS`:
   too), or the run's own medium is a solid (a crystal or a glass,
   :func:`~mifluid.analysis.state.result_state`): every bounded phenomenon is one of a fluid;
 - ``present`` / ``absent``: otherwise, whether its criterion passes;
-- ``run failed``: the run blew up, was refused, or could not be analysed.
+- ``run failed``: the run blew up, was refused, or could not be analysed;
+- ``not run``: a simplification of the search that is another's model (a linearised
+  interaction that makes no link at t = 0 is the interaction removed), not run twice.
 
 Over several seeds (:func:`across_seeds`) a verdict is the one word where every seed gives it,
 and ``in some seeds`` where the phenomenon is present in some and absent in the others: a
@@ -47,7 +49,7 @@ from ..scene import load_scene
 from .regime import characterize, outside_each
 from .search import plan
 
-VERDICTS = ("present", "absent", "in some seeds", "outside regime", "run failed")
+VERDICTS = ("present", "absent", "in some seeds", "outside regime", "run failed", "not run")
 # The states of a medium that bound every phenomenon of a fluid (a street, a roll-up, curls):
 # a solid's particles keep their neighbours (mifluid.analysis.state).
 SOLID_STATES = ("crystal", "glass")
@@ -81,9 +83,12 @@ class Observation:
         return text
 
 
-# The status of a run not made because its model was outside its regime before it ran
-# (analysis/simulate.py --skip-outside): every phenomenon of it is then "outside regime".
+# The statuses of a simplification not run (analysis/simulate.py --skip-outside): its model was
+# outside its regime before it ran (every phenomenon of it "outside regime"), or a linearised
+# interaction of it made no link at t = 0, so that it is another simplification's model
+# ("not run").
 NOT_RUN = "NOT RUN: outside its regime"
+NOT_LINKED = "NOT RUN: a linearised interaction made no link"
 
 
 def verdict_of(status, passed, bounded, reasons):
@@ -92,6 +97,8 @@ def verdict_of(status, passed, bounded, reasons):
     the measured regime is outside it."""
     if (bounded and reasons) or status.startswith(NOT_RUN):
         return "outside regime"
+    if status.startswith(NOT_LINKED):
+        return "not run"
     if status != "complete" or passed is None:
         return "run failed"
     return "present" if passed else "absent"
