@@ -332,7 +332,7 @@ def strouhal(table):
         panel.set(xscale="log", xlabel="Reynolds number U D / ν", ylabel=label, title=title)
         number_points(panel, [(w.reynolds, w[column], number[w.experiment, w.variant])
                               for _, w in points.iterrows()])
-        panel.legend(fontsize=8, loc="best")
+        panel.legend(fontsize=8, loc="upper left")
     for panel in (ax, wake_ax, drag_ax):
         panel.grid(alpha=0.3, which="both")
         panel.xaxis.set_major_locator(LogLocator(subs=(1.0, 2.0, 5.0)))
