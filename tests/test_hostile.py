@@ -1,6 +1,7 @@
 """Hostile input and faults (issue 15): every refusal a located one-line message, exit 2,
 nothing lost, nothing hung. Each case is a command line a careful user could type."""
 
+import os
 import shutil
 import subprocess
 import sys
@@ -204,6 +205,24 @@ def test_a_terminating_signal_while_writing_leaves_no_temporary(tmp_path, name):
     assert stopped.value.signum == number and str(stopped.value) == name
     assert list(tmp_path.iterdir()) == []
     assert signal.getsignal(number) is before                     # restored
+
+
+def test_a_terminating_signal_dropped_by_a_callback_still_stops_the_run():
+    """numba's compiler calls back into Python from C, where an exception is printed and
+    dropped: the signal raised there must still stop the run at the next safe point (a frame)
+    or at the end of the block, never be lost."""
+    import signal
+    from mifluid.io.atomic import Terminated, raise_swallowed_termination, terminate_like_ctrl_c
+    raise_swallowed_termination()                          # nothing caught: nothing raised
+    with pytest.raises(Terminated) as stopped, terminate_like_ctrl_c():
+        try:                                               # a C callback drops the exception
+            os.kill(os.getpid(), signal.SIGTERM)
+        except Terminated:
+            pass
+        with pytest.raises(Terminated):
+            raise_swallowed_termination()                  # at the next frame
+    assert stopped.value.signum == signal.SIGTERM          # and at the block's end
+    raise_swallowed_termination()                          # forgotten once the block is left
 
 
 def test_sigterm_stops_a_run_with_nothing_written(tmp_path, scenes):

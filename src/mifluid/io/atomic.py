@@ -55,8 +55,23 @@ class Terminated(KeyboardInterrupt):
         self.signum = int(signum)
 
 
+# The signals whose Terminated was raised: one raised inside a callback from C (numba's
+# compiler calls back into Python while it compiles) is printed and dropped there, so the
+# run would go on; :func:`raise_swallowed_termination` raises it again at a safe point.
+_RAISED = []
+
+
 def _raise_terminated(signum, frame):
+    _RAISED.append(signum)
     raise Terminated(signum)
+
+
+def raise_swallowed_termination():
+    """Raise :class:`Terminated` again for a signal caught within :func:`terminate_like_ctrl_c`
+    whose exception was dropped where it was raised (see ``_RAISED``); nothing otherwise. For
+    the safe points of a long run, such as each recorded frame."""
+    if _RAISED:
+        raise Terminated(_RAISED[-1])
 
 
 def drop_stdout():
@@ -76,7 +91,9 @@ def terminate_like_ctrl_c():
     previous = {number: signal.signal(number, _raise_terminated) for number in TERMINATING}
     try:
         yield
+        raise_swallowed_termination()     # a run that went on after its signal was dropped
     finally:
+        _RAISED.clear()
         for number, handler in previous.items():
             signal.signal(number, handler)
 

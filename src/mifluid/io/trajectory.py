@@ -226,7 +226,9 @@ class FrameWriter:
 
     def append(self, sim, frame):
         """Add ``frame`` (a dict of :meth:`Simulation.record`) after the others: the first
-        makes the file, the others are written a whole chunk at a time."""
+        makes the file, the others are written a whole chunk at a time; a terminating signal
+        that a callback from C dropped stops the run here (atomic.raise_swallowed_termination)."""
+        atomic.raise_swallowed_termination()
         self._sim = sim
         self._written(lambda: self._append(sim, frame))
 
