@@ -72,7 +72,8 @@ def main(argv=None):
         write_netcdf(trajectory.without_frames(scene, status), args.output)
         print(f"{args.output}: {status}")
         return 0
-    made = build_system(scene).links.made if target else {}
+    linear = any(entry["type"] == "linear" for entry in scene["interactions"].values())
+    made = build_system(scene).links.made if target and linear else {}   # (placed twice then)
     unlinked = [name for name, count in made.items() if count == 0]
     if unlinked:           # the search's model without that interaction, run as no_NAME
         status = (f"{NOT_LINKED}: {', '.join(unlinked)} made no link at t = 0 (no pair closer "
