@@ -520,7 +520,7 @@ def spectra(runs, obstacle, fields, records=None):
                               criteria.probe_signal(field, geometry)[formed])}
         if "group_force_x" in ds:
             signals_["lift"] = ("lift", criteria.lift_signal(ds, obstacle, geometry)[formed])
-        accepted = accepted_frequencies(record)
+        accepted = accepted_frequencies(judged)
         band = SPECTRUM_STROUHAL * geometry.speed / geometry.diameter
         for k, (key, (label, values)) in enumerate(signals_.items()):
             freqs, power = signals.periodogram(times, values)
@@ -541,15 +541,12 @@ def spectra(runs, obstacle, fields, records=None):
     return fig
 
 
-def accepted_frequencies(record):
-    """The shedding frequencies (Hz) the Von Kármán criterion accepted in a judged run's
-    ``record``: the probe's where it found one (``check_frequency``), the lift's where it
+def accepted_frequencies(details):
+    """The shedding frequencies (Hz) the Von Kármán criterion accepted, from its verdict's
+    ``details``: the probe's where it found one (``check_frequency``), the lift's where it
     also oscillates at it (``check_lift``, with a lift frequency); {} without a verdict."""
-    verdict = next((v for v in (record or {}).get("verdicts", [])
-                    if v["phenomenon"] == "von_karman"), None)
-    if verdict is None or not verdict["details"].get("check_frequency"):
+    if not details.get("check_frequency"):
         return {}
-    details = verdict["details"]
     accepted = {"probe": details["probe_frequency_hz"]}
     if details.get("check_lift") and details.get("lift_valid"):
         accepted["lift"] = details["lift_frequency_hz"]

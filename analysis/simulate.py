@@ -68,19 +68,14 @@ def main(argv=None):
     judged = outside_each(regime, target.get("phenomena", [])) if target else {}
     reasons = list(dict.fromkeys(r for numbers in judged.values() for r in numbers["outside"]))
     if judged and all(numbers["outside"] for numbers in judged.values()):
-        status = f"{NOT_RUN}: " + "; ".join(reasons)
-        write_netcdf(trajectory.without_frames(scene, status), args.output)
-        print(f"{args.output}: {status}")
-        return 0
+        return not_run(scene, f"{NOT_RUN}: " + "; ".join(reasons), args.output)
     linear = any(entry["type"] == "linear" for entry in scene["interactions"].values())
     made = build_system(scene).links.made if target and linear else {}   # (placed twice then)
     unlinked = [name for name, count in made.items() if count == 0]
     if unlinked:           # the search's model without that interaction, run as no_NAME
-        status = (f"{NOT_LINKED}: {', '.join(unlinked)} made no link at t = 0 (no pair closer "
-                  f"than its threshold): the model without {', '.join(unlinked)}")
-        write_netcdf(trajectory.without_frames(scene, status, made), args.output)
-        print(f"{args.output}: {status}")
-        return 0
+        return not_run(scene, f"{NOT_LINKED}: {', '.join(unlinked)} made no link at t = 0 (no "
+                       f"pair closer than its threshold): the model without "
+                       f"{', '.join(unlinked)}", args.output, made)
     if args.engine == "lammps":
         from mifluid.study.lammps_deck import run_in_lammps
         try:
@@ -95,6 +90,14 @@ def main(argv=None):
     sim = outcome.simulation
     done = f"; {sim.n} masses, {sim.step_index} steps" if sim is not None else ""
     print(f"{args.output}: {outcome.status}{done}")
+    return 0
+
+
+def not_run(scene, status, output, links_made=None):
+    """Write the frameless result of a simplification not run, saying why (``status``);
+    returns the exit status 0."""
+    write_netcdf(trajectory.without_frames(scene, status, links_made), output)
+    print(f"{output}: {status}")
     return 0
 
 

@@ -147,16 +147,12 @@ def test_points_close_on_screen_share_one_number_and_the_others_keep_theirs():
 
 def test_the_spectra_mark_only_the_frequency_the_criterion_accepted():
     figures = script("figures")
-    street = {"phenomenon": "von_karman", "details": {
-        "check_frequency": True, "probe_frequency_hz": 0.025, "check_lift": True,
-        "lift_valid": True, "lift_frequency_hz": 0.0249}}
-    assert figures.accepted_frequencies({"verdicts": [street]}) == {"probe": 0.025,
-                                                                    "lift": 0.0249}
-    unfelt = {**street, "details": {**street["details"], "check_lift": False}}
-    assert figures.accepted_frequencies({"verdicts": [unfelt]}) == {"probe": 0.025}
-    rejected = {**street, "details": {**street["details"], "check_frequency": False}}
-    assert figures.accepted_frequencies({"verdicts": [rejected]}) == {}
-    assert figures.accepted_frequencies(None) == {}
+    street = {"check_frequency": True, "probe_frequency_hz": 0.025, "check_lift": True,
+              "lift_valid": True, "lift_frequency_hz": 0.0249}
+    assert figures.accepted_frequencies(street) == {"probe": 0.025, "lift": 0.0249}
+    assert figures.accepted_frequencies({**street, "check_lift": False}) == {"probe": 0.025}
+    assert figures.accepted_frequencies({**street, "check_frequency": False}) == {}
+    assert figures.accepted_frequencies({}) == {}                 # no verdict
 
 
 def test_field_pictures_share_one_symmetric_scale_and_show_no_fluid_apart(obstacle_run,
