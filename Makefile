@@ -33,6 +33,7 @@ run: $(VENV)/.installed
 	$(BIN)/snakemake --cores 2 --keep-going
 	$(BIN)/snakemake --cores 2 --report results/report.html
 	@cat results/minimal_models.md
+	@head -n 1 results/readme_numbers.md
 
 ## test: the default test suite (long runs are marked slow and excluded)
 test: $(VENV)/.installed-test

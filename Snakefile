@@ -49,6 +49,7 @@ rule all:
         "results/minimal_models.csv",
         "results/minimal_search.csv",
         "results/fidelity.csv",
+        "results/readme_numbers.md",
         "results/figures/strouhal.png",
         "results/figures/regime_map.png",
         "results/phyxels/zone.png",

@@ -3,7 +3,8 @@ config/expected.yaml records (``pytest -m phenomena``, ``make phenomena``; one e
 ``-k E3_driven``). The profile is ``MIFLUID_PROFILE`` (default quick). Each case runs its scene,
 measures its regime and applies the criteria as the workflow does (mifluid.study.phenomena),
 once per seed of the variant (two where its regime bounds a phenomenon, in quick), the verdict
-the seeds' together (present in some seeds only: ``in some seeds``)."""
+the seeds' together (present in some seeds only: ``in some seeds``), and the regime numbers
+the README quotes of it (docs/quoted_numbers.yaml) those of its first seed."""
 
 import os
 import pathlib
@@ -18,12 +19,14 @@ from mifluid.study.phenomena import (
     read_expected,
     simulate,
 )
+from mifluid.study.quoted import agrees, read_quotes, run_quotes
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 CONFIG = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
 PROFILE = os.environ.get("MIFLUID_PROFILE", "quick")
 CASES = config_cases({**CONFIG, "profile": PROFILE}, ROOT)
 EXPECTED_FILE = ROOT / "config" / "expected.yaml"
+QUOTES = read_quotes()           # the README's numbers (docs/quoted_numbers.yaml)
 
 pytestmark = pytest.mark.phenomena
 
@@ -56,3 +59,12 @@ def test_the_variant_shows_the_recorded_verdicts(key):
     lines = mismatches(found, expected, f"{experiment}.{variant}")
     if lines:
         pytest.fail("verdicts changed:\n" + "\n".join(lines), pytrace=False)
+    quotes = run_quotes(QUOTES if PROFILE == "quick" else [], experiment, variant)
+    wrong = [f"{experiment}.{variant} {phenomenon}: the README quotes {q['column']} "
+             f"{q['number']} ({q['text']!r}); the first seed measured "
+             f"{found[0][phenomenon].regime.get(q['column'])}"
+             for phenomenon, listed in quotes.items() for q in listed
+             if not agrees(q["number"], [found[0][phenomenon].regime.get(q["column"])])]
+    if wrong:
+        pytest.fail("README numbers changed (docs/quoted_numbers.yaml):\n" + "\n".join(wrong),
+                    pytrace=False)

@@ -2,7 +2,7 @@
 # phenomena beside classical fluid dynamics.
 
 
-localrules: tables
+localrules: tables, readme_numbers
 
 
 rule tables:
@@ -32,6 +32,26 @@ rule tables:
         ENV
     script:
         "../../analysis/tables.py"
+
+
+# The numbers the README quotes from these results, beside them (docs/quoted_numbers.yaml)
+rule readme_numbers:
+    input:
+        rules.tables.output,
+        criteria=run_files("results/criteria/{experiment}/{case}/seed{seed}.json", search=False),
+        readme="README.md",
+        quotes="docs/quoted_numbers.yaml",
+    output:
+        report("results/readme_numbers.md", caption="../report/readme_numbers.rst",
+               category="Tables"),
+    log:
+        "results/logs/readme_numbers.log",
+    params:
+        results=lambda w, output: pathlib.Path(output[0]).parent,
+    conda:
+        ENV
+    script:
+        "../../analysis/readme_numbers.py"
 
 
 # The Navier-Stokes answer of each judged wake's own box (its geometry, held U, bands) at the
