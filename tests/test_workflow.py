@@ -42,10 +42,10 @@ def test_every_planned_run_is_a_valid_scene(profile):
     for (experiment, case), run in runs.items():
         load_scene(ROOT / run["scene"], run["overrides"])     # raises on a bad override
     seeds = CONFIG["profiles"][profile]
-    for (experiment, _), run in runs.items():   # a variant whose regime bounds a phenomenon:
-        variant = CONFIG["experiments"][experiment]["variants"][run["variant"]]  # regime_seeds
-        bounded = (run["simplification"] is None and (run["regime"] or {}).get("phenomena")
-                   and "one_seed" not in variant)
+    for (experiment, _), run in runs.items():   # a variant whose regime bounds a phenomenon
+        variant = CONFIG["experiments"][experiment]["variants"][run["variant"]]  # and its
+        bounded = ((run["regime"] or {}).get("phenomena")           # simplifications:
+                   and "one_seed" not in variant)                    # regime_seeds
         assert run["seeds"] == (seeds.get("regime_seeds", seeds["seeds"]) if bounded
                                 else seeds["seeds"])
     assert len(seeds.get("regime_seeds", seeds["seeds"])) >= 2   # a verdict from two seeds

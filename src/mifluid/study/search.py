@@ -95,8 +95,9 @@ def plan(config, root="."):
     for the variants marked ``search: true`` or whose ``search`` lists the profile.
     ``seeds`` are the profile's; a variant whose regime bounds a phenomenon runs the
     profile's ``regime_seeds`` where it has them (a verdict inside a regime is a property of
-    the flow, not of one realisation) unless its ``one_seed`` says why not, its
-    simplifications the profile's ``seeds``. A variant with ``only`` runs under the profiles
+    the flow, not of one realisation) unless its ``one_seed`` says why not, and its
+    simplifications too (a simplification outside the regime costs nothing more: with
+    ``search_outside_regime: false`` it is not run). A variant with ``only`` runs under the profiles
     it lists. ``only_experiments`` (a list, default
     every experiment) keeps those experiments alone.
     """
@@ -122,13 +123,12 @@ def plan(config, root="."):
             regime = {**spec.get("regime", {}), **entry.get("regime", {})} or None
             bounded = bool((regime or {}).get("phenomena")) and "one_seed" not in entry
             common = {"experiment": experiment, "scene": spec["scene"], "variant": variant,
-                      "seeds": profile["seeds"], "regime": regime,
+                      "seeds": profile.get("regime_seeds", profile["seeds"]) if bounded
+                      else profile["seeds"], "regime": regime,
                       "analysis": {**spec.get("analysis", {}), **entry.get("analysis", {})},
                       "engine": entry.get("engine", profile.get("engine", "mifluid"))}
-            runs[experiment, variant] = {
-                **common, "simplification": None, "overrides": overrides,
-                "seeds": profile.get("regime_seeds", profile["seeds"]) if bounded
-                else profile["seeds"]}
+            runs[experiment, variant] = {**common, "simplification": None,
+                                         "overrides": overrides}
             if not searched(entry, config["profile"]):
                 continue
             scene = load_scene(pathlib.Path(root) / spec["scene"], overrides)
