@@ -49,6 +49,7 @@ results/figures/regime_map.png).
 
 import argparse
 import json
+import math
 import pathlib
 import sys
 
@@ -514,8 +515,9 @@ def fidelity_row(experiment, variant, record, verdict, same_box=None):
                    measured=details.get("probe_strouhal") if found else None,
                    stderr=details.get("probe_strouhal_stderr") if found else None,
                    classical=float(strouhal_williamson(re)),
-                   classical_source=f"Williamson (1988); Roshko (1954) "
-                                    f"{float(strouhal_roshko(re)):.3g}",
+                   classical_source="Williamson (1988)" + (
+                       f"; Roshko (1954) {float(strouhal_roshko(re)):.3g}"
+                       if math.isfinite(float(strouhal_roshko(re))) else ""),
                    blockage=details.get("blockage"),
                    wake_length_d=details.get("recirculation_length_D"),
                    wake_length_classical_d=float(wake_length_dennis_chang(re)),
@@ -573,6 +575,66 @@ def fidelity_table(config, runs, results):
                                        "seen_diameter_m", "fluid_inside_body",
                                        "flow_through_body_u", *SAME_BOX_COLUMNS,
                                        "same_box_note"])
+
+
+def with_same_box(value, same_box):
+    """A particle value and the same box's in parentheses, 3 significant figures."""
+    if same_box is None or same_box != same_box:
+        return significant(value)
+    return f"{significant(value)} ({significant(same_box)})"
+
+
+def readable_fidelity(fidelity):
+    """The fidelity table as Markdown people read: the streets with their St beside
+    Williamson's and the same box's, C_d, the closed wake and the bleed through the body; then
+    the roll-ups and curls beside their classical values; 3 significant figures, the regime's
+    reasons and the sources in numbered notes (every column in fidelity.csv)."""
+    notes = []
+
+    def note(row):
+        def told(text):           # a text cell, "" where it is empty (NaN once read back)
+            return text if isinstance(text, str) else ""
+        text = f"{row.experiment} {row.variant}, {row.phenomenon}: {told(row.quantity)}"
+        text += f"; classical: {row.classical_source}" if told(row.classical_source) else ""
+        text += f"; same box: {row.same_box_note}" if told(row.same_box_note) else ""
+        text += f". {row.regime}" if told(row.regime).startswith("outside") else ""
+        notes.append(f"{len(notes) + 1}. {text.replace('|', '/')}")
+        return len(notes)
+
+    def judged(row):
+        regime = row.regime if isinstance(row.regime, str) else ""
+        return "outside" if regime.startswith("outside") else regime or "–"
+
+    streets = fidelity[fidelity.phenomenon == "von_karman"]
+    others = fidelity[fidelity.phenomenon != "von_karman"]
+    lines = ["## Streets\n", "St = f D / U on the wake probe (the first seed), beside "
+             "Williamson's unconfined curve at the same Re and the Navier-Stokes answer of the "
+             "same box (in parentheses: C_d and the closed wake L_r too); the fluid masses "
+             "inside the body and their speed through it show a porous body's bleed.\n",
+             "| experiment | variant | criterion | regime | Re | Ma | St | Williamson | same box "
+             "| St / same box | C_d (same box) | L_r / D (same box) | inside body | through (U) "
+             "| note |", "|" + "---|" * 15]
+    for row in streets.itertuples():
+        passed = {True: "passed", False: "failed"}.get(row.passed, "–")
+        lines.append(f"| {row.experiment} | {row.variant} | {passed} | {judged(row)} | "
+                     f"{significant(row.reynolds)} | {significant(row.mach)} | "
+                     f"{significant(row.measured)} | {significant(row.classical)} | "
+                     f"{significant(row.same_box_strouhal)} | "
+                     f"{significant(row.strouhal_over_same_box)} | "
+                     f"{with_same_box(row.drag_coefficient, row.same_box_drag_coefficient)} | "
+                     f"{with_same_box(row.wake_length_d, row.same_box_wake_length_d)} | "
+                     f"{significant(row.fluid_inside_body)} | "
+                     f"{significant(row.flow_through_body_u, 2)} | {note(row)} |")
+    lines += ["", "## Roll-ups and curls\n",
+              "| experiment | variant | phenomenon | criterion | regime | Re | Ma | measured "
+              "| classical | note |", "|" + "---|" * 10]
+    for row in others.itertuples():
+        passed = {True: "passed", False: "failed"}.get(row.passed, "–")
+        lines.append(f"| {row.experiment} | {row.variant} | {row.phenomenon} | {passed} | "
+                     f"{judged(row)} | {significant(row.reynolds)} | {significant(row.mach)} | "
+                     f"{significant(row.measured)} | {significant(row.classical)} | "
+                     f"{note(row)} |")
+    return "\n".join(lines) + "\n\nWhat each row measured:\n\n" + "\n".join(notes) + "\n"
 
 
 def regime_map_table(runs, results):
@@ -660,7 +722,8 @@ def main(argv=None):
     fidelity = fidelity_table(config, runs, args.results)
     write_text(fidelity.to_csv(index=False), out / "fidelity.csv")
     write_text(f"# The measured phenomena beside classical fluid dynamics ({config['profile']} "
-               f"profile)\n\n{markdown(fidelity)}", out / "fidelity.md")
+               f"profile)\n\nEvery column, unrounded: fidelity.csv.\n\n"
+               f"{readable_fidelity(fidelity)}", out / "fidelity.md")
     write_text(regime_map_table(runs, args.results).to_csv(index=False), out / "regime_map.csv")
     print(models.to_string())
     return 0

@@ -519,6 +519,37 @@ def test_a_streets_fidelity_row_carries_its_same_box_answer():
     assert row["measured"] is None and row["strouhal_over_same_box"] is None
 
 
+def test_the_fidelity_markdown_is_a_table_people_read():
+    """Streets with St beside Williamson's and the same box's, C_d and L_r with the same box's
+    in parentheses, 3 significant figures, the reasons in notes: no nan, no long line."""
+    tables = _tables_module()
+    record = {"regime": {"reynolds": 73.30405, "mach": 0.489347, "outside": []},
+              "verdicts": [{"phenomenon": "two_way_force",
+                            "details": {"drag_coefficient": 2.0751945}}]}
+    verdict = {"phenomenon": "von_karman", "passed": True,
+               "details": {"probe_strouhal": 0.2252877, "blockage": 1 / 6,
+                           "check_frequency": True, "recirculation_length_D": 0.0,
+                           "fluid_inside_body": 227.396, "flow_through_body_U": 0.0378579}}
+    run = {"strouhal": 0.1764, "probe_strouhal": 0.17645, "drag_coefficient": 1.7156668,
+           "lift_amplitude": 0.25, "wake_length_d": 1.7016, "cells_per_diameter": 20}
+    street = tables.fidelity_row("E3_street", "re95_quick", record, verdict,
+                                 {"status": "complete", "reynolds": 73.3, "runs": [run],
+                                  "answer": run})
+    low = {"regime": {"reynolds": 11.4, "mach": 0.26, "outside": ["Re = 11.4 below 47"]},
+           "verdicts": []}
+    below = tables.fidelity_row("E3_driven", "subsonic", low, {**verdict, "passed": False})
+    curls = tables.fidelity_row("E1", "linear", {"regime": {"reynolds": 4.3, "outside": [
+        "Re = 4.3 below 100"]}, "verdicts": []}, {"phenomenon": "curls", "passed": False,
+                                                   "details": {}})
+    text = tables.readable_fidelity(pd.DataFrame([street, below, curls]))
+    assert ("| E3_street | re95_quick | passed | inside | 73.3 | 0.489 | 0.225 | 0.148 | 0.176 "
+            "| 1.28 | 2.08 (1.72) | 0 (1.7) | 227 | 0.038 | 1 |") in text
+    assert "| E1 | linear | curls | failed | outside | 4.3 |" in text
+    assert "2. E3_driven subsonic, von_karman: " in text and "Re = 11.4 below 47" in text
+    assert "nan" not in text
+    assert max(len(line) for line in text.splitlines() if line.startswith("|")) < 200
+
+
 def test_a_job_s_log_holds_its_command_as_one_pastes_it(tmp_path, monkeypatch):
     """The log's first line is the job's command (issue 43, item 9): this Python, the script
     (not Snakemake's temporary copy) and the arguments quoted, spaces and braces kept."""
