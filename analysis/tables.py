@@ -208,14 +208,6 @@ def readable_grid(grid, notes):
     return "\n".join(lines) + "\n\n" + "\n".join(f"- {note}" for note in notes) + "\n"
 
 
-def markdown(frame):
-    """A DataFrame as a GitHub Markdown table."""
-    cells = frame.astype(object).where(frame.notna(), "").astype(str)
-    lines = ["| " + " | ".join(frame.columns) + " |", "|" + "---|" * len(frame.columns)]
-    lines += ["| " + " | ".join(v.replace("|", "/") for v in row) + " |" for row in cells.values]
-    return "\n".join(lines) + "\n"
-
-
 def models_table(config, runs, results):
     rows = []
     for (experiment, case), run in runs.items():
@@ -443,6 +435,34 @@ def search_summary(search):
                      + (f"; not run (the model of another): {', '.join(same)}" if same else "")
                      + ".")
     return "\n".join(lines) + "\n"
+
+
+def readable_search(search):
+    """The search's rows as Markdown people read: per searched variant and phenomenon, each
+    simplification's verdict over the seeds, the seeds that showed it, Re, Ma, the medium,
+    whether it was judged inside the regime and whether it loses the phenomenon; what changed
+    (the overrides, z and k re-chosen), what each measured and why it left the regime in
+    numbered notes (every column in minimal_search.csv)."""
+    lines = ["| experiment | variant | phenomenon | simplification | verdict | seeds passed | Re "
+             "| Ma | medium | judged | loses it | note |", "|" + "---|" * 12]
+    notes = []
+    for row in search.itertuples():
+        judged = row.judged if isinstance(row.judged, str) else ""
+        kept = row.regime_kept if isinstance(row.regime_kept, str) else ""
+        text = (f"{row.experiment} {row.variant} {row.simplification}, {row.phenomenon}: "
+                f"`{row.overrides}`" + (f"; {kept}" if kept else "") + f". {row.measured}"
+                + (f". {judged}" if judged.startswith("outside") else ""))
+        notes.append(f"{len(notes) + 1}. " + text.replace("|", "/"))
+        medium = row.medium_state if isinstance(row.medium_state, str) else "–"
+        loses = {True: "**yes**", False: "no"}.get(row.lost, "–")
+        inside = "outside" if judged.startswith("outside") else "inside" if judged else "–"
+        lines.append(f"| {row.experiment} | {row.variant} | {row.phenomenon} | "
+                     f"{row.simplification} | {row.verdict} | {row.seeds_passed} | "
+                     f"{significant(row.reynolds)} | {significant(row.mach)} | {medium} | "
+                     f"{inside} | "
+                     f"{loses} | {len(notes)} |")
+    return ("\n".join(lines) + "\n\nWhat each simplification changed and measured, per seed:"
+            "\n\n" + "\n".join(notes) + "\n")
 
 
 FIDELITY_PHENOMENA = ("von_karman", "kelvin_helmholtz", "curls")
@@ -717,8 +737,9 @@ def main(argv=None):
     write_netcdf(table, out / "minimal_models.nc")
     write_text(search.to_csv(index=False), out / "minimal_search.csv")
     write_text(f"# Minimal-model search ({config['profile']} profile)\n\n"
-               f"{search_summary(search) if len(search) else 'No variant shows a phenomenon.'}\n"
-               f"{markdown(search.drop(columns=['measured']))}", out / "minimal_search.md")
+               + (f"{search_summary(search)}\n{readable_search(search)}" if len(search) else
+                  "No variant of this profile is searched.\n")
+               + "\nEvery column, unrounded: minimal_search.csv.\n", out / "minimal_search.md")
     fidelity = fidelity_table(config, runs, args.results)
     write_text(fidelity.to_csv(index=False), out / "fidelity.csv")
     write_text(f"# The measured phenomena beside classical fluid dynamics ({config['profile']} "

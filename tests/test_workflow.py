@@ -550,6 +550,31 @@ def test_the_fidelity_markdown_is_a_table_people_read():
     assert max(len(line) for line in text.splitlines() if line.startswith("|")) < 200
 
 
+def test_the_search_markdown_is_a_table_people_read():
+    """One short row per simplification (verdict, seeds, Re and Ma to 3 figures, inside or
+    outside, whether it loses the phenomenon), what it changed and measured in notes."""
+    tables = _tables_module()
+    rows = [{"experiment": "E3_street", "variant": "re95_quick", "phenomenon": "von_karman",
+             "simplification": "no_viscous", "overrides": "interactions.viscous=null",
+             "measured": "- (rows in 46 % of the frames)", "verdict": "absent",
+             "seeds_passed": "0/2", "reynolds": 74.40293068873245, "mach": 0.4744648,
+             "medium_state": "liquid", "judged": "inside regime", "regime_kept": "ν kept",
+             "lost": True},
+            {"experiment": "E3_street", "variant": "re95_quick", "phenomenon": "von_karman",
+             "simplification": "half_particles", "overrides": "groups.fluid.place.spacing=0.057",
+             "measured": "run not run: outside its regime", "verdict": "outside regime",
+             "seeds_passed": "0/2", "reynolds": 76.434, "mach": 0.72174, "medium_state": None,
+             "judged": "outside regime: Ma = 0.722 above 0.5", "regime_kept": None,
+             "lost": None}]
+    text = tables.readable_search(pd.DataFrame(rows))
+    assert ("| E3_street | re95_quick | von_karman | no_viscous | absent | 0/2 | 74.4 | 0.474 "
+            "| liquid | inside | **yes** | 1 |") in text
+    assert "| half_particles | outside regime | 0/2 | 76.4 | 0.722 | – | outside | – | 2 |" in text
+    assert ("2. E3_street re95_quick half_particles, von_karman: "
+            "`groups.fluid.place.spacing=0.057`. run not run") in text
+    assert "Ma = 0.722 above 0.5" in text and "nan" not in text and "None" not in text
+
+
 def test_a_job_s_log_holds_its_command_as_one_pastes_it(tmp_path, monkeypatch):
     """The log's first line is the job's command (issue 43, item 9): this Python, the script
     (not Snakemake's temporary copy) and the arguments quoted, spaces and braces kept."""
