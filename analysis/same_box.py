@@ -6,7 +6,9 @@ over their seeds) and the body's diameter as the fluid sees it (the judge's D).
 Writes OUT.json: ``status`` ("complete", or "none" with the ``reason`` a scene has no same-box
 counterpart), the ``box``, ``reynolds`` (and each seed's), one entry of ``runs`` per resolution
 (St of the probe and of the lift, C_d, C_l amplitude, L_r / D, cells, steps, seconds) and the
-finest as ``answer``. Each run is cached under CACHE by its box, Re, resolution, lattice speed,
+finest as ``answer``; with ``--onset LOW HIGH``, ``onset``: the Re where the box starts to
+shed, bracketed to 2 % (``bracket``: the largest steady and the smallest shedding Re tried, the
+``runs`` of the bisection) or the ``reason`` it could not be. Each run is cached under CACHE by its box, Re, resolution, lattice speed,
 length and the solver's code, so a rerun of the tables or another case with the same geometry
 and Re costs nothing.
 
@@ -62,6 +64,28 @@ def cached_wake(box, reynolds, cells, flow_times, cache):
     return result
 
 
+def onset(box, bracket, cells, flow_times, cache):
+    """The same box's onset of shedding bracketed by bisection
+    (:func:`mifluid.study.lattice_boltzmann.onset_reynolds`) between the ``bracket`` (low,
+    high), each run cached: ``bracket`` [steady, shedding] Re and the ``runs``; or a
+    ``reason`` the bracket does not hold."""
+    from mifluid.study.lattice_boltzmann import onset_reynolds
+    runs = []
+
+    def sheds(reynolds):
+        found = cached_wake(box, reynolds, cells, flow_times, cache)
+        runs.append({"reynolds": reynolds, "strouhal": found["strouhal"],
+                     "lift_amplitude": found["lift_amplitude"],
+                     "wake_length_d": found["wake_length_d"]})
+        return math.isfinite(found["strouhal"])
+    try:
+        steady, shedding, _ = onset_reynolds(sheds, *bracket)
+    except ValueError as error:
+        return {"bracket": None, "reason": str(error), "cells_per_diameter": cells, "runs": runs}
+    return {"bracket": [steady, shedding], "reason": "", "cells_per_diameter": cells,
+            "runs": runs}
+
+
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__,
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -76,6 +100,10 @@ def main(argv=None):
                         choices=sorted(LATTICE_SPEEDS), help="cells across D (default 20)")
     parser.add_argument("--flow-times", type=float, default=150.0,
                         help="length of each run in D / U (the second half sampled)")
+    parser.add_argument("--onset", type=float, nargs=2, metavar=("LOW", "HIGH"),
+                        help="also bracket the Re where the same box starts to shed, by "
+                             "bisection to 2 %% between LOW (steady) and HIGH (the particle "
+                             "runs' Re where the box sheds there), at the coarsest resolution")
     parser.add_argument("--cache", type=pathlib.Path, default=pathlib.Path(
         "results/navier_stokes/cache"), help="where runs are kept by geometry and Re")
     args = parser.parse_args(argv)
@@ -101,6 +129,12 @@ def main(argv=None):
             answer = {"status": "complete", "reason": "", "box": dataclasses.asdict(box),
                       "reynolds": reynolds, "reynolds_seeds": seeds, "flow_times": args.flow_times,
                       "runs": runs, "answer": runs[-1]}
+            if args.onset:     # the particle runs' Re is the upper end where it sheds
+                low, high = args.onset
+                high = reynolds if math.isfinite(runs[0]["strouhal"]) else high
+                answer["onset"] = onset(box, (low, high), min(args.resolutions),
+                                        args.flow_times, args.cache)
+                print(f"onset: {answer['onset']['reason'] or answer['onset']['bracket']}")
     if answer["status"] != "complete":
         print(f"no same-box answer: {answer['reason']}")
     write_text(json.dumps(answer, indent=1), args.output)
@@ -113,6 +147,7 @@ def rule_arguments(snakemake):
              *snakemake.input.criteria, "--obstacle", snakemake.params.obstacle,
              "--resolutions", *map(str, snakemake.params.resolutions),
              "--flow-times", str(snakemake.params.flow_times),
+             *(["--onset", *map(str, snakemake.params.onset)] if snakemake.params.onset else []),
              "--cache", snakemake.params.cache]
     for override in snakemake.params.overrides:
         words += ["--set", override]

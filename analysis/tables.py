@@ -475,7 +475,8 @@ SAME_BOX_COLUMNS = ["same_box_strouhal", "same_box_lift_strouhal", "strouhal_ove
                     "strouhal_matches_same_box",
                     "same_box_drag_coefficient",
                     "same_box_lift_amplitude", "same_box_wake_length_d", "same_box_reynolds",
-                    "same_box_cells_per_diameter", "same_box_strouhal_coarser"]
+                    "same_box_cells_per_diameter", "same_box_strouhal_coarser",
+                    "same_box_onset_steady_reynolds", "same_box_onset_shedding_reynolds"]
 
 
 def same_box_row(answer, strouhal):
@@ -484,7 +485,9 @@ def same_box_row(answer, strouhal):
     lift, the particle St over the probe's (and whether within
     ``SAME_BOX_TOLERANCE``), C_d, the lift's amplitude, the
     closed wake L_r / D of the time-mean flow, the Re it ran at, its resolution and the St of
-    the next coarser resolution (its change the resolution error); ``same_box_note`` why none."""
+    the next coarser resolution (its change the resolution error), the onset of shedding
+    bracketed where the profile asks (the largest steady and the smallest shedding Re of the
+    bisection); ``same_box_note`` why none."""
     if not answer:
         return {"same_box_note": "not computed"}
     if answer["status"] != "complete":
@@ -493,6 +496,8 @@ def same_box_row(answer, strouhal):
     coarser = answer["runs"][-2]["probe_strouhal"] if len(answer["runs"]) > 1 else None
     reference = best["probe_strouhal"]
     ratio = strouhal / reference if strouhal is not None and reference else None
+    onset = answer.get("onset") or {}
+    steady, shedding = onset.get("bracket") or (None, None)
     return {"same_box_strouhal": reference, "same_box_lift_strouhal": best["strouhal"],
             "strouhal_over_same_box": ratio,
             "strouhal_matches_same_box": None if ratio is None or ratio != ratio
@@ -503,8 +508,12 @@ def same_box_row(answer, strouhal):
             "same_box_reynolds": answer["reynolds"],
             "same_box_cells_per_diameter": best["cells_per_diameter"],
             "same_box_strouhal_coarser": coarser,
+            "same_box_onset_steady_reynolds": steady,
+            "same_box_onset_shedding_reynolds": shedding,
             "same_box_note": "lattice Boltzmann (lbmpy D2Q9 TRT) of the same box at the "
-                             "particle runs' mean Re"}
+                             "particle runs' mean Re"
+            + (f"; it starts to shed between Re {steady:.3g} and {shedding:.3g}" if steady
+               else f"; onset: {onset['reason']}" if onset.get("reason") else "")}
 
 
 def fidelity_row(experiment, variant, record, verdict, same_box=None):

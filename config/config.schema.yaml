@@ -87,6 +87,14 @@ properties:
               description: each run's length in D / U, the second half sampled (default 150)
               type: number
               exclusiveMinimum: 0
+            onset:
+              description: also bracket each box's onset of shedding by bisection, to 2 %,
+                between these Re [steady, shedding] (the upper end the particle runs' Re where
+                the box sheds there); about 7 runs of the coarsest resolution (default none)
+              type: array
+              minItems: 2
+              maxItems: 2
+              items: {type: number, exclusiveMinimum: 0}
   experiments:
     type: object
     minProperties: 1

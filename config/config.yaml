@@ -41,7 +41,7 @@ profiles:
     threads: 2
     wave_particles: 600    # the same wave boxes as quick: the same regime numbers
     flow_curve: [0.25, 0.5, 1, 2, 4]   # shear rates x U / L of the flow curve (Re from nu at U / L)
-    navier_stokes: {resolutions: [20, 40], flow_times: 150}
+    navier_stokes: {resolutions: [20, 40], flow_times: 150, onset: [20, 100]}
 
 experiments:
   E1:

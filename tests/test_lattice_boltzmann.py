@@ -178,3 +178,20 @@ def test_the_judge_finds_the_street_of_the_navier_stokes_solver():
     verdict = criteria.von_karman(ds, "cylinder", diameter=0.8, flow_speed=0.09)
     assert np.isnan(steady["strouhal"]) and not verdict.passed
     assert not verdict.details["check_frequency"] and verdict.details["street_frames"] == 0
+
+
+@pytest.mark.parametrize("onset", [21.0, 49.5, 73.2, 99.0])
+def test_the_onset_is_bracketed_to_two_percent(onset):
+    from mifluid.study.lattice_boltzmann import onset_reynolds
+    steady, shedding, tried = onset_reynolds(lambda re: re > onset, 20.0, 100.0)
+    assert steady <= onset < shedding and (shedding - steady) / shedding <= 0.02
+    assert tried[:2] == [(100.0, True), (20.0, False)] and len(tried) <= 10
+    assert all(sheds == (re > onset) for re, sheds in tried)
+
+
+def test_an_onset_outside_its_bracket_is_named():
+    from mifluid.study.lattice_boltzmann import onset_reynolds
+    with pytest.raises(ValueError, match="does not shed at Re 40: no onset below it"):
+        onset_reynolds(lambda re: re > 49.5, 20.0, 40.0)
+    with pytest.raises(ValueError, match="sheds at Re 60 already"):
+        onset_reynolds(lambda re: re > 49.5, 60.0, 100.0)

@@ -494,6 +494,48 @@ def test_a_wake_s_same_box_answer_runs_at_the_seeds_mean_re_and_is_cached(tmp_pa
                                                 "open sides)"}
 
 
+def test_a_same_box_answer_brackets_its_onset_and_the_row_carries_it(tmp_path, monkeypatch):
+    """--onset bisects between a steady Re and the particle runs' (where the box sheds there),
+    each run cached; the fidelity row carries the bracket; a box steady at its upper end says
+    why it has none. The solver is a stand-in that sheds above Re 49.5."""
+    pytest.importorskip("lbmpy")
+    same_box = _same_box_module()
+    tables = _tables_module()
+    from mifluid.study import lattice_boltzmann
+    ran = []
+
+    def solver(box, reynolds, cells, speed, flow_times):
+        ran.append(reynolds)
+        sheds = reynolds > 49.5
+        return {"strouhal": 0.18 if sheds else float("nan"),
+                "probe_strouhal": 0.18 if sheds else float("nan"), "drag_coefficient": 1.7,
+                "lift_amplitude": 0.3 if sheds else 0.0, "wake_length_d": 0.0 if sheds else 2.0,
+                "cells_per_diameter": cells, "reynolds": reynolds}
+    monkeypatch.setattr(lattice_boltzmann, "periodic_wake", solver)
+    words = [str(tmp_path / "answer.json"), "--scene", "config/scenes/e3_driven.yaml",
+             "--criteria", *_criteria(tmp_path, [72.0, 74.0]), "--onset", "20", "100",
+             "--flow-times", "30", "--cache", str(tmp_path / "cache")]
+    assert same_box.main(words) == 0
+    answer = json.loads((tmp_path / "answer.json").read_text())
+    steady, shedding = answer["onset"]["bracket"]
+    assert steady <= 49.5 < shedding and (shedding - steady) / shedding <= 0.02
+    assert answer["onset"]["runs"][0]["reynolds"] == 73.0       # the particle runs' Re first
+    assert ran.count(73.0) == 1                                   # the answer's run, cached
+    record = {"regime": {"reynolds": 73.0}, "verdicts": []}
+    verdict = {"phenomenon": "von_karman", "passed": True,
+               "details": {"probe_strouhal": 0.225, "check_frequency": True}}
+    row = tables.fidelity_row("E3_driven", "v", record, verdict, answer)
+    assert (row["same_box_onset_steady_reynolds"], row["same_box_onset_shedding_reynolds"]) == (
+        steady, shedding)
+    assert f"starts to shed between Re {steady:.3g} and {shedding:.3g}" in row["same_box_note"]
+    words[words.index("--criteria") + 1:words.index("--onset")] = _criteria(tmp_path, [11.0])
+    words[words.index("--onset") + 2] = "40"
+    assert same_box.main(words) == 0
+    none = json.loads((tmp_path / "answer.json").read_text())["onset"]
+    assert none["bracket"] is None and none["reason"] == ("the wake does not shed at Re 40: no "
+                                                          "onset below it")
+
+
 def test_a_streets_fidelity_row_carries_its_same_box_answer():
     """St over the same-box St in the row, the coarser resolution's St beside; a case with
     none says why."""

@@ -71,6 +71,7 @@ rule same_box_wake:
         obstacle=lambda w: config["experiments"][w.experiment]["analysis"].get("obstacle", ""),
         resolutions=PROFILE.get("navier_stokes", {}).get("resolutions", [20]),
         flow_times=PROFILE.get("navier_stokes", {}).get("flow_times", 150),
+        onset=PROFILE.get("navier_stokes", {}).get("onset"),
         cache="results/navier_stokes/cache",
         code=STUDY_CODE,
     conda:

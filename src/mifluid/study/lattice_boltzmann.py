@@ -346,6 +346,31 @@ def periodic_wake(box, reynolds, cells_per_diameter=20, lattice_speed=0.05, flow
             "cells": [nx, ny], "steps": int(steps), "seconds": time.perf_counter() - started}
 
 
+def onset_reynolds(sheds, low, high, tolerance=0.02):
+    """Where a wake starts to shed, bracketed by bisection: ``sheds(Re)`` says whether the
+    wake at Re sheds (:func:`periodic_wake`: a lift that lasts), ``low`` must not and ``high``
+    must. Halves the bracket until (above − below) / above ≤ ``tolerance``. Returns (the
+    largest Re found steady, the smallest found shedding, [(Re, sheds)] in the order run);
+    raises ValueError when an end of the bracket does not hold (the onset is then outside
+    it)."""
+    tried = []
+
+    def run(reynolds):
+        tried.append((float(reynolds), bool(sheds(reynolds))))
+        return tried[-1][1]
+    if run(high) is not True:
+        raise ValueError(f"the wake does not shed at Re {high:g}: no onset below it")
+    if run(low) is not False:
+        raise ValueError(f"the wake sheds at Re {low:g} already: the onset is below it")
+    while (high - low) / high > tolerance:
+        middle = 0.5 * (low + high)
+        if run(middle):
+            high = middle
+        else:
+            low = middle
+    return low, high, tried
+
+
 def wake_box(scene, obstacle, diameter):
     """The :class:`Box` of a particle scene's wake past the fixed group ``obstacle``, whose
     diameter as the fluid sees it is ``diameter`` (m); a ValueError says why a scene has none.
