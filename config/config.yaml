@@ -184,8 +184,10 @@ experiments:
     # the jet's edges: its width 0.8 m, its speed 0.11 m/s into the medium at rest
     regime: {phenomena: [kelvin_helmholtz, curls], group: jet, length: 0.8, speed: 0.11}
     profiles:              # the paper's step: at 2.1 T (1/500 s) the jet flapped at the box's
-      quick: []            # length and its K-H criterion failed (curls kept): a verdict that
-      full: []             # moves with the step is not one to take at a larger step
+      quick: ["duration=95 s"]   # length and its K-H criterion failed (curls kept): a verdict
+      full: []             # that moves with the step is not one to take at a larger step.
+    # quick runs half the length: outside both regimes on numbers that do not depend on it
+    # (Re_δ and δω of the first frame, Re of the target), 47 flow times δω / ΔU left
     variants:
       held:                # 9,940 masses for 190 s, 2.0e9 particle-steps. Its layers are thin
         # (Re_δ 14 on the measured ΔU and δω 0.22 m, 5.5 particles across δω) and its curls'
