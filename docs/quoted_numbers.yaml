@@ -83,6 +83,19 @@
   column: reynolds
 
 # The search's grid
+- text: "classical rows in 66 % of the frames after formation in seed 2 and in 46 % in seed 1"
+  number: "66"
+  table: criteria
+  where: {experiment: E3_street, variant: re95_quick~no_viscous, phenomenon: von_karman}
+  column: street_frame_fraction
+  seed: 2
+  scale: 100
+- text: "classical rows in 66 % of the frames after formation in seed 2 and in 46 % in seed 1"
+  number: "46"
+  table: criteria
+  where: {experiment: E3_street, variant: re95_quick~no_viscous, phenomenon: von_karman}
+  column: street_frame_fraction
+  scale: 100
 - text: "Re 12 or Ma 0.72"
   number: "12"
   table: minimal_search
