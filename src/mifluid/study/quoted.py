@@ -8,8 +8,9 @@ details); ``where``: the rows, column → value or list of values; ``scale``: a 
 result to the number as written, 100 for a percentage). A quote agrees when every value of its
 rows lies within one unit of the number's last digit (a result on another CPU may round the
 other way); a range when its smallest and largest values do. The rule ``readme_numbers`` writes
-results/readme_numbers.md; tests/test_quoted.py checks the file against the README, and the
-phenomenon suite checks the quotes of its runs' regime numbers."""
+results/readme_numbers.md; tests/test_quoted.py checks that every passage is in the README,
+and the phenomenon suite checks the quotes of its runs' regime numbers (a source checkout:
+the README and the quotes are read beside the package)."""
 
 import csv
 import json
