@@ -166,6 +166,11 @@ def regime_cells(records, run, phenomenon):
     return cells
 
 
+def told(cell, empty=""):
+    """A text cell of a table, ``empty`` where it has none (None, or NaN once read back)."""
+    return cell if isinstance(cell, str) else empty
+
+
 def significant(value, digits=3):
     """A number as people read it: ``digits`` significant figures, "–" where there is none."""
     if value is None or value != value:
@@ -191,7 +196,7 @@ def readable_models(models):
                   "**inside, one seed**" if row.judged.startswith("inside regime, on one")
                   else row.judged or "no regime")
         claim = {True: "yes", False: "no"}.get(row.paper_claim, "–")
-        medium = row.medium_state if isinstance(row.medium_state, str) else "–"
+        medium = told(row.medium_state, "–")
         agrees = {True: "yes", False: "**no**"}.get(row.agrees, "–")
         lines.append(f"| {row.experiment} | {row.variant} | {row.phenomenon} | {row.verdict} | "
                      f"{row.seeds_passed} | {significant(row.reynolds)} | "
@@ -447,13 +452,13 @@ def readable_search(search):
              "| Ma | medium | judged | loses it | note |", "|" + "---|" * 12]
     notes = []
     for row in search.itertuples():
-        judged = row.judged if isinstance(row.judged, str) else ""
-        kept = row.regime_kept if isinstance(row.regime_kept, str) else ""
+        judged = told(row.judged)
+        kept = told(row.regime_kept)
         text = (f"{row.experiment} {row.variant} {row.simplification}, {row.phenomenon}: "
                 f"`{row.overrides}`" + (f"; {kept}" if kept else "") + f". {row.measured}"
                 + (f". {judged}" if judged.startswith("outside") else ""))
         notes.append(f"{len(notes) + 1}. " + text.replace("|", "/"))
-        medium = row.medium_state if isinstance(row.medium_state, str) else "–"
+        medium = told(row.medium_state, "–")
         loses = {True: "**yes**", False: "no"}.get(row.lost, "–")
         inside = "outside" if judged.startswith("outside") else "inside" if judged else "–"
         lines.append(f"| {row.experiment} | {row.variant} | {row.phenomenon} | "
@@ -621,8 +626,6 @@ def readable_fidelity(fidelity):
     notes = []
 
     def note(row):
-        def told(text):           # a text cell, "" where it is empty (NaN once read back)
-            return text if isinstance(text, str) else ""
         text = f"{row.experiment} {row.variant}, {row.phenomenon}: {told(row.quantity)}"
         text += f"; classical: {row.classical_source}" if told(row.classical_source) else ""
         text += f"; same box: {row.same_box_note}" if told(row.same_box_note) else ""
@@ -631,7 +634,7 @@ def readable_fidelity(fidelity):
         return len(notes)
 
     def judged(row):
-        regime = row.regime if isinstance(row.regime, str) else ""
+        regime = told(row.regime)
         return "outside" if regime.startswith("outside") else regime or "–"
 
     streets = fidelity[fidelity.phenomenon == "von_karman"]
