@@ -8,9 +8,9 @@ counterpart), the ``box``, ``reynolds`` (and each seed's), one entry of ``runs``
 (St of the probe and of the lift, C_d, C_l amplitude, L_r / D, cells, steps, seconds) and the
 finest as ``answer``; with ``--onset LOW HIGH``, ``onset``: the Re where the box starts to
 shed, bracketed to 2 % (``bracket``: the largest steady and the smallest shedding Re tried, the
-``runs`` of the bisection) or the ``reason`` it could not be. Each run is cached under CACHE by its box, Re, resolution, lattice speed,
-length and the solver's code, so a rerun of the tables or another case with the same geometry
-and Re costs nothing.
+``runs`` of the bisection) or the ``reason`` it could not be. Each run is cached under CACHE by
+its box, Re, resolution, lattice speed, length and the solver's code, so a rerun of the tables
+or another case with the same geometry and Re costs nothing.
 
     python analysis/same_box.py results/navier_stokes/E3_street/re95_quick.json \\
         --scene config/scenes/e3_street.yaml --set "forcing.flow.velocity=0.09" \\

@@ -96,10 +96,10 @@ def plan(config, root="."):
     ``seeds`` are the profile's; a variant whose regime bounds a phenomenon runs the
     profile's ``regime_seeds`` where it has them (a verdict inside a regime is a property of
     the flow, not of one realisation) unless its ``one_seed`` says why not, and its
-    simplifications too (a simplification outside the regime costs nothing more: with
-    ``search_outside_regime: false`` it is not run). A variant with ``only`` runs under the profiles
-    it lists. ``only_experiments`` (a list, default
-    every experiment) keeps those experiments alone.
+    simplifications too (one outside the regime costs nothing more: with
+    ``search_outside_regime: false`` it is not run). A variant with ``only`` runs under the
+    profiles it lists. ``only_experiments`` (a list, default every experiment) keeps those
+    experiments alone.
     """
     profile = config["profiles"][config["profile"]]
     chosen = config.get("only_experiments")
