@@ -637,6 +637,9 @@ def readable_fidelity(fidelity):
         regime = told(row.regime)
         return "outside" if regime.startswith("outside") else regime or "–"
 
+    def criterion(row):
+        return {True: "passed", False: "failed"}.get(row.passed, "–")
+
     streets = fidelity[fidelity.phenomenon == "von_karman"]
     others = fidelity[fidelity.phenomenon != "von_karman"]
     lines = ["## Streets\n", "St = f D / U on the wake probe (the first seed), beside "
@@ -647,8 +650,7 @@ def readable_fidelity(fidelity):
              "| St / same box | C_d (same box) | L_r / D (same box) | inside body | through (U) "
              "| note |", "|" + "---|" * 15]
     for row in streets.itertuples():
-        passed = {True: "passed", False: "failed"}.get(row.passed, "–")
-        lines.append(f"| {row.experiment} | {row.variant} | {passed} | {judged(row)} | "
+        lines.append(f"| {row.experiment} | {row.variant} | {criterion(row)} | {judged(row)} | "
                      f"{significant(row.reynolds)} | {significant(row.mach)} | "
                      f"{significant(row.measured)} | {significant(row.classical)} | "
                      f"{significant(row.same_box_strouhal)} | "
@@ -661,8 +663,7 @@ def readable_fidelity(fidelity):
               "| experiment | variant | phenomenon | criterion | regime | Re | Ma | measured "
               "| classical | note |", "|" + "---|" * 10]
     for row in others.itertuples():
-        passed = {True: "passed", False: "failed"}.get(row.passed, "–")
-        lines.append(f"| {row.experiment} | {row.variant} | {row.phenomenon} | {passed} | "
+        lines.append(f"| {row.experiment} | {row.variant} | {row.phenomenon} | {criterion(row)} | "
                      f"{judged(row)} | {significant(row.reynolds)} | {significant(row.mach)} | "
                      f"{significant(row.measured)} | {significant(row.classical)} | "
                      f"{note(row)} |")
