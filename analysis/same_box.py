@@ -79,7 +79,7 @@ def onset(box, bracket, cells, flow_times, cache):
                      "wake_length_d": found["wake_length_d"]})
         return math.isfinite(found["strouhal"])
     try:
-        steady, shedding, _ = onset_reynolds(sheds, *bracket)
+        steady, shedding = onset_reynolds(sheds, *bracket)
     except ValueError as error:
         return {"bracket": None, "reason": str(error), "cells_per_diameter": cells, "runs": runs}
     return {"bracket": [steady, shedding], "reason": "", "cells_per_diameter": cells,

@@ -183,10 +183,15 @@ def test_the_judge_finds_the_street_of_the_navier_stokes_solver():
 @pytest.mark.parametrize("onset", [21.0, 49.5, 73.2, 99.0])
 def test_the_onset_is_bracketed_to_two_percent(onset):
     from mifluid.study.lattice_boltzmann import onset_reynolds
-    steady, shedding, tried = onset_reynolds(lambda re: re > onset, 20.0, 100.0)
+    tried = []
+
+    def sheds(re):
+        tried.append(re)
+        return re > onset
+    steady, shedding = onset_reynolds(sheds, 20.0, 100.0)
     assert steady <= onset < shedding and (shedding - steady) / shedding <= 0.02
-    assert tried[:2] == [(100.0, True), (20.0, False)] and len(tried) <= 10
-    assert all(sheds == (re > onset) for re, sheds in tried)
+    assert tried[:2] == [100.0, 20.0] and len(tried) <= 10
+    assert steady in tried and shedding in tried
 
 
 def test_an_onset_outside_its_bracket_is_named():

@@ -350,25 +350,19 @@ def onset_reynolds(sheds, low, high, tolerance=0.02):
     """Where a wake starts to shed, bracketed by bisection: ``sheds(Re)`` says whether the
     wake at Re sheds (:func:`periodic_wake`: a lift that lasts), ``low`` must not and ``high``
     must. Halves the bracket until (above − below) / above ≤ ``tolerance``. Returns (the
-    largest Re found steady, the smallest found shedding, [(Re, sheds)] in the order run);
-    raises ValueError when an end of the bracket does not hold (the onset is then outside
-    it)."""
-    tried = []
-
-    def run(reynolds):
-        tried.append((float(reynolds), bool(sheds(reynolds))))
-        return tried[-1][1]
-    if run(high) is not True:
+    largest Re found steady, the smallest found shedding); raises ValueError when an end of
+    the bracket does not hold (the onset is then outside it)."""
+    if not sheds(high):
         raise ValueError(f"the wake does not shed at Re {high:g}: no onset below it")
-    if run(low) is not False:
+    if sheds(low):
         raise ValueError(f"the wake sheds at Re {low:g} already: the onset is below it")
     while (high - low) / high > tolerance:
         middle = 0.5 * (low + high)
-        if run(middle):
+        if sheds(middle):
             high = middle
         else:
             low = middle
-    return low, high, tried
+    return low, high
 
 
 def wake_box(scene, obstacle, diameter):

@@ -75,18 +75,27 @@ def unit(written):
     return 10.0 ** -decimals
 
 
+def finite(values):
+    """The values that are numbers (no None, no NaN)."""
+    return [v for v in values if v is not None and not math.isnan(v)]
+
+
+def near(value, written):
+    """Whether ``value`` lies within one unit of the last digit of ``written``."""
+    return abs(value - float(written)) <= unit(written) * (1 + 1e-9)
+
+
 def agrees(number, values):
     """Whether result ``values`` agree with ``number`` as written (a value or a range a-b),
     each within one unit of its last digit; None where there are no values (the results do
     not hold the rows: an experiment left out by ``only_experiments``, say)."""
-    values = [v for v in values if v is not None and not math.isnan(v)]
+    values = finite(values)
     if not values:
         return None
     low, high = NUMBER.match(str(number)).groups()
     if high is None:
-        return all(abs(v - float(low)) <= unit(low) * (1 + 1e-9) for v in values)
-    return (abs(min(values) - float(low)) <= unit(low) * (1 + 1e-9)
-            and abs(max(values) - float(high)) <= unit(high) * (1 + 1e-9))
+        return all(near(v, low) for v in values)
+    return near(min(values), low) and near(max(values), high)
 
 
 def matches(row, where):
@@ -127,7 +136,7 @@ def result_values(results, quote):
 
 def shown(values, digits=4):
     """The values a quote was compared with, as text."""
-    values = [v for v in values if v is not None and not math.isnan(v)]
+    values = finite(values)
     if not values:
         return "no value in the results"
     if len(values) == 1:
@@ -143,8 +152,9 @@ def check_readme(readme, quotes, values_of):
     rows = []
     for quote in quotes:
         values = values_of(quote)
-        rows.append((flat(quote["text"]), str(quote["number"]), shown(values),
-                     flat(quote["text"]) in readme, agrees(quote["number"], values)))
+        text = flat(quote["text"])
+        rows.append((text, str(quote["number"]), shown(values), text in readme,
+                     agrees(quote["number"], values)))
     return rows
 
 
