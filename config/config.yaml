@@ -325,20 +325,20 @@ experiments:
         search: [quick]
         only: [quick]
       re95_solid:          # re95_quick past a solid body instead of the porous ring (issue 41:
-        # 227 of its fluid masses sat inside the ring, crossing it at 0.04 U): the fluid's own
-        # lattice frozen within 39 cm, with the fluid's own pressure and viscous interactions
-        # (a frozen-fluid wall, the DPD practice); D is where the fluid's mean density reaches
-        # half the bulk's (0.79 m; the ring's extent-and-contact rule would say 0.94 m)
+        # 227 of its fluid masses sat inside the ring, crossing it at 0.04 U): the fluid at rest
+        # settled 100 s (its lattice melted: rms displacement 17 cm, 4 spacings; T_g within 2 %
+        # of its plateau), then frozen within 39 cm, with the fluid's own pressure and viscous
+        # interactions (a frozen-fluid wall, the DPD practice); a wall made like it holds the
+        # fluid (characterize --slip: b / D -0.002 ± 0.003, 0.001 ± 0.003 over two seeds in a
+        # 1,600-mass cell for 1,200 s); D is where the fluid's mean density reaches half the bulk's
         overrides: ["groups.fluid.velocity=[0.09, 0]", "forcing.flow.velocity=0.09",
                     "forcing.inflow={groups: [fluid], axis: x, velocity: 0.09 m/s,
                      region: {lower: [8.0 m, 0 m], upper: [9.6 m, 4.8 m]},
                      refresh: {time: 2 s, temperature: 1e-5 J}}",
-                    "time_step=1/50 s", "duration=450 s",
-                    "groups.obstacle.place={type: lattice, lower: [0.02 m, 0.02 m],
-                     upper: [9.6 m, 4.8 m], spacing: 4 cm, jitter: 2 mm,
-                     within: {center: [2.4 m, 2.4 m], radius: 39 cm}}",
-                    "groups.fluid.place.holes=[{type: disc, center: [2.4 m, 2.4 m],
-                     radius: 39 cm}]",
+                    "time_step=1/50 s", "duration=450 s", "settle=100 s",
+                    "groups.obstacle.place={type: cut, group: fluid, regions: [{type: disc,
+                     center: [2.4 m, 2.4 m], radius: 39 cm}]}",
+                    "groups.fluid.place.holes=[]",
                     "interactions.obstacle=null",
                     "interactions.pressure.between=[[fluid, fluid], [fluid, obstacle]]",
                     "interactions.viscous.between=[[fluid, fluid], [fluid, obstacle]]"]
@@ -346,25 +346,21 @@ experiments:
         regime: {speed: 0.09}
         analysis: {diameter: seen}
         only: [full]       # in quick it doubled the street's cost (issue 42's budget)
-      re95_noslip:         # re95_solid with the body's friction raised until a wall made like
-        # it holds the fluid: a viscous contact of z 0.9 N s/m over 9 cm (with the medium's
-        # kT) in place of the fluid's own (b / D 0.0114, 0.0045, 0.0154 over three seeds at
-        # T = 1/50 s, against 0.26 for the fluid's own contact), at T = 1/100 s (at 1/50 s it
-        # blew up at 10.7 s). By hand on the 2-core EPYC: St 0.197 against re95_solid's 0.230
-        # at the same T, but its lift peaks at twice the probe's frequency: not judged a street
+      re95_lattice_body:   # re95_solid's body cut from the fluid's initial lattice instead
+        # (jittered by 2 mm, not settled): its surface keeps the lattice's order, and a wall
+        # made like it lets the fluid slip (b / D 0.15, 0.18 over two seeds, same cell); beside
+        # re95_solid, what the surface's order does to the wake
         overrides: ["groups.fluid.velocity=[0.09, 0]", "forcing.flow.velocity=0.09",
                     "forcing.inflow={groups: [fluid], axis: x, velocity: 0.09 m/s,
                      region: {lower: [8.0 m, 0 m], upper: [9.6 m, 4.8 m]},
                      refresh: {time: 2 s, temperature: 1e-5 J}}",
-                    "time_step=1/100 s", "duration=450 s",
-                    "groups.obstacle.place={type: lattice, lower: [0.02 m, 0.02 m],
-                     upper: [9.6 m, 4.8 m], spacing: 4 cm, jitter: 2 mm,
-                     within: {center: [2.4 m, 2.4 m], radius: 39 cm}}",
-                    "groups.fluid.place.holes=[{type: disc, center: [2.4 m, 2.4 m],
-                     radius: 39 cm}]",
-                    "interactions.obstacle={type: viscous, between: [[fluid, obstacle]],
-                     z: 0.9 N*s/m, dv0: 9 cm, temperature: 1e-5 J}",
-                    "interactions.pressure.between=[[fluid, fluid], [fluid, obstacle]]"]
+                    "time_step=1/50 s", "duration=450 s",
+                    "groups.obstacle.place={type: cut, group: fluid, regions: [{type: disc,
+                     center: [2.4 m, 2.4 m], radius: 39 cm}]}",
+                    "groups.fluid.place.holes=[]",
+                    "interactions.obstacle=null",
+                    "interactions.pressure.between=[[fluid, fluid], [fluid, obstacle]]",
+                    "interactions.viscous.between=[[fluid, fluid], [fluid, obstacle]]"]
         claims: {von_karman: true}
         regime: {speed: 0.09}
         analysis: {diameter: seen}

@@ -93,6 +93,10 @@ def test_a_scene_s_same_box_has_its_body_held_flow_and_band():
         "groups.obstacle.place={type: lattice, lower: [0 m, 0 m], upper: [9.6 m, 4.8 m], "
         "spacing: 4 cm, within: {center: [2.0 m, 2.2 m], radius: 39 cm}}"])
     assert wake_box(solid, "obstacle", 0.79).centre == (2.0, 2.2)
+    cut = load_scene("config/scenes/e3_street.yaml", [
+        "groups.obstacle.place={type: cut, group: fluid, regions: [{type: disc, "
+        "center: [2.1 m, 2.3 m], radius: 39 cm}]}"])
+    assert wake_box(cut, "obstacle", 0.79).centre == (2.1, 2.3)
 
 
 def test_the_band_s_filter_removes_the_grid_scale_mode_and_keeps_smooth_flow():

@@ -65,7 +65,7 @@ def test_a_good_scene_is_normalised_to_SI(tmp_path):
      "unknown unit 'K' for an energy; use J"),
     ("duration: 0.1 s", "duration: soon", 3, "cannot read 'soon' as a time"),
     ("upper: [1 m, 100 cm]", "upper: [1 m]", 5, "must be a list of 2 values"),
-    ("type: lattice", "type: cloud", 9, "must be one of lattice, random, points, reserve, ring"),
+    ("type: lattice", "type: cloud", 9, "must be one of lattice, random, points, reserve, cut, ring"),
     ("periodic: [true, true]", "periodic: [yes please, true]", 5, "booleans"),
     ("type: viscous", "type: sticky", 12, "must be one of buffer, viscous"),
     ("upper: [1 m, 100 cm]", "upper: [0.05 m, 100 cm]", 5, "periodic axis must be at least twice"),

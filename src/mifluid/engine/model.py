@@ -129,15 +129,18 @@ def place_masses(place, dimension, rng):
     masses that fall in its ``holes`` or outside its ``within`` disc."""
     positions = _place_all(place, dimension, rng)
     if place.get("within"):
-        centre, radius = np.asarray(place["within"]["center"]), place["within"]["radius"]
-        positions = positions[np.sum((positions - centre) ** 2, axis=1) < radius ** 2]
+        positions = positions[inside(positions, {"type": "disc", **place["within"]})]
     for hole in place.get("holes", []):
-        if hole["type"] == "disc":
-            inside = np.sum((positions - np.asarray(hole["center"])) ** 2, axis=1) < hole["radius"] ** 2
-        else:
-            inside = np.all((positions >= hole["lower"]) & (positions <= hole["upper"]), axis=1)
-        positions = positions[~inside]
+        positions = positions[~inside(positions, hole)]
     return positions
+
+
+def inside(positions, region):
+    """Which of ``positions`` (M, D) lie in ``region``: a disc (ball) |x − c| < r or a box
+    lower ≤ x ≤ upper (m)."""
+    if region["type"] == "disc":
+        return np.sum((positions - np.asarray(region["center"])) ** 2, axis=1) < region["radius"] ** 2
+    return np.all((positions >= region["lower"]) & (positions <= region["upper"]), axis=1)
 
 
 def _place_all(place, dimension, rng):
@@ -173,23 +176,50 @@ def _place_all(place, dimension, rng):
     return grid
 
 
-def build_system(scene):
-    """Arrays of masses and interactions for a validated scene."""
+def build_system(scene, settled=None):
+    """Arrays of masses and interactions for a validated scene. ``settled``: {group: (positions
+    (M, D) m, velocities (M, D) m/s)} where a group's masses start instead of its placement
+    (:mod:`.settle`), the group's velocity added and no velocity noise. A cut group takes the
+    masses of its group inside its regions, at its own velocity and noise."""
     dim = scene["dimension"]
     rng = np.random.default_rng(scene["seed"])
     names = list(scene["groups"])
+    placed = {}
+    for name in names:
+        spec = scene["groups"][name]
+        place = spec["place"]
+        if place["type"] == "cut":                 # taken from its group below
+            continue
+        if settled and name in settled:
+            pos, vel = (np.array(a, float) for a in settled[name])
+        elif place["type"] == "reserve":           # parked where its first source emits
+            park = next(s["position"] for s in scene["sources"].values() if s["group"] == name)
+            pos = np.tile(np.asarray(park, float), (place["count"], 1))
+            vel = np.zeros_like(pos)
+        else:
+            pos = place_masses(place, dim, rng)
+            vel = np.zeros_like(pos)
+        vel += np.asarray(spec["velocity"], float)
+        if spec["velocity_noise"] > 0 and not (settled and name in settled):
+            vel += rng.normal(0.0, spec["velocity_noise"], vel.shape)
+        placed[name] = (pos, vel)
+    for name in names:
+        spec = scene["groups"][name]
+        if spec["place"]["type"] == "cut":         # the masses of its group in its regions
+            pos, vel = placed[spec["place"]["group"]]
+            taken = np.zeros(len(pos), bool)
+            for region in spec["place"]["regions"]:
+                taken |= inside(pos, region)
+            placed[spec["place"]["group"]] = (pos[~taken], vel[~taken])
+            vel = np.broadcast_to(np.asarray(spec["velocity"], float), pos[taken].shape).copy()
+            if spec["velocity_noise"] > 0:
+                vel += rng.normal(0.0, spec["velocity_noise"], vel.shape)
+            placed[name] = (pos[taken], vel)
     parts, paths = [], {}
     offset = 0
     for g, name in enumerate(names):
         spec = scene["groups"][name]
-        if spec["place"]["type"] == "reserve":     # parked where its first source emits
-            park = next(s["position"] for s in scene["sources"].values() if s["group"] == name)
-            pos = np.tile(np.asarray(park, float), (spec["place"]["count"], 1))
-        else:
-            pos = place_masses(spec["place"], dim, rng)
-        vel = np.broadcast_to(np.asarray(spec["velocity"], float), pos.shape).copy()
-        if spec["velocity_noise"] > 0:
-            vel += rng.normal(0.0, spec["velocity_noise"], vel.shape)
+        pos, vel = placed[name]
         if spec["motion"] != "free":
             vel[:] = 0.0
         parts.append((pos, vel, g, spec))

@@ -28,6 +28,7 @@ from . import kernels
 from .kernels import BLOW_UP, LIST_STALE, SCHEMES, engine_kernels
 from .model import build_system, group_loads
 from .motions import centre_of_rotation, motion, rigid, unmoved
+from .settle import settling_scene
 from .neighbours import CellGrid, empty_lists, pairs_within
 from .sources import (
     REMOVAL_EVERY,
@@ -88,7 +89,7 @@ class Simulation:
                                                 lambda *probe: _probe(scene, *probe))
             scene = with_step(scene, self.step_choice.time_step)
         self.scene = scene
-        self.system = system = build_system(self.scene)
+        self.system = system = build_system(self.scene, _settled_state(scene, threads))
         self.threads = Threads(threads)     # fixed, or chosen piece by piece by speed
         self.T = system.time_step
         self.dim = system.dimension
@@ -590,6 +591,18 @@ class Simulation:
     def to_dataset(self) -> xr.Dataset:
         """The recorded frames as a CF trajectory Dataset."""
         return to_dataset(self)
+
+
+def _settled_state(scene, threads):
+    """{group: (positions (M, D) m, velocities (M, D) m/s)} of a scene's placed groups after
+    its ``settle`` at rest (:mod:`.settle`); None where it has none."""
+    if not scene["settle"]:
+        return None
+    settling = Simulation(load_scene(settling_scene(scene)), threads=threads)
+    settling.run(progress=False)
+    system = settling.system
+    return {name: (settling.positions[system.group == g], settling.velocities[system.group == g])
+            for g, name in enumerate(system.group_names)}
 
 
 def _stable_limit(scene):

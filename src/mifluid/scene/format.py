@@ -53,12 +53,13 @@ def _length(doc, default=None, positive=True):
     return Quantity("length", doc, default=default, minimum=0.0, exclusive=positive)
 
 
-_HOLES = Sequence(Tagged({
-    "disc": Record({"center": Vector("length", "centre of the hole"),
-                    "radius": _length("radius of the hole")}, "a disc (2D) or ball (3D)"),
-    "box": Record({"lower": Vector("length", "lower corner of the hole"),
-                   "upper": Vector("length", "upper corner of the hole")}, "a box")},
-    "a region left empty"), "regions left empty, e.g. where an obstacle stands", default=[])
+_SHAPE = Tagged({
+    "disc": Record({"center": Vector("length", "centre of the disc"),
+                    "radius": _length("radius of the disc")}, "a disc (2D) or ball (3D)"),
+    "box": Record({"lower": Vector("length", "lower corner of the box"),
+                   "upper": Vector("length", "upper corner of the box")}, "a box")},
+    "a region of space")
+_HOLES = Sequence(_SHAPE, "regions left empty, e.g. where an obstacle stands", default=[])
 _REGION = {"lower": Vector("length", "lower corner of the region"),
            "upper": Vector("length", "upper corner of the region"),
            "holes": _HOLES,
@@ -80,6 +81,12 @@ PLACEMENT = Tagged({
     "reserve": Record({"count": Scalar(int, "number of masses that sources may emit", minimum=1)},
                       "dormant masses that take no part until a source emits them (each at "
                       "most once: the count must cover the whole run)"),
+    "cut": Record({"group": Scalar(str, "the group the masses are taken from (placed by any "
+                                   "placement but reserve or cut)"),
+                   "regions": Sequence(_SHAPE, "where: the masses of `group` inside any of "
+                                       "these", min_items=1)},
+                  "masses taken from another group where it lies at t = 0, after the scene's "
+                  "`settle`: e.g. a solid body cut from the equilibrated fluid"),
     "ring": Record({"center": Vector("length", "centre of the ring"),
                     "radius": _length("radius of the ring"),
                     "count": Scalar(int, "number of masses, evenly spaced (2D: a circle; "
@@ -246,6 +253,12 @@ SCENE = Record({
     "output_interval": Quantity("time", "time between stored frames (rounded to whole steps)",
                                 minimum=0.0, exclusive=True),
     "seed": Scalar(int, "seed of every random choice (placement jitter, noise)", default=0, minimum=0),
+    "settle": Quantity("time", "before t = 0, the scene's placed groups run this long at rest "
+                       "with their interactions (no forcing, sources, paths, initial flow or "
+                       "group velocities; cut groups still part of the group they are cut "
+                       "from, driven ones held): the free masses start where they settled, with "
+                       "the velocities they settled to plus their group's velocity "
+                       "(mifluid.engine.settle)", default=0.0, minimum=0.0),
     "box": Record({
         "lower": Vector("length", "lower corner"),
         "upper": Vector("length", "upper corner"),
@@ -439,6 +452,9 @@ def _check_meaning(scene, ctx):
     if not steps <= MOST_STEPS:
         ctx.problem("duration", f"duration / time_step = {steps:.3g} steps, more than "
                     f"{MOST_STEPS:.0e} (about a day at 10⁷ steps/s): check the units")
+    if scene["settle"] and auto:
+        ctx.problem("settle", "settling needs a time step (time_step: auto would settle the "
+                    "fluid anew at each probe's step)")
     for name, group in scene["groups"].items():
         here = f"groups.{name}"
         if group["motion"] == "driven" and group["path"] is None:
@@ -463,6 +479,14 @@ def _check_meaning(scene, ctx):
                     ctx.problem(f"{here}.place.upper[{axis}]", f"must not be below lower[{axis}]")
         if place["type"] == "ring" and scene["dimension"] not in (2, 3):
             ctx.problem(f"{here}.place", "a ring needs 2 or 3 dimensions")
+        if place["type"] == "cut":
+            source = scene["groups"].get(place["group"])
+            if source is None or source["place"]["type"] in ("cut", "reserve"):
+                placed = [other for other, entry in scene["groups"].items()
+                          if entry["place"]["type"] not in ("cut", "reserve")]
+                ctx.problem(f"{here}.place.group", f"must name a group placed by a lattice, "
+                            f"random, points or ring placement; such groups: "
+                            f"{', '.join(placed) or 'none'}")
     _check_size(scene, ctx)
     for name, interaction in scene["interactions"].items():
         for index, pair in enumerate(interaction["between"]):

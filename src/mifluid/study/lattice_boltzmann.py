@@ -401,8 +401,11 @@ def wake_box(scene, obstacle, diameter):
         centre = place["center"]
     elif place["type"] == "lattice" and place.get("within"):
         centre = place["within"]["center"]
+    elif place["type"] == "cut" and [r["type"] for r in place["regions"]] == ["disc"]:
+        centre = place["regions"][0]["center"]
     else:
-        raise ValueError(f"groups.{obstacle}: not a ring or a lattice within a disc")
+        raise ValueError(f"groups.{obstacle}: not a ring, a lattice within a disc or a cut "
+                         "of one disc")
     if group.get("motion") != "fixed":
         raise ValueError(f"groups.{obstacle}: not fixed")
     centre = np.asarray(centre, float) - lower

@@ -5,11 +5,16 @@ tangent to its surface is resisted by the surface's roughness alone (and the obs
 damping): a body that slips sheds later and weaker than a no-slip one. The cell measures it.
 
 The fluid of one group (as :func:`.waves.fluid_sample` places it) fills a periodic square box
-of side L but for a wall: one row of fixed masses along x at y = 0 (≡ L), as far apart as the
-obstacle's (a ring's 2πR / count, a lattice's spacing), with the scene's interactions between
-the fluid and the obstacle, and no fluid within the contact distance d of the row (the largest
-proximity threshold between the two: the obstacle's surface as the wake criterion takes it,
-D = extent + 2d). A band of width b = L / 10 at y = L/2 is held at U along x (scene
+of side L but for a wall along x at y = 0 (≡ L), with the scene's interactions between the fluid
+and the obstacle, made like the obstacle:
+
+- a ring or a lattice: one row of fixed masses as far apart as the obstacle's (a ring's
+  2πR / count, a lattice's spacing) and no fluid within the contact distance d of the row (the
+  largest proximity threshold between the two: the obstacle's surface as the wake criterion
+  takes it, D = extent + 2d);
+- cut from the fluid (a ``cut`` placement, after the scene's ``settle``): the fluid of the cell
+  settled for as long, and its masses within d of y = 0 frozen, a slab 2d thick whose surface
+  is d from its middle (the fluid sees no deeper into a body than d). A band of width b = L / 10 at y = L/2 is held at U along x (scene
 ``forcing`` with a region), so that each side of it shears across a gap g = L/2 − b/2 − d at
 the nominal rate U / g. In a steady plane Couette flow the shear stress is uniform across the
 gap whatever the fluid's rheology, so the profile is linear where the fluid is uniform; from
@@ -48,14 +53,16 @@ SLIP_DURATION = 120.0     # s of sheared flow (E3's fluid across a 0.3 m gap: g�
 
 def wall_spacing(scene, wall):
     """The distance (m) between neighbouring masses on the surface of group ``wall``: a ring's
-    chord 2R sin(π / count), a lattice's spacing."""
+    chord 2R sin(π / count), a lattice's spacing, the mean spacing of the fluid it is cut from."""
     place = scene["groups"][wall]["place"]
     if place["type"] == "ring":
         return 2 * place["radius"] * math.sin(math.pi / place["count"])
     if place["type"] == "lattice":
         return place["spacing"]
-    raise UsageError(f"--slip {wall}: a slip wall is made like a ring or a lattice obstacle; "
-                     f"groups.{wall}.place is a {place['type']} placement")
+    if place["type"] == "cut":
+        return group_density(scene, place["group"]) ** -0.5
+    raise UsageError(f"--slip {wall}: a slip wall is made like a ring, a lattice or a cut "
+                     f"obstacle; groups.{wall}.place is a {place['type']} placement")
 
 
 def gap_width(side, contact):
@@ -66,7 +73,7 @@ def gap_width(side, contact):
 
 def check_wall(scene, group, wall):
     """Raise a UsageError unless group ``wall`` of ``scene`` (validated) can make a slip wall
-    for ``group``'s fluid: fixed, placed as a ring or a lattice, and joined to the fluid by an
+    for ``group``'s fluid: fixed, placed as a ring, a lattice or a cut, and joined to the fluid by an
     interaction with a proximity threshold; return that contact distance (m)."""
     fixed = [name for name, entry in scene["groups"].items() if entry["motion"] == "fixed"]
     if wall not in fixed:
@@ -94,16 +101,21 @@ def couette_cell(scene, group, wall, rate, particles=400, duration=SLIP_DURATION
                          f"the wall; ask for more particles")
     speed = rate * gap
     place = sample["groups"]["fluid"]["place"]
-    if place["type"] == "lattice":
-        place["holes"] = [{"type": "box", "lower": [0.0, 0.0], "upper": [side, contact]},
-                          {"type": "box", "lower": [0.0, side - contact], "upper": [side, side]}]
-    else:                              # random: the same density in the strip left
-        place.update(lower=[0.0, contact], upper=[side, side - contact],
-                     count=int(round(place["count"] * (side - 2 * contact) / side)))
-    sample["groups"]["wall"] = {
-        "mass": scene["groups"][wall]["mass"], "motion": "fixed",
-        "place": {"type": "points",
-                  "positions": [[(i + 0.5) * side / count, 0.0] for i in range(count)]}}
+    slab = [{"type": "box", "lower": [0.0, 0.0], "upper": [side, contact]},
+            {"type": "box", "lower": [0.0, side - contact], "upper": [side, side]}]
+    if scene["groups"][wall]["place"]["type"] == "cut":
+        sample["settle"] = scene["settle"]
+        wall_place = {"type": "cut", "group": "fluid", "regions": slab}
+    else:
+        if place["type"] == "lattice":
+            place["holes"] = slab
+        else:                          # random: the same density in the strip left
+            place.update(lower=[0.0, contact], upper=[side, side - contact],
+                         count=int(round(place["count"] * (side - 2 * contact) / side)))
+        wall_place = {"type": "points",
+                      "positions": [[(i + 0.5) * side / count, 0.0] for i in range(count)]}
+    sample["groups"]["wall"] = {"mass": scene["groups"][wall]["mass"], "motion": "fixed",
+                                "place": wall_place}
     sample["interactions"].update({
         f"wall_{name}": {**entry, "between": [["fluid", "wall"]]}
         for name, entry in scene["interactions"].items()
@@ -111,9 +123,11 @@ def couette_cell(scene, group, wall, rate, particles=400, duration=SLIP_DURATION
     sample["forcing"] = {"band": {"groups": ["fluid"], "axis": "x", "velocity": speed,
                                   "region": {"lower": [0.0, (side - band) / 2],
                                              "upper": [side, (side + band) / 2]}}}
+    made = (f"the fluid settled {scene['settle']:.3g} s, frozen within {contact:.3g} m"
+            if wall_place["type"] == "cut" else
+            f"{count} masses {side / count:.3g} m apart, surface {contact:.3g} m from them")
     sample["description"] = (f"plane Couette flow of group {group} at {rate:.3g} 1/s past a "
-                             f"wall made like group {wall} ({count} masses {side / count:.3g} m "
-                             f"apart, surface {contact:.3g} m from them; band at {speed:.3g} m/s)")
+                             f"wall made like group {wall} ({made}; band at {speed:.3g} m/s)")
     return sample
 
 
@@ -190,8 +204,9 @@ def measure_slip(scene, group, wall, rate, particles=400, duration=SLIP_DURATION
     side = cell["box"]["upper"][0]
     contact = contact_distance(scene, wall, [group])
     speed = cell["forcing"]["band"]["velocity"]
+    row = cell["groups"]["wall"]["place"].get("positions")       # a row wall's masses
     geometry = {"slip_wall": wall, "slip_nominal_rate_1_s": float(rate),
-                "slip_wall_spacing_m": side / len(cell["groups"]["wall"]["place"]["positions"]),
+                "slip_wall_spacing_m": side / len(row) if row else wall_spacing(scene, wall),
                 "slip_contact_m": contact, "slip_gap_m": gap_width(side, contact),
                 "slip_band_speed_m_s": speed, "slip_duration_s": duration}
     try:
