@@ -111,3 +111,29 @@ def test_a_wall_cut_from_the_settled_fluid_holds_it():
     assert abs(settled["slip_fraction"]) < 0.05
     assert lattice["slip_length_m"] > abs(settled["slip_length_m"]) + 3 * (
         lattice["slip_length_stderr_m"] + settled["slip_length_stderr_m"])
+
+
+def test_a_body_cut_from_the_settled_fluid_keeps_it_out_where_the_ring_lets_it_in():
+    """E3_street's flow at 0.09 m/s for 20 s in a quarter of its box: past the porous ring
+    (27 masses 8 cm apart, an empty hole of 41 cm) the fluid fills the hole; past the body cut
+    from the fluid settled 100 s, a few masses are pushed into it by the sudden start (measured
+    of the 214 places inside r < 33 cm: 202 past the ring, 4 past the cut body, and 4 in the
+    whole box's 450 s run)."""
+    quarter = ["box.upper=[4.8 m, 2.4 m]", "groups.fluid.place.upper=[4.8 m, 2.4 m]",
+               "groups.fluid.velocity=[0.09 m/s, 0 m/s]", "forcing.flow.velocity=0.09 m/s",
+               "duration=20 s", "output_interval=20 s", "time_step=1/50 s"]
+    ring = load_scene("config/scenes/e3_street.yaml", [
+        *quarter, "groups.obstacle.place.center=[1.2 m, 1.2 m]",
+        "groups.fluid.place.holes=[{type: disc, center: [1.2 m, 1.2 m], radius: 41 cm}]"])
+    cut = load_scene("config/scenes/e3_street.yaml", [
+        *quarter, *STREET_CUT[1:], "settle=100 s",
+        "groups.obstacle.place.regions=[{type: disc, center: [1.2 m, 1.2 m], radius: 39 cm}]"])
+    inside = {}
+    for name, scene in (("ring", ring), ("cut", cut)):
+        sim = Simulation(scene, threads=2)
+        sim.run(progress=False)
+        fluid = sim.system.group == sim.system.group_names.index("fluid")
+        inside[name] = int(np.sum(np.hypot(*(sim.positions[fluid] - [1.2, 1.2]).T) < 0.33))
+    places = np.pi * 0.33 ** 2 / 0.04 ** 2
+    assert inside["ring"] > 0.2 * places
+    assert inside["cut"] < 0.05 * places
