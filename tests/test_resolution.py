@@ -60,6 +60,6 @@ def test_a_refinement_by_one_changes_nothing_and_bad_ones_are_named():
     with pytest.raises(UsageError, match="only a lattice fluid is refined"):
         refined(base, "obstacle", 2)
     with pytest.raises(UsageError, match="joins group 'fluid' to other groups too"):
-        refined(load_scene("config/scenes/e3_street.yaml", [
-            "time_step=1/50 s", "interactions.obstacle=null", "interactions.pressure.between=[[fluid, fluid], "
-            "[fluid, obstacle]]"]), "fluid", 2)                             # the ring's too
+        refined(load_scene("config/scenes/e3_street.yaml", [          # the ring's pairs too
+            "time_step=1/50 s", "interactions.obstacle=null",
+            "interactions.pressure.between=[[fluid, fluid], [fluid, obstacle]]"]), "fluid", 2)
