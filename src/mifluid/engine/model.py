@@ -139,7 +139,8 @@ def inside(positions, region):
     """Which of ``positions`` (M, D) lie in ``region``: a disc (ball) |x − c| < r or a box
     lower ≤ x ≤ upper (m)."""
     if region["type"] == "disc":
-        return np.sum((positions - np.asarray(region["center"])) ** 2, axis=1) < region["radius"] ** 2
+        offset = positions - np.asarray(region["center"])
+        return np.sum(offset ** 2, axis=1) < region["radius"] ** 2
     return np.all((positions >= region["lower"]) & (positions <= region["upper"]), axis=1)
 
 

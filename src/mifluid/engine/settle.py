@@ -12,7 +12,8 @@ run is the scene with
 - the interactions between the groups it has.
 
 Its last positions and velocities are where the scene's placed groups start
-(:class:`.Simulation` runs it and passes them to :func:`.model.build_system`), and the cut groups are cut from them.
+(:class:`.Simulation` runs it and passes them to :func:`.model.build_system`), and the cut
+groups are cut from them.
 """
 
 import copy

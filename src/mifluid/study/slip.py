@@ -73,8 +73,8 @@ def gap_width(side, contact):
 
 def check_wall(scene, group, wall):
     """Raise a UsageError unless group ``wall`` of ``scene`` (validated) can make a slip wall
-    for ``group``'s fluid: fixed, placed as a ring, a lattice or a cut, and joined to the fluid by an
-    interaction with a proximity threshold; return that contact distance (m)."""
+    for ``group``'s fluid: fixed, placed as a ring, a lattice or a cut, and joined to the fluid
+    by an interaction with a proximity threshold; return that contact distance (m)."""
     fixed = [name for name, entry in scene["groups"].items() if entry["motion"] == "fixed"]
     if wall not in fixed:
         raise UsageError(f"--slip {wall}: a slip wall is made like a fixed group; the scene's "
