@@ -65,6 +65,7 @@ rule all:
         [f"results/figures/{e}/refined_{preset}.{suffix}"
          for e in experiments_with(lambda spec: "refine" in spec)
          for preset in config["experiments"][e]["refine"]["presets"] for suffix in ("png", "mp4")],
+        ["results/fidelity/convergence.md"] if CONVERGENCE else [],
         expand("results/figures/{experiment}/drag.png",
                experiment=experiments_with(lambda spec: "object" in spec
                                            and "obstacle" in spec.get("analysis", {}))),

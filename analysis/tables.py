@@ -65,6 +65,7 @@ from mifluid.analysis.criteria.wake import (
 from mifluid.apps import workflow
 from mifluid.io import conventions
 from mifluid.io.atomic import write_netcdf, write_text
+from mifluid.io.markdown import significant
 from mifluid.scene import load_scene
 from mifluid.study.phenomena import across_seeds, record_observations
 from mifluid.study.regime import BOUNDS, fluid_interactions, fluid_model
@@ -169,13 +170,6 @@ def regime_cells(records, run, phenomenon):
 def told(cell, empty=""):
     """A text cell of a table, ``empty`` where it has none (None, or NaN once read back)."""
     return cell if isinstance(cell, str) else empty
-
-
-def significant(value, digits=3):
-    """A number as people read it: ``digits`` significant figures, "–" where there is none."""
-    if value is None or value != value:
-        return "–"
-    return f"{value:.{digits}g}"
 
 
 def readable_models(models):

@@ -72,6 +72,19 @@ properties:
             from mifluid characterize --match) is simulated all the same (default true); false
             writes a result that says why it was not run, judged "outside regime"
           type: boolean
+        convergence:
+          description: a street's numbers against the fluid's resolution
+            (results/fidelity/convergence.{csv,md,png}, analysis/convergence.py)
+          type: object
+          additionalProperties: false
+          required: [experiment, cases]
+          properties:
+            experiment: {type: string}
+            cases:
+              description: its variants, coarsest first (each a resolution of one wake)
+              type: array
+              minItems: 2
+              items: {type: string}
         navier_stokes:
           description: the same-box Navier-Stokes answer of every judged wake (analysis/same_box.py,
             lattice Boltzmann)
@@ -183,6 +196,12 @@ properties:
                 oneOf:
                   - {type: boolean}
                   - {type: array, items: {type: string}, minItems: 1}
+              refine_fluid:
+                description: run the fluid of the experiment's regime group with its masses this
+                  many times closer, the fluid kept (mifluid.study.resolution; the variant's
+                  overrides first)
+                type: number
+                exclusiveMinimum: 0
               one_seed:
                 description: why this variant, whose regime bounds a phenomenon, runs the
                   profile's seeds and not its regime_seeds (measured outside every regime it

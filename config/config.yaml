@@ -42,6 +42,9 @@ profiles:
     wave_particles: 600    # the same wave boxes as quick: the same regime numbers
     flow_curve: [0.25, 0.5, 1, 2, 4]   # shear rates x U / L of the flow curve (Re from nu at U / L)
     navier_stokes: {resolutions: [20, 40], flow_times: 150, onset: [20, 100]}
+    convergence:           # the no-slip street at 20, 30 and 40 particles across D (issue 41)
+      experiment: E3_street
+      cases: [re95_solid, re95_solid_r30, re95_solid_r40]
 
 experiments:
   E1:
@@ -331,11 +334,12 @@ experiments:
         # interactions (a frozen-fluid wall, the DPD practice); a wall made like it holds the
         # fluid (characterize --slip: b / D -0.002 ± 0.003, 0.001 ± 0.003 over two seeds in a
         # 1,600-mass cell for 1,200 s); D is where the fluid's mean density reaches half the bulk's
-        overrides: ["groups.fluid.velocity=[0.09, 0]", "forcing.flow.velocity=0.09",
+        # 900 s: 21 periods after the 5 D / U of formation
+        overrides: &solid ["groups.fluid.velocity=[0.09, 0]", "forcing.flow.velocity=0.09",
                     "forcing.inflow={groups: [fluid], axis: x, velocity: 0.09 m/s,
                      region: {lower: [8.0 m, 0 m], upper: [9.6 m, 4.8 m]},
                      refresh: {time: 2 s, temperature: 1e-5 J}}",
-                    "time_step=1/50 s", "duration=450 s", "settle=100 s",
+                    "time_step=1/50 s", "duration=900 s", "settle=100 s",
                     "groups.obstacle.place={type: cut, group: fluid, regions: [{type: disc,
                      center: [2.4 m, 2.4 m], radius: 39 cm}]}",
                     "groups.fluid.place.holes=[]",
@@ -346,6 +350,24 @@ experiments:
         regime: {speed: 0.09}
         analysis: {diameter: seen}
         only: [full]       # in quick it doubled the street's cost (issue 42's budget)
+      re95_solid_r30:      # re95_solid at 30 particles across D: the fluid's masses 1.5 times
+        # closer, the fluid kept (mifluid.study.resolution: m, kT and T / 2.25, spacing and
+        # thresholds / 1.5); 5.1 times its particle-steps (7.3e9 a seed: about 20 min on two
+        # threads of the 2-core EPYC)
+        overrides: *solid
+        refine_fluid: 1.5
+        claims: {von_karman: true}
+        regime: {speed: 0.09}
+        analysis: {diameter: seen}
+        only: [full]
+      re95_solid_r40:      # at 40 particles across D: 2 times closer, 16 times the particle-steps
+        # (2.3e10 a seed: about 65 min on two threads of the 2-core EPYC, or a cluster's)
+        overrides: *solid
+        refine_fluid: 2
+        claims: {von_karman: true}
+        regime: {speed: 0.09}
+        analysis: {diameter: seen}
+        only: [full]
       re95_lattice_body:   # re95_solid's body cut from the fluid's initial lattice instead
         # (jittered by 2 mm, not settled): its surface keeps the lattice's order, and a wall
         # made like it lets the fluid slip (b / D 0.15, 0.18 over two seeds, same cell); beside

@@ -10,6 +10,7 @@ PROFILE = config["profiles"][config["profile"]]
 RUNS = plan(config)
 EXPERIMENTS = list(dict.fromkeys(e for e, _ in RUNS))   # those with a run in this profile
 ENV = "../envs/mifluid.yaml"       # every rule's environment (relative to the rule files)
+CONVERGENCE = PROFILE.get("convergence")   # a street against the fluid's resolution, or None
 
 
 def source_hash(*parts):

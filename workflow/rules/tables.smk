@@ -80,6 +80,35 @@ rule same_box_wake:
         "../../analysis/same_box.py"
 
 
+# A street's numbers against the fluid's resolution (a profile's `convergence`: its cases, one
+# resolution each, over the profile's seeds), beside each case's same box
+rule convergence:
+    input:
+        criteria=lambda w: [f"results/criteria/{CONVERGENCE['experiment']}/{case}/seed{seed}.json"
+                            for case in CONVERGENCE["cases"]
+                            for seed in RUNS[CONVERGENCE["experiment"], case]["seeds"]],
+        same_box=lambda w: [f"results/navier_stokes/{CONVERGENCE['experiment']}/{case}.json"
+                            for case in CONVERGENCE["cases"]
+                            if (CONVERGENCE["experiment"], case) in judged_wakes()],
+    output:
+        report("results/fidelity/convergence.csv", caption="../report/convergence.rst",
+               category="Tables"),
+        "results/fidelity/convergence.md",
+        report("results/fidelity/convergence.png", caption="../report/convergence.rst",
+               category="Figures"),
+    log:
+        "results/logs/convergence.log",
+    params:
+        results=lambda w, output: pathlib.Path(output[0]).parent.parent,
+        experiment=lambda w: CONVERGENCE["experiment"],
+        cases=lambda w: CONVERGENCE["cases"],
+        seeds=lambda w: RUNS[CONVERGENCE["experiment"], CONVERGENCE["cases"][0]]["seeds"],
+    conda:
+        ENV
+    script:
+        "../../analysis/convergence.py"
+
+
 # The Navier-Stokes reference validated on Schäfer & Turek's benchmarks at 20, 40 and 80 cells
 # across D (mifluid.study.lattice_boltzmann): not in `all`, about 25 min on one core:
 #   snakemake --cores 1 results/fidelity/schafer_turek.md

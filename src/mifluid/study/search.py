@@ -26,6 +26,7 @@ import pathlib
 
 from ..errors import InputError
 from ..scene import load_scene
+from .resolution import refined
 
 THRESHOLDED = ("buffer", "viscous", "visco_elastic_buffer")
 SEPARATOR = "~"          # case name of a simplification: VARIANT~SIMPLIFICATION
@@ -99,7 +100,8 @@ def plan(config, root="."):
     simplifications too (one outside the regime costs nothing more: with
     ``search_outside_regime: false`` it is not run). A variant with ``only`` runs under the
     profiles it lists. ``only_experiments`` (a list, default every experiment) keeps those
-    experiments alone.
+    experiments alone. A variant with ``refine_fluid`` runs its regime group's fluid refined
+    by that factor (:func:`.resolution.refined`, its overrides after the variant's).
     """
     profile = config["profiles"][config["profile"]]
     chosen = config.get("only_experiments")
@@ -121,6 +123,9 @@ def plan(config, root="."):
                                  f"reference: {reference!r} is not a variant of {experiment}")
             overrides = base + list(entry.get("overrides", []))
             regime = {**spec.get("regime", {}), **entry.get("regime", {})} or None
+            if "refine_fluid" in entry:
+                overrides += refined(load_scene(pathlib.Path(root) / spec["scene"], overrides),
+                                     spec["regime"]["group"], entry["refine_fluid"])
             bounded = bool((regime or {}).get("phenomena")) and "one_seed" not in entry
             common = {"experiment": experiment, "scene": spec["scene"], "variant": variant,
                       "seeds": profile.get("regime_seeds", profile["seeds"]) if bounded

@@ -1,0 +1,138 @@
+"""A street's numbers against the resolution of its fluid (mifluid.study.convergence): per case
+(one resolution), St, the lift's St, C_d, C_l and the closed wake over its seeds beside its
+same box's St and C_d, then St and C_d extrapolated in resolution where the sequence allows.
+
+Writes OUT.csv (a row per case, then one per extrapolated quantity), OUT.md and OUT.png.
+
+    python analysis/convergence.py results/fidelity/convergence --results results \\
+        --experiment E3_street --cases re95_solid re95_solid_r30 re95_solid_r40 --seeds 1 2 3
+"""
+
+import argparse
+import csv
+import io
+import json
+import pathlib
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+from mifluid.apps import workflow  # noqa: E402
+from mifluid.io.atomic import write_atomically, write_text  # noqa: E402
+from mifluid.io.markdown import significant  # noqa: E402
+from mifluid.study.convergence import (  # noqa: E402
+    case_row,
+    extrapolated,
+    street_numbers,
+)
+
+LIMITS = ("strouhal", "drag_coefficient")
+
+
+def markdown(experiment, rows, limits):
+    """The table people read: a row per resolution, then the limits."""
+    lines = [f"# {experiment}: the street against the fluid's resolution", "",
+             "| case | particles across D | Re | Ma | streets | St (± seeds) | lift St | C_d | "
+             "C_l | L_r (D) | same box St | St / same box |",
+             "|---|---:|---:|---:|---:|---|---:|---:|---:|---:|---:|---:|"]
+    for row in rows:
+        lines.append(
+            f"| {row['case']} | {significant(row['resolution'])} | "
+            f"{significant(row['reynolds'])} | {significant(row['mach'], 2)} | "
+            f"{row['streets']}/{row['seeds']} | {significant(row['strouhal'])} ± "
+            f"{significant(row['strouhal_deviation'], 2)} | "
+            f"{significant(row['lift_strouhal'])} | {significant(row['drag_coefficient'])} | "
+            f"{significant(row['lift_amplitude'])} | {significant(row['wake_length_d'])} | "
+            f"{significant(row['same_box_strouhal'])} | "
+            f"{significant(row['strouhal_over_same_box'])} |")
+    lines += ["", "In the limit of resolution (S = S∞ + C h^p, h = 1 / resolution, through the "
+              "finest three):", ""]
+    for quantity, (value, order, reason) in limits.items():
+        lines.append(f"- {quantity}: " + (f"{significant(value)} (order p = {order:.2g})"
+                                          if not reason else f"none: {reason}"))
+    lines += ["", "± is the standard deviation over the seeds; C_l the lift's amplitude "
+              "(√2 × its rms); the same box: its Navier-Stokes answer at the particles' Re "
+              "(analysis/same_box.py)."]
+    return "\n".join(lines) + "\n"
+
+
+def figure(path, experiment, rows, seeds, limits):
+    """St and C_d against 1 / resolution: each seed, the mean ± deviation, the same box's
+    answer, and the limit where there is one."""
+    fig, axes = plt.subplots(1, 2, figsize=(9, 3.6), constrained_layout=True)
+    for ax, quantity, label, box in ((axes[0], "strouhal", "Strouhal number f D / U",
+                                      "same_box_strouhal"),
+                                     (axes[1], "drag_coefficient", "drag coefficient C_d",
+                                      "same_box_drag_coefficient")):
+        h = np.array([1 / row["resolution"] for row in rows])
+        for row, numbers in zip(rows, seeds):
+            ax.plot([1 / row["resolution"]] * len(numbers), [n[quantity] for n in numbers],
+                    "o", color="0.6", ms=4, label="a seed" if row is rows[0] else None)
+        ax.errorbar(h, [row[quantity] for row in rows],
+                    yerr=[row[f"{quantity}_deviation"] for row in rows], fmt="s-", color="C0",
+                    capsize=3, label="mean ± deviation over the seeds")
+        ax.plot(h, [row[box] for row in rows], "^--", color="C3",
+                label="the same box (Navier-Stokes)")
+        value, order, reason = limits[quantity]
+        if not reason:
+            fine = np.linspace(0, h.max(), 50)
+            slope = (rows[-1][quantity] - value) / h[-1] ** order
+            ax.plot(fine, value + slope * fine ** order, ":", color="C0",
+                    label=f"limit {value:.3g} (order {order:.2g})")
+        ax.set(xlabel="spacing / D (1 / particles across D)", ylabel=label, xlim=(0, None))
+        ax.legend(fontsize=8)
+    fig.suptitle(f"{experiment}: the street against the fluid's resolution", fontsize=10)
+    write_atomically(path, lambda temporary: fig.savefig(temporary, dpi=150, format="png"))
+    plt.close(fig)
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__,
+                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("output", type=pathlib.Path, help="output prefix (OUT.csv, .md, .png)")
+    parser.add_argument("--results", type=pathlib.Path, default=pathlib.Path("results"),
+                        help="the workflow's results folder (criteria/, navier_stokes/)")
+    parser.add_argument("--experiment", required=True)
+    parser.add_argument("--cases", nargs="+", required=True,
+                        help="the experiment's variants, one per resolution")
+    parser.add_argument("--seeds", nargs="+", type=int, required=True)
+    args = parser.parse_args(argv)
+    rows, seeds = [], []
+    for case in args.cases:
+        records = [json.loads((args.results / "criteria" / args.experiment / case /
+                               f"seed{seed}.json").read_text()) for seed in args.seeds]
+        box = args.results / "navier_stokes" / args.experiment / f"{case}.json"
+        rows.append(case_row(case, records, json.loads(box.read_text()) if box.is_file()
+                             else None))
+        seeds.append([street_numbers(record) for record in records])
+    rows.sort(key=lambda row: row["resolution"])
+    limits = {quantity: extrapolated([row["resolution"] for row in rows],
+                                     [row[quantity] for row in rows]) for quantity in LIMITS}
+    text = io.StringIO()
+    writer = csv.DictWriter(text, fieldnames=list(rows[0]) + ["limit_order", "limit_reason"],
+                            lineterminator="\n")
+    writer.writeheader()
+    writer.writerows(rows)
+    for quantity, (value, order, reason) in limits.items():
+        writer.writerow({"case": f"limit of {quantity}", quantity: value, "limit_order": order,
+                         "limit_reason": reason})
+    write_text(text.getvalue(), args.output.with_suffix(".csv"))
+    write_text(markdown(args.experiment, rows, limits), args.output.with_suffix(".md"))
+    figure(args.output.with_suffix(".png"), args.experiment, rows, seeds, limits)
+    print(f"written: {args.output}.csv, .md and .png")
+    return 0
+
+
+def rule_arguments(snakemake):
+    """The command line of the ``convergence`` job."""
+    return [str(pathlib.Path(snakemake.output[0]).with_suffix("")), "--results",
+            str(snakemake.params.results), "--experiment", snakemake.params.experiment, "--cases",
+            *snakemake.params.cases, "--seeds", *map(str, snakemake.params.seeds)]
+
+
+if __name__ == "__main__":      # by hand, or by Snakemake's script: directive
+    sys.exit(workflow.run(main, rule_arguments))

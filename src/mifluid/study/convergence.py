@@ -1,0 +1,103 @@
+"""A street's numbers against the resolution of its fluid, and their limit.
+
+Each case is one wake at one resolution (particles across D, from its regime); over its seeds:
+
+- St, the wake probe's f D / U (the judge's definition), and the lift's;
+- C_d, and the lift's amplitude C_l = √2 × its rms / (½ ρ U² D) = √2 × lift_rms × C_d / drag
+  (a sinusoid's amplitude from its rms);
+- the closed wake L_r (D); the fluid's Re and Ma (its regime);
+
+each as the mean, the seeds' standard deviation and that deviation over the mean (the spread),
+beside its same box's Navier-Stokes St and C_d (analysis/same_box.py).
+
+The limit in resolution: S(h) = S∞ + C h^p with h = 1 / resolution, through the finest three
+cases (Richardson's extrapolation with the order p found, not assumed), where their two
+differences have one sign (a monotone sequence) and p lies in [0.5, 4]; otherwise none, and why.
+"""
+
+import math
+
+import numpy as np
+
+QUANTITIES = ("strouhal", "lift_strouhal", "drag_coefficient", "lift_amplitude",
+              "wake_length_d")
+ORDERS = (0.5, 4.0)           # the orders p a resolution sequence may show
+
+
+def street_numbers(record):
+    """The numbers of one seed's criteria record: {quantity: value (NaN where not found)}, the
+    seed's resolution, Re and Ma, and whether it was judged a street."""
+    verdicts = {v["phenomenon"]: v for v in record["verdicts"]}
+    wake = verdicts.get("von_karman", {}).get("details", {})
+    force = verdicts.get("two_way_force", {}).get("details", {})
+    drag, cd = force.get("drag_N"), force.get("drag_coefficient")
+    amplitude = (math.sqrt(2) * force["lift_rms_N"] * cd / drag
+                 if drag and cd is not None and force.get("lift_rms_N") is not None else math.nan)
+    regime = record.get("regime") or {}
+
+    def number(value):
+        return math.nan if value is None else float(value)
+
+    return {"strouhal": number(wake.get("probe_strouhal")),
+            "lift_strouhal": number(wake.get("lift_strouhal")),
+            "drag_coefficient": number(cd), "lift_amplitude": amplitude,
+            "wake_length_d": number(wake.get("recirculation_length_D")),
+            "resolution": number(regime.get("resolution")),
+            "reynolds": number(regime.get("reynolds")), "mach": number(regime.get("mach")),
+            "street": bool(verdicts.get("von_karman", {}).get("passed"))}
+
+
+def over_seeds(values):
+    """(mean, standard deviation, deviation over |mean|) of the finite ``values``; NaN where
+    none (and a deviation NaN for one)."""
+    values = np.asarray([v for v in values if np.isfinite(v)], float)
+    if len(values) == 0:
+        return math.nan, math.nan, math.nan
+    mean = float(np.mean(values))
+    deviation = float(np.std(values, ddof=1)) if len(values) > 1 else math.nan
+    return mean, deviation, deviation / abs(mean) if mean else math.nan
+
+
+def case_row(case, records, same_box=None):
+    """One row of the table: the case, its seeds and streets, resolution, Re, Ma, and each
+    quantity's mean, deviation and spread over the seeds; the same box's St and C_d."""
+    seeds = [street_numbers(record) for record in records]
+    row = {"case": case, "seeds": len(seeds), "streets": sum(s["street"] for s in seeds)}
+    for key in ("resolution", "reynolds", "mach"):
+        row[key] = over_seeds([s[key] for s in seeds])[0]
+    for quantity in QUANTITIES:
+        mean, deviation, spread = over_seeds([s[quantity] for s in seeds])
+        row.update({quantity: mean, f"{quantity}_deviation": deviation,
+                    f"{quantity}_spread": spread})
+    answer = (same_box or {}).get("answer") or {}
+    row["same_box_strouhal"] = answer.get("probe_strouhal", math.nan)
+    row["same_box_drag_coefficient"] = answer.get("drag_coefficient", math.nan)
+    row["strouhal_over_same_box"] = row["strouhal"] / row["same_box_strouhal"]
+    return row
+
+
+def extrapolated(resolutions, values):
+    """(S∞, p, reason) of S(h) = S∞ + C h^p, h = 1 / resolution, through the finest three of
+    ``values`` (module docstring); (NaN, NaN, why) where the sequence does not allow it."""
+    pairs = sorted((r, v) for r, v in zip(resolutions, values) if np.isfinite(r) and np.isfinite(v))
+    if len(pairs) < 3:
+        return math.nan, math.nan, f"{len(pairs)} resolutions with a value; three are needed"
+    (r1, s1), (r2, s2), (r3, s3) = pairs[-3:]
+    h1, h2, h3 = 1 / r1, 1 / r2, 1 / r3
+    coarse, fine = s1 - s2, s2 - s3
+    if coarse == 0 or fine == 0 or (coarse > 0) != (fine > 0):
+        return math.nan, math.nan, "not monotone in the resolution"
+
+    def mismatch(p):        # the differences' ratio at order p against the measured one
+        return (h1 ** p - h2 ** p) / (h2 ** p - h3 ** p) - coarse / fine
+
+    low, high = ORDERS
+    if mismatch(low) * mismatch(high) > 0:
+        return math.nan, math.nan, (f"the differences' ratio {coarse / fine:.3g} needs an "
+                                    f"order outside {low:g}-{high:g}")
+    for _ in range(60):
+        middle = 0.5 * (low + high)
+        low, high = (middle, high) if mismatch(low) * mismatch(middle) > 0 else (low, middle)
+    order = 0.5 * (low + high)
+    slope = fine / (h2 ** order - h3 ** order)
+    return s3 - slope * h3 ** order, order, ""

@@ -1,0 +1,89 @@
+"""A street's numbers against the resolution: the seeds' summary and Richardson's limit read
+back from synthetic sequences with a known answer, and a sequence that allows none named."""
+
+import math
+
+import pytest
+
+from mifluid.study.convergence import case_row, extrapolated, street_numbers
+
+
+@pytest.mark.parametrize("limit, slope, order", [(0.2, 0.5, 2.0), (0.18, 0.9, 1.0),
+                                                 (0.21, -3.0, 3.0)])
+def test_a_known_limit_and_order_are_read_back(limit, slope, order):
+    resolutions = [20, 30, 40]
+    values = [limit + slope * (1 / r) ** order for r in resolutions]
+    found, p, reason = extrapolated(resolutions, values)
+    assert found == pytest.approx(limit, rel=1e-9) and p == pytest.approx(order, rel=1e-6)
+    assert reason == ""
+
+
+@pytest.mark.parametrize("resolutions, values, why", [
+    ([20, 30], [0.22, 0.21], "2 resolutions with a value; three are needed"),
+    ([20, 30, 40], [0.22, 0.20, 0.21], "not monotone in the resolution"),
+    ([20, 30, 40], [0.22, 0.21, math.nan], "2 resolutions with a value"),
+    ([20, 30, 40], [0.30, 0.2999, 0.20], "needs an order outside 0.5-4"),
+])
+def test_a_sequence_that_allows_no_limit_says_why(resolutions, values, why):
+    found, order, reason = extrapolated(resolutions, values)
+    assert math.isnan(found) and math.isnan(order) and why in reason
+
+
+def record(st, cd, drag=0.16, lift_rms=0.09, resolution=20.0, street=True):
+    return {"regime": {"resolution": resolution, "reynolds": 97.0, "mach": 0.49},
+            "verdicts": [
+                {"phenomenon": "von_karman", "passed": street,
+                 "details": {"probe_strouhal": st, "lift_strouhal": st + 0.004,
+                             "recirculation_length_D": 0.9}},
+                {"phenomenon": "two_way_force", "passed": True,
+                 "details": {"drag_N": drag, "drag_coefficient": cd, "lift_rms_N": lift_rms}}]}
+
+
+def test_a_case_s_seeds_are_summarised_beside_its_same_box():
+    records = [record(0.213, 1.61), record(0.222, 1.70), record(0.226, 1.92, street=False)]
+    row = case_row("re95_solid", records, {"answer": {"probe_strouhal": 0.188,
+                                                       "drag_coefficient": 1.63}})
+    assert (row["seeds"], row["streets"], row["resolution"]) == (3, 2, 20.0)
+    assert row["strouhal"] == pytest.approx(0.2203333)
+    assert row["strouhal_deviation"] == pytest.approx(0.006658, rel=1e-3)
+    assert row["strouhal_spread"] == pytest.approx(0.006658 / 0.2203333, rel=1e-3)
+    assert row["strouhal_over_same_box"] == pytest.approx(0.2203333 / 0.188)
+    assert street_numbers(records[0])["lift_amplitude"] == pytest.approx(
+        math.sqrt(2) * 0.09 * 1.61 / 0.16)
+    assert math.isnan(case_row("x", records[:1])["strouhal_deviation"])
+    assert math.isnan(case_row("x", records)["same_box_strouhal"])
+
+
+def test_the_convergence_table_and_figure_from_a_results_folder(tmp_path):
+    """analysis/convergence.py on three resolutions whose St follows 0.2 + 8 h² exactly: the
+    table gives each case and the limit 0.2 at order 2, and the figure is written."""
+    import json
+    import pathlib
+    import subprocess
+    import sys
+    root = pathlib.Path(__file__).parent.parent
+    cases = {"coarse": 20, "middle": 30, "fine": 40}
+    for case, resolution in cases.items():
+        st = 0.2 + 8 / resolution ** 2
+        folder = tmp_path / "criteria" / "E3_street" / case
+        folder.mkdir(parents=True)
+        for seed, offset in ((1, -0.001), (2, 0.0), (3, 0.001)):
+            (folder / f"seed{seed}.json").write_text(json.dumps(
+                record(st + offset, 1.6 + 1 / resolution, resolution=resolution)))
+    (tmp_path / "navier_stokes" / "E3_street").mkdir(parents=True)
+    (tmp_path / "navier_stokes" / "E3_street" / "fine.json").write_text(json.dumps(
+        {"answer": {"probe_strouhal": 0.188, "drag_coefficient": 1.63}}))
+    out = tmp_path / "fidelity" / "convergence"
+    out.parent.mkdir()
+    done = subprocess.run([sys.executable, str(root / "analysis" / "convergence.py"), str(out),
+                           "--results", str(tmp_path), "--experiment", "E3_street",
+                           "--cases", "fine", "coarse", "middle", "--seeds", "1", "2", "3"],
+                          capture_output=True, text=True, timeout=120)
+    assert done.returncode == 0, done.stderr
+    table = out.with_suffix(".md").read_text()
+    assert "| coarse | 20 |" in table.split("| middle |")[0]          # coarsest first
+    assert "| fine | 40 | 97 | 0.49 | 3/3 | 0.205 ± 0.001 |" in table
+    assert "| 0.188 | 1.09 |" in table                                # its same box beside it
+    assert "- strouhal: 0.2 (order p = 2)" in table
+    assert "- drag_coefficient: 1.6 (order p = 1)" in table
+    assert out.with_suffix(".png").stat().st_size > 10_000
