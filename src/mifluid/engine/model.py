@@ -185,37 +185,7 @@ def build_system(scene, settled=None):
     dim = scene["dimension"]
     rng = np.random.default_rng(scene["seed"])
     names = list(scene["groups"])
-    placed = {}
-    for name in names:
-        spec = scene["groups"][name]
-        place = spec["place"]
-        if place["type"] == "cut":                 # taken from its group below
-            continue
-        if settled and name in settled:
-            pos, vel = (np.array(a, float) for a in settled[name])
-        elif place["type"] == "reserve":           # parked where its first source emits
-            park = next(s["position"] for s in scene["sources"].values() if s["group"] == name)
-            pos = np.tile(np.asarray(park, float), (place["count"], 1))
-            vel = np.zeros_like(pos)
-        else:
-            pos = place_masses(place, dim, rng)
-            vel = np.zeros_like(pos)
-        vel += np.asarray(spec["velocity"], float)
-        if spec["velocity_noise"] > 0 and not (settled and name in settled):
-            vel += rng.normal(0.0, spec["velocity_noise"], vel.shape)
-        placed[name] = (pos, vel)
-    for name in names:
-        spec = scene["groups"][name]
-        if spec["place"]["type"] == "cut":         # the masses of its group in its regions
-            pos, vel = placed[spec["place"]["group"]]
-            taken = np.zeros(len(pos), bool)
-            for region in spec["place"]["regions"]:
-                taken |= inside(pos, region)
-            placed[spec["place"]["group"]] = (pos[~taken], vel[~taken])
-            vel = np.broadcast_to(np.asarray(spec["velocity"], float), pos[taken].shape).copy()
-            if spec["velocity_noise"] > 0:
-                vel += rng.normal(0.0, spec["velocity_noise"], vel.shape)
-            placed[name] = (pos[taken], vel)
+    placed = _cut_groups(scene, _placed_groups(scene, rng, settled or {}), rng)
     parts, paths = [], {}
     offset = 0
     for g, name in enumerate(names):
@@ -258,6 +228,48 @@ def build_system(scene, settled=None):
                (f["refresh"]["time"], f["refresh"]["temperature"])))
         for f in scene["forcing"].values()]
     return system
+
+
+def _placed_groups(scene, rng, settled):
+    """{group: (positions, velocities)} of every group but the cut ones, in the scene's order
+    (the random draws of placements and velocity noise in that order)."""
+    placed = {}
+    for name, spec in scene["groups"].items():
+        place = spec["place"]
+        if place["type"] == "cut":
+            continue
+        if name in settled:
+            pos, vel = (np.array(a, float) for a in settled[name])
+        elif place["type"] == "reserve":           # parked where its first source emits
+            park = next(s["position"] for s in scene["sources"].values() if s["group"] == name)
+            pos = np.tile(np.asarray(park, float), (place["count"], 1))
+            vel = np.zeros_like(pos)
+        else:
+            pos = place_masses(place, scene["dimension"], rng)
+            vel = np.zeros_like(pos)
+        vel += np.asarray(spec["velocity"], float)
+        if spec["velocity_noise"] > 0 and name not in settled:
+            vel += rng.normal(0.0, spec["velocity_noise"], vel.shape)
+        placed[name] = (pos, vel)
+    return placed
+
+
+def _cut_groups(scene, placed, rng):
+    """``placed`` with each cut group's masses taken from its group: those inside its regions,
+    at the cut group's velocity and noise."""
+    for name, spec in scene["groups"].items():
+        if spec["place"]["type"] != "cut":
+            continue
+        pos, vel = placed[spec["place"]["group"]]
+        taken = np.zeros(len(pos), bool)
+        for region in spec["place"]["regions"]:
+            taken |= inside(pos, region)
+        placed[spec["place"]["group"]] = (pos[~taken], vel[~taken])
+        vel = np.broadcast_to(np.asarray(spec["velocity"], float), pos[taken].shape).copy()
+        if spec["velocity_noise"] > 0:
+            vel += rng.normal(0.0, spec["velocity_noise"], vel.shape)
+        placed[name] = (pos[taken], vel)
+    return placed
 
 
 def double_shear_layer(positions, flow):
