@@ -197,11 +197,16 @@ properties:
                   - {type: boolean}
                   - {type: array, items: {type: string}, minItems: 1}
               refine_fluid:
-                description: run the fluid of the experiment's regime group with its masses this
-                  many times closer, the fluid kept (mifluid.study.resolution; the variant's
-                  overrides first)
-                type: number
-                exclusiveMinimum: 0
+                description: run the fluid of the experiment's regime group with its masses
+                  `factor` times closer (mifluid.study.resolution, after the variant's
+                  overrides), its z and k then re-chosen to keep the regime of variant
+                  `regime_of` (characterize --match, in wave boxes as large as that variant's)
+                type: object
+                additionalProperties: false
+                required: [factor, regime_of]
+                properties:
+                  factor: {type: number, exclusiveMinimum: 0}
+                  regime_of: {type: string}
               one_seed:
                 description: why this variant, whose regime bounds a phenomenon, runs the
                   profile's seeds and not its regime_seeds (measured outside every regime it

@@ -351,11 +351,14 @@ experiments:
         analysis: {diameter: seen}
         only: [full]       # in quick it doubled the street's cost (issue 42's budget)
       re95_solid_r30:      # re95_solid at 30 particles across D: the fluid's masses 1.5 times
-        # closer, the fluid kept (mifluid.study.resolution: m, kT and T / 2.25, spacing and
-        # thresholds / 1.5); 5.1 times its particle-steps (7.3e9 a seed: about 20 min on two
-        # threads of the 2-core EPYC)
+        # closer (mifluid.study.resolution: m, kT and T / 2.25, spacing and thresholds / 1.5),
+        # then z and k re-chosen to keep re95_solid's nu and c in wave boxes as large as its
+        # (with the refinement alone, measured at 1.5 and 2: c 0.184 m/s as at 1, but nu at
+        # U / D 7.4e-4 -> 5.4e-4 and 4.5e-4 m²/s, the flow index 0.80 -> 0.88 and 0.93, the
+        # slip b / D -0.005 and -0.0006); 5.1 times re95_solid's particle-steps (7.3e9 a seed:
+        # about 20 min on two threads of the 2-core EPYC)
         overrides: *solid
-        refine_fluid: 1.5
+        refine_fluid: {factor: 1.5, regime_of: re95_solid}
         claims: {von_karman: true}
         regime: {speed: 0.09}
         analysis: {diameter: seen}
@@ -363,7 +366,7 @@ experiments:
       re95_solid_r40:      # at 40 particles across D: 2 times closer, 16 times the particle-steps
         # (2.3e10 a seed: about 65 min on two threads of the 2-core EPYC, or a cluster's)
         overrides: *solid
-        refine_fluid: 2
+        refine_fluid: {factor: 2, regime_of: re95_solid}
         claims: {von_karman: true}
         regime: {speed: 0.09}
         analysis: {diameter: seen}

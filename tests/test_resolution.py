@@ -63,3 +63,29 @@ def test_a_refinement_by_one_changes_nothing_and_bad_ones_are_named():
         refined(load_scene("config/scenes/e3_street.yaml", [          # the ring's pairs too
             "time_step=1/50 s", "interactions.obstacle=null",
             "interactions.pressure.between=[[fluid, fluid], [fluid, obstacle]]"]), "fluid", 2)
+
+
+def test_a_refined_variant_keeps_its_parent_s_regime_in_the_plan():
+    """The full profile's re95_solid_r40: the variant's overrides, then the refinement's; the
+    regime it keeps (its z and k re-chosen against it) is re95_solid's; a regime_of that
+    names no variant is refused."""
+    import copy
+
+    import yaml
+
+    from mifluid.errors import InputError
+    from mifluid.study.search import plan
+    config = yaml.safe_load(open("config/config.yaml"))
+    config["profile"] = "full"
+    runs = plan(config)
+    fine, base = runs["E3_street", "re95_solid_r40"], runs["E3_street", "re95_solid"]
+    assert fine["overrides"][:len(base["overrides"])] == base["overrides"]
+    assert fine["overrides"][len(base["overrides"]):] == refined(
+        load_scene("config/scenes/e3_street.yaml", base["overrides"]), "fluid", 2)
+    assert (fine["keeps"], fine["refine_factor"]) == ("re95_solid", 2)
+    assert (base["keeps"], base["refine_factor"]) == (None, 1.0)
+    broken = copy.deepcopy(config)
+    broken["experiments"]["E3_street"]["variants"]["re95_solid_r40"]["refine_fluid"][
+        "regime_of"] = "re95_liquid"
+    with pytest.raises(InputError, match="'re95_liquid' is not a variant of E3_street"):
+        plan(broken)

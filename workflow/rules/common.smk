@@ -95,12 +95,13 @@ def judge_inputs(wildcards):
 
 
 def parent_regime(wildcards):
-    """The regime file of the variant a simplification simplifies (the regime it must keep),
-    or None for a variant or a case without a target regime."""
+    """The regime file of the variant whose regime a case must keep (a simplification's
+    variant, a refined variant's ``regime_of``), or None for the other variants and a case
+    without a target regime."""
     run = RUNS[wildcards.experiment, wildcards.case]
-    if run["simplification"] is None or run["regime"] is None:
+    if run["keeps"] is None or run["regime"] is None:
         return None
-    return f"results/regime/{wildcards.experiment}/{run['variant']}.json"
+    return f"results/regime/{wildcards.experiment}/{run['keeps']}.json"
 
 
 def simulate_inputs(wildcards):
@@ -131,15 +132,19 @@ def characterize_command(wildcards, input, output, threads):
     """The ``mifluid characterize`` command line of a case: its scene and overrides, the first
     seed, and the group, length and speed of its target regime; a simplification re-chooses
     its z and k to keep its parent's regime (``--match``); a regime that bounds a phenomenon
-    gets the profile's flow curve, and the slip at its ``wall``."""
+    gets the profile's flow curve, and the slip at its ``wall``; a refined fluid's wave boxes
+    hold refine_factor^D times the masses, so that they are as large as its parent's (the same
+    wave number, the same rate)."""
     run = RUNS[wildcards.experiment, wildcards.case]
     regime = run["regime"]
     match = ["--match", input.parent] if "parent" in input.keys() else []
     rates = PROFILE.get("flow_curve", []) if regime.get("phenomena") else []
+    dimension = load_scene(run["scene"])["dimension"]
+    particles = round(PROFILE.get("wave_particles", 1500) * run["refine_factor"] ** dimension)
     return (["characterize", run["scene"], "--group", regime["group"],
              "--length", regime["length"], "--speed", regime["speed"],
              "-o", output[0].removesuffix(".json"), "--threads", threads,
-             "--particles", PROFILE.get("wave_particles", 1500)] + match
+             "--particles", particles] + match
             + (["--shear-duration", PROFILE["shear_duration"]] if "shear_duration" in PROFILE else [])
             + (["--flow-curve", *rates] if rates else [])
             + (["--slip", regime["wall"]] if wall_touched(run) else [])

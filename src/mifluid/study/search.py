@@ -101,7 +101,10 @@ def plan(config, root="."):
     ``search_outside_regime: false`` it is not run). A variant with ``only`` runs under the
     profiles it lists. ``only_experiments`` (a list, default every experiment) keeps those
     experiments alone. A variant with ``refine_fluid`` runs its regime group's fluid refined
-    by that factor (:func:`.resolution.refined`, its overrides after the variant's).
+    by its ``factor`` (:func:`.resolution.refined`, its overrides after the variant's).
+    ``keeps``: the variant whose regime a run keeps by re-choosing its z and k (a
+    simplification's variant, a refined variant's ``regime_of``; None for the others), and
+    ``refine_factor`` the refinement (1 for the others).
     """
     profile = config["profiles"][config["profile"]]
     chosen = config.get("only_experiments")
@@ -123,21 +126,29 @@ def plan(config, root="."):
                                  f"reference: {reference!r} is not a variant of {experiment}")
             overrides = base + list(entry.get("overrides", []))
             regime = {**spec.get("regime", {}), **entry.get("regime", {})} or None
-            if "refine_fluid" in entry:
+            refine = entry.get("refine_fluid")
+            if refine is not None:
+                if refine["regime_of"] not in spec["variants"]:
+                    raise InputError(f"config: experiments.{experiment}.variants.{variant}."
+                                     f"refine_fluid.regime_of: {refine['regime_of']!r} is not a "
+                                     f"variant of {experiment}")
                 overrides += refined(load_scene(pathlib.Path(root) / spec["scene"], overrides),
-                                     spec["regime"]["group"], entry["refine_fluid"])
+                                     spec["regime"]["group"], refine["factor"])
             bounded = bool((regime or {}).get("phenomena")) and "one_seed" not in entry
             common = {"experiment": experiment, "scene": spec["scene"], "variant": variant,
                       "seeds": profile.get("regime_seeds", profile["seeds"]) if bounded
                       else profile["seeds"], "regime": regime,
                       "analysis": {**spec.get("analysis", {}), **entry.get("analysis", {})},
                       "engine": entry.get("engine", profile.get("engine", "mifluid"))}
-            runs[experiment, variant] = {**common, "simplification": None,
-                                         "overrides": overrides}
+            runs[experiment, variant] = {
+                **common, "simplification": None, "overrides": overrides,
+                "keeps": refine["regime_of"] if refine else None,
+                "refine_factor": refine["factor"] if refine else 1.0}
             if not searched(entry, config["profile"]):
                 continue
             scene = load_scene(pathlib.Path(root) / spec["scene"], overrides)
             for name, extra in simplifications(scene, spec.get("perturbation", [])).items():
                 runs[experiment, f"{variant}{SEPARATOR}{name}"] = {
-                    **common, "simplification": name, "overrides": overrides + extra}
+                    **common, "simplification": name, "overrides": overrides + extra,
+                    "keeps": variant, "refine_factor": 1.0}
     return runs
