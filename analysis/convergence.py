@@ -24,16 +24,10 @@ import numpy as np  # noqa: E402
 from mifluid.apps import workflow  # noqa: E402
 from mifluid.io.atomic import write_atomically, write_text  # noqa: E402
 from mifluid.io.markdown import significant  # noqa: E402
-from mifluid.study.convergence import (  # noqa: E402
-    case_row,
-    extrapolated,
-    street_numbers,
-)
-
-LIMITS = ("strouhal", "drag_coefficient")
+from mifluid.study.convergence import case_row, limits, street_numbers  # noqa: E402
 
 
-def markdown(experiment, rows, limits):
+def markdown(experiment, rows, found):
     """The table people read: a row per resolution, then the limits."""
     lines = [f"# {experiment}: the street against the fluid's resolution", "",
              "| case | particles across D | Re | Ma | streets | St (± seeds) | lift St | C_d | "
@@ -51,7 +45,7 @@ def markdown(experiment, rows, limits):
             f"{significant(row['strouhal_over_same_box'])} |")
     lines += ["", "In the limit of resolution (S = S∞ + C h^p, h = 1 / resolution, through the "
               "finest three):", ""]
-    for quantity, (value, order, reason) in limits.items():
+    for quantity, (value, order, reason) in found.items():
         lines.append(f"- {quantity}: " + (f"{significant(value)} (order p = {order:.2g})"
                                           if not reason else f"none: {reason}"))
     lines += ["", "± is the standard deviation over the seeds; C_l the lift's amplitude "
@@ -60,7 +54,7 @@ def markdown(experiment, rows, limits):
     return "\n".join(lines) + "\n"
 
 
-def figure(path, experiment, rows, seeds, limits):
+def figure(path, experiment, rows, seeds, found):
     """St and C_d against 1 / resolution: each seed, the mean ± deviation, the same box's
     answer, and the limit where there is one."""
     fig, axes = plt.subplots(1, 2, figsize=(9, 3.6), constrained_layout=True)
@@ -77,7 +71,7 @@ def figure(path, experiment, rows, seeds, limits):
                     capsize=3, label="mean ± deviation over the seeds")
         ax.plot(h, [row[box] for row in rows], "^--", color="C3",
                 label="the same box (Navier-Stokes)")
-        value, order, reason = limits[quantity]
+        value, order, reason = found[quantity]
         if not reason:
             fine = np.linspace(0, h.max(), 50)
             slope = (rows[-1][quantity] - value) / h[-1] ** order
@@ -110,19 +104,18 @@ def main(argv=None):
                              else None))
         seeds.append([street_numbers(record) for record in records])
     rows.sort(key=lambda row: row["resolution"])
-    limits = {quantity: extrapolated([row["resolution"] for row in rows],
-                                     [row[quantity] for row in rows]) for quantity in LIMITS}
+    found = limits(rows)
     text = io.StringIO()
     writer = csv.DictWriter(text, fieldnames=list(rows[0]) + ["limit_order", "limit_reason"],
                             lineterminator="\n")
     writer.writeheader()
     writer.writerows(rows)
-    for quantity, (value, order, reason) in limits.items():
+    for quantity, (value, order, reason) in found.items():
         writer.writerow({"case": f"limit of {quantity}", quantity: value, "limit_order": order,
                          "limit_reason": reason})
     write_text(text.getvalue(), args.output.with_suffix(".csv"))
-    write_text(markdown(args.experiment, rows, limits), args.output.with_suffix(".md"))
-    figure(args.output.with_suffix(".png"), args.experiment, rows, seeds, limits)
+    write_text(markdown(args.experiment, rows, found), args.output.with_suffix(".md"))
+    figure(args.output.with_suffix(".png"), args.experiment, rows, seeds, found)
     print(f"written: {args.output}.csv, .md and .png")
     return 0
 

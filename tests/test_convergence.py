@@ -5,7 +5,7 @@ import math
 
 import pytest
 
-from mifluid.study.convergence import case_row, extrapolated, street_numbers
+from mifluid.study.convergence import case_row, extrapolated, limits, street_numbers
 
 
 @pytest.mark.parametrize("limit, slope, order", [(0.2, 0.5, 2.0), (0.18, 0.9, 1.0),
@@ -86,4 +86,20 @@ def test_the_convergence_table_and_figure_from_a_results_folder(tmp_path):
     assert "| 0.188 | 1.09 |" in table                                # its same box beside it
     assert "- strouhal: 0.2 (order p = 2)" in table
     assert "- drag_coefficient: 1.6 (order p = 1)" in table
+    assert "- strouhal_over_same_box: none: 1 resolution with a value" in table  # 1 box
     assert out.with_suffix(".png").stat().st_size > 10_000
+
+
+def test_st_has_no_limit_where_re_moves_with_the_resolution():
+    """Cases at Re 97, 79 and 156 mix resolution and Re: St and C_d get no limit, St over
+    each case's own same box one."""
+    rows = []
+    for resolution, reynolds, st in ((20, 97.0, 0.22), (30, 79.0, 0.21), (40, 156.0, 0.205)):
+        row = case_row(f"r{resolution}", [record(st, 1.6, resolution=resolution)],
+                       {"answer": {"probe_strouhal": st / (1 + 4 / resolution ** 2)}})
+        row["reynolds"] = reynolds
+        rows.append(row)
+    found = limits(rows)
+    assert found["strouhal"][2] == "Re differs between the resolutions (79-156)"
+    assert math.isnan(found["drag_coefficient"][0])
+    assert found["strouhal_over_same_box"][0] == pytest.approx(1.0, abs=1e-6)

@@ -13,6 +13,8 @@ beside its same box's Navier-Stokes St and C_d (analysis/same_box.py).
 The limit in resolution: S(h) = S∞ + C h^p with h = 1 / resolution, through the finest three
 cases (Richardson's extrapolation with the order p found, not assumed), where their two
 differences have one sign (a monotone sequence) and p lies in [0.5, 4]; otherwise none, and why.
+St and C_d have a limit only where the cases' Re agree within ``SAME_REYNOLDS`` (else the
+sequence mixes resolution and Re); St over its same box's, each at its own Re, has one anyway.
 """
 
 import math
@@ -22,6 +24,9 @@ import numpy as np
 QUANTITIES = ("strouhal", "lift_strouhal", "drag_coefficient", "lift_amplitude",
               "wake_length_d")
 ORDERS = (0.5, 4.0)           # the orders p a resolution sequence may show
+SAME_REYNOLDS = 0.05          # relative spread of Re within which cases are one flow
+LIMITS = {"strouhal": True, "drag_coefficient": True, "strouhal_over_same_box": False}
+# (quantity: whether its limit needs one Re)
 
 
 def street_numbers(record):
@@ -81,7 +86,8 @@ def extrapolated(resolutions, values):
     ``values`` (module docstring); (NaN, NaN, why) where the sequence does not allow it."""
     pairs = sorted((r, v) for r, v in zip(resolutions, values) if np.isfinite(r) and np.isfinite(v))
     if len(pairs) < 3:
-        return math.nan, math.nan, f"{len(pairs)} resolutions with a value; three are needed"
+        return math.nan, math.nan, (f"{len(pairs)} resolution{'' if len(pairs) == 1 else 's'}"
+                                    " with a value; three are needed")
     (r1, s1), (r2, s2), (r3, s3) = pairs[-3:]
     h1, h2, h3 = 1 / r1, 1 / r2, 1 / r3
     coarse, fine = s1 - s2, s2 - s3
@@ -101,3 +107,19 @@ def extrapolated(resolutions, values):
     order = 0.5 * (low + high)
     slope = fine / (h2 ** order - h3 ** order)
     return s3 - slope * h3 ** order, order, ""
+
+
+def limits(rows):
+    """{quantity: (S∞, p, reason)} of :data:`LIMITS` over ``rows`` (:func:`case_row`)."""
+    reynolds = [row["reynolds"] for row in rows if np.isfinite(row["reynolds"])]
+    spread = (max(reynolds) / min(reynolds) - 1) if reynolds else math.nan
+    out = {}
+    for quantity, one_flow in LIMITS.items():
+        if one_flow and not spread <= SAME_REYNOLDS:
+            out[quantity] = (math.nan, math.nan, f"Re differs between the resolutions "
+                             f"({min(reynolds):.3g}-{max(reynolds):.3g})" if reynolds
+                             else "no Re measured")
+        else:
+            out[quantity] = extrapolated([row["resolution"] for row in rows],
+                                         [row[quantity] for row in rows])
+    return out
