@@ -70,3 +70,17 @@ def test_check_prints_what_auto_measured(tmp_path, capsys):
     assert main(["check", str(path)]) == 0
     text = capsys.readouterr().out
     assert "time_step: auto chose" in text and "against the same 0.2 s at T/4, within 0.02" in text
+
+
+def test_a_held_flow_s_probe_measures_the_power_put_in():
+    """The held flow's work rate Δ work_in / Δt is an observable (in a steady held flow, the
+    power the fluid dissipates); a scene that nothing drives has none."""
+    still = auto_scene()
+    assert "power put in" not in probe(still, 0.002)
+    held = {**still, "forcing": {"flow": {"groups": ["fluid"], "axis": "x", "velocity": 0.2}}}
+    sim = Simulation.from_dict({**held, "time_step": 0.002}, check_stability=False)
+    ds = sim.run(output_interval=0.01, progress=False)
+    rate = (ds["work_in"].values[-1] - ds["work_in"].values[0]) / (
+        ds["time"].values[-1] - ds["time"].values[0])
+    assert rate > 0
+    assert observables(ds, sim.system)["power put in"] == pytest.approx(rate)

@@ -10,7 +10,11 @@ within ``time_step_error`` (relative; default 2 %):
 - the time mean of the elastic and gravitational energy (J),
 - the time mean of the granular temperature of each free group, ⟨|v − v̄|²⟩ about the
   group's mean velocity v̄ (m²/s²),
-- the time mean of the magnitude of the force on each held group (N).
+- the time mean of the magnitude of the force on each held group (N),
+- where something puts energy in (driven masses, held flows, sources), the mean power it puts
+  in over the probe, Δ work_in / Δt (W): in a held flow, the power the fluid dissipates, so a
+  probe of the flow's own viscosity (a thermostat whose viscosity moves with the step moves
+  it, where the energies alone may not).
 
 The step is rounded down to a whole fraction of the output interval, so frames stay evenly
 spaced. What was measured is kept (:class:`StepChoice`) and stated in the result.
@@ -77,6 +81,9 @@ def observables(ds, system):
         else:
             force = np.stack([ds[f"group_force_{a}"].values[g] for a in axes], axis=-1)
             values[f"force on {name}"] = float(np.mean(np.sqrt(np.sum(force ** 2, axis=-1))))
+    work, times = ds["work_in"].values, ds["time"].values
+    if len(times) > 1 and np.any(work != 0):
+        values["power put in"] = float((work[-1] - work[0]) / (times[-1] - times[0]))
     return values
 
 
