@@ -28,8 +28,8 @@ from . import kernels
 from .kernels import BLOW_UP, LIST_STALE, SCHEMES, engine_kernels
 from .model import build_system, group_loads
 from .motions import centre_of_rotation, motion, rigid, unmoved
-from .settle import settling_scene
 from .neighbours import CellGrid, empty_lists, pairs_within
+from .settle import settling_scene
 from .sources import (
     REMOVAL_EVERY,
     emit_due,

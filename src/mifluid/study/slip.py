@@ -14,7 +14,9 @@ and the obstacle, made like the obstacle:
   takes it, D = extent + 2d);
 - cut from the fluid (a ``cut`` placement, after the scene's ``settle``): the fluid of the cell
   settled for as long, and its masses within d of y = 0 frozen, a slab 2d thick whose surface
-  is d from its middle (the fluid sees no deeper into a body than d). A band of width b = L / 10 at y = L/2 is held at U along x (scene
+  is d from its middle (the fluid sees no deeper into a body than d).
+
+A band of width b = L / 10 at y = L/2 is held at U along x (scene
 ``forcing`` with a region), so that each side of it shears across a gap g = L/2 − b/2 − d at
 the nominal rate U / g. In a steady plane Couette flow the shear stress is uniform across the
 gap whatever the fluid's rheology, so the profile is linear where the fluid is uniform; from
