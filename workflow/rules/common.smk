@@ -134,10 +134,12 @@ def characterize_command(wildcards, input, output, threads):
     its z and k to keep its parent's regime (``--match``); a regime that bounds a phenomenon
     gets the profile's flow curve, and the slip at its ``wall``; a refined fluid's wave boxes
     hold refine_factor^D times the masses, so that they are as large as its parent's (the same
-    wave number, the same rate)."""
+    wave number, the same rate), and its ν is re-chosen by its viscous range dv0."""
     run = RUNS[wildcards.experiment, wildcards.case]
     regime = run["regime"]
     match = ["--match", input.parent] if "parent" in input.keys() else []
+    if match and run["refine_factor"] != 1:        # its nu follows the viscous range, not z
+        match += ["--match-viscosity-by", "dv0"]
     rates = PROFILE.get("flow_curve", []) if regime.get("phenomena") else []
     dimension = load_scene(run["scene"])["dimension"]
     particles = round(PROFILE.get("wave_particles", 1500) * run["refine_factor"] ** dimension)

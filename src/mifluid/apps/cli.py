@@ -242,6 +242,10 @@ def _parser():
                               "factor each) until nu and c are those of PARENT.json, the "
                               "characterize output of the model this one simplifies (at most "
                               "3 more wave runs); the output then says what was kept and how")
+    characterize.add_argument("--match-viscosity-by", choices=["z", "dv0"], default="z",
+                              help="with --match, the knob that re-chooses nu: the damping z "
+                              "(default) or the viscous range dv0 (a refined thermal fluid's "
+                              "nu follows its range, not z)")
     characterize.add_argument("--shear-duration", type=_quantity("time", positive=True),
                               default=None, metavar="SECONDS",
                               help="the shear wave's run (default 60 s: E3's fluid decays by e² "
@@ -685,7 +689,7 @@ def _viscosity(args):
 
 def _characterize(args):
     from ..io.atomic import write_text
-    from ..study.regime import characterize, match_regime
+    from ..study.regime import KNOBS, RANGE_KNOBS, characterize, match_regime
     scene = _scene_with_group(args)
     options = {"particles": args.particles, "threads": args.threads, "progress": None,
                "flow_curve": args.flow_curve, "slip": args.slip}
@@ -695,7 +699,9 @@ def _characterize(args):
         regime = characterize(scene, args.group, args.length, args.speed, **options)
     else:
         regime = match_regime(scene, args.group, args.length, args.speed,
-                              _parent_regime(args.match), **options)
+                              _parent_regime(args.match),
+                              knobs=RANGE_KNOBS if args.match_viscosity_by == "dv0" else KNOBS,
+                              **options)
     print(f"{args.scene}, group {args.group}, L = {args.length:g} m, U = {args.speed:g} m/s:")
     print(f"  viscosity    {regime['nu_m2_s']:.3g} m²/s   {regime['nu_reason']}")
     print(f"  sound speed  {regime['sound_speed_m_s']:.3g} m/s    {regime['sound_reason']}")

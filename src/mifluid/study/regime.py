@@ -47,6 +47,9 @@ SCALE_RANGE = (0.01, 100.0)  # the factors a parameter may be scaled by
 # What each knob scales, the value it sets and the power law it is first assumed to follow
 # (ν ∝ z for a damping viscosity; c ∝ √k for an elastic pressure).
 KNOBS = {"z": ("nu_m2_s", 1.0, "ν"), "k": ("sound_speed_m_s", 0.5, "c")}
+# A refined thermal fluid's ν follows its viscous range, not z (E3_street's fluid at 40
+# particles across D: z × 0.5 moved ν by +5 %, dv0 × 1.43 by × 3.1): ν re-chosen by dv0
+RANGE_KNOBS = {"dv0": ("nu_m2_s", 3.0, "ν"), "k": KNOBS["k"]}
 FIT_POINTS = 4             # flow-curve points for a Herschel-Bulkley fit (three parameters)
 
 def characterize(scene, group, length, speed, particles=1500, threads=None, progress=False,
@@ -271,12 +274,12 @@ def fluid_interactions(scene, group):
             if any(group in pair and set(pair) <= free for pair in entry["between"])}
 
 
-def knob_interactions(scene, group):
-    """The fluid's interactions with a damping z > 0 and with a stiffness k > 0:
-    {"z": [names], "k": [names]}."""
+def knob_interactions(scene, group, knobs=KNOBS):
+    """The fluid's interactions with each of ``knobs`` > 0 (by default a damping z and a
+    stiffness k): {"z": [names], "k": [names]}."""
     fluid = fluid_interactions(scene, group)
-    return {knob: [name for name, entry in fluid.items() if entry.get(knob, 0.0) > 0.0]
-            for knob in KNOBS}
+    return {knob: [name for name, entry in fluid.items() if (entry.get(knob) or 0.0) > 0.0]
+            for knob in knobs}
 
 
 def fluid_model(scene, group):
@@ -299,12 +302,13 @@ def scaled(scene, names, scales):
     return scene, overrides
 
 
-def match_regime(scene, group, length, speed, target, measure=None, **options):
+def match_regime(scene, group, length, speed, target, measure=None, knobs=KNOBS, **options):
     """The regime of a simplified model with its z and k re-chosen to keep its parent's ν and c.
 
     ``target``: the parent's regime (:func:`characterize`). Each knob scales every
     interaction of the fluid that has it (:func:`knob_interactions`) by one factor s: z for ν,
-    k for c. The first step assumes ν ∝ z and c ∝ √k; then each factor follows the secant of
+    k for c (``knobs``; :data:`RANGE_KNOBS`: the viscous range dv0 for ν, ν ∝ dv0³ at first).
+    The first step assumes ν ∝ z and c ∝ √k; then each factor follows the secant of
     log value against log s; a knob whose factor moved the value by less than a fifth of the
     power law is left where it did best (the value does not depend on it). At most
     :data:`MATCH_TRIES` wave runs after the model's own; the try nearest to the parent (sum of
@@ -320,19 +324,19 @@ def match_regime(scene, group, length, speed, target, measure=None, **options):
     scene = load_scene(scene)
     if slip is not None:
         check_wall(scene, group, slip)
-    names = knob_interactions(scene, group)
-    scales = {knob: 1.0 for knob in KNOBS}
+    names = knob_interactions(scene, group, knobs)
+    scales = {knob: 1.0 for knob in knobs}
     tries = []
     frozen = {}
     previous = {}
     while True:
         regime = measure(scaled(scene, names, scales)[0])
-        errors = _log_errors(regime, target)
+        errors = _log_errors(regime, target, knobs)
         tries.append({"scales": dict(scales), "regime": regime, "errors": errors})
         if len(tries) > MATCH_TRIES:
             break
         moved = False
-        for knob, (key, power, _) in KNOBS.items():
+        for knob, (key, power, _) in knobs.items():
             error = errors[knob]
             if knob in frozen or not names[knob] or error is None:
                 continue
@@ -344,7 +348,7 @@ def match_regime(scene, group, length, speed, target, measure=None, **options):
                 step = math.log(scales[knob] / old_scale)
                 slope = (error - old_error) / step if step else 0.0
                 if not slope >= 0.2 * power:
-                    frozen[knob] = (f"{KNOBS[knob][2]} changed ×{math.exp(error - old_error):.3g} "
+                    frozen[knob] = (f"{knobs[knob][2]} changed ×{math.exp(error - old_error):.3g} "
                                     f"when {knob} was scaled ×{math.exp(step):.3g}: it does not "
                                     f"follow {knob}")
                     continue
@@ -360,7 +364,8 @@ def match_regime(scene, group, length, speed, target, measure=None, **options):
     regime["match"] = {
         "overrides": scaled(scene, names, best["scales"])[1],
         "scales": best["scales"], "interactions": names,
-        "status": {KNOBS[k][2]: _status(k, names, best, target, frozen) for k in KNOBS},
+        "status": {knobs[k][2]: _status(k, names, best, target, frozen, knobs)
+                   for k in knobs},
         "tries": [{"scales": t["scales"], "nu_m2_s": t["regime"]["nu_m2_s"],
                    "sound_speed_m_s": t["regime"]["sound_speed_m_s"]} for t in tries],
     }
@@ -389,18 +394,18 @@ def _known(value):
     return isinstance(value, float) and math.isfinite(value) and value > 0
 
 
-def _log_errors(regime, target):
+def _log_errors(regime, target, knobs):
     """log(value / parent's value) per knob; None where either is unknown."""
     errors = {}
-    for knob, (key, _, _) in KNOBS.items():
+    for knob, (key, _, _) in knobs.items():
         value, wanted = regime[key], target[key]
         errors[knob] = math.log(value / wanted) if _known(value) and _known(wanted) else None
     return errors
 
 
-def _status(knob, names, best, target, frozen):
+def _status(knob, names, best, target, frozen, knobs):
     """One line: whether the quantity of ``knob`` was kept at the parent's, and how."""
-    key, _, symbol = KNOBS[knob]
+    key, _, symbol = knobs[knob]
     value, wanted, error = best["regime"][key], target[key], best["errors"][knob]
     if not _known(wanted):
         return f"the parent has no {symbol}: nothing to keep"
