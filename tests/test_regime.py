@@ -223,23 +223,27 @@ def test_match_reaches_a_parent_s_viscosity_and_sound_speed(scenes):
 
 
 def test_match_by_the_viscous_range_reaches_a_viscosity_that_z_does_not_move(scenes):
-    """A refined thermal fluid: ν ∝ dv0^3.2 whatever z (1e-3 m²/s at the scene's 3.5 cm),
-    c = 0.5 √k (0.19 m/s); RANGE_KNOBS re-chooses dv0 (and k), never z."""
+    """A refined thermal fluid: ν at U / L ∝ dv0^3.2 whatever z (1e-3 m²/s at the scene's
+    3.5 cm), c = 0.5 √k (0.19 m/s); RANGE_KNOBS re-chooses dv0 (and k), never z, to keep the
+    parent's ν at U / L."""
     def measure(scene):
         dv0 = scene["interactions"]["viscous"]["dv0"]
         k = scene["interactions"]["pressure"]["k"]
-        return {"nu_m2_s": 1e-3 * (dv0 / 0.035) ** 3.2, "sound_speed_m_s": 0.5 * math.sqrt(k),
-                "reynolds": 1.0, "mach": 1.0}
-    regime = match_regime(scenes / "e3_driven.yaml", "fluid", 0.4, 0.05, PARENT,
+        return {"nu_m2_s": 5e-3, "nu_flow_m2_s": 1e-3 * (dv0 / 0.035) ** 3.2,
+                "sound_speed_m_s": 0.5 * math.sqrt(k), "reynolds": 1.0, "mach": 1.0}
+    parent = {**PARENT, "nu_flow_m2_s": 2e-3}
+    regime = match_regime(scenes / "e3_driven.yaml", "fluid", 0.4, 0.05, parent,
                           measure=measure, knobs=RANGE_KNOBS)
-    assert regime["nu_m2_s"] == pytest.approx(2e-3, rel=MATCH_TOLERANCE)
+    assert regime["nu_flow_m2_s"] == pytest.approx(2e-3, rel=MATCH_TOLERANCE)
     match = regime["match"]
     assert match["interactions"]["dv0"] == ["viscous"]
     dv0 = 0.035 * match["scales"]["dv0"]
     assert dv0 == pytest.approx(0.035 * 2 ** (1 / 3.2), rel=MATCH_TOLERANCE)
     assert f"interactions.viscous.dv0={dv0!r}" in match["overrides"]
     assert not any(".z=" in override for override in match["overrides"])
-    assert match["status"]["ν"].startswith("kept") and "(dv0 ×" in match["status"]["ν"]
+    status = match["status"]["ν at U / L"]
+    assert status.startswith("kept") and "(dv0 ×" in status
+    assert [t["nu_flow_m2_s"] for t in match["tries"]][0] == pytest.approx(1e-3)
 
 
 def test_match_says_when_the_viscosity_does_not_follow_z(scenes):

@@ -134,19 +134,21 @@ def characterize_command(wildcards, input, output, threads):
     its z and k to keep its parent's regime (``--match``); a regime that bounds a phenomenon
     gets the profile's flow curve, and the slip at its ``wall``; a refined fluid's wave boxes
     hold refine_factor^D times the masses, so that they are as large as its parent's (the same
-    wave number, the same rate), and its ν is re-chosen by its viscous range dv0."""
+    wave number, the same rate), its flow-curve and slip cells 400 refine_factor^D masses, and
+    its ν at U / L is re-chosen by its viscous range dv0."""
     run = RUNS[wildcards.experiment, wildcards.case]
     regime = run["regime"]
     match = ["--match", input.parent] if "parent" in input.keys() else []
     if match and run["refine_factor"] != 1:        # its nu follows the viscous range, not z
         match += ["--match-viscosity-by", "dv0"]
     rates = PROFILE.get("flow_curve", []) if regime.get("phenomena") else []
-    dimension = load_scene(run["scene"])["dimension"]
-    particles = round(PROFILE.get("wave_particles", 1500) * run["refine_factor"] ** dimension)
+    volume = run["refine_factor"] ** load_scene(run["scene"])["dimension"]
+    particles = round(PROFILE.get("wave_particles", 1500) * volume)
+    cells = ["--cell-particles", round(400 * volume)] if run["refine_factor"] != 1 else []
     return (["characterize", run["scene"], "--group", regime["group"],
              "--length", regime["length"], "--speed", regime["speed"],
              "-o", output[0].removesuffix(".json"), "--threads", threads,
-             "--particles", particles] + match
+             "--particles", particles] + cells + match
             + (["--shear-duration", PROFILE["shear_duration"]] if "shear_duration" in PROFILE else [])
             + (["--flow-curve", *rates] if rates else [])
             + (["--slip", regime["wall"]] if wall_touched(run) else [])

@@ -243,9 +243,14 @@ def _parser():
                               "characterize output of the model this one simplifies (at most "
                               "3 more wave runs); the output then says what was kept and how")
     characterize.add_argument("--match-viscosity-by", choices=["z", "dv0"], default="z",
-                              help="with --match, the knob that re-chooses nu: the damping z "
-                              "(default) or the viscous range dv0 (a refined thermal fluid's "
-                              "nu follows its range, not z)")
+                              help="with --match, the knob that re-chooses nu: the damping z, "
+                              "matching the wave's nu (default), or the viscous range dv0, "
+                              "matching nu at U / L (a flow-curve point each try: a refined "
+                              "thermal fluid's nu follows its range, not z)")
+    characterize.add_argument("--cell-particles", type=_count(16), default=400,
+                              help="about this many masses in each flow-curve and slip cell "
+                              "(default 400; a refined fluid's cells as large as its parent's: "
+                              "400 times the refinement squared in 2D)")
     characterize.add_argument("--shear-duration", type=_quantity("time", positive=True),
                               default=None, metavar="SECONDS",
                               help="the shear wave's run (default 60 s: E3's fluid decays by e² "
@@ -692,7 +697,8 @@ def _characterize(args):
     from ..study.regime import KNOBS, RANGE_KNOBS, characterize, match_regime
     scene = _scene_with_group(args)
     options = {"particles": args.particles, "threads": args.threads, "progress": None,
-               "flow_curve": args.flow_curve, "slip": args.slip}
+               "flow_curve": args.flow_curve, "slip": args.slip,
+               "cell_particles": args.cell_particles}
     if args.shear_duration is not None:
         options["shear_duration"] = args.shear_duration
     if args.match is None:

@@ -48,43 +48,50 @@ SCALE_RANGE = (0.01, 100.0)  # the factors a parameter may be scaled by
 # (ν ∝ z for a damping viscosity; c ∝ √k for an elastic pressure).
 KNOBS = {"z": ("nu_m2_s", 1.0, "ν"), "k": ("sound_speed_m_s", 0.5, "c")}
 # A refined thermal fluid's ν follows its viscous range, not z (E3_street's fluid at 40
-# particles across D: z × 0.5 moved ν by +5 %, dv0 × 1.43 by × 3.1): ν re-chosen by dv0
-RANGE_KNOBS = {"dv0": ("nu_m2_s", 3.0, "ν"), "k": KNOBS["k"]}
+# particles across D: z × 0.5 moved ν by +5 %, dv0 × 1.43 by × 3.1): ν at the flow's own
+# rate U / L (one flow-curve point a try) re-chosen by dv0
+RANGE_KNOBS = {"dv0": ("nu_flow_m2_s", 3.0, "ν at U / L"), "k": KNOBS["k"]}
 FIT_POINTS = 4             # flow-curve points for a Herschel-Bulkley fit (three parameters)
+CELL_PARTICLES = 400       # masses in a flow-curve or slip cell
+
 
 def characterize(scene, group, length, speed, particles=1500, threads=None, progress=False,
-                 flow_curve=(), shear_duration=SHEAR_DURATION, slip=None):
+                 flow_curve=(), shear_duration=SHEAR_DURATION, slip=None,
+                 cell_particles=CELL_PARTICLES):
     """The regime of ``group``'s fluid in ``scene`` (a path, dict or Scene) for a phenomenon of
     key ``length`` (m) and ``speed`` (m/s): a flat dict of measured values (SI) and methods;
     the shear wave runs ``shear_duration`` s; with ``flow_curve`` (factors of U / L), also its
     flow curve (:func:`with_flow_curve`); with ``slip`` (a fixed group), the slip at a wall
-    made like it (:func:`with_slip`)."""
+    made like it (:func:`with_slip`), each cell of ``cell_particles`` masses."""
     scene = load_scene(scene)
     if slip is not None:
         check_wall(scene, group, slip)      # before the waves run
     regime = _wave_regime(scene, group, length, speed, particles, threads, progress,
                           shear_duration)
     if flow_curve:
-        regime = with_flow_curve(regime, scene, flow_curve, threads=threads, progress=progress)
+        regime = with_flow_curve(regime, scene, flow_curve, threads=threads, progress=progress,
+                                 particles=cell_particles)
     if slip is not None:
-        regime = with_slip(regime, scene, slip, threads=threads, progress=progress)
+        regime = with_slip(regime, scene, slip, threads=threads, progress=progress,
+                           particles=cell_particles)
     return regime
 
 
-def with_slip(regime, scene, wall, threads=None, progress=False):
+def with_slip(regime, scene, wall, threads=None, progress=False, particles=CELL_PARTICLES):
     """``regime`` with the slip of its fluid at a wall made like group ``wall``
-    (:func:`.slip.measure_slip` at the flow's shear rate U / L) and the slip length in units
-    of L, ``slip_length_l``."""
+    (:func:`.slip.measure_slip` at the flow's shear rate U / L, a cell of ``particles``
+    masses) and the slip length in units of L, ``slip_length_l``."""
     rate = regime["speed_m_s"] / regime["length_m"]
-    measured = measure_slip(scene, regime["group"], wall, rate, threads=threads,
-                            progress=progress)
+    measured = measure_slip(scene, regime["group"], wall, rate, particles=particles,
+                            threads=threads, progress=progress)
     return {**regime, **measured,
             "slip_length_l": measured.get("slip_length_m", float("nan")) / regime["length_m"]}
 
 
-def with_flow_curve(regime, scene, factors, threads=None, progress=False):
-    """``regime`` with the flow curve of its fluid (:mod:`.rheology`) at the shear rates
-    ``factors`` × U / L: the points, the Herschel-Bulkley fit (with four points or more; its
+def with_flow_curve(regime, scene, factors, threads=None, progress=False,
+                    particles=CELL_PARTICLES):
+    """``regime`` with the flow curve of its fluid (:mod:`.rheology`, cells of ``particles``
+    masses) at the shear rates ``factors`` × U / L: the points, the Herschel-Bulkley fit (with four points or more; its
     yield stress and whether it is resolved) and ν at U / L, the flow's own shear rate (from
     the fit, else from the point nearest U / L), which then gives Re; the shear wave's ν and
     Re stay as ``nu_m2_s`` and ``reynolds_wave``, a cross-check."""
@@ -92,7 +99,7 @@ def with_flow_curve(regime, scene, factors, threads=None, progress=False):
     scene = load_scene(scene)
     rate = speed / length
     measured = measure_flow_curve(scene, group, [f * rate for f in sorted(factors)],
-                                  threads=threads, progress=progress)
+                                  particles=particles, threads=threads, progress=progress)
     points = [p for p in measured if "failed" not in p]
     density = mass_density(scene, group)
     fit = {}
@@ -318,9 +325,13 @@ def match_regime(scene, group, length, speed, target, measure=None, knobs=KNOBS,
     """
     flow_curve = options.pop("flow_curve", ())
     slip = options.pop("slip", None)
+    cells = options.get("cell_particles", CELL_PARTICLES)
+    at_flow_rate = any(key == "nu_flow_m2_s" for key, _, _ in knobs.values())
     if measure is None:
         def measure(candidate):
-            return characterize(candidate, group, length, speed, **options)
+            regime = characterize(candidate, group, length, speed, **options)
+            return (with_flow_curve(regime, candidate, [1.0], threads=options.get("threads"),
+                                    particles=cells) if at_flow_rate else regime)
     scene = load_scene(scene)
     if slip is not None:
         check_wall(scene, group, slip)
@@ -367,14 +378,18 @@ def match_regime(scene, group, length, speed, target, measure=None, knobs=KNOBS,
         "status": {knobs[k][2]: _status(k, names, best, target, frozen, knobs)
                    for k in knobs},
         "tries": [{"scales": t["scales"], "nu_m2_s": t["regime"]["nu_m2_s"],
-                   "sound_speed_m_s": t["regime"]["sound_speed_m_s"]} for t in tries],
+                   "sound_speed_m_s": t["regime"]["sound_speed_m_s"],
+                   **({"nu_flow_m2_s": t["regime"]["nu_flow_m2_s"]} if at_flow_rate else {})}
+                  for t in tries],
     }
-    if flow_curve:         # only for the kept try: the waves are what is matched
+    if flow_curve:         # only for the kept try: the waves (and U / L's point) are matched
         regime = with_flow_curve(regime, scaled(scene, names, best["scales"])[0], flow_curve,
-                                 threads=options.get("threads"), progress=options.get("progress"))
+                                 threads=options.get("threads"), progress=options.get("progress"),
+                                 particles=cells)
     if slip is not None:
         regime = with_slip(regime, scaled(scene, names, best["scales"])[0], slip,
-                           threads=options.get("threads"), progress=options.get("progress"))
+                           threads=options.get("threads"), progress=options.get("progress"),
+                           particles=cells)
     return regime
 
 
@@ -398,7 +413,7 @@ def _log_errors(regime, target, knobs):
     """log(value / parent's value) per knob; None where either is unknown."""
     errors = {}
     for knob, (key, _, _) in knobs.items():
-        value, wanted = regime[key], target[key]
+        value, wanted = regime.get(key), target.get(key)
         errors[knob] = math.log(value / wanted) if _known(value) and _known(wanted) else None
     return errors
 
@@ -406,7 +421,7 @@ def _log_errors(regime, target, knobs):
 def _status(knob, names, best, target, frozen, knobs):
     """One line: whether the quantity of ``knob`` was kept at the parent's, and how."""
     key, _, symbol = knobs[knob]
-    value, wanted, error = best["regime"][key], target[key], best["errors"][knob]
+    value, wanted, error = best["regime"].get(key), target.get(key), best["errors"][knob]
     if not _known(wanted):
         return f"the parent has no {symbol}: nothing to keep"
     if error is None:
