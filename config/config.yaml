@@ -355,11 +355,13 @@ experiments:
         # then z and k re-chosen to keep re95_solid's nu and c in wave boxes as large as its
         # (with the refinement alone, measured at 1.5 and 2: c 0.184 m/s as at 1, but nu at
         # U / D 7.4e-4 -> 5.4e-4 and 4.5e-4 m²/s, the flow index 0.80 -> 0.88 and 0.93, the
-        # slip b / D -0.005 and -0.0006). z does not bring nu back: the wave's nu grows less
-        # than z and saturates (here 5.3e-4, 6.7e-4, 8.8e-4, 7.7e-4 at z x 1, 1.84, 5.1, 7.6
-        # against the parent's 9.8e-4; at 2: 5.2e-4, 6.1e-4 at x 1, 1.87, a failed wave at
-        # x 13.6): measured Re 79 here, 156 at 2, against 97. 5.1 times re95_solid's
-        # particle-steps (7.3e9 a seed: about 20 min on two threads of the 2-core EPYC)
+        # slip b / D -0.005 and -0.0006). z does not bring nu back (the wave's nu grows less
+        # than z and saturates: 5.3e-4, 6.7e-4, 8.8e-4, 7.7e-4 at z x 1, 1.84, 5.1, 7.6
+        # against the parent's 9.8e-4); the viscous range does, so the match re-chooses dv0
+        # on nu at U / D (measured: here dv0 x 1.07 after one noisy step, nu 6.8e-4 against
+        # 7.4e-4, Re 107; at 2, dv0 x 1.17, nu 7.8e-4, Re 92.5; c 0.183 and 0.181; b / D
+        # -0.004 both). 5.1 times re95_solid's particle-steps (7.3e9 a seed: about 20 min on
+        # two threads of the 2-core EPYC)
         overrides: *solid
         refine_fluid: {factor: 1.5, regime_of: re95_solid}
         claims: {von_karman: true}
