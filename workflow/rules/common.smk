@@ -144,6 +144,7 @@ def characterize_command(wildcards, input, output, threads):
     rates = PROFILE.get("flow_curve", []) if regime.get("phenomena") else []
     volume = run["refine_factor"] ** load_scene(run["scene"])["dimension"]
     particles = round(PROFILE.get("wave_particles", 1500) * volume)
+    # 400: mifluid.study.regime.CELL_PARTICLES (importing it would load the engine here)
     cells = ["--cell-particles", round(400 * volume)] if run["refine_factor"] != 1 else []
     return (["characterize", run["scene"], "--group", regime["group"],
              "--length", regime["length"], "--speed", regime["speed"],

@@ -247,7 +247,7 @@ def _parser():
                               "matching the wave's nu (default), or the viscous range dv0, "
                               "matching nu at U / L (a flow-curve point each try: a refined "
                               "thermal fluid's nu follows its range, not z)")
-    characterize.add_argument("--cell-particles", type=_count(16), default=400,
+    characterize.add_argument("--cell-particles", type=_count(16), default=None,
                               help="about this many masses in each flow-curve and slip cell "
                               "(default 400; a refined fluid's cells as large as its parent's: "
                               "400 times the refinement squared in 2D)")
@@ -697,10 +697,10 @@ def _characterize(args):
     from ..study.regime import KNOBS, RANGE_KNOBS, characterize, match_regime
     scene = _scene_with_group(args)
     options = {"particles": args.particles, "threads": args.threads, "progress": None,
-               "flow_curve": args.flow_curve, "slip": args.slip,
-               "cell_particles": args.cell_particles}
-    if args.shear_duration is not None:
-        options["shear_duration"] = args.shear_duration
+               "flow_curve": args.flow_curve, "slip": args.slip}
+    for option in ("shear_duration", "cell_particles"):     # else the study's defaults
+        if getattr(args, option) is not None:
+            options[option] = getattr(args, option)
     if args.match is None:
         regime = characterize(scene, args.group, args.length, args.speed, **options)
     else:

@@ -91,8 +91,9 @@ def with_slip(regime, scene, wall, threads=None, progress=False, particles=CELL_
 def with_flow_curve(regime, scene, factors, threads=None, progress=False,
                     particles=CELL_PARTICLES):
     """``regime`` with the flow curve of its fluid (:mod:`.rheology`, cells of ``particles``
-    masses) at the shear rates ``factors`` × U / L: the points, the Herschel-Bulkley fit (with four points or more; its
-    yield stress and whether it is resolved) and ν at U / L, the flow's own shear rate (from
+    masses) at the shear rates ``factors`` × U / L: the points, the Herschel-Bulkley fit (with
+    four points or more; its yield stress and whether it is resolved) and ν at U / L, the
+    flow's own shear rate (from
     the fit, else from the point nearest U / L), which then gives Re; the shear wave's ν and
     Re stay as ``nu_m2_s`` and ``reynolds_wave``, a cross-check."""
     group, length, speed = regime["group"], regime["length_m"], regime["speed_m_s"]

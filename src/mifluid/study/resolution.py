@@ -15,8 +15,10 @@ For a group placed on a lattice of spacing a, in D dimensions (a body cut from i
 
 The lengths of the flow (the box, the body's cut, the bands) and its speeds stay, so Re and Ma
 stay as far as ν and c do, and the resolution (particles across D) is s times. To first order
-only: the kinetic part of ν, the flow curve and the medium's state are measured, not assumed
-(``mifluid characterize`` of the refined scene).
+only, and measured (``mifluid characterize`` of the refined scene): E3_street's thermal fluid
+keeps c but not ν (at U / D × 0.73 and × 0.61 at s = 1.5 and 2), which z does not restore and
+the viscous range does; the workflow re-chooses dv0 for a refined variant
+(``characterize --match-viscosity-by dv0``).
 """
 
 from ..errors import UsageError
