@@ -66,6 +66,7 @@ rule all:
          for e in experiments_with(lambda spec: "refine" in spec)
          for preset in config["experiments"][e]["refine"]["presets"] for suffix in ("png", "mp4")],
         ["results/fidelity/convergence.md"] if CONVERGENCE else [],
+        ["results/fidelity/st_split.md"] if ST_SPLIT else [],
         expand("results/figures/{experiment}/drag.png",
                experiment=experiments_with(lambda spec: "object" in spec
                                            and "obstacle" in spec.get("analysis", {}))),

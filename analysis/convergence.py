@@ -11,7 +11,6 @@ Writes OUT.csv (a row per case, then one per extrapolated quantity), OUT.md and 
 import argparse
 import csv
 import io
-import json
 import pathlib
 import sys
 
@@ -24,7 +23,7 @@ import numpy as np  # noqa: E402
 from mifluid.apps import workflow  # noqa: E402
 from mifluid.io.atomic import write_atomically, write_text  # noqa: E402
 from mifluid.io.markdown import significant  # noqa: E402
-from mifluid.study.convergence import case_row, limits, street_numbers  # noqa: E402
+from mifluid.study.convergence import limits, read_case  # noqa: E402
 
 
 def markdown(experiment, rows, found):
@@ -95,15 +94,9 @@ def main(argv=None):
                         help="the experiment's variants, one per resolution")
     parser.add_argument("--seeds", nargs="+", type=int, required=True)
     args = parser.parse_args(argv)
-    rows, seeds = [], []
-    for case in args.cases:
-        records = [json.loads((args.results / "criteria" / args.experiment / case /
-                               f"seed{seed}.json").read_text()) for seed in args.seeds]
-        box = args.results / "navier_stokes" / args.experiment / f"{case}.json"
-        rows.append(case_row(case, records, json.loads(box.read_text()) if box.is_file()
-                             else None))
-        seeds.append([street_numbers(record) for record in records])
-    rows.sort(key=lambda row: row["resolution"])
+    cases = sorted((read_case(args.results, args.experiment, case, args.seeds)
+                    for case in args.cases), key=lambda case: case[0]["resolution"])
+    rows, seeds = [row for row, _ in cases], [numbers for _, numbers in cases]
     found = limits(rows)
     text = io.StringIO()
     writer = csv.DictWriter(text, fieldnames=list(rows[0]) + ["limit_order", "limit_reason"],

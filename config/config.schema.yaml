@@ -85,6 +85,26 @@ properties:
               type: array
               minItems: 2
               items: {type: string}
+        st_split:
+          description: which ingredient moves a street's St over its same box's
+            (results/fidelity/st_split.{csv,md,png}, analysis/st_split.py)
+          type: object
+          additionalProperties: false
+          required: [experiment, changes]
+          properties:
+            experiment: {type: string}
+            changes:
+              description: cases that each differ from another in one thing
+              type: array
+              minItems: 1
+              items:
+                type: object
+                additionalProperties: false
+                required: [case, against, ingredient]
+                properties:
+                  case: {type: string, description: "the variant with the thing changed"}
+                  against: {type: string, description: "the variant without"}
+                  ingredient: {type: string, description: "the thing, in words"}
         navier_stokes:
           description: the same-box Navier-Stokes answer of every judged wake (analysis/same_box.py,
             lattice Boltzmann)
@@ -172,7 +192,10 @@ properties:
             type: object
             additionalProperties: false
             properties:
-              overrides: {type: array, items: {type: string}}
+              overrides:
+                description: the variant's `--set` overrides, in order (a later one wins); an
+                  item may be a list of them, e.g. a YAML alias of another variant's
+                $ref: "#/$defs/overrides"
               claims:
                 description: what the paper says the variant shows (true) or does not (false);
                   null to measure a phenomenon the paper says nothing of
@@ -231,6 +254,12 @@ properties:
                   what it runs by its nearest equivalent)
                 enum: [mifluid, lammps]
 $defs:
+  overrides:
+    type: array
+    items:
+      oneOf:
+        - {type: string}
+        - {$ref: "#/$defs/overrides"}
   analysis:
     description: options of mifluid.phenomena.analyze
     type: object

@@ -45,6 +45,16 @@ profiles:
     convergence:           # the no-slip street at 20, 30 and 40 particles across D (issue 41)
       experiment: E3_street
       cases: [re95_solid, re95_solid_r30, re95_solid_r40]
+    st_split:              # which ingredient moves the street's St over its same box's (issue 41)
+      experiment: E3_street
+      changes:
+        - {case: re95_ring, against: re95_solid, ingredient: "the porous ring (its bleed)"}
+        - {case: re95_lattice_body, against: re95_solid,
+           ingredient: "the body cut from the lattice (its slip), 450 s"}
+        - {case: re95_solid_r30, against: re95_solid, ingredient: "30 particles across D, not 20"}
+        - {case: re95_solid_dt100, against: re95_solid, ingredient: "the step 1/100 s, not 1/50 s"}
+        - {case: re95_solid_ma25, against: re95_solid_dt100,
+           ingredient: "Ma 0.25, not 0.49 (the pressure's k x 4)"}
 
 experiments:
   E1:
@@ -289,7 +299,7 @@ experiments:
         regime: {speed: 0.057}
         only: [full]
       re95_refreshed:      # U = 0.09 m/s: Re 96, Ma 0.49; re80_refreshed's band at this U
-        overrides: ["groups.fluid.velocity=[0.09, 0]", "forcing.flow.velocity=0.09",
+        overrides: &held95 ["groups.fluid.velocity=[0.09, 0]", "forcing.flow.velocity=0.09",
                     "forcing.inflow={groups: [fluid], axis: x, velocity: 0.09 m/s,
                      region: {lower: [8.0 m, 0 m], upper: [9.6 m, 4.8 m]},
                      refresh: {time: 2 s, temperature: 1e-5 J}}"]
@@ -318,11 +328,7 @@ experiments:
         # (10 periods of D / (0.23 U) after the 5 D / U of formation; 6.4e8 particle-steps). At
         # 1/25 to 1/200 s the Re 79 wake's St moved by 20 % (docs/speed_error.md): a cheaper
         # realisation of the same wake, with its regime measured at its own step
-        overrides: ["groups.fluid.velocity=[0.09, 0]", "forcing.flow.velocity=0.09",
-                    "forcing.inflow={groups: [fluid], axis: x, velocity: 0.09 m/s,
-                     region: {lower: [8.0 m, 0 m], upper: [9.6 m, 4.8 m]},
-                     refresh: {time: 2 s, temperature: 1e-5 J}}",
-                    "time_step=1/50 s", "duration=450 s"]
+        overrides: [*held95, "time_step=1/50 s", "duration=450 s"]
         claims: {von_karman: true}
         regime: {speed: 0.09}
         search: [quick]
@@ -335,17 +341,13 @@ experiments:
         # fluid (characterize --slip: b / D -0.002 ± 0.003, 0.001 ± 0.003 over two seeds in a
         # 1,600-mass cell for 1,200 s); D is where the fluid's mean density reaches half the bulk's
         # 900 s: 21 periods after the 5 D / U of formation
-        overrides: &solid ["groups.fluid.velocity=[0.09, 0]", "forcing.flow.velocity=0.09",
-                    "forcing.inflow={groups: [fluid], axis: x, velocity: 0.09 m/s,
-                     region: {lower: [8.0 m, 0 m], upper: [9.6 m, 4.8 m]},
-                     refresh: {time: 2 s, temperature: 1e-5 J}}",
-                    "time_step=1/50 s", "duration=900 s", "settle=100 s",
-                    "groups.obstacle.place={type: cut, group: fluid, regions: [{type: disc,
+        overrides: &solid [*held95, "time_step=1/50 s", "duration=900 s", "settle=100 s",
+                    &cut ["groups.obstacle.place={type: cut, group: fluid, regions: [{type: disc,
                      center: [2.4 m, 2.4 m], radius: 39 cm}]}",
                     "groups.fluid.place.holes=[]",
                     "interactions.obstacle=null",
                     "interactions.pressure.between=[[fluid, fluid], [fluid, obstacle]]",
-                    "interactions.viscous.between=[[fluid, fluid], [fluid, obstacle]]"]
+                    "interactions.viscous.between=[[fluid, fluid], [fluid, obstacle]]"]]
         claims: {von_karman: true}
         regime: {speed: 0.09}
         analysis: {diameter: seen}
@@ -380,17 +382,29 @@ experiments:
         # (jittered by 2 mm, not settled): its surface keeps the lattice's order, and a wall
         # made like it lets the fluid slip (b / D 0.15, 0.18 over two seeds, same cell); beside
         # re95_solid, what the surface's order does to the wake
-        overrides: ["groups.fluid.velocity=[0.09, 0]", "forcing.flow.velocity=0.09",
-                    "forcing.inflow={groups: [fluid], axis: x, velocity: 0.09 m/s,
-                     region: {lower: [8.0 m, 0 m], upper: [9.6 m, 4.8 m]},
-                     refresh: {time: 2 s, temperature: 1e-5 J}}",
-                    "time_step=1/50 s", "duration=450 s",
-                    "groups.obstacle.place={type: cut, group: fluid, regions: [{type: disc,
-                     center: [2.4 m, 2.4 m], radius: 39 cm}]}",
-                    "groups.fluid.place.holes=[]",
-                    "interactions.obstacle=null",
-                    "interactions.pressure.between=[[fluid, fluid], [fluid, obstacle]]",
-                    "interactions.viscous.between=[[fluid, fluid], [fluid, obstacle]]"]
+        overrides: [*held95, "time_step=1/50 s", "duration=450 s", *cut]
+        claims: {von_karman: true}
+        regime: {speed: 0.09}
+        analysis: {diameter: seen}
+        only: [full]
+      # Which ingredient moves St (issue 41 item 5; the profile's st_split): re95_solid with one
+      # thing changed, each judged against its own same box at its own measured Re
+      re95_ring:           # re95_solid's settled fluid, step and length past re95_quick's porous
+        # ring (27 masses 8 cm apart, a 5 cm contact) instead of the solid body: the bleed
+        overrides: [*held95, "time_step=1/50 s", "duration=900 s", "settle=100 s"]
+        claims: {von_karman: true}
+        regime: {speed: 0.09}
+        only: [full]
+      re95_solid_dt100:    # re95_solid at half its step, 1/100 s (the scene's): the thermostat's
+        # step dependence (at 1/25 to 1/200 s the Re 79 wake's St moved 20 %, docs/speed_error.md)
+        overrides: [*solid, "time_step=1/100 s"]
+        claims: {von_karman: true}
+        regime: {speed: 0.09}
+        analysis: {diameter: seen}
+        only: [full]
+      re95_solid_ma25:     # re95_solid_dt100 with the pressure's k x 4: c x 2, Ma 0.49 -> 0.25
+        # (the buffer's k dt² / m as re95_solid's at 1/50 s)
+        overrides: [*solid, "time_step=1/100 s", "interactions.pressure.k=0.6 N/m"]
         claims: {von_karman: true}
         regime: {speed: 0.09}
         analysis: {diameter: seen}

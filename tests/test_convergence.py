@@ -103,3 +103,38 @@ def test_st_has_no_limit_where_re_moves_with_the_resolution():
     assert found["strouhal"][2] == "Re differs between the resolutions (79-156)"
     assert math.isnan(found["drag_coefficient"][0])
     assert found["strouhal_over_same_box"][0] == pytest.approx(1.0, abs=1e-6)
+
+
+def test_which_ingredient_moves_st_from_a_results_folder(tmp_path):
+    """analysis/st_split.py on three cases with known St and boxes: each change of St over its
+    own box is read back with the seeds' standard errors, the table and figure written."""
+    import json
+    import pathlib
+    import subprocess
+    import sys
+    root = pathlib.Path(__file__).parent.parent
+    cases = {"solid": (0.22, 0.19), "ring": (0.23, 0.19), "step": (0.20, 0.20)}  # (St, box)
+    for case, (st, box) in cases.items():
+        folder = tmp_path / "criteria" / "E3_street" / case
+        folder.mkdir(parents=True)
+        for seed, offset in ((1, -0.002), (2, 0.0), (3, 0.002)):
+            (folder / f"seed{seed}.json").write_text(json.dumps(record(st + offset, 1.6)))
+        boxes = tmp_path / "navier_stokes" / "E3_street"
+        boxes.mkdir(parents=True, exist_ok=True)
+        (boxes / f"{case}.json").write_text(json.dumps({"answer": {"probe_strouhal": box}}))
+    out = tmp_path / "fidelity" / "st_split"
+    out.parent.mkdir()
+    done = subprocess.run([sys.executable, str(root / "analysis" / "st_split.py"), str(out),
+                           "--results", str(tmp_path), "--experiment", "E3_street",
+                           "--seeds", "1", "2", "3",
+                           "--change", "ring", "solid", "the porous ring",
+                           "--change", "step", "solid", "the step halved"],
+                          capture_output=True, text=True, timeout=120)
+    assert done.returncode == 0, done.stderr
+    table = out.with_suffix(".md").read_text()
+    error = math.hypot(0.002 / math.sqrt(3) / 0.19, 0.002 / math.sqrt(3) / 0.19)
+    assert f"| the porous ring | ring | solid | {0.23 / 0.19 - 0.22 / 0.19:+.3f} |" in table
+    assert f"| the step halved | step | solid | {1 - 0.22 / 0.19:+.3f} |" in table
+    assert f"| {error:.2g} |" in table
+    assert table.index("| solid |") < table.index("| ring |") < table.index("| step |")
+    assert out.with_suffix(".png").stat().st_size > 10_000

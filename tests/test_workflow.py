@@ -71,6 +71,23 @@ def test_variants_and_searches_can_be_limited_to_profiles():
     assert quick["E3_driven", "subsonic"]["regime"]["speed"] == 0.05       # the experiment's
 
 
+def test_a_variant_s_overrides_may_splice_another_s_in_order():
+    """E3_street's street variants share their held flow and their cut body by YAML aliases:
+    re95_solid_dt100 is re95_solid's overrides, in order, then its own step (a later one wins)."""
+    full = plan({**CONFIG, "profile": "full"}, root=ROOT)
+    solid = full["E3_street", "re95_solid"]["overrides"]
+    assert all(isinstance(item, str) for item in solid)
+    assert full["E3_street", "re95_solid_dt100"]["overrides"] == solid + ["time_step=1/100 s"]
+    assert full["E3_street", "re95_ring"]["overrides"] == solid[:6]
+    scene = load_scene(ROOT / "config/scenes/e3_street.yaml",
+                       full["E3_street", "re95_solid_dt100"]["overrides"])
+    assert scene["time_step"] == pytest.approx(0.01)
+    broken = yaml.safe_load(yaml.safe_dump(CONFIG))
+    broken["experiments"]["E3_street"]["variants"]["re95_ring"]["overrides"].append([3])
+    with pytest.raises(jsonschema.ValidationError):
+        jsonschema.validate(broken, SCHEMA)
+
+
 def test_simplifications_of_a_scene():
     scene = load_scene(ROOT / "config" / "scenes" / "e2_jets.yaml")
     found = simplifications(scene, ["groups.shock.velocity=[0, 0]"])

@@ -3,6 +3,7 @@ import pathlib
 
 import mifluid
 from mifluid.analysis.criteria.wake import contact_distance
+from mifluid.errors import InputError
 from mifluid.scene import load_scene
 from mifluid.study.search import plan
 
@@ -11,6 +12,7 @@ RUNS = plan(config)
 EXPERIMENTS = list(dict.fromkeys(e for e, _ in RUNS))   # those with a run in this profile
 ENV = "../envs/mifluid.yaml"       # every rule's environment (relative to the rule files)
 CONVERGENCE = PROFILE.get("convergence")   # a street against the fluid's resolution, or None
+ST_SPLIT = PROFILE.get("st_split")         # which ingredient moves a street's St, or None
 
 
 def source_hash(*parts):
@@ -198,6 +200,19 @@ def judged_wakes():
         claims = spec["variants"][run["variant"]].get("claims", {})
         if "von_karman" in claims or "von_karman" in (run["regime"] or {}).get("phenomena", []):
             cases.append((experiment, case))
+    return cases
+
+
+def split_cases():
+    """The cases of the profile's st_split, each once, in the order the changes name them
+    (against, then case); each must be a street with a same box (:func:`judged_wakes`)."""
+    cases = list(dict.fromkeys(name for item in ST_SPLIT["changes"]
+                               for name in (item["against"], item["case"])))
+    unjudged = [c for c in cases if (ST_SPLIT["experiment"], c) not in judged_wakes()]
+    if unjudged:
+        raise InputError(f"config: profiles.{config['profile']}.st_split: "
+                         f"{', '.join(unjudged)} not a judged wake of {ST_SPLIT['experiment']} "
+                         "in this profile")
     return cases
 
 

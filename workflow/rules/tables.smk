@@ -109,6 +109,34 @@ rule convergence:
         "../../analysis/convergence.py"
 
 
+# Which ingredient moves a street's St (a profile's `st_split`: cases that each differ from
+# another in one thing), each St over its own same box
+rule st_split:
+    input:
+        criteria=lambda w: [f"results/criteria/{ST_SPLIT['experiment']}/{case}/seed{seed}.json"
+                            for case in split_cases()
+                            for seed in RUNS[ST_SPLIT["experiment"], case]["seeds"]],
+        same_box=lambda w: [f"results/navier_stokes/{ST_SPLIT['experiment']}/{case}.json"
+                            for case in split_cases()],
+    output:
+        report("results/fidelity/st_split.csv", caption="../report/st_split.rst",
+               category="Tables"),
+        "results/fidelity/st_split.md",
+        report("results/fidelity/st_split.png", caption="../report/st_split.rst",
+               category="Figures"),
+    log:
+        "results/logs/st_split.log",
+    params:
+        results=lambda w, output: pathlib.Path(output[0]).parent.parent,
+        experiment=lambda w: ST_SPLIT["experiment"],
+        changes=lambda w: ST_SPLIT["changes"],
+        seeds=lambda w: RUNS[ST_SPLIT["experiment"], split_cases()[0]]["seeds"],
+    conda:
+        ENV
+    script:
+        "../../analysis/st_split.py"
+
+
 # The Navier-Stokes reference validated on Schäfer & Turek's benchmarks at 20, 40 and 80 cells
 # across D (mifluid.study.lattice_boltzmann): not in `all`, about 25 min on one core:
 #   snakemake --cores 1 results/fidelity/schafer_turek.md

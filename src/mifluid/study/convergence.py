@@ -15,8 +15,13 @@ cases (Richardson's extrapolation with the order p found, not assumed), where th
 differences have one sign (a monotone sequence) and p lies in [0.5, 4]; otherwise none, and why.
 St and C_d have a limit only where the cases' Re agree within ``SAME_REYNOLDS`` (else the
 sequence mixes resolution and Re); St over its same box's, each at its own Re, has one anyway.
+
+Which ingredient moves St (:func:`change`): two cases that differ in one thing (the body, the
+step, Mach, the resolution), each St over its own same box at its own Re, and the difference of
+those ratios with its error from the seeds.
 """
 
+import json
 import math
 
 import numpy as np
@@ -31,7 +36,7 @@ LIMITS = {"strouhal": True, "drag_coefficient": True, "strouhal_over_same_box": 
 
 def street_numbers(record):
     """The numbers of one seed's criteria record: {quantity: value (NaN where not found)}, the
-    seed's resolution, Re and Ma, and whether it was judged a street."""
+    seed's resolution, Re, Ma and wall slip b / D, and whether it was judged a street."""
     verdicts = {v["phenomenon"]: v for v in record["verdicts"]}
     wake = verdicts.get("von_karman", {}).get("details", {})
     force = verdicts.get("two_way_force", {}).get("details", {})
@@ -49,6 +54,7 @@ def street_numbers(record):
             "wake_length_d": number(wake.get("recirculation_length_D")),
             "resolution": number(regime.get("resolution")),
             "reynolds": number(regime.get("reynolds")), "mach": number(regime.get("mach")),
+            "slip_length_d": number(regime.get("slip_length_l")),
             "street": bool(verdicts.get("von_karman", {}).get("passed"))}
 
 
@@ -64,11 +70,11 @@ def over_seeds(values):
 
 
 def case_row(case, records, same_box=None):
-    """One row of the table: the case, its seeds and streets, resolution, Re, Ma, and each
+    """One row of the table: the case, its seeds and streets, resolution, Re, Ma, slip, and each
     quantity's mean, deviation and spread over the seeds; the same box's St and C_d."""
     seeds = [street_numbers(record) for record in records]
     row = {"case": case, "seeds": len(seeds), "streets": sum(s["street"] for s in seeds)}
-    for key in ("resolution", "reynolds", "mach"):
+    for key in ("resolution", "reynolds", "mach", "slip_length_d"):
         row[key] = over_seeds([s[key] for s in seeds])[0]
     for quantity in QUANTITIES:
         mean, deviation, spread = over_seeds([s[quantity] for s in seeds])
@@ -123,3 +129,28 @@ def limits(rows):
             out[quantity] = extrapolated([row["resolution"] for row in rows],
                                          [row[quantity] for row in rows])
     return out
+
+
+def read_case(results, experiment, case, seeds):
+    """(row, per-seed numbers) of one case from a results folder: its criteria records
+    ``criteria/EXPERIMENT/CASE/seedN.json`` and its same box ``navier_stokes/EXPERIMENT/CASE.json``
+    where there is one (:func:`case_row`, :func:`street_numbers`)."""
+    records = [json.loads((results / "criteria" / experiment / case / f"seed{seed}.json")
+                          .read_text()) for seed in seeds]
+    box = results / "navier_stokes" / experiment / f"{case}.json"
+    row = case_row(case, records, json.loads(box.read_text()) if box.is_file() else None)
+    return row, [street_numbers(record) for record in records]
+
+
+def ratio_error(row):
+    """The standard error of ``row``'s St over its same box's: the seeds' deviation / √n over
+    the box's St (the box's own error, a fit's, is far smaller); NaN for one seed."""
+    return row["strouhal_deviation"] / math.sqrt(row["seeds"]) / row["same_box_strouhal"]
+
+
+def change(row, against):
+    """(Δ, its error) of St over the same box between two cases that differ in one thing:
+    ``row``'s ratio minus ``against``'s, and the root sum of squares of their standard errors
+    (:func:`ratio_error`)."""
+    return (row["strouhal_over_same_box"] - against["strouhal_over_same_box"],
+            math.hypot(ratio_error(row), ratio_error(against)))

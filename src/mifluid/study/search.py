@@ -84,6 +84,13 @@ def searched(variant, profile):
     return wanted is True or (isinstance(wanted, list) and profile in wanted)
 
 
+def flattened(overrides):
+    """A variant's overrides in order, its nested lists (YAML aliases of another variant's)
+    spliced in place."""
+    return [item for entry in overrides
+            for item in (flattened(entry) if isinstance(entry, list) else [entry])]
+
+
 def plan(config, root="."):
     """The runs of the workflow: a dict ``(experiment, case) -> run`` for the chosen profile.
 
@@ -124,7 +131,7 @@ def plan(config, root="."):
             if reference is not None and reference not in spec["variants"]:
                 raise InputError(f"config: experiments.{experiment}.variants.{variant}.feedback."
                                  f"reference: {reference!r} is not a variant of {experiment}")
-            overrides = base + list(entry.get("overrides", []))
+            overrides = base + flattened(entry.get("overrides", []))
             regime = {**spec.get("regime", {}), **entry.get("regime", {})} or None
             refine = entry.get("refine_fluid")
             if refine is not None:

@@ -1,0 +1,120 @@
+"""Which ingredient moves a street's St (mifluid.study.convergence.change): cases that each
+differ from another in one thing (the body, its surface, the resolution, the step, Mach), each
+St over its own same box's Navier-Stokes St at its own measured Re, and the change of that
+ratio between the two with its error from the seeds.
+
+Writes OUT.csv (a row per case, then one per change), OUT.md and OUT.png.
+
+    python analysis/st_split.py results/fidelity/st_split --results results \\
+        --experiment E3_street --seeds 1 2 3 \\
+        --change re95_solid_dt100 re95_solid "the step 1/100 s instead of 1/50 s"
+"""
+
+import argparse
+import csv
+import io
+import pathlib
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+from mifluid.apps import workflow  # noqa: E402
+from mifluid.io.atomic import write_atomically, write_text  # noqa: E402
+from mifluid.io.markdown import significant  # noqa: E402
+from mifluid.study.convergence import change, ratio_error, read_case  # noqa: E402
+
+
+def markdown(experiment, rows, changes):
+    """The cases (their regime and St over the same box), then each change."""
+    lines = [f"# {experiment}: which ingredient moves St", "",
+             "| case | particles across D | Re | Ma | slip b / D | streets | St (± seeds) | "
+             "same box St | St / same box (± error) |",
+             "|---|---:|---:|---:|---:|---:|---|---:|---|"]
+    for row in rows.values():
+        lines.append(
+            f"| {row['case']} | {significant(row['resolution'])} | "
+            f"{significant(row['reynolds'])} | {significant(row['mach'], 2)} | "
+            f"{significant(row['slip_length_d'], 2)} | {row['streets']}/{row['seeds']} | "
+            f"{significant(row['strouhal'])} ± {significant(row['strouhal_deviation'], 2)} | "
+            f"{significant(row['same_box_strouhal'])} | "
+            f"{significant(row['strouhal_over_same_box'])} ± {significant(ratio_error(row), 2)} |")
+    lines += ["", "| ingredient changed | case | against | Δ (St / same box) | ± |",
+              "|---|---|---|---:|---:|"]
+    for item in changes:
+        lines.append(f"| {item['ingredient']} | {item['case']} | {item['against']} | "
+                     f"{item['change']:+.3f} | {significant(item['error'], 2)} |")
+    lines += ["", "Each St is the wake probe's f D / U, each same box its Navier-Stokes answer at "
+              "the case's own measured Re (analysis/same_box.py), so a change of Re between two "
+              "cases is answered by their boxes; ± over St is the seeds' standard deviation, "
+              "over a ratio or a change the seeds' standard error (deviation / √n)."]
+    return "\n".join(lines) + "\n"
+
+
+def figure(path, experiment, rows, seeds):
+    """St over the same box per case: each seed and the mean ± standard error."""
+    fig, ax = plt.subplots(figsize=(7, 0.5 * len(rows) + 1.4), constrained_layout=True)
+    for y, (case, row) in enumerate(rows.items()):
+        box = row["same_box_strouhal"]
+        ax.plot([n["strouhal"] / box for n in seeds[case]], [y] * len(seeds[case]), "o",
+                color="0.6", ms=5, label="a seed" if y == 0 else None)
+        ax.errorbar(row["strouhal_over_same_box"], y, xerr=ratio_error(row), fmt="s",
+                    color="C0", capsize=3, label="mean ± standard error" if y == 0 else None)
+    ax.axvline(1, color="C3", ls="--", label="the same box (Navier-Stokes)")
+    ax.set_yticks(range(len(rows)), list(rows), fontsize=9)
+    ax.invert_yaxis()
+    ax.set_xlabel("St / its same box's St (each at its own Re)")
+    ax.legend(fontsize=8, loc="lower right")
+    ax.set_title(f"{experiment}: which ingredient moves St", fontsize=10)
+    write_atomically(path, lambda temporary: fig.savefig(temporary, dpi=150, format="png"))
+    plt.close(fig)
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__,
+                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("output", type=pathlib.Path, help="output prefix (OUT.csv, .md, .png)")
+    parser.add_argument("--results", type=pathlib.Path, default=pathlib.Path("results"),
+                        help="the workflow's results folder (criteria/, navier_stokes/)")
+    parser.add_argument("--experiment", required=True)
+    parser.add_argument("--seeds", nargs="+", type=int, required=True)
+    parser.add_argument("--change", nargs=3, action="append", required=True,
+                        metavar=("CASE", "AGAINST", "INGREDIENT"),
+                        help="a case, the case it differs from in one thing, and that thing "
+                             "(repeatable)")
+    args = parser.parse_args(argv)
+    rows, seeds = {}, {}
+    for case in dict.fromkeys(name for case, against, _ in args.change
+                              for name in (against, case)):
+        rows[case], seeds[case] = read_case(args.results, args.experiment, case, args.seeds)
+    changes = []
+    for case, against, ingredient in args.change:
+        delta, error = change(rows[case], rows[against])
+        changes.append({"ingredient": ingredient, "case": case, "against": against,
+                        "change": delta, "error": error})
+    text = io.StringIO()
+    writer = csv.DictWriter(text, fieldnames=list(next(iter(rows.values()))) +
+                            ["ingredient", "against", "change", "error"], lineterminator="\n")
+    writer.writeheader()
+    writer.writerows(rows.values())
+    writer.writerows(changes)
+    write_text(text.getvalue(), args.output.with_suffix(".csv"))
+    write_text(markdown(args.experiment, rows, changes), args.output.with_suffix(".md"))
+    figure(args.output.with_suffix(".png"), args.experiment, rows, seeds)
+    print(f"written: {args.output}.csv, .md and .png")
+    return 0
+
+
+def rule_arguments(snakemake):
+    """The command line of the ``st_split`` job."""
+    changes = [word for item in snakemake.params.changes
+               for word in ("--change", item["case"], item["against"], item["ingredient"])]
+    return [str(pathlib.Path(snakemake.output[0]).with_suffix("")), "--results",
+            str(snakemake.params.results), "--experiment", snakemake.params.experiment,
+            "--seeds", *map(str, snakemake.params.seeds), *changes]
+
+
+if __name__ == "__main__":      # by hand, or by Snakemake's script: directive
+    sys.exit(workflow.run(main, rule_arguments))
