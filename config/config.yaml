@@ -54,7 +54,7 @@ profiles:
         - {case: re95_solid_r30, against: re95_solid, ingredient: "30 particles across D, not 20"}
         - {case: re95_solid_dt100, against: re95_solid, ingredient: "the step 1/100 s, not 1/50 s"}
         - {case: re95_solid_ma25, against: re95_solid_dt100,
-           ingredient: "Ma 0.25, not 0.49 (the pressure's k x 4)"}
+           ingredient: "the pressure's k x 4 (Ma 0.23, but the fluid freezes: Re 19)"}
 
 experiments:
   E1:
@@ -387,6 +387,24 @@ experiments:
         regime: {speed: 0.09}
         analysis: {diameter: seen}
         only: [full]
+      re95_solid_d160:     # Mach 0.25 at 40 particles across D in re95_solid's own fluid: the
+        # body and the box twice as large (D 1.6 m in 19.2 m x 9.6 m, the band at 10-12 D), U
+        # halved to 0.045 m/s (the band's refresh 8 s: the same in D / U). In this fluid c over
+        # the thermal velocity is fixed by its state (c and sqrt(kT / m) both scale as
+        # sqrt(1 / m), k and kT as one), so Ma halved at one state doubles sqrt(kT / m) / U
+        # (0.16 -> 0.31); shear-thinning (flow index 0.80) raises nu at half the rate. 1,800 s:
+        # 10 periods of D / (0.22 U) after 5 D / U; 114,000 masses, 1.0e10 particle-steps a seed
+        overrides: [*solid, "box.upper=[19.2 m, 9.6 m]", "groups.fluid.place.upper=[19.2 m, 9.6 m]",
+                    "groups.fluid.velocity=[0.045, 0]", "forcing.flow.velocity=0.045",
+                    "forcing.inflow={groups: [fluid], axis: x, velocity: 0.045 m/s,
+                     region: {lower: [16.0 m, 0 m], upper: [19.2 m, 9.6 m]},
+                     refresh: {time: 8 s, temperature: 1e-5 J}}",
+                    "groups.obstacle.place.regions=[{type: disc, center: [4.8 m, 4.8 m],
+                     radius: 78 cm}]", "duration=1800 s"]
+        claims: {von_karman: true}
+        regime: {length: 1.6, speed: 0.045}
+        analysis: {diameter: seen}
+        only: [full]
       # Which ingredient moves St (issue 41 item 5; the profile's st_split): re95_solid with one
       # thing changed, each judged against its own same box at its own measured Re
       re95_ring:           # re95_solid's settled fluid, step and length past re95_quick's porous
@@ -402,8 +420,12 @@ experiments:
         regime: {speed: 0.09}
         analysis: {diameter: seen}
         only: [full]
-      re95_solid_ma25:     # re95_solid_dt100 with the pressure's k x 4: c x 2, Ma 0.49 -> 0.25
-        # (the buffer's k dt² / m as re95_solid's at 1/50 s)
+      re95_solid_ma25:     # re95_solid_dt100 with the pressure's k x 4: c x 2, Ma 0.49 -> 0.23
+        # (the buffer's k dt² / m as re95_solid's at 1/50 s). Measured: the fluid freezes at
+        # the same kT (crystalline fraction 0.62, a yield stress 0.006 ± 0.002 N/m, nu at U / D
+        # x 5.2: Re 18.6), so this is no street and Mach is not isolated. With kT x 4 too (the
+        # state kept) nu at U / D is 1.64e-3 (Re 44); dv0 2.7 cm then gives Re 69 with an
+        # elastic shear wave: Ma 0.25 at Re 100 in this fluid is not found yet (issue 41)
         overrides: [*solid, "time_step=1/100 s", "interactions.pressure.k=0.6 N/m"]
         claims: {von_karman: true}
         regime: {speed: 0.09}
