@@ -47,7 +47,8 @@ def markdown(experiment, rows, found):
     for quantity, (value, order, reason) in found.items():
         lines.append(f"- {quantity}: " + (f"{significant(value)} (order p = {order:.2g})"
                                           if not reason else f"none: {reason}"))
-    lines += ["", "± is the standard deviation over the seeds; C_l the lift's amplitude "
+    lines += ["", "± is the standard deviation over the seeds (St's over those judged a "
+              "street); C_l the lift's amplitude "
               "(√2 × its rms); the same box: its Navier-Stokes answer at the particles' Re "
               "(analysis/same_box.py)."]
     return "\n".join(lines) + "\n"

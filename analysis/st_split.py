@@ -48,8 +48,9 @@ def markdown(experiment, rows, changes):
                      f"{item['change']:+.3f} | {significant(item['error'], 2)} |")
     lines += ["", "Each St is the wake probe's f D / U, each same box its Navier-Stokes answer at "
               "the case's own measured Re (analysis/same_box.py), so a change of Re between two "
-              "cases is answered by their boxes; ± over St is the seeds' standard deviation, "
-              "over a ratio or a change the seeds' standard error (deviation / √n)."]
+              "cases is answered by their boxes. St is read on the seeds judged a street alone; "
+              "± over St is their standard deviation, over a ratio or a change their standard "
+              "error (deviation / √n)."]
     return "\n".join(lines) + "\n"
 
 

@@ -44,10 +44,11 @@ def test_a_case_s_seeds_are_summarised_beside_its_same_box():
     row = case_row("re95_solid", records, {"answer": {"probe_strouhal": 0.188,
                                                        "drag_coefficient": 1.63}})
     assert (row["seeds"], row["streets"], row["resolution"]) == (3, 2, 20.0)
-    assert row["strouhal"] == pytest.approx(0.2203333)
-    assert row["strouhal_deviation"] == pytest.approx(0.006658, rel=1e-3)
-    assert row["strouhal_spread"] == pytest.approx(0.006658 / 0.2203333, rel=1e-3)
-    assert row["strouhal_over_same_box"] == pytest.approx(0.2203333 / 0.188)
+    assert row["strouhal"] == pytest.approx(0.2175)             # the two streets' alone
+    assert row["strouhal_deviation"] == pytest.approx(0.0063640, rel=1e-3)
+    assert row["strouhal_spread"] == pytest.approx(0.0063640 / 0.2175, rel=1e-3)
+    assert row["strouhal_over_same_box"] == pytest.approx(0.2175 / 0.188)
+    assert row["drag_coefficient"] == pytest.approx((1.61 + 1.70 + 1.92) / 3)   # every seed's
     assert street_numbers(records[0])["lift_amplitude"] == pytest.approx(
         math.sqrt(2) * 0.09 * 1.61 / 0.16)
     assert math.isnan(case_row("x", records[:1])["strouhal_deviation"])

@@ -30,6 +30,7 @@ QUANTITIES = ("strouhal", "lift_strouhal", "drag_coefficient", "lift_amplitude",
               "wake_length_d")
 ORDERS = (0.5, 4.0)           # the orders p a resolution sequence may show
 SAME_REYNOLDS = 0.05          # relative spread of Re within which cases are one flow
+SHEDDING = ("strouhal", "lift_strouhal")   # a frequency: read only on the seeds that shed
 LIMITS = {"strouhal": True, "drag_coefficient": True, "strouhal_over_same_box": False}
 # (quantity: whether its limit needs one Re)
 
@@ -71,13 +72,15 @@ def over_seeds(values):
 
 def case_row(case, records, same_box=None):
     """One row of the table: the case, its seeds and streets, resolution, Re, Ma, slip, and each
-    quantity's mean, deviation and spread over the seeds; the same box's St and C_d."""
+    quantity's mean, deviation and spread over the seeds (a shedding frequency's over the seeds
+    judged a street only); the same box's St and C_d."""
     seeds = [street_numbers(record) for record in records]
     row = {"case": case, "seeds": len(seeds), "streets": sum(s["street"] for s in seeds)}
     for key in ("resolution", "reynolds", "mach", "slip_length_d"):
         row[key] = over_seeds([s[key] for s in seeds])[0]
     for quantity in QUANTITIES:
-        mean, deviation, spread = over_seeds([s[quantity] for s in seeds])
+        judged = [s for s in seeds if s["street"] or quantity not in SHEDDING]
+        mean, deviation, spread = over_seeds([s[quantity] for s in judged])
         row.update({quantity: mean, f"{quantity}_deviation": deviation,
                     f"{quantity}_spread": spread})
     answer = (same_box or {}).get("answer") or {}
@@ -143,9 +146,10 @@ def read_case(results, experiment, case, seeds):
 
 
 def ratio_error(row):
-    """The standard error of ``row``'s St over its same box's: the seeds' deviation / √n over
-    the box's St (the box's own error, a fit's, is far smaller); NaN for one seed."""
-    return row["strouhal_deviation"] / math.sqrt(row["seeds"]) / row["same_box_strouhal"]
+    """The standard error of ``row``'s St over its same box's: the deviation over its n streets
+    / √n over the box's St (the box's own error, a fit's, is far smaller); NaN for one."""
+    return (row["strouhal_deviation"] / math.sqrt(row["streets"]) / row["same_box_strouhal"]
+            if row["streets"] else math.nan)
 
 
 def change(row, against):
