@@ -13,6 +13,7 @@ Writes OUT.csv (a row per case, then one per change), OUT.md and OUT.png.
 import argparse
 import csv
 import io
+import math
 import pathlib
 import sys
 
@@ -27,6 +28,19 @@ from mifluid.io.markdown import significant  # noqa: E402
 from mifluid.study.convergence import change, ratio_error, read_case  # noqa: E402
 
 
+def signed(value):
+    """A change to 3 decimals with its sign; a dash where there is none (NaN)."""
+    return f"{value:+.3f}" if math.isfinite(value) else "–"
+
+
+def plus_minus(value, error):
+    """``value ± error`` in 3 and 2 significant figures; the value alone where the error is
+    NaN (one seed), a dash where the value is."""
+    if not math.isfinite(value):
+        return "–"
+    return significant(value) + (f" ± {significant(error, 2)}" if math.isfinite(error) else "")
+
+
 def markdown(experiment, rows, changes):
     """The cases (their regime and St over the same box), then each change."""
     lines = [f"# {experiment}: which ingredient moves St", "",
@@ -38,14 +52,14 @@ def markdown(experiment, rows, changes):
             f"| {row['case']} | {significant(row['resolution'])} | "
             f"{significant(row['reynolds'])} | {significant(row['mach'], 2)} | "
             f"{significant(row['slip_length_d'], 2)} | {row['streets']}/{row['seeds']} | "
-            f"{significant(row['strouhal'])} ± {significant(row['strouhal_deviation'], 2)} | "
+            f"{plus_minus(row['strouhal'], row['strouhal_deviation'])} | "
             f"{significant(row['same_box_strouhal'])} | "
-            f"{significant(row['strouhal_over_same_box'])} ± {significant(ratio_error(row), 2)} |")
+            f"{plus_minus(row['strouhal_over_same_box'], ratio_error(row))} |")
     lines += ["", "| ingredient changed | case | against | Δ (St / same box) | ± |",
               "|---|---|---|---:|---:|"]
     for item in changes:
         lines.append(f"| {item['ingredient']} | {item['case']} | {item['against']} | "
-                     f"{item['change']:+.3f} | {significant(item['error'], 2)} |")
+                     f"{signed(item['change'])} | {significant(item['error'], 2)} |")
     lines += ["", "Each St is the wake probe's f D / U, each same box its Navier-Stokes answer at "
               "the case's own measured Re (analysis/same_box.py), so a change of Re between two "
               "cases is answered by their boxes. St is read on the seeds judged a street alone; "
