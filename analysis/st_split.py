@@ -69,19 +69,33 @@ def markdown(experiment, rows, changes):
 
 
 def figure(path, experiment, rows, seeds):
-    """St over the same box per case: each seed and the mean ± standard error."""
-    fig, ax = plt.subplots(figsize=(7, 0.5 * len(rows) + 1.4), constrained_layout=True)
+    """St over the same box per case: each seed (open where it is no street, left out of the
+    mean) and the mean ± standard error over the streets; a case with none says so."""
+    fig, ax = plt.subplots(figsize=(7, 0.5 * len(rows) + 1.8), constrained_layout=True)
+    labelled = set()
+
+    def label(text):
+        first = text not in labelled
+        labelled.add(text)
+        return text if first else None
+
     for y, (case, row) in enumerate(rows.items()):
         box = row["same_box_strouhal"]
-        ax.plot([n["strouhal"] / box for n in seeds[case]], [y] * len(seeds[case]), "o",
-                color="0.6", ms=5, label="a seed" if y == 0 else None)
-        ax.errorbar(row["strouhal_over_same_box"], y, xerr=ratio_error(row), fmt="s",
-                    color="C0", capsize=3, label="mean ± standard error" if y == 0 else None)
+        for numbers in seeds[case]:
+            street = numbers["street"]
+            ax.plot(numbers["strouhal"] / box, y, "o", ms=5, color="0.5",
+                    mfc="0.6" if street else "none",
+                    label=label("a seed, a street" if street else "a seed with no street"))
+        if math.isfinite(row["strouhal_over_same_box"]):
+            ax.errorbar(row["strouhal_over_same_box"], y, xerr=ratio_error(row), fmt="s",
+                        color="C0", capsize=3, label=label("mean ± standard error"))
+        else:
+            ax.text(1.01, y, "no street in any seed, or a steady box", va="center", fontsize=8)
     ax.axvline(1, color="C3", ls="--", label="the same box (Navier-Stokes)")
     ax.set_yticks(range(len(rows)), list(rows), fontsize=9)
-    ax.invert_yaxis()
+    ax.set_ylim(len(rows) - 0.5, -0.5)          # the first case on top
     ax.set_xlabel("St / its same box's St (each at its own Re)")
-    ax.legend(fontsize=8, loc="lower right")
+    ax.legend(fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.18), ncol=2)
     ax.set_title(f"{experiment}: which ingredient moves St", fontsize=10)
     write_atomically(path, lambda temporary: fig.savefig(temporary, dpi=150, format="png"))
     plt.close(fig)
