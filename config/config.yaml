@@ -392,8 +392,9 @@ experiments:
         # halved to 0.045 m/s (the band's refresh 8 s: the same in D / U). In this fluid c over
         # the thermal velocity is fixed by its state (c and sqrt(kT / m) both scale as
         # sqrt(1 / m), k and kT as one), so Ma halved at one state doubles sqrt(kT / m) / U
-        # (0.16 -> 0.31); shear-thinning (flow index 0.80) raises nu at half the rate. 1,800 s:
-        # 10 periods of D / (0.22 U) after 5 D / U; 114,000 masses, 1.0e10 particle-steps a seed
+        # (0.16 -> 0.31). Measured: Re 96.4 (nu at U / D 7.5e-4, as re95_solid's), Ma 0.247, a
+        # liquid. 1,800 s: 10 periods of D / (0.22 U) after 5 D / U; 115,000 masses, 1.0e10
+        # particle-steps a seed (about 45 min on one thread of the 2-core EPYC beside other jobs)
         overrides: [*solid, "box.upper=[19.2 m, 9.6 m]", "groups.fluid.place.upper=[19.2 m, 9.6 m]",
                     "groups.fluid.velocity=[0.045, 0]", "forcing.flow.velocity=0.045",
                     "forcing.inflow={groups: [fluid], axis: x, velocity: 0.045 m/s,
