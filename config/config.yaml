@@ -55,6 +55,8 @@ profiles:
         - {case: re95_solid_dt100, against: re95_solid, ingredient: "the step 1/100 s, not 1/50 s"}
         - {case: re95_solid_ma25, against: re95_solid_dt100,
            ingredient: "the pressure's k x 4 (Ma 0.23, but the fluid freezes: Re 19)"}
+        - {case: re95_solid_d160, against: re95_solid,
+           ingredient: "D 1.6 m: Ma 0.25 at 40 particles across D (thermal velocity 0.31 U)"}
 
 experiments:
   E1:
