@@ -23,7 +23,7 @@ import numpy as np  # noqa: E402
 from mifluid.apps import workflow  # noqa: E402
 from mifluid.io.atomic import write_atomically, write_text  # noqa: E402
 from mifluid.io.markdown import significant  # noqa: E402
-from mifluid.study.convergence import limits, read_case  # noqa: E402
+from mifluid.study.convergence import SHEDDING, limits, read_case  # noqa: E402
 
 
 def markdown(experiment, rows, found):
@@ -55,17 +55,22 @@ def markdown(experiment, rows, found):
 
 
 def figure(path, experiment, rows, seeds, found):
-    """St and C_d against 1 / resolution: each seed, the mean ± deviation, the same box's
-    answer, and the limit where there is one."""
+    """St and C_d against 1 / resolution: each seed (a St of a seed with no street open), the
+    mean ± deviation, the same box's answer, and the limit where there is one."""
     fig, axes = plt.subplots(1, 2, figsize=(9, 3.6), constrained_layout=True)
     for ax, quantity, label, box in ((axes[0], "strouhal", "Strouhal number f D / U",
                                       "same_box_strouhal"),
                                      (axes[1], "drag_coefficient", "drag coefficient C_d",
                                       "same_box_drag_coefficient")):
         h = np.array([1 / row["resolution"] for row in rows])
-        for row, numbers in zip(rows, seeds):
-            ax.plot([1 / row["resolution"]] * len(numbers), [n[quantity] for n in numbers],
-                    "o", color="0.6", ms=4, label="a seed" if row is rows[0] else None)
+        for row, numbers in zip(rows, seeds):   # a St of no street: open, not in the mean
+            for judged in (True, False):
+                shown = [n[quantity] for n in numbers
+                         if (n["street"] or quantity not in SHEDDING) == judged]
+                ax.plot([1 / row["resolution"]] * len(shown), shown, "o", color="0.6", ms=4,
+                        mfc="0.6" if judged else "none",
+                        label=("a seed" if judged else "a seed with no street")
+                        if shown else None)
         ax.errorbar(h, [row[quantity] for row in rows],
                     yerr=[row[f"{quantity}_deviation"] for row in rows], fmt="s-", color="C0",
                     capsize=3, label="mean ± deviation over the seeds")
@@ -78,7 +83,8 @@ def figure(path, experiment, rows, seeds, found):
             ax.plot(fine, value + slope * fine ** order, ":", color="C0",
                     label=f"limit {value:.3g} (order {order:.2g})")
         ax.set(xlabel="spacing / D (1 / particles across D)", ylabel=label, xlim=(0, None))
-        ax.legend(fontsize=8)
+        handles = dict(zip(*reversed(ax.get_legend_handles_labels())))   # each label once
+        ax.legend(handles.values(), handles.keys(), fontsize=8)
     fig.suptitle(f"{experiment}: the street against the fluid's resolution", fontsize=10)
     write_atomically(path, lambda temporary: fig.savefig(temporary, dpi=150, format="png"))
     plt.close(fig)
