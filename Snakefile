@@ -67,6 +67,7 @@ rule all:
          for preset in config["experiments"][e]["refine"]["presets"] for suffix in ("png", "mp4")],
         ["results/fidelity/convergence.md"] if CONVERGENCE else [],
         ["results/fidelity/st_split.md"] if ST_SPLIT else [],
+        ["results/fidelity/reynolds_curve.md"] if REYNOLDS_CURVE else [],
         expand("results/figures/{experiment}/drag.png",
                experiment=experiments_with(lambda spec: "object" in spec
                                            and "obstacle" in spec.get("analysis", {}))),

@@ -85,6 +85,19 @@ properties:
               type: array
               minItems: 2
               items: {type: string}
+        reynolds_curve:
+          description: a wake against Re beside its same box, and its onset
+            (results/fidelity/reynolds_curve.{csv,md,png}, analysis/reynolds_curve.py)
+          type: object
+          additionalProperties: false
+          required: [experiment, cases]
+          properties:
+            experiment: {type: string}
+            cases:
+              description: its variants, one wake (fluid, body, box) at several U
+              type: array
+              minItems: 2
+              items: {type: string}
         st_split:
           description: which ingredient moves a street's St over its same box's
             (results/fidelity/st_split.{csv,md,png}, analysis/st_split.py)

@@ -45,6 +45,9 @@ profiles:
     convergence:           # the no-slip street at 20, 30 and 40 particles across D (issue 41)
       experiment: E3_street
       cases: [re95_solid, re95_solid_r30, re95_solid_r40]
+    reynolds_curve:        # the no-slip wake against Re beside its same box, and its onset (issue 41)
+      experiment: E3_street
+      cases: [re20_solid, re40_solid, re60_solid, re95_solid, re120_solid]
     st_split:              # which ingredient moves the street's St over its same box's (issue 41)
       experiment: E3_street
       changes:
@@ -432,6 +435,50 @@ experiments:
         overrides: [*solid, "time_step=1/100 s", "interactions.pressure.k=0.6 N/m"]
         claims: {von_karman: true}
         regime: {speed: 0.09}
+        analysis: {diameter: seen}
+        only: [full]
+      # The wake against Re (issue 41 item 4; the profile's reynolds_curve): re95_solid's fluid,
+      # body, step and box at other U, the band's refresh at re95_solid's 0.225 D / U; Re from
+      # nu at U / D moves as U^1.2 (the fluid thins with the rate: the ring's runs gave Re 18, 38,
+      # 62 at 0.02, 0.04, 0.057 m/s), Ma as U
+      re20_solid:         # U 0.022 m/s, Ma 0.12: the steady wake (Dennis & Chang: 0.94 D
+        # and C_d 2.05 at Re 20, unconfined); 1,300 s, 36 D / U
+        overrides: [*solid, "groups.fluid.velocity=[0.022, 0]", "forcing.flow.velocity=0.022",
+                    "forcing.inflow={groups: [fluid], axis: x, velocity: 0.022 m/s,
+                     region: {lower: [8.0 m, 0 m], upper: [9.6 m, 4.8 m]},
+                     refresh: {time: 8.2 s, temperature: 1e-5 J}}", "duration=1300 s"]
+        claims: {von_karman: false}
+        regime: {speed: 0.022}
+        analysis: {diameter: seen}
+        only: [full]
+      re40_solid:         # U 0.042 m/s, Ma 0.23: the steady wake below onset (Dennis & Chang:
+        # 2.35 D and 1.52 at Re 40); 800 s, 42 D / U
+        overrides: [*solid, "groups.fluid.velocity=[0.042, 0]", "forcing.flow.velocity=0.042",
+                    "forcing.inflow={groups: [fluid], axis: x, velocity: 0.042 m/s,
+                     region: {lower: [8.0 m, 0 m], upper: [9.6 m, 4.8 m]},
+                     refresh: {time: 4.3 s, temperature: 1e-5 J}}", "duration=800 s"]
+        claims: {von_karman: false}
+        regime: {speed: 0.042}
+        analysis: {diameter: seen}
+        only: [full]
+      re60_solid:         # U 0.057 m/s, Ma 0.31: above onset; 1,500 s, 20 periods of
+        # D / (0.2 U) after the 5 D / U of formation
+        overrides: [*solid, "groups.fluid.velocity=[0.057, 0]", "forcing.flow.velocity=0.057",
+                    "forcing.inflow={groups: [fluid], axis: x, velocity: 0.057 m/s,
+                     region: {lower: [8.0 m, 0 m], upper: [9.6 m, 4.8 m]},
+                     refresh: {time: 3.2 s, temperature: 1e-5 J}}", "duration=1500 s"]
+        claims: {von_karman: true}
+        regime: {speed: 0.057}
+        analysis: {diameter: seen}
+        only: [full]
+      re120_solid:        # U 0.11 m/s, Ma 0.60: above the street's Mach bound of 0.5, run for the
+        # trend of St over its same box with Ma (0.31, 0.49, 0.60 at one resolution); 900 s
+        overrides: [*solid, "groups.fluid.velocity=[0.11, 0]", "forcing.flow.velocity=0.11",
+                    "forcing.inflow={groups: [fluid], axis: x, velocity: 0.11 m/s,
+                     region: {lower: [8.0 m, 0 m], upper: [9.6 m, 4.8 m]},
+                     refresh: {time: 1.6 s, temperature: 1e-5 J}}", "duration=900 s"]
+        claims: {von_karman: true}
+        regime: {speed: 0.11}
         analysis: {diameter: seen}
         only: [full]
 

@@ -5,7 +5,8 @@ import math
 
 import pytest
 
-from mifluid.study.convergence import case_row, extrapolated, limits, street_numbers
+from mifluid.study.convergence import (against_same_box, case_row, extrapolated, limits,
+                                       onset_against_box, onset_bracket, street_numbers)
 
 
 @pytest.mark.parametrize("limit, slope, order", [(0.2, 0.5, 2.0), (0.18, 0.9, 1.0),
@@ -29,12 +30,13 @@ def test_a_sequence_that_allows_no_limit_says_why(resolutions, values, why):
     assert math.isnan(found) and math.isnan(order) and why in reason
 
 
-def record(st, cd, drag=0.16, lift_rms=0.09, resolution=20.0, street=True):
-    return {"regime": {"resolution": resolution, "reynolds": 97.0, "mach": 0.49},
+def record(st, cd, drag=0.16, lift_rms=0.09, resolution=20.0, street=True, reynolds=97.0,
+           wake=0.9):
+    return {"regime": {"resolution": resolution, "reynolds": reynolds, "mach": 0.49},
             "verdicts": [
                 {"phenomenon": "von_karman", "passed": street,
                  "details": {"probe_strouhal": st, "lift_strouhal": st + 0.004,
-                             "recirculation_length_D": 0.9}},
+                             "recirculation_length_D": wake}},
                 {"phenomenon": "two_way_force", "passed": True,
                  "details": {"drag_N": drag, "drag_coefficient": cd, "lift_rms_N": lift_rms}}]}
 
@@ -138,4 +140,103 @@ def test_which_ingredient_moves_st_from_a_results_folder(tmp_path):
     assert f"| the step halved | step | solid | {1 - 0.22 / 0.19:+.3f} |" in table
     assert f"| {error:.2g} |" in table
     assert table.index("| solid |") < table.index("| ring |") < table.index("| step |")
+    assert out.with_suffix(".png").stat().st_size > 10_000
+
+
+def curve_row(reynolds, streets, seeds=3, st=0.2, cd=1.6, wake=1.0, box=None):
+    """A case at ``reynolds`` with ``streets`` of ``seeds`` judged a street, St, C_d and L_r
+    spread by ±1 % over the seeds, beside a same box ``box`` (its answer and onset)."""
+    offsets = [-0.01, 0.0, 0.01][:seeds]
+    records = [record(st * (1 + o), cd * (1 + o), street=i < streets, reynolds=reynolds,
+                      wake=wake * (1 + o)) for i, o in enumerate(offsets)]
+    return case_row(f"re{reynolds:g}", records, box)
+
+
+def test_the_onset_is_bracketed_by_the_cases_steady_and_shedding_in_every_seed():
+    rows = [curve_row(re, n) for re, n in ((97, 3), (20, 0), (60, 3), (40, 0))]
+    assert onset_bracket(rows) == (40, 60, "")
+    low, high, why = onset_bracket(rows + [curve_row(50, 1)])     # a case near the onset
+    assert (low, high) == (40, 60) and "re50 (Re 50) a street in 1 of 3 seeds" in why
+    low, high, why = onset_bracket(rows + [curve_row(80, 0)])     # no street above a street
+    assert math.isnan(low) and "not monotone in Re" in why
+    low, high, _ = onset_bracket([curve_row(20, 0), curve_row(40, 0)])
+    assert low == 40 and math.isnan(high)
+
+
+@pytest.mark.parametrize("particles, meets, why", [
+    ((47.0, 50.0), True, "within 10 %"),
+    ((40.0, 60.0), None, "wider than 10 %"),
+    ((60.0, math.nan), False, "beyond 10 %"),        # steady at 60: the onset above 53.7
+    ((math.nan, 40.0), False, "beyond 10 %"),        # a street at 40: the onset below 43.9
+    ((math.nan, 50.0), None, "no case on the steady side"),
+])
+def test_the_onset_against_the_box_is_told_only_where_the_bracket_allows(particles, meets,
+                                                                        why):
+    found, reason = onset_against_box(particles, (48.3, 48.9))
+    assert found is meets and why in reason
+    assert onset_against_box(particles, (math.nan, math.nan))[0] is None
+
+
+def test_a_case_is_judged_against_its_box_by_the_goals():
+    shedding = {"answer": {"probe_strouhal": 0.2, "drag_coefficient": 1.6,
+                           "wake_length_d": 1.4}}
+    found = against_same_box(curve_row(97, 3, st=0.208, box=shedding))   # 4 %, spread 1 %
+    assert found["kind"] == "shedding" and found["meets"] is True
+    assert found["strouhal_ratio"] == pytest.approx(1.04)
+    found = against_same_box(curve_row(97, 3, st=0.22, box=shedding))    # 10 % off
+    assert found["meets"] is False and "St 10.0% from the box's" in found["why"]
+    found = against_same_box(curve_row(97, 2, box=shedding))
+    assert found["meets"] is False and "a street in 2 of 3 seeds" in found["why"]
+    steady = {"answer": {"probe_strouhal": math.nan, "drag_coefficient": 2.0,
+                         "wake_length_d": 0.8}}
+    found = against_same_box(curve_row(20, 0, cd=2.1, wake=0.84, box=steady))   # 5 % both
+    assert found["kind"] == "steady" and found["meets"] is True
+    assert found["drag_ratio"] == pytest.approx(1.05)
+    assert found["wake_length_ratio"] == pytest.approx(1.05)
+    found = against_same_box(curve_row(20, 0, cd=2.1, wake=0.6, box=steady))    # L_r 25 %
+    assert found["meets"] is False and found["why"] == "L_r 25.0% from the box's"
+    assert against_same_box(curve_row(20, 1, box=steady))["meets"] is False
+    assert against_same_box(curve_row(20, 0))["meets"] is None                 # no box
+
+
+def test_the_reynolds_curve_table_and_figure_from_a_results_folder(tmp_path):
+    """analysis/reynolds_curve.py on two steady and two shedding cases with known numbers and
+    boxes: each row's goal, the onset brackets and the figure."""
+    import json
+    import pathlib
+    import subprocess
+    import sys
+    root = pathlib.Path(__file__).parent.parent
+    cases = {"re40": (40.0, False, 1.52, 2.2, 1.60, 2.3, math.nan),     # C_d 5 %, L_r 4 %
+             "re20": (20.0, False, 2.05, 0.9, 2.60, 0.94, math.nan),    # C_d 21 % off
+             "re60": (60.0, True, 1.4, 1.5, 1.40, 1.5, 0.17),
+             "re97": (97.0, True, 1.6, 1.4, 1.60, 1.4, 0.19)}
+    boxes = tmp_path / "navier_stokes" / "E3_street"
+    boxes.mkdir(parents=True)
+    for case, (re, street, cd, wake, box_cd, box_wake, box_st) in cases.items():
+        folder = tmp_path / "criteria" / "E3_street" / case
+        folder.mkdir(parents=True)
+        for seed, offset in ((1, -0.002), (2, 0.0), (3, 0.002)):
+            (folder / f"seed{seed}.json").write_text(json.dumps(record(
+                0.2 + offset, cd, street=street, reynolds=re, wake=wake)))
+        (boxes / f"{case}.json").write_text(json.dumps(
+            {"answer": {"probe_strouhal": box_st, "drag_coefficient": box_cd,
+                        "wake_length_d": box_wake},
+             "onset": {"bracket": [48.3, 48.9]} if case == "re97" else {}}))
+    out = tmp_path / "fidelity" / "reynolds_curve"
+    out.parent.mkdir()
+    done = subprocess.run([sys.executable, str(root / "analysis" / "reynolds_curve.py"),
+                           str(out), "--results", str(tmp_path), "--experiment", "E3_street",
+                           "--cases", *cases, "--seeds", "1", "2", "3"],
+                          capture_output=True, text=True, timeout=120)
+    assert done.returncode == 0, done.stderr
+    table = out.with_suffix(".md").read_text()
+    assert table.index("| re20 |") < table.index("| re40 |") < table.index("| re60 |")
+    assert "| re40 | 40 | 0.49 | 20 | 0/3 | – | – | 1.52 ± " in table      # steady: no St
+    assert "yes: L_r 4.3% from the box's, C_d 5.0% from the box's |" in table
+    assert "no: C_d 21.2% from the box's |" in table
+    assert "no: St 17.6% from the box's |" in table                 # 0.2 against 0.17
+    assert "no: St 5.3% from the box's |" in table                  # 0.2 against 0.19
+    assert ("the particles between Re 40 (no street in any seed) and 60 (a street in every "
+            "seed); the same box between Re 48.3 and 48.9. Within 10 %: cannot tell") in table
     assert out.with_suffix(".png").stat().st_size > 10_000

@@ -176,21 +176,25 @@ def small_workflow(folder, targets):
     assert done.returncode == 0, done.stderr[-3000:]
 
 
-def test_a_split_of_st_over_cases_that_are_no_wakes_is_refused_before_anything_runs(tmp_path):
-    """A profile's st_split naming variants with no street (no claim, no regime of one) stops
-    the dry run with the variants named."""
+@pytest.mark.parametrize("key, entry", [
+    ("st_split", {"experiment": "X", "changes": [{"case": "unstable", "against": "both",
+                                                  "ingredient": "z x 80"}]}),
+    ("reynolds_curve", {"experiment": "X", "cases": ["both", "unstable"]}),
+])
+def test_wake_studies_of_cases_that_are_no_wakes_are_refused_before_anything_runs(tmp_path,
+                                                                                  key, entry):
+    """A profile's st_split or reynolds_curve naming variants with no street (no claim, no
+    regime of one) stops the dry run with the variants named."""
     for part in ("Snakefile", "workflow", "analysis", "config"):
         source = ROOT / part
         (shutil.copytree if source.is_dir() else shutil.copy)(source, tmp_path / part)
     config = yaml.safe_load(yaml.safe_dump(SMALL))
-    config["profiles"]["quick"]["st_split"] = {
-        "experiment": "X", "changes": [{"case": "unstable", "against": "both",
-                                        "ingredient": "z x 80"}]}
+    config["profiles"]["quick"][key] = entry
     (tmp_path / "config" / "config.yaml").write_text(yaml.safe_dump(config))
     done = subprocess.run(SNAKEMAKE + ["-n", "--cores", "1"], cwd=tmp_path,
                           capture_output=True, text=True, timeout=300)
     assert done.returncode != 0
-    assert "st_split: both, unstable not a judged wake of X" in done.stdout + done.stderr
+    assert f"{key}: both, unstable not a judged wake of X" in done.stdout + done.stderr
 
 
 def test_one_small_case_end_to_end(tmp_path):

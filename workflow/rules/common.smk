@@ -13,6 +13,7 @@ EXPERIMENTS = list(dict.fromkeys(e for e, _ in RUNS))   # those with a run in th
 ENV = "../envs/mifluid.yaml"       # every rule's environment (relative to the rule files)
 CONVERGENCE = PROFILE.get("convergence")   # a street against the fluid's resolution, or None
 ST_SPLIT = PROFILE.get("st_split")         # which ingredient moves a street's St, or None
+REYNOLDS_CURVE = PROFILE.get("reynolds_curve")   # a wake against Re, or None
 
 
 def source_hash(*parts):
@@ -208,10 +209,21 @@ def split_cases():
     (against, then case); each must be a street with a same box (:func:`judged_wakes`)."""
     cases = list(dict.fromkeys(name for item in ST_SPLIT["changes"]
                                for name in (item["against"], item["case"])))
-    unjudged = [c for c in cases if (ST_SPLIT["experiment"], c) not in judged_wakes()]
+    return checked_wakes("st_split", ST_SPLIT["experiment"], cases)
+
+
+def curve_cases():
+    """The cases of the profile's reynolds_curve, each a judged wake (:func:`checked_wakes`)."""
+    return checked_wakes("reynolds_curve", REYNOLDS_CURVE["experiment"], REYNOLDS_CURVE["cases"])
+
+
+def checked_wakes(key, experiment, cases):
+    """``cases`` of ``experiment``, named by the profile's ``key``, each a wake with a same box
+    in this profile (:func:`judged_wakes`); an InputError names those that are not."""
+    unjudged = [c for c in cases if (experiment, c) not in judged_wakes()]
     if unjudged:
-        raise InputError(f"config: profiles.{config['profile']}.st_split: "
-                         f"{', '.join(unjudged)} not a judged wake of {ST_SPLIT['experiment']} "
+        raise InputError(f"config: profiles.{config['profile']}.{key}: "
+                         f"{', '.join(unjudged)} not a judged wake of {experiment} "
                          "in this profile")
     return cases
 

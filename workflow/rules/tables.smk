@@ -137,6 +137,34 @@ rule st_split:
         "../../analysis/st_split.py"
 
 
+# A wake against Re (a profile's `reynolds_curve`: one wake at several U), each case beside its
+# same box, and the onset of shedding against the box's
+rule reynolds_curve:
+    input:
+        criteria=lambda w: [f"results/criteria/{REYNOLDS_CURVE['experiment']}/{case}/seed{seed}.json"
+                            for case in curve_cases()
+                            for seed in RUNS[REYNOLDS_CURVE["experiment"], case]["seeds"]],
+        same_box=lambda w: [f"results/navier_stokes/{REYNOLDS_CURVE['experiment']}/{case}.json"
+                            for case in curve_cases()],
+    output:
+        report("results/fidelity/reynolds_curve.csv", caption="../report/reynolds_curve.rst",
+               category="Tables"),
+        "results/fidelity/reynolds_curve.md",
+        report("results/fidelity/reynolds_curve.png", caption="../report/reynolds_curve.rst",
+               category="Figures"),
+    log:
+        "results/logs/reynolds_curve.log",
+    params:
+        results=lambda w, output: pathlib.Path(output[0]).parent.parent,
+        experiment=lambda w: REYNOLDS_CURVE["experiment"],
+        cases=lambda w: curve_cases(),
+        seeds=lambda w: RUNS[REYNOLDS_CURVE["experiment"], curve_cases()[0]]["seeds"],
+    conda:
+        ENV
+    script:
+        "../../analysis/reynolds_curve.py"
+
+
 # The Navier-Stokes reference validated on Schäfer & Turek's benchmarks at 20, 40 and 80 cells
 # across D (mifluid.study.lattice_boltzmann): not in `all`, about 25 min on one core:
 #   snakemake --cores 1 results/fidelity/schafer_turek.md

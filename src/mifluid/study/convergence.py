@@ -16,6 +16,9 @@ differences have one sign (a monotone sequence) and p lies in [0.5, 4]; otherwis
 St and C_d have a limit only where the cases' Re agree within ``SAME_REYNOLDS`` (else the
 sequence mixes resolution and Re); St over its same box's, each at its own Re, has one anyway.
 
+The onset of shedding (:func:`onset_bracket`): over one wake at several Re, the largest Re with
+no street and the smallest with a street in every seed.
+
 Which ingredient moves St (:func:`change`): two cases that differ in one thing (the body, the
 step, Mach, the resolution), each St over its own same box at its own Re, and the difference of
 those ratios with its error from the seeds.
@@ -31,6 +34,10 @@ QUANTITIES = ("strouhal", "lift_strouhal", "drag_coefficient", "lift_amplitude",
 ORDERS = (0.5, 4.0)           # the orders p a resolution sequence may show
 SAME_REYNOLDS = 0.05          # relative spread of Re within which cases are one flow
 SHEDDING = ("strouhal", "lift_strouhal")   # a frequency: read only on the seeds that shed
+# The goals a wake is judged by against its same box (issue 41): St within 5 % with the seeds'
+# spread at most 3 %; a steady wake's closed length L_r and C_d within 10 %; the onset Re
+# within 10 %.
+GOALS = {"strouhal": 0.05, "strouhal_spread": 0.03, "steady": 0.10, "onset": 0.10}
 LIMITS = {"strouhal": True, "drag_coefficient": True, "strouhal_over_same_box": False}
 # (quantity: whether its limit needs one Re)
 
@@ -86,7 +93,10 @@ def case_row(case, records, same_box=None):
     answer = (same_box or {}).get("answer") or {}
     row["same_box_strouhal"] = answer.get("probe_strouhal", math.nan)
     row["same_box_drag_coefficient"] = answer.get("drag_coefficient", math.nan)
+    row["same_box_wake_length_d"] = answer.get("wake_length_d", math.nan)
     row["strouhal_over_same_box"] = row["strouhal"] / row["same_box_strouhal"]
+    bracket = ((same_box or {}).get("onset") or {}).get("bracket") or (math.nan, math.nan)
+    row["same_box_onset_low"], row["same_box_onset_high"] = bracket
     return row
 
 
@@ -132,6 +142,84 @@ def limits(rows):
             out[quantity] = extrapolated([row["resolution"] for row in rows],
                                          [row[quantity] for row in rows])
     return out
+
+
+def onset_bracket(rows):
+    """(the largest Re, the smallest Re, reason) bracketing the onset of shedding over ``rows``
+    (:func:`case_row`, one wake at several Re): below, the largest Re of a case with no seed
+    judged a street, under every case that has one; above, the smallest Re of a case whose
+    seeds are all streets, over every case with none. A case with streets in some seeds only
+    is the onset's own neighbourhood and bounds neither end (the reason names it); NaN for an
+    end no case gives."""
+    cases = sorted((row for row in rows if np.isfinite(row["reynolds"])),
+                   key=lambda row: row["reynolds"])
+    steady = [row["reynolds"] for row in cases if row["streets"] == 0]
+    shedding = [row["reynolds"] for row in cases if row["streets"] == row["seeds"] > 0]
+    mixed = [row for row in cases if 0 < row["streets"] < row["seeds"]]
+    if steady and shedding and max(steady) > min(shedding):
+        return math.nan, math.nan, (f"not monotone in Re: no street at Re {max(steady):.3g}, "
+                                    f"a street at {min(shedding):.3g}")
+    low = max(steady) if steady else math.nan
+    high = min(shedding) if shedding else math.nan
+    reason = "; ".join(f"{row['case']} (Re {row['reynolds']:.3g}) a street in "
+                       f"{row['streets']} of {row['seeds']} seeds" for row in mixed)
+    return low, high, reason
+
+
+def against_same_box(row):
+    """``row`` (:func:`case_row`) against its same box by :data:`GOALS`: {"kind": "shedding"
+    where the box sheds (a finite St), "steady" where it does not, "" without a box; the
+    ratios of St, C_d and L_r to the box's; "meets": True, False, or None where it cannot be
+    told; "why" in words}. A shedding box needs a street in every seed, St within 5 % and a
+    spread ≤ 3 %; a steady one no street, L_r and C_d within 10 %."""
+    out = {"strouhal_ratio": row["strouhal_over_same_box"],
+           "drag_ratio": row["drag_coefficient"] / row["same_box_drag_coefficient"],
+           "wake_length_ratio": row["wake_length_d"] / row["same_box_wake_length_d"]}
+    if not np.isfinite(row["same_box_drag_coefficient"]):
+        return {**out, "kind": "", "meets": None, "why": "no same box"}
+    if np.isfinite(row["same_box_strouhal"]):
+        out["kind"] = "shedding"
+        if row["streets"] < row["seeds"]:
+            return {**out, "meets": False, "why": f"a street in {row['streets']} of "
+                    f"{row['seeds']} seeds where the box sheds"}
+        error, spread = abs(out["strouhal_ratio"] - 1), row["strouhal_spread"]
+        misses = ([f"St {error:.1%} from the box's"] if not error <= GOALS["strouhal"] else []) \
+            + ([f"the seeds' spread {spread:.1%}"] if not spread <= GOALS["strouhal_spread"]
+               else [])
+        return {**out, "meets": not misses,
+                "why": "; ".join(misses) or f"St {error:.1%} from the box's, spread {spread:.1%}"}
+    out["kind"] = "steady"
+    if row["streets"]:
+        return {**out, "meets": False, "why": f"a street in {row['streets']} of {row['seeds']}"
+                " seeds where the box is steady"}
+    errors = {"L_r": abs(out["wake_length_ratio"] - 1), "C_d": abs(out["drag_ratio"] - 1)}
+    misses = [f"{name} {error:.1%} from the box's" for name, error in errors.items()
+              if not error <= GOALS["steady"]]
+    return {**out, "meets": not misses, "why": "; ".join(misses) or ", ".join(
+        f"{name} {error:.1%} from the box's" for name, error in errors.items())}
+
+
+def onset_against_box(particles, box):
+    """(meets, why) of the particles' onset bracket (low, high) against the box's (low, high)
+    by :data:`GOALS`: True where the whole bracket lies within 10 % of the box's onset (the
+    middle of its bracket), False where none of it does, None where it straddles the goal (a
+    bracket too wide to tell) or an end is missing."""
+    low, high = particles
+    centre = 0.5 * (box[0] + box[1])
+    if not np.isfinite(centre):
+        return None, "the box's onset is not bracketed"
+    allowed = (centre * (1 - GOALS["onset"]), centre * (1 + GOALS["onset"]))
+    if high < allowed[0] or low > allowed[1]:          # False where an end is NaN
+        return False, f"Re {low:.3g}-{high:.3g} beyond 10 % of the box's {centre:.3g}"
+    if not (np.isfinite(low) and np.isfinite(high)):
+        return None, "no case on " + ("either side" if not (np.isfinite(low) or
+                                                            np.isfinite(high))
+                                      else "the steady side" if not np.isfinite(low)
+                                      else "the shedding side") + " of the onset"
+    if allowed[0] <= low and high <= allowed[1]:
+        return True, f"Re {low:.3g}-{high:.3g} within 10 % of the box's {centre:.3g}"
+    return None, (f"the bracket Re {low:.3g}-{high:.3g} is wider than 10 % about the box's "
+                  f"{centre:.3g}: cases nearer the onset are needed")
 
 
 def read_case(results, experiment, case, seeds):

@@ -1,0 +1,171 @@
+"""A wake against Re beside its same box (mifluid.study.convergence): one wake's cases at
+several Re (one fluid, body and box; U changed), per case St, C_d and the closed wake L_r over
+its seeds beside its same box's Navier-Stokes answer at the case's own measured Re, each judged
+by the goals (St within 5 % with a seed spread ≤ 3 % where the box sheds, L_r and C_d within
+10 % where it is steady), then the onset of shedding bracketed by the cases against the box's.
+
+Writes OUT.csv (a row per case, then the onset's), OUT.md and OUT.png.
+
+    python analysis/reynolds_curve.py results/fidelity/reynolds_curve --results results \\
+        --experiment E3_street --seeds 1 2 3 \\
+        --cases re20_solid re40_solid re60_solid re95_solid re120_solid
+"""
+
+import argparse
+import csv
+import io
+import math
+import pathlib
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+from mifluid.analysis.criteria.wake import (drag_dennis_chang, strouhal_williamson,  # noqa: E402
+                                            wake_length_dennis_chang)
+from mifluid.apps import workflow  # noqa: E402
+from mifluid.io.atomic import write_atomically, write_text  # noqa: E402
+from mifluid.io.markdown import significant  # noqa: E402
+from mifluid.study.convergence import (SHEDDING, against_same_box, onset_against_box,  # noqa: E402
+                                       onset_bracket, read_case)
+
+VERDICT = {True: "yes", False: "no", None: "cannot tell"}
+
+
+def plus_minus(value, deviation):
+    """``value ± deviation`` in 3 and 2 significant figures; a dash where there is no value."""
+    if not math.isfinite(value):
+        return "–"
+    return significant(value) + (f" ± {significant(deviation, 2)}"
+                                 if math.isfinite(deviation) else "")
+
+
+def box_onset(rows):
+    """The same box's onset bracket (low, high): the narrowest of the cases' boxes (each its
+    own bisection of one geometry); NaN where none is bracketed."""
+    brackets = [(row["same_box_onset_low"], row["same_box_onset_high"]) for row in rows
+                if np.isfinite(row["same_box_onset_low"])]
+    return min(brackets, key=lambda b: b[1] - b[0]) if brackets else (math.nan, math.nan)
+
+
+def markdown(experiment, rows, judged, onset):
+    """The cases beside their boxes and the goals, then the onset."""
+    lines = [f"# {experiment}: the wake against Re beside its same box", "",
+             "| case | Re | Ma | particles across D | streets | St (± seeds) | box St | "
+             "C_d (± seeds) | box C_d | L_r / D (± seeds) | box L_r / D | meets the goal |",
+             "|---|---:|---:|---:|---:|---|---:|---|---:|---|---:|---|"]
+    for row, found in zip(rows, judged):
+        lines.append(
+            f"| {row['case']} | {significant(row['reynolds'])} | {significant(row['mach'], 2)} | "
+            f"{significant(row['resolution'])} | {row['streets']}/{row['seeds']} | "
+            f"{plus_minus(row['strouhal'], row['strouhal_deviation'])} | "
+            f"{significant(row['same_box_strouhal'])} | "
+            f"{plus_minus(row['drag_coefficient'], row['drag_coefficient_deviation'])} | "
+            f"{significant(row['same_box_drag_coefficient'])} | "
+            f"{plus_minus(row['wake_length_d'], row['wake_length_d_deviation'])} | "
+            f"{significant(row['same_box_wake_length_d'])} | "
+            f"{VERDICT[found['meets']]}: {found['why']} |")
+    (low, high, mixed), (box_low, box_high), (meets, why) = onset
+    lines += ["", f"Onset of shedding: the particles between Re {significant(low)} (no street "
+              f"in any seed) and {significant(high)} (a street in every seed)"
+              + (f" ({mixed})" if mixed else "") + f"; the same box between Re "
+              f"{significant(box_low)} and {significant(box_high)}. Within 10 %: "
+              f"{VERDICT[meets]} ({why}).", "",
+              "Goals (issue 41): where the box sheds, a street in every seed, St within 5 % of "
+              "the box's and the seeds' spread (deviation / mean) ≤ 3 %; where it is steady, "
+              "no street and L_r and C_d within 10 %. St is the wake probe's f D / U on the "
+              "seeds judged a street, Re and Ma the fluid's measured at U / D; ± is the "
+              "standard deviation over the seeds; each box is lattice Boltzmann at the case's "
+              "own Re and the body's D as the fluid sees it (analysis/same_box.py)."]
+    return "\n".join(lines) + "\n"
+
+
+def figure(path, experiment, rows, seeds, onset):
+    """St, C_d and L_r against Re: each seed (a St of a seed with no street open), the mean ±
+    deviation, the same box and the unconfined classical answers, the two onset brackets."""
+    fig, axes = plt.subplots(1, 3, figsize=(12, 4.4), constrained_layout=True)
+    reynolds = np.array([row["reynolds"] for row in rows])
+    span = np.linspace(max(10.0, 0.8 * reynolds.min()), 1.1 * reynolds.max(), 200)
+    panels = (("strouhal", "Strouhal number f D / U", "same_box_strouhal",
+               strouhal_williamson, "Williamson (1988), unconfined"),
+              ("drag_coefficient", "drag coefficient C_d", "same_box_drag_coefficient",
+               drag_dennis_chang, "Dennis & Chang (1970), unconfined"),
+              ("wake_length_d", "closed wake L_r / D", "same_box_wake_length_d",
+               wake_length_dennis_chang, "Dennis & Chang (1970), unconfined"))
+    (low, high, _), (box_low, box_high), _ = onset
+    for ax, (quantity, label, box, classical, source) in zip(axes, panels):
+        if np.isfinite(box_low):
+            ax.axvspan(box_low, box_high, color="C3", alpha=0.15, lw=0,
+                       label="the box's onset bracket")
+        if np.isfinite(low) and np.isfinite(high):
+            ax.axvspan(low, high, color="C0", alpha=0.08, lw=0,
+                       label="the particles' onset bracket")
+        for row, numbers in zip(rows, seeds):   # a St of no street: open, not in the mean
+            for judged in (True, False):
+                shown = [n[quantity] for n in numbers
+                         if (n["street"] or quantity not in SHEDDING) == judged]
+                ax.plot([row["reynolds"]] * len(shown), shown, "o", color="0.55", ms=4,
+                        mfc="0.55" if judged else "none",
+                        label=("a seed" if judged else "a seed with no street") if shown else None)
+        ax.errorbar(reynolds, [row[quantity] for row in rows],
+                    yerr=[row[f"{quantity}_deviation"] for row in rows], fmt="s", color="C0",
+                    capsize=3, label="particles: mean ± deviation over the seeds")
+        ax.plot(reynolds, [row[box] for row in rows], "^--", color="C3",
+                label="the same box (Navier-Stokes)")
+        ax.plot(span, classical(span), "-" if classical is strouhal_williamson else ":",
+                color="0.3", lw=1, label=source)
+        ax.set(xlabel="Re = U D / ν (measured)", ylabel=label)
+    handles = {}                                 # one legend for the three, each label once
+    for ax in axes:
+        handles.update(zip(*reversed(ax.get_legend_handles_labels())))
+    fig.legend(handles.values(), handles.keys(), fontsize=8, loc="outside lower center", ncol=4)
+    fig.suptitle(f"{experiment}: the wake against Re beside its same box", fontsize=10)
+    write_atomically(path, lambda temporary: fig.savefig(temporary, dpi=150, format="png"))
+    plt.close(fig)
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__,
+                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("output", type=pathlib.Path, help="output prefix (OUT.csv, .md, .png)")
+    parser.add_argument("--results", type=pathlib.Path, default=pathlib.Path("results"),
+                        help="the workflow's results folder (criteria/, navier_stokes/)")
+    parser.add_argument("--experiment", required=True)
+    parser.add_argument("--cases", nargs="+", required=True,
+                        help="the experiment's variants, one wake at several Re")
+    parser.add_argument("--seeds", nargs="+", type=int, required=True)
+    args = parser.parse_args(argv)
+    cases = sorted((read_case(args.results, args.experiment, case, args.seeds)
+                    for case in args.cases), key=lambda case: case[0]["reynolds"])
+    rows, seeds = [row for row, _ in cases], [numbers for _, numbers in cases]
+    judged = [against_same_box(row) for row in rows]
+    particles, box = onset_bracket(rows), box_onset(rows)
+    onset = (particles, box, onset_against_box(particles[:2], box))
+    text = io.StringIO()
+    fields = list(rows[0]) + [key for key in judged[0] if key not in rows[0]]
+    writer = csv.DictWriter(text, fieldnames=fields + ["onset_low", "onset_high", "onset_note"],
+                            lineterminator="\n")
+    writer.writeheader()
+    writer.writerows({**row, **found} for row, found in zip(rows, judged))
+    writer.writerow({"case": "onset", "onset_low": particles[0], "onset_high": particles[1],
+                     "onset_note": particles[2], "same_box_onset_low": box[0],
+                     "same_box_onset_high": box[1], "meets": onset[2][0], "why": onset[2][1]})
+    write_text(text.getvalue(), args.output.with_suffix(".csv"))
+    write_text(markdown(args.experiment, rows, judged, onset), args.output.with_suffix(".md"))
+    figure(args.output.with_suffix(".png"), args.experiment, rows, seeds, onset)
+    print(f"written: {args.output}.csv, .md and .png")
+    return 0
+
+
+def rule_arguments(snakemake):
+    """The command line of the ``reynolds_curve`` job."""
+    return [str(pathlib.Path(snakemake.output[0]).with_suffix("")), "--results",
+            str(snakemake.params.results), "--experiment", snakemake.params.experiment,
+            "--cases", *snakemake.params.cases, "--seeds", *map(str, snakemake.params.seeds)]
+
+
+if __name__ == "__main__":      # by hand, or by Snakemake's script: directive
+    sys.exit(workflow.run(main, rule_arguments))
