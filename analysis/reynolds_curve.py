@@ -29,8 +29,8 @@ from mifluid.analysis.criteria.wake import (drag_dennis_chang, strouhal_williams
 from mifluid.apps import workflow  # noqa: E402
 from mifluid.io.atomic import write_atomically, write_text  # noqa: E402
 from mifluid.io.markdown import significant  # noqa: E402
-from mifluid.study.convergence import (SHEDDING, against_same_box, onset_against_box,  # noqa: E402
-                                       onset_bracket, read_case)
+from mifluid.study.convergence import (SHEDDING, UNMEASURED, against_same_box,  # noqa: E402
+                                       onset_against_box, onset_bracket, read_case)
 
 VERDICT = {True: "yes", False: "no", None: "cannot tell"}
 
@@ -59,7 +59,7 @@ def markdown(experiment, rows, judged, onset):
              "|---|---:|---:|---:|---:|---|---:|---|---:|---|---:|---|"]
     for row, found in zip(rows, judged):
         lines.append(
-            f"| {row['case']} | {significant(row['reynolds'])} | {significant(row['mach'], 2)} | "
+            f"| {row['case']} | {significant(row['reynolds'])}{'' if row['reynolds_resolved'] else '*'} | {significant(row['mach'], 2)} | "
             f"{significant(row['resolution'])} | {row['streets']}/{row['seeds']} | "
             f"{plus_minus(row['strouhal'], row['strouhal_deviation'])} | "
             f"{significant(row['same_box_strouhal'])} | "
@@ -80,6 +80,8 @@ def markdown(experiment, rows, judged, onset):
               "seeds judged a street, Re and Ma the fluid's measured at U / D; ± is the "
               "standard deviation over the seeds; each box is lattice Boltzmann at the case's "
               "own Re and the body's D as the fluid sees it (analysis/same_box.py)."]
+    if not all(row["reynolds_resolved"] for row in rows):
+        lines += ["", "\\* " + UNMEASURED]
     return "\n".join(lines) + "\n"
 
 

@@ -25,7 +25,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 from mifluid.apps import workflow  # noqa: E402
 from mifluid.io.atomic import write_atomically, write_text  # noqa: E402
 from mifluid.io.markdown import significant  # noqa: E402
-from mifluid.study.convergence import change, ratio_error, read_case  # noqa: E402
+from mifluid.study.convergence import UNMEASURED, change, ratio_error, read_case  # noqa: E402
 
 
 def signed(value):
@@ -50,7 +50,7 @@ def markdown(experiment, rows, changes):
     for row in rows.values():
         lines.append(
             f"| {row['case']} | {significant(row['resolution'])} | "
-            f"{significant(row['reynolds'])} | {significant(row['mach'], 2)} | "
+            f"{significant(row['reynolds'])}{'' if row['reynolds_resolved'] else '*'} | {significant(row['mach'], 2)} | "
             f"{significant(row['slip_length_d'], 2)} | {row['streets']}/{row['seeds']} | "
             f"{plus_minus(row['strouhal'], row['strouhal_deviation'])} | "
             f"{significant(row['same_box_strouhal'])} | "
@@ -65,6 +65,8 @@ def markdown(experiment, rows, changes):
               "cases is answered by their boxes. St is read on the seeds judged a street alone; "
               "± over St is their standard deviation, over a ratio or a change their standard "
               "error (deviation / √n)."]
+    if not all(row["reynolds_resolved"] for row in rows.values()):
+        lines += ["", "\\* " + UNMEASURED]
     return "\n".join(lines) + "\n"
 
 

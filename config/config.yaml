@@ -47,7 +47,7 @@ profiles:
       cases: [re95_solid, re95_solid_r30, re95_solid_r40]
     reynolds_curve:        # the no-slip wake against Re beside its same box, and its onset (issue 41)
       experiment: E3_street
-      cases: [re20_solid, re40_solid, re60_solid, re95_solid, re120_solid]
+      cases: [re20_solid, re40_solid, re60_solid, re80_solid, re95_solid, re120_solid]
     st_split:              # which ingredient moves the street's St over its same box's (issue 41)
       experiment: E3_street
       changes:
@@ -471,8 +471,18 @@ experiments:
         regime: {speed: 0.057}
         analysis: {diameter: seen}
         only: [full]
+      re80_solid:         # U 0.075 m/s, Ma 0.41: 1,050 s, 20 periods of D / (0.22 U) after
+        # the 5 D / U of formation
+        overrides: [*solid, "groups.fluid.velocity=[0.075, 0]", "forcing.flow.velocity=0.075",
+                    "forcing.inflow={groups: [fluid], axis: x, velocity: 0.075 m/s,
+                     region: {lower: [8.0 m, 0 m], upper: [9.6 m, 4.8 m]},
+                     refresh: {time: 2.4 s, temperature: 1e-5 J}}", "duration=1050 s"]
+        claims: {von_karman: true}
+        regime: {speed: 0.075}
+        analysis: {diameter: seen}
+        only: [full]
       re120_solid:        # U 0.11 m/s, Ma 0.60: above the street's Mach bound of 0.5, run for the
-        # trend of St over its same box with Ma (0.31, 0.49, 0.60 at one resolution); 900 s
+        # trend of St over its same box with Ma (0.31, 0.41, 0.49, 0.60 at one resolution); 900 s
         overrides: [*solid, "groups.fluid.velocity=[0.11, 0]", "forcing.flow.velocity=0.11",
                     "forcing.inflow={groups: [fluid], axis: x, velocity: 0.11 m/s,
                      region: {lower: [8.0 m, 0 m], upper: [9.6 m, 4.8 m]},

@@ -31,8 +31,9 @@ def test_a_sequence_that_allows_no_limit_says_why(resolutions, values, why):
 
 
 def record(st, cd, drag=0.16, lift_rms=0.09, resolution=20.0, street=True, reynolds=97.0,
-           wake=0.9):
-    return {"regime": {"resolution": resolution, "reynolds": reynolds, "mach": 0.49},
+           wake=0.9, resolved=True):
+    return {"regime": {"resolution": resolution, "reynolds": reynolds, "mach": 0.49,
+                       "nu_flow_resolved": resolved},
             "verdicts": [
                 {"phenomenon": "von_karman", "passed": street,
                  "details": {"probe_strouhal": st, "lift_strouhal": st + 0.004,
@@ -197,6 +198,9 @@ def test_a_case_is_judged_against_its_box_by_the_goals():
     assert found["meets"] is False and found["why"] == "L_r 25.0% from the box's"
     assert against_same_box(curve_row(20, 1, box=steady))["meets"] is False
     assert against_same_box(curve_row(20, 0))["meets"] is None                 # no box
+    unmeasured = {**curve_row(20, 0, box=steady), "reynolds_resolved": False}
+    found = against_same_box(unmeasured)
+    assert found["meets"] is None and found["why"].startswith("Re not measured")
 
 
 def test_the_reynolds_curve_table_and_figure_from_a_results_folder(tmp_path):
@@ -218,7 +222,8 @@ def test_the_reynolds_curve_table_and_figure_from_a_results_folder(tmp_path):
         folder.mkdir(parents=True)
         for seed, offset in ((1, -0.002), (2, 0.0), (3, 0.002)):
             (folder / f"seed{seed}.json").write_text(json.dumps(record(
-                0.2 + offset, cd, street=street, reynolds=re, wake=wake)))
+                0.2 + offset, cd, street=street, reynolds=re, wake=wake,
+                resolved=case != "re20" or seed != 2)))       # one seed's Re extrapolated
         (boxes / f"{case}.json").write_text(json.dumps(
             {"answer": {"probe_strouhal": box_st, "drag_coefficient": box_cd,
                         "wake_length_d": box_wake},
@@ -234,7 +239,8 @@ def test_the_reynolds_curve_table_and_figure_from_a_results_folder(tmp_path):
     assert table.index("| re20 |") < table.index("| re40 |") < table.index("| re60 |")
     assert "| re40 | 40 | 0.49 | 20 | 0/3 | – | – | 1.52 ± " in table      # steady: no St
     assert "yes: L_r 4.3% from the box's, C_d 5.0% from the box's |" in table
-    assert "no: C_d 21.2% from the box's |" in table
+    assert "| re20 | 20* |" in table and "cannot tell: Re not measured" in table
+    assert "\\* Re not measured: ν at U / D lies outside" in table
     assert "no: St 17.6% from the box's |" in table                 # 0.2 against 0.17
     assert "no: St 5.3% from the box's |" in table                  # 0.2 against 0.19
     assert ("the particles between Re 40 (no street in any seed) and 60 (a street in every "

@@ -168,6 +168,7 @@ def test_characterize_takes_re_from_the_flow_curve(scenes, tmp_path, capsys, mon
     assert regime["nu_flow_m2_s"] == pytest.approx((2e-3 + 0.01 * 0.125) / (31.25 * 0.125), rel=1e-3)
     assert regime["reynolds"] == pytest.approx(0.05 * 0.4 / regime["nu_flow_m2_s"])
     assert regime["reynolds_wave"] == pytest.approx(0.05 * 0.4 / 1.5e-3)
+    assert regime["nu_flow_resolved"] is True            # U / L among the resolved rates
     assert any("yield stress" in r for r in outside(regime, {"reynolds": [1, None]}))
     out = capsys.readouterr().out
     assert "yield stress 0.002" in out and "(resolved)" in out and "nu at U / L" in out
@@ -336,3 +337,26 @@ def test_characterize_shows_its_progress_on_a_terminal(scenes, tmp_path):
     piped = subprocess.run([sys.executable, "-m", "mifluid", *words, "-o", str(tmp_path / "p")],
                            capture_output=True, text=True, timeout=300, check=True)
     assert "step/s" not in piped.stderr
+
+
+def test_a_viscosity_at_a_rate_below_the_resolved_stresses_is_called_an_extrapolation(
+        monkeypatch):
+    """A flow curve whose two slowest points have stresses within two errors of zero: ν at
+    U / L among them comes from the fit but is flagged, and the method says so."""
+    from mifluid.study.regime import resolved_rates, with_flow_curve
+
+    def noisy(scene, group, rates, **options):
+        return [{"nominal_rate_1_s": r, "shear_rate_1_s": r, "stress_n_m": 0.02 * r,
+                 "stress_stderr_n_m": 1e-3 if r < 0.07 else 1e-5, "nu_m2_s": 0.02 / 31.25,
+                 "profile_r2": 0.99} for r in rates]
+    monkeypatch.setattr("mifluid.study.regime.measure_flow_curve", noisy)
+    regime = {"group": "fluid", "length_m": 0.4, "speed_m_s": 0.01, "reynolds": 3.0}
+    found = with_flow_curve(regime, "config/scenes/e3_pressure.yaml", [1, 2, 4, 8, 16])
+    assert resolved_rates(found["flow_curve"]) == pytest.approx((0.1, 0.4))   # > 2 errors
+    assert found["nu_flow_resolved"] is False
+    assert "U / L 0.025 1/s outside the rates whose stress is resolved (0.1-0.4 1/s)" \
+        in found["nu_flow_method"]
+    inside = with_flow_curve({**regime, "speed_m_s": 0.04}, "config/scenes/e3_pressure.yaml",
+                             [1, 2, 4, 8])
+    assert inside["nu_flow_resolved"] is True and "extrapolation" not in inside["nu_flow_method"]
+    assert resolved_rates([]) is None

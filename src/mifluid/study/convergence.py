@@ -38,13 +38,18 @@ SHEDDING = ("strouhal", "lift_strouhal")   # a frequency: read only on the seeds
 # spread at most 3 %; a steady wake's closed length L_r and C_d within 10 %; the onset Re
 # within 10 %.
 GOALS = {"strouhal": 0.05, "strouhal_spread": 0.03, "steady": 0.10, "onset": 0.10}
+UNMEASURED = ("Re not measured: ν at U / D lies outside the rates of the flow curve whose "
+              "stress is resolved (more than twice its error), so it is the fit's extrapolation "
+              "(mifluid.study.regime.resolved_rates), and so is the Re of its same box.")
 LIMITS = {"strouhal": True, "drag_coefficient": True, "strouhal_over_same_box": False}
 # (quantity: whether its limit needs one Re)
 
 
 def street_numbers(record):
     """The numbers of one seed's criteria record: {quantity: value (NaN where not found)}, the
-    seed's resolution, Re, Ma and wall slip b / D, and whether it was judged a street."""
+    seed's resolution, Re, Ma and wall slip b / D, whether its Re is measured (ν at U / D
+    within the flow curve's resolved rates; a record without a flow curve counts as measured)
+    and whether it was judged a street."""
     verdicts = {v["phenomenon"]: v for v in record["verdicts"]}
     wake = verdicts.get("von_karman", {}).get("details", {})
     force = verdicts.get("two_way_force", {}).get("details", {})
@@ -63,6 +68,7 @@ def street_numbers(record):
             "resolution": number(regime.get("resolution")),
             "reynolds": number(regime.get("reynolds")), "mach": number(regime.get("mach")),
             "slip_length_d": number(regime.get("slip_length_l")),
+            "reynolds_resolved": regime.get("nu_flow_resolved") is not False,
             "street": bool(verdicts.get("von_karman", {}).get("passed"))}
 
 
@@ -82,7 +88,8 @@ def case_row(case, records, same_box=None):
     quantity's mean, deviation and spread over the seeds (a shedding frequency's over the seeds
     judged a street only); the same box's St and C_d."""
     seeds = [street_numbers(record) for record in records]
-    row = {"case": case, "seeds": len(seeds), "streets": sum(s["street"] for s in seeds)}
+    row = {"case": case, "seeds": len(seeds), "streets": sum(s["street"] for s in seeds),
+           "reynolds_resolved": all(s["reynolds_resolved"] for s in seeds)}
     for key in ("resolution", "reynolds", "mach", "slip_length_d"):
         row[key] = over_seeds([s[key] for s in seeds])[0]
     for quantity in QUANTITIES:
@@ -170,13 +177,16 @@ def against_same_box(row):
     """``row`` (:func:`case_row`) against its same box by :data:`GOALS`: {"kind": "shedding"
     where the box sheds (a finite St), "steady" where it does not, "" without a box; the
     ratios of St, C_d and L_r to the box's; "meets": True, False, or None where it cannot be
-    told; "why" in words}. A shedding box needs a street in every seed, St within 5 % and a
-    spread ≤ 3 %; a steady one no street, L_r and C_d within 10 %."""
+    told (no box, or Re not measured); "why" in words}. A shedding box needs a street in every
+    seed, St within 5 % and a spread ≤ 3 %; a steady one no street, L_r and C_d within 10 %."""
     out = {"strouhal_ratio": row["strouhal_over_same_box"],
            "drag_ratio": row["drag_coefficient"] / row["same_box_drag_coefficient"],
            "wake_length_ratio": row["wake_length_d"] / row["same_box_wake_length_d"]}
     if not np.isfinite(row["same_box_drag_coefficient"]):
         return {**out, "kind": "", "meets": None, "why": "no same box"}
+    if not row["reynolds_resolved"]:
+        return {**out, "kind": "", "meets": None, "why": "Re not measured (ν at U / D "
+                "outside the flow curve's resolved rates): its box is at an extrapolated Re"}
     if np.isfinite(row["same_box_strouhal"]):
         out["kind"] = "shedding"
         if row["streets"] < row["seeds"]:

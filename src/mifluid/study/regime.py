@@ -94,8 +94,10 @@ def with_flow_curve(regime, scene, factors, threads=None, progress=False,
     masses) at the shear rates ``factors`` × U / L: the points, the Herschel-Bulkley fit (with
     four points or more; its yield stress and whether it is resolved) and ν at U / L, the
     flow's own shear rate (from
-    the fit, else from the point nearest U / L), which then gives Re; the shear wave's ν and
-    Re stay as ``nu_m2_s`` and ``reynolds_wave``, a cross-check."""
+    the fit, else from the point nearest U / L), which then gives Re, with ``nu_flow_resolved``
+    whether U / L lies within the rates whose stress is resolved (:func:`resolved_rates`; else
+    ν is an extrapolation and the method says so); the shear wave's ν and Re stay as
+    ``nu_m2_s`` and ``reynolds_wave``, a cross-check."""
     group, length, speed = regime["group"], regime["length_m"], regime["speed_m_s"]
     scene = load_scene(scene)
     rate = speed / length
@@ -118,9 +120,22 @@ def with_flow_curve(regime, scene, factors, threads=None, progress=False,
         nearest = min(points, key=lambda p: abs(math.log(p["shear_rate_1_s"] / rate)))
         nu = nearest["nu_m2_s"]
         method = f"flow curve's point at {nearest['shear_rate_1_s']:.3g} 1/s (U / L {rate:.3g})"
+    resolved = resolved_rates(points)
+    inside = bool(resolved and resolved[0] <= rate <= resolved[1])
+    if not inside:
+        method += (f"; U / L {rate:.3g} 1/s outside the rates whose stress is resolved ("
+                   + (f"{resolved[0]:.3g}-{resolved[1]:.3g} 1/s" if resolved else "none")
+                   + "): an extrapolation, not a measurement")
     return {**regime, "flow_curve": measured, **fit, "has_yield_stress": fit.get("has_yield_stress"),
-            "nu_flow_m2_s": nu, "nu_flow_method": method,
+            "nu_flow_m2_s": nu, "nu_flow_method": method, "nu_flow_resolved": inside,
             "reynolds_wave": regime["reynolds"], "reynolds": speed * length / nu}
+
+
+def resolved_rates(points):
+    """(lowest, highest) shear rate (1/s) of the flow-curve ``points`` whose stress is resolved
+    (more than twice its error), or None: ν between them is measured, outside extrapolated."""
+    rates = [p["shear_rate_1_s"] for p in points if p["stress_n_m"] > 2 * p["stress_stderr_n_m"]]
+    return (min(rates), max(rates)) if rates else None
 
 
 def _wave_regime(scene, group, length, speed, particles, threads, progress, shear_duration):
