@@ -28,19 +28,11 @@ from mifluid.analysis.criteria.wake import (drag_dennis_chang, strouhal_williams
                                             wake_length_dennis_chang)
 from mifluid.apps import workflow  # noqa: E402
 from mifluid.io.atomic import write_atomically, write_text  # noqa: E402
-from mifluid.io.markdown import significant  # noqa: E402
+from mifluid.io.markdown import plus_minus, significant  # noqa: E402
 from mifluid.study.convergence import (SHEDDING, UNMEASURED, against_same_box,  # noqa: E402
                                        onset_against_box, onset_bracket, read_case)
 
 VERDICT = {True: "yes", False: "no", None: "cannot tell"}
-
-
-def plus_minus(value, deviation):
-    """``value ± deviation`` in 3 and 2 significant figures; a dash where there is no value."""
-    if not math.isfinite(value):
-        return "–"
-    return significant(value) + (f" ± {significant(deviation, 2)}"
-                                 if math.isfinite(deviation) else "")
 
 
 def box_onset(rows):
@@ -59,7 +51,7 @@ def markdown(experiment, rows, judged, onset):
              "|---|---:|---:|---:|---:|---|---:|---|---:|---|---:|---|"]
     for row, found in zip(rows, judged):
         lines.append(
-            f"| {row['case']} | {significant(row['reynolds'])}{'' if row['reynolds_resolved'] else '*'} | {significant(row['mach'], 2)} | "
+            f"| {row['case']} | {plus_minus(row['reynolds'], row['reynolds_stderr'])}{'' if row['reynolds_resolved'] else '*'} | {significant(row['mach'], 2)} | "
             f"{significant(row['resolution'])} | {row['streets']}/{row['seeds']} | "
             f"{plus_minus(row['strouhal'], row['strouhal_deviation'])} | "
             f"{significant(row['same_box_strouhal'])} | "
@@ -77,7 +69,8 @@ def markdown(experiment, rows, judged, onset):
               "Goals (issue 41): where the box sheds, a street in every seed, St within 5 % of "
               "the box's and the seeds' spread (deviation / mean) ≤ 3 %; where it is steady, "
               "no street and L_r and C_d within 10 %. St is the wake probe's f D / U on the "
-              "seeds judged a street, Re and Ma the fluid's measured at U / D; ± is the "
+              "seeds judged a street, Re and Ma the fluid's measured at U / D (Re ± the "
+              "standard error of the flow curve's fit at U / D); any other ± is the "
               "standard deviation over the seeds; each box is lattice Boltzmann at the case's "
               "own Re and the body's D as the fluid sees it (analysis/same_box.py)."]
     if not all(row["reynolds_resolved"] for row in rows):
@@ -87,7 +80,8 @@ def markdown(experiment, rows, judged, onset):
 
 def figure(path, experiment, rows, seeds, onset):
     """St, C_d and L_r against Re: each seed (a St of a seed with no street open), the mean ±
-    deviation, the same box and the unconfined classical answers, the two onset brackets."""
+    deviation (Re ± its error), the same box and the unconfined classical answers, the two
+    onset brackets."""
     fig, axes = plt.subplots(1, 3, figsize=(12, 4.4), constrained_layout=True)
     reynolds = np.array([row["reynolds"] for row in rows])
     span = np.linspace(max(10.0, 0.8 * reynolds.min()), 1.1 * reynolds.max(), 200)
@@ -113,8 +107,10 @@ def figure(path, experiment, rows, seeds, onset):
                         mfc="0.55" if judged else "none",
                         label=("a seed" if judged else "a seed with no street") if shown else None)
         ax.errorbar(reynolds, [row[quantity] for row in rows],
+                    xerr=[row["reynolds_stderr"] for row in rows],
                     yerr=[row[f"{quantity}_deviation"] for row in rows], fmt="s", color="C0",
-                    capsize=3, label="particles: mean ± deviation over the seeds")
+                    capsize=3, label="particles: mean ± deviation over the seeds "
+                                     "(Re ± its flow-curve error)")
         ax.plot(reynolds, [row[box] for row in rows], "^--", color="C3",
                 label="the same box (Navier-Stokes)")
         ax.plot(span, classical(span), "-" if classical is strouhal_williamson else ":",

@@ -24,21 +24,13 @@ import matplotlib.pyplot as plt  # noqa: E402
 
 from mifluid.apps import workflow  # noqa: E402
 from mifluid.io.atomic import write_atomically, write_text  # noqa: E402
-from mifluid.io.markdown import significant  # noqa: E402
+from mifluid.io.markdown import plus_minus, significant  # noqa: E402
 from mifluid.study.convergence import UNMEASURED, change, ratio_error, read_case  # noqa: E402
 
 
 def signed(value):
     """A change to 3 decimals with its sign; a dash where there is none (NaN)."""
     return f"{value:+.3f}" if math.isfinite(value) else "–"
-
-
-def plus_minus(value, error):
-    """``value ± error`` in 3 and 2 significant figures; the value alone where the error is
-    NaN (one seed), a dash where the value is."""
-    if not math.isfinite(value):
-        return "–"
-    return significant(value) + (f" ± {significant(error, 2)}" if math.isfinite(error) else "")
 
 
 def markdown(experiment, rows, changes):
@@ -50,7 +42,7 @@ def markdown(experiment, rows, changes):
     for row in rows.values():
         lines.append(
             f"| {row['case']} | {significant(row['resolution'])} | "
-            f"{significant(row['reynolds'])}{'' if row['reynolds_resolved'] else '*'} | {significant(row['mach'], 2)} | "
+            f"{plus_minus(row['reynolds'], row['reynolds_stderr'])}{'' if row['reynolds_resolved'] else '*'} | {significant(row['mach'], 2)} | "
             f"{significant(row['slip_length_d'], 2)} | {row['streets']}/{row['seeds']} | "
             f"{plus_minus(row['strouhal'], row['strouhal_deviation'])} | "
             f"{significant(row['same_box_strouhal'])} | "
@@ -64,7 +56,8 @@ def markdown(experiment, rows, changes):
               "the case's own measured Re (analysis/same_box.py), so a change of Re between two "
               "cases is answered by their boxes. St is read on the seeds judged a street alone; "
               "± over St is their standard deviation, over a ratio or a change their standard "
-              "error (deviation / √n)."]
+              "error (deviation / √n), over Re the standard error of the flow curve's fit "
+              "at U / D."]
     if not all(row["reynolds_resolved"] for row in rows.values()):
         lines += ["", "\\* " + UNMEASURED]
     return "\n".join(lines) + "\n"

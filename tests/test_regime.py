@@ -169,9 +169,11 @@ def test_characterize_takes_re_from_the_flow_curve(scenes, tmp_path, capsys, mon
     assert regime["reynolds"] == pytest.approx(0.05 * 0.4 / regime["nu_flow_m2_s"])
     assert regime["reynolds_wave"] == pytest.approx(0.05 * 0.4 / 1.5e-3)
     assert regime["nu_flow_resolved"] is True            # U / L among the resolved rates
+    assert 0 < regime["reynolds_stderr"] < 0.01 * regime["reynolds"]   # points to 0.3 %
     assert any("yield stress" in r for r in outside(regime, {"reynolds": [1, None]}))
     out = capsys.readouterr().out
     assert "yield stress 0.002" in out and "(resolved)" in out and "nu at U / L" in out
+    assert f"Re = {regime['reynolds']:.3g} ± " in out
 
 
 def test_characterize_names_a_missing_group(scenes, capsys):

@@ -121,3 +121,36 @@ def test_the_flow_curves_viscosity_is_the_shear_waves_at_the_same_shear_rate():
     assert slow["nu_m2_s"] == pytest.approx(regime["nu_m2_s"], rel=0.3)
     assert fast["nu_m2_s"] < 0.67 * slow["nu_m2_s"]
     assert regime["reynolds"] == pytest.approx(0.05 * 0.4 / regime["nu_flow_m2_s"])
+
+
+@pytest.mark.parametrize("yield_stress", [2e-3, 0.0])
+def test_the_error_of_re_from_the_fit_is_the_scatter_of_re_over_noisy_flow_curves(
+        yield_stress):
+    """A flow curve σ = σ_y + 0.01 γ̇^0.8 N/m sampled at 0.25-4 × U / L with 5 % errors: Re
+    from each of 400 noisy realisations scatters as the first-order error that the fit gives
+    (within 20 %) where the yield stress is clear of its bound σ_y ≥ 0; at the bound (σ_y = 0,
+    a liquid) the bound narrows the scatter and the first-order error is the larger one."""
+    from mifluid.study.regime import flow_reynolds_stderr
+    speed, length, density = 0.09, 0.8, 31.25
+    rates = np.array([0.25, 0.5, 1, 2, 4]) * speed / length
+    exact = yield_stress + 0.01 * rates ** 0.8
+    rng = np.random.default_rng(7)
+
+    def regime(stresses):
+        points = [{"shear_rate_1_s": r, "stress_n_m": s, "stress_stderr_n_m": 0.05 * e}
+                  for r, s, e in zip(rates, stresses, exact)]
+        fit = rheology.fit_flow_curve(rates, stresses, 0.05 * exact)
+        nu = rheology.apparent_viscosity(fit, speed / length, density)
+        return {"flow_curve": points, "speed_m_s": speed, "length_m": length,
+                "nu_flow_method": "Herschel-Bulkley fit of the flow curve at U / L",
+                "reynolds": speed * length / nu}
+
+    samples = [regime(exact * (1 + rng.normal(0, 0.05, len(rates)))) for _ in range(400)]
+    scatter = np.std([s["reynolds"] for s in samples], ddof=1)
+    error = flow_reynolds_stderr(regime(exact))
+    if yield_stress:
+        assert error == pytest.approx(scatter, rel=0.2)
+    else:
+        assert scatter < error < 2 * scatter
+    assert np.isnan(flow_reynolds_stderr({**regime(exact), "nu_flow_method": "flow curve's "
+                                          "point at 0.1 1/s"}))

@@ -734,7 +734,9 @@ def _characterize(args):
               f"{regime['slip_length_m']:.3g} ± {regime['slip_length_stderr_m']:.2g} m "
               f"({regime['slip_length_l']:.3g} L), sliding at {regime['slip_fraction']:.0%} of "
               f"the wall's relative speed, profile r² {regime['slip_profile_r2']:.3f}")
-    print(f"  Re = {regime['reynolds']:.3g}   Ma = {regime['mach']:.3g}   "
+    error = regime.get("reynolds_stderr", float("nan"))
+    shown = f" ± {error:.2g}" if error == error else ""
+    print(f"  Re = {regime['reynolds']:.3g}{shown}   Ma = {regime['mach']:.3g}   "
           f"{regime['resolution']:.3g} particles across L   {regime['flow_times']:.3g} flow times")
     if args.match is not None:
         match = regime["match"]

@@ -7,3 +7,11 @@ def significant(value, digits=3):
     if value is None or value != value:
         return "–"
     return f"{value:.{digits}g}"
+
+
+def plus_minus(value, error):
+    """``value ± error`` in 3 and 2 significant figures; the value alone where the error is
+    NaN (one seed), "–" where the value is."""
+    if value is None or value != value:
+        return "–"
+    return significant(value) + (f" ± {significant(error, 2)}" if error == error else "")

@@ -29,6 +29,8 @@ import math
 
 import numpy as np
 
+from .regime import flow_reynolds_stderr
+
 QUANTITIES = ("strouhal", "lift_strouhal", "drag_coefficient", "lift_amplitude",
               "wake_length_d")
 ORDERS = (0.5, 4.0)           # the orders p a resolution sequence may show
@@ -47,7 +49,8 @@ LIMITS = {"strouhal": True, "drag_coefficient": True, "strouhal_over_same_box": 
 
 def street_numbers(record):
     """The numbers of one seed's criteria record: {quantity: value (NaN where not found)}, the
-    seed's resolution, Re, Ma and wall slip b / D, whether its Re is measured (ν at U / D
+    seed's resolution, Re (and its error from the flow curve's fit), Ma and wall slip b / D,
+    whether its Re is measured (ν at U / D
     within the flow curve's resolved rates; a record without a flow curve counts as measured)
     and whether it was judged a street."""
     verdicts = {v["phenomenon"]: v for v in record["verdicts"]}
@@ -66,7 +69,9 @@ def street_numbers(record):
             "drag_coefficient": number(cd), "lift_amplitude": amplitude,
             "wake_length_d": number(wake.get("recirculation_length_D")),
             "resolution": number(regime.get("resolution")),
-            "reynolds": number(regime.get("reynolds")), "mach": number(regime.get("mach")),
+            "reynolds": number(regime.get("reynolds")),
+            "reynolds_stderr": flow_reynolds_stderr(regime),
+            "mach": number(regime.get("mach")),
             "slip_length_d": number(regime.get("slip_length_l")),
             "reynolds_resolved": regime.get("nu_flow_resolved") is not False,
             "street": bool(verdicts.get("von_karman", {}).get("passed"))}
@@ -90,7 +95,7 @@ def case_row(case, records, same_box=None):
     seeds = [street_numbers(record) for record in records]
     row = {"case": case, "seeds": len(seeds), "streets": sum(s["street"] for s in seeds),
            "reynolds_resolved": all(s["reynolds_resolved"] for s in seeds)}
-    for key in ("resolution", "reynolds", "mach", "slip_length_d"):
+    for key in ("resolution", "reynolds", "reynolds_stderr", "mach", "slip_length_d"):
         row[key] = over_seeds([s[key] for s in seeds])[0]
     for quantity in QUANTITIES:
         judged = [s for s in seeds if s["street"] or quantity not in SHEDDING]

@@ -35,7 +35,8 @@ import numpy as np
 from ..analysis.criteria import Verdict
 from ..engine import BlowUp, UnstableScene
 from ..scene import load_scene
-from .rheology import apparent_viscosity, fit_flow_curve, mass_density, measure_flow_curve
+from .rheology import (apparent_viscosity, fit_flow_curve, fitted_stress_stderr, herschel_bulkley,
+                       mass_density, measure_flow_curve)
 from .slip import check_wall, measure_slip
 from .waves import fluid_sample, group_density, measure_sound_speed, measure_viscosity
 
@@ -126,9 +127,25 @@ def with_flow_curve(regime, scene, factors, threads=None, progress=False,
         method += (f"; U / L {rate:.3g} 1/s outside the rates whose stress is resolved ("
                    + (f"{resolved[0]:.3g}-{resolved[1]:.3g} 1/s" if resolved else "none")
                    + "): an extrapolation, not a measurement")
-    return {**regime, "flow_curve": measured, **fit, "has_yield_stress": fit.get("has_yield_stress"),
-            "nu_flow_m2_s": nu, "nu_flow_method": method, "nu_flow_resolved": inside,
-            "reynolds_wave": regime["reynolds"], "reynolds": speed * length / nu}
+    out = {**regime, "flow_curve": measured, **fit, "has_yield_stress": fit.get("has_yield_stress"),
+           "nu_flow_m2_s": nu, "nu_flow_method": method, "nu_flow_resolved": inside,
+           "reynolds_wave": regime["reynolds"], "reynolds": speed * length / nu}
+    return {**out, "reynolds_stderr": flow_reynolds_stderr(out)}
+
+
+def flow_reynolds_stderr(regime):
+    """The standard error of a regime's Re from its flow curve's fit: Re δσ / σ, the fitted
+    stress's first-order error at U / L over that stress (:func:`.rheology.fitted_stress_stderr`,
+    the points refitted); NaN where Re does not come from a fit."""
+    points = [p for p in regime.get("flow_curve") or [] if "failed" not in p]
+    if len(points) < FIT_POINTS or not regime.get("nu_flow_method", "").startswith(
+            "Herschel-Bulkley"):
+        return float("nan")
+    fit = fit_flow_curve([p["shear_rate_1_s"] for p in points], [p["stress_n_m"] for p in points],
+                         [p["stress_stderr_n_m"] for p in points])
+    rate = regime["speed_m_s"] / regime["length_m"]
+    stress = herschel_bulkley(rate, fit["yield_stress_n_m"], fit["consistency"], fit["flow_index"])
+    return float(regime["reynolds"] * fitted_stress_stderr(fit, rate) / stress)
 
 
 def resolved_rates(points):

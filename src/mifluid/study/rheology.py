@@ -174,8 +174,9 @@ def herschel_bulkley(rate, yield_stress, consistency, index):
 
 
 def fit_flow_curve(rates, stresses, errors=None):
-    """Fit :func:`herschel_bulkley` to a flow curve; a dict of σ_y, K, n and their standard
-    errors, and whether a yield stress is resolved (σ_y more than twice its error)."""
+    """Fit :func:`herschel_bulkley` to a flow curve; a dict of σ_y, K, n, their standard
+    errors and ``covariance`` (3 × 3, in that order), and whether a yield stress is resolved
+    (σ_y more than twice its error)."""
     rates, stresses = np.asarray(rates, float), np.asarray(stresses, float)
     sigma = None if errors is None else np.maximum(np.asarray(errors, float), 1e-12)
     guess = (0.0, float(np.median(stresses / rates)), 1.0)
@@ -187,7 +188,16 @@ def fit_flow_curve(rates, stresses, errors=None):
     return {"yield_stress_n_m": values[0], "yield_stress_stderr_n_m": stderr[0],
             "consistency": values[1], "consistency_stderr": stderr[1],
             "flow_index": values[2], "flow_index_stderr": stderr[2],
-            "has_yield_stress": bool(values[0] > 2 * stderr[0])}
+            "has_yield_stress": bool(values[0] > 2 * stderr[0]),
+            "covariance": covariance.tolist()}
+
+
+def fitted_stress_stderr(fit, rate):
+    """The standard error (N/m) of the fitted σ(γ̇) at ``rate`` (1/s), to first order in the
+    fit's covariance C: √(g C gᵀ), g = ∂σ/∂(σ_y, K, n) = (1, γ̇ⁿ, K γ̇ⁿ ln γ̇)."""
+    power = rate ** fit["flow_index"]
+    gradient = np.array([1.0, power, fit["consistency"] * power * np.log(rate)])
+    return float(np.sqrt(gradient @ np.asarray(fit["covariance"]) @ gradient))
 
 
 def apparent_viscosity(fit, rate, mass_density):
