@@ -3,6 +3,7 @@ back from synthetic sequences with a known answer, and a sequence that allows no
 
 import math
 
+import numpy as np
 import pytest
 
 from mifluid.study.convergence import (against_same_box, case_row, extrapolated, limits,
@@ -31,9 +32,9 @@ def test_a_sequence_that_allows_no_limit_says_why(resolutions, values, why):
 
 
 def record(st, cd, drag=0.16, lift_rms=0.09, resolution=20.0, street=True, reynolds=97.0,
-           wake=0.9, resolved=True):
+           wake=0.9, resolved=True, regime=None):
     return {"regime": {"resolution": resolution, "reynolds": reynolds, "mach": 0.49,
-                       "nu_flow_resolved": resolved},
+                       "nu_flow_resolved": resolved, **(regime or {})},
             "verdicts": [
                 {"phenomenon": "von_karman", "passed": street,
                  "details": {"probe_strouhal": st, "lift_strouhal": st + 0.004,
@@ -211,6 +212,20 @@ def test_the_reynolds_curve_table_and_figure_from_a_results_folder(tmp_path):
     import subprocess
     import sys
     root = pathlib.Path(__file__).parent.parent
+    length, density = 0.8, 31.25                  # one fluid: σ = 0.01 γ̇^0.8 N/m at every U
+
+    def flow_curve(speed):
+        rates = np.array([0.25, 0.5, 1, 2, 4]) * speed / length
+        return {"speed_m_s": speed, "length_m": length, "flow_curve": [
+            {"shear_rate_1_s": r, "stress_n_m": 0.01 * r ** 0.8, "nu_m2_s":
+             0.01 * r ** 0.8 / (density * r), "stress_stderr_n_m": 5e-4 * r ** 0.8}
+            for r in rates]}
+
+    def pooled_re(speed):                         # U L / ν(U / L) of that law
+        rate = speed / length
+        return speed * length * density * rate / (0.01 * rate ** 0.8)
+
+    speeds = {"re40": 0.04, "re20": 0.02, "re60": 0.06, "re97": 0.09}
     cases = {"re40": (40.0, False, 1.52, 2.2, 1.60, 2.3, math.nan),     # C_d 5 %, L_r 4 %
              "re20": (20.0, False, 2.05, 0.9, 2.60, 0.94, math.nan),    # C_d 21 % off
              "re60": (60.0, True, 1.4, 1.5, 1.40, 1.5, 0.17),
@@ -223,7 +238,8 @@ def test_the_reynolds_curve_table_and_figure_from_a_results_folder(tmp_path):
         for seed, offset in ((1, -0.002), (2, 0.0), (3, 0.002)):
             (folder / f"seed{seed}.json").write_text(json.dumps(record(
                 0.2 + offset, cd, street=street, reynolds=re, wake=wake,
-                resolved=case != "re20" or seed != 2)))       # one seed's Re extrapolated
+                resolved=case != "re20" or seed != 2,         # one seed's Re extrapolated
+                regime=flow_curve(speeds[case]))))
         (boxes / f"{case}.json").write_text(json.dumps(
             {"answer": {"probe_strouhal": box_st, "drag_coefficient": box_cd,
                         "wake_length_d": box_wake},
@@ -237,7 +253,10 @@ def test_the_reynolds_curve_table_and_figure_from_a_results_folder(tmp_path):
     assert done.returncode == 0, done.stderr
     table = out.with_suffix(".md").read_text()
     assert table.index("| re20 |") < table.index("| re40 |") < table.index("| re60 |")
-    assert "| re40 | 40 | 0.49 | 20 | 0/3 | – | – | 1.52 ± " in table      # steady: no St
+    assert (f"| re40 | 40 | {pooled_re(0.04):.3g} ± 0.8 | 0.49 | 20 | 0/3 | – | – | 1.52 ± "
+            in table)                                              # steady: no St
+    assert f"| re60 | 60 | {pooled_re(0.06):.3g} ± " in table      # the one fluid's Re
+    assert "the 20 points of the 4 cases' flow curves fitted as one" in table
     assert "yes: L_r 4.3% from the box's, C_d 5.0% from the box's |" in table
     assert "| re20 | 20* |" in table and "cannot tell: Re not measured" in table
     assert "\\* Re not measured: ν at U / D lies outside" in table

@@ -154,3 +154,33 @@ def test_the_error_of_re_from_the_fit_is_the_scatter_of_re_over_noisy_flow_curve
         assert scatter < error < 2 * scatter
     assert np.isnan(flow_reynolds_stderr({**regime(exact), "nu_flow_method": "flow curve's "
                                           "point at 0.1 1/s"}))
+
+
+def test_flow_curves_of_one_fluid_pool_into_one_fit_and_two_fluids_do_not():
+    """Three regimes each with five points of σ = 0.01 γ̇^0.8 N/m about its own U / L, 5 %
+    noise: the pooled fit gives each regime's Re within three of its errors and χ² per degree of
+    freedom near 1; with one regime's fluid 1.5 times as viscous, χ²/dof far above 1."""
+    from mifluid.study.regime import pooled_flow_curve, pooled_reynolds
+    length, density = 0.8, 31.25
+    rng = np.random.default_rng(3)
+
+    def regime(speed, consistency=0.01):
+        rates = np.array([0.25, 0.5, 1, 2, 4]) * speed / length
+        exact = consistency * rates ** 0.8
+        stresses = exact * (1 + rng.normal(0, 0.05, len(rates)))
+        return {"speed_m_s": speed, "length_m": length, "flow_curve": [
+            {"shear_rate_1_s": r, "stress_n_m": s, "stress_stderr_n_m": 0.05 * e,
+             "nu_m2_s": s / (density * r)} for r, s, e in zip(rates, stresses, exact)]}
+
+    one = [regime(u) for u in (0.03, 0.06, 0.09)]
+    pooled = pooled_flow_curve(one)
+    assert pooled["points"] == 15 and pooled["mass_density"] == pytest.approx(density)
+    assert 0.3 < pooled["chi2_dof"] < 2.5
+    for r in one:
+        rate = r["speed_m_s"] / length
+        exact = r["speed_m_s"] * length * density * rate / (0.01 * rate ** 0.8)
+        reynolds, error, measured = pooled_reynolds(r, pooled)
+        assert measured and abs(reynolds - exact) < 3 * error < 0.1 * exact
+    assert pooled_flow_curve(one[:1] + [regime(0.06, 0.015)] + one[2:])["chi2_dof"] > 10
+    assert pooled_flow_curve([{"flow_curve": one[0]["flow_curve"][:3]}]) is None
+    assert np.isnan(pooled_reynolds(one[0], None)[0])

@@ -237,12 +237,17 @@ def onset_against_box(particles, box):
                   f"{centre:.3g}: cases nearer the onset are needed")
 
 
+def case_records(results, experiment, case, seeds):
+    """The criteria records ``criteria/EXPERIMENT/CASE/seedN.json`` of one case's ``seeds``."""
+    return [json.loads((results / "criteria" / experiment / case / f"seed{seed}.json")
+                       .read_text()) for seed in seeds]
+
+
 def read_case(results, experiment, case, seeds):
     """(row, per-seed numbers) of one case from a results folder: its criteria records
     ``criteria/EXPERIMENT/CASE/seedN.json`` and its same box ``navier_stokes/EXPERIMENT/CASE.json``
     where there is one (:func:`case_row`, :func:`street_numbers`)."""
-    records = [json.loads((results / "criteria" / experiment / case / f"seed{seed}.json")
-                          .read_text()) for seed in seeds]
+    records = case_records(results, experiment, case, seeds)
     box = results / "navier_stokes" / experiment / f"{case}.json"
     row = case_row(case, records, json.loads(box.read_text()) if box.is_file() else None)
     return row, [street_numbers(record) for record in records]

@@ -148,6 +148,46 @@ def flow_reynolds_stderr(regime):
     return float(regime["reynolds"] * fitted_stress_stderr(fit, rate) / stress)
 
 
+def pooled_flow_curve(regimes):
+    """One Herschel-Bulkley fit of the flow-curve points of several regimes of one fluid (each
+    measured about its own U / L): the fit, the number of points, χ² per degree of freedom of
+    the points about it (Σ ((σ − σ_fit) / δσ)² / (N − 3): near 1 where the regimes' curves are
+    one within their errors, well above where they disagree), the resolved rates of all the
+    points and the mass density ρ = σ / (ν γ̇) of the points (kg/m²); None with fewer than
+    ``FIT_POINTS`` points."""
+    points = [p for regime in regimes for p in regime.get("flow_curve") or []
+              if "failed" not in p]
+    if len(points) < FIT_POINTS:
+        return None
+    rates, stresses, errors = (np.array([p[key] for p in points], float) for key in
+                               ("shear_rate_1_s", "stress_n_m", "stress_stderr_n_m"))
+    fit = fit_flow_curve(rates, stresses, errors)
+    residuals = (stresses - herschel_bulkley(rates, fit["yield_stress_n_m"], fit["consistency"],
+                                             fit["flow_index"])) / np.maximum(errors, 1e-12)
+    density = np.median([p["stress_n_m"] / (p["nu_m2_s"] * p["shear_rate_1_s"])
+                         for p in points if p["nu_m2_s"]])
+    return {**fit, "points": len(points),
+            "chi2_dof": float(residuals @ residuals / max(len(points) - 3, 1)),
+            "resolved_rates": resolved_rates(points), "mass_density": float(density)}
+
+
+def pooled_reynolds(regime, pooled):
+    """(Re, its standard error, whether measured) of ``regime`` from a :func:`pooled_flow_curve`
+    of its fluid: U L / ν with ν = σ_fit(U / L) / (ρ U / L), the error Re δσ / σ (the fit's
+    first-order error at U / L, :func:`.rheology.fitted_stress_stderr`), measured where U / L lies
+    within the pooled points' resolved rates; NaNs and False without a pooled fit."""
+    if pooled is None:
+        return math.nan, math.nan, False
+    speed, length = regime["speed_m_s"], regime["length_m"]
+    rate = speed / length
+    stress = herschel_bulkley(rate, pooled["yield_stress_n_m"], pooled["consistency"],
+                              pooled["flow_index"])
+    reynolds = float(speed * length / apparent_viscosity(pooled, rate, pooled["mass_density"]))
+    resolved = pooled["resolved_rates"]
+    return (reynolds, float(reynolds * fitted_stress_stderr(pooled, rate) / stress),
+            bool(resolved and resolved[0] <= rate <= resolved[1]))
+
+
 def resolved_rates(points):
     """(lowest, highest) shear rate (1/s) of the flow-curve ``points`` whose stress is resolved
     (more than twice its error), or None: ν between them is measured, outside extrapolated."""
