@@ -50,7 +50,9 @@ def box_onset(rows):
 
 
 def markdown(experiment, rows, judged, onset, pooled):
-    """The cases beside their boxes and the goals, then the onset and the pooled flow curve."""
+    """The cases beside their boxes and the goals, then the onset and the pooled flow curve
+    (with the onset bracketed on its Re)."""
+    onset_pooled = onset_bracket([{**row, "reynolds": row["reynolds_pooled"]} for row in rows])
     lines = [f"# {experiment}: the wake against Re beside its same box", "",
              "| case | Re | Re, one flow curve | Ma | particles across D | streets | "
              "St (± seeds) | box St | C_d (± seeds) | box C_d | L_r / D (± seeds) | "
@@ -89,8 +91,9 @@ def markdown(experiment, rows, judged, onset, pooled):
                   f"{plus_minus(pooled['yield_stress_n_m'], pooled['yield_stress_stderr_n_m'])}"
                   f" N/m, n {plus_minus(pooled['flow_index'], pooled['flow_index_stderr'])}), "
                   f"χ² per degree of freedom {significant(pooled['chi2_dof'])} (near 1 where "
-                  "the cases' curves agree within their errors); each case's boxes were run at "
-                  "its own Re."]
+                  "the cases' curves agree within their errors); with that fit's Re the "
+                  f"particles' onset lies between Re {significant(onset_pooled[0])} and "
+                  f"{significant(onset_pooled[1])}. Each case's boxes were run at its own Re."]
     if not all(row["reynolds_resolved"] and row["reynolds_pooled_resolved"] for row in rows):
         lines += ["", "\\* " + UNMEASURED]
     return "\n".join(lines) + "\n"

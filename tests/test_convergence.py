@@ -257,6 +257,7 @@ def test_the_reynolds_curve_table_and_figure_from_a_results_folder(tmp_path):
             in table)                                              # steady: no St
     assert f"| re60 | 60 | {pooled_re(0.06):.3g} ± " in table      # the one fluid's Re
     assert "the 20 points of the 4 cases' flow curves fitted as one" in table
+    assert f"particles' onset lies between Re {pooled_re(0.04):.3g} and {pooled_re(0.06):.3g}" in table
     assert "yes: L_r 4.3% from the box's, C_d 5.0% from the box's |" in table
     assert "| re20 | 20* |" in table and "cannot tell: Re not measured" in table
     assert "\\* Re not measured: ν at U / D lies outside" in table
