@@ -93,7 +93,9 @@ def markdown(experiment, rows, judged, onset, pooled):
                   f"χ² per degree of freedom {significant(pooled['chi2_dof'])} (near 1 where "
                   "the cases' curves agree within their errors); with that fit's Re the "
                   f"particles' onset lies between Re {significant(onset_pooled[0])} and "
-                  f"{significant(onset_pooled[1])}. Each case's boxes were run at its own Re."]
+                  f"{significant(onset_pooled[1])}"
+                  + (f" ({onset_pooled[2]})" if onset_pooled[2] else "")
+                  + ". Each case's boxes were run at its own Re."]
     if not all(row["reynolds_resolved"] and row["reynolds_pooled_resolved"] for row in rows):
         lines += ["", "\\* " + UNMEASURED]
     return "\n".join(lines) + "\n"

@@ -189,6 +189,8 @@ def test_a_case_is_judged_against_its_box_by_the_goals():
     assert found["meets"] is False and "St 10.0% from the box's" in found["why"]
     found = against_same_box(curve_row(97, 2, box=shedding))
     assert found["meets"] is False and "a street in 2 of 3 seeds" in found["why"]
+    found = against_same_box(curve_row(97, 1, seeds=1, st=0.204, box=shedding))  # one seed
+    assert found["meets"] is False and found["why"] == "no seeds' spread (one street)"
     steady = {"answer": {"probe_strouhal": math.nan, "drag_coefficient": 2.0,
                          "wake_length_d": 0.8}}
     found = against_same_box(curve_row(20, 0, cd=2.1, wake=0.84, box=steady))   # 5 % both

@@ -199,7 +199,8 @@ def against_same_box(row):
                     f"{row['seeds']} seeds where the box sheds"}
         error, spread = abs(out["strouhal_ratio"] - 1), row["strouhal_spread"]
         misses = ([f"St {error:.1%} from the box's"] if not error <= GOALS["strouhal"] else []) \
-            + ([f"the seeds' spread {spread:.1%}"] if not spread <= GOALS["strouhal_spread"]
+            + ([f"the seeds' spread {spread:.1%}" if np.isfinite(spread) else
+                "no seeds' spread (one street)"] if not spread <= GOALS["strouhal_spread"]
                else [])
         return {**out, "meets": not misses,
                 "why": "; ".join(misses) or f"St {error:.1%} from the box's, spread {spread:.1%}"}
