@@ -91,7 +91,8 @@ def markdown(experiment, rows, judged, onset, pooled):
                   f"{plus_minus(pooled['yield_stress_n_m'], pooled['yield_stress_stderr_n_m'])}"
                   f" N/m, n {plus_minus(pooled['flow_index'], pooled['flow_index_stderr'])}), "
                   f"χ² per degree of freedom {significant(pooled['chi2_dof'])} (near 1 where "
-                  "the cases' curves agree within their errors); with that fit's Re the "
+                  "the cases' curves agree within their errors; its Re's errors are widened by "
+                  "its square root where above 1); with that fit's Re the "
                   f"particles' onset lies between Re {significant(onset_pooled[0])} and "
                   f"{significant(onset_pooled[1])}"
                   + (f" ({onset_pooled[2]})" if onset_pooled[2] else "")

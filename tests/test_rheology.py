@@ -159,7 +159,8 @@ def test_the_error_of_re_from_the_fit_is_the_scatter_of_re_over_noisy_flow_curve
 def test_flow_curves_of_one_fluid_pool_into_one_fit_and_two_fluids_do_not():
     """Three regimes each with five points of σ = 0.01 γ̇^0.8 N/m about its own U / L, 5 %
     noise: the pooled fit gives each regime's Re within three of its errors and χ² per degree of
-    freedom near 1; with one regime's fluid 1.5 times as viscous, χ²/dof far above 1."""
+    freedom near 1; with one regime's fluid 1.5 times as viscous, χ²/dof far above 1 and Re's
+    error widened by √(χ²/dof)."""
     from mifluid.study.regime import pooled_flow_curve, pooled_reynolds
     length, density = 0.8, 31.25
     rng = np.random.default_rng(3)
@@ -181,6 +182,10 @@ def test_flow_curves_of_one_fluid_pool_into_one_fit_and_two_fluids_do_not():
         exact = r["speed_m_s"] * length * density * rate / (0.01 * rate ** 0.8)
         reynolds, error, measured = pooled_reynolds(r, pooled)
         assert measured and abs(reynolds - exact) < 3 * error < 0.1 * exact
-    assert pooled_flow_curve(one[:1] + [regime(0.06, 0.015)] + one[2:])["chi2_dof"] > 10
+    two = pooled_flow_curve(one[:1] + [regime(0.06, 0.015)] + one[2:])
+    assert two["chi2_dof"] > 10
+    error = pooled_reynolds(one[0], two)[1]        # the Birge ratio widens the error
+    assert error == pytest.approx(np.sqrt(two["chi2_dof"]) * pooled_reynolds(
+        one[0], {**two, "chi2_dof": 1.0})[1])
     assert pooled_flow_curve([{"flow_curve": one[0]["flow_curve"][:3]}]) is None
     assert np.isnan(pooled_reynolds(one[0], None)[0])

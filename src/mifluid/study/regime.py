@@ -174,7 +174,8 @@ def pooled_flow_curve(regimes):
 def pooled_reynolds(regime, pooled):
     """(Re, its standard error, whether measured) of ``regime`` from a :func:`pooled_flow_curve`
     of its fluid: U L / ν with ν = σ_fit(U / L) / (ρ U / L), the error Re δσ / σ (the fit's
-    first-order error at U / L, :func:`.rheology.fitted_stress_stderr`), measured where U / L lies
+    first-order error at U / L, :func:`.rheology.fitted_stress_stderr`) times the Birge ratio
+    max(1, √(χ²/dof)) where the points scatter beyond their errors, measured where U / L lies
     within the pooled points' resolved rates; NaNs and False without a pooled fit."""
     if pooled is None:
         return math.nan, math.nan, False
@@ -184,7 +185,8 @@ def pooled_reynolds(regime, pooled):
                               pooled["flow_index"])
     reynolds = float(speed * length / apparent_viscosity(pooled, rate, pooled["mass_density"]))
     resolved = pooled["resolved_rates"]
-    return (reynolds, float(reynolds * fitted_stress_stderr(pooled, rate) / stress),
+    birge = max(1.0, math.sqrt(pooled["chi2_dof"]))
+    return (reynolds, float(birge * reynolds * fitted_stress_stderr(pooled, rate) / stress),
             bool(resolved and resolved[0] <= rate <= resolved[1]))
 
 
