@@ -8,7 +8,6 @@ Writes OUT.csv (a row per case, then one per extrapolated quantity), OUT.md and 
         --experiment E3_street --cases re95_solid re95_solid_r30 re95_solid_r40 --seeds 1 2 3
 """
 
-import argparse
 import csv
 import io
 import pathlib
@@ -91,15 +90,9 @@ def figure(path, experiment, rows, seeds, found):
 
 
 def main(argv=None):
-    parser = argparse.ArgumentParser(description=__doc__,
-                                     formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("output", type=pathlib.Path, help="output prefix (OUT.csv, .md, .png)")
-    parser.add_argument("--results", type=pathlib.Path, default=pathlib.Path("results"),
-                        help="the workflow's results folder (criteria/, navier_stokes/)")
-    parser.add_argument("--experiment", required=True)
+    parser = workflow.wake_table_parser(__doc__)
     parser.add_argument("--cases", nargs="+", required=True,
                         help="the experiment's variants, one per resolution")
-    parser.add_argument("--seeds", nargs="+", type=int, required=True)
     args = parser.parse_args(argv)
     cases = sorted((read_case(args.results, args.experiment, case, args.seeds)
                     for case in args.cases), key=lambda case: case[0]["resolution"])

@@ -14,7 +14,6 @@ Writes OUT.csv (a row per case, then the onset's), OUT.md and OUT.png.
         --cases re20_solid re40_solid re60_solid re95_solid re120_solid
 """
 
-import argparse
 import csv
 import io
 import math
@@ -174,15 +173,9 @@ def figure(path, experiment, rows, seeds, onset, regimes, pooled):
 
 
 def main(argv=None):
-    parser = argparse.ArgumentParser(description=__doc__,
-                                     formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("output", type=pathlib.Path, help="output prefix (OUT.csv, .md, .png)")
-    parser.add_argument("--results", type=pathlib.Path, default=pathlib.Path("results"),
-                        help="the workflow's results folder (criteria/, navier_stokes/)")
-    parser.add_argument("--experiment", required=True)
+    parser = workflow.wake_table_parser(__doc__)
     parser.add_argument("--cases", nargs="+", required=True,
                         help="the experiment's variants, one wake at several Re")
-    parser.add_argument("--seeds", nargs="+", type=int, required=True)
     args = parser.parse_args(argv)
     regimes = {case: case_records(args.results, args.experiment, case, args.seeds[:1])[0]
                .get("regime") or {} for case in args.cases}   # one per case, as every seed's

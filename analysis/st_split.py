@@ -10,7 +10,6 @@ Writes OUT.csv (a row per case, then one per change), OUT.md and OUT.png.
         --change re95_solid_dt100 re95_solid "the step 1/100 s instead of 1/50 s"
 """
 
-import argparse
 import csv
 import io
 import math
@@ -97,13 +96,7 @@ def figure(path, experiment, rows, seeds):
 
 
 def main(argv=None):
-    parser = argparse.ArgumentParser(description=__doc__,
-                                     formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("output", type=pathlib.Path, help="output prefix (OUT.csv, .md, .png)")
-    parser.add_argument("--results", type=pathlib.Path, default=pathlib.Path("results"),
-                        help="the workflow's results folder (criteria/, navier_stokes/)")
-    parser.add_argument("--experiment", required=True)
-    parser.add_argument("--seeds", nargs="+", type=int, required=True)
+    parser = workflow.wake_table_parser(__doc__)
     parser.add_argument("--change", nargs=3, action="append", required=True,
                         metavar=("CASE", "AGAINST", "INGREDIENT"),
                         help="a case, the case it differs from in one thing, and that thing "

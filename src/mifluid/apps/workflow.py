@@ -7,6 +7,7 @@ job's threads, sends the script's output to the rule's log and returns its exit 
 Snakemake runs ``script:`` with its own interpreter, so the rules need no path to Python.
 """
 
+import argparse
 import contextlib
 import os
 import pathlib
@@ -16,6 +17,20 @@ import sys
 import traceback
 
 from ..io.atomic import terminate_like_ctrl_c
+
+
+def wake_table_parser(description):
+    """The command line the wake tables share (analysis/convergence.py, reynolds_curve.py,
+    st_split.py): the output prefix OUT (OUT.csv, .md, .png), ``--results``, ``--experiment``
+    and ``--seeds``; each script adds its cases."""
+    parser = argparse.ArgumentParser(description=description,
+                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("output", type=pathlib.Path, help="output prefix (OUT.csv, .md, .png)")
+    parser.add_argument("--results", type=pathlib.Path, default=pathlib.Path("results"),
+                        help="the workflow's results folder (criteria/, navier_stokes/)")
+    parser.add_argument("--experiment", required=True)
+    parser.add_argument("--seeds", nargs="+", type=int, required=True)
+    return parser
 
 
 def run(main, arguments):
