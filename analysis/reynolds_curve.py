@@ -112,7 +112,8 @@ def flow_curves(ax, rows, regimes, pooled):
                     yerr=[abs(p["nu_m2_s"] * p["stress_stderr_n_m"] / p["stress_n_m"])
                           if p["stress_n_m"] else 0.0 for p in points],
                     fmt="o", ms=4, color=colour, capsize=2, label=row["case"])
-        ax.axvline(regime["speed_m_s"] / regime["length_m"], color=colour, ls=":", lw=1)
+        if "speed_m_s" in regime:
+            ax.axvline(regime["speed_m_s"] / regime["length_m"], color=colour, ls=":", lw=1)
     if pooled is not None:
         rates = np.geomspace(*ax.get_xlim(), 100)
         ax.plot(rates, [apparent_viscosity(pooled, r, pooled["mass_density"]) for r in rates],

@@ -189,3 +189,4 @@ def test_flow_curves_of_one_fluid_pool_into_one_fit_and_two_fluids_do_not():
         one[0], {**two, "chi2_dof": 1.0})[1])
     assert pooled_flow_curve([{"flow_curve": one[0]["flow_curve"][:3]}]) is None
     assert np.isnan(pooled_reynolds(one[0], None)[0])
+    assert pooled_reynolds({}, pooled)[2] is False                 # a regime with no U / L

@@ -176,8 +176,8 @@ def pooled_reynolds(regime, pooled):
     of its fluid: U L / ν with ν = σ_fit(U / L) / (ρ U / L), the error Re δσ / σ (the fit's
     first-order error at U / L, :func:`.rheology.fitted_stress_stderr`) times the Birge ratio
     max(1, √(χ²/dof)) where the points scatter beyond their errors, measured where U / L lies
-    within the pooled points' resolved rates; NaNs and False without a pooled fit."""
-    if pooled is None:
+    within the pooled points' resolved rates; NaNs and False without a pooled fit or U / L."""
+    if pooled is None or "speed_m_s" not in regime:
         return math.nan, math.nan, False
     speed, length = regime["speed_m_s"], regime["length_m"]
     rate = speed / length
