@@ -361,4 +361,8 @@ def test_a_viscosity_at_a_rate_below_the_resolved_stresses_is_called_an_extrapol
     inside = with_flow_curve({**regime, "speed_m_s": 0.04}, "config/scenes/e3_pressure.yaml",
                              [1, 2, 4, 8])
     assert inside["nu_flow_resolved"] is True and "extrapolation" not in inside["nu_flow_method"]
+    assert inside["reynolds_stderr"] > 0                   # Re from the fit has an error
+    nearest = with_flow_curve(regime, "config/scenes/e3_pressure.yaml", [1, 2])  # no fit
+    assert nearest["nu_flow_method"].startswith("flow curve's point")
+    assert np.isnan(nearest["reynolds_stderr"])         # Re from a point has no fit's error
     assert resolved_rates([]) is None

@@ -130,30 +130,25 @@ def test_the_error_of_re_from_the_fit_is_the_scatter_of_re_over_noisy_flow_curve
     from each of 400 noisy realisations scatters as the first-order error that the fit gives
     (within 20 %) where the yield stress is clear of its bound σ_y ≥ 0; at the bound (σ_y = 0,
     a liquid) the bound narrows the scatter and the first-order error is the larger one."""
-    from mifluid.study.regime import flow_reynolds_stderr
+    from mifluid.study.regime import reynolds_stderr
     speed, length, density = 0.09, 0.8, 31.25
     rates = np.array([0.25, 0.5, 1, 2, 4]) * speed / length
     exact = yield_stress + 0.01 * rates ** 0.8
     rng = np.random.default_rng(7)
 
-    def regime(stresses):
-        points = [{"shear_rate_1_s": r, "stress_n_m": s, "stress_stderr_n_m": 0.05 * e}
-                  for r, s, e in zip(rates, stresses, exact)]
+    def fitted(stresses):
+        """(the fit, Re at U / L from it) of one realisation."""
         fit = rheology.fit_flow_curve(rates, stresses, 0.05 * exact)
-        nu = rheology.apparent_viscosity(fit, speed / length, density)
-        return {"flow_curve": points, "speed_m_s": speed, "length_m": length,
-                "nu_flow_method": "Herschel-Bulkley fit of the flow curve at U / L",
-                "reynolds": speed * length / nu}
+        return fit, speed * length / rheology.apparent_viscosity(fit, speed / length, density)
 
-    samples = [regime(exact * (1 + rng.normal(0, 0.05, len(rates)))) for _ in range(400)]
-    scatter = np.std([s["reynolds"] for s in samples], ddof=1)
-    error = flow_reynolds_stderr(regime(exact))
+    samples = [fitted(exact * (1 + rng.normal(0, 0.05, len(rates))))[1] for _ in range(400)]
+    scatter = np.std(samples, ddof=1)
+    fit, reynolds = fitted(exact)
+    error = reynolds_stderr(fit, speed / length, reynolds)
     if yield_stress:
         assert error == pytest.approx(scatter, rel=0.2)
     else:
         assert scatter < error < 2 * scatter
-    assert np.isnan(flow_reynolds_stderr({**regime(exact), "nu_flow_method": "flow curve's "
-                                          "point at 0.1 1/s"}))
 
 
 def test_flow_curves_of_one_fluid_pool_into_one_fit_and_two_fluids_do_not():

@@ -29,8 +29,6 @@ import math
 
 import numpy as np
 
-from .regime import flow_reynolds_stderr
-
 QUANTITIES = ("strouhal", "lift_strouhal", "drag_coefficient", "lift_amplitude",
               "wake_length_d")
 ORDERS = (0.5, 4.0)           # the orders p a resolution sequence may show
@@ -49,7 +47,8 @@ LIMITS = {"strouhal": True, "drag_coefficient": True, "strouhal_over_same_box": 
 
 def street_numbers(record):
     """The numbers of one seed's criteria record: {quantity: value (NaN where not found)}, the
-    seed's resolution, Re (and its error from the flow curve's fit), Ma and wall slip b / D,
+    seed's resolution, Re (and its error from the flow curve's fit, as its regime has it), Ma
+    and wall slip b / D,
     whether its Re is measured (ν at U / D
     within the flow curve's resolved rates; a record without a flow curve counts as measured)
     and whether it was judged a street."""
@@ -70,7 +69,7 @@ def street_numbers(record):
             "wake_length_d": number(wake.get("recirculation_length_D")),
             "resolution": number(regime.get("resolution")),
             "reynolds": number(regime.get("reynolds")),
-            "reynolds_stderr": flow_reynolds_stderr(regime),
+            "reynolds_stderr": number(regime.get("reynolds_stderr")),
             "mach": number(regime.get("mach")),
             "slip_length_d": number(regime.get("slip_length_l")),
             "reynolds_resolved": regime.get("nu_flow_resolved") is not False,

@@ -127,25 +127,20 @@ def with_flow_curve(regime, scene, factors, threads=None, progress=False,
         method += (f"; U / L {rate:.3g} 1/s outside the rates whose stress is resolved ("
                    + (f"{resolved[0]:.3g}-{resolved[1]:.3g} 1/s" if resolved else "none")
                    + "): an extrapolation, not a measurement")
-    out = {**regime, "flow_curve": measured, **fit, "has_yield_stress": fit.get("has_yield_stress"),
-           "nu_flow_m2_s": nu, "nu_flow_method": method, "nu_flow_resolved": inside,
-           "reynolds_wave": regime["reynolds"], "reynolds": speed * length / nu}
-    return {**out, "reynolds_stderr": flow_reynolds_stderr(out)}
+    reynolds = speed * length / nu
+    return {**regime, "flow_curve": measured, **fit,
+            "has_yield_stress": fit.get("has_yield_stress"),
+            "nu_flow_m2_s": nu, "nu_flow_method": method, "nu_flow_resolved": inside,
+            "reynolds_wave": regime["reynolds"], "reynolds": reynolds,
+            "reynolds_stderr": reynolds_stderr(fit, rate, reynolds) if fit else float("nan")}
 
 
-def flow_reynolds_stderr(regime):
-    """The standard error of a regime's Re from its flow curve's fit: Re δσ / σ, the fitted
-    stress's first-order error at U / L over that stress (:func:`.rheology.fitted_stress_stderr`,
-    the points refitted); NaN where Re does not come from a fit."""
-    points = [p for p in regime.get("flow_curve") or [] if "failed" not in p]
-    if len(points) < FIT_POINTS or not regime.get("nu_flow_method", "").startswith(
-            "Herschel-Bulkley"):
-        return float("nan")
-    fit = fit_flow_curve([p["shear_rate_1_s"] for p in points], [p["stress_n_m"] for p in points],
-                         [p["stress_stderr_n_m"] for p in points])
-    rate = regime["speed_m_s"] / regime["length_m"]
+def reynolds_stderr(fit, rate, reynolds):
+    """The standard error of a ``reynolds`` taken from a flow curve's ``fit`` at ``rate`` = U / L
+    (1/s): Re δσ / σ, the fitted stress's first-order error there over that stress
+    (:func:`.rheology.fitted_stress_stderr`)."""
     stress = herschel_bulkley(rate, fit["yield_stress_n_m"], fit["consistency"], fit["flow_index"])
-    return float(regime["reynolds"] * fitted_stress_stderr(fit, rate) / stress)
+    return float(reynolds * fitted_stress_stderr(fit, rate) / stress)
 
 
 def pooled_flow_curve(regimes):
@@ -174,19 +169,17 @@ def pooled_flow_curve(regimes):
 def pooled_reynolds(regime, pooled):
     """(Re, its standard error, whether measured) of ``regime`` from a :func:`pooled_flow_curve`
     of its fluid: U L / ν with ν = σ_fit(U / L) / (ρ U / L), the error Re δσ / σ (the fit's
-    first-order error at U / L, :func:`.rheology.fitted_stress_stderr`) times the Birge ratio
+    first-order error at U / L, :func:`reynolds_stderr`) times the Birge ratio
     max(1, √(χ²/dof)) where the points scatter beyond their errors, measured where U / L lies
     within the pooled points' resolved rates; NaNs and False without a pooled fit or U / L."""
     if pooled is None or "speed_m_s" not in regime:
         return math.nan, math.nan, False
     speed, length = regime["speed_m_s"], regime["length_m"]
     rate = speed / length
-    stress = herschel_bulkley(rate, pooled["yield_stress_n_m"], pooled["consistency"],
-                              pooled["flow_index"])
     reynolds = float(speed * length / apparent_viscosity(pooled, rate, pooled["mass_density"]))
     resolved = pooled["resolved_rates"]
     birge = max(1.0, math.sqrt(pooled["chi2_dof"]))
-    return (reynolds, float(birge * reynolds * fitted_stress_stderr(pooled, rate) / stress),
+    return (reynolds, birge * reynolds_stderr(pooled, rate, reynolds),
             bool(resolved and resolved[0] <= rate <= resolved[1]))
 
 
