@@ -1,16 +1,18 @@
 """The Navier-Stokes answer of a particle wake's own box (DESIGN §8): the scene's box, body,
 held bulk velocity and refreshing bands by lattice Boltzmann
 (mifluid.study.lattice_boltzmann.periodic_wake), at the particle runs' measured Re (the mean
-over their seeds) and the body's diameter as the fluid sees it (the judge's D).
+over their seeds, or with ``--reynolds-from`` the one flow curve's Re of the case, from
+analysis/one_flow_curve.py) and the body's diameter as the fluid sees it (the judge's D).
 
 Writes OUT.json: ``status`` ("complete", or "none" with the ``reason`` a scene has no same-box
-counterpart), the ``box``, ``reynolds`` (and each seed's), one entry of ``runs`` per resolution
-(St of the probe and of the lift, C_d, C_l amplitude, L_r / D, cells, steps, seconds) and the
-finest as ``answer``; with ``--onset LOW HIGH``, ``onset``: the Re where the box starts to
-shed, bracketed to 2 % (``bracket``: the largest steady and the smallest shedding Re tried, the
-``runs`` of the bisection) or the ``reason`` it could not be. Each run is cached under CACHE by
-its box, Re, resolution, lattice speed, length and the solver's code, so a rerun of the tables
-or another case with the same geometry and Re costs nothing.
+counterpart), the ``box``, ``reynolds`` (with each seed's own and the ``reynolds_source``), one
+entry of ``runs`` per resolution (St of the probe and of the lift, C_d, C_l amplitude, L_r / D,
+cells, steps, seconds) and the finest as ``answer``; with ``--onset LOW HIGH``, ``onset``: the
+Re where the box starts to shed, bracketed to 2 % (``bracket``: the largest steady and the
+smallest shedding Re tried, the ``runs`` of the bisection) or the ``reason`` it could not be.
+Each run is cached under CACHE by its box, Re, resolution, lattice speed, length and the
+solver's code, so a rerun of the tables or another case with the same geometry and Re costs
+nothing.
 
     python analysis/same_box.py results/navier_stokes/E3_street/re95_quick.json \\
         --scene config/scenes/e3_street.yaml --set "forcing.flow.velocity=0.09" \\
@@ -100,6 +102,9 @@ def main(argv=None):
                         choices=sorted(LATTICE_SPEEDS), help="cells across D (default 20)")
     parser.add_argument("--flow-times", type=float, default=150.0,
                         help="length of each run in D / U (the second half sampled)")
+    parser.add_argument("--reynolds-from", nargs=2, metavar=("ONE_CURVE", "CASE"),
+                        help="run at CASE's Re from the one flow curve of its fluid "
+                             "(analysis/one_flow_curve.py's JSON), not its own seeds' mean")
     parser.add_argument("--onset", type=float, nargs=2, metavar=("LOW", "HIGH"),
                         help="also bracket the Re where the same box starts to shed, by "
                              "bisection to 2 %% between LOW (steady) and HIGH (the particle "
@@ -110,6 +115,18 @@ def main(argv=None):
     from mifluid.study.lattice_boltzmann import wake_box
     scene = load_scene(args.scene, args.overrides)
     found, reason = measured([json.loads(p.read_text()) for p in args.criteria])
+    source = "the particle runs' own, the mean over their seeds"
+    if found and args.reynolds_from:
+        one_curve = json.loads(pathlib.Path(args.reynolds_from[0]).read_text())
+        numbers = one_curve["cases"].get(args.reynolds_from[1])
+        if numbers is None:
+            parser.error(f"--reynolds-from: no case {args.reynolds_from[1]!r} in "
+                         f"{args.reynolds_from[0]}")
+        source = f"the one flow curve of {', '.join(one_curve['cases'])}"
+        if math.isfinite(numbers["reynolds"]):
+            found = (found[0], numbers["reynolds"], found[2])
+        else:
+            found, reason = None, f"no Re from the one flow curve: {one_curve['reason']}"
     answer = {"status": "none", "reason": reason}
     if found:
         seeds, reynolds, diameter = found
@@ -127,7 +144,8 @@ def main(argv=None):
                       f"{runs[-1]['lift_amplitude']:.3f}, L_r {runs[-1]['wake_length_d']:.2f} D",
                       flush=True)
             answer = {"status": "complete", "reason": "", "box": dataclasses.asdict(box),
-                      "reynolds": reynolds, "reynolds_seeds": seeds, "flow_times": args.flow_times,
+                      "reynolds": reynolds, "reynolds_seeds": seeds,
+                      "reynolds_source": source, "flow_times": args.flow_times,
                       "runs": runs, "answer": runs[-1]}
             if args.onset:     # the particle runs' Re is the upper end where it sheds
                 low, high = args.onset
@@ -148,6 +166,8 @@ def rule_arguments(snakemake):
              "--resolutions", *map(str, snakemake.params.resolutions),
              "--flow-times", str(snakemake.params.flow_times),
              *(["--onset", *map(str, snakemake.params.onset)] if snakemake.params.onset else []),
+             *(["--reynolds-from", snakemake.input.one_curve, snakemake.wildcards.case]
+               if "one_curve" in snakemake.input.keys() else []),
              "--cache", snakemake.params.cache]
     for override in snakemake.params.overrides:
         words += ["--set", override]

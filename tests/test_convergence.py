@@ -59,6 +59,21 @@ def test_a_case_s_seeds_are_summarised_beside_its_same_box():
     assert math.isnan(case_row("x", records)["same_box_strouhal"])
 
 
+def test_a_seed_s_re_ma_and_resolution_are_the_wake_s_own():
+    """Where the regime judged the street at its own U and D (by_phenomenon), a seed's Re, Ma
+    and resolution are those, as its same box's Re is, and Re's error scales with Re; where it
+    did not, the target's."""
+    own = {"reynolds": 95.0, "mach": 0.5, "resolution": 19.5, "speed_m_s": 0.09,
+           "length_m": 0.78}
+    regime = {"speed_m_s": 0.09, "length_m": 0.8, "reynolds_stderr": 5.0,
+              "by_phenomenon": {"von_karman": own}}
+    numbers = street_numbers(record(0.2, 1.6, reynolds=97.0, regime=regime))
+    assert (numbers["reynolds"], numbers["mach"], numbers["resolution"]) == (95.0, 0.5, 19.5)
+    assert numbers["reynolds_stderr"] == pytest.approx(5.0 * 0.78 / 0.8)
+    target = street_numbers(record(0.2, 1.6, reynolds=97.0, regime={"reynolds_stderr": 5.0}))
+    assert (target["reynolds"], target["reynolds_stderr"]) == (97.0, 5.0)
+
+
 def test_the_convergence_table_and_figure_from_a_results_folder(tmp_path):
     """analysis/convergence.py on three resolutions whose St follows 0.2 + 8 h² exactly: the
     table gives each case and the limit 0.2 at order 2, and the figure is written."""
@@ -207,8 +222,10 @@ def test_a_case_is_judged_against_its_box_by_the_goals():
 
 
 def test_the_reynolds_curve_table_and_figure_from_a_results_folder(tmp_path):
-    """analysis/reynolds_curve.py on two steady and two shedding cases with known numbers and
-    boxes: each row's goal, the onset brackets and the figure."""
+    """analysis/one_flow_curve.py then analysis/reynolds_curve.py on two steady and two
+    shedding cases of one fluid with known numbers and boxes at their own Re and at the one
+    curve's: each row's goal at each, the onset brackets and the figure."""
+    import csv
     import json
     import pathlib
     import subprocess
@@ -228,13 +245,14 @@ def test_the_reynolds_curve_table_and_figure_from_a_results_folder(tmp_path):
         return speed * length * density * rate / (0.01 * rate ** 0.8)
 
     speeds = {"re40": 0.04, "re20": 0.02, "re60": 0.06, "re97": 0.09}
-    cases = {"re40": (40.0, False, 1.52, 2.2, 1.60, 2.3, math.nan),     # C_d 5 %, L_r 4 %
-             "re20": (20.0, False, 2.05, 0.9, 2.60, 0.94, math.nan),    # C_d 21 % off
-             "re60": (60.0, True, 1.4, 1.5, 1.40, 1.5, 0.17),
-             "re97": (97.0, True, 1.6, 1.4, 1.60, 1.4, 0.19)}
+    # (own Re, street, C_d, L_r, the box at its own Re (C_d, L_r, St), at the one curve's)
+    cases = {"re40": (40.0, False, 1.52, 2.2, (1.60, 2.3, math.nan), (1.52, 2.2, math.nan)),
+             "re20": (20.0, False, 2.05, 0.9, (2.60, 0.94, math.nan), (2.05, 0.9, math.nan)),
+             "re60": (60.0, True, 1.4, 1.5, (1.40, 1.5, 0.17), (1.4, 1.5, 0.17)),
+             "re97": (97.0, True, 1.6, 1.4, (1.60, 1.4, 0.19), (1.6, 1.4, 0.2))}
     boxes = tmp_path / "navier_stokes" / "E3_street"
     boxes.mkdir(parents=True)
-    for case, (re, street, cd, wake, box_cd, box_wake, box_st) in cases.items():
+    for case, (re, street, cd, wake, own_box, one_box) in cases.items():
         folder = tmp_path / "criteria" / "E3_street" / case
         folder.mkdir(parents=True)
         for seed, offset in ((1, -0.002), (2, 0.0), (3, 0.002)):
@@ -242,29 +260,50 @@ def test_the_reynolds_curve_table_and_figure_from_a_results_folder(tmp_path):
                 0.2 + offset, cd, street=street, reynolds=re, wake=wake,
                 resolved=case != "re20" or seed != 2,         # one seed's Re extrapolated
                 regime=flow_curve(speeds[case]))))
-        (boxes / f"{case}.json").write_text(json.dumps(
-            {"answer": {"probe_strouhal": box_st, "drag_coefficient": box_cd,
-                        "wake_length_d": box_wake},
-             "onset": {"bracket": [48.3, 48.9]} if case == "re97" else {}}))
+        for name, (box_cd, box_wake, box_st) in ((case, own_box), (f"{case}.one_curve",
+                                                                   one_box)):
+            (boxes / f"{name}.json").write_text(json.dumps(
+                {"answer": {"probe_strouhal": box_st, "drag_coefficient": box_cd,
+                            "wake_length_d": box_wake},
+                 "onset": {"bracket": [48.3, 48.9]} if name == "re97" else {}}))
     out = tmp_path / "fidelity" / "reynolds_curve"
     out.parent.mkdir()
+    common = ["--results", str(tmp_path), "--experiment", "E3_street", "--cases", *cases]
     done = subprocess.run([sys.executable, str(root / "analysis" / "reynolds_curve.py"),
-                           str(out), "--results", str(tmp_path), "--experiment", "E3_street",
-                           "--cases", *cases, "--seeds", "1", "2", "3"],
+                           str(out), *common, "--seeds", "1", "2", "3"],
                           capture_output=True, text=True, timeout=120)
-    assert done.returncode == 0, done.stderr
+    assert done.returncode == 2 and "one_flow_curve.json not found" in done.stderr
+    for script, words in (("one_flow_curve.py", [str(out.parent / "one_flow_curve.json"),
+                                                 *common]),
+                          ("reynolds_curve.py", [str(out), *common, "--seeds", "1", "2", "3"])):
+        done = subprocess.run([sys.executable, str(root / "analysis" / script), *words],
+                              capture_output=True, text=True, timeout=120)
+        assert done.returncode == 0, done.stderr
+    one_curve = json.loads((out.parent / "one_flow_curve.json").read_text())
+    assert one_curve["fit"]["points"] == 20 and one_curve["fit"]["flow_index"] == \
+        pytest.approx(0.8, rel=1e-4)
+    assert one_curve["cases"]["re60"]["reynolds"] == pytest.approx(pooled_re(0.06), rel=1e-4)
     table = out.with_suffix(".md").read_text()
     assert table.index("| re20 |") < table.index("| re40 |") < table.index("| re60 |")
-    assert (f"| re40 | 40 | {pooled_re(0.04):.3g} ± 0.8 | 0.49 | 20 | 0/3 | – | – | 1.52 ± "
+    assert (f"| re40 | 40 | {pooled_re(0.04):.3g} ± 0.8 | 0.49 | 20 | 0/3 | – | – / – | 1.52 ± "
             in table)                                              # steady: no St
     assert f"| re60 | 60 | {pooled_re(0.06):.3g} ± " in table      # the one fluid's Re
+    assert "| 0.19 / 0.2 |" in table                               # re97's two boxes
     assert "the 20 points of the 4 cases' flow curves fitted as one" in table
-    assert f"particles' onset lies between Re {pooled_re(0.04):.3g} and {pooled_re(0.06):.3g}" in table
-    assert "yes: L_r 4.3% from the box's, C_d 5.0% from the box's |" in table
-    assert "| re20 | 20* |" in table and "cannot tell: Re not measured" in table
+    assert (f"on the one flow curve's Re between Re {pooled_re(0.04):.3g} (no street in any "
+            f"seed) and {pooled_re(0.06):.3g}") in table
+    assert ("| yes: L_r 4.3% from the box's, C_d 5.0% from the box's | yes: L_r 0.0% from "
+            "the box's, C_d 0.0% from the box's |") in table       # re40, at each Re
+    assert "| re20 | 20* |" in table and "| cannot tell: Re not measured" in table
     assert "\\* Re not measured: ν at U / D lies outside" in table
-    assert "no: St 17.6% from the box's |" in table                 # 0.2 against 0.17
-    assert "no: St 5.3% from the box's |" in table                  # 0.2 against 0.19
-    assert ("the particles between Re 40 (no street in any seed) and 60 (a street in every "
-            "seed); the same box between Re 48.3 and 48.9. Within 10 %: cannot tell") in table
+    assert "no: St 17.6% from the box's | no: St 17.6% from the box's |" in table    # re60
+    assert "no: St 5.3% from the box's | yes: St 0.0% from the box's, spread 1.0% |" in table
+    assert ("the same box between Re 48.3 and 48.9; the particles between Re 40 (no street in "
+            "any seed) and 60 (a street in every seed), within 10 % of the box's: cannot "
+            "tell") in table
+    with open(out.with_suffix(".csv"), newline="") as handle:
+        rows = {row["case"]: row for row in csv.DictReader(handle)}
+    assert (rows["re97"]["meets"], rows["re97"]["one_curve_meets"]) == ("False", "True")
+    assert float(rows["re97"]["one_curve_same_box_strouhal"]) == 0.2
+    assert float(rows["onset"]["one_curve_onset_high"]) == pytest.approx(pooled_re(0.06))
     assert out.with_suffix(".png").stat().st_size > 10_000

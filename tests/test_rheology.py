@@ -185,3 +185,8 @@ def test_flow_curves_of_one_fluid_pool_into_one_fit_and_two_fluids_do_not():
     assert pooled_flow_curve([{"flow_curve": one[0]["flow_curve"][:3]}]) is None
     assert np.isnan(pooled_reynolds(one[0], None)[0])
     assert pooled_reynolds({}, pooled)[2] is False                 # a regime with no U / L
+    wake = {**one[0], "by_phenomenon": {"von_karman": {"speed_m_s": one[0]["speed_m_s"] * 1.1,
+                                                       "length_m": one[0]["length_m"] * 0.9}}}
+    assert np.array(pooled_reynolds(wake, pooled, "von_karman")[:2]) == pytest.approx(
+        0.99 * np.array(pooled_reynolds(one[0], pooled)[:2]))     # at the wake's own U and D
+    assert pooled_reynolds(wake, pooled)[0] == pooled_reynolds(one[0], pooled)[0]

@@ -574,6 +574,41 @@ def test_a_same_box_answer_brackets_its_onset_and_the_row_carries_it(tmp_path, m
                                                           "onset below it")
 
 
+def test_a_same_box_answer_at_the_one_flow_curve_s_re(tmp_path, monkeypatch, capsys):
+    """--reynolds-from runs the box at the case's Re of the one flow curve, not its seeds'
+    mean, and says so; a case whose one curve has no Re has no answer and says why; a case
+    the file does not hold is a usage error naming it. The solver is a stand-in."""
+    pytest.importorskip("lbmpy")
+    same_box = _same_box_module()
+    from mifluid.study import lattice_boltzmann
+    ran = []
+
+    def solver(box, reynolds, cells, speed, flow_times):
+        ran.append(reynolds)
+        return {"strouhal": float("nan"), "probe_strouhal": float("nan"),
+                "drag_coefficient": 2.0, "lift_amplitude": 0.0, "wake_length_d": 1.0,
+                "cells_per_diameter": cells, "reynolds": reynolds}
+    monkeypatch.setattr(lattice_boltzmann, "periodic_wake", solver)
+    one_curve = tmp_path / "one_flow_curve.json"
+    one_curve.write_text(json.dumps({"fit": None, "reason": "too few points", "cases": {
+        "low": {"reynolds": 23.3, "reynolds_stderr": 1.8, "resolved": True},
+        "none": {"reynolds": float("nan"), "reynolds_stderr": float("nan"),
+                 "resolved": False}}}))
+    words = [str(tmp_path / "answer.json"), "--scene", "config/scenes/e3_driven.yaml",
+             "--criteria", *_criteria(tmp_path, [38.0]), "--flow-times", "30",
+             "--cache", str(tmp_path / "cache"), "--reynolds-from", str(one_curve), "low"]
+    assert same_box.main(words) == 0
+    answer = json.loads((tmp_path / "answer.json").read_text())
+    assert ran == [23.3] and answer["reynolds"] == 23.3 and answer["reynolds_seeds"] == [38.0]
+    assert answer["reynolds_source"] == "the one flow curve of low, none"
+    assert same_box.main(words[:-1] + ["none"]) == 0
+    assert json.loads((tmp_path / "answer.json").read_text()) == {
+        "status": "none", "reason": "no Re from the one flow curve: too few points"}
+    with pytest.raises(SystemExit):
+        same_box.main(words[:-1] + ["absent"])
+    assert "--reynolds-from: no case 'absent' in" in capsys.readouterr().err
+
+
 def test_a_streets_fidelity_row_carries_its_same_box_answer():
     """St over the same-box St in the row, the coarser resolution's St beside; a case with
     none says why."""

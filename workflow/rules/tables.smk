@@ -137,8 +137,47 @@ rule st_split:
         "../../analysis/st_split.py"
 
 
+# The Re curve's cases share one fluid: their flow curves fitted as one, and each case's Re
+# from that fit
+rule one_flow_curve:
+    input:
+        lambda w: [f"results/criteria/{REYNOLDS_CURVE['experiment']}/{case}/seed"
+                   f"{RUNS[REYNOLDS_CURVE['experiment'], case]['seeds'][0]}.json"
+                   for case in curve_cases()],
+    output:
+        "results/fidelity/one_flow_curve.json",
+    log:
+        "results/logs/one_flow_curve.log",
+    params:
+        results=lambda w, output: pathlib.Path(output[0]).parent.parent,
+        experiment=lambda w: REYNOLDS_CURVE["experiment"],
+        cases=lambda w: curve_cases(),
+        seed=lambda w: RUNS[REYNOLDS_CURVE["experiment"], curve_cases()[0]]["seeds"][0],
+    conda:
+        ENV
+    script:
+        "../../analysis/one_flow_curve.py"
+
+
+# Each Re curve case's same box again at the one flow curve's Re (its onset is the box's own)
+use rule same_box_wake as same_box_wake_one_curve with:
+    input:
+        scene=scene_file,
+        criteria=case_criteria,
+        one_curve=rules.one_flow_curve.output[0],
+    output:
+        "results/navier_stokes/{experiment}/{case}.one_curve.json",
+    log:
+        "results/logs/navier_stokes/{experiment}/{case}.one_curve.log",
+    benchmark:
+        "results/benchmarks/navier_stokes/{experiment}/{case}.one_curve.tsv"
+    params:
+        onset=None,
+
+
 # A wake against Re (a profile's `reynolds_curve`: one wake at several U), each case beside its
-# same box, and the onset of shedding against the box's
+# same box at its own Re and at the one flow curve's, and the onset of shedding against the
+# box's
 rule reynolds_curve:
     input:
         criteria=lambda w: [f"results/criteria/{REYNOLDS_CURVE['experiment']}/{case}/seed{seed}.json"
@@ -146,6 +185,10 @@ rule reynolds_curve:
                             for seed in RUNS[REYNOLDS_CURVE["experiment"], case]["seeds"]],
         same_box=lambda w: [f"results/navier_stokes/{REYNOLDS_CURVE['experiment']}/{case}.json"
                             for case in curve_cases()],
+        same_box_one_curve=lambda w: [
+            f"results/navier_stokes/{REYNOLDS_CURVE['experiment']}/{case}.one_curve.json"
+            for case in curve_cases()],
+        one_curve=rules.one_flow_curve.output[0],
     output:
         report("results/fidelity/reynolds_curve.csv", caption="../report/reynolds_curve.rst",
                category="Tables"),

@@ -29,6 +29,8 @@ import math
 
 import numpy as np
 
+from mifluid.study.regime import phenomenon_scale
+
 QUANTITIES = ("strouhal", "lift_strouhal", "drag_coefficient", "lift_amplitude",
               "wake_length_d")
 ORDERS = (0.5, 4.0)           # the orders p a resolution sequence may show
@@ -47,8 +49,9 @@ LIMITS = {"strouhal": True, "drag_coefficient": True, "strouhal_over_same_box": 
 
 def street_numbers(record):
     """The numbers of one seed's criteria record: {quantity: value (NaN where not found)}, the
-    seed's resolution, Re (and its error from the flow curve's fit, as its regime has it), Ma
-    and wall slip b / D,
+    seed's resolution, Re (and its error from the flow curve's fit), Ma, each the wake's own
+    (at the U and D its verdict measured, as its same box has them: the regime's
+    ``by_phenomenon``, else the target's), and wall slip b / D,
     whether its Re is measured (ν at U / D
     within the flow curve's resolved rates; a record without a flow curve counts as measured)
     and whether it was judged a street."""
@@ -59,6 +62,7 @@ def street_numbers(record):
     amplitude = (math.sqrt(2) * force["lift_rms_N"] * cd / drag
                  if drag and cd is not None and force.get("lift_rms_N") is not None else math.nan)
     regime = record.get("regime") or {}
+    own = (regime.get("by_phenomenon") or {}).get("von_karman") or regime
 
     def number(value):
         return math.nan if value is None else float(value)
@@ -67,10 +71,11 @@ def street_numbers(record):
             "lift_strouhal": number(wake.get("lift_strouhal")),
             "drag_coefficient": number(cd), "lift_amplitude": amplitude,
             "wake_length_d": number(wake.get("recirculation_length_D")),
-            "resolution": number(regime.get("resolution")),
-            "reynolds": number(regime.get("reynolds")),
-            "reynolds_stderr": number(regime.get("reynolds_stderr")),
-            "mach": number(regime.get("mach")),
+            "resolution": number(own.get("resolution")),
+            "reynolds": number(own.get("reynolds")),
+            "reynolds_stderr": number(regime.get("reynolds_stderr"))
+            * phenomenon_scale(regime, "von_karman"),
+            "mach": number(own.get("mach")),
             "slip_length_d": number(regime.get("slip_length_l")),
             "reynolds_resolved": regime.get("nu_flow_resolved") is not False,
             "street": bool(verdicts.get("von_karman", {}).get("passed"))}
@@ -243,13 +248,19 @@ def case_records(results, experiment, case, seeds):
                        .read_text()) for seed in seeds]
 
 
+def same_box_record(results, experiment, name):
+    """The same box ``navier_stokes/EXPERIMENT/NAME.json`` of a results folder (analysis/
+    same_box.py), or None where there is none."""
+    box = results / "navier_stokes" / experiment / f"{name}.json"
+    return json.loads(box.read_text()) if box.is_file() else None
+
+
 def read_case(results, experiment, case, seeds):
     """(row, per-seed numbers) of one case from a results folder: its criteria records
     ``criteria/EXPERIMENT/CASE/seedN.json`` and its same box ``navier_stokes/EXPERIMENT/CASE.json``
     where there is one (:func:`case_row`, :func:`street_numbers`)."""
     records = case_records(results, experiment, case, seeds)
-    box = results / "navier_stokes" / experiment / f"{case}.json"
-    row = case_row(case, records, json.loads(box.read_text()) if box.is_file() else None)
+    row = case_row(case, records, same_box_record(results, experiment, case))
     return row, [street_numbers(record) for record in records]
 
 

@@ -166,12 +166,14 @@ def pooled_flow_curve(regimes):
             "resolved_rates": resolved_rates(points), "mass_density": float(density)}
 
 
-def pooled_reynolds(regime, pooled):
+def pooled_reynolds(regime, pooled, phenomenon=None):
     """(Re, its standard error, whether measured) of ``regime`` from a :func:`pooled_flow_curve`
-    of its fluid: U L / ν with ν = σ_fit(U / L) / (ρ U / L), the error Re δσ / σ (the fit's
-    first-order error at U / L, :func:`reynolds_stderr`) times the Birge ratio
-    max(1, √(χ²/dof)) where the points scatter beyond their errors, measured where U / L lies
-    within the pooled points' resolved rates; NaNs and False without a pooled fit or U / L."""
+    of its fluid: U₀ L₀ / ν with ν = σ_fit(U₀ / L₀) / (ρ U₀ / L₀) at the target's U₀ and L₀,
+    the error Re δσ / σ (the fit's first-order error there, :func:`reynolds_stderr`) times the
+    Birge ratio max(1, √(χ²/dof)) where the points scatter beyond their errors, measured where
+    U₀ / L₀ lies within the pooled points' resolved rates; both scaled to ``phenomenon``'s own
+    U and L where the regime judged it (:func:`phenomenon_scale`), as its own Re is. NaNs and
+    False without a pooled fit or U₀ / L₀."""
     if pooled is None or "speed_m_s" not in regime:
         return math.nan, math.nan, False
     speed, length = regime["speed_m_s"], regime["length_m"]
@@ -179,8 +181,19 @@ def pooled_reynolds(regime, pooled):
     reynolds = float(speed * length / apparent_viscosity(pooled, rate, pooled["mass_density"]))
     resolved = pooled["resolved_rates"]
     birge = max(1.0, math.sqrt(pooled["chi2_dof"]))
-    return (reynolds, birge * reynolds_stderr(pooled, rate, reynolds),
+    scale = phenomenon_scale(regime, phenomenon)
+    return (scale * reynolds, scale * birge * reynolds_stderr(pooled, rate, reynolds),
             bool(resolved and resolved[0] <= rate <= resolved[1]))
+
+
+def phenomenon_scale(regime, phenomenon):
+    """U L / (U₀ L₀): the factor from the regime's Re (at the target's U₀ and L₀) to
+    ``phenomenon``'s own, at the U and L its verdict measured (the regime's ``by_phenomenon``,
+    :func:`judged_numbers`); 1 where the regime did not judge it (or ``phenomenon`` is None)."""
+    own = (regime.get("by_phenomenon") or {}).get(phenomenon) if phenomenon else None
+    if not own:
+        return 1.0
+    return own["speed_m_s"] * own["length_m"] / (regime["speed_m_s"] * regime["length_m"])
 
 
 def resolved_rates(points):
