@@ -229,6 +229,10 @@ def main(argv=None):
     if not path.is_file():
         parser.error(f"{path} not found: analysis/one_flow_curve.py makes it")
     one_curve = json.loads(path.read_text())
+    missing = [case for case in args.cases if case not in one_curve["cases"]]
+    if missing:
+        parser.error(f"{path} has no Re for {', '.join(missing)}: it was fitted for "
+                     f"{', '.join(one_curve['cases'])}")
     read = sorted((read_curve_case(args.results, args.experiment, case, args.seeds, one_curve)
                    for case in args.cases), key=lambda case: case[0]["reynolds"])
     cases = [(own, one, against_same_box(own), against_same_box(one))

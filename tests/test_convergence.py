@@ -279,6 +279,10 @@ def test_the_reynolds_curve_table_and_figure_from_a_results_folder(tmp_path):
         done = subprocess.run([sys.executable, str(root / "analysis" / script), *words],
                               capture_output=True, text=True, timeout=120)
         assert done.returncode == 0, done.stderr
+    done = subprocess.run([sys.executable, str(root / "analysis" / "reynolds_curve.py"),
+                           str(out), *common, "re120", "--seeds", "1"],
+                          capture_output=True, text=True, timeout=120)
+    assert done.returncode == 2 and "has no Re for re120: it was fitted for" in done.stderr
     one_curve = json.loads((out.parent / "one_flow_curve.json").read_text())
     assert one_curve["fit"]["points"] == 20 and one_curve["fit"]["flow_index"] == \
         pytest.approx(0.8, rel=1e-4)
