@@ -66,6 +66,17 @@ properties:
             four or more give the yield stress; default none, the shear wave's nu gives Re)
           type: array
           items: {type: number, exclusiveMinimum: 0}
+        flow_curve_cell:
+          description: each flow-curve cell, about `particles` masses (times a refined
+            fluid's refine_factor^D) forced for `duration` seconds (mifluid characterize
+            --flow-curve-cell; default 400 masses, 80 s); its second half must be steady (a gap
+            g settles in g² / (π² ν))
+          type: object
+          properties:
+            particles: {type: integer, minimum: 16}
+            duration: {type: number, exclusiveMinimum: 0}
+          required: [particles, duration]
+          additionalProperties: false
         search_outside_regime:
           description: whether a simplification of the search whose re-chosen model is
             outside the variant's regime before it runs (Re, Ma, particles across L, flow times,

@@ -41,6 +41,12 @@ profiles:
     threads: 2
     wave_particles: 600    # the same wave boxes as quick: the same regime numbers
     flow_curve: [0.25, 0.5, 1, 2, 4]   # shear rates x U / L of the flow curve (Re from nu at U / L)
+    # Each flow-curve cell 1,600 masses for 640 s (the profile read from 320 s, 6 times the
+    # 54 s its 0.64 m gaps take to settle in E3_street's fluid). At 0.025-0.05 /s that fluid's
+    # nu is 7.7, 7.6-8.1 and 7.8-7.9e-4 m2/s in cells of 1,600 masses for 320 s and 1,280 s and
+    # of 3,600 for 2,400 s (profile r2 0.98-0.999); the 400-mass, 80 s cells gave 4.2-8.4e-4 there
+    # at r2 0.68-0.94, and 6,400 masses for 320 s (not settled: 216 s) 9.0e-4 (CHANGELOG).
+    flow_curve_cell: {particles: 1600, duration: 640}
     navier_stokes: {resolutions: [20, 40], flow_times: 150, onset: [20, 100]}
     convergence:           # the no-slip street at 20, 30 and 40 particles across D (issue 41)
       experiment: E3_street

@@ -146,7 +146,7 @@ def test_characterize_takes_re_from_the_flow_curve(scenes, tmp_path, capsys, mon
     (here a Bingham law with a known yield stress in place of the forced shears, and fake wave
     runs) and gives Re;
     the wave's Re stays beside it, and the resolved yield stress puts the regime outside."""
-    calls = []
+    calls, cells = [], []
     waves = {"measure_viscosity": Verdict("viscosity", True, 1.5e-3, "m²/s", "a fake wave"),
              "measure_sound_speed": Verdict("sound_speed", True, 0.19, "m/s", "a fake wave")}
     for name, verdict in waves.items():
@@ -155,6 +155,7 @@ def test_characterize_takes_re_from_the_flow_curve(scenes, tmp_path, capsys, mon
 
     def bingham(scene, group, rates, **options):
         calls.append(rates)
+        cells.append((options["particles"], options["duration"]))
         return [{"nominal_rate_1_s": r, "shear_rate_1_s": r, "stress_n_m": 2e-3 + 0.01 * r,
                  "stress_stderr_n_m": 1e-5, "nu_m2_s": (2e-3 + 0.01 * r) / (31.25 * r),
                  "profile_r2": 0.99} for r in rates]
@@ -174,6 +175,24 @@ def test_characterize_takes_re_from_the_flow_curve(scenes, tmp_path, capsys, mon
     out = capsys.readouterr().out
     assert "yield stress 0.002" in out and "(resolved)" in out and "nu at U / L" in out
     assert f"Re = {regime['reynolds']:.3g} ± " in out
+    assert cells == [(400, 80.0)]                          # the default cell
+    assert main(["characterize", str(scenes / "e3_pressure.yaml"), "--group", "fluid",
+                 "--length", "0.4 m", "--speed", "0.05 m/s", "--particles", "400",
+                 "--flow-curve", "0.5", "1", "2", "4", "--flow-curve-cell", "1600", "640 s",
+                 "-o", str(tmp_path / "e3")]) == 0
+    assert cells[1] == (1600, 640.0)
+
+
+@pytest.mark.parametrize("cell, message", [
+    (["10", "80 s"], "must be at least 16, got 10"),
+    (["1600", "5 kg"], "unit 'kg' is a mass, not a time"),
+    (["1600", "0 s"], "must be positive, got '0 s'")])
+def test_characterize_names_a_bad_flow_curve_cell(scenes, capsys, cell, message):
+    with pytest.raises(SystemExit) as stopped:
+        main(["characterize", str(scenes / "e3_pressure.yaml"), "--group", "fluid",
+              "--length", "0.4 m", "--speed", "0.05 m/s", "--flow-curve-cell", *cell])
+    assert stopped.value.code == 2
+    assert f"error: argument --flow-curve-cell: {message}" in capsys.readouterr().err
 
 
 def test_characterize_names_a_missing_group(scenes, capsys):

@@ -137,7 +137,8 @@ def characterize_command(wildcards, input, output, threads):
     its z and k to keep its parent's regime (``--match``); a regime that bounds a phenomenon
     gets the profile's flow curve, and the slip at its ``wall``; a refined fluid's wave boxes
     hold refine_factor^D times the masses, so that they are as large as its parent's (the same
-    wave number, the same rate), its flow-curve and slip cells 400 refine_factor^D masses, and
+    wave number, the same rate), its flow-curve and slip cells 400 refine_factor^D masses (a
+    profile's ``flow_curve_cell`` its particles refine_factor^D, for its duration), and
     its ν at U / L is re-chosen by its viscous range dv0."""
     run = RUNS[wildcards.experiment, wildcards.case]
     regime = run["regime"]
@@ -149,6 +150,9 @@ def characterize_command(wildcards, input, output, threads):
     particles = round(PROFILE.get("wave_particles", 1500) * volume)
     # 400: mifluid.study.regime.CELL_PARTICLES (importing it would load the engine here)
     cells = ["--cell-particles", round(400 * volume)] if run["refine_factor"] != 1 else []
+    if "flow_curve_cell" in PROFILE:
+        cell = PROFILE["flow_curve_cell"]
+        cells += ["--flow-curve-cell", round(cell["particles"] * volume), cell["duration"]]
     return (["characterize", run["scene"], "--group", regime["group"],
              "--length", regime["length"], "--speed", regime["speed"],
              "-o", output[0].removesuffix(".json"), "--threads", threads,

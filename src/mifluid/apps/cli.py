@@ -251,6 +251,13 @@ def _parser():
                               help="about this many masses in each flow-curve and slip cell "
                               "(default 400; a refined fluid's cells as large as its parent's: "
                               "400 times the refinement squared in 2D)")
+    characterize.add_argument("--flow-curve-cell", nargs=2, default=None,
+                              metavar=("MASSES", "SECONDS"), action=_FlowCurveCell,
+                              help="each flow-curve cell: about MASSES masses forced for "
+                              "SECONDS (default: --cell-particles masses, 80 s). The profile "
+                              "is read in the second half, which must be steady: a gap g "
+                              "settles in g² / (π² ν), 13 s in 400 masses of E3's fluid, 54 s "
+                              "in 1600; larger cells resolve slower rates")
     characterize.add_argument("--shear-duration", type=_quantity("time", positive=True),
                               default=None, metavar="SECONDS",
                               help="the shear wave's run (default 60 s: E3's fluid decays by e² "
@@ -625,6 +632,17 @@ def _count(minimum):
     return parse
 
 
+class _FlowCurveCell(argparse.Action):
+    """--flow-curve-cell MASSES SECONDS: (a whole number ≥ 16, a positive time in s)."""
+
+    def __call__(self, parser, namespace, values, option_string=None):
+        try:
+            cell = (_count(16)(values[0]), _quantity("time", positive=True)(values[1]))
+        except argparse.ArgumentTypeError as error:
+            parser.error(f"argument {option_string}: {error}")
+        setattr(namespace, self.dest, cell)
+
+
 def _print_verdicts(verdicts):
     for v in verdicts:
         value = "-" if v.value is None or v.value != v.value else f"{v.value:.4g} {v.unit}"
@@ -701,6 +719,8 @@ def _characterize(args):
     for option in ("shear_duration", "cell_particles"):     # else the study's defaults
         if getattr(args, option) is not None:
             options[option] = getattr(args, option)
+    if args.flow_curve_cell is not None:
+        options["flow_curve_cell"] = args.flow_curve_cell
     if args.match is None:
         regime = characterize(scene, args.group, args.length, args.speed, **options)
     else:

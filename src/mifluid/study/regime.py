@@ -35,8 +35,8 @@ import numpy as np
 from ..analysis.criteria import Verdict
 from ..engine import BlowUp, UnstableScene
 from ..scene import load_scene
-from .rheology import (apparent_viscosity, fit_flow_curve, fitted_stress_stderr, herschel_bulkley,
-                       mass_density, measure_flow_curve)
+from .rheology import (FLOW_CURVE_DURATION, apparent_viscosity, fit_flow_curve,
+                       fitted_stress_stderr, herschel_bulkley, mass_density, measure_flow_curve)
 from .slip import check_wall, measure_slip
 from .waves import fluid_sample, group_density, measure_sound_speed, measure_viscosity
 
@@ -58,20 +58,23 @@ CELL_PARTICLES = 400       # masses in a flow-curve or slip cell
 
 def characterize(scene, group, length, speed, particles=1500, threads=None, progress=False,
                  flow_curve=(), shear_duration=SHEAR_DURATION, slip=None,
-                 cell_particles=CELL_PARTICLES):
+                 cell_particles=CELL_PARTICLES, flow_curve_cell=None):
     """The regime of ``group``'s fluid in ``scene`` (a path, dict or Scene) for a phenomenon of
     key ``length`` (m) and ``speed`` (m/s): a flat dict of measured values (SI) and methods;
     the shear wave runs ``shear_duration`` s; with ``flow_curve`` (factors of U / L), also its
     flow curve (:func:`with_flow_curve`); with ``slip`` (a fixed group), the slip at a wall
-    made like it (:func:`with_slip`), each cell of ``cell_particles`` masses."""
+    made like it (:func:`with_slip`), each cell of ``cell_particles`` masses, a flow-curve
+    cell of ``flow_curve_cell`` = (masses, seconds) where given (else ``cell_particles``
+    masses for :data:`~.rheology.FLOW_CURVE_DURATION`)."""
     scene = load_scene(scene)
     if slip is not None:
         check_wall(scene, group, slip)      # before the waves run
     regime = _wave_regime(scene, group, length, speed, particles, threads, progress,
                           shear_duration)
     if flow_curve:
+        particles, duration = flow_curve_cell or (cell_particles, FLOW_CURVE_DURATION)
         regime = with_flow_curve(regime, scene, flow_curve, threads=threads, progress=progress,
-                                 particles=cell_particles)
+                                 particles=particles, duration=duration)
     if slip is not None:
         regime = with_slip(regime, scene, slip, threads=threads, progress=progress,
                            particles=cell_particles)
@@ -90,9 +93,9 @@ def with_slip(regime, scene, wall, threads=None, progress=False, particles=CELL_
 
 
 def with_flow_curve(regime, scene, factors, threads=None, progress=False,
-                    particles=CELL_PARTICLES):
+                    particles=CELL_PARTICLES, duration=FLOW_CURVE_DURATION):
     """``regime`` with the flow curve of its fluid (:mod:`.rheology`, cells of ``particles``
-    masses) at the shear rates ``factors`` × U / L: the points, the Herschel-Bulkley fit (with
+    masses forced for ``duration`` s) at the shear rates ``factors`` × U / L: the points, the Herschel-Bulkley fit (with
     four points or more; its yield stress and whether it is resolved) and ν at U / L, the
     flow's own shear rate (from
     the fit, else from the point nearest U / L), which then gives Re, with ``nu_flow_resolved``
@@ -103,7 +106,8 @@ def with_flow_curve(regime, scene, factors, threads=None, progress=False,
     scene = load_scene(scene)
     rate = speed / length
     measured = measure_flow_curve(scene, group, [f * rate for f in sorted(factors)],
-                                  particles=particles, threads=threads, progress=progress)
+                                  particles=particles, duration=duration, threads=threads,
+                                  progress=progress)
     points = [p for p in measured if "failed" not in p]
     density = mass_density(scene, group)
     fit = {}
@@ -407,12 +411,15 @@ def match_regime(scene, group, length, speed, target, measure=None, knobs=KNOBS,
     flow_curve = options.pop("flow_curve", ())
     slip = options.pop("slip", None)
     cells = options.get("cell_particles", CELL_PARTICLES)
+    flow_particles, flow_duration = (options.get("flow_curve_cell")
+                                     or (cells, FLOW_CURVE_DURATION))
     at_flow_rate = any(key == "nu_flow_m2_s" for key, _, _ in knobs.values())
     if measure is None:
         def measure(candidate):
             regime = characterize(candidate, group, length, speed, **options)
             return (with_flow_curve(regime, candidate, [1.0], threads=options.get("threads"),
-                                    particles=cells) if at_flow_rate else regime)
+                                    particles=flow_particles, duration=flow_duration)
+                    if at_flow_rate else regime)
     scene = load_scene(scene)
     if slip is not None:
         check_wall(scene, group, slip)
@@ -466,7 +473,7 @@ def match_regime(scene, group, length, speed, target, measure=None, knobs=KNOBS,
     if flow_curve:         # only for the kept try: the waves (and U / L's point) are matched
         regime = with_flow_curve(regime, scaled(scene, names, best["scales"])[0], flow_curve,
                                  threads=options.get("threads"), progress=options.get("progress"),
-                                 particles=cells)
+                                 particles=flow_particles, duration=flow_duration)
     if slip is not None:
         regime = with_slip(regime, scaled(scene, names, best["scales"])[0], slip,
                            threads=options.get("threads"), progress=options.get("progress"),
