@@ -10,7 +10,6 @@ Writes OUT.csv (a row per case, then one per extrapolated quantity), OUT.md and 
 
 import csv
 import io
-import pathlib
 import sys
 
 import matplotlib
@@ -115,9 +114,7 @@ def main(argv=None):
 
 def rule_arguments(snakemake):
     """The command line of the ``convergence`` job."""
-    return [str(pathlib.Path(snakemake.output[0]).with_suffix("")), "--results",
-            str(snakemake.params.results), "--experiment", snakemake.params.experiment, "--cases",
-            *snakemake.params.cases, "--seeds", *map(str, snakemake.params.seeds)]
+    return workflow.wake_table_arguments(snakemake, "--cases", *snakemake.params.cases)
 
 
 if __name__ == "__main__":      # by hand, or by Snakemake's script: directive

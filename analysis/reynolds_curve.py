@@ -19,7 +19,6 @@ import csv
 import io
 import json
 import math
-import pathlib
 import sys
 
 import matplotlib
@@ -254,9 +253,7 @@ def main(argv=None):
 
 def rule_arguments(snakemake):
     """The command line of the ``reynolds_curve`` job."""
-    return [str(pathlib.Path(snakemake.output[0]).with_suffix("")), "--results",
-            str(snakemake.params.results), "--experiment", snakemake.params.experiment,
-            "--cases", *snakemake.params.cases, "--seeds", *map(str, snakemake.params.seeds)]
+    return workflow.wake_table_arguments(snakemake, "--cases", *snakemake.params.cases)
 
 
 if __name__ == "__main__":      # by hand, or by Snakemake's script: directive

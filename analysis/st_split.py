@@ -13,7 +13,6 @@ Writes OUT.csv (a row per case, then one per change), OUT.md and OUT.png.
 import csv
 import io
 import math
-import pathlib
 import sys
 
 import matplotlib
@@ -128,9 +127,7 @@ def rule_arguments(snakemake):
     """The command line of the ``st_split`` job."""
     changes = [word for item in snakemake.params.changes
                for word in ("--change", item["case"], item["against"], item["ingredient"])]
-    return [str(pathlib.Path(snakemake.output[0]).with_suffix("")), "--results",
-            str(snakemake.params.results), "--experiment", snakemake.params.experiment,
-            "--seeds", *map(str, snakemake.params.seeds), *changes]
+    return workflow.wake_table_arguments(snakemake, *changes)
 
 
 if __name__ == "__main__":      # by hand, or by Snakemake's script: directive

@@ -273,8 +273,8 @@ def test_the_reynolds_curve_table_and_figure_from_a_results_folder(tmp_path):
                            str(out), *common, "--seeds", "1", "2", "3"],
                           capture_output=True, text=True, timeout=120)
     assert done.returncode == 2 and "one_flow_curve.json not found" in done.stderr
-    for script, words in (("one_flow_curve.py", [str(out.parent / "one_flow_curve.json"),
-                                                 *common]),
+    for script, words in (("one_flow_curve.py", [str(out.parent / "one_flow_curve"), *common,
+                                                 "--seeds", "1"]),
                           ("reynolds_curve.py", [str(out), *common, "--seeds", "1", "2", "3"])):
         done = subprocess.run([sys.executable, str(root / "analysis" / script), *words],
                               capture_output=True, text=True, timeout=120)

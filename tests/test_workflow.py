@@ -708,3 +708,23 @@ def test_a_job_s_log_holds_its_command_as_one_pastes_it(tmp_path, monkeypatch):
     assert first.startswith("command: ")
     assert shlex.split(first[len("command: "):]) == [sys.executable, "analysis/simulate.py",
                                                      *words]
+
+
+def test_a_wake_table_s_job_gets_the_command_line_its_parser_reads():
+    """The wake tables' rules (one_flow_curve, convergence, reynolds_curve, st_split) build
+    their command lines with one function, and the scripts' shared parser reads it back."""
+    from types import SimpleNamespace
+
+    from mifluid.apps import workflow
+    job = SimpleNamespace(output=["results/fidelity/one_flow_curve.json"],
+                          params=SimpleNamespace(results="results", experiment="E3_street",
+                                                 seeds=[1, 2]))
+    words = workflow.wake_table_arguments(job, "--cases", "re20_solid", "re40_solid")
+    assert words == ["results/fidelity/one_flow_curve", "--results", "results",
+                     "--experiment", "E3_street", "--seeds", "1", "2", "--cases",
+                     "re20_solid", "re40_solid"]
+    parser = workflow.wake_table_parser("a wake table")
+    parser.add_argument("--cases", nargs="+", required=True)
+    args = parser.parse_args(words)
+    assert (args.output.with_suffix(".json"), args.seeds, args.cases) == (
+        pathlib.Path("results/fidelity/one_flow_curve.json"), [1, 2], ["re20_solid", "re40_solid"])

@@ -152,7 +152,7 @@ rule one_flow_curve:
         results=lambda w, output: pathlib.Path(output[0]).parent.parent,
         experiment=lambda w: REYNOLDS_CURVE["experiment"],
         cases=lambda w: curve_cases(),
-        seed=lambda w: RUNS[REYNOLDS_CURVE["experiment"], curve_cases()[0]]["seeds"][0],
+        seeds=lambda w: RUNS[REYNOLDS_CURVE["experiment"], curve_cases()[0]]["seeds"],
     conda:
         ENV
     script:

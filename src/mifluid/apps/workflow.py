@@ -20,17 +20,26 @@ from ..io.atomic import terminate_like_ctrl_c
 
 
 def wake_table_parser(description):
-    """The command line the wake tables share (analysis/convergence.py, reynolds_curve.py,
-    st_split.py): the output prefix OUT (OUT.csv, .md, .png), ``--results``, ``--experiment``
-    and ``--seeds``; each script adds its cases."""
+    """The command line the wake tables share (analysis/convergence.py, one_flow_curve.py,
+    reynolds_curve.py, st_split.py): the output prefix OUT (the script's docstring names its
+    files), ``--results``, ``--experiment`` and ``--seeds``; each script adds its cases."""
     parser = argparse.ArgumentParser(description=description,
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("output", type=pathlib.Path, help="output prefix (OUT.csv, .md, .png)")
+    parser.add_argument("output", type=pathlib.Path,
+                        help="output prefix (OUT.csv, .md, .png; OUT.json of the one flow curve)")
     parser.add_argument("--results", type=pathlib.Path, default=pathlib.Path("results"),
                         help="the workflow's results folder (criteria/, navier_stokes/)")
     parser.add_argument("--experiment", required=True)
     parser.add_argument("--seeds", nargs="+", type=int, required=True)
     return parser
+
+
+def wake_table_arguments(snakemake, *words):
+    """The command line of a wake table's job (:func:`wake_table_parser`): the output without
+    its suffix, the rule's ``results``, ``experiment`` and ``seeds`` params, then ``words``."""
+    return [str(pathlib.Path(snakemake.output[0]).with_suffix("")), "--results",
+            str(snakemake.params.results), "--experiment", snakemake.params.experiment,
+            "--seeds", *map(str, snakemake.params.seeds), *words]
 
 
 def run(main, arguments):
