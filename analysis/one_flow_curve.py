@@ -2,7 +2,8 @@
 every case's flow curve (each measured about its own U / D) fitted as one Herschel-Bulkley law
 (mifluid.study.regime.pooled_flow_curve, with χ² per degree of freedom), and each case's wake
 Re from that one fit (pooled_reynolds: at the wake's own U and D, its error widened by the
-Birge ratio where the cases' curves disagree beyond their errors).
+Birge ratio where the points scatter about the one law beyond their errors: the cases'
+curves disagree, or one law does not hold over all their rates).
 
 Writes OUT.json (each case's regime read from its first seed's record: it is measured once a
 case): ``fit`` (the pooled fit, or null and the ``reason``) and ``cases``, for each case its

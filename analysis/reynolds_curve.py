@@ -114,8 +114,9 @@ def markdown(experiment, cases, box, onsets, fit):
                   f"{plus_minus(fit['yield_stress_n_m'], fit['yield_stress_stderr_n_m'])}"
                   f" N/m, n {plus_minus(fit['flow_index'], fit['flow_index_stderr'])}), "
                   f"χ² per degree of freedom {significant(fit['chi2_dof'])} (near 1 where "
-                  "the cases' curves agree within their errors; its Re's errors are widened by "
-                  "its square root where above 1)."]
+                  "one law holds every point within its errors; far above where the cases' "
+                  "curves disagree or one law does not hold over all their rates: its Re's "
+                  "errors are widened by its square root where above 1)."]
     else:
         lines += ["", "One flow curve: none (too few flow-curve points for one fit): the one "
                   "curve's columns cannot be told."]

@@ -150,8 +150,9 @@ def reynolds_stderr(fit, rate, reynolds):
 def pooled_flow_curve(regimes):
     """One Herschel-Bulkley fit of the flow-curve points of several regimes of one fluid (each
     measured about its own U / L): the fit, the number of points, χ² per degree of freedom of
-    the points about it (Σ ((σ − σ_fit) / δσ)² / (N − 3): near 1 where the regimes' curves are
-    one within their errors, well above where they disagree), the resolved rates of all the
+    the points about it (Σ ((σ − σ_fit) / δσ)² / (N − 3): near 1 where one law holds every
+    point within its errors, well above where the regimes' curves disagree or one law does not
+    hold over all their rates), the resolved rates of all the
     points and the mass density ρ = σ / (ν γ̇) of the points (kg/m²); None with fewer than
     ``FIT_POINTS`` points."""
     points = [p for regime in regimes for p in regime.get("flow_curve") or []
