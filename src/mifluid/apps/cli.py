@@ -265,8 +265,8 @@ def _parser():
     characterize.add_argument("--flow-curve", type=_quantity("number", positive=True), nargs="+",
                               default=(), metavar="FACTOR",
                               help="also measure the flow curve: a steady forced shear of the "
-                              "fluid (80 s each, about 400 masses) at each FACTOR x U / L; nu at "
-                              "U / L then gives Re, the wave's stays as a cross-check; four "
+                              "fluid (cells of about 400 masses, 80 s each: --flow-curve-cell) "
+                              "at each FACTOR x U / L; nu at U / L then gives Re, the wave's stays as a cross-check; four "
                               "factors or more fit sigma = sigma_y + K rate^n, the yield stress "
                               "sigma_y with its error (e.g. 0.25 0.5 1 2 4)")
     characterize.add_argument("--slip", default=None, metavar="GROUP",
