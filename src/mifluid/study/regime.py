@@ -72,9 +72,9 @@ def characterize(scene, group, length, speed, particles=1500, threads=None, prog
     regime = _wave_regime(scene, group, length, speed, particles, threads, progress,
                           shear_duration)
     if flow_curve:
-        particles, duration = flow_curve_cell or (cell_particles, FLOW_CURVE_DURATION)
+        masses, duration = flow_curve_cell or (cell_particles, FLOW_CURVE_DURATION)
         regime = with_flow_curve(regime, scene, flow_curve, threads=threads, progress=progress,
-                                 particles=particles, duration=duration)
+                                 particles=masses, duration=duration)
     if slip is not None:
         regime = with_slip(regime, scene, slip, threads=threads, progress=progress,
                            particles=cell_particles)
@@ -95,9 +95,9 @@ def with_slip(regime, scene, wall, threads=None, progress=False, particles=CELL_
 def with_flow_curve(regime, scene, factors, threads=None, progress=False,
                     particles=CELL_PARTICLES, duration=FLOW_CURVE_DURATION):
     """``regime`` with the flow curve of its fluid (:mod:`.rheology`, cells of ``particles``
-    masses forced for ``duration`` s) at the shear rates ``factors`` × U / L: the points, the Herschel-Bulkley fit (with
-    four points or more; its yield stress and whether it is resolved) and ν at U / L, the
-    flow's own shear rate (from
+    masses forced for ``duration`` s) at the shear rates ``factors`` × U / L: the points, the
+    Herschel-Bulkley fit (with four points or more; its yield stress and whether it is
+    resolved) and ν at U / L, the flow's own shear rate (from
     the fit, else from the point nearest U / L), which then gives Re, with ``nu_flow_resolved``
     whether U / L lies within the rates whose stress is resolved (:func:`resolved_rates`; else
     ν is an extrapolation and the method says so); the shear wave's ν and Re stay as
