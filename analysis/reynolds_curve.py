@@ -33,7 +33,7 @@ from mifluid.apps import workflow  # noqa: E402
 from mifluid.io.atomic import write_atomically, write_text  # noqa: E402
 from mifluid.io.markdown import plus_minus, significant  # noqa: E402
 from mifluid.study.convergence import (SHEDDING, UNMEASURED, against_same_box,  # noqa: E402
-                                       case_records, case_row, onset_against_box,
+                                       beside_box, case_records, case_row, onset_against_box,
                                        onset_bracket, same_box_record, street_numbers)
 from mifluid.study.rheology import apparent_viscosity  # noqa: E402
 
@@ -46,11 +46,11 @@ AT_ONE_CURVE = ("reynolds", "reynolds_stderr", "reynolds_resolved", *BOX,
 
 def read_curve_case(results, experiment, case, seeds, one_curve):
     """(row at its own Re, row at the one flow curve's Re, per-seed numbers, regime) of one
-    case: :func:`case_row` beside its same box ``CASE.json`` and again beside
+    case: :func:`case_row` beside its same box ``CASE.json``, and the same row beside
     ``CASE.one_curve.json`` with Re, its error and whether measured from ``one_curve``."""
     records = case_records(results, experiment, case, seeds)
     own = case_row(case, records, same_box_record(results, experiment, case))
-    one = case_row(case, records, same_box_record(results, experiment, f"{case}.one_curve"))
+    one = beside_box(own, same_box_record(results, experiment, f"{case}.one_curve"))
     numbers = one_curve["cases"][case]
     one.update(reynolds=numbers["reynolds"], reynolds_stderr=numbers["reynolds_stderr"],
                reynolds_resolved=numbers["resolved"])

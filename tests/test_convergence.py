@@ -256,10 +256,15 @@ def test_the_reynolds_curve_table_and_figure_from_a_results_folder(tmp_path):
         folder = tmp_path / "criteria" / "E3_street" / case
         folder.mkdir(parents=True)
         for seed, offset in ((1, -0.002), (2, 0.0), (3, 0.002)):
+            regime = flow_curve(speeds[case])
+            if case == "re60":     # each seed's wake at its own U: 3 % apart, their mean 0.06
+                regime["by_phenomenon"] = {"von_karman": {
+                    "speed_m_s": 0.06 * (1 + 15 * offset), "length_m": length,
+                    "reynolds": re, "mach": 0.49, "resolution": 20.0}}
             (folder / f"seed{seed}.json").write_text(json.dumps(record(
                 0.2 + offset, cd, street=street, reynolds=re, wake=wake,
                 resolved=case != "re20" or seed != 2,         # one seed's Re extrapolated
-                regime=flow_curve(speeds[case]))))
+                regime=regime)))
         for name, (box_cd, box_wake, box_st) in ((case, own_box), (f"{case}.one_curve",
                                                                    one_box)):
             (boxes / f"{name}.json").write_text(json.dumps(
@@ -274,7 +279,7 @@ def test_the_reynolds_curve_table_and_figure_from_a_results_folder(tmp_path):
                           capture_output=True, text=True, timeout=120)
     assert done.returncode == 2 and "one_flow_curve.json not found" in done.stderr
     for script, words in (("one_flow_curve.py", [str(out.parent / "one_flow_curve"), *common,
-                                                 "--seeds", "1"]),
+                                                 "--seeds", "1", "2", "3"]),
                           ("reynolds_curve.py", [str(out), *common, "--seeds", "1", "2", "3"])):
         done = subprocess.run([sys.executable, str(root / "analysis" / script), *words],
                               capture_output=True, text=True, timeout=120)
@@ -286,6 +291,7 @@ def test_the_reynolds_curve_table_and_figure_from_a_results_folder(tmp_path):
     one_curve = json.loads((out.parent / "one_flow_curve.json").read_text())
     assert one_curve["fit"]["points"] == 20 and one_curve["fit"]["flow_index"] == \
         pytest.approx(0.8, rel=1e-4)
+    # the seeds' mean, as the own box's Re is (seed 1's alone would be 3 % low)
     assert one_curve["cases"]["re60"]["reynolds"] == pytest.approx(pooled_re(0.06), rel=1e-4)
     table = out.with_suffix(".md").read_text()
     assert table.index("| re20 |") < table.index("| re40 |") < table.index("| re60 |")

@@ -141,9 +141,9 @@ rule st_split:
 # from that fit
 rule one_flow_curve:
     input:
-        lambda w: [f"results/criteria/{REYNOLDS_CURVE['experiment']}/{case}/seed"
-                   f"{RUNS[REYNOLDS_CURVE['experiment'], case]['seeds'][0]}.json"
-                   for case in curve_cases()],
+        lambda w: [f"results/criteria/{REYNOLDS_CURVE['experiment']}/{case}/seed{seed}.json"
+                   for case in curve_cases()
+                   for seed in RUNS[REYNOLDS_CURVE['experiment'], case]['seeds']],
     output:
         "results/fidelity/one_flow_curve.json",
     log:

@@ -106,12 +106,18 @@ def case_row(case, records, same_box=None):
         mean, deviation, spread = over_seeds([s[quantity] for s in judged])
         row.update({quantity: mean, f"{quantity}_deviation": deviation,
                     f"{quantity}_spread": spread})
+    return beside_box(row, same_box)
+
+
+def beside_box(row, same_box):
+    """A copy of :func:`case_row`'s ``row`` beside ``same_box`` (a same box's record, or None):
+    the box's St, C_d, L_r / D and onset bracket, and the row's St over the box's."""
     answer = (same_box or {}).get("answer") or {}
-    row["same_box_strouhal"] = answer.get("probe_strouhal", math.nan)
-    row["same_box_drag_coefficient"] = answer.get("drag_coefficient", math.nan)
-    row["same_box_wake_length_d"] = answer.get("wake_length_d", math.nan)
-    row["strouhal_over_same_box"] = row["strouhal"] / row["same_box_strouhal"]
     bracket = ((same_box or {}).get("onset") or {}).get("bracket") or (math.nan, math.nan)
+    row = {**row, "same_box_strouhal": answer.get("probe_strouhal", math.nan),
+           "same_box_drag_coefficient": answer.get("drag_coefficient", math.nan),
+           "same_box_wake_length_d": answer.get("wake_length_d", math.nan)}
+    row["strouhal_over_same_box"] = row["strouhal"] / row["same_box_strouhal"]
     row["same_box_onset_low"], row["same_box_onset_high"] = bracket
     return row
 
