@@ -50,11 +50,12 @@ def read_curve_case(results, experiment, case, seeds, one_curve):
     ``CASE.one_curve.json`` with Re, its error and whether measured from ``one_curve``."""
     records = case_records(results, experiment, case, seeds)
     own = case_row(case, records, same_box_record(results, experiment, case))
-    one = beside_box(own, same_box_record(results, experiment, f"{case}.one_curve"))
+    per_seed = [street_numbers(record) for record in records]
+    one = beside_box(own, per_seed, same_box_record(results, experiment, f"{case}.one_curve"))
     numbers = one_curve["cases"][case]
     one.update(reynolds=numbers["reynolds"], reynolds_stderr=numbers["reynolds_stderr"],
                reynolds_resolved=numbers["resolved"])
-    return own, one, [street_numbers(record) for record in records], records[0].get("regime") or {}
+    return own, one, per_seed, records[0].get("regime") or {}
 
 
 def box_onset(rows):

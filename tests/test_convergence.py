@@ -317,3 +317,32 @@ def test_the_reynolds_curve_table_and_figure_from_a_results_folder(tmp_path):
     assert float(rows["re97"]["one_curve_same_box_strouhal"]) == 0.2
     assert float(rows["onset"]["one_curve_onset_high"]) == pytest.approx(pooled_re(0.06))
     assert out.with_suffix(".png").stat().st_size > 10_000
+
+
+def test_a_lift_check_blind_to_the_box_s_lift_cannot_tell():
+    """Seeds whose every check passed but the lift's: where the box's C_l lies below the lift
+    amplitude the check can see in each seed's lift (the judge's N × C_d / drag), the case
+    cannot tell and bounds no end of the onset; where the box's lift would have been seen, it
+    has no street. A seed that fails on its rows as well is no street either way."""
+    def lift_failed(seen, reynolds=61.0, rows=True):
+        found = record(0.18, 1.4, street=False, reynolds=reynolds)
+        found["verdicts"][0]["details"].update(check_rows=rows, check_frequency=True,
+                                               check_lift=False,
+                                               lift_detection_amplitude_N=seen)
+        return found
+    box = {"answer": {"probe_strouhal": 0.165, "drag_coefficient": 1.4, "lift_amplitude": 0.14}}
+    blind = case_row("re60", [lift_failed(0.05)] * 3, box)       # sees C_l ≥ 0.44 only
+    assert street_numbers(lift_failed(0.05))["lift_detection_coefficient"] == \
+        pytest.approx(0.05 * 1.4 / 0.16)
+    assert blind["lift_hidden"] == 3 and blind["same_box_lift_amplitude"] == 0.14
+    judged = against_same_box(blind)
+    assert judged["meets"] is None and "C_l 0.14 lies below the 0.44" in judged["why"]
+    seeing = case_row("re60", [lift_failed(0.005)] * 3, box)     # sees C_l ≥ 0.044
+    assert seeing["lift_hidden"] == 0 and against_same_box(seeing)["meets"] is False
+    assert case_row("re60", [lift_failed(0.05, rows=False)] * 3, box)["lift_hidden"] == 0
+    steady = case_row("re40", [record(0.0, 1.7, street=False, reynolds=44.0)] * 3, box)
+    shedding = case_row("re85", [record(0.2, 1.5, reynolds=85.0)] * 3, box)
+    low, high, reason = onset_bracket([steady, blind, shedding])
+    assert (low, high) == (44.0, 85.0) and "re60 (Re 61) no street, the lift check blind" \
+        in reason
+    assert onset_bracket([steady, seeing, shedding])[:2] == (61.0, 85.0)

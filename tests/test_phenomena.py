@@ -387,6 +387,42 @@ def test_a_street_whose_lift_oscillates_at_another_frequency_is_not_the_bodys():
         assert not verdict.details["body_fixed"]
 
 
+def test_the_lift_amplitude_the_check_can_see_is_found_by_injection():
+    """detection_amplitude on signals of known noise: in white noise σ over N samples a
+    sinusoid is a frequency (its windowed peak 10× the mean) from A ≈ √(36 / (0.6 N)) σ,
+    falling as 1 / √N; a stronger peak elsewhere must be outgrown; a signal that carries the
+    frequency needs none. Behind the synthetic street, a lift below the amplitude found in
+    its noise fails the lift check and one above it passes."""
+    from mifluid.analysis.criteria.wake import detection_amplitude
+    rng = np.random.default_rng(3)
+    frequency = 0.0129
+
+    def seen(samples, extra=0.0):
+        times = np.arange(samples) * 4.0
+        target = signals.dominant_frequency(times, np.sin(2 * np.pi * frequency * times))
+        return detection_amplitude(times, rng.normal(0, 1, samples) + extra * np.sin(
+            2 * np.pi * (4 * frequency if extra > 0 else frequency) * times), target)
+    short, long = seen(300), seen(1200)
+    assert 0.3 < short < 0.65 and long / short == pytest.approx(0.5, abs=0.1)
+    assert seen(300, extra=3.0) > 2.5                      # a 3σ peak at 4 f
+    times = np.arange(300) * 4.0
+    assert detection_amplitude(times, np.sin(2 * np.pi * frequency * times),
+                               signals.dominant_frequency(times, np.sin(
+                                   2 * np.pi * frequency * times))) == 0.0
+
+    noisy = wake_dataset(street_velocity, 0.0)
+    noise = np.random.default_rng(1).normal(0, 0.1, noisy["group_force_y"].shape)
+    verdict = criteria.von_karman(noisy.assign(group_force_y=noisy["group_force_y"] + noise),
+                                  "cylinder", diameter=D, flow_speed=U)
+    needed = verdict.details["lift_detection_amplitude_N"]
+    assert 0.02 < needed < 0.2 and "would be seen in its noise" in verdict.reason
+    for factor, felt in ((0.3, False), (3.0, True)):
+        ds = wake_dataset(street_velocity, factor * needed)
+        ds = ds.assign(group_force_y=ds["group_force_y"] + noise)
+        verdict = criteria.von_karman(ds, "cylinder", diameter=D, flow_speed=U)
+        assert verdict.details["check_lift"] is felt
+
+
 def test_the_inflow_disturbance_is_the_transverse_velocity_ahead_of_the_obstacle():
     """A uniform flow whose transverse velocity swings by A = 0.2 U everywhere (what a wake that
     came round a periodic box brings): the probe 2 D ahead reads A / √2 / U."""

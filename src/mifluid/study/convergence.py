@@ -53,14 +53,19 @@ def street_numbers(record):
     (at the U and D its verdict measured, as its same box has them: the regime's
     ``by_phenomenon``, else the target's), and wall slip b / D,
     whether its Re is measured (ν at U / D
-    within the flow curve's resolved rates; a record without a flow curve counts as measured)
-    and whether it was judged a street."""
+    within the flow curve's resolved rates; a record without a flow curve counts as measured),
+    whether it was judged a street, whether the lift check alone failed it (``lift_only``) and
+    the lift amplitude that check can see in the body's own lift, as a coefficient
+    (``lift_detection_coefficient``: the judge's amplitude in N × C_d / drag)."""
     verdicts = {v["phenomenon"]: v for v in record["verdicts"]}
     wake = verdicts.get("von_karman", {}).get("details", {})
     force = verdicts.get("two_way_force", {}).get("details", {})
     drag, cd = force.get("drag_N"), force.get("drag_coefficient")
     amplitude = (math.sqrt(2) * force["lift_rms_N"] * cd / drag
                  if drag and cd is not None and force.get("lift_rms_N") is not None else math.nan)
+    seen = wake.get("lift_detection_amplitude_N")
+    detection = seen * cd / drag if drag and cd is not None and seen is not None else math.nan
+    checks = {key: value for key, value in wake.items() if key.startswith("check_")}
     regime = record.get("regime") or {}
     own = (regime.get("by_phenomenon") or {}).get("von_karman") or regime
 
@@ -78,7 +83,10 @@ def street_numbers(record):
             "mach": number(own.get("mach")),
             "slip_length_d": number(regime.get("slip_length_l")),
             "reynolds_resolved": regime.get("nu_flow_resolved") is not False,
-            "street": bool(verdicts.get("von_karman", {}).get("passed"))}
+            "street": bool(verdicts.get("von_karman", {}).get("passed")),
+            "lift_only": checks.get("check_lift") is False and sum(
+                not value for value in checks.values()) == 1,
+            "lift_detection_coefficient": detection}
 
 
 def over_seeds(values):
@@ -99,24 +107,32 @@ def case_row(case, records, same_box=None):
     seeds = [street_numbers(record) for record in records]
     row = {"case": case, "seeds": len(seeds), "streets": sum(s["street"] for s in seeds),
            "reynolds_resolved": all(s["reynolds_resolved"] for s in seeds)}
-    for key in ("resolution", "reynolds", "reynolds_stderr", "mach", "slip_length_d"):
+    for key in ("resolution", "reynolds", "reynolds_stderr", "mach", "slip_length_d",
+                "lift_detection_coefficient"):
         row[key] = over_seeds([s[key] for s in seeds])[0]
     for quantity in QUANTITIES:
         judged = [s for s in seeds if s["street"] or quantity not in SHEDDING]
         mean, deviation, spread = over_seeds([s[quantity] for s in judged])
         row.update({quantity: mean, f"{quantity}_deviation": deviation,
                     f"{quantity}_spread": spread})
-    return beside_box(row, same_box)
+    return beside_box(row, seeds, same_box)
 
 
-def beside_box(row, same_box):
-    """A copy of :func:`case_row`'s ``row`` beside ``same_box`` (a same box's record, or None):
-    the box's St, C_d, L_r / D and onset bracket, and the row's St over the box's."""
+def beside_box(row, seeds, same_box):
+    """A copy of :func:`case_row`'s ``row`` of the ``seeds`` (:func:`street_numbers`) beside
+    ``same_box`` (a same box's record, or None): the box's St, C_d, C_l amplitude, L_r / D and
+    onset bracket, the row's St over the box's, and ``lift_hidden``: the seeds that fail on
+    the lift alone where the box's C_l lies below what the check can see in that seed's lift
+    (its verdict then says nothing of the street)."""
     answer = (same_box or {}).get("answer") or {}
     bracket = ((same_box or {}).get("onset") or {}).get("bracket") or (math.nan, math.nan)
+    lift = answer.get("lift_amplitude", math.nan)
     row = {**row, "same_box_strouhal": answer.get("probe_strouhal", math.nan),
            "same_box_drag_coefficient": answer.get("drag_coefficient", math.nan),
-           "same_box_wake_length_d": answer.get("wake_length_d", math.nan)}
+           "same_box_lift_amplitude": lift,
+           "same_box_wake_length_d": answer.get("wake_length_d", math.nan),
+           "lift_hidden": sum(s["lift_only"] and lift < s["lift_detection_coefficient"]
+                              for s in seeds)}
     row["strouhal_over_same_box"] = row["strouhal"] / row["same_box_strouhal"]
     row["same_box_onset_low"], row["same_box_onset_high"] = bracket
     return row
@@ -171,11 +187,16 @@ def onset_bracket(rows):
     (:func:`case_row`, one wake at several Re): below, the largest Re of a case with no seed
     judged a street, under every case that has one; above, the smallest Re of a case whose
     seeds are all streets, over every case with none. A case with streets in some seeds only
-    is the onset's own neighbourhood and bounds neither end (the reason names it); NaN for an
-    end no case gives."""
+    is the onset's own neighbourhood and bounds neither end (the reason names it), and so is
+    a case without a street where the lift check alone failed seeds that could not have seen
+    the box's lift (``lift_hidden``, :func:`beside_box`); NaN for an end no case gives."""
     cases = sorted((row for row in rows if np.isfinite(row["reynolds"])),
                    key=lambda row: row["reynolds"])
-    steady = [row["reynolds"] for row in cases if row["streets"] == 0]
+    def blind(row):
+        return row["streets"] == 0 and row.get("lift_hidden", 0) > 0
+
+    hidden = [row for row in cases if blind(row)]
+    steady = [row["reynolds"] for row in cases if row["streets"] == 0 and not blind(row)]
     shedding = [row["reynolds"] for row in cases if row["streets"] == row["seeds"] > 0]
     mixed = [row for row in cases if 0 < row["streets"] < row["seeds"]]
     if steady and shedding and max(steady) > min(shedding):
@@ -183,8 +204,11 @@ def onset_bracket(rows):
                                     f"a street at {min(shedding):.3g}")
     low = max(steady) if steady else math.nan
     high = min(shedding) if shedding else math.nan
-    reason = "; ".join(f"{row['case']} (Re {row['reynolds']:.3g}) a street in "
-                       f"{row['streets']} of {row['seeds']} seeds" for row in mixed)
+    reason = "; ".join([f"{row['case']} (Re {row['reynolds']:.3g}) a street in "
+                        f"{row['streets']} of {row['seeds']} seeds" for row in mixed]
+                       + [f"{row['case']} (Re {row['reynolds']:.3g}) no street, the lift check "
+                          f"blind to the box's lift in {row['lift_hidden']} of {row['seeds']} "
+                          "seeds" for row in hidden])
     return low, high, reason
 
 
@@ -204,6 +228,12 @@ def against_same_box(row):
                 "outside the flow curve's resolved rates): its box is at an extrapolated Re"}
     if np.isfinite(row["same_box_strouhal"]):
         out["kind"] = "shedding"
+        if row["streets"] + row.get("lift_hidden", 0) == row["seeds"] > row["streets"]:
+            return {**out, "meets": None, "why": f"a street in {row['streets']} of "
+                    f"{row['seeds']} seeds; the others fail on the lift alone, where the box's "
+                    f"C_l {row['same_box_lift_amplitude']:.2g} lies below the "
+                    f"{row['lift_detection_coefficient']:.2g} the check can see in the body's "
+                    "lift noise"}
         if row["streets"] < row["seeds"]:
             return {**out, "meets": False, "why": f"a street in {row['streets']} of "
                     f"{row['seeds']} seeds where the box sheds"}

@@ -359,6 +359,38 @@ def lift_signal(ds, obstacle, geometry):
             ds["group_force_y"].values[index] * geometry.across[1])
 
 
+def detection_amplitude(times, signal, target, phases=8):
+    """The amplitude (the signal's unit) a sinusoid at ``target``'s frequency needs to be found
+    in ``signal`` (injection and recovery): the smallest A for which signal + A sin(2π f t + φ)
+    has a :func:`dominant_frequency` that is valid and agrees with ``target`` (:func:`_agree`)
+    at half or more of ``phases`` evenly spaced φ, bisected on ln A to 2 % between 10⁻³ and
+    10² times the signal's rms. Below it, the signal's own noise and peaks hide an oscillation
+    at that frequency; 0 where the signal is found without one (or does not vary), NaN where
+    10² rms is not found."""
+    times, signal = np.asarray(times, float), np.asarray(signal, float)
+    rms = float(np.nanstd(signal))
+    if not rms > 0:
+        return 0.0
+
+    def found(amplitude):
+        hits = 0
+        for phase in 2 * np.pi * np.arange(phases) / phases:
+            peak = dominant_frequency(times, signal + amplitude * np.sin(
+                2 * np.pi * target.frequency * times + phase))
+            hits += bool(peak is not None and peak.valid and _agree(peak, target, times))
+        return 2 * hits >= phases
+
+    low, high = 1e-3 * rms, 1e2 * rms
+    if found(low):
+        return 0.0
+    if not found(high):
+        return np.nan
+    while high / low > 1.02:
+        middle = np.sqrt(low * high)
+        low, high = (low, middle) if found(middle) else (middle, high)
+    return float(high)
+
+
 def von_karman(ds, obstacle, diameter=None, flow_speed=None, probe_distance=2.0, field=None,
                cores=None):
     """Von Kármán street behind the group ``obstacle``, and its Strouhal number.
@@ -392,7 +424,9 @@ def von_karman(ds, obstacle, diameter=None, flow_speed=None, probe_distance=2.0,
     - the body's lift (its total force across the flow, where recorded) agrees: behind a
       fixed body it has a dominant frequency after formation, the probe's in the same way
       (a fixed body that sheds feels it; no frequency fails); behind a free or driven body
-      a lift without one (in its own motion's noise) contradicts nothing.
+      a lift without one (in its own motion's noise) contradicts nothing. Behind a fixed body
+      that sheds at the probe, the lift amplitude this check can see in the body's own lift
+      is reported (:func:`detection_amplitude`): a weaker shedding force is hidden in it.
 
     St = f D / U is reported, not judged here: the tables set it beside the Navier-Stokes
     answer of the same box (analysis/same_box.py) and the classical curves.
@@ -468,8 +502,9 @@ def von_karman(ds, obstacle, diameter=None, flow_speed=None, probe_distance=2.0,
     _frequency_details(details, "probe", shedding, diameter, speed)
     for name, side in zip(("probe_left", "probe_right"), mirrored):
         _frequency_details(details, name, side, diameter, speed)
-    lift = (dominant_frequency(times[formed], lift_signal(ds, obstacle, geometry)[formed])
-            if "group_force_x" in ds else None)
+    lift_series = (lift_signal(ds, obstacle, geometry)[formed] if "group_force_x" in ds
+                   else None)
+    lift = dominant_frequency(times[formed], lift_series) if lift_series is not None else None
     _frequency_details(details, "lift", lift, diameter, speed)
 
     confirmed = found and all(m is not None and m.valid and _agree(m, shedding, times[formed])
@@ -483,6 +518,9 @@ def von_karman(ds, obstacle, diameter=None, flow_speed=None, probe_distance=2.0,
     else:
         felt = not lift.valid or (found and _agree(lift, shedding, times[formed]))
     details["body_fixed"] = fixed
+    if lift is not None and fixed and found:
+        details["lift_detection_amplitude_N"] = detection_amplitude(times[formed], lift_series,
+                                                                    shedding)
     strouhal = details.get("probe_strouhal", np.nan)
     checks = {
         "rows": bool(street_fraction >= ROW_FRACTION),
@@ -515,7 +553,10 @@ def von_karman(ds, obstacle, diameter=None, flow_speed=None, probe_distance=2.0,
         parts.append(f"shedding at {shedding.frequency:.3g} ± {shedding.stderr:.2g} Hz, "
                      f"St = {strouhal:.3g} ± {details['probe_strouhal_stderr']:.2g}"
                      + ("" if confirmed else "; the mirrored probes do not confirm it")
-                     + ("" if felt else "; the obstacle's lift does not oscillate at it"))
+                     + ("" if felt else "; the obstacle's lift does not oscillate at it"
+                        + (f" (one of {details['lift_detection_amplitude_N']:.2g} N there "
+                           "would be seen in its noise)"
+                           if "lift_detection_amplitude_N" in details else "")))
     elif shedding is None:
         parts.append("too few probe samples after the wake formed (t >= 5 D/U): no frequency")
     elif shedding.significance == 0:
