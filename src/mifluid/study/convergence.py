@@ -190,11 +190,11 @@ def onset_bracket(rows):
     is the onset's own neighbourhood and bounds neither end (the reason names it), and so is
     a case without a street where the lift check alone failed seeds that could not have seen
     the box's lift (``lift_hidden``, :func:`beside_box`); NaN for an end no case gives."""
-    cases = sorted((row for row in rows if np.isfinite(row["reynolds"])),
-                   key=lambda row: row["reynolds"])
     def blind(row):
         return row["streets"] == 0 and row.get("lift_hidden", 0) > 0
 
+    cases = sorted((row for row in rows if np.isfinite(row["reynolds"])),
+                   key=lambda row: row["reynolds"])
     hidden = [row for row in cases if blind(row)]
     steady = [row["reynolds"] for row in cases if row["streets"] == 0 and not blind(row)]
     shedding = [row["reynolds"] for row in cases if row["streets"] == row["seeds"] > 0]
