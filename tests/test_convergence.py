@@ -336,10 +336,14 @@ def test_a_lift_check_blind_to_the_box_s_lift_cannot_tell():
         pytest.approx(0.05 * 1.4 / 0.16)
     assert blind["lift_hidden"] == 3 and blind["same_box_lift_amplitude"] == 0.14
     judged = against_same_box(blind)
-    assert judged["meets"] is None and "C_l 0.14 lies below the 0.44" in judged["why"]
+    assert judged["meets"] is None and ("alone fails 3 of 3 seeds, blind to the box's C_l "
+                                        "0.14: it sees 0.44 or more") in judged["why"]
     seeing = case_row("re60", [lift_failed(0.005)] * 3, box)     # sees C_l ≥ 0.044
     assert seeing["lift_hidden"] == 0 and against_same_box(seeing)["meets"] is False
     assert case_row("re60", [lift_failed(0.05, rows=False)] * 3, box)["lift_hidden"] == 0
+    steady_box = {"answer": {"probe_strouhal": math.nan, "drag_coefficient": 1.9,
+                             "lift_amplitude": 1e-4}}             # no shedding force to hide
+    assert case_row("re40", [lift_failed(0.05)] * 3, steady_box)["lift_hidden"] == 0
     steady = case_row("re40", [record(0.0, 1.7, street=False, reynolds=44.0)] * 3, box)
     shedding = case_row("re85", [record(0.2, 1.5, reynolds=85.0)] * 3, box)
     low, high, reason = onset_bracket([steady, blind, shedding])

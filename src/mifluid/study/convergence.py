@@ -121,12 +121,13 @@ def case_row(case, records, same_box=None):
 def beside_box(row, seeds, same_box):
     """A copy of :func:`case_row`'s ``row`` of the ``seeds`` (:func:`street_numbers`) beside
     ``same_box`` (a same box's record, or None): the box's St, C_d, C_l amplitude, L_r / D and
-    onset bracket, the row's St over the box's, and ``lift_hidden``: the seeds that fail on
-    the lift alone where the box's C_l lies below what the check can see in that seed's lift
-    (its verdict then says nothing of the street)."""
+    onset bracket, the row's St over the box's, and ``lift_hidden``: where the box sheds, the
+    seeds that fail on the lift alone where the box's C_l lies below what the check can see in
+    that seed's lift (its verdict then says nothing of the street)."""
     answer = (same_box or {}).get("answer") or {}
     bracket = ((same_box or {}).get("onset") or {}).get("bracket") or (math.nan, math.nan)
-    lift = answer.get("lift_amplitude", math.nan)
+    sheds = math.isfinite(answer.get("probe_strouhal", math.nan))
+    lift = answer.get("lift_amplitude", math.nan) if sheds else math.nan
     row = {**row, "same_box_strouhal": answer.get("probe_strouhal", math.nan),
            "same_box_drag_coefficient": answer.get("drag_coefficient", math.nan),
            "same_box_lift_amplitude": lift,
@@ -229,11 +230,11 @@ def against_same_box(row):
     if np.isfinite(row["same_box_strouhal"]):
         out["kind"] = "shedding"
         if row["streets"] + row.get("lift_hidden", 0) == row["seeds"] > row["streets"]:
-            return {**out, "meets": None, "why": f"a street in {row['streets']} of "
-                    f"{row['seeds']} seeds; the others fail on the lift alone, where the box's "
-                    f"C_l {row['same_box_lift_amplitude']:.2g} lies below the "
-                    f"{row['lift_detection_coefficient']:.2g} the check can see in the body's "
-                    "lift noise"}
+            return {**out, "meets": None, "why": f"the lift check alone fails "
+                    f"{row['lift_hidden']} of {row['seeds']} seeds, blind to the box's C_l "
+                    f"{row['same_box_lift_amplitude']:.2g}: it sees "
+                    f"{row['lift_detection_coefficient']:.2g} or more in the body's lift noise"
+                    + (f"; a street in the other {row['streets']}" if row["streets"] else "")}
         if row["streets"] < row["seeds"]:
             return {**out, "meets": False, "why": f"a street in {row['streets']} of "
                     f"{row['seeds']} seeds where the box sheds"}
