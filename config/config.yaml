@@ -403,16 +403,19 @@ experiments:
         # halved to 0.045 m/s (the band's refresh 8 s: the same in D / U). In this fluid c over
         # the thermal velocity is fixed by its state (c and sqrt(kT / m) both scale as
         # sqrt(1 / m), k and kT as one), so Ma halved at one state doubles sqrt(kT / m) / U
-        # (0.16 -> 0.31). Measured: Re 96.4 (nu at U / D 7.5e-4, as re95_solid's), Ma 0.247, a
-        # liquid. 1,800 s: 10 periods of D / (0.22 U) after 5 D / U; 115,000 masses, 1.0e10
-        # particle-steps a seed (about 45 min on one thread of the 2-core EPYC beside other jobs)
+        # (0.16 -> 0.31). Measured: Re 91.8-94 (nu at U / D 7.7e-4), Ma 0.247, a liquid.
+        # 4,000 s: 20 periods at its St of 0.188 after 5 D / U (at 1,800 s, 8.7 periods, two of
+        # three seeds' lifts peaked at the probe's frequency, at 6.6 and 8.1 times their
+        # background: no frequency by the check's 10);
+        # 115,000 masses, 2.4e10 particle-steps a seed (about 65 min on two threads of the
+        # 2-core EPYC)
         overrides: [*solid, "box.upper=[19.2 m, 9.6 m]", "groups.fluid.place.upper=[19.2 m, 9.6 m]",
                     "groups.fluid.velocity=[0.045, 0]", "forcing.flow.velocity=0.045",
                     "forcing.inflow={groups: [fluid], axis: x, velocity: 0.045 m/s,
                      region: {lower: [16.0 m, 0 m], upper: [19.2 m, 9.6 m]},
                      refresh: {time: 8 s, temperature: 1e-5 J}}",
                     "groups.obstacle.place.regions=[{type: disc, center: [4.8 m, 4.8 m],
-                     radius: 78 cm}]", "duration=1800 s"]
+                     radius: 78 cm}]", "duration=4000 s"]
         claims: {von_karman: true}
         regime: {length: 1.6, speed: 0.045}
         analysis: {diameter: seen}
