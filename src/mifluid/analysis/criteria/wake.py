@@ -365,8 +365,9 @@ def detection_amplitude(times, signal, target, phases=8):
     has a :func:`dominant_frequency` that is valid and agrees with ``target`` (:func:`_agree`)
     at half or more of ``phases`` evenly spaced φ, bisected on ln A to 2 % between 10⁻³ and
     10² times the signal's rms. Below it, the signal's own noise and peaks hide an oscillation
-    at that frequency; 0 where the signal is found without one (or does not vary), NaN where
-    10² rms is not found."""
+    at that frequency (in a signal that already carries part of one, it is what must be
+    added); 0 where the signal is found without one (or does not vary), NaN where 10² rms is
+    not found."""
     times, signal = np.asarray(times, float), np.asarray(signal, float)
     rms = float(np.nanstd(signal))
     if not rms > 0:
