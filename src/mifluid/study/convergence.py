@@ -61,10 +61,12 @@ def street_numbers(record):
     wake = verdicts.get("von_karman", {}).get("details", {})
     force = verdicts.get("two_way_force", {}).get("details", {})
     drag, cd = force.get("drag_N"), force.get("drag_coefficient")
-    amplitude = (math.sqrt(2) * force["lift_rms_N"] * cd / drag
-                 if drag and cd is not None and force.get("lift_rms_N") is not None else math.nan)
-    seen = wake.get("lift_detection_amplitude_N")
-    detection = seen * cd / drag if drag and cd is not None and seen is not None else math.nan
+
+    def coefficient(newtons):          # a force over ½ ρ U² D = drag / C_d
+        return newtons * cd / drag if drag and cd is not None and newtons is not None else math.nan
+    rms = force.get("lift_rms_N")
+    amplitude = coefficient(None if rms is None else math.sqrt(2) * rms)
+    detection = coefficient(wake.get("lift_detection_amplitude_N"))
     checks = {key: value for key, value in wake.items() if key.startswith("check_")}
     regime = record.get("regime") or {}
     own = (regime.get("by_phenomenon") or {}).get("von_karman") or regime
@@ -192,7 +194,7 @@ def onset_bracket(rows):
     a case without a street where the lift check alone failed seeds that could not have seen
     the box's lift (``lift_hidden``, :func:`beside_box`); NaN for an end no case gives."""
     def blind(row):
-        return row["streets"] == 0 and row.get("lift_hidden", 0) > 0
+        return row["streets"] == 0 and row["lift_hidden"] > 0
 
     cases = sorted((row for row in rows if np.isfinite(row["reynolds"])),
                    key=lambda row: row["reynolds"])
@@ -229,7 +231,7 @@ def against_same_box(row):
                 "outside the flow curve's resolved rates): its box is at an extrapolated Re"}
     if np.isfinite(row["same_box_strouhal"]):
         out["kind"] = "shedding"
-        if row["streets"] + row.get("lift_hidden", 0) == row["seeds"] > row["streets"]:
+        if row["streets"] + row["lift_hidden"] == row["seeds"] > row["streets"]:
             return {**out, "meets": None, "why": f"the lift check alone fails "
                     f"{row['lift_hidden']} of {row['seeds']} seeds, blind to the box's C_l "
                     f"{row['same_box_lift_amplitude']:.2g}: it sees "
