@@ -378,7 +378,7 @@ def detection_amplitude(times, signal, target, phases=8):
         for phase in 2 * np.pi * np.arange(phases) / phases:
             peak = dominant_frequency(times, signal + amplitude * np.sin(
                 2 * np.pi * target.frequency * times + phase))
-            hits += bool(peak is not None and peak.valid and _agree(peak, target, times))
+            hits += _found_at(peak, target, times)
         return 2 * hits >= phases
 
     low, high = 1e-3 * rms, 1e2 * rms
@@ -508,14 +508,14 @@ def von_karman(ds, obstacle, diameter=None, flow_speed=None, probe_distance=2.0,
     lift = dominant_frequency(times[formed], lift_series) if lift_series is not None else None
     _frequency_details(details, "lift", lift, diameter, speed)
 
-    confirmed = found and all(m is not None and m.valid and _agree(m, shedding, times[formed])
+    confirmed = found and all(_found_at(m, shedding, times[formed])
                               for m in mirrored)
     fixed = bool(np.all(ds["motion"].values[trajectory.group_mask(ds, [obstacle])] == FIXED)) \
         if "motion" in ds else False
     if lift is None:
         felt = True                                   # no forces recorded: nothing to read
     elif fixed:                                       # a fixed body that sheds feels it
-        felt = found and lift.valid and _agree(lift, shedding, times[formed])
+        felt = found and _found_at(lift, shedding, times[formed])
     else:
         felt = not lift.valid or (found and _agree(lift, shedding, times[formed]))
     details["body_fixed"] = fixed
@@ -586,6 +586,12 @@ def _convection(cores_per_frame, times, geometry, periods):
         s = [(np.array([c.x, c.y]) - geometry.centre[f]) @ geometry.along for f, c in track]
         speeds.append(line_fit(times[frames], s).slope / geometry.speed)
     return float(np.median(speeds)) if speeds else np.nan
+
+
+def _found_at(peak, target, times):
+    """Whether a signal's dominant frequency ``peak`` (or None) is valid and agrees with
+    ``target``'s (:func:`_agree`)."""
+    return bool(peak is not None and peak.valid and _agree(peak, target, times))
 
 
 def _agree(a, b, times):
