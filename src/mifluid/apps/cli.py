@@ -38,6 +38,8 @@ examples:
   mifluid run config/scenes/example.yaml -o results/example.nc
   mifluid run config/scenes/example.yaml -o out.nc --set interactions.viscous.z=2.5
   mifluid info results/example.nc
+  mifluid continue results/example.nc --for '2 s' -o results/rest.nc
+  mifluid join results/example.nc results/rest.nc -o results/longer.nc
   mifluid fields results/example.nc -o results/example.fields.nc
   mifluid analyze results/example.nc
   mifluid analyze results/jets.nc --layers upper lower --until '1 s'
@@ -100,6 +102,17 @@ def _parser():
     going_on.add_argument("-o", "--output", type=pathlib.Path, required=True, metavar="OUT.nc")
     going_on.add_argument("--threads", type=_count(1), default=None, help="numba threads")
     going_on.add_argument("--final-frame", action="store_true", help=FINAL_FRAME_HELP)
+
+    join = sub.add_parser(
+        "join", help="join a run and its continuation into one result",
+        description="Write to OUT the one result of RESULT and REST, its continuation "
+        "(mifluid continue RESULT): RESULT's frames, then REST's, with REST's end and the "
+        "scene's duration the whole: the file a run of the whole duration writes, bit for "
+        "bit, but for the threads and the history line. REST must begin with RESULT's last "
+        "frame at its last step (a run that ended on a frame), else nothing is written.")
+    join.add_argument("result", type=pathlib.Path, help="complete result of mifluid run")
+    join.add_argument("rest", type=pathlib.Path, help="its continuation (mifluid continue)")
+    join.add_argument("-o", "--output", type=pathlib.Path, required=True, metavar="OUT.nc")
 
     check = sub.add_parser("check", help="validate a scene and print its stability report",
                            description="Validate SCENE (every mistake with its line) and print "
@@ -524,6 +537,14 @@ def _continue(args):
     return 0
 
 
+def _join(args):
+    from ..io.atomic import check_output
+    check_output(args.output, [args.result, args.rest])
+    written = trajectory.join(args.result, args.rest, args.output)
+    print(f"{written}: {trajectory.describe(written).splitlines()[1].strip()}")
+    return 0
+
+
 def _lammps(args):
     from ..scene import load_scene
     from ..study.lammps_deck import write_deck
@@ -800,7 +821,7 @@ def _bench(args):
 def main(argv=None):
     args = _parser().parse_args(argv)
     command = {"run": _run, "check": _check, "info": _info, "export": _export, "lammps": _lammps,
-               "continue": _continue,
+               "continue": _continue, "join": _join,
                "import": _import, "fields": _fields,
                "analyze": _analyze,
                "viscosity": _viscosity, "characterize": _characterize, "bench": _bench, "play": _play, "refine": _refine,

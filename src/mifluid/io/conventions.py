@@ -46,11 +46,15 @@ def label(dimension, names, long_name):
     return (dimension, np.array(names, dtype=str), {"long_name": long_name})
 
 
+def now():
+    """The time of a ``history`` line: UTC, ISO 8601 to the second."""
+    return f"{datetime.datetime.now(datetime.timezone.utc):%Y-%m-%dT%H:%M:%SZ}"
+
+
 def global_attributes(title, source):
     """Conventions, title, source and a creation ``history`` line."""
-    now = datetime.datetime.now(datetime.timezone.utc)
     return {"Conventions": "CF-1.11", "title": title, "source": source,
-            "history": f"{now:%Y-%m-%dT%H:%M:%SZ} created"}
+            "history": f"{now()} created"}
 
 
 def encoding(dataset):

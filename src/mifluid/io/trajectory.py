@@ -15,6 +15,7 @@ are attributes.
 """
 
 import pathlib
+import re
 
 import numpy as np
 import xarray as xr
@@ -309,6 +310,93 @@ class FrameWriter:
         if kind is None and self._file is not None and not self._finish_tried:
             self.finish(self._sim, "complete", self.path)
         self.discard()
+
+
+# ---- a run and its continuation as one result ------------------------------------------------
+BLOCK_FRAMES = 64      # frames of each variable copied at a time by :func:`join`
+
+
+def join(first, rest, path):
+    """Write to ``path`` (atomically) the one result of ``first`` (a complete ``mifluid run``
+    file) and ``rest``, its continuation (``mifluid continue first``): ``first``'s frames, then
+    ``rest``'s after its first, with ``rest``'s end (restart state, step count, when masses
+    were created and removed) and the scene's duration the steps of both times T. That is
+    the file a run of the whole duration writes, bit for bit, but for ``threads`` and the
+    ``history`` line. ``rest`` must begin with ``first``'s last frame, bit for bit, at
+    ``first``'s last step: that is how it is known to go on from it (a run that ended
+    between frames cannot be joined); anything else is refused, with what differs, before
+    anything is written."""
+    import shutil
+
+    import netCDF4
+    first, rest = pathlib.Path(first), pathlib.Path(rest)
+    for source in (first, rest):
+        read_result(source)                                # a mifluid run's result, or refused
+    with netCDF4.Dataset(first) as a, netCDF4.Dataset(rest) as b:
+        a.set_auto_mask(False)
+        b.set_auto_mask(False)
+        _check_continues(a, b, f"{rest}: not a continuation of {first}")
+        duration = yaml.safe_dump({"duration": float(f"{b.steps * b.time_step:.12g}")})
+        scene = re.sub(r"^duration: .*\n", duration, a.scene, count=1, flags=re.MULTILINE)
+        versions = a.mifluid_version if a.mifluid_version == b.mifluid_version else (
+            f"{a.mifluid_version} (steps 0-{a.steps}), {b.mifluid_version} "
+            f"(steps {a.steps}-{b.steps})")
+        attributes = {**b.__dict__, "scene": scene,
+                      "mifluid_version": versions,
+                      "history": f"{a.history}\n{conventions.now()} joined with its "
+                                 f"continuation {rest.name} (steps {a.steps}-{b.steps})"}
+
+    def write(temporary):
+        shutil.copyfile(first, temporary)
+        with netCDF4.Dataset(temporary, "a") as out, netCDF4.Dataset(rest) as b:
+            out.set_auto_mask(False)
+            b.set_auto_mask(False)
+            start, frames = len(out.dimensions["time"]) - 1, len(b.dimensions["time"])
+            for name, variable in b.variables.items():
+                if "time" in variable.dimensions:
+                    axis = variable.dimensions.index("time")
+                    for block in range(1, frames, BLOCK_FRAMES):
+                        taken = [slice(None)] * variable.ndim
+                        taken[axis] = slice(block, min(block + BLOCK_FRAMES, frames))
+                        put = list(taken)
+                        put[axis] = slice(start + taken[axis].start, start + taken[axis].stop)
+                        out[name][tuple(put)] = variable[tuple(taken)]
+                elif name.startswith("restart_") or name in ("time_created", "time_removed"):
+                    out[name][:] = variable[:]
+            out.setncatts(attributes)
+    return atomic.write_atomically(path, write)
+
+
+def _check_continues(a, b, refused):
+    """Refuse (``refused``: the error's start) a ``b`` that does not begin with the last frame
+    of ``a`` (netCDF4 Datasets of two complete results) at ``a``'s last step, bit for bit, or
+    whose scene, masses or variables are not ``a``'s."""
+    def differs(why):
+        raise ResultError(f"{refused} ({why})")
+    for result in (a, b):
+        if result.run_status != "complete":
+            differs(f"{result.filepath()} is {result.run_status!r}, not complete")
+    if yaml.safe_load(a.scene) != yaml.safe_load(b.scene):
+        differs("their scenes differ")
+    if set(a.variables) != set(b.variables) or a.dimensions["trajectory"].size != \
+            b.dimensions["trajectory"].size:
+        differs("their masses or variables differ")
+    last = a["time"][-1]
+    if round(last / a.time_step) != a.steps:
+        differs(f"the first ends at step {a.steps}, between frames (its last frame is at "
+                f"{last:.6g} s); only a run that ends on a frame can be joined")
+    for name, variable in a.variables.items():
+        if "time" in variable.dimensions:
+            if not np.array_equal(_frame(variable, len(a.dimensions["time"]) - 1),
+                                  _frame(b[name], 0), equal_nan=True):
+                differs(f"its first frame is not the first's last: {name} differs")
+        elif name in ("group", "mass", "motion") and not np.array_equal(variable[:], b[name][:]):
+            differs(f"their {name} differs")
+
+
+def _frame(variable, index):
+    """Frame ``index`` of a netCDF4 variable along ``time``."""
+    return variable[tuple(index if d == "time" else slice(None) for d in variable.dimensions)]
 
 
 def without_frames(scene, run_status, links_made=None):
