@@ -80,3 +80,21 @@ def test_the_result_says_which_threads_ran(tmp_path, count):
         assert ds.attrs["neighbour_list_rebuilds"] > 0
         assert ds.attrs["steps_per_rebuild"] == pytest.approx(
             ds.attrs["steps"] / ds.attrs["neighbour_list_rebuilds"])
+
+
+@pytest.mark.parametrize("scene", ["example.yaml", "e5_moved_obstacle.yaml"])
+def test_a_run_cut_into_pieces_of_any_length_is_the_same_bit_for_bit(scene):
+    """The pieces a busy machine's timing cuts a run into (1-7 steps here, at random) change
+    nothing: positions, energies and the work put in (summed step by step in the loop, not
+    per piece) are those of the run on a fixed count, every bit."""
+    import numpy as np
+
+    from mifluid import Simulation, load_scene
+    scene = load_scene(SCENES / scene, ["duration=0.3 s", "output_interval=0.05 s"])
+    whole = Simulation(scene, threads=1).run(progress=False)
+    cut = Simulation(scene, threads=1)
+    pieces = np.random.default_rng(5)
+    cut.threads.limit = lambda steps: min(steps, int(pieces.integers(1, 8)))
+    cut = cut.run(progress=False)
+    for name in ("x", "vx", "kinetic_energy", "potential_energy", "work_in", "group_force_x"):
+        assert np.array_equal(cut[name].values, whole[name].values, equal_nan=True), name

@@ -68,7 +68,7 @@ def step_costs(sim, steps=200):
         sim._X[:], sim._S[:] = X, S
         sim._run_kernel(count, sim.step_index, sim._X, sim._S, sim._Xn, sim._Sn, sim._F, sim._A,
                         sim._masses, sim._pairs, sim._box, sim._lists, sim._links, 1.0 / sim.T,
-                        limits, driving, sim._scheme_code)
+                        limits, driving, sim._scheme_code, 0.0)
     none = best_seconds(lambda: loop(np.zeros_like(held))) / 10
     every = best_seconds(lambda: loop(np.ones_like(held))) / 10 if held.size else none
     only_held = best_seconds(lambda: loop(held)) / 10 if np.any(held) else none

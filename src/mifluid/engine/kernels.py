@@ -687,7 +687,7 @@ def _engine_kernels(dim):
 
     @cached(specialisation)
     def run_steps(nsteps, first_step, X, S, Xn, Sn, F, A, masses, pairs, box, neighbours,
-                  links_of, inv_T, limits, driving, scheme):
+                  links_of, inv_T, limits, driving, scheme, work):
         """Up to ``nsteps`` steps of ``scheme``, numbered from ``first_step`` (the key of the
         random forces), of the state (X, S), with (Xn, Sn) as the other buffer, F the
         forces and A = T² F / m (verlet); driven masses follow ``driving.path[s]`` (positions at
@@ -704,8 +704,9 @@ def _engine_kernels(dim):
         ``half_skin = inf`` never stops; verlet: at its predicted positions, where the list
         must be built) or on a blow-up. After each step the ``driving.forcing`` groups are held at their mean
         velocities (:func:`hold`). Returns (steps done, status, work done by the driven masses
-        and the forcing on the rest in J). The state after an odd number of steps is in ``Xn, Sn`` (verlet:
-        always in ``X, S``).
+        and the forcing on the rest in J, added step by step to ``work``, that done so far: a sum
+        in one order however the steps are cut into calls). The state after an odd number of
+        steps is in ``Xn, Sn`` (verlet: always in ``X, S``).
         """
         motion, t2_over_m = masses
         group, ngroups, p_bulk, k_e, d_e, z_v, d_v, sigma, seed = pairs
@@ -716,7 +717,6 @@ def _engine_kernels(dim):
         driven, driven_path, falling, fall, held, exchange, forcing = driving
         verlet = scheme == VERLET
         damping = np.empty(X.shape[0] if scheme == EXPONENTIAL else 0)   # Σ z per mass (N s/m)
-        work = 0.0
         far = 0
         for s in range(nsteps):
             if far > 0 and not listed(X, X_built, box, neighbours, half_skin, reach):

@@ -25,7 +25,7 @@ from ..io.trajectory import mark, to_dataset
 from ..scene import Scene, load_scene
 from ..scene.format import frame_steps
 from . import kernels
-from .kernels import BLOW_UP, LIST_STALE, SCHEMES, engine_kernels
+from .kernels import BLOW_UP, LIST_STALE, OK, SCHEMES, engine_kernels
 from .model import build_system, group_loads
 from .motions import centre_of_rotation, motion, rigid, unmoved
 from .neighbours import CellGrid, empty_lists, pairs_within
@@ -369,28 +369,38 @@ class Simulation:
                 chunk = min(chunk, to_next or chunk)
             if self._outflow:
                 chunk = min(chunk, REMOVAL_EVERY - self.step_index % REMOVAL_EVERY)
-            done, status, work = timed(self.threads, lambda: self._steps(
-                self.threads.limit(chunk)))
-            if done % 2 == 1 and self.scheme != "verlet":
-                self._X, self._Xn = self._Xn, self._X
-                self._S, self._Sn = self._Sn, self._S
-            self.step_index += done
+            done, status, work = self._chunk(chunk)
             self.work_in += work
             remaining -= done
-            # verlet's last forces are those at the state reached: F(X(n), ṽ(n))
-            self._forces_valid = self.scheme == "verlet" and done > 0 and status != BLOW_UP
-            if status == LIST_STALE:
-                self._list_valid = False
-            elif status == BLOW_UP:
+            if status == BLOW_UP:
                 self._raise_blow_up()
             if self.sources:
                 self.work_in += self._emit()
             if self._outflow and self.step_index % REMOVAL_EVERY == 0:
                 self._remove_leaving()
 
-    def _steps(self, chunk):
+    def _chunk(self, chunk):
+        """Up to ``chunk`` steps, in pieces on the thread count that :mod:`.threads` chooses,
+        ended as one call of the compiled loop ends (a stale list, a blow-up): (steps done,
+        status, work done in J, summed step by step, so the same bits however it was cut)."""
+        done, status, work = 0, OK, 0.0
+        while done < chunk and status == OK:
+            steps, status, work = timed(self.threads, lambda: self._steps(
+                self.threads.limit(chunk - done), work))
+            if steps % 2 == 1 and self.scheme != "verlet":
+                self._X, self._Xn = self._Xn, self._X
+                self._S, self._Sn = self._Sn, self._S
+            self.step_index += steps
+            done += steps
+            # verlet's last forces are those at the state reached: F(X(n), ṽ(n))
+            self._forces_valid = self.scheme == "verlet" and steps > 0 and status != BLOW_UP
+            if status == LIST_STALE:
+                self._list_valid = False
+        return done, status, work
+
+    def _steps(self, chunk, work):
         """Up to ``chunk`` steps in the compiled loop, the list built first if it must be:
-        (steps done, status, work done)."""
+        (steps done, status, ``work`` plus the work done, J)."""
         self._ensure_list()
         path = _wrap_path(self._path_positions(self.step_index + 1 + np.arange(chunk)),
                           self.system.box)
@@ -401,7 +411,7 @@ class Simulation:
             self._masses, self._pairs, self._box, self._lists, self._links, 1.0 / self.T,
             kernels.Limits(self.max_move, self._X_built, half_skin, reach),
             kernels.Driving(self._driven, path, self._falling, self._fall, self._held,
-                            self.exchange, self._forcing), self._scheme_code)
+                            self.exchange, self._forcing), self._scheme_code, work)
 
     def _emit(self):
         """Emit the sources' masses due now; returns the energy they bring (J)."""
