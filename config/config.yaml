@@ -470,22 +470,22 @@ experiments:
         regime: {speed: 0.042}
         analysis: {diameter: seen}
         only: [full]
-      re60_solid:         # U 0.057 m/s, Ma 0.31: above onset; 1,500 s, 20 periods of
-        # D / (0.2 U) after the 5 D / U of formation
+      re60_solid:         # U 0.057 m/s, Ma 0.31: above onset; 1,700 s, 21 periods at the
+        # measured St (0.013 Hz, St 0.18) after the 5 D / U of formation (1,500 s gave 18.4)
         overrides: [*solid, "groups.fluid.velocity=[0.057, 0]", "forcing.flow.velocity=0.057",
                     "forcing.inflow={groups: [fluid], axis: x, velocity: 0.057 m/s,
                      region: {lower: [8.0 m, 0 m], upper: [9.6 m, 4.8 m]},
-                     refresh: {time: 3.2 s, temperature: 1e-5 J}}", "duration=1500 s"]
+                     refresh: {time: 3.2 s, temperature: 1e-5 J}}", "duration=1700 s"]
         claims: {von_karman: true}
         regime: {speed: 0.057}
         analysis: {diameter: seen}
         only: [full]
-      re80_solid:         # U 0.075 m/s, Ma 0.41: 1,050 s, 20 periods of D / (0.22 U) after
-        # the 5 D / U of formation
+      re80_solid:         # U 0.075 m/s, Ma 0.41: 1,152 s (a frame's multiple), 21 periods
+        # at the measured 0.019 Hz after the 5 D / U of formation (1,050 s gave 18.7)
         overrides: [*solid, "groups.fluid.velocity=[0.075, 0]", "forcing.flow.velocity=0.075",
                     "forcing.inflow={groups: [fluid], axis: x, velocity: 0.075 m/s,
                      region: {lower: [8.0 m, 0 m], upper: [9.6 m, 4.8 m]},
-                     refresh: {time: 2.4 s, temperature: 1e-5 J}}", "duration=1050 s"]
+                     refresh: {time: 2.4 s, temperature: 1e-5 J}}", "duration=1152 s"]
         claims: {von_karman: true}
         regime: {speed: 0.075}
         analysis: {diameter: seen}
