@@ -102,3 +102,16 @@ def test_what_is_not_a_continuation_is_refused_and_nothing_written(tmp_path):
     with pytest.raises(ResultError, match="first frame is not the first's last"):
         trajectory.join(tmp_path / "rest.nc", tmp_path / "rest.nc", out)
     assert not out.exists() and not list(tmp_path.glob(".joined*"))
+
+
+def test_join_names_a_file_that_is_no_run(tmp_path, capsys):
+    first = run_to_file(load_scene(SCENES / "example.yaml", ["duration=0.1 s"]),
+                        tmp_path / "first.nc", progress=False).path
+    text = tmp_path / "notes.nc"
+    text.write_text("not a result")
+    assert cli.main(["join", str(first), str(text), "-o", str(tmp_path / "out.nc")]) == 2
+    assert "notes.nc: not a NetCDF file" in capsys.readouterr().err
+    assert cli.main(["join", str(first), str(tmp_path / "none.nc"), "-o",
+                     str(tmp_path / "out.nc")]) == 2
+    assert "no such file" in capsys.readouterr().err
+    assert not (tmp_path / "out.nc").exists()

@@ -331,7 +331,12 @@ def join(first, rest, path):
     import netCDF4
     first, rest = pathlib.Path(first), pathlib.Path(rest)
     for source in (first, rest):
-        read_result(source)                                # a mifluid run's result, or refused
+        if not source.is_file():
+            raise FileNotFoundError(f"no such file: {source}")
+        try:
+            netCDF4.Dataset(source).close()
+        except OSError as error:
+            raise ResultError(f"{source}: not a NetCDF file that can be read ({error})") from None
     with netCDF4.Dataset(first) as a, netCDF4.Dataset(rest) as b:
         a.set_auto_mask(False)
         b.set_auto_mask(False)
@@ -374,8 +379,11 @@ def _check_continues(a, b, refused):
     def differs(why):
         raise ResultError(f"{refused} ({why})")
     for result in (a, b):
-        if result.run_status != "complete":
-            differs(f"{result.filepath()} is {result.run_status!r}, not complete")
+        if "scene" not in result.ncattrs() or "time" not in result.variables:
+            differs(f"{result.filepath()} is not a mifluid run's result with frames")
+        if result.__dict__.get("run_status") != "complete":
+            differs(f"{result.filepath()} is {result.__dict__.get('run_status')!r}, not "
+                    "complete")
     if yaml.safe_load(a.scene) != yaml.safe_load(b.scene):
         differs("their scenes differ")
     if set(a.variables) != set(b.variables) or a.dimensions["trajectory"].size != \
