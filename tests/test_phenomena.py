@@ -801,3 +801,17 @@ def test_the_body_s_diameter_is_where_the_fluid_s_density_reaches_half_the_bulk(
     sieve = np.where(band, np.nan, x), np.where(band, np.nan, y)
     assert seen_diameter(*sieve, bx, by, centre) == pytest.approx(2.4 * radius, rel=0.01)
     assert np.isnan(seen_diameter(x, y, bx, by, centre))
+
+
+def test_the_halves_of_the_probe_s_record_show_a_shedding_that_drifts():
+    """A street whose frequency rises by 10 % halfway through its record after formation: St
+    of the second half over the first's is 1.1; a stationary street's halves agree."""
+    middle = 1.0 + (20.0 - 1.0) / 2                    # formation at 5 D / U = 1 s, 20 s long
+
+    def rising(x, y, t):
+        return street_velocity(x, y, np.where(t < middle, t, middle + 1.1 * (t - middle)))
+    for velocity, drift in ((street_velocity, 0.0), (rising, 0.1)):
+        details = criteria.von_karman(wake_dataset(velocity, 0.3, frames=201), "cylinder",
+                                      diameter=D, flow_speed=U).details
+        assert details["probe_half_drift"] == pytest.approx(drift, abs=0.015)
+        assert details["probe_first_half_strouhal"] == pytest.approx(SHEDDING * D / U, rel=0.015)

@@ -430,7 +430,8 @@ def von_karman(ds, obstacle, diameter=None, flow_speed=None, probe_distance=2.0,
       is reported (:func:`detection_amplitude`): a weaker shedding force is hidden in it.
 
     St = f D / U is reported, not judged here: the tables set it beside the Navier-Stokes
-    answer of the same box (analysis/same_box.py) and the classical curves.
+    answer of the same box (analysis/same_box.py) and the classical curves. The St of each
+    half of the probe's record after formation is reported beside it (:func:`half_strouhal`).
     The lift's frequency is reported beside the probe's, with its significance, and the
     inflow's disturbance: the rms transverse velocity ``probe_distance`` D ahead of the
     obstacle after formation, over U (a body that sheds induces C_L U / 8π there, 1-4 % for
@@ -471,11 +472,12 @@ def von_karman(ds, obstacle, diameter=None, flow_speed=None, probe_distance=2.0,
                        if formed_frames else 0.0)
 
     def probe(offset):
-        return dominant_frequency(
-            times[formed], probe_signal(field, geometry, probe_distance, offset)[formed])
+        return probe_signal(field, geometry, probe_distance, offset)[formed]
 
-    shedding = probe(0.0)
-    mirrored = [probe(PROBE_OFFSET), probe(-PROBE_OFFSET)]
+    on_axis = probe(0.0)
+    shedding = dominant_frequency(times[formed], on_axis)
+    mirrored = [dominant_frequency(times[formed], probe(offset))
+                for offset in (PROBE_OFFSET, -PROBE_OFFSET)]
     found = shedding is not None and shedding.valid
     behind, along_axis, across_axis = axis_velocity(field, geometry, formed)
     phase_speed, formation_length = street_phase_speed(
@@ -501,6 +503,7 @@ def von_karman(ds, obstacle, diameter=None, flow_speed=None, probe_distance=2.0,
     details["inflow_transverse_rms_U"] = (float(np.nanstd(ahead) / speed)
                                           if np.isfinite(ahead).any() else np.nan)
     _frequency_details(details, "probe", shedding, diameter, speed)
+    details.update(half_strouhal(times[formed], on_axis, diameter, speed))
     for name, side in zip(("probe_left", "probe_right"), mirrored):
         _frequency_details(details, name, side, diameter, speed)
     lift_series = (lift_signal(ds, obstacle, geometry)[formed] if "group_force_x" in ds
@@ -571,6 +574,20 @@ def von_karman(ds, obstacle, diameter=None, flow_speed=None, probe_distance=2.0,
                      f"{details['lift_peak_significance']:.1f}× the background)")
     return Verdict("von_karman", passed, strouhal if found else np.nan, "1", "; ".join(parts),
                    details)
+
+
+def half_strouhal(times, signal, diameter, speed):
+    """St = f D / U of the dominant frequency of each half of the probe's record, and their
+    drift, second over first − 1 (NaN where a half has none): the fit's standard error is a
+    stationary sinusoid's; the halves show whether the shedding was stationary."""
+    half = len(times) // 2
+    strouhal = []
+    for part in (slice(None, half), slice(half, None)):
+        peak = dominant_frequency(times[part], signal[part])
+        strouhal.append(peak.frequency * diameter / speed
+                        if peak is not None and peak.significance > 0 else np.nan)
+    return {"probe_first_half_strouhal": strouhal[0], "probe_second_half_strouhal": strouhal[1],
+            "probe_half_drift": strouhal[1] / strouhal[0] - 1}
 
 
 def _convection(cores_per_frame, times, geometry, periods):
