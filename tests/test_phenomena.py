@@ -390,8 +390,9 @@ def test_a_street_whose_lift_oscillates_at_another_frequency_is_not_the_bodys():
 def test_the_lift_amplitude_the_check_can_see_is_found_by_injection():
     """detection_amplitude on signals of known noise: in white noise σ over N samples a
     sinusoid is a frequency (its windowed peak 10× the mean) from A ≈ √(36 / (0.6 N)) σ,
-    falling as 1 / √N; a stronger peak elsewhere must be outgrown; a signal that carries the
-    frequency needs none. Behind the synthetic street, a lift below the amplitude found in
+    falling as 1 / √N; a stronger peak elsewhere must be outgrown; a weaker sinusoid at the
+    frequency that the signal already carries does not change it (it is the noise's); the
+    sinusoid alone needs none. Behind the synthetic street, a lift below the amplitude found in
     its noise fails the lift check and one above it passes."""
     from mifluid.analysis.criteria.wake import detection_amplitude
     rng = np.random.default_rng(3)
@@ -405,6 +406,13 @@ def test_the_lift_amplitude_the_check_can_see_is_found_by_injection():
     short, long = seen(300), seen(1200)
     assert 0.3 < short < 0.65 and long / short == pytest.approx(0.5, abs=0.1)
     assert seen(300, extra=3.0) > 2.5                      # a 3σ peak at 4 f
+    times = np.arange(300) * 4.0
+    target = signals.dominant_frequency(times, np.sin(2 * np.pi * frequency * times))
+    noise = np.random.default_rng(4).normal(0, 1, 300)
+    alone = detection_amplitude(times, noise, target)
+    carried = detection_amplitude(times, noise + 0.5 * alone * np.sin(
+        2 * np.pi * frequency * times + 1.0), target)
+    assert carried == pytest.approx(alone, rel=0.05)       # the noise's, not what is left
     times = np.arange(300) * 4.0
     assert detection_amplitude(times, np.sin(2 * np.pi * frequency * times),
                                signals.dominant_frequency(times, np.sin(

@@ -360,24 +360,30 @@ def lift_signal(ds, obstacle, geometry):
 
 
 def detection_amplitude(times, signal, target, phases=8):
-    """The amplitude (the signal's unit) a sinusoid at ``target``'s frequency needs to be found
-    in ``signal`` (injection and recovery): the smallest A for which signal + A sin(2π f t + φ)
-    has a :func:`dominant_frequency` that is valid and agrees with ``target`` (:func:`_agree`)
-    at half or more of ``phases`` evenly spaced φ, bisected on ln A to 2 % between 10⁻³ and
-    10² times the signal's rms. Below it, the signal's own noise and peaks hide an oscillation
-    at that frequency (in a signal that already carries part of one, it is what must be
-    added); 0 where the signal is found without one (or does not vary), NaN where 10² rms is
-    not found."""
+    """The amplitude (the signal's unit) a sinusoid at ``target``'s frequency f needs to be
+    found in ``signal``'s noise (injection and recovery): the noise is the signal less its own
+    least-squares sinusoid at f, mean and trend; the amplitude the smallest A for which
+    noise + A sin(2π f t + φ) has a :func:`dominant_frequency` that is valid and agrees with
+    ``target`` (:func:`_agree`) at half or more of ``phases`` evenly spaced φ, bisected on
+    ln A to 2 % between 10⁻³ and 10² times the noise's rms. Below it the noise and its peaks
+    hide an oscillation at f, whatever part of one the signal carries; 0 where the noise is
+    found without one (or the signal is that sinusoid alone), NaN where 10² rms is not."""
     times, signal = np.asarray(times, float), np.asarray(signal, float)
-    rms = float(np.nanstd(signal))
-    if not rms > 0:
+    finite = np.isfinite(signal)
+    times, signal = times[finite], signal[finite]
+    centred = times - times.mean() if len(times) else times
+    phase = 2 * np.pi * target.frequency * centred
+    basis = np.stack([np.sin(phase), np.cos(phase), np.ones_like(centred), centred], axis=1)
+    noise = signal - basis @ np.linalg.lstsq(basis, signal, rcond=None)[0]
+    rms = float(np.std(noise)) if len(noise) else 0.0
+    if not rms > 1e-9 * float(np.std(signal)):
         return 0.0
 
     def found(amplitude):
         hits = 0
-        for phase in 2 * np.pi * np.arange(phases) / phases:
-            peak = dominant_frequency(times, signal + amplitude * np.sin(
-                2 * np.pi * target.frequency * times + phase))
+        for shift in 2 * np.pi * np.arange(phases) / phases:
+            peak = dominant_frequency(times, noise + amplitude * np.sin(
+                2 * np.pi * target.frequency * times + shift))
             hits += _found_at(peak, target, times)
         return 2 * hits >= phases
 
