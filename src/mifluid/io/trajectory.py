@@ -321,8 +321,9 @@ def join(first, rest, path):
     file) and ``rest``, its continuation (``mifluid continue first``): ``first``'s frames, then
     ``rest``'s after its first, with ``rest``'s end (restart state, step count, when masses
     were created and removed) and the scene's duration the steps of both times T. That is
-    the file a run of the whole duration writes, bit for bit, but for ``threads`` and the
-    ``history`` line. ``rest`` must begin with ``first``'s last frame, bit for bit, at
+    the file a run of the whole duration writes, bit for bit, but for ``threads``, the
+    ``history`` line and, where two versions ran the parts, ``mifluid_version`` (both, with
+    their steps) and ``source`` (the second's). ``rest`` must begin with ``first``'s last frame, bit for bit, at
     ``first``'s last step: that is how it is known to go on from it (a run that ended
     between frames cannot be joined); anything else is refused, with what differs, before
     anything is written."""
