@@ -23,21 +23,17 @@ import pathlib
 import netCDF4
 import numpy as np
 
-from mifluid.analysis.signals import periodogram
+from mifluid.analysis.signals import peak_significance, periodogram
 
 THRESHOLDS = (4.6, 5.7, 10.0)
 HARMONICS = 7
 
 
 def window_significance(power, centre):
-    """The largest power in bins ``centre`` ± 1 over the mean of the others (bin 0 and ±2
-    bins of that largest excluded): the lift check's statistic, in a window."""
+    """The lift check's statistic (:func:`peak_significance`) of the largest power in bins
+    ``centre`` ± 1."""
     low, high = max(centre - 1, 1), min(centre + 2, len(power))
-    peak = low + int(np.argmax(power[low:high]))
-    others = np.ones(len(power), bool)
-    others[0] = False
-    others[max(peak - 2, 0):peak + 3] = False
-    return float(power[peak] / power[others].mean())
+    return float(peak_significance(power, low + int(np.argmax(power[low:high]))))
 
 
 def off_target_rates(times, signal, target_hz, thresholds=THRESHOLDS):

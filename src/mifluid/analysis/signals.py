@@ -68,6 +68,15 @@ def periodogram(times, values):
     return np.fft.rfftfreq(len(values), float(np.median(np.diff(times)))), power
 
 
+def peak_significance(power, peak):
+    """The power of bin ``peak`` over the mean power of the other bins of a periodogram, the
+    mean (bin 0) and ±2 bins about the peak excluded (inf where none is left)."""
+    others = np.ones(len(power), bool)
+    others[0] = False
+    others[max(peak - 2, 0):peak + 3] = False
+    return power[peak] / power[others].mean() if others.any() else np.inf
+
+
 @dataclass
 class Frequency:
     """A dominant frequency: ``frequency`` ± ``stderr`` (Hz), peak ``significance``, ``cycles``."""
@@ -99,10 +108,7 @@ def dominant_frequency(times, values):
         return Frequency(np.nan, np.nan, 0.0, 0.0)       # no variation: no frequency
     freqs, power = periodogram(times, values)
     peak = 1 + int(np.argmax(power[1:]))
-    others = np.ones(len(power), bool)
-    others[0] = False
-    others[max(peak - 2, 0):peak + 3] = False
-    significance = power[peak] / power[others].mean() if others.any() else np.inf
+    significance = peak_significance(power, peak)
     guess = freqs[peak]
     if 1 <= peak < len(power) - 1:                       # parabolic refinement on ln P
         a, b, c = np.log(power[peak - 1:peak + 2] + 1e-300)
