@@ -736,6 +736,29 @@ def test_two_way_force_is_the_mean_drag_with_its_block_error():
     assert not criteria.two_way_force(ds, "cylinder").passed
 
 
+def test_the_drag_is_averaged_once_the_wake_has_formed_or_over_the_second_half():
+    """The wake forms at 5 D / U = 1 s: a drag of 5 N before it is left out, and the mean is
+    taken over every frame after it (0.3 N until 4 s, 0.7 N after), not over the second half
+    alone; a run too short for the wake to form before its middle keeps its second half."""
+    def drag_of(frames, drag):
+        ds = wake_dataset(lambda x, y, t: (np.full(np.broadcast(x, t).shape, U),
+                                           np.zeros(np.broadcast(x, t).shape)), 0.0,
+                          frames=frames)
+        force = ds["group_force_x"].values.copy()
+        force[1] = drag(ds["time"].values)
+        ds["group_force_x"] = (("groups", "time"), force)
+        return criteria.two_way_force(ds, "cylinder")
+
+    def steps(t):
+        return np.where(t < 1.0 - 1e-9, 5.0, np.where(t < 4.0 - 1e-9, 0.3, 0.7))
+    verdict = drag_of(81, steps)                 # 0 to 8 s
+    assert verdict.details["averaged_from_s"] == pytest.approx(1.0)
+    assert verdict.value == pytest.approx((30 * 0.3 + 41 * 0.7) / 71)
+    short = drag_of(15, lambda t: np.where(t < 0.7 - 1e-9, 5.0, 0.7))    # 0 to 1.4 s
+    assert short.details["averaged_from_s"] == pytest.approx(0.7)
+    assert short.value == pytest.approx(0.7)
+
+
 def test_the_fluid_pushes_back_harder_on_a_faster_obstacle(scenes):
     from mifluid import Simulation
     drags = []

@@ -627,7 +627,9 @@ def two_way_force(ds, obstacle, diameter=None, blocks=5):
     """Two-way forces: the fluid pushes back on ``obstacle`` (the paper's feedback, §3.1).
 
     Drag: the mean of the obstacle's total force (``group_force_*``) along
-    the relative flow of :func:`wake`, over the second half of the run, with
+    the relative flow of :func:`wake`, over the frames after the wake has formed
+    (:func:`wake_formed`, the frames every other wake number is read on) or over the run's
+    second half where that is longer (a body moved for a short run), with
     its standard error from ``blocks`` block means (the force is correlated
     in time); passes when the drag is positive and at least 3 standard errors.
     Also the lift (mean and rms across the flow), the mean torque and the
@@ -639,9 +641,10 @@ def two_way_force(ds, obstacle, diameter=None, blocks=5):
     geometry = wake(ds, obstacle, diameter)
     index = trajectory.group_index(ds, obstacle)
     force = np.stack([ds["group_force_x"].values[index], ds["group_force_y"].values[index]], 1)
-    half = slice(len(force) // 2, None)
-    drag_series = force[half] @ geometry.along
-    lift_series = force[half] @ geometry.across
+    times = ds["time"].values
+    averaged = wake_formed(times, geometry) | (np.arange(len(times)) >= len(times) // 2)
+    drag_series = force[averaged] @ geometry.along
+    lift_series = force[averaged] @ geometry.across
     means = [chunk.mean() for chunk in np.array_split(drag_series, blocks) if len(chunk)]
     drag = float(drag_series.mean())
     stderr = float(np.std(means, ddof=1) / np.sqrt(len(means))) if len(means) > 1 else np.inf
@@ -651,9 +654,10 @@ def two_way_force(ds, obstacle, diameter=None, blocks=5):
     coefficient = drag / (0.5 * density * geometry.speed ** 2 * geometry.diameter)
     details = {"drag_N": drag, "drag_stderr_N": stderr, "lift_mean_N": float(lift_series.mean()),
                "lift_rms_N": float(lift_series.std()), "flow_speed_m_s": geometry.speed,
-               "diameter_m": geometry.diameter, "drag_coefficient": coefficient}
+               "diameter_m": geometry.diameter, "drag_coefficient": coefficient,
+               "averaged_from_s": float(times[averaged][0])}
     if "group_torque" in ds:
-        details["torque_mean_N_m"] = float(ds["group_torque"].values[index, half].mean())
+        details["torque_mean_N_m"] = float(ds["group_torque"].values[index, averaged].mean())
     passed = bool(drag > 0 and drag >= 3 * stderr)
     reason = (f"the fluid pushes back on {obstacle}: drag {drag:.3g} ± {stderr:.2g} N at "
               f"{geometry.speed:.3g} m/s (C_d = {coefficient:.3g})" if passed else
