@@ -331,16 +331,7 @@ def join(first, rest, path):
 
     import netCDF4
     first, rest = pathlib.Path(first), pathlib.Path(rest)
-    for source in (first, rest):
-        if not source.is_file():
-            raise FileNotFoundError(f"no such file: {source}")
-        try:
-            netCDF4.Dataset(source).close()
-        except OSError as error:
-            raise ResultError(f"{source}: not a NetCDF file that can be read ({error})") from None
-    with netCDF4.Dataset(first) as a, netCDF4.Dataset(rest) as b:
-        a.set_auto_mask(False)
-        b.set_auto_mask(False)
+    with _open_result(first) as a, _open_result(rest) as b:
         _check_continues(a, b, f"{rest}: not a continuation of {first}")
         duration = yaml.safe_dump({"duration": float(f"{b.steps * b.time_step:.12g}")})
         scene = re.sub(r"^duration: .*\n", duration, a.scene, count=1, flags=re.MULTILINE)
@@ -352,25 +343,39 @@ def join(first, rest, path):
                       "history": f"{a.history}\n{conventions.now()} joined with its "
                                  f"continuation {rest.name} (steps {a.steps}-{b.steps})"}
 
-    def write(temporary):
-        shutil.copyfile(first, temporary)
-        with netCDF4.Dataset(temporary, "a") as out, netCDF4.Dataset(rest) as b:
-            out.set_auto_mask(False)
-            b.set_auto_mask(False)
-            start, frames = len(out.dimensions["time"]) - 1, len(b.dimensions["time"])
-            for name, variable in b.variables.items():
-                if "time" in variable.dimensions:
-                    axis = variable.dimensions.index("time")
-                    for block in range(1, frames, BLOCK_FRAMES):
-                        taken = [slice(None)] * variable.ndim
-                        taken[axis] = slice(block, min(block + BLOCK_FRAMES, frames))
-                        put = list(taken)
-                        put[axis] = slice(start + taken[axis].start, start + taken[axis].stop)
-                        out[name][tuple(put)] = variable[tuple(taken)]
-                elif name.startswith("restart_") or name in ("time_created", "time_removed"):
-                    out[name][:] = variable[:]
-            out.setncatts(attributes)
-    return atomic.write_atomically(path, write)
+        def write(temporary):
+            shutil.copyfile(first, temporary)
+            with netCDF4.Dataset(temporary, "a") as out:
+                out.set_auto_mask(False)
+                start, frames = len(out.dimensions["time"]) - 1, len(b.dimensions["time"])
+                for name, variable in b.variables.items():
+                    if "time" in variable.dimensions:
+                        axis = variable.dimensions.index("time")
+                        for block in range(1, frames, BLOCK_FRAMES):
+                            taken = [slice(None)] * variable.ndim
+                            taken[axis] = slice(block, min(block + BLOCK_FRAMES, frames))
+                            put = list(taken)
+                            put[axis] = slice(start + taken[axis].start,
+                                              start + taken[axis].stop)
+                            out[name][tuple(put)] = variable[tuple(taken)]
+                    elif name.startswith("restart_") or name in ("time_created", "time_removed"):
+                        out[name][:] = variable[:]
+                out.setncatts(attributes)
+        return atomic.write_atomically(path, write)
+
+
+def _open_result(source):
+    """``source`` opened for reading with netCDF4, masks off; a missing file or one that is
+    not NetCDF is named."""
+    import netCDF4
+    if not source.is_file():
+        raise FileNotFoundError(f"no such file: {source}")
+    try:
+        dataset = netCDF4.Dataset(source)
+    except OSError as error:
+        raise ResultError(f"{source}: not a NetCDF file that can be read ({error})") from None
+    dataset.set_auto_mask(False)
+    return dataset
 
 
 def _check_continues(a, b, refused):
