@@ -601,6 +601,23 @@ def test_the_closed_wake_s_length_is_measured(length):
     assert verdict.details["recirculation_length_D"] == pytest.approx(length, rel=0.1)
 
 
+def test_a_closed_wake_is_measured_when_the_flow_at_the_rear_is_at_rest():
+    """A no-slip body: the mean axis velocity is about 0 at the rear (here +0.001 U, the
+    noise's sign), reversed behind it and positive again 1.3 D from the centre: L_r 0.8 D,
+    in the particles' wake and in the lattice Boltzmann box's alike (the particles' read 0)."""
+    from mifluid.analysis.criteria.wake import recirculation_length
+    from mifluid.study.lattice_boltzmann import _axis_recirculation
+
+    def axis(s):                                       # s: D from the centre
+        return np.where(s > 0.58, 0.1 * (s - 1.3), 0.001)
+    behind = np.linspace(0.5, 3.0, 26)
+    assert recirculation_length(behind, np.array([axis(behind)] * 2)) == pytest.approx(0.8)
+    assert recirculation_length(behind, np.abs(axis(behind))[None]) == 0.0
+    lattice = np.ones((40, 8))                         # D = 10 cells, the centre at x = 0
+    lattice[:, 3:5] = axis((np.arange(40) + 0.5) / 10)[:, None]
+    assert _axis_recirculation(lattice, (0.0, 4.0), 5.0) == pytest.approx(8.0)
+
+
 def test_no_closed_wake_behind_an_obstacle_in_a_uniform_stream_and_the_classical_values():
     from mifluid.analysis.criteria.wake import drag_dennis_chang, wake_length_dennis_chang
     verdict = criteria.von_karman(wake_dataset(uniform_stream, 0.0, frames=21), "cylinder", diameter=D,

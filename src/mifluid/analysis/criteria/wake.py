@@ -204,19 +204,33 @@ def axis_velocity(field, geometry, frames):
 def recirculation_length(behind, along):
     """The closed wake's length in diameters (Coutanceau & Bouard's L / D): from the obstacle's
     rear, D/2 behind its centre, to where the time mean of the velocity ``along`` the flow on
-    the wake axis (:func:`axis_velocity`, at the distances ``behind``) turns positive again,
-    linear between samples; 0 where it is not negative behind the body (no closed wake); NaN
-    where the axis leaves the field (or has no data) before it turns."""
+    the wake axis (:func:`axis_velocity`, at the distances ``behind``) turns positive again
+    after it first reversed (:func:`reversed_flow_end`: the flow at the rear itself is nearly
+    at rest, its sign the noise's); 0 where it never reverses (no closed wake); NaN where the
+    axis leaves the field (or has no data) before it turns."""
     mean = nanmean(along, axis=0) if len(along) else np.full(len(behind), np.nan)
-    known = np.flatnonzero(np.isfinite(mean))
-    if not len(known) or mean[known[0]] >= 0:
-        return 0.0 if len(known) else np.nan
-    after = known[0] + np.flatnonzero(~(mean[known[0]:] < 0))[:1]
-    if not len(after) or not np.isfinite(mean[after[0]]):
+    if not np.isfinite(mean).any():
+        return np.nan
+    end = reversed_flow_end(behind, mean)
+    return 0.0 if end is None else float(end - 0.5)
+
+
+def reversed_flow_end(distances, velocity):
+    """Where the first run of reversed flow along an axis ends (the unit of ``distances``,
+    increasing): after the first sample where ``velocity`` (along the flow) is negative, the
+    first where it is not, linear between the two; None where it is nowhere negative, NaN
+    where the run reaches the last sample or one without data. The particles' closed wake and
+    the lattice Boltzmann box's are both read with it."""
+    negative = np.asarray(velocity) < 0
+    if not negative.any():
+        return None
+    first = int(np.argmax(negative))
+    after = first + np.flatnonzero(~negative[first:])[:1]
+    if not len(after) or not np.isfinite(velocity[after[0]]):
         return np.nan
     k = after[0]
-    crossing = behind[k - 1] + (behind[k] - behind[k - 1]) * mean[k - 1] / (mean[k - 1] - mean[k])
-    return float(crossing - 0.5)
+    return float(distances[k - 1] + (distances[k] - distances[k - 1]) * velocity[k - 1]
+                 / (velocity[k - 1] - velocity[k]))
 
 
 def street_phase_speed(behind, across, times, frequency, diameter):
