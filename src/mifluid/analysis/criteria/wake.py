@@ -219,8 +219,9 @@ def reversed_flow_end(distances, velocity):
     """Where the first run of reversed flow along an axis ends (the unit of ``distances``,
     increasing): after the first sample where ``velocity`` (along the flow) is negative, the
     first where it is not, linear between the two; None where it is nowhere negative, NaN
-    where the run reaches the last sample or one without data. The particles' closed wake and
-    the lattice Boltzmann box's are both read with it."""
+    where the run reaches the last sample or one without data. The lattice Boltzmann box
+    reads its closed wake the same way on its lattice (``_axis_recirculation``: a test gives
+    both one profile)."""
     negative = np.asarray(velocity) < 0
     if not negative.any():
         return None
