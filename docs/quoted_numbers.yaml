@@ -115,76 +115,81 @@
   table: fidelity
   where: {experiment: E3_street, variant: re95_quick}
   column: same_box_strouhal
-- text: "the particles at 0.225, 28 % above it"
-  number: "0.225"
+- text: "the particles at 0.226, 28 % above it"
+  number: "0.226"
   table: fidelity
   where: {experiment: E3_street, variant: re95_quick}
   column: measured
-- text: "(C_d 2.08 against 1.72, no closed wake against 1.70 D)"
-  number: "2.08"
+- text: "(C_d 1.94 against 1.72, a closed wake of 1.08 D against 1.70 D)"
+  number: "1.94"
   table: fidelity
   where: {experiment: E3_street, variant: re95_quick}
   column: drag_coefficient
-- text: "(C_d 2.08 against 1.72, no closed wake against 1.70 D)"
+- text: "(C_d 1.94 against 1.72, a closed wake of 1.08 D against 1.70 D)"
   number: "1.72"
   table: fidelity
   where: {experiment: E3_street, variant: re95_quick}
   column: same_box_drag_coefficient
-- text: "(C_d 2.08 against 1.72, no closed wake against 1.70 D)"
+- text: "(C_d 1.94 against 1.72, a closed wake of 1.08 D against 1.70 D)"
+  number: "1.08"
+  table: fidelity
+  where: {experiment: E3_street, variant: re95_quick}
+  column: wake_length_d
+- text: "(C_d 1.94 against 1.72, a closed wake of 1.08 D against 1.70 D)"
   number: "1.70"
   table: fidelity
   where: {experiment: E3_street, variant: re95_quick}
   column: same_box_wake_length_d
-- text: "with 227 masses inside the ring crossing it at 0.04 U"
-  number: "227"
+- text: "with 226 masses inside the ring crossing it at 0.04 U"
+  number: "226"
   table: fidelity
   where: {experiment: E3_street, variant: re95_quick}
   column: fluid_inside_body
-- text: "with 227 masses inside the ring crossing it at 0.04 U"
+- text: "with 226 masses inside the ring crossing it at 0.04 U"
   number: "0.04"
   table: fidelity
   where: {experiment: E3_street, variant: re95_quick}
   column: flow_through_body_u
 
-# The quick profile's street, as its judge read it
-- text: "classical rows in 87 % of the 101 frames after formation"
-  number: "87"
+# The quick profile's street, as its judge read it (seed 1 on the 2-core AMD EPYC znver3)
+- text: "classical rows in 88 % of the 101 frames after formation"
+  number: "88"
   table: criteria
   where: {experiment: E3_street, variant: re95_quick, phenomenon: von_karman}
   column: street_frame_fraction
   scale: 100
-- text: "classical rows in 87 % of the 101 frames after formation"
+- text: "classical rows in 88 % of the 101 frames after formation"
   number: "101"
   table: criteria
   where: {experiment: E3_street, variant: re95_quick, phenomenon: von_karman}
   column: formed_frames
-- text: "phase speed 0.84 U, St 0.225 ± 0.001 in the probe"
-  number: "0.84"
+- text: "0.86 U, St 0.226 ± 0.001 in the probe"
+  number: "0.86"
   table: criteria
   where: {experiment: E3_street, variant: re95_quick, phenomenon: von_karman}
   column: convection_U
-- text: "phase speed 0.84 U, St 0.225 ± 0.001 in the probe"
-  number: "0.225"
+- text: "0.86 U, St 0.226 ± 0.001 in the probe"
+  number: "0.226"
   table: criteria
   where: {experiment: E3_street, variant: re95_quick, phenomenon: von_karman}
   column: probe_strouhal
-- text: "0.224 and 0.225 in the mirrored ones"
-  number: "0.224"
+- text: "0.226 and 0.226 in the mirrored ones"
+  number: "0.226"
   table: criteria
   where: {experiment: E3_street, variant: re95_quick, phenomenon: von_karman}
   column: probe_left_strouhal
-- text: "0.224 and 0.225 in the mirrored ones"
-  number: "0.225"
+- text: "0.226 and 0.226 in the mirrored ones"
+  number: "0.226"
   table: criteria
   where: {experiment: E3_street, variant: re95_quick, phenomenon: von_karman}
   column: probe_right_strouhal
-- text: "0.221 in the lift"
-  number: "0.221"
+- text: "0.229 in the lift"
+  number: "0.229"
   table: criteria
   where: {experiment: E3_street, variant: re95_quick, phenomenon: von_karman}
   column: lift_strouhal
-- text: "Ma 0.49, a liquid, C_d 2.08"
-  number: "2.08"
+- text: "Ma 0.49, a liquid, C_d 1.94"
+  number: "1.94"
   table: criteria
   where: {experiment: E3_street, variant: re95_quick, phenomenon: two_way_force}
   column: drag_coefficient
