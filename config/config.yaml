@@ -404,8 +404,8 @@ experiments:
         # the thermal velocity is fixed by its state (c and sqrt(kT / m) both scale as
         # sqrt(1 / m), k and kT as one), so Ma halved at one state doubles sqrt(kT / m) / U
         # (0.16 -> 0.31). Measured: Re 91.8-94 (nu at U / D 7.7e-4), Ma 0.247, a liquid.
-        # 4,000 s: 21.5 periods after 5 D / U (seed 1: St 0.195, settled at 0.198 after about
-        # 2,000 s; at 1,800 s, 8.7 periods, the seeds read 0.186-0.192, a transient);
+        # 4,000 s: 21.5 periods after 5 D / U (the three seeds' St 0.195, 0.192, 0.190, their
+        # halves drifting by +4.8, -0.3, +3.3 %; at 1,800 s, 8.7 periods, 0.186-0.192);
         # 115,000 masses, 2.4e10 particle-steps a seed (about 65 min on two threads of the
         # 2-core EPYC)
         overrides: [*solid, "box.upper=[19.2 m, 9.6 m]", "groups.fluid.place.upper=[19.2 m, 9.6 m]",
