@@ -222,7 +222,8 @@ def reversed_flow_end(distances, velocity):
     where the run reaches the last sample or one without data. The lattice Boltzmann box
     reads its closed wake the same way on its lattice (``_axis_recirculation``: a test gives
     both one profile)."""
-    negative = np.asarray(velocity) < 0
+    velocity = np.asarray(velocity, float)
+    negative = velocity < 0
     if not negative.any():
         return None
     first = int(np.argmax(negative))
