@@ -100,6 +100,8 @@ def analyze(ds, layers=None, obstacle=None, until=None, direction=(1.0, 0.0), di
                                          cores if same else None, viscosity, sound_speed))
     if obstacle is not None:
         same = obstacle not in free
-        verdicts.append(von_karman(ds, obstacle, diameter=diameter, field=field if same else None))
-        verdicts.append(two_way_force(ds, obstacle, diameter))
+        geometry = wake(ds, obstacle, diameter)
+        verdicts.append(von_karman(ds, obstacle, field=field if same else None,
+                                   geometry=geometry))
+        verdicts.append(two_way_force(ds, obstacle, geometry=geometry))
     return verdicts

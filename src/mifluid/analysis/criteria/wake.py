@@ -415,7 +415,7 @@ def detection_amplitude(times, signal, target, phases=8):
 
 
 def von_karman(ds, obstacle, diameter=None, flow_speed=None, probe_distance=2.0, field=None,
-               cores=None):
+               cores=None, geometry=None):
     """Von Kármán street behind the group ``obstacle``, and its Strouhal number.
 
     Flow direction e: the mean fluid velocity relative to the obstacle over
@@ -462,9 +462,11 @@ def von_karman(ds, obstacle, diameter=None, flow_speed=None, probe_distance=2.0,
     formed) and the fluid inside the body (:func:`fluid_inside`) are reported too.
     Cores (:func:`wake_cores`), probes and wake length are read on :func:`wake_field`:
     ``field`` (and ``cores``, its cores per frame, if given), or a smoother one where the
-    fluid's thermal noise would hide the street's vorticity.
+    fluid's thermal noise would hide the street's vorticity. ``geometry``: the result's
+    :func:`wake` of ``obstacle``, if already built (``diameter`` and ``flow_speed`` are then
+    its own).
     """
-    geometry = wake(ds, obstacle, diameter, flow_speed)
+    geometry = geometry if geometry is not None else wake(ds, obstacle, diameter, flow_speed)
     diameter, speed = geometry.diameter, geometry.speed
     along, across = geometry.along, geometry.across
     field, cores, chosen = wake_field(ds, geometry, field, cores)
@@ -639,7 +641,7 @@ def _agree(a, b, times):
                                                  1.0 / float(np.ptp(times)))
 
 
-def two_way_force(ds, obstacle, diameter=None, blocks=5):
+def two_way_force(ds, obstacle, diameter=None, blocks=5, geometry=None):
     """Two-way forces: the fluid pushes back on ``obstacle`` (the paper's feedback, §3.1).
 
     Drag: the mean of the obstacle's total force (``group_force_*``) along
@@ -649,18 +651,19 @@ def two_way_force(ds, obstacle, diameter=None, blocks=5):
     its standard error from ``blocks`` block means (the force is correlated
     in time); passes when the drag is positive and at least 3 standard errors.
     Also the lift (mean and rms across the flow), the mean torque and the
-    drag coefficient C_d = F / (½ ρ U² D), ρ the fluid's mass per area.
+    drag coefficient C_d = F / (½ ρ U² D), ρ the fluid's mass per area. ``geometry``: the
+    result's :func:`wake` of ``obstacle``, if already built.
     """
     if "group_force_x" not in ds:
         raise ResultError("the result has no group forces (it was written before mifluid stored "
                          "them): run the scene again")
-    geometry = wake(ds, obstacle, diameter)
+    geometry = geometry if geometry is not None else wake(ds, obstacle, diameter)
     index = trajectory.group_index(ds, obstacle)
     force = np.stack([ds["group_force_x"].values[index], ds["group_force_y"].values[index]], 1)
     times = ds["time"].values
     averaged = wake_formed(times, geometry) | (np.arange(len(times)) >= len(times) // 2)
     drag_series = force[averaged] @ geometry.along
-    lift_series = force[averaged] @ geometry.across
+    lift_series = lift_signal(ds, obstacle, geometry)[averaged]
     means = [chunk.mean() for chunk in np.array_split(drag_series, blocks) if len(chunk)]
     drag = float(drag_series.mean())
     stderr = float(np.std(means, ddof=1) / np.sqrt(len(means))) if len(means) > 1 else np.inf
