@@ -753,6 +753,29 @@ def test_two_way_force_is_the_mean_drag_with_its_block_error():
     assert not criteria.two_way_force(ds, "cylinder").passed
 
 
+def test_analyze_builds_the_obstacle_s_wake_once_for_the_street_and_the_drag(monkeypatch):
+    """One pass over every mass and frame for the wake's geometry (``wake``), shared by
+    Von Kármán and the drag; the drag it gives is the one the criterion gives alone."""
+    ds = wake_dataset(street_velocity, 0.3)
+    force = ds["group_force_x"].values.copy()
+    force[1] = 0.5
+    ds["group_force_x"] = (("groups", "time"), force)
+    wake_module = sys.modules["mifluid.analysis.criteria.wake"]
+    build, built = wake_module.wake, []
+
+    def counted(ds, obstacle, *args):
+        built.append(obstacle)
+        return build(ds, obstacle, *args)
+    monkeypatch.setattr(wake_module, "wake", counted)
+    monkeypatch.setattr(criteria, "wake", counted)
+    found = {v.phenomenon: v for v in criteria.analyze(ds, obstacle="cylinder", diameter=D)}
+    assert built == ["cylinder"]
+    monkeypatch.undo()
+    alone = criteria.two_way_force(ds, "cylinder", D)
+    assert found["two_way_force"].details == alone.details
+    assert found["von_karman"].details["diameter_m"] == alone.details["diameter_m"]
+
+
 def test_the_drag_is_averaged_once_the_wake_has_formed_or_over_the_second_half():
     """The wake forms at 5 D / U = 1 s: a drag of 5 N before it is left out, and the mean is
     taken over every frame after it (0.3 N until 4 s, 0.7 N after), not over the second half
