@@ -24,6 +24,7 @@ from mifluid.study.regime import (
     MATCH_TOLERANCE,
     MATCH_TRIES,
     RANGE_KNOBS,
+    SAME_REYNOLDS,
     judged_numbers,
     match_regime,
     outside,
@@ -266,6 +267,44 @@ def test_match_by_the_viscous_range_reaches_a_viscosity_that_z_does_not_move(sce
     status = match["status"]["ν at U / L"]
     assert status.startswith("kept") and "(dv0 ×" in status
     assert [t["nu_flow_m2_s"] for t in match["tries"]][0] == pytest.approx(1e-3)
+
+
+def test_match_keeps_the_viscosity_at_u_over_l_within_the_tolerance_of_one_reynolds(scenes):
+    """ν at U / L ∝ dv0^3.4: the first step (power 3 assumed) lands 9.8 % above the parent,
+    within MATCH_TOLERANCE but not within SAME_REYNOLDS: the match steps again, as Re needs."""
+    def measure(scene):
+        dv0 = scene["interactions"]["viscous"]["dv0"]
+        return {"nu_m2_s": 5e-3, "nu_flow_m2_s": 1e-3 * (dv0 / 0.035) ** 3.4,
+                "sound_speed_m_s": 0.2, "reynolds": 1.0, "mach": 1.0}
+    parent = {**PARENT, "nu_flow_m2_s": 2e-3}
+    regime = match_regime(scenes / "e3_driven.yaml", "fluid", 0.4, 0.05, parent,
+                          measure=measure, knobs=RANGE_KNOBS)
+    tries = [t["nu_flow_m2_s"] for t in regime["match"]["tries"]]
+    assert tries[1] == pytest.approx(2e-3 * 2 ** (0.4 / 3))             # +9.8 %
+    assert len(tries) == 3
+    assert regime["nu_flow_m2_s"] == pytest.approx(2e-3, rel=SAME_REYNOLDS)
+
+
+def test_match_reads_each_try_s_viscosity_on_the_whole_flow_curve(scenes, monkeypatch):
+    """The default measure: every try measures the flow curve at all its rates (ν at U / L from
+    its fit, as Re is), and the kept try's curve is not measured again."""
+    from mifluid.study import regime as regime_module
+    calls = []
+
+    def waves(scene, *args, **options):
+        return {"nu_m2_s": 5e-3, "sound_speed_m_s": 0.2, "reynolds": 1.0, "mach": 1.0}
+
+    def flow_curve(regime, scene, factors, **options):
+        calls.append(list(factors))
+        dv0 = scene["interactions"]["viscous"]["dv0"]
+        return {**regime, "nu_flow_m2_s": 1e-3 * (dv0 / 0.035) ** 3.0}
+    monkeypatch.setattr(regime_module, "characterize", waves)
+    monkeypatch.setattr(regime_module, "with_flow_curve", flow_curve)
+    parent = {**PARENT, "nu_flow_m2_s": 2e-3}
+    regime = match_regime(scenes / "e3_driven.yaml", "fluid", 0.4, 0.05, parent,
+                          knobs=RANGE_KNOBS, flow_curve=[0.5, 1, 2, 4])
+    assert regime["nu_flow_m2_s"] == pytest.approx(2e-3)
+    assert calls == [[0.5, 1, 2, 4]] * len(regime["match"]["tries"]) == [[0.5, 1, 2, 4]] * 2
 
 
 def test_match_says_when_the_viscosity_does_not_follow_z(scenes):

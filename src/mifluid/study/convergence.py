@@ -29,12 +29,11 @@ import math
 
 import numpy as np
 
-from mifluid.study.regime import phenomenon_scale
+from mifluid.study.regime import SAME_REYNOLDS, phenomenon_scale
 
 QUANTITIES = ("strouhal", "lift_strouhal", "drag_coefficient", "lift_amplitude",
               "wake_length_d")
 ORDERS = (0.5, 4.0)           # the orders p a resolution sequence may show
-SAME_REYNOLDS = 0.05          # relative spread of Re within which cases are one flow
 SHEDDING = ("strouhal", "lift_strouhal")   # a frequency: read only on the seeds that shed
 # The goals a wake is judged by against its same box (issue 41): St within 5 % with the seeds'
 # spread at most 3 %; a steady wake's closed length L_r and C_d within 10 %; the onset Re

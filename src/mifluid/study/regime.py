@@ -43,6 +43,7 @@ from .waves import fluid_sample, group_density, measure_sound_speed, measure_vis
 SOUND_AMPLITUDE = 0.05     # m/s, the largest sound-wave amplitude (a linear wave)
 SHEAR_DURATION = 60.0      # s, the shear-wave run (E3's fluid: decayed by e² in about 20 s)
 MATCH_TOLERANCE = 0.1      # a matched ν or c is within 10 % of the parent's
+SAME_REYNOLDS = 0.05       # Re agreeing within 5 % is one flow; a matched ν at U / L keeps it
 MATCH_TRIES = 3            # wave runs of re-chosen parameters after the model's own
 SCALE_RANGE = (0.01, 100.0)  # the factors a parameter may be scaled by
 # What each knob scales, the value it sets and the power law it is first assumed to follow
@@ -50,8 +51,10 @@ SCALE_RANGE = (0.01, 100.0)  # the factors a parameter may be scaled by
 KNOBS = {"z": ("nu_m2_s", 1.0, "ν"), "k": ("sound_speed_m_s", 0.5, "c")}
 # A refined thermal fluid's ν follows its viscous range, not z (E3_street's fluid at 40
 # particles across D: z × 0.5 moved ν by +5 %, dv0 × 1.43 by × 3.1): ν at the flow's own
-# rate U / L (one flow-curve point a try) re-chosen by dv0
+# rate U / L, the ν that Re is made from (the whole flow curve a try), re-chosen by dv0
 RANGE_KNOBS = {"dv0": ("nu_flow_m2_s", 3.0, "ν at U / L"), "k": KNOBS["k"]}
+# The relative tolerance of a matched value, by the key it is measured as (else MATCH_TOLERANCE)
+TOLERANCES = {"nu_flow_m2_s": SAME_REYNOLDS}
 FIT_POINTS = 4             # flow-curve points for a Herschel-Bulkley fit (three parameters)
 CELL_PARTICLES = 400       # masses in a flow-curve or slip cell
 
@@ -403,7 +406,9 @@ def match_regime(scene, group, length, speed, target, measure=None, knobs=KNOBS,
     k for c (``knobs``; :data:`RANGE_KNOBS`: the viscous range dv0 for ν, ν ∝ dv0³ at first).
     The first step assumes ν ∝ z and c ∝ √k; then each factor follows the secant of
     log value against log s; a knob whose factor moved the value by less than a fifth of the
-    power law is left where it did best (the value does not depend on it). At most
+    power law is left where it did best (the value does not depend on it). A value is kept
+    within its :data:`TOLERANCES` (ν at U / L within :data:`SAME_REYNOLDS`, read each try on
+    the whole ``flow_curve``'s fit as Re is; else :data:`MATCH_TOLERANCE`). At most
     :data:`MATCH_TRIES` wave runs after the model's own; the try nearest to the parent (sum of
     squared log ratios) is kept. Returns its regime with ``match``: the overrides, the
     factors, each quantity's status and every try. ``measure(scene)``: the regime of a scene
@@ -418,7 +423,9 @@ def match_regime(scene, group, length, speed, target, measure=None, knobs=KNOBS,
     if measure is None:
         def measure(candidate):
             regime = characterize(candidate, group, length, speed, **options)
-            return (with_flow_curve(regime, candidate, [1.0], threads=options.get("threads"),
+            return (with_flow_curve(regime, candidate, flow_curve or [1.0],
+                                    threads=options.get("threads"),
+                                    progress=options.get("progress"),
                                     particles=flow_particles, duration=flow_duration)
                     if at_flow_rate else regime)
     scene = load_scene(scene)
@@ -440,7 +447,7 @@ def match_regime(scene, group, length, speed, target, measure=None, knobs=KNOBS,
             error = errors[knob]
             if knob in frozen or not names[knob] or error is None:
                 continue
-            if abs(error) <= math.log1p(MATCH_TOLERANCE):
+            if abs(error) <= math.log1p(_tolerance(key)):
                 continue
             slope = power
             if knob in previous:
@@ -471,7 +478,7 @@ def match_regime(scene, group, length, speed, target, measure=None, knobs=KNOBS,
                    **({"nu_flow_m2_s": t["regime"]["nu_flow_m2_s"]} if at_flow_rate else {})}
                   for t in tries],
     }
-    if flow_curve:         # only for the kept try: the waves (and U / L's point) are matched
+    if flow_curve and not at_flow_rate:   # the kept try's: its waves were matched
         regime = with_flow_curve(regime, scaled(scene, names, best["scales"])[0], flow_curve,
                                  threads=options.get("threads"), progress=options.get("progress"),
                                  particles=flow_particles, duration=flow_duration)
@@ -480,6 +487,11 @@ def match_regime(scene, group, length, speed, target, measure=None, knobs=KNOBS,
                            threads=options.get("threads"), progress=options.get("progress"),
                            particles=cells)
     return regime
+
+
+def _tolerance(key):
+    """The relative tolerance within which a matched value of ``key`` is kept."""
+    return TOLERANCES.get(key, MATCH_TOLERANCE)
 
 
 def _distance(errors, measured):
@@ -515,7 +527,7 @@ def _status(knob, names, best, target, frozen, knobs):
         return f"the parent has no {symbol}: nothing to keep"
     if error is None:
         return f"no {symbol} in this model (parent {wanted:.3g}): it cannot be kept"
-    within = abs(error) <= math.log1p(MATCH_TOLERANCE)
+    within = abs(error) <= math.log1p(_tolerance(key))
     scale = best["scales"][knob]
     how = f"{symbol} {value:.3g} against the parent's {wanted:.3g}"
     if within:
