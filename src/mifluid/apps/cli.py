@@ -258,7 +258,8 @@ def _parser():
     characterize.add_argument("--match-viscosity-by", choices=["z", "dv0"], default="z",
                               help="with --match, the knob that re-chooses nu: the damping z, "
                               "matching the wave's nu (default), or the viscous range dv0, "
-                              "matching nu at U / L (a flow-curve point each try: a refined "
+                              "matching nu at U / L within 5 %% (the whole --flow-curve "
+                              "each try, its fit read at U / L as Re is: a refined "
                               "thermal fluid's nu follows its range, not z)")
     characterize.add_argument("--cell-particles", type=_count(16), default=None,
                               help="about this many masses in each flow-curve and slip cell "
