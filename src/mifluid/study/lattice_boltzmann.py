@@ -20,6 +20,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ..analysis.criteria.wake import reversed_flow_end
+
 # Schäfer & Turek (1996), table 4: the channel, the body, the fluid and the published ranges of
 # the reference results (lower and upper bounds).
 CHANNEL = dict(length=2.2, height=0.41, diameter=0.1, centre=(0.2, 0.2), viscosity=1e-3)
@@ -170,21 +172,17 @@ def schafer_turek(case, cells_per_diameter=40, lattice_speed=0.025, seconds=8.0)
 
 def _axis_recirculation(streamwise, centre, radius):
     """The closed wake's length (lattice units) behind a disc in a streamwise velocity field
-    (cells, cells): along the axis y = centre, from its rear point to where the velocity turns
-    positive again (interpolated); 0 if it never turns back."""
+    (cells, cells): along the axis y = centre (between the two rows about it), from its rear
+    point to where the first reversed flow behind it ends, read as the particles' wake is
+    (:func:`~mifluid.analysis.criteria.wake.reversed_flow_end`); 0 if it never reverses."""
     below = int(np.floor(centre[1] - 0.5))
     weight = centre[1] - 0.5 - below
     axis = (1 - weight) * streamwise[:, below] + weight * streamwise[:, below + 1]
     x = np.arange(axis.size) + 0.5
     rear = centre[0] + radius
     behind = x > rear
-    backward = np.flatnonzero(behind & (axis < 0))
-    if backward.size == 0:
-        return 0.0
-    k = backward.min()
-    while k + 1 < axis.size and axis[k + 1] < 0:
-        k += 1
-    return float(x[k] - axis[k] * (x[k + 1] - x[k]) / (axis[k + 1] - axis[k]) - rear)
+    end = reversed_flow_end(x[behind] - rear, axis[behind])
+    return 0.0 if end is None else end
 
 
 def _zero_crossing_frequency(times, values):
