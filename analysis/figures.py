@@ -519,7 +519,7 @@ def spectra(runs, obstacle, fields, records=None):
         signals_ = {"probe": ("probe v (2 D behind)",
                               criteria.probe_signal(field, geometry)[formed])}
         if "group_force_x" in ds:
-            signals_["lift"] = ("lift", criteria.lift_signal(ds, obstacle, geometry)[formed])
+            signals_["lift"] = ("lift", criteria.force_along(ds, obstacle, geometry.across)[formed])
         accepted = accepted_frequencies(judged)
         band = SPECTRUM_STROUHAL * geometry.speed / geometry.diameter
         for k, (key, (label, values)) in enumerate(signals_.items()):

@@ -25,9 +25,9 @@ from .verdict import Verdict, write_verdicts
 from .vortex import curls, frame_cores, laminar
 from .wake import (
     Wake,
+    force_along,
     formation_time,
     incoming_speed,
-    lift_signal,
     probe_signal,
     two_way_force,
     von_karman,
@@ -39,9 +39,9 @@ from .wake import (
 PHENOMENA = ("curls", "laminar", "kelvin_helmholtz", "von_karman", "shock", "dissipation",
              "two_way_force", "momentum_balance", "feedback")
 
-__all__ = ["PHENOMENA", "analyze", "centre_track", "curls", "dissipation", "feedback", "formation_time",
-           "free_kinetic_energy", "incoming_speed", "interface_crossings", "judged_field", "kelvin_helmholtz",
-           "laminar", "layers_of", "lift_signal", "longest_run", "momentum_balance",
+__all__ = ["PHENOMENA", "analyze", "centre_track", "curls", "dissipation", "feedback", "force_along",
+           "formation_time", "free_kinetic_energy", "incoming_speed", "interface_crossings", "judged_field", "kelvin_helmholtz",
+           "laminar", "layers_of", "longest_run", "momentum_balance",
            "probe_signal", "shock", "two_way_force", "Verdict", "von_karman", "wake", "Wake",
            "wake_formed", "write_verdicts"]
 

@@ -220,8 +220,7 @@ def reversed_flow_end(distances, velocity):
     increasing): after the first sample where ``velocity`` (along the flow) is negative, the
     first where it is not, linear between the two; None where it is nowhere negative, NaN
     where the run reaches the last sample or one without data. The lattice Boltzmann box
-    reads its closed wake the same way on its lattice (``_axis_recirculation``: a test gives
-    both one profile)."""
+    reads its closed wake with it too, on its lattice's axis."""
     velocity = np.asarray(velocity, float)
     negative = velocity < 0
     if not negative.any():
@@ -368,11 +367,12 @@ def wake_cores(field, geometry):
             for t in range(field.sizes["time"])]
 
 
-def lift_signal(ds, obstacle, geometry):
-    """The obstacle's total force across the flow per frame (N), from ``group_force_*``."""
+def force_along(ds, obstacle, direction):
+    """The obstacle's total force along the unit vector ``direction`` per frame (N), from
+    ``group_force_*``: the drag along :func:`wake`'s ``along``, the lift along its ``across``."""
     index = trajectory.group_index(ds, obstacle)
-    return (ds["group_force_x"].values[index] * geometry.across[0] +
-            ds["group_force_y"].values[index] * geometry.across[1])
+    return (ds["group_force_x"].values[index] * direction[0] +
+            ds["group_force_y"].values[index] * direction[1])
 
 
 def detection_amplitude(times, signal, target, phases=8):
@@ -530,7 +530,7 @@ def von_karman(ds, obstacle, diameter=None, flow_speed=None, probe_distance=2.0,
     details.update(half_strouhal(times[formed], on_axis, diameter, speed))
     for name, side in zip(("probe_left", "probe_right"), mirrored):
         _frequency_details(details, name, side, diameter, speed)
-    lift_series = (lift_signal(ds, obstacle, geometry)[formed] if "group_force_x" in ds
+    lift_series = (force_along(ds, obstacle, geometry.across)[formed] if "group_force_x" in ds
                    else None)
     lift = dominant_frequency(times[formed], lift_series) if lift_series is not None else None
     _frequency_details(details, "lift", lift, diameter, speed)
@@ -659,11 +659,10 @@ def two_way_force(ds, obstacle, diameter=None, blocks=5, geometry=None):
                          "them): run the scene again")
     geometry = geometry if geometry is not None else wake(ds, obstacle, diameter)
     index = trajectory.group_index(ds, obstacle)
-    force = np.stack([ds["group_force_x"].values[index], ds["group_force_y"].values[index]], 1)
     times = ds["time"].values
     averaged = wake_formed(times, geometry) | (np.arange(len(times)) >= len(times) // 2)
-    drag_series = force[averaged] @ geometry.along
-    lift_series = lift_signal(ds, obstacle, geometry)[averaged]
+    drag_series = force_along(ds, obstacle, geometry.along)[averaged]
+    lift_series = force_along(ds, obstacle, geometry.across)[averaged]
     means = [chunk.mean() for chunk in np.array_split(drag_series, blocks) if len(chunk)]
     drag = float(drag_series.mean())
     stderr = float(np.std(means, ddof=1) / np.sqrt(len(means))) if len(means) > 1 else np.inf
