@@ -382,8 +382,8 @@ experiments:
         analysis: {diameter: seen}
         only: [full]
       re95_solid_r40:      # at 40 particles across D: 2 times closer, 16 times the particle-steps
-        # (2.3e10 a seed: about 42 min on two threads of the 2-core znver3, 54 min beside other
-        # jobs, measured on seed 1; or a cluster's)
+        # (2.3e10 a seed: 42 min on two threads of the 2-core znver3 for seed 1, 61 min for
+        # seed 2 on a slower day, 54 min beside other jobs; or a cluster's)
         overrides: *solid
         refine_fluid: {factor: 2, regime_of: re95_solid}
         claims: {von_karman: true}
