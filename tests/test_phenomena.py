@@ -616,6 +616,8 @@ def test_a_closed_wake_is_measured_when_the_flow_at_the_rear_is_at_rest():
     lattice = np.ones((40, 8))                         # D = 10 cells, the centre at x = 0
     lattice[:, 3:5] = axis((np.arange(40) + 0.5) / 10)[:, None]
     assert _axis_recirculation(lattice, (0.0, 4.0), 5.0) == pytest.approx(8.0)
+    lattice[:, 3:5] = np.where(np.arange(40) > 6, -0.01, 0.001)[:, None]   # reversed to the end
+    assert np.isnan(_axis_recirculation(lattice, (0.0, 4.0), 5.0))
 
 
 def test_no_closed_wake_behind_an_obstacle_in_a_uniform_stream_and_the_classical_values():
