@@ -39,11 +39,11 @@ from .wake import (
 PHENOMENA = ("curls", "laminar", "kelvin_helmholtz", "von_karman", "shock", "dissipation",
              "two_way_force", "momentum_balance", "feedback")
 
-__all__ = ["PHENOMENA", "analyze", "centre_track", "curls", "dissipation", "feedback", "force_along",
-           "formation_time", "free_kinetic_energy", "incoming_speed", "interface_crossings", "judged_field", "kelvin_helmholtz",
-           "laminar", "layers_of", "longest_run", "momentum_balance",
-           "probe_signal", "shock", "two_way_force", "Verdict", "von_karman", "wake", "Wake",
-           "wake_formed", "write_verdicts"]
+__all__ = ["PHENOMENA", "analyze", "centre_track", "curls", "dissipation", "feedback",
+           "force_along", "formation_time", "free_kinetic_energy", "incoming_speed",
+           "interface_crossings", "judged_field", "kelvin_helmholtz", "laminar", "layers_of",
+           "longest_run", "momentum_balance", "probe_signal", "shock", "two_way_force", "Verdict",
+           "von_karman", "wake", "Wake", "wake_formed", "write_verdicts"]
 
 
 def layers_of(ds, layers=None):
