@@ -373,8 +373,8 @@ experiments:
         # against the parent's 9.8e-4); the viscous range does, so the match re-chooses dv0
         # on nu at U / D (measured: here dv0 x 1.07 after one noisy step, nu 6.8e-4 against
         # 7.4e-4, Re 107; at 2, dv0 x 1.17, nu 7.8e-4, Re 92.5; c 0.183 and 0.181; b / D
-        # -0.004 both). 5.1 times re95_solid's particle-steps (7.3e9 a seed: 13 min on
-        # two threads of the 2-core znver3, three seeds measured)
+        # -0.004 both). 5.1 times re95_solid's particle-steps (7.3e9 a seed: 13-16 min on
+        # two threads of the 2-core znver3, or two seeds side by side in 26 min on one each)
         overrides: *solid
         refine_fluid: {factor: 1.5, regime_of: re95_solid}
         claims: {von_karman: true}
