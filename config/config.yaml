@@ -383,7 +383,8 @@ experiments:
         only: [full]
       re95_solid_r40:      # at 40 particles across D: 2 times closer, 16 times the particle-steps
         # (2.3e10 a seed: 42 min on two threads of the 2-core znver3 for seed 1, 61 min for
-        # seed 2 on a slower day, 54 min beside other jobs; or a cluster's)
+        # seed 2 on a slower day; seeds 1 and 3 side by side in 80 min on one each; or a
+        # cluster's)
         overrides: *solid
         refine_fluid: {factor: 2, regime_of: re95_solid}
         claims: {von_karman: true}
